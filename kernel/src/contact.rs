@@ -1,0 +1,100 @@
+//! Contacts and contact models: PwoF, HF, SF and their selection matrices H_i
+//! (28.15, Table 28.2; planar: PwoF keeps n, HF keeps n and t).
+
+use crate::error::{Error, Field, Place};
+use crate::frame::Space;
+
+/// The three contact models of section 28.3.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ContactModel {
+    /// Point contact without friction: transmits the normal force only (l_i = 1).
+    PwoF,
+    /// Hard finger: transmits the three force components (planar: two), l_i = 3 (2).
+    HF,
+    /// Soft finger: the three force components and the moment about the normal, l_i = 4.
+    SF,
+}
+
+impl ContactModel {
+    /// The rows of the full contact twist (n, t, o, rot n, rot t, rot o) that
+    /// H_i selects (Table 28.2); planar blocks are (n, t, rot z).
+    pub fn selected(self, space: Space) -> &'static [usize] {
+        match (self, space) {
+            (ContactModel::PwoF, _) => &[0],
+            (ContactModel::HF, Space::Spatial) => &[0, 1, 2],
+            (ContactModel::HF, Space::Planar) => &[0, 1],
+            (ContactModel::SF, Space::Spatial) => &[0, 1, 2, 3],
+            // Rejected by validation; kept total so no caller can panic.
+            (ContactModel::SF, Space::Planar) => &[0, 1],
+        }
+    }
+
+    /// l_i, the number of transmitted components.
+    pub fn len(self, space: Space) -> usize {
+        self.selected(space).len()
+    }
+
+    /// Name as in the chapter and the fixtures.
+    pub fn name(self) -> &'static str {
+        match self {
+            ContactModel::PwoF => "PwoF",
+            ContactModel::HF => "HF",
+            ContactModel::SF => "SF",
+        }
+    }
+}
+
+/// One contact between hand and object, all vectors in {N}.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Contact {
+    /// Contact point c_i (planar: z = 0).
+    pub point: [f64; 3],
+    /// Unit normal n_i, pointing into the object.
+    pub normal: [f64; 3],
+    /// Optional unit tangent t_i, orthogonal to n_i; see [`crate::frame::default_tangent`].
+    pub tangent: Option<[f64; 3]>,
+    /// Contact model.
+    pub model: ContactModel,
+    /// Coulomb friction coefficient mu_i (ignored for PwoF).
+    pub mu: f64,
+    /// Torsional friction coefficient upsilon_i (SF only).
+    pub torsion: f64,
+}
+
+impl Contact {
+    /// A contact with the given point, normal and model, mu = torsion = 0.
+    pub const fn new(point: [f64; 3], normal: [f64; 3], model: ContactModel) -> Self {
+        Self {
+            point,
+            normal,
+            tangent: None,
+            model,
+            mu: 0.0,
+            torsion: 0.0,
+        }
+    }
+}
+
+/// Checks a contact's friction data: finite, non-negative, and a model that
+/// exists in `space`.
+pub fn check_friction(
+    index: usize,
+    model: ContactModel,
+    mu: f64,
+    torsion: f64,
+    space: Space,
+) -> Result<(), Error> {
+    let place = Place::Contact(index);
+    for (v, field) in [(mu, Field::Mu), (torsion, Field::Torsion)] {
+        if !v.is_finite() {
+            return Err(Error::NonFinite { place, field });
+        }
+        if v < 0.0 {
+            return Err(Error::Negative { place, field });
+        }
+    }
+    if space == Space::Planar && model == ContactModel::SF {
+        return Err(Error::ModelNotPlanar { contact: index });
+    }
+    Ok(())
+}

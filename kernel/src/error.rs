@@ -1,0 +1,258 @@
+//! The kernel's error type: malformed input, named by what and where.
+//!
+//! Infeasible, unbounded and iteration-limited LPs are *outcomes*
+//! ([`crate::simplex::Status`]), not errors. `Err` is reserved for input the
+//! kernel refuses to work on, and is returned before any work is done.
+
+use core::fmt;
+
+/// Which vector of a contact or joint a value belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Field {
+    /// Contact point c_i.
+    Point,
+    /// Contact normal n_i.
+    Normal,
+    /// Contact tangent t_i.
+    Tangent,
+    /// Friction coefficient mu_i.
+    Mu,
+    /// Torsional friction coefficient upsilon_i.
+    Torsion,
+    /// Joint origin zeta_j.
+    Origin,
+    /// Joint axis z_j.
+    Axis,
+    /// Object origin p.
+    ObjectOrigin,
+    /// An entry of an explicit matrix or of a right-hand side.
+    Entry,
+    /// A setting (tolerance, cone parameter).
+    Setting,
+}
+
+impl fmt::Display for Field {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Field::Point => "point",
+            Field::Normal => "normal",
+            Field::Tangent => "tangent",
+            Field::Mu => "mu",
+            Field::Torsion => "torsion",
+            Field::Origin => "origin",
+            Field::Axis => "axis",
+            Field::ObjectOrigin => "object origin",
+            Field::Entry => "matrix entry",
+            Field::Setting => "setting",
+        })
+    }
+}
+
+/// What a capacity or dimension error is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Item {
+    /// Contacts in a grasp.
+    Contacts,
+    /// Joints in a hand.
+    Joints,
+    /// Entries of a fixed-capacity matrix buffer.
+    MatrixEntries,
+    /// Rows of an LP.
+    LpRows,
+    /// Columns (variables) of an LP.
+    LpColumns,
+    /// Generators of a linearised friction cone.
+    ConeGenerators,
+    /// Rows selected for partial closure.
+    SelectedRows,
+}
+
+impl fmt::Display for Item {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Item::Contacts => "contacts",
+            Item::Joints => "joints",
+            Item::MatrixEntries => "matrix entries",
+            Item::LpRows => "LP rows",
+            Item::LpColumns => "LP columns",
+            Item::ConeGenerators => "cone generators",
+            Item::SelectedRows => "selected rows",
+        })
+    }
+}
+
+/// Where a bad value sits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Place {
+    /// Contact i (0-based in the kernel; messages print it 1-based, as the chapter).
+    Contact(usize),
+    /// Joint j (0-based; printed 1-based).
+    Joint(usize),
+    /// The object (its origin p).
+    Object,
+    /// Entry (row, column) of an explicit matrix, 0-based (printed 1-based).
+    Matrix {
+        /// `'G'`, `'J'`, `'A'`, `'b'`, `'c'`, `'g'`.
+        name: char,
+        /// Row.
+        row: usize,
+        /// Column.
+        col: usize,
+    },
+    /// A setting.
+    Setting,
+}
+
+impl fmt::Display for Place {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Place::Contact(i) => write!(f, "contact {}", i + 1),
+            Place::Joint(j) => write!(f, "joint {}", j + 1),
+            Place::Object => f.write_str("object"),
+            Place::Matrix { name, row, col } => write!(f, "{name}[{}, {}]", row + 1, col + 1),
+            Place::Setting => f.write_str("settings"),
+        }
+    }
+}
+
+/// Every way the kernel refuses input.
+#[non_exhaustive]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Error {
+    /// A NaN or infinite value.
+    NonFinite {
+        /// Where it is.
+        place: Place,
+        /// Which value.
+        field: Field,
+    },
+    /// A normal, tangent or axis of zero length.
+    ZeroVector {
+        /// Where it is.
+        place: Place,
+        /// Which vector.
+        field: Field,
+    },
+    /// A normal, tangent or axis whose length differs from 1 by more than the
+    /// unit tolerance ([`crate::Settings::unit_tol`]).
+    NotUnit {
+        /// Where it is.
+        place: Place,
+        /// Which vector.
+        field: Field,
+        /// Its Euclidean length.
+        norm: f64,
+    },
+    /// A tangent whose dot product with the normal exceeds
+    /// [`crate::Settings::orthogonality_tol`].
+    NotOrthogonal {
+        /// The contact.
+        contact: usize,
+        /// |n . t|.
+        dot: f64,
+    },
+    /// A friction or torsion coefficient below zero.
+    Negative {
+        /// Where it is.
+        place: Place,
+        /// Which coefficient.
+        field: Field,
+    },
+    /// A contact model that does not exist in this space (SF in the plane).
+    ModelNotPlanar {
+        /// The contact.
+        contact: usize,
+    },
+    /// A planar vector with a non-zero z component, or a planar revolute axis
+    /// other than +z / -z.
+    NotInPlane {
+        /// Where it is.
+        place: Place,
+        /// Which vector.
+        field: Field,
+    },
+    /// A joint says it moves a contact the grasp does not have.
+    MissingContact {
+        /// The joint.
+        joint: usize,
+        /// The contact index it names.
+        contact: usize,
+    },
+    /// A fixed capacity was exceeded.
+    Capacity {
+        /// What overflowed.
+        item: Item,
+        /// How many were needed.
+        needed: usize,
+        /// The compile-time capacity.
+        capacity: usize,
+    },
+    /// Two sizes that must agree do not.
+    Dimension {
+        /// Which matrix or vector (`'G'`, `'J'`, `'A'`, `'b'`, `'c'`, `'g'`, ...).
+        name: char,
+        /// The size it must have.
+        expected: usize,
+        /// The size it has.
+        found: usize,
+    },
+    /// A grasp with no contacts.
+    EmptyGrasp,
+    /// A setting out of its documented range.
+    BadSetting {
+        /// Its name.
+        name: &'static str,
+    },
+    /// A wrench row index outside 0..n_nu, or repeated.
+    BadRow {
+        /// The row index (0-based; printed 1-based).
+        row: usize,
+    },
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Error::NonFinite { place, field } => write!(f, "{place}: {field} is not finite"),
+            Error::ZeroVector { place, field } => write!(f, "{place}: {field} has zero length"),
+            Error::NotUnit { place, field, norm } => {
+                write!(f, "{place}: {field} is not unit (length {norm})")
+            }
+            Error::NotOrthogonal { contact, dot } => write!(
+                f,
+                "contact {}: tangent is not orthogonal to the normal (|n.t| = {dot})",
+                contact + 1
+            ),
+            Error::Negative { place, field } => write!(f, "{place}: {field} is negative"),
+            Error::ModelNotPlanar { contact } => write!(
+                f,
+                "contact {}: the soft-finger model does not exist in a planar grasp",
+                contact + 1
+            ),
+            Error::NotInPlane { place, field } => {
+                write!(f, "{place}: {field} does not lie in the plane of a planar grasp")
+            }
+            Error::MissingContact { joint, contact } => write!(
+                f,
+                "joint {}: moves contact {}, which the grasp does not have",
+                joint + 1,
+                contact + 1
+            ),
+            Error::Capacity {
+                item,
+                needed,
+                capacity,
+            } => write!(f, "too many {item}: {needed} needed, capacity {capacity}"),
+            Error::Dimension {
+                name,
+                expected,
+                found,
+            } => write!(f, "{name}: size {found}, expected {expected}"),
+            Error::EmptyGrasp => f.write_str("the grasp has no contacts"),
+            Error::BadSetting { name } => write!(f, "setting {name} is out of range"),
+            Error::BadRow { row } => write!(f, "wrench row {} is out of range or repeated", row + 1),
+        }
+    }
+}
+
+impl core::error::Error for Error {}

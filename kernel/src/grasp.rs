@@ -1,0 +1,304 @@
+//! A grasping system from geometry: contacts and joints, the partial and
+//! complete grasp matrices G~_i, G~ (28.6, 28.14), the partial and complete
+//! hand Jacobians J~_i, J~ (28.11, 28.14), and, after selection, G and J
+//! (28.18) in a [`System`].
+
+use heapless::Vec;
+use nalgebra::{Matrix3, Vector3};
+
+use crate::contact::{Contact, check_friction};
+use crate::error::{Error, Field, Item, Place};
+use crate::frame::{Frame, Space, check_finite, check_unit, contact_frame};
+use crate::hand::{Joint, JointKind};
+use crate::mat::Mat;
+use crate::settings::Settings;
+use crate::system::System;
+
+/// A grasp of at most `C` contacts (C <= 64) by a hand of at most `Q` joints.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grasp<const C: usize, const Q: usize> {
+    /// Spatial or planar.
+    pub space: Space,
+    /// Origin p of the object frame {B}, in {N}.
+    pub object_origin: [f64; 3],
+    contacts: Vec<Contact, C>,
+    joints: Vec<Joint, Q>,
+}
+
+impl<const C: usize, const Q: usize> Grasp<C, Q> {
+    /// An empty grasp with the object origin at the origin of {N}.
+    pub const fn new(space: Space) -> Self {
+        const { assert!(C <= 64, "joint contact masks hold 64 contacts") };
+        Self {
+            space,
+            object_origin: [0.0; 3],
+            contacts: Vec::new(),
+            joints: Vec::new(),
+        }
+    }
+
+    /// Adds a contact; over capacity is [`Error::Capacity`].
+    pub fn push_contact(&mut self, c: Contact) -> Result<(), Error> {
+        self.contacts.push(c).map_err(|_| Error::Capacity {
+            item: Item::Contacts,
+            needed: C + 1,
+            capacity: C,
+        })
+    }
+
+    /// Adds a joint; over capacity is [`Error::Capacity`].
+    pub fn push_joint(&mut self, j: Joint) -> Result<(), Error> {
+        self.joints.push(j).map_err(|_| Error::Capacity {
+            item: Item::Joints,
+            needed: Q + 1,
+            capacity: Q,
+        })
+    }
+
+    /// The contacts, in order.
+    pub fn contacts(&self) -> &[Contact] {
+        &self.contacts
+    }
+
+    /// The contacts, mutable (for sweeps); re-validated on every use.
+    pub fn contacts_mut(&mut self) -> &mut [Contact] {
+        &mut self.contacts
+    }
+
+    /// The joints, in order.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+
+    /// The joints, mutable.
+    pub fn joints_mut(&mut self) -> &mut [Joint] {
+        &mut self.joints
+    }
+
+    /// Number of unlocked joints n_q (the columns of J).
+    pub fn n_q(&self) -> usize {
+        self.joints.iter().filter(|j| !j.locked).count()
+    }
+
+    /// l = sum of l_i over the contacts (28.16).
+    pub fn l(&self) -> usize {
+        self.contacts.iter().map(|c| c.model.len(self.space)).sum()
+    }
+
+    /// Validates every input and returns the contact frames R_i.
+    pub fn frames(&self, settings: &Settings) -> Result<Vec<Frame, C>, Error> {
+        settings.validate()?;
+        if self.contacts.is_empty() {
+            return Err(Error::EmptyGrasp);
+        }
+        check_finite(&self.object_origin, Place::Object, Field::ObjectOrigin)?;
+        if self.space == Space::Planar && self.object_origin[2] != 0.0 {
+            return Err(Error::NotInPlane {
+                place: Place::Object,
+                field: Field::ObjectOrigin,
+            });
+        }
+        let mut frames = Vec::new();
+        for (i, c) in self.contacts.iter().enumerate() {
+            let place = Place::Contact(i);
+            check_finite(&c.point, place, Field::Point)?;
+            if self.space == Space::Planar && c.point[2] != 0.0 {
+                return Err(Error::NotInPlane {
+                    place,
+                    field: Field::Point,
+                });
+            }
+            let f = contact_frame(i, self.space, &c.normal, c.tangent.as_ref(), settings)?;
+            check_friction(i, c.model, c.mu, c.torsion, self.space)?;
+            // Cannot fail: frames has capacity C and there are at most C contacts.
+            let _ = frames.push(f);
+        }
+        let n_c = self.contacts.len();
+        for (j, joint) in self.joints.iter().enumerate() {
+            let place = Place::Joint(j);
+            check_finite(&joint.origin, place, Field::Origin)?;
+            let z = check_unit(&joint.axis, place, Field::Axis, settings)?;
+            if self.space == Space::Planar {
+                let in_plane = match joint.kind {
+                    JointKind::Revolute => z.x == 0.0 && z.y == 0.0 && joint.origin[2] == 0.0,
+                    JointKind::Prismatic => z.z == 0.0,
+                };
+                if !in_plane {
+                    return Err(Error::NotInPlane {
+                        place,
+                        field: Field::Axis,
+                    });
+                }
+            }
+            if n_c < 64 && joint.contacts >> n_c != 0 {
+                let contact = (joint.contacts >> n_c).trailing_zeros() as usize + n_c;
+                return Err(Error::MissingContact { joint: j, contact });
+            }
+        }
+        Ok(frames)
+    }
+
+    /// Rows of the transposed partial grasp matrix G~_i^T = R̄_i^T P_i^T
+    /// (28.5–28.6) for contact `i` with frame `f`: the contact-frame twist of
+    /// the object point at c_i is `rows * nu`. Spatial: 6 x 6, rows
+    /// (n, t, o, rot n, rot t, rot o). Planar: 3 x 3 in the top-left corner,
+    /// rows (n, t, rot z), columns (vx, vy, wz).
+    pub fn partial_grasp_matrix_t(&self, c: &Contact, f: &Frame) -> [[f64; 6]; 6] {
+        let r = Vector3::new(
+            c.point[0] - self.object_origin[0],
+            c.point[1] - self.object_origin[1],
+            c.point[2] - self.object_origin[2],
+        );
+        let mut out = [[0.0; 6]; 6];
+        match self.space {
+            Space::Spatial => {
+                for (k, (top, bottom)) in frame_rows(&f.r).enumerate() {
+                    let rk = r.cross(&top);
+                    if let Some(row) = out.get_mut(k) {
+                        *row = [top.x, top.y, top.z, rk.x, rk.y, rk.z];
+                    }
+                    if let Some(row) = out.get_mut(k + 3) {
+                        *row = [0.0, 0.0, 0.0, bottom.x, bottom.y, bottom.z];
+                    }
+                }
+            }
+            Space::Planar => {
+                let mut axes = frame_rows(&f.r);
+                for row in out.iter_mut().take(2) {
+                    if let Some((a, _)) = axes.next() {
+                        let rk = r.cross(&a);
+                        *row = [a.x, a.y, rk.z, 0.0, 0.0, 0.0];
+                    }
+                }
+                out[2] = [0.0, 0.0, 1.0, 0.0, 0.0, 0.0];
+            }
+        }
+        out
+    }
+
+    /// Column of the partial hand Jacobian J~_i = R̄_i^T Z_i (28.11) for joint
+    /// `joint` at contact `i`: zero when the joint does not move the contact.
+    /// Spatial: 6 rows (n, t, o, rot n, rot t, rot o); planar: 3 rows (n, t, rot z).
+    pub fn partial_hand_jacobian_col(
+        &self,
+        i: usize,
+        c: &Contact,
+        f: &Frame,
+        joint: &Joint,
+    ) -> [f64; 6] {
+        let mut out = [0.0; 6];
+        if !joint.moves(i) {
+            return out;
+        }
+        let p = Vector3::new(c.point[0], c.point[1], c.point[2]);
+        let (d, l) = joint.twist_at(&p);
+        match self.space {
+            Space::Spatial => {
+                for (k, (axis, _)) in frame_rows(&f.r).enumerate() {
+                    if let Some(x) = out.get_mut(k) {
+                        *x = axis.dot(&d);
+                    }
+                    if let Some(x) = out.get_mut(k + 3) {
+                        *x = axis.dot(&l);
+                    }
+                }
+            }
+            Space::Planar => {
+                let mut axes = frame_rows(&f.r);
+                for x in out.iter_mut().take(2) {
+                    if let Some((a, _)) = axes.next() {
+                        *x = a.dot(&d);
+                    }
+                }
+                out[2] = l.z;
+            }
+        }
+        out
+    }
+
+    /// Block size of the complete matrices: 6 spatial, 3 planar.
+    fn block(&self) -> usize {
+        self.space.n_nu()
+    }
+
+    /// The complete transposed grasp matrix G~^T (6 n_c x 6, or 3 n_c x 3), (28.14).
+    pub fn complete_grasp_matrix_t<const N: usize>(
+        &self,
+        settings: &Settings,
+        out: &mut Mat<N>,
+    ) -> Result<(), Error> {
+        let frames = self.frames(settings)?;
+        let b = self.block();
+        out.reshape(b * self.contacts.len(), b)?;
+        for (i, (c, f)) in self.contacts.iter().zip(frames.iter()).enumerate() {
+            let g = self.partial_grasp_matrix_t(c, f);
+            for (k, row) in g.iter().take(b).enumerate() {
+                if let Some(dst) = out.row_mut(b * i + k).get_mut(..b) {
+                    if let Some(src) = row.get(..b) {
+                        dst.copy_from_slice(src);
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The complete hand Jacobian J~ (6 n_c x n_q, or 3 n_c x n_q), (28.14);
+    /// locked joints drop their column.
+    pub fn complete_hand_jacobian<const N: usize>(
+        &self,
+        settings: &Settings,
+        out: &mut Mat<N>,
+    ) -> Result<(), Error> {
+        let frames = self.frames(settings)?;
+        let b = self.block();
+        out.reshape(b * self.contacts.len(), self.n_q())?;
+        for (q, joint) in self.joints.iter().filter(|j| !j.locked).enumerate() {
+            for (i, (c, f)) in self.contacts.iter().zip(frames.iter()).enumerate() {
+                let col = self.partial_hand_jacobian_col(i, c, f, joint);
+                for (k, &v) in col.iter().take(b).enumerate() {
+                    out.set(b * i + k, q, v);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Selects the transmitted rows (28.15–28.18) into `sys`: G = (H G~^T)^T
+    /// and J = H J~, with each contact's model, mu and torsion.
+    pub fn system_into<const SC: usize, const N: usize>(
+        &self,
+        settings: &Settings,
+        sys: &mut System<SC, N>,
+    ) -> Result<(), Error> {
+        let frames = self.frames(settings)?;
+        let n_nu = self.space.n_nu();
+        let l = self.l();
+        let n_q = self.n_q();
+        sys.begin(self.space, l, n_q)?;
+        for (i, (c, f)) in self.contacts.iter().zip(frames.iter()).enumerate() {
+            let g = self.partial_grasp_matrix_t(c, f);
+            let offset = sys.push_contact(c.model, c.mu, c.torsion, f.tangent_defaulted)?;
+            for (k, &sel) in c.model.selected(self.space).iter().enumerate() {
+                if let Some(row) = g.get(sel) {
+                    for (a, &v) in row.iter().take(n_nu).enumerate() {
+                        sys.g.set(a, offset + k, v);
+                    }
+                }
+            }
+            for (q, joint) in self.joints.iter().filter(|j| !j.locked).enumerate() {
+                let col = self.partial_hand_jacobian_col(i, c, f, joint);
+                for (k, &sel) in c.model.selected(self.space).iter().enumerate() {
+                    sys.j.set(offset + k, q, col.get(sel).copied().unwrap_or(0.0));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Iterates the three columns of R as (column, column) pairs (the second copy
+/// is the rotational block of R̄ = blockdiag(R, R)).
+fn frame_rows(r: &Matrix3<f64>) -> impl Iterator<Item = (Vector3<f64>, Vector3<f64>)> + '_ {
+    r.column_iter().map(|c| (c.into_owned(), c.into_owned()))
+}

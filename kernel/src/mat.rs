@@ -1,0 +1,273 @@
+//! A dense, row-major matrix whose shape is chosen at run time inside a
+//! capacity fixed at compile time.
+//!
+//! "Values live at runtime, shapes live in types": `Mat<N>` holds at most `N`
+//! entries, any `rows x cols <= N`. Every access goes through checked methods:
+//! reading outside the shape gives 0.0 and writing outside it is ignored, so no
+//! access can panic; every routine that builds a matrix validates the shape it
+//! needs first and returns [`Error::Capacity`] when it does not fit.
+
+use crate::error::{Error, Item};
+
+/// A dense `rows x cols` matrix stored row-major in a buffer of `N` entries.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mat<const N: usize> {
+    data: [f64; N],
+    rows: usize,
+    cols: usize,
+}
+
+impl<const N: usize> Default for Mat<N> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<const N: usize> Mat<N> {
+    /// An empty (0 x 0) matrix; `const`, so it can initialise a `static`.
+    pub const fn new() -> Self {
+        Self {
+            data: [0.0; N],
+            rows: 0,
+            cols: 0,
+        }
+    }
+
+    /// Capacity in entries.
+    pub const CAPACITY: usize = N;
+
+    /// A zero matrix of the given shape.
+    pub fn zeros(rows: usize, cols: usize) -> Result<Self, Error> {
+        let mut m = Self::new();
+        m.reshape(rows, cols)?;
+        Ok(m)
+    }
+
+    /// Builds a matrix from row slices (every row must have `cols` entries).
+    pub fn from_rows(rows: &[&[f64]]) -> Result<Self, Error> {
+        let cols = rows.first().map_or(0, |r| r.len());
+        let mut m = Self::zeros(rows.len(), cols)?;
+        for (i, r) in rows.iter().enumerate() {
+            if r.len() != cols {
+                return Err(Error::Dimension {
+                    name: 'A',
+                    expected: cols,
+                    found: r.len(),
+                });
+            }
+            m.row_mut(i).copy_from_slice(r);
+        }
+        Ok(m)
+    }
+
+    /// Sets the shape to `rows x cols` and fills it with zeros.
+    pub fn reshape(&mut self, rows: usize, cols: usize) -> Result<(), Error> {
+        let needed = rows.checked_mul(cols).ok_or(Error::Capacity {
+            item: Item::MatrixEntries,
+            needed: usize::MAX,
+            capacity: N,
+        })?;
+        if needed > N {
+            return Err(Error::Capacity {
+                item: Item::MatrixEntries,
+                needed,
+                capacity: N,
+            });
+        }
+        self.rows = rows;
+        self.cols = cols;
+        for x in self.data.iter_mut().take(needed) {
+            *x = 0.0;
+        }
+        Ok(())
+    }
+
+    /// Number of rows.
+    #[inline]
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// Number of columns.
+    #[inline]
+    pub fn cols(&self) -> usize {
+        self.cols
+    }
+
+    /// Entry (i, j); 0.0 outside the shape.
+    #[inline]
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        if i < self.rows && j < self.cols {
+            self.data.get(i * self.cols + j).copied().unwrap_or(0.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// Sets entry (i, j); ignored outside the shape.
+    #[inline]
+    pub fn set(&mut self, i: usize, j: usize, v: f64) {
+        if i < self.rows && j < self.cols {
+            if let Some(x) = self.data.get_mut(i * self.cols + j) {
+                *x = v;
+            }
+        }
+    }
+
+    /// Row i as a slice (empty outside the shape).
+    #[inline]
+    pub fn row(&self, i: usize) -> &[f64] {
+        if i >= self.rows {
+            return &[];
+        }
+        let s = i * self.cols;
+        self.data.get(s..s + self.cols).unwrap_or(&[])
+    }
+
+    /// Row i as a mutable slice (empty outside the shape).
+    #[inline]
+    pub fn row_mut(&mut self, i: usize) -> &mut [f64] {
+        if i >= self.rows {
+            return &mut [];
+        }
+        let s = i * self.cols;
+        let c = self.cols;
+        self.data.get_mut(s..s + c).unwrap_or(&mut [])
+    }
+
+    /// All entries in row-major order.
+    #[inline]
+    pub fn as_slice(&self) -> &[f64] {
+        self.data.get(..self.rows * self.cols).unwrap_or(&[])
+    }
+
+    /// All entries in row-major order, mutable.
+    #[inline]
+    pub fn as_mut_slice(&mut self) -> &mut [f64] {
+        let n = self.rows * self.cols;
+        self.data.get_mut(..n).unwrap_or(&mut [])
+    }
+
+    /// Copies `other` (any capacity) into `self`.
+    pub fn copy_from<const M: usize>(&mut self, other: &Mat<M>) -> Result<(), Error> {
+        self.reshape(other.rows(), other.cols())?;
+        self.as_mut_slice().copy_from_slice(other.as_slice());
+        Ok(())
+    }
+
+    /// Writes the transpose of `self` into `out`.
+    pub fn transpose_into<const M: usize>(&self, out: &mut Mat<M>) -> Result<(), Error> {
+        out.reshape(self.cols, self.rows)?;
+        for i in 0..self.rows {
+            for (j, &v) in self.row(i).iter().enumerate() {
+                out.set(j, i, v);
+            }
+        }
+        Ok(())
+    }
+
+    /// `out = self * b`.
+    pub fn mul_into<const B: usize, const M: usize>(
+        &self,
+        b: &Mat<B>,
+        out: &mut Mat<M>,
+    ) -> Result<(), Error> {
+        if self.cols != b.rows() {
+            return Err(Error::Dimension {
+                name: 'A',
+                expected: self.cols,
+                found: b.rows(),
+            });
+        }
+        out.reshape(self.rows, b.cols())?;
+        for i in 0..self.rows {
+            let orow = out.row_mut(i);
+            for (k, &a) in self.row(i).iter().enumerate() {
+                if a == 0.0 {
+                    continue;
+                }
+                for (o, &bv) in orow.iter_mut().zip(b.row(k)) {
+                    *o += a * bv;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// `y = self * x` for a slice `x` of length `cols`; `y` gets `rows` entries.
+    pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) -> Result<(), Error> {
+        if x.len() != self.cols || y.len() != self.rows {
+            return Err(Error::Dimension {
+                name: 'x',
+                expected: self.cols,
+                found: x.len(),
+            });
+        }
+        for (i, yi) in y.iter_mut().enumerate() {
+            *yi = dot(self.row(i), x);
+        }
+        Ok(())
+    }
+
+    /// Largest absolute entry (0 for an empty matrix).
+    pub fn max_abs(&self) -> f64 {
+        self.as_slice().iter().fold(0.0, |m, &x| m.max(libm::fabs(x)))
+    }
+
+    /// True when every entry is finite.
+    pub fn is_finite(&self) -> bool {
+        self.as_slice().iter().all(|x| x.is_finite())
+    }
+
+    /// The first non-finite entry, as (row, col).
+    pub fn first_non_finite(&self) -> Option<(usize, usize)> {
+        let c = self.cols.max(1);
+        self.as_slice()
+            .iter()
+            .position(|x| !x.is_finite())
+            .map(|k| (k / c, k % c))
+    }
+}
+
+/// Dot product of two slices over their common length.
+#[inline]
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shape_and_capacity() {
+        let m = Mat::<6>::zeros(2, 3).unwrap();
+        assert_eq!((m.rows(), m.cols()), (2, 3));
+        assert!(matches!(
+            Mat::<6>::zeros(3, 3),
+            Err(Error::Capacity { needed: 9, capacity: 6, .. })
+        ));
+        assert!(Mat::<6>::zeros(usize::MAX, 2).is_err());
+    }
+
+    #[test]
+    fn out_of_shape_access_is_inert() {
+        let mut m = Mat::<4>::zeros(2, 2).unwrap();
+        m.set(5, 0, 1.0);
+        assert_eq!(m.get(5, 0), 0.0);
+        assert!(m.row(2).is_empty());
+        assert_eq!(m.as_slice(), &[0.0; 4]);
+    }
+
+    #[test]
+    fn product_and_transpose() {
+        let a = Mat::<6>::from_rows(&[&[1.0, 2.0, 3.0], &[4.0, 5.0, 6.0]]).unwrap();
+        let mut at = Mat::<6>::new();
+        a.transpose_into(&mut at).unwrap();
+        let mut p = Mat::<4>::new();
+        a.mul_into(&at, &mut p).unwrap();
+        // [1 2 3; 4 5 6] [1 4; 2 5; 3 6] = [14 32; 32 77]
+        assert_eq!(p.as_slice(), &[14.0, 32.0, 32.0, 77.0]);
+        assert!(a.mul_into(&a, &mut p).is_err());
+    }
+}

@@ -1,0 +1,56 @@
+//! Every tolerance the kernel uses, as named fields with documented defaults.
+
+use crate::error::Error;
+
+/// Tolerances of the geometric and rank tests (SPEC.md section 5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    /// A normal, tangent or axis must have length 1 to within this (default 1e-6).
+    /// The kernel never normalises silently.
+    pub unit_tol: f64,
+    /// A tangent must satisfy |n . t| <= this (default 1e-6).
+    pub orthogonality_tol: f64,
+    /// Rank tolerance, relative: a singular value counts when it exceeds
+    /// `rank_tol * max(1, sigma_max)` (default 1e-9). The one rank tolerance
+    /// of the kernel: ranks, null spaces and pseudoinverses all use it.
+    pub rank_tol: f64,
+    /// A closure metric d* counts as positive ("closed") when it exceeds this
+    /// (default 1e-9).
+    pub closed_tol: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+impl Settings {
+    /// The documented defaults.
+    pub const DEFAULT: Settings = Settings {
+        unit_tol: 1e-6,
+        orthogonality_tol: 1e-6,
+        rank_tol: 1e-9,
+        closed_tol: 1e-9,
+    };
+
+    /// Checks every tolerance is finite and in [0, 1).
+    pub fn validate(&self) -> Result<(), Error> {
+        let ok = |x: f64| x.is_finite() && (0.0..1.0).contains(&x);
+        if !ok(self.unit_tol) {
+            return Err(Error::BadSetting { name: "unit_tol" });
+        }
+        if !ok(self.orthogonality_tol) {
+            return Err(Error::BadSetting {
+                name: "orthogonality_tol",
+            });
+        }
+        if !ok(self.rank_tol) {
+            return Err(Error::BadSetting { name: "rank_tol" });
+        }
+        if !ok(self.closed_tol) {
+            return Err(Error::BadSetting { name: "closed_tol" });
+        }
+        Ok(())
+    }
+}

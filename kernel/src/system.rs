@@ -1,0 +1,197 @@
+//! The grasping system every analysis works on: G (n_nu x l), J (l x n_q) and
+//! each contact's model and friction data, built from geometry
+//! ([`crate::grasp::Grasp::system_into`]) or given as explicit matrices
+//! ([`System::from_matrices`]), so both flow through the same analysis.
+
+use heapless::Vec;
+
+use crate::contact::{ContactModel, check_friction};
+use crate::error::{Error, Item, Place};
+use crate::frame::Space;
+use crate::mat::Mat;
+
+/// One contact's block of columns of G (rows of J).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactBlock {
+    /// Contact model.
+    pub model: ContactModel,
+    /// Coulomb friction coefficient mu_i.
+    pub mu: f64,
+    /// Torsional coefficient upsilon_i.
+    pub torsion: f64,
+    /// First column of this contact in G; its normal-force column.
+    pub offset: usize,
+    /// l_i.
+    pub len: usize,
+    /// The contact frame's tangent was defaulted (geometry input only).
+    pub tangent_defaulted: bool,
+}
+
+/// G, J and the contact blocks; at most `C` contacts, matrices of at most `N` entries.
+#[derive(Debug, Clone, PartialEq)]
+pub struct System<const C: usize, const N: usize> {
+    /// Spatial or planar.
+    pub space: Space,
+    /// The grasp matrix G = (H G~^T)^T, n_nu x l (28.18).
+    pub g: Mat<N>,
+    /// The hand Jacobian J = H J~, l x n_q (28.18).
+    pub j: Mat<N>,
+    blocks: Vec<ContactBlock, C>,
+}
+
+impl<const C: usize, const N: usize> Default for System<C, N> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<const C: usize, const N: usize> System<C, N> {
+    /// An empty system; `const`, so it can live in a `static`.
+    pub const fn new() -> Self {
+        Self {
+            space: Space::Spatial,
+            g: Mat::new(),
+            j: Mat::new(),
+            blocks: Vec::new(),
+        }
+    }
+
+    /// Starts a system of `l` contact components and `n_q` joints.
+    pub(crate) fn begin(&mut self, space: Space, l: usize, n_q: usize) -> Result<(), Error> {
+        self.space = space;
+        self.blocks.clear();
+        self.g.reshape(space.n_nu(), l)?;
+        self.j.reshape(l, n_q)?;
+        Ok(())
+    }
+
+    /// Appends a contact block after the last one and returns its offset.
+    pub(crate) fn push_contact(
+        &mut self,
+        model: ContactModel,
+        mu: f64,
+        torsion: f64,
+        tangent_defaulted: bool,
+    ) -> Result<usize, Error> {
+        let offset = self.blocks.last().map_or(0, |b| b.offset + b.len);
+        let len = model.len(self.space);
+        self.blocks
+            .push(ContactBlock {
+                model,
+                mu,
+                torsion,
+                offset,
+                len,
+                tangent_defaulted,
+            })
+            .map_err(|_| Error::Capacity {
+                item: Item::Contacts,
+                needed: C + 1,
+                capacity: C,
+            })?;
+        Ok(offset)
+    }
+
+    /// Builds a system from explicit G (n_nu x l, row slices) and J (l x n_q)
+    /// and each contact's (model, mu, torsion). The contacts' l_i must add up
+    /// to l. `j` may be empty (no hand: n_q = 0).
+    pub fn from_matrices(
+        &mut self,
+        space: Space,
+        g: &[&[f64]],
+        j: &[&[f64]],
+        contacts: &[(ContactModel, f64, f64)],
+    ) -> Result<(), Error> {
+        if contacts.is_empty() {
+            return Err(Error::EmptyGrasp);
+        }
+        if contacts.len() > C {
+            return Err(Error::Capacity {
+                item: Item::Contacts,
+                needed: contacts.len(),
+                capacity: C,
+            });
+        }
+        let n_nu = space.n_nu();
+        if g.len() != n_nu {
+            return Err(Error::Dimension {
+                name: 'G',
+                expected: n_nu,
+                found: g.len(),
+            });
+        }
+        let l: usize = contacts.iter().map(|c| c.0.len(space)).sum();
+        let n_q = j.first().map_or(0, |r| r.len());
+        if !j.is_empty() && j.len() != l {
+            return Err(Error::Dimension {
+                name: 'J',
+                expected: l,
+                found: j.len(),
+            });
+        }
+        for (i, &(model, mu, torsion)) in contacts.iter().enumerate() {
+            check_friction(i, model, mu, torsion, space)?;
+        }
+        self.begin(space, l, n_q)?;
+        for &(model, mu, torsion) in contacts {
+            self.push_contact(model, mu, torsion, false)?;
+        }
+        for (name, rows, m, cols) in [('G', g, &mut self.g, l), ('J', j, &mut self.j, n_q)] {
+            for (r, row) in rows.iter().enumerate() {
+                if row.len() != cols {
+                    return Err(Error::Dimension {
+                        name,
+                        expected: cols,
+                        found: row.len(),
+                    });
+                }
+                if let Some(c) = row.iter().position(|x| !x.is_finite()) {
+                    return Err(Error::NonFinite {
+                        place: Place::Matrix { name, row: r, col: c },
+                        field: crate::error::Field::Entry,
+                    });
+                }
+                m.row_mut(r).copy_from_slice(row);
+            }
+        }
+        Ok(())
+    }
+
+    /// n_nu.
+    pub fn n_nu(&self) -> usize {
+        self.space.n_nu()
+    }
+    /// n_c.
+    pub fn n_c(&self) -> usize {
+        self.blocks.len()
+    }
+    /// l.
+    pub fn l(&self) -> usize {
+        self.g.cols()
+    }
+    /// n_q.
+    pub fn n_q(&self) -> usize {
+        self.j.cols()
+    }
+    /// The contact blocks, in order.
+    pub fn blocks(&self) -> &[ContactBlock] {
+        &self.blocks
+    }
+    /// The contact blocks, mutable: sweeps may change mu and torsion in place
+    /// (values are re-checked by the analyses that use them).
+    pub fn blocks_mut(&mut self) -> &mut [ContactBlock] {
+        &mut self.blocks
+    }
+
+    /// G_n (28.33): the normal-force column of every contact, as if every
+    /// contact were PwoF (n_nu x n_c).
+    pub fn normal_grasp_matrix<const M: usize>(&self, out: &mut Mat<M>) -> Result<(), Error> {
+        out.reshape(self.n_nu(), self.n_c())?;
+        for (i, b) in self.blocks.iter().enumerate() {
+            for a in 0..self.n_nu() {
+                out.set(a, i, self.g.get(a, b.offset));
+            }
+        }
+        Ok(())
+    }
+}
