@@ -15,13 +15,18 @@
 #![no_std]
 #![warn(missing_docs)]
 
+pub mod closure;
 pub mod contact;
 pub mod error;
 pub mod frame;
 pub mod grasp;
 pub mod hand;
 pub mod mat;
+pub mod nguyen;
 pub mod settings;
+pub mod simplex;
+pub mod subspace;
+pub mod svd;
 pub mod system;
 
 pub use contact::{Contact, ContactModel};
