@@ -1,1 +1,113 @@
-fn main() {}
+//! `grasp`: analyze a fixture, validate the chapter's examples, sweep a parameter.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use grasp_host::fixture::{Fixture, FixtureError};
+use grasp_host::report::Report;
+use grasp_host::{builtin, validate};
+use grasp_kernel::Settings;
+
+#[derive(Parser)]
+#[command(
+    name = "grasp",
+    version,
+    about = "Grasp analysis after the Handbook of Robotics, ch. 28"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Full report for one fixture.
+    Analyze {
+        /// Fixture file (TOML).
+        file: PathBuf,
+        /// Print one JSON object instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Check every fixture with an [expect] table against its published values.
+    Validate {
+        /// Directory of fixtures; default: the chapter fixtures built into the binary.
+        dir: Option<PathBuf>,
+    },
+}
+
+fn load_dir(dir: &Path) -> Result<Vec<Fixture>, FixtureError> {
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map_err(|e| FixtureError {
+            file: dir.display().to_string(),
+            key: String::new(),
+            line: None,
+            message: e.to_string(),
+        })?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    paths.sort();
+    paths.iter().map(|p| Fixture::load(p)).collect()
+}
+
+fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
+    let settings = Settings::DEFAULT;
+    match cli.command {
+        Command::Analyze { file, json } => {
+            let fx = Fixture::load(&file)?;
+            let report = Report::analyze(&fx, &settings)?;
+            if json {
+                println!("{}", report.to_json());
+            } else {
+                print!("{}", report.to_text());
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Validate { dir } => {
+            let fixtures = match dir {
+                Some(d) => load_dir(&d)?,
+                None => builtin::fixtures()?,
+            };
+            let mut all = Vec::new();
+            for fx in fixtures.iter().filter(|f| f.expect.is_some()) {
+                let report = Report::analyze(fx, &settings)?;
+                all.extend(validate::checks(fx, &report));
+            }
+            print!("{}", validate::table(&all));
+            let bad = all.iter().filter(|c| !c.ok).count();
+            let n_fx = fixtures.iter().filter(|f| f.expect.is_some()).count();
+            println!(
+                "\n{} fixtures, {} checks: {} passed, {} failed",
+                n_fx,
+                all.len(),
+                all.len() - bad,
+                bad
+            );
+            Ok(if bad == 0 {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            })
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    match run(cli) {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

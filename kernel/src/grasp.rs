@@ -118,7 +118,9 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
             let place = Place::Joint(j);
             check_finite(&joint.origin, place, Field::Origin)?;
             let z = check_unit(&joint.axis, place, Field::Axis, settings)?;
-            if self.space == Space::Planar {
+            // A locked joint contributes no column, so its axis need not be planar
+            // (Example 1, Part 3 locks the two out-of-plane joints 3 and 4).
+            if self.space == Space::Planar && !joint.locked {
                 let in_plane = match joint.kind {
                     JointKind::Revolute => z.x == 0.0 && z.y == 0.0 && joint.origin[2] == 0.0,
                     JointKind::Prismatic => z.z == 0.0,
@@ -289,7 +291,8 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
             for (q, joint) in self.joints.iter().filter(|j| !j.locked).enumerate() {
                 let col = self.partial_hand_jacobian_col(i, c, f, joint);
                 for (k, &sel) in c.model.selected(self.space).iter().enumerate() {
-                    sys.j.set(offset + k, q, col.get(sel).copied().unwrap_or(0.0));
+                    sys.j
+                        .set(offset + k, q, col.get(sel).copied().unwrap_or(0.0));
                 }
             }
         }

@@ -1,0 +1,629 @@
+//! TOML fixtures (SPEC.md section 3): one file is one grasping system, with
+//! the chapter's published values in an optional `[expect]` table.
+//!
+//! Parsing never panics and never returns half a fixture: any problem is a
+//! [`FixtureError`] that names the file, the key and, where known, the line.
+
+use std::collections::BTreeMap;
+use std::fmt;
+
+use grasp_kernel::error::{Field, Place};
+use grasp_kernel::{Contact, ContactModel, Error, Joint, JointKind, Settings, Space, caps};
+use serde::Deserialize;
+
+/// A fixture that could not be read, parsed or built.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FixtureError {
+    /// File name as given.
+    pub file: String,
+    /// Dotted key path, 1-based indices (`contact.2.normal`); empty when unknown.
+    pub key: String,
+    /// 1-based line, where known.
+    pub line: Option<usize>,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for FixtureError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file)?;
+        if let Some(l) = self.line {
+            write!(f, ":{l}")?;
+        }
+        if !self.key.is_empty() {
+            write!(f, ": key `{}`", self.key)?;
+        }
+        write!(f, ": {}", self.message)
+    }
+}
+
+impl std::error::Error for FixtureError {}
+
+/// `space = "spatial" | "planar"`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+enum SpaceName {
+    Spatial,
+    Planar,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+enum ModelName {
+    PwoF,
+    HF,
+    SF,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+enum KindName {
+    Revolute,
+    Prismatic,
+}
+
+/// How friction cones are linearised.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Approximation {
+    /// Generators on the Coulomb cone (28.43).
+    #[default]
+    Inscribed,
+    /// Generators scaled by 1 / cos(pi / n_g).
+    Circumscribed,
+}
+
+#[derive(Debug, Clone, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct ConeSpec {
+    generators: Option<usize>,
+    approximation: Option<Approximation>,
+    characteristic_length: Option<f64>,
+}
+
+#[derive(Debug, Clone, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct AnalysisSpec {
+    rows: Option<Vec<usize>>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ContactSpec {
+    point: Option<Vec<f64>>,
+    normal: Option<Vec<f64>>,
+    tangent: Option<Vec<f64>>,
+    model: ModelName,
+    mu: Option<f64>,
+    torsion: Option<f64>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct JointSpec {
+    kind: KindName,
+    origin: Option<Vec<f64>>,
+    axis: Option<Vec<f64>>,
+    contacts: Vec<usize>,
+    locked: Option<bool>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(non_snake_case)]
+struct MatricesSpec {
+    G: Vec<Vec<f64>>,
+    J: Option<Vec<Vec<f64>>>,
+}
+
+/// Published dimensions.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(deny_unknown_fields)]
+pub struct Dims {
+    /// n_nu.
+    pub n_nu: Option<usize>,
+    /// n_c.
+    pub n_c: Option<usize>,
+    /// l.
+    pub l: Option<usize>,
+    /// n_q.
+    pub n_q: Option<usize>,
+}
+
+/// A published subspace: the basis vectors the chapter prints, compared as a
+/// subspace to within `tol` (the published rounding).
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Basis {
+    /// Basis vectors (rows here; columns of the chapter's N(.)).
+    pub vectors: Vec<Vec<f64>>,
+    /// Tolerance on the published decimals (default 0.01).
+    pub tol: Option<f64>,
+}
+
+/// The `[expect]` table: published values, all optional.
+#[derive(Debug, Clone, Deserialize, Default, PartialEq)]
+#[serde(deny_unknown_fields)]
+#[allow(non_snake_case)]
+pub struct Expect {
+    /// Dimensions.
+    pub dims: Option<Dims>,
+    /// G, entry by entry.
+    pub G: Option<Vec<Vec<f64>>>,
+    /// G^T, entry by entry (the chapter prints G^T).
+    pub GT: Option<Vec<Vec<f64>>>,
+    /// J, entry by entry.
+    pub J: Option<Vec<Vec<f64>>>,
+    /// J^T, entry by entry.
+    pub JT: Option<Vec<Vec<f64>>>,
+    /// Complete G~^T (28.14), entry by entry.
+    pub G_tilde_T: Option<Vec<Vec<f64>>>,
+    /// Complete J~ (28.14), entry by entry.
+    pub J_tilde: Option<Vec<Vec<f64>>>,
+    /// Tolerance for entry-by-entry matrix checks (default 1e-9).
+    pub matrix_tol: Option<f64>,
+    /// Ranks: keys G, J, GJ, Gn.
+    pub rank: Option<BTreeMap<String, usize>>,
+    /// Nullities: keys J, GT, G, JT, G_JT.
+    pub nullity: Option<BTreeMap<String, usize>>,
+    /// Exactly the classes that hold (others must not).
+    pub classes: Option<Vec<String>>,
+    /// Desirable properties (Table 28.5).
+    pub properties: Option<BTreeMap<String, bool>>,
+    /// Published bases: keys J, GT, G, JT, G_JT.
+    pub basis: Option<BTreeMap<String, Basis>>,
+    /// Form closure verdict.
+    pub form_closure: Option<bool>,
+    /// Frictional form closure verdict.
+    pub frictional_form_closure: Option<bool>,
+    /// Force closure verdict.
+    pub force_closure: Option<bool>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FixtureFile {
+    name: String,
+    description: Option<String>,
+    space: SpaceName,
+    object_origin: Option<Vec<f64>>,
+    cone: Option<ConeSpec>,
+    analysis: Option<AnalysisSpec>,
+    #[serde(default, rename = "contact")]
+    contacts: Vec<ContactSpec>,
+    #[serde(default, rename = "joint")]
+    joints: Vec<JointSpec>,
+    matrices: Option<MatricesSpec>,
+    expect: Option<Expect>,
+}
+
+/// Cone linearisation settings of a fixture.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConeSettings {
+    /// n_g per HF cone.
+    pub generators: usize,
+    /// Inscribed or circumscribed.
+    pub approximation: Approximation,
+    /// b (SF torsion terms).
+    pub characteristic_length: f64,
+}
+
+impl Default for ConeSettings {
+    fn default() -> Self {
+        Self {
+            generators: 8,
+            approximation: Approximation::Inscribed,
+            characteristic_length: 1.0,
+        }
+    }
+}
+
+/// Where the grasp comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Source {
+    /// Geometry: contacts and joints.
+    Geometry(Box<caps::Grasp>),
+    /// Explicit matrices; contacts give (model, mu, torsion).
+    Matrices {
+        /// G rows.
+        g: Vec<Vec<f64>>,
+        /// J rows (may be empty).
+        j: Vec<Vec<f64>>,
+        /// Per contact (model, mu, torsion).
+        contacts: Vec<(ContactModel, f64, f64)>,
+    },
+}
+
+/// A parsed, validated fixture.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fixture {
+    /// File it came from.
+    pub file: String,
+    /// Name.
+    pub name: String,
+    /// Description.
+    pub description: String,
+    /// Spatial or planar.
+    pub space: Space,
+    /// The grasp.
+    pub source: Source,
+    /// Cone settings.
+    pub cone: ConeSettings,
+    /// Partial-closure rows (0-based), if any.
+    pub rows: Option<Vec<usize>>,
+    /// Published values.
+    pub expect: Option<Expect>,
+    /// Text, for line look-ups in later errors.
+    text: String,
+}
+
+fn err(
+    file: &str,
+    key: impl Into<String>,
+    line: Option<usize>,
+    message: impl Into<String>,
+) -> FixtureError {
+    FixtureError {
+        file: file.to_string(),
+        key: key.into(),
+        line,
+        message: message.into(),
+    }
+}
+
+/// 1-based line of byte offset `at` in `text`.
+fn line_of(text: &str, at: usize) -> usize {
+    text.get(..at).map_or(0, |s| s.matches('\n').count()) + 1
+}
+
+/// Line of the `k`-th (0-based) `[[name]]` header, if present.
+fn header_line(text: &str, name: &str, k: usize) -> Option<usize> {
+    let header = format!("[[{name}]]");
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| l.trim_start().starts_with(&header))
+        .nth(k)
+        .map(|(n, _)| n + 1)
+}
+
+/// Converts serde_path_to_error's path (`contact[1].normal`) into the
+/// fixture's 1-based dotted form (`contact.2.normal`).
+fn dotted(path: &str) -> String {
+    let mut out = String::new();
+    let mut num = String::new();
+    let mut in_idx = false;
+    for ch in path.chars() {
+        match ch {
+            '[' => in_idx = true,
+            ']' => {
+                in_idx = false;
+                let k: usize = num.parse().unwrap_or(0);
+                out.push('.');
+                out.push_str(&(k + 1).to_string());
+                num.clear();
+            }
+            c if in_idx => num.push(c),
+            c => out.push(c),
+        }
+    }
+    if out == "." { String::new() } else { out }
+}
+
+fn vec3(
+    file: &str,
+    key: &str,
+    line: Option<usize>,
+    v: &[f64],
+    space: Space,
+) -> Result<[f64; 3], FixtureError> {
+    match (space, v.len()) {
+        (Space::Spatial, 3) => Ok([v[0], v[1], v[2]]),
+        (Space::Planar, 2) => Ok([v[0], v[1], 0.0]),
+        (Space::Planar, 3) => Ok([v[0], v[1], v[2]]),
+        (s, n) => Err(err(
+            file,
+            key,
+            line,
+            format!(
+                "expected {} numbers, found {n}",
+                if s == Space::Spatial { "3" } else { "2" }
+            ),
+        )),
+    }
+}
+
+impl Fixture {
+    /// Reads and parses a fixture file.
+    pub fn load(path: &std::path::Path) -> Result<Fixture, FixtureError> {
+        let file = path.display().to_string();
+        let text =
+            std::fs::read_to_string(path).map_err(|e| err(&file, "", None, e.to_string()))?;
+        Fixture::parse(&file, &text)
+    }
+
+    /// Parses fixture text; `file` names it in errors.
+    pub fn parse(file: &str, text: &str) -> Result<Fixture, FixtureError> {
+        let de = toml::de::Deserializer::parse(text).map_err(|e| {
+            let line = e.span().map(|s| line_of(text, s.start));
+            err(file, "", line, e.message().to_string())
+        })?;
+        let raw: FixtureFile = serde_path_to_error::deserialize(de).map_err(|e| {
+            let key = dotted(&e.path().to_string());
+            let inner = e.into_inner();
+            let line = inner.span().map(|s| line_of(text, s.start));
+            err(file, key, line, inner.message().to_string())
+        })?;
+        Fixture::build(file, text, raw)
+    }
+
+    fn build(file: &str, text: &str, raw: FixtureFile) -> Result<Fixture, FixtureError> {
+        let space = match raw.space {
+            SpaceName::Spatial => Space::Spatial,
+            SpaceName::Planar => Space::Planar,
+        };
+        let cone_spec = raw.cone.unwrap_or_default();
+        let cone = ConeSettings {
+            generators: cone_spec.generators.unwrap_or(8),
+            approximation: cone_spec.approximation.unwrap_or_default(),
+            characteristic_length: cone_spec.characteristic_length.unwrap_or(1.0),
+        };
+        if cone.generators < 3 {
+            return Err(err(file, "cone.generators", None, "must be at least 3"));
+        }
+        if !(cone.characteristic_length.is_finite() && cone.characteristic_length > 0.0) {
+            return Err(err(
+                file,
+                "cone.characteristic_length",
+                None,
+                "must be positive and finite",
+            ));
+        }
+        let n_nu = space.n_nu();
+        let rows = match raw.analysis.and_then(|a| a.rows) {
+            None => None,
+            Some(r) => {
+                let mut out = Vec::new();
+                for &k in &r {
+                    if k == 0 || k > n_nu || out.contains(&(k - 1)) {
+                        return Err(err(
+                            file,
+                            "analysis.rows",
+                            None,
+                            format!("row {k} is out of 1..={n_nu} or repeated"),
+                        ));
+                    }
+                    out.push(k - 1);
+                }
+                Some(out)
+            }
+        };
+        if raw.contacts.is_empty() {
+            return Err(err(file, "contact", None, "the grasp has no contacts"));
+        }
+        if raw.contacts.len() > caps::CONTACTS {
+            return Err(err(
+                file,
+                "contact",
+                header_line(text, "contact", caps::CONTACTS),
+                format!(
+                    "{} contacts, capacity {}",
+                    raw.contacts.len(),
+                    caps::CONTACTS
+                ),
+            ));
+        }
+        if raw.joints.len() > caps::JOINTS {
+            return Err(err(
+                file,
+                "joint",
+                header_line(text, "joint", caps::JOINTS),
+                format!("{} joints, capacity {}", raw.joints.len(), caps::JOINTS),
+            ));
+        }
+        let model = |m: ModelName| match m {
+            ModelName::PwoF => ContactModel::PwoF,
+            ModelName::HF => ContactModel::HF,
+            ModelName::SF => ContactModel::SF,
+        };
+        let source = if let Some(m) = raw.matrices {
+            if !raw.joints.is_empty() {
+                return Err(err(
+                    file,
+                    "joint",
+                    header_line(text, "joint", 0),
+                    "a fixture with [matrices] gives J directly and has no [[joint]]",
+                ));
+            }
+            let contacts = raw
+                .contacts
+                .iter()
+                .map(|c| {
+                    (
+                        model(c.model),
+                        c.mu.unwrap_or(0.0),
+                        c.torsion.unwrap_or(0.0),
+                    )
+                })
+                .collect();
+            Source::Matrices {
+                g: m.G,
+                j: m.J.unwrap_or_default(),
+                contacts,
+            }
+        } else {
+            let mut grasp = Box::new(caps::Grasp::new(space));
+            if let Some(p) = &raw.object_origin {
+                grasp.object_origin = vec3(file, "object_origin", None, p, space)?;
+            }
+            for (i, c) in raw.contacts.iter().enumerate() {
+                let line = header_line(text, "contact", i);
+                let key = |k: &str| format!("contact.{}.{k}", i + 1);
+                let point = c
+                    .point
+                    .as_ref()
+                    .ok_or_else(|| err(file, key("point"), line, "missing"))?;
+                let normal = c
+                    .normal
+                    .as_ref()
+                    .ok_or_else(|| err(file, key("normal"), line, "missing"))?;
+                let mut contact = Contact::new(
+                    vec3(file, &key("point"), line, point, space)?,
+                    vec3(file, &key("normal"), line, normal, space)?,
+                    model(c.model),
+                );
+                if let Some(t) = &c.tangent {
+                    contact.tangent = Some(vec3(file, &key("tangent"), line, t, space)?);
+                }
+                contact.mu = c.mu.unwrap_or(0.0);
+                contact.torsion = c.torsion.unwrap_or(0.0);
+                grasp
+                    .push_contact(contact)
+                    .map_err(|e| err(file, "contact", line, e.to_string()))?;
+            }
+            for (j, s) in raw.joints.iter().enumerate() {
+                let line = header_line(text, "joint", j);
+                let key = |k: &str| format!("joint.{}.{k}", j + 1);
+                let kind = match s.kind {
+                    KindName::Revolute => JointKind::Revolute,
+                    KindName::Prismatic => JointKind::Prismatic,
+                };
+                let origin = match &s.origin {
+                    Some(o) => vec3(file, &key("origin"), line, o, space)?,
+                    None if kind == JointKind::Prismatic => [0.0; 3],
+                    None => return Err(err(file, key("origin"), line, "missing")),
+                };
+                let axis = match (&s.axis, space, kind) {
+                    (Some(a), Space::Planar, JointKind::Revolute) if a.len() == 3 => {
+                        [a[0], a[1], a[2]]
+                    }
+                    (Some(a), _, _) => vec3(file, &key("axis"), line, a, space)?,
+                    (None, Space::Planar, JointKind::Revolute) => [0.0, 0.0, 1.0],
+                    (None, _, _) => return Err(err(file, key("axis"), line, "missing")),
+                };
+                let mut mask = 0u64;
+                for &c in &s.contacts {
+                    if c == 0 || c > raw.contacts.len() {
+                        return Err(err(
+                            file,
+                            key("contacts"),
+                            line,
+                            format!(
+                                "joint {} moves contact {c}, which the grasp does not have",
+                                j + 1
+                            ),
+                        ));
+                    }
+                    mask |= 1 << (c - 1);
+                }
+                grasp
+                    .push_joint(Joint {
+                        kind,
+                        origin,
+                        axis,
+                        contacts: mask,
+                        locked: s.locked.unwrap_or(false),
+                    })
+                    .map_err(|e| err(file, "joint", line, e.to_string()))?;
+            }
+            Source::Geometry(grasp)
+        };
+        let fx = Fixture {
+            file: file.to_string(),
+            name: raw.name,
+            description: raw.description.unwrap_or_default(),
+            space,
+            source,
+            cone,
+            rows,
+            expect: raw.expect,
+            text: text.to_string(),
+        };
+        // Build once so every kernel-level error surfaces at load time.
+        fx.system(&Settings::DEFAULT)?;
+        Ok(fx)
+    }
+
+    /// Maps a kernel error to the fixture key (and line) it came from.
+    pub fn kernel_error(&self, e: &Error) -> FixtureError {
+        let place = match *e {
+            Error::NonFinite { place, field }
+            | Error::ZeroVector { place, field }
+            | Error::NotUnit { place, field, .. }
+            | Error::Negative { place, field }
+            | Error::NotInPlane { place, field } => Some((place, Some(field))),
+            Error::NotOrthogonal { contact, .. } => {
+                Some((Place::Contact(contact), Some(Field::Tangent)))
+            }
+            Error::ModelNotPlanar { contact } => Some((Place::Contact(contact), None)),
+            Error::MissingContact { joint, .. } => Some((Place::Joint(joint), None)),
+            _ => None,
+        };
+        let (key, line) = match place {
+            Some((Place::Contact(i), f)) => (
+                format!(
+                    "contact.{}.{}",
+                    i + 1,
+                    f.map_or("model".to_string(), field_key)
+                ),
+                header_line(&self.text, "contact", i),
+            ),
+            Some((Place::Joint(j), f)) => (
+                format!(
+                    "joint.{}.{}",
+                    j + 1,
+                    f.map_or("contacts".to_string(), field_key)
+                ),
+                header_line(&self.text, "joint", j),
+            ),
+            Some((Place::Object, _)) => ("object_origin".to_string(), None),
+            Some((Place::Matrix { name, row, col }, _)) => {
+                (format!("matrices.{name}.{}.{}", row + 1, col + 1), None)
+            }
+            _ => match e {
+                Error::Dimension { name, .. } => (format!("matrices.{name}"), None),
+                Error::Capacity { .. } => ("contact".to_string(), None),
+                _ => (String::new(), None),
+            },
+        };
+        err(&self.file, key, line, e.to_string())
+    }
+
+    /// Builds G, J and the contact blocks.
+    pub fn system(&self, settings: &Settings) -> Result<Box<caps::System>, FixtureError> {
+        let mut sys = Box::new(caps::System::new());
+        self.system_into(settings, &mut sys)?;
+        Ok(sys)
+    }
+
+    /// Builds G, J and the contact blocks into `sys`.
+    pub fn system_into(
+        &self,
+        settings: &Settings,
+        sys: &mut caps::System,
+    ) -> Result<(), FixtureError> {
+        match &self.source {
+            Source::Geometry(g) => g.system_into(settings, sys),
+            Source::Matrices { g, j, contacts } => {
+                let gr: Vec<&[f64]> = g.iter().map(|r| r.as_slice()).collect();
+                let jr: Vec<&[f64]> = j.iter().map(|r| r.as_slice()).collect();
+                sys.from_matrices(self.space, &gr, &jr, contacts)
+            }
+        }
+        .map_err(|e| self.kernel_error(&e))
+    }
+}
+
+fn field_key(f: Field) -> String {
+    match f {
+        Field::Point => "point",
+        Field::Normal => "normal",
+        Field::Tangent => "tangent",
+        Field::Mu => "mu",
+        Field::Torsion => "torsion",
+        Field::Origin => "origin",
+        Field::Axis => "axis",
+        Field::ObjectOrigin => "object_origin",
+        Field::Entry => "entry",
+        Field::Setting => "setting",
+    }
+    .to_string()
+}

@@ -1,0 +1,10 @@
+//! # grasp-host
+//!
+//! The std harness around `grasp-kernel`: TOML fixtures, the `grasp` command
+//! line (analyze, validate, sweep), JSON reports and validation of the
+//! chapter's examples.
+
+pub mod builtin;
+pub mod fixture;
+pub mod report;
+pub mod validate;
