@@ -216,12 +216,13 @@ impl fmt::Display for Error {
             Error::NonFinite { place, field } => write!(f, "{place}: {field} is not finite"),
             Error::ZeroVector { place, field } => write!(f, "{place}: {field} has zero length"),
             Error::NotUnit { place, field, norm } => {
-                write!(f, "{place}: {field} is not unit (length {norm})")
+                write!(f, "{place}: {field} is not unit (length {})", Num(norm))
             }
             Error::NotOrthogonal { contact, dot } => write!(
                 f,
-                "contact {}: tangent is not orthogonal to the normal (|n.t| = {dot})",
-                contact + 1
+                "contact {}: tangent is not orthogonal to the normal (|n.t| = {})",
+                contact + 1,
+                Num(dot)
             ),
             Error::Negative { place, field } => write!(f, "{place}: {field} is negative"),
             Error::ModelNotPlanar { contact } => write!(
@@ -230,7 +231,10 @@ impl fmt::Display for Error {
                 contact + 1
             ),
             Error::NotInPlane { place, field } => {
-                write!(f, "{place}: {field} does not lie in the plane of a planar grasp")
+                write!(
+                    f,
+                    "{place}: {field} does not lie in the plane of a planar grasp"
+                )
             }
             Error::MissingContact { joint, contact } => write!(
                 f,
@@ -250,9 +254,65 @@ impl fmt::Display for Error {
             } => write!(f, "{name}: size {found}, expected {expected}"),
             Error::EmptyGrasp => f.write_str("the grasp has no contacts"),
             Error::BadSetting { name } => write!(f, "setting {name} is out of range"),
-            Error::BadRow { row } => write!(f, "wrench row {} is out of range or repeated", row + 1),
+            Error::BadRow { row } => {
+                write!(f, "wrench row {} is out of range or repeated", row + 1)
+            }
         }
     }
 }
 
 impl core::error::Error for Error {}
+
+/// Displays an `f64` in scientific notation with six significant digits
+/// using integer arithmetic only: core's float formatting keeps panicking
+/// asserts, and the kernel's link check allows none.
+#[derive(Debug, Clone, Copy)]
+pub struct Num(pub f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        if x.is_nan() {
+            return f.write_str("NaN");
+        }
+        if x.is_sign_negative() && x != 0.0 {
+            f.write_str("-")?;
+        }
+        let a = libm::fabs(x);
+        if a.is_infinite() {
+            return f.write_str("inf");
+        }
+        if a == 0.0 {
+            return f.write_str("0");
+        }
+        let mut e = libm::floor(libm::log10(a)) as i32;
+        // 100000 <= digits < 1000000 after the carry fix-up below.
+        let mut digits = libm::round(a / libm::pow(10.0, f64::from(e)) * 1e5) as u64;
+        if digits >= 1_000_000 {
+            digits /= 10;
+            e += 1;
+        } else if digits < 100_000 {
+            digits *= 10;
+            e -= 1;
+        }
+        write!(f, "{}.{:05}e{}", digits / 100_000, digits % 100_000, e)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use super::Num;
+    use std::format;
+
+    #[test]
+    fn num_formats_like_scientific_notation() {
+        assert_eq!(format!("{}", Num(1.1)), "1.10000e0");
+        assert_eq!(format!("{}", Num(-0.000123456789)), "-1.23457e-4");
+        assert_eq!(format!("{}", Num(9.999999999)), "1.00000e1");
+        assert_eq!(format!("{}", Num(1e300)), "1.00000e300");
+        assert_eq!(format!("{}", Num(0.0)), "0");
+        assert_eq!(format!("{}", Num(f64::NAN)), "NaN");
+        assert_eq!(format!("{}", Num(f64::NEG_INFINITY)), "-inf");
+    }
+}
