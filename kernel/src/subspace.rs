@@ -1,1 +1,700 @@
-//! (in progress)
+//! The subspaces of a grasping system (section 28.4, Fig. 28.3): ranks of G,
+//! J and GJ; orthonormal bases of N(J), N(G^T), N(G), N(J^T) and
+//! N(G) ∩ N(J^T); the five grasp classes (Definitions 1–5, Table 28.4); the
+//! desirable properties of Table 28.5; and the least-norm solutions with
+//! their null-space parametrisations (28.24)–(28.27).
+//!
+//! Every rank comes from the kernel's own SVD ([`crate::svd`]) with the one
+//! rank tolerance [`Settings::rank_tol`]. Null-space bases are orthonormal
+//! but not unique: compare them with [`subspace_distance`] /
+//! [`same_subspace`], never entry by entry.
+
+use crate::error::{Error, Field, Place};
+use crate::mat::{Mat, dot};
+use crate::settings::Settings;
+use crate::svd::{Svd, SvdWorkspace, swap_rows, two_rows};
+use crate::system::System;
+
+/// Entries a [`SubspaceWorkspace`] needs for a system with `n_nu`, `l`, `n_q`:
+/// the largest of l^2 (V of G, J^T and the stack), n_q^2, n_nu^2,
+/// l n_q and (n_nu + n_q) l (the working copies).
+pub const fn required_entries(n_nu: usize, l: usize, n_q: usize) -> usize {
+    let mut m = l.saturating_mul(l);
+    let candidates = [
+        n_q.saturating_mul(n_q),
+        n_nu.saturating_mul(n_nu),
+        l.saturating_mul(n_q),
+        n_nu.saturating_add(n_q).saturating_mul(l),
+        n_nu.saturating_mul(l),
+    ];
+    let mut k = 0;
+    while k < candidates.len() {
+        let c = candidates[k];
+        if c > m {
+            m = c;
+        }
+        k += 1;
+    }
+    m
+}
+
+/// Workspace entries for the shipped capacities ([`crate::caps`]): l <= 64,
+/// n_q <= 32, so l^2 = 4096 dominates.
+pub const CAPS_ENTRIES: usize = required_entries(6, crate::caps::L, crate::caps::JOINTS);
+
+/// The workspace type for [`crate::caps::System`].
+pub type CapsWorkspace = SubspaceWorkspace<CAPS_ENTRIES>;
+
+/// Ranks of G, J and GJ.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Ranks {
+    /// rank(G).
+    pub g: usize,
+    /// rank(J).
+    pub j: usize,
+    /// rank(GJ).
+    pub gj: usize,
+}
+
+/// Dimensions of the null spaces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Nullities {
+    /// dim N(J) = n_q - rank(J), internal hand velocities.
+    pub j: usize,
+    /// dim N(G^T) = n_nu - rank(G), internal object twists.
+    pub gt: usize,
+    /// dim N(G) = l - rank(G), internal object forces.
+    pub g: usize,
+    /// dim N(J^T) = l - rank(J), internal hand forces.
+    pub jt: usize,
+    /// dim N(G) ∩ N(J^T) = l - rank([G; J^T]), hyperstatic forces.
+    pub g_jt: usize,
+}
+
+/// The five basic grasp classes (Table 28.4, Definitions 1–5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Classes {
+    /// N(J) != 0 (Definition 1).
+    pub redundant: bool,
+    /// N(G^T) != 0 (Definition 2).
+    pub indeterminate: bool,
+    /// N(G) != 0 (Definition 3).
+    pub graspable: bool,
+    /// N(J^T) != 0 (Definition 4).
+    pub defective: bool,
+    /// N(G) ∩ N(J^T) != 0 (Definition 5).
+    pub hyperstatic: bool,
+}
+
+/// The desirable properties of Table 28.5.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Properties {
+    /// All wrenches (and all twists) possible: rank(G) = n_nu.
+    pub all_wrenches_possible: bool,
+    /// Control all wrenches (and all twists): rank(G) = rank(GJ) = n_nu.
+    pub control_all_wrenches: bool,
+    /// Control all internal forces: N(G) ∩ N(J^T) = 0.
+    pub control_internal_forces: bool,
+}
+
+/// Result of [`analyze`]; the bases stay in the [`SubspaceWorkspace`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Subspaces {
+    /// n_nu (6 spatial, 3 planar).
+    pub n_nu: usize,
+    /// l, transmitted contact components.
+    pub l: usize,
+    /// n_q, unlocked joints.
+    pub n_q: usize,
+    /// Ranks of G, J, GJ.
+    pub rank: Ranks,
+    /// Null-space dimensions.
+    pub nullity: Nullities,
+    /// Grasp classes.
+    pub classes: Classes,
+    /// Desirable properties.
+    pub properties: Properties,
+    /// Most Jacobi sweeps any of the decompositions used.
+    pub sweeps: usize,
+    /// Every decomposition converged within [`crate::svd::MAX_SWEEPS`].
+    pub converged: bool,
+}
+
+/// Outcome of a least-norm solve (28.24)–(28.27): `x = A^+ b`, and the
+/// general solution is `x + N(A) alpha` with the basis left in the workspace.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LeastNorm {
+    /// rank(A).
+    pub rank: usize,
+    /// dim N(A), columns of the basis to add.
+    pub nullity: usize,
+    /// ||A x - b||_2, recomputed from the system's own G and J (not from the
+    /// SVD): 0 to rounding when b is in R(A), that is, when the equation has
+    /// a solution, as (28.24)–(28.27) assume; otherwise x is the
+    /// least-squares solution of least norm.
+    pub residual: f64,
+    /// The decomposition converged.
+    pub converged: bool,
+}
+
+/// Caller-owned buffers for [`analyze`] and the least-norm solves, `W`
+/// entries per matrix (see [`required_entries`]; [`CapsWorkspace`] fits the
+/// shipped capacities). About `8 * W * 8` bytes: keep it in a `static` or a
+/// box, not on a small stack.
+#[derive(Debug, Clone)]
+pub struct SubspaceWorkspace<const W: usize> {
+    svd: SvdWorkspace<W>,
+    null_j: Mat<W>,
+    null_gt: Mat<W>,
+    null_g: Mat<W>,
+    null_jt: Mat<W>,
+    null_g_jt: Mat<W>,
+}
+
+impl<const W: usize> Default for SubspaceWorkspace<W> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<const W: usize> SubspaceWorkspace<W> {
+    /// Empty buffers; `const`, so it can initialise a `static`.
+    pub const fn new() -> Self {
+        Self {
+            svd: SvdWorkspace::new(),
+            null_j: Mat::new(),
+            null_gt: Mat::new(),
+            null_g: Mat::new(),
+            null_jt: Mat::new(),
+            null_g_jt: Mat::new(),
+        }
+    }
+
+    /// Orthonormal basis of N(J) (n_q x nullity): internal hand velocities,
+    /// the alpha term of (28.24).
+    pub fn null_j(&self) -> &Mat<W> {
+        &self.null_j
+    }
+    /// Orthonormal basis of N(G^T) (n_nu x nullity): internal object twists,
+    /// the beta term of (28.25).
+    pub fn null_gt(&self) -> &Mat<W> {
+        &self.null_gt
+    }
+    /// Orthonormal basis of N(G) (l x nullity): internal object forces, the
+    /// gamma term of (28.26).
+    pub fn null_g(&self) -> &Mat<W> {
+        &self.null_g
+    }
+    /// Orthonormal basis of N(J^T) (l x nullity): internal hand forces, the
+    /// eta term of (28.27).
+    pub fn null_jt(&self) -> &Mat<W> {
+        &self.null_jt
+    }
+    /// Orthonormal basis of N(G) ∩ N(J^T) (l x nullity), the null space of
+    /// the stacked [G; J^T]: hyperstatic forces (Definition 5).
+    pub fn null_g_jt(&self) -> &Mat<W> {
+        &self.null_g_jt
+    }
+    /// The SVD buffers of the last decomposition (the stack [G; J^T] after
+    /// [`analyze`]).
+    pub fn svd(&self) -> &SvdWorkspace<W> {
+        &self.svd
+    }
+}
+
+/// Checks G is n_nu x l, J is l x n_q, and both are finite.
+fn check_system<const C: usize, const N: usize>(sys: &System<C, N>) -> Result<(), Error> {
+    if sys.g.rows() != sys.n_nu() {
+        return Err(Error::Dimension {
+            name: 'G',
+            expected: sys.n_nu(),
+            found: sys.g.rows(),
+        });
+    }
+    if sys.j.rows() != sys.l() {
+        return Err(Error::Dimension {
+            name: 'J',
+            expected: sys.l(),
+            found: sys.j.rows(),
+        });
+    }
+    for (name, m) in [('G', &sys.g), ('J', &sys.j)] {
+        if let Some((row, col)) = m.first_non_finite() {
+            return Err(Error::NonFinite {
+                place: Place::Matrix { name, row, col },
+                field: Field::Entry,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Column k of a matrix into `col`.
+fn fill_col<const N: usize>(g: &Mat<N>, k: usize, col: &mut [f64]) {
+    for (a, x) in col.iter_mut().enumerate() {
+        *x = g.get(a, k);
+    }
+}
+
+/// Copies a row of a matrix into `col`.
+fn fill_row<const N: usize>(m: &Mat<N>, k: usize, col: &mut [f64]) {
+    for (x, &v) in col.iter_mut().zip(m.row(k)) {
+        *x = v;
+    }
+}
+
+/// Ranks, null spaces, classes and properties of `sys` (section 28.4).
+///
+/// Six decompositions, all with `settings.rank_tol`: G (rank, N(G)), G^T
+/// (N(G^T)), J (rank, N(J)), J^T (N(J^T)), GJ (rank) and the stack
+/// [G; J^T] (N(G) ∩ N(J^T)). The nullities of G^T and J^T are taken from
+/// rank(G) and rank(J), so rank + nullity always adds up. Errors:
+/// a bad setting, a G or J of the wrong shape or not finite, or `W` too small
+/// ([`Error::Capacity`]; see [`required_entries`]).
+pub fn analyze<const C: usize, const N: usize, const W: usize>(
+    sys: &System<C, N>,
+    settings: &Settings,
+    ws: &mut SubspaceWorkspace<W>,
+) -> Result<Subspaces, Error> {
+    settings.validate()?;
+    check_system(sys)?;
+    let (n_nu, l, n_q) = (sys.n_nu(), sys.l(), sys.n_q());
+    let (g, j) = (&sys.g, &sys.j);
+    let mut sweeps = 0;
+    let mut converged = true;
+    let mut note = |s: &Svd| {
+        sweeps = sweeps.max(s.sweeps);
+        converged &= s.converged;
+    };
+
+    // G: rank(G), N(G) (Definition 3).
+    let sg = ws
+        .svd
+        .compute_columns(n_nu, l, 'G', settings, |k, c| fill_col(g, k, c))?;
+    note(&sg);
+    let rank_g = sg.rank;
+    ws.svd.null_space_into(&mut ws.null_g)?;
+
+    // G^T: N(G^T) (Definition 2), n_nu - rank(G) columns.
+    let sgt = ws
+        .svd
+        .compute_columns(l, n_nu, 'G', settings, |k, c| fill_row(g, k, c))?;
+    note(&sgt);
+    ws.svd
+        .trailing_v_into(n_nu.saturating_sub(rank_g), &mut ws.null_gt)?;
+
+    // J: rank(J), N(J) (Definition 1).
+    let sj = ws
+        .svd
+        .compute_columns(l, n_q, 'J', settings, |k, c| fill_col(j, k, c))?;
+    note(&sj);
+    let rank_j = sj.rank;
+    ws.svd.null_space_into(&mut ws.null_j)?;
+
+    // J^T: N(J^T) (Definition 4), l - rank(J) columns.
+    let sjt = ws
+        .svd
+        .compute_columns(n_q, l, 'J', settings, |k, c| fill_row(j, k, c))?;
+    note(&sjt);
+    ws.svd
+        .trailing_v_into(l.saturating_sub(rank_j), &mut ws.null_jt)?;
+
+    // GJ: rank(GJ) (Table 28.5). Column k of GJ is G times column k of J.
+    let sgj = ws.svd.compute_columns(n_nu, n_q, 'G', settings, |k, c| {
+        for (a, x) in c.iter_mut().enumerate() {
+            *x = g
+                .row(a)
+                .iter()
+                .enumerate()
+                .map(|(b, &v)| v * j.get(b, k))
+                .sum();
+        }
+    })?;
+    note(&sgj);
+    let rank_gj = sgj.rank;
+
+    // [G; J^T]: N(G) ∩ N(J^T) (Definition 5). Column k is (G e_k, J^T e_k).
+    let sst = ws
+        .svd
+        .compute_columns(n_nu + n_q, l, 'G', settings, |k, c| {
+            let (top, bottom) = c.split_at_mut(n_nu.min(c.len()));
+            fill_col(g, k, top);
+            fill_row(j, k, bottom);
+        })?;
+    note(&sst);
+    let g_jt = ws.svd.null_space_into(&mut ws.null_g_jt)?;
+
+    let nullity = Nullities {
+        j: n_q.saturating_sub(rank_j),
+        gt: n_nu.saturating_sub(rank_g),
+        g: l.saturating_sub(rank_g),
+        jt: l.saturating_sub(rank_j),
+        g_jt,
+    };
+    Ok(Subspaces {
+        n_nu,
+        l,
+        n_q,
+        rank: Ranks {
+            g: rank_g,
+            j: rank_j,
+            gj: rank_gj,
+        },
+        nullity,
+        classes: Classes {
+            redundant: nullity.j > 0,
+            indeterminate: nullity.gt > 0,
+            graspable: nullity.g > 0,
+            defective: nullity.jt > 0,
+            hyperstatic: nullity.g_jt > 0,
+        },
+        properties: Properties {
+            all_wrenches_possible: rank_g == n_nu,
+            control_all_wrenches: rank_g == n_nu && rank_gj == n_nu,
+            control_internal_forces: nullity.g_jt == 0,
+        },
+        sweeps,
+        converged,
+    })
+}
+
+/// Checks a vector's length and finiteness.
+fn check_vec(v: &[f64], name: char, len: usize) -> Result<(), Error> {
+    if v.len() != len {
+        return Err(Error::Dimension {
+            name,
+            expected: len,
+            found: v.len(),
+        });
+    }
+    if let Some(row) = v.iter().position(|x| !x.is_finite()) {
+        return Err(Error::NonFinite {
+            place: Place::Matrix { name, row, col: 0 },
+            field: Field::Entry,
+        });
+    }
+    Ok(())
+}
+
+/// `sqrt(sum_i (f(i) - b_i)^2)` over the entries of `b`.
+fn residual(b: &[f64], f: impl Fn(usize) -> f64) -> f64 {
+    libm::sqrt(
+        b.iter()
+            .enumerate()
+            .map(|(i, &bi)| {
+                let r = f(i) - bi;
+                r * r
+            })
+            .sum(),
+    )
+}
+
+/// Least-norm joint velocities (28.24): `q' = J^+ nu_cc`; every solution is
+/// `q' + N(J) alpha`, with N(J) left in [`SubspaceWorkspace::null_j`].
+/// `nu_cc` has l entries, `q_dot` n_q.
+pub fn joint_velocity<const C: usize, const N: usize, const W: usize>(
+    sys: &System<C, N>,
+    settings: &Settings,
+    nu_cc: &[f64],
+    q_dot: &mut [f64],
+    ws: &mut SubspaceWorkspace<W>,
+) -> Result<LeastNorm, Error> {
+    settings.validate()?;
+    check_system(sys)?;
+    let (l, n_q, j) = (sys.l(), sys.n_q(), &sys.j);
+    check_vec(nu_cc, 'b', l)?;
+    check_vec(q_dot, 'x', n_q)?;
+    let s = ws
+        .svd
+        .compute_columns(l, n_q, 'J', settings, |k, c| fill_col(j, k, c))?;
+    ws.svd.null_space_into(&mut ws.null_j)?;
+    ws.svd.solve(nu_cc, q_dot)?;
+    Ok(LeastNorm {
+        rank: s.rank,
+        nullity: s.nullity(),
+        residual: residual(nu_cc, |i| dot(j.row(i), q_dot)),
+        converged: s.converged,
+    })
+}
+
+/// Least-norm object twist (28.25): `nu = (G^T)^+ nu_cc`; every solution is
+/// `nu + N(G^T) beta`, with N(G^T) left in [`SubspaceWorkspace::null_gt`].
+/// `nu_cc` has l entries, `nu` n_nu.
+pub fn object_twist<const C: usize, const N: usize, const W: usize>(
+    sys: &System<C, N>,
+    settings: &Settings,
+    nu_cc: &[f64],
+    nu: &mut [f64],
+    ws: &mut SubspaceWorkspace<W>,
+) -> Result<LeastNorm, Error> {
+    settings.validate()?;
+    check_system(sys)?;
+    let (n_nu, l, g) = (sys.n_nu(), sys.l(), &sys.g);
+    check_vec(nu_cc, 'b', l)?;
+    check_vec(nu, 'x', n_nu)?;
+    let s = ws
+        .svd
+        .compute_columns(l, n_nu, 'G', settings, |k, c| fill_row(g, k, c))?;
+    ws.svd.null_space_into(&mut ws.null_gt)?;
+    ws.svd.solve(nu_cc, nu)?;
+    let gt_nu = |i: usize| -> f64 { nu.iter().enumerate().map(|(a, &v)| g.get(a, i) * v).sum() };
+    Ok(LeastNorm {
+        rank: s.rank,
+        nullity: s.nullity(),
+        residual: residual(nu_cc, gt_nu),
+        converged: s.converged,
+    })
+}
+
+/// Least-norm contact forces that balance an external wrench (28.26):
+/// `lambda = -G^+ g`; every solution is `lambda + N(G) gamma`, with N(G)
+/// (the internal forces) left in [`SubspaceWorkspace::null_g`]. `wrench` (g)
+/// has n_nu entries, `lambda` l. The residual is ||G lambda + g||.
+pub fn contact_force_for_wrench<const C: usize, const N: usize, const W: usize>(
+    sys: &System<C, N>,
+    settings: &Settings,
+    wrench: &[f64],
+    lambda: &mut [f64],
+    ws: &mut SubspaceWorkspace<W>,
+) -> Result<LeastNorm, Error> {
+    settings.validate()?;
+    check_system(sys)?;
+    let (n_nu, l, g) = (sys.n_nu(), sys.l(), &sys.g);
+    check_vec(wrench, 'g', n_nu)?;
+    check_vec(lambda, 'x', l)?;
+    let s = ws
+        .svd
+        .compute_columns(n_nu, l, 'G', settings, |k, c| fill_col(g, k, c))?;
+    ws.svd.null_space_into(&mut ws.null_g)?;
+    ws.svd.solve(wrench, lambda)?;
+    for x in lambda.iter_mut() {
+        *x = -*x;
+    }
+    // G lambda - (-g)
+    let res = libm::sqrt(
+        wrench
+            .iter()
+            .enumerate()
+            .map(|(a, &ga)| {
+                let r = dot(g.row(a), lambda) + ga;
+                r * r
+            })
+            .sum(),
+    );
+    Ok(LeastNorm {
+        rank: s.rank,
+        nullity: s.nullity(),
+        residual: res,
+        converged: s.converged,
+    })
+}
+
+/// Least-norm contact forces that produce joint loads `tau` (28.27):
+/// `lambda = (J^T)^+ tau`; every solution is `lambda + N(J^T) eta`, with
+/// N(J^T) left in [`SubspaceWorkspace::null_jt`]. `tau` has n_q entries,
+/// `lambda` l. The residual is ||J^T lambda - tau||.
+pub fn contact_force_for_torque<const C: usize, const N: usize, const W: usize>(
+    sys: &System<C, N>,
+    settings: &Settings,
+    tau: &[f64],
+    lambda: &mut [f64],
+    ws: &mut SubspaceWorkspace<W>,
+) -> Result<LeastNorm, Error> {
+    settings.validate()?;
+    check_system(sys)?;
+    let (l, n_q, j) = (sys.l(), sys.n_q(), &sys.j);
+    check_vec(tau, 'b', n_q)?;
+    check_vec(lambda, 'x', l)?;
+    let s = ws
+        .svd
+        .compute_columns(n_q, l, 'J', settings, |k, c| fill_row(j, k, c))?;
+    ws.svd.null_space_into(&mut ws.null_jt)?;
+    ws.svd.solve(tau, lambda)?;
+    let jt_lambda = |k: usize| -> f64 {
+        lambda
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| j.get(i, k) * v)
+            .sum()
+    };
+    Ok(LeastNorm {
+        rank: s.rank,
+        nullity: s.nullity(),
+        residual: residual(tau, jt_lambda),
+        converged: s.converged,
+    })
+}
+
+/// Orthonormalises rows `start..start + count` of `q` among themselves by
+/// modified Gram–Schmidt, applied twice ("twice is enough", Giraud et al.
+/// 2005). A row whose norm falls to `rank_tol` times its original norm or
+/// below is dependent and dropped; the kept rows are moved to the front of
+/// the block. Returns how many were kept.
+fn orthonormalise_block<const S: usize>(
+    q: &mut Mat<S>,
+    start: usize,
+    count: usize,
+    rank_tol: f64,
+) -> usize {
+    let mut kept = 0;
+    for r in start..start + count {
+        let row = q.row(r);
+        let n0 = libm::sqrt(dot(row, row));
+        for _pass in 0..2 {
+            for p in start..start + kept {
+                if let Some((qp, qr)) = two_rows(q, p, r) {
+                    let c = dot(qp, qr);
+                    for (x, &y) in qr.iter_mut().zip(qp.iter()) {
+                        *x -= c * y;
+                    }
+                }
+            }
+        }
+        let row = q.row_mut(r);
+        let n1 = libm::sqrt(dot(row, row));
+        if n0 > 0.0 && n1 > rank_tol * n0 {
+            for x in row.iter_mut() {
+                *x /= n1;
+            }
+            swap_rows(q, start + kept, r);
+            kept += 1;
+        }
+    }
+    kept
+}
+
+/// Distance between the column spans of `a` and `b` (both with the same
+/// number of rows): the Frobenius norm of `(I - P_a) Q_b`, where `Q_b` is an
+/// orthonormal basis of span(b) and `P_a` the orthogonal projector on
+/// span(a). For subspaces of equal dimension this is symmetric and lies
+/// between sin(theta_max) (the gap ||P_a - P_b||_2, theta_max the largest
+/// principal angle) and sqrt(dim) sin(theta_max); for different dimensions
+/// it is 1.0 (the gap of subspaces of different dimension). Columns that
+/// depend on the earlier ones, by the rank tolerance `settings.rank_tol`,
+/// are dropped, so bases with redundant columns compare by span. Two empty
+/// spans (no columns, or only zero columns) are at distance 0.
+///
+/// `scratch` needs `(a.cols() + b.cols() + 1) * rows` entries.
+pub fn subspace_distance<const A: usize, const B: usize, const S: usize>(
+    a: &Mat<A>,
+    b: &Mat<B>,
+    settings: &Settings,
+    scratch: &mut Mat<S>,
+) -> Result<f64, Error> {
+    settings.validate()?;
+    let rows = a.rows();
+    if b.rows() != rows {
+        return Err(Error::Dimension {
+            name: 'B',
+            expected: rows,
+            found: b.rows(),
+        });
+    }
+    for (name, m) in [('A', a.as_slice()), ('B', b.as_slice())] {
+        if let Some(k) = m.iter().position(|x| !x.is_finite()) {
+            let c = if name == 'A' { a.cols() } else { b.cols() }.max(1);
+            return Err(Error::NonFinite {
+                place: Place::Matrix {
+                    name,
+                    row: k / c,
+                    col: k % c,
+                },
+                field: Field::Entry,
+            });
+        }
+    }
+    let (ka, kb) = (a.cols(), b.cols());
+    scratch.reshape(ka + kb + 1, rows)?;
+    for c in 0..ka {
+        for (i, x) in scratch.row_mut(c).iter_mut().enumerate() {
+            *x = a.get(i, c);
+        }
+    }
+    for c in 0..kb {
+        for (i, x) in scratch.row_mut(ka + c).iter_mut().enumerate() {
+            *x = b.get(i, c);
+        }
+    }
+    let ra = orthonormalise_block(scratch, 0, ka, settings.rank_tol);
+    let rb = orthonormalise_block(scratch, ka, kb, settings.rank_tol);
+    if ra != rb {
+        return Ok(1.0);
+    }
+    let spare = ka + kb;
+    let mut sum = 0.0;
+    for c in 0..rb {
+        // spare <- q_b,c, then project out q_a,0..ra (modified Gram–Schmidt).
+        if let Some((qb, r)) = two_rows(scratch, ka + c, spare) {
+            r.copy_from_slice(qb);
+        }
+        for _pass in 0..2 {
+            for p in 0..ra {
+                if let Some((qa, r)) = two_rows(scratch, p, spare) {
+                    let d = dot(qa, r);
+                    for (x, &y) in r.iter_mut().zip(qa.iter()) {
+                        *x -= d * y;
+                    }
+                }
+            }
+        }
+        let r = scratch.row(spare);
+        sum += dot(r, r);
+    }
+    Ok(libm::sqrt(sum))
+}
+
+/// True when span(a) = span(b) to within `tol` in the distance of
+/// [`subspace_distance`] (which see for `scratch`).
+pub fn same_subspace<const A: usize, const B: usize, const S: usize>(
+    a: &Mat<A>,
+    b: &Mat<B>,
+    tol: f64,
+    settings: &Settings,
+    scratch: &mut Mat<S>,
+) -> Result<bool, Error> {
+    Ok(subspace_distance(a, b, settings, scratch)? <= tol)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn distance_basics() {
+        let s = Settings::DEFAULT;
+        let mut scratch = Mat::<64>::new();
+        let a = Mat::<16>::from_rows(&[&[1.0, 0.0], &[0.0, 1.0], &[0.0, 0.0]]).unwrap();
+        // Same plane, another basis (with a redundant third column).
+        let b =
+            Mat::<16>::from_rows(&[&[1.0, 1.0, 2.0], &[1.0, -1.0, 0.0], &[0.0, 0.0, 0.0]]).unwrap();
+        assert!(subspace_distance(&a, &b, &s, &mut scratch).unwrap() < 1e-15);
+        assert!(subspace_distance(&b, &a, &s, &mut scratch).unwrap() < 1e-15);
+        // A tilted plane: distance sin(theta).
+        let t = 0.01_f64;
+        let c = Mat::<16>::from_rows(&[&[1.0, 0.0], &[0.0, libm::cos(t)], &[0.0, libm::sin(t)]])
+            .unwrap();
+        let d = subspace_distance(&a, &c, &s, &mut scratch).unwrap();
+        assert!(libm::fabs(d - libm::sin(t)) < 1e-15, "{d}");
+        // Different dimensions.
+        let e = Mat::<16>::from_rows(&[&[1.0], &[0.0], &[0.0]]).unwrap();
+        assert_eq!(subspace_distance(&a, &e, &s, &mut scratch).unwrap(), 1.0);
+        // Empty spans.
+        let z = Mat::<16>::zeros(3, 0).unwrap();
+        let zc = Mat::<16>::zeros(3, 1).unwrap();
+        assert_eq!(subspace_distance(&z, &zc, &s, &mut scratch).unwrap(), 0.0);
+        assert!(same_subspace(&z, &z, 0.0, &s, &mut scratch).unwrap());
+        assert!(subspace_distance(&a, &Mat::<16>::zeros(2, 1).unwrap(), &s, &mut scratch).is_err());
+        let mut tiny = Mat::<4>::new();
+        assert!(matches!(
+            subspace_distance(&a, &b, &s, &mut tiny),
+            Err(Error::Capacity { .. })
+        ));
+    }
+
+    #[test]
+    fn required_entries_for_caps() {
+        assert_eq!(CAPS_ENTRIES, 64 * 64);
+        assert_eq!(required_entries(3, 4, 7), 7 * 7);
+        assert_eq!(required_entries(6, 5, 4), 10 * 5);
+    }
+}

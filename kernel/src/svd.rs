@@ -1,1 +1,667 @@
-//! (in progress)
+//! Singular value decomposition by one-sided Jacobi rotations (Hestenes'
+//! method), without allocation and without a reachable panic.
+//!
+//! Every rank, null space and pseudoinverse of the kernel (section 28.4,
+//! (28.24)–(28.27), Table 28.4) comes from here, with the one rank tolerance
+//! [`Settings::rank_tol`]: a singular value counts when it exceeds
+//! `rank_tol * max(1, sigma_max)`.
+//!
+//! # Method
+//!
+//! For `A` (m x n, any shape) the columns of `A` are rotated in pairs,
+//! `A <- A Q_ij`, `V <- V Q_ij`, until every pair of columns is orthogonal to
+//! working precision. Then `A V = U S` with orthogonal columns: `sigma_k` is
+//! the norm of column k and `u_k` its direction. `V` starts as the identity
+//! and stays orthogonal, so it is the *full* n x n right factor even when
+//! m < n: its trailing columns span the null space of a wide matrix such as
+//! the grasp matrix G (n_nu x l). This is why the kernel uses the one-sided
+//! method rather than bidiagonalisation: the null space comes out directly,
+//! and the relative orthogonality test keeps small singular values accurate.
+//!
+//! The working copy of `A` is stored transposed (`ut`, n x m), so that every
+//! column of `A` and of `V` is a contiguous row: a rotation is two slices
+//! zipped together, with no index arithmetic that could go out of bounds.
+//!
+//! Before the sweeps, `A` is scaled by the power of two nearest its largest
+//! entry (exact in floating point, so it costs no accuracy) and the singular
+//! values are scaled back afterwards; input between 1e-300 and 1e300 neither
+//! overflows nor underflows.
+//!
+//! # Bounded time
+//!
+//! At most [`MAX_SWEEPS`] sweeps of n (n - 1) / 2 rotations are done. Jacobi
+//! methods converge quadratically once the columns are nearly orthogonal
+//! (Demmel and Veselić, SIAM J. Matrix Anal. Appl. 13, 1992; Drmač 1997);
+//! in practice 5–12 sweeps suffice for n <= 100, so 60 leaves a margin of
+//! five. A run that reaches the limit is reported (`converged == false` in
+//! [`Svd`]), never looped on; its factors are still orthogonal and its
+//! reconstruction exact to rounding, only the columns of `U` may be less
+//! orthogonal than the test below.
+
+use crate::error::{Error, Field, Place};
+use crate::mat::{Mat, dot};
+use crate::settings::Settings;
+
+/// Sweep limit of the Jacobi iteration (see the module documentation for why
+/// it suffices).
+pub const MAX_SWEEPS: usize = 60;
+
+/// Orthogonality test of a column pair: the pair is left alone when
+/// `|a_i . a_j| <= ORTHOGONALITY_EPS * m * ||a_i|| ||a_j||`, m the number of
+/// rows. `m * eps` is the rounding error of an m-term dot product, so a
+/// smaller threshold could never be met; a larger one would cost accuracy in
+/// the left singular vectors.
+pub const ORTHOGONALITY_EPS: f64 = f64::EPSILON;
+
+/// Columns whose norm is at most `NEGLIGIBLE_COLUMN * ||A||_F` are treated as
+/// zero and not rotated further: they are rounding noise (a wide matrix has
+/// at least n - m of them). Their singular values are at most
+/// `eps * sqrt(rank) * sigma_max`, far below any rank threshold the kernel
+/// uses (the default `rank_tol` is 1e-9); their `u_k` are unit vectors but
+/// need not be orthogonal to the others.
+pub const NEGLIGIBLE_COLUMN: f64 = f64::EPSILON;
+
+/// Summary of one decomposition (the factors stay in the [`SvdWorkspace`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Svd {
+    /// m, rows of A.
+    pub rows: usize,
+    /// n, columns of A (and the number of singular values reported).
+    pub cols: usize,
+    /// Numerical rank: singular values above `rank_tol * max(1, sigma_max)`.
+    pub rank: usize,
+    /// Largest singular value (0 for an empty or zero matrix).
+    pub sigma_max: f64,
+    /// Sweeps performed, the last one being the sweep that found every pair
+    /// orthogonal when `converged`.
+    pub sweeps: usize,
+    /// True when a sweep found every column pair orthogonal within the sweep
+    /// limit.
+    pub converged: bool,
+}
+
+impl Svd {
+    /// Nullity n - rank: the dimension of N(A).
+    pub fn nullity(&self) -> usize {
+        self.cols.saturating_sub(self.rank)
+    }
+
+    const EMPTY: Svd = Svd {
+        rows: 0,
+        cols: 0,
+        rank: 0,
+        sigma_max: 0.0,
+        sweeps: 0,
+        converged: true,
+    };
+}
+
+/// Caller-owned buffers of the SVD `A = U S V^T` of an m x n matrix A, with
+/// capacity `N` entries per factor.
+///
+/// Needs `n * m <= N` and `n * n <= N`. After [`SvdWorkspace::compute`]:
+/// - `U` is m x n (thin): column k is `A v_k / sigma_k` when `sigma_k > 0`,
+///   and zero when `sigma_k == 0`. Columns `k < rank` are orthonormal.
+///   (For m < n, at most m of the n singular values are non-zero.)
+/// - `S` holds n singular values, in descending order.
+/// - `V` is the full n x n orthogonal matrix; columns `rank..n` are an
+///   orthonormal basis of N(A).
+///
+/// `const fn new`, so a controller can keep one in a `static`.
+#[derive(Debug, Clone)]
+pub struct SvdWorkspace<const N: usize> {
+    /// U^T, n x m: row k is the left singular vector u_k.
+    ut: Mat<N>,
+    /// V^T, n x n: row k is the right singular vector v_k.
+    vt: Mat<N>,
+    /// 1 x n: the singular values, descending.
+    s: Mat<N>,
+    info: Svd,
+    max_sweeps: usize,
+}
+
+impl<const N: usize> Default for SvdWorkspace<N> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<const N: usize> SvdWorkspace<N> {
+    /// Empty buffers; the sweep limit is [`MAX_SWEEPS`].
+    pub const fn new() -> Self {
+        Self {
+            ut: Mat::new(),
+            vt: Mat::new(),
+            s: Mat::new(),
+            info: Svd::EMPTY,
+            max_sweeps: MAX_SWEEPS,
+        }
+    }
+
+    /// Lowers the sweep limit (clamped to `0..=MAX_SWEEPS`), for tests of the
+    /// limit and for callers that must bound time more tightly.
+    pub fn set_max_sweeps(&mut self, sweeps: usize) {
+        self.max_sweeps = sweeps.min(MAX_SWEEPS);
+    }
+
+    /// SVD of `a` (m x n). Errors: [`Error::BadSetting`] for a bad
+    /// `rank_tol`, [`Error::Capacity`] when `n * m` or `n * n` exceeds `N`,
+    /// [`Error::NonFinite`] (at `Place::Matrix { name: 'A', .. }`) for a NaN
+    /// or infinite entry.
+    pub fn compute<const M: usize>(
+        &mut self,
+        a: &Mat<M>,
+        settings: &Settings,
+    ) -> Result<Svd, Error> {
+        self.compute_columns(a.rows(), a.cols(), 'A', settings, |k, col| {
+            for (i, x) in col.iter_mut().enumerate() {
+                *x = a.get(i, k);
+            }
+        })
+    }
+
+    /// SVD of `a^T` (n x m for `a` m x n), without forming the transpose.
+    /// Non-finite entries are reported at their place in `a`.
+    pub fn compute_transpose<const M: usize>(
+        &mut self,
+        a: &Mat<M>,
+        settings: &Settings,
+    ) -> Result<Svd, Error> {
+        let r = self.compute_columns(a.cols(), a.rows(), 'A', settings, |k, col| {
+            for (x, &v) in col.iter_mut().zip(a.row(k)) {
+                *x = v;
+            }
+        });
+        match r {
+            Err(Error::NonFinite {
+                place: Place::Matrix { name, row, col },
+                field,
+            }) => Err(Error::NonFinite {
+                place: Place::Matrix {
+                    name,
+                    row: col,
+                    col: row,
+                },
+                field,
+            }),
+            other => other,
+        }
+    }
+
+    /// SVD of the m x n matrix whose column k is written by `fill(k, col)`
+    /// (`col` has m entries, zeroed). This builds stacked or product matrices
+    /// without a buffer of their own. `name` labels a non-finite entry in
+    /// the error. Errors as [`SvdWorkspace::compute`].
+    pub fn compute_columns<F>(
+        &mut self,
+        m: usize,
+        n: usize,
+        name: char,
+        settings: &Settings,
+        mut fill: F,
+    ) -> Result<Svd, Error>
+    where
+        F: FnMut(usize, &mut [f64]),
+    {
+        settings.validate()?;
+        self.info = Svd::EMPTY;
+        self.vt.reshape(n, n)?;
+        self.ut.reshape(n, m)?;
+        self.s.reshape(1, n)?;
+        for k in 0..n {
+            fill(k, self.ut.row_mut(k));
+        }
+        if let Some((k, i)) = self.ut.first_non_finite() {
+            self.ut.reshape(0, 0)?;
+            self.vt.reshape(0, 0)?;
+            self.s.reshape(0, 0)?;
+            return Err(Error::NonFinite {
+                place: Place::Matrix {
+                    name,
+                    row: i,
+                    col: k,
+                },
+                field: Field::Entry,
+            });
+        }
+
+        // Exact power-of-two scaling: largest entry in [0.5, 1).
+        let amax = self.ut.max_abs();
+        let exp = if amax > 0.0 { libm::frexp(amax).1 } else { 0 };
+        if exp != 0 {
+            let scale = libm::ldexp(1.0, -exp);
+            for x in self.ut.as_mut_slice() {
+                *x *= scale;
+            }
+        }
+        for k in 0..n {
+            self.vt.set(k, k, 1.0);
+        }
+
+        let frob2 = dot(self.ut.as_slice(), self.ut.as_slice());
+        let floor = NEGLIGIBLE_COLUMN * NEGLIGIBLE_COLUMN * frob2;
+        let tol = ORTHOGONALITY_EPS * (m.max(1) as f64);
+        let mut sweeps = 0;
+        let mut converged = n < 2;
+        while !converged && sweeps < self.max_sweeps {
+            sweeps += 1;
+            let mut rotated = false;
+            for i in 0..n {
+                for j in (i + 1)..n {
+                    if let Some((c, s)) = orthogonalise_pair(&mut self.ut, i, j, tol, floor) {
+                        if let Some((vi, vj)) = two_rows(&mut self.vt, i, j) {
+                            rotate(vi, vj, c, s);
+                        }
+                        rotated = true;
+                    }
+                }
+            }
+            converged = !rotated;
+        }
+
+        // Singular values (scaled), then sort descending with U and V.
+        for (k, s) in self.s.as_mut_slice().iter_mut().enumerate() {
+            let r = self.ut.row(k);
+            *s = libm::sqrt(dot(r, r));
+        }
+        for k in 0..n {
+            let mut best = k;
+            let mut best_val = self.s.get(0, k);
+            for p in (k + 1)..n {
+                let v = self.s.get(0, p);
+                if v > best_val {
+                    best = p;
+                    best_val = v;
+                }
+            }
+            if best != k {
+                let sk = self.s.get(0, k);
+                self.s.set(0, k, best_val);
+                self.s.set(0, best, sk);
+                swap_rows(&mut self.ut, k, best);
+                swap_rows(&mut self.vt, k, best);
+            }
+        }
+        for k in 0..n {
+            let s = self.s.get(0, k);
+            if s > 0.0 {
+                for x in self.ut.row_mut(k) {
+                    *x /= s;
+                }
+            }
+        }
+        if exp != 0 {
+            for s in self.s.as_mut_slice() {
+                *s = libm::ldexp(*s, exp);
+            }
+        }
+
+        let sigma_max = self.s.get(0, 0);
+        let threshold = settings.rank_tol * sigma_max.max(1.0);
+        let rank = self.sigma().iter().filter(|&&s| s > threshold).count();
+        self.info = Svd {
+            rows: m,
+            cols: n,
+            rank,
+            sigma_max,
+            sweeps,
+            converged,
+        };
+        Ok(self.info)
+    }
+
+    /// The summary of the last decomposition.
+    pub fn info(&self) -> Svd {
+        self.info
+    }
+
+    /// The n singular values, descending.
+    pub fn sigma(&self) -> &[f64] {
+        self.s.row(0)
+    }
+
+    /// Column k of U (m entries; empty for k >= n).
+    pub fn u_col(&self, k: usize) -> &[f64] {
+        self.ut.row(k)
+    }
+
+    /// Column k of V (n entries; empty for k >= n).
+    pub fn v_col(&self, k: usize) -> &[f64] {
+        self.vt.row(k)
+    }
+
+    /// U^T (n x m): row k is u_k.
+    pub fn ut(&self) -> &Mat<N> {
+        &self.ut
+    }
+
+    /// V^T (n x n): row k is v_k.
+    pub fn vt(&self) -> &Mat<N> {
+        &self.vt
+    }
+
+    /// Writes U (m x n) into `out`.
+    pub fn u_into<const M: usize>(&self, out: &mut Mat<M>) -> Result<(), Error> {
+        self.ut.transpose_into(out)
+    }
+
+    /// Writes V (n x n) into `out`.
+    pub fn v_into<const M: usize>(&self, out: &mut Mat<M>) -> Result<(), Error> {
+        self.vt.transpose_into(out)
+    }
+
+    /// Writes the last `count` columns of V as the columns of `out`
+    /// (n x count). With `count = nullity` this is an orthonormal basis of
+    /// N(A); `count` above n is [`Error::Dimension`].
+    pub fn trailing_v_into<const M: usize>(
+        &self,
+        count: usize,
+        out: &mut Mat<M>,
+    ) -> Result<(), Error> {
+        let n = self.info.cols;
+        if count > n {
+            return Err(Error::Dimension {
+                name: 'V',
+                expected: n,
+                found: count,
+            });
+        }
+        out.reshape(n, count)?;
+        let first = n - count;
+        for c in 0..count {
+            for (i, &v) in self.vt.row(first + c).iter().enumerate() {
+                out.set(i, c, v);
+            }
+        }
+        Ok(())
+    }
+
+    /// Orthonormal basis of N(A) (n x nullity), the columns `rank..n` of V.
+    pub fn null_space_into<const M: usize>(&self, out: &mut Mat<M>) -> Result<usize, Error> {
+        let k = self.info.nullity();
+        self.trailing_v_into(k, out)?;
+        Ok(k)
+    }
+
+    /// Least-norm least-squares solution `x = A^+ b = V S^+ U^T b`, summing
+    /// over the `rank` singular values that count (the pseudoinverse of
+    /// (28.24)–(28.27)). `b` has m entries, `x` n.
+    pub fn solve(&self, b: &[f64], x: &mut [f64]) -> Result<(), Error> {
+        let (m, n) = (self.info.rows, self.info.cols);
+        if b.len() != m {
+            return Err(Error::Dimension {
+                name: 'b',
+                expected: m,
+                found: b.len(),
+            });
+        }
+        if x.len() != n {
+            return Err(Error::Dimension {
+                name: 'x',
+                expected: n,
+                found: x.len(),
+            });
+        }
+        if let Some(i) = b.iter().position(|v| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                place: Place::Matrix {
+                    name: 'b',
+                    row: i,
+                    col: 0,
+                },
+                field: Field::Entry,
+            });
+        }
+        for v in x.iter_mut() {
+            *v = 0.0;
+        }
+        for (k, &s) in self.sigma().iter().enumerate().take(self.info.rank) {
+            let c = dot(self.ut.row(k), b) / s;
+            for (xi, &vi) in x.iter_mut().zip(self.vt.row(k)) {
+                *xi += c * vi;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Rotates columns i < j of the working matrix (rows i, j of `ut`) so they
+/// become orthogonal, unless they already are or one is negligible. Returns
+/// the rotation (c, s) applied.
+fn orthogonalise_pair<const N: usize>(
+    ut: &mut Mat<N>,
+    i: usize,
+    j: usize,
+    tol: f64,
+    floor: f64,
+) -> Option<(f64, f64)> {
+    let (a, b) = two_rows(ut, i, j)?;
+    let alpha = dot(a, a);
+    let beta = dot(b, b);
+    if alpha <= floor || beta <= floor {
+        return None;
+    }
+    let gamma = dot(a, b);
+    if libm::fabs(gamma) <= tol * libm::sqrt(alpha) * libm::sqrt(beta) {
+        return None;
+    }
+    // Zero the off-diagonal of [[alpha, gamma], [gamma, beta]]: t is the
+    // smaller root of t^2 + 2 zeta t - 1 = 0 (|t| <= 1, an inner rotation).
+    let zeta = (beta - alpha) / (2.0 * gamma);
+    let sign = if zeta >= 0.0 { 1.0 } else { -1.0 };
+    let t = sign / (libm::fabs(zeta) + libm::hypot(1.0, zeta));
+    let c = 1.0 / libm::sqrt(1.0 + t * t);
+    let s = c * t;
+    rotate(a, b, c, s);
+    Some((c, s))
+}
+
+/// `(x, y) <- (c x - s y, s x + c y)`.
+#[inline]
+fn rotate(x: &mut [f64], y: &mut [f64], c: f64, s: f64) {
+    for (p, q) in x.iter_mut().zip(y.iter_mut()) {
+        let (a, b) = (*p, *q);
+        *p = c * a - s * b;
+        *q = s * a + c * b;
+    }
+}
+
+/// Rows i < j of `m`, both mutable. `None` when i >= j or out of shape.
+pub(crate) fn two_rows<const N: usize>(
+    m: &mut Mat<N>,
+    i: usize,
+    j: usize,
+) -> Option<(&mut [f64], &mut [f64])> {
+    if i >= j || j >= m.rows() {
+        return None;
+    }
+    let c = m.cols();
+    let (head, tail) = m.as_mut_slice().split_at_mut_checked(j * c)?;
+    let a = head.get_mut(i * c..i * c + c)?;
+    let b = tail.get_mut(..c)?;
+    Some((a, b))
+}
+
+/// Swaps rows i and j of `m` (no-op when equal or out of shape).
+pub(crate) fn swap_rows<const N: usize>(m: &mut Mat<N>, i: usize, j: usize) {
+    let (lo, hi) = if i < j { (i, j) } else { (j, i) };
+    if let Some((a, b)) = two_rows(m, lo, hi) {
+        a.swap_with_slice(b);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn settings() -> Settings {
+        Settings::DEFAULT
+    }
+
+    #[test]
+    fn diagonal_sorted() {
+        let a =
+            Mat::<16>::from_rows(&[&[1.0, 0.0, 0.0], &[0.0, -3.0, 0.0], &[0.0, 0.0, 2.0]]).unwrap();
+        let mut ws = SvdWorkspace::<16>::new();
+        let r = ws.compute(&a, &settings()).unwrap();
+        assert_eq!(r.rank, 3);
+        assert!(r.converged);
+        assert_eq!(ws.sigma(), &[3.0, 2.0, 1.0]);
+        // v_0 = +-e2 and u_0 = -+e2.
+        assert_eq!(libm::fabs(ws.v_col(0)[1]), 1.0);
+        assert_eq!(ws.v_col(0)[1] * ws.u_col(0)[1], -1.0);
+    }
+
+    #[test]
+    fn wide_null_space() {
+        // [1 1 0; 0 0 1]: null space (1, -1, 0) / sqrt 2.
+        let a = Mat::<16>::from_rows(&[&[1.0, 1.0, 0.0], &[0.0, 0.0, 1.0]]).unwrap();
+        let mut ws = SvdWorkspace::<16>::new();
+        let r = ws.compute(&a, &settings()).unwrap();
+        assert_eq!((r.rank, r.nullity()), (2, 1));
+        let mut n = Mat::<16>::new();
+        assert_eq!(ws.null_space_into(&mut n).unwrap(), 1);
+        assert_eq!((n.rows(), n.cols()), (3, 1));
+        let h = core::f64::consts::FRAC_1_SQRT_2;
+        assert!(libm::fabs(libm::fabs(n.get(0, 0)) - h) < 1e-15);
+        assert!(libm::fabs(n.get(0, 0) + n.get(1, 0)) < 1e-15);
+        assert_eq!(n.get(2, 0), 0.0);
+        let sig = ws.sigma();
+        assert!(libm::fabs(sig[0] - core::f64::consts::SQRT_2) < 1e-15);
+        assert!(libm::fabs(sig[1] - 1.0) < 1e-15);
+        assert!(sig[2] < 1e-16);
+        // The null direction's U column is zero.
+        assert!(ws.u_col(2).iter().all(|&x| x == 0.0));
+    }
+
+    #[test]
+    fn transpose_matches() {
+        let a = Mat::<16>::from_rows(&[&[1.0, 2.0, 3.0], &[4.0, 5.0, 6.0]]).unwrap();
+        let mut w1 = SvdWorkspace::<16>::new();
+        let mut w2 = SvdWorkspace::<16>::new();
+        w1.compute(&a, &settings()).unwrap();
+        let r2 = w2.compute_transpose(&a, &settings()).unwrap();
+        assert_eq!((r2.rows, r2.cols, r2.rank), (3, 2, 2));
+        for (x, y) in w1.sigma().iter().zip(w2.sigma()) {
+            assert!(libm::fabs(x - y) < 1e-13);
+        }
+    }
+
+    #[test]
+    fn empty_zero_and_tiny() {
+        let mut ws = SvdWorkspace::<16>::new();
+        let r = ws
+            .compute(&Mat::<16>::zeros(0, 0).unwrap(), &settings())
+            .unwrap();
+        assert_eq!((r.rank, r.nullity(), r.converged), (0, 0, true));
+        let r = ws
+            .compute(&Mat::<16>::zeros(0, 3).unwrap(), &settings())
+            .unwrap();
+        assert_eq!((r.rank, r.nullity()), (0, 3));
+        assert_eq!(ws.v_col(2), &[0.0, 0.0, 1.0]);
+        let r = ws
+            .compute(&Mat::<16>::zeros(3, 0).unwrap(), &settings())
+            .unwrap();
+        assert_eq!((r.rank, r.nullity()), (0, 0));
+        let r = ws
+            .compute(&Mat::<16>::zeros(3, 3).unwrap(), &settings())
+            .unwrap();
+        assert_eq!((r.rank, r.sigma_max), (0, 0.0));
+        // Entries of 1e-12: sigma = 1e-12 < 1e-9 * max(1, sigma_max), rank 0
+        // (the absolute floor of the rank rule, SPEC section 5).
+        let a = Mat::<16>::from_rows(&[&[1e-12, 0.0], &[0.0, 1e-12]]).unwrap();
+        assert_eq!(ws.compute(&a, &settings()).unwrap().rank, 0);
+        // Huge and tiny scales survive the squares.
+        for scale in [1e300, 1e-300] {
+            let a = Mat::<16>::from_rows(&[&[3.0 * scale, 0.0], &[0.0, 4.0 * scale]]).unwrap();
+            let r = ws.compute(&a, &settings()).unwrap();
+            assert!(libm::fabs(ws.sigma()[0] / scale - 4.0) < 1e-15, "{scale}");
+            assert!(libm::fabs(ws.sigma()[1] / scale - 3.0) < 1e-15, "{scale}");
+            assert_eq!(r.rank, if scale > 1.0 { 2 } else { 0 });
+        }
+    }
+
+    #[test]
+    fn errors() {
+        let mut ws = SvdWorkspace::<4>::new();
+        let a = Mat::<16>::zeros(1, 3).unwrap();
+        assert!(matches!(
+            ws.compute(&a, &settings()),
+            Err(Error::Capacity {
+                needed: 9,
+                capacity: 4,
+                ..
+            })
+        ));
+        let mut a = Mat::<16>::zeros(2, 2).unwrap();
+        a.set(1, 0, f64::NAN);
+        let e = ws.compute(&a, &settings()).unwrap_err();
+        assert_eq!(
+            e,
+            Error::NonFinite {
+                place: Place::Matrix {
+                    name: 'A',
+                    row: 1,
+                    col: 0
+                },
+                field: Field::Entry
+            }
+        );
+        let e = ws.compute_transpose(&a, &settings()).unwrap_err();
+        assert_eq!(
+            e,
+            Error::NonFinite {
+                place: Place::Matrix {
+                    name: 'A',
+                    row: 1,
+                    col: 0
+                },
+                field: Field::Entry
+            }
+        );
+        a.set(1, 0, f64::INFINITY);
+        assert!(matches!(
+            ws.compute(&a, &settings()),
+            Err(Error::NonFinite { .. })
+        ));
+        let bad = Settings {
+            rank_tol: f64::NAN,
+            ..Settings::DEFAULT
+        };
+        assert!(matches!(
+            ws.compute(&Mat::<4>::zeros(1, 1).unwrap(), &bad),
+            Err(Error::BadSetting { name: "rank_tol" })
+        ));
+    }
+
+    #[test]
+    fn sweep_limit_is_reported() {
+        let a = Mat::<16>::from_rows(&[
+            &[4.0, 1.0, 2.0, 0.5],
+            &[1.0, 3.0, 0.0, 1.0],
+            &[2.0, 0.0, 5.0, 2.0],
+            &[0.5, 1.0, 2.0, 6.0],
+        ])
+        .unwrap();
+        let mut ws = SvdWorkspace::<16>::new();
+        ws.set_max_sweeps(1);
+        let r = ws.compute(&a, &settings()).unwrap();
+        assert_eq!((r.sweeps, r.converged), (1, false));
+        ws.set_max_sweeps(usize::MAX);
+        let r = ws.compute(&a, &settings()).unwrap();
+        assert!(r.converged && r.sweeps <= MAX_SWEEPS && r.sweeps > 1);
+    }
+
+    #[test]
+    fn pseudoinverse_solve() {
+        // A = [1 1; 1 1]: A^+ b = (b1 + b2) / 4 (1, 1).
+        let a = Mat::<16>::from_rows(&[&[1.0, 1.0], &[1.0, 1.0]]).unwrap();
+        let mut ws = SvdWorkspace::<16>::new();
+        assert_eq!(ws.compute(&a, &settings()).unwrap().rank, 1);
+        let mut x = [0.0; 2];
+        ws.solve(&[1.0, 3.0], &mut x).unwrap();
+        assert!(libm::fabs(x[0] - 1.0) < 1e-15 && libm::fabs(x[1] - 1.0) < 1e-15);
+        assert!(ws.solve(&[1.0], &mut x).is_err());
+        assert!(ws.solve(&[1.0, f64::NAN], &mut x).is_err());
+    }
+}
