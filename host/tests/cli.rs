@@ -1,0 +1,284 @@
+//! The `grasp` binary end to end: JSON for every fixture, exit codes, and a
+//! named error (never a panic or a partial report) for every malformed input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn grasp(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_grasp"))
+        .args(args)
+        .output()
+        .expect("run grasp")
+}
+
+fn fixtures_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures")
+}
+
+fn tmp(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("grasp-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn analyze_json_for_every_fixture() {
+    let mut n = 0;
+    for e in std::fs::read_dir(fixtures_dir()).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_none_or(|x| x != "toml") {
+            continue;
+        }
+        let out = grasp(&["analyze", p.to_str().unwrap(), "--json"]);
+        assert!(
+            out.status.success(),
+            "{}: {}",
+            p.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("valid JSON");
+        let d = &v["dims"];
+        let (n_nu, l, n_q) = (
+            d["n_nu"].as_u64().unwrap() as usize,
+            d["l"].as_u64().unwrap() as usize,
+            d["n_q"].as_u64().unwrap() as usize,
+        );
+        let g = v["G"].as_array().unwrap();
+        assert_eq!(g.len(), n_nu);
+        assert!(g.iter().all(|r| r.as_array().unwrap().len() == l));
+        let j = v["J"].as_array().unwrap();
+        if n_q > 0 {
+            assert_eq!(j.len(), l);
+            assert!(j.iter().all(|r| r.as_array().unwrap().len() == n_q));
+        }
+        assert!(v["name"].is_string());
+        n += 1;
+    }
+    assert!(n >= 11, "found {n} fixtures");
+}
+
+#[test]
+fn builtin_fixtures_are_exactly_the_fixture_directory() {
+    let mut on_disk: Vec<String> = std::fs::read_dir(fixtures_dir())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".toml"))
+        .collect();
+    on_disk.sort();
+    let mut built: Vec<String> = grasp_host::builtin::FILES
+        .iter()
+        .map(|(n, _)| n.to_string())
+        .collect();
+    built.sort();
+    assert_eq!(on_disk, built, "regenerate host/src/builtin.rs");
+    for (name, text) in grasp_host::builtin::FILES {
+        let disk = std::fs::read_to_string(fixtures_dir().join(name)).unwrap();
+        assert_eq!(&disk, text);
+    }
+}
+
+#[test]
+fn validate_builtin_passes_and_a_wrong_expectation_fails() {
+    let out = grasp(&["validate"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}");
+    assert!(text.contains(" 0 failed"));
+    assert!(text.contains("example-3-hyperstatic"));
+
+    let good = std::fs::read_to_string(fixtures_dir().join("example-3-hyperstatic.toml")).unwrap();
+    let bad = good.replace("l = 9, n_q = 3", "l = 9, n_q = 4");
+    assert_ne!(good, bad);
+    let dir = tmp("wrong/example-3-wrong.toml", "");
+    std::fs::write(&dir, bad).unwrap();
+    let out = grasp(&["validate", dir.parent().unwrap().to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("dims.n_q") && text.contains("MISMATCH"),
+        "{text}"
+    );
+}
+
+const BASE: &str = r#"name = "bad"
+space = "spatial"
+
+[[contact]]
+point = [-1.0, 0.0, 0.0]
+normal = [1.0, 0.0, 0.0]
+model = "HF"
+mu = 0.5
+
+[[contact]]
+point = [1.0, 0.0, 0.0]
+normal = [-1.0, 0.0, 0.0]
+model = "HF"
+mu = 0.5
+
+[[joint]]
+kind = "revolute"
+origin = [-2.0, 0.0, 0.0]
+axis = [0.0, 0.0, 1.0]
+contacts = [1]
+"#;
+
+/// Runs `analyze` on BASE with one replacement and checks exit 2, an empty
+/// stdout and a message naming the file and every `needles` string.
+fn rejects(case: &str, from: &str, to: &str, needles: &[&str]) {
+    let text = if from.is_empty() {
+        format!("{BASE}{to}")
+    } else {
+        assert!(BASE.contains(from), "{case}: pattern");
+        BASE.replacen(from, to, 1)
+    };
+    rejects_text(case, &text, needles);
+}
+
+fn rejects_text(case: &str, text: &str, needles: &[&str]) {
+    let file = format!("{case}.toml");
+    let p = tmp(&file, text);
+    let out = grasp(&["analyze", p.to_str().unwrap(), "--json"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{case}: {err}");
+    assert!(out.stdout.is_empty(), "{case}: partial report");
+    assert!(err.contains(&file), "{case}: file not named: {err}");
+    assert!(!err.contains("panicked"), "{case}: {err}");
+    for n in needles {
+        assert!(err.contains(n), "{case}: `{n}` missing in: {err}");
+    }
+}
+
+#[test]
+fn malformed_inputs_exit_2_with_a_named_error() {
+    let n1 = "normal = [1.0, 0.0, 0.0]";
+    rejects(
+        "nan-normal",
+        n1,
+        "normal = [nan, 0.0, 0.0]",
+        &["contact.1.normal", "not finite", ":4"],
+    );
+    rejects(
+        "inf-point",
+        "point = [1.0, 0.0, 0.0]",
+        "point = [inf, 0.0, 0.0]",
+        &["contact.2.point", "not finite"],
+    );
+    rejects(
+        "zero-normal",
+        n1,
+        "normal = [0.0, 0.0, 0.0]",
+        &["contact.1.normal", "zero length"],
+    );
+    rejects(
+        "non-unit-normal",
+        n1,
+        "normal = [1.1, 0.0, 0.0]",
+        &["contact.1.normal", "not unit"],
+    );
+    rejects(
+        "tangent-not-orthogonal",
+        n1,
+        "normal = [1.0, 0.0, 0.0]\ntangent = [0.6, 0.8, 0.0]",
+        &["contact.1.tangent", "orthogonal"],
+    );
+    rejects(
+        "negative-mu",
+        "mu = 0.5",
+        "mu = -0.5",
+        &["contact.1.mu", "negative"],
+    );
+    rejects(
+        "nan-mu",
+        "mu = 0.5",
+        "mu = nan",
+        &["contact.1.mu", "not finite"],
+    );
+    rejects(
+        "missing-contact",
+        "contacts = [1]",
+        "contacts = [3]",
+        &["joint.1.contacts", "contact 3"],
+    );
+    rejects(
+        "zero-axis",
+        "axis = [0.0, 0.0, 1.0]",
+        "axis = [0.0, 0.0, 0.0]",
+        &["joint.1.axis", "zero length"],
+    );
+    rejects(
+        "short-vector",
+        n1,
+        "normal = [1.0, 0.0]",
+        &["contact.1.normal", "expected 3 numbers"],
+    );
+    rejects(
+        "unknown-model",
+        "model = \"HF\"",
+        "model = \"XF\"",
+        &["contact.1.model", "XF"],
+    );
+    rejects(
+        "unknown-key",
+        "mu = 0.5",
+        "mu = 0.5\nfriction = 2",
+        &["friction"],
+    );
+    rejects("missing-key", "space = \"spatial\"\n", "", &["space"]);
+    rejects("syntax", "model = \"HF\"", "model = \"HF", &[":7"]);
+    rejects(
+        "string-for-number",
+        "mu = 0.5",
+        "mu = \"high\"",
+        &["contact.1.mu"],
+    );
+    let planar = BASE.replace("spatial", "planar").replace(", 0.0]", "]");
+    rejects_text(
+        "planar-sf",
+        &planar.replacen("\"HF\"", "\"SF\"", 1),
+        &["contact.1.model", "soft-finger"],
+    );
+    rejects_text(
+        "planar-z",
+        &planar.replacen("[-1.0, 0.0]", "[-1.0, 0.0, 0.5]", 1),
+        &["contact.1.point", "plane"],
+    );
+    let many: String = (0..17)
+        .map(|k| {
+            let a = k as f64 * 0.3;
+            format!(
+                "[[contact]]\npoint = [{}, {}, 0.0]\nnormal = [{}, {}, 0.0]\nmodel = \"PwoF\"\n",
+                a.cos(),
+                a.sin(),
+                -a.cos(),
+                -a.sin()
+            )
+        })
+        .collect();
+    rejects("too-many-contacts", "", &many, &["contact", "capacity 16"]);
+    let joints: String = (0..32)
+        .map(|_| "[[joint]]\nkind = \"prismatic\"\naxis = [1.0, 0.0, 0.0]\ncontacts = [1]\n")
+        .collect();
+    rejects("too-many-joints", "", &joints, &["joint", "capacity 32"]);
+}
+
+#[test]
+fn the_base_fixture_is_valid_and_an_empty_grasp_is_not() {
+    let p = tmp("base.toml", BASE);
+    let out = grasp(&["analyze", p.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let p = tmp("empty.toml", "name = \"e\"\nspace = \"planar\"\n");
+    let out = grasp(&["analyze", p.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no contacts"));
+    let out = grasp(&["analyze"]);
+    assert_eq!(out.status.code(), Some(2), "usage error");
+    let out = grasp(&["analyze", "/nonexistent/x.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/x.toml"));
+}
