@@ -160,8 +160,14 @@ mod tests {
     #[test]
     fn example_1_default_tangent() {
         // n_1 = (0.8, 0.6, 0) (cos = -0.8, sin = -0.6): t_1 = (sin, -cos, 0) = (-0.6, 0.8, 0).
-        let f = contact_frame(0, Space::Spatial, &[0.8, 0.6, 0.0], None, &Settings::DEFAULT)
-            .unwrap();
+        let f = contact_frame(
+            0,
+            Space::Spatial,
+            &[0.8, 0.6, 0.0],
+            None,
+            &Settings::DEFAULT,
+        )
+        .unwrap();
         assert!((f.tangent() - Vector3::new(-0.6, 0.8, 0.0)).norm() < 1e-15);
         assert!((f.other() - Vector3::z()).norm() < 1e-15);
         assert!(f.tangent_defaulted);
@@ -184,8 +190,14 @@ mod tests {
 
     #[test]
     fn planar_default_is_plus_90() {
-        let f = contact_frame(0, Space::Planar, &[-0.8, 0.6, 0.0], None, &Settings::DEFAULT)
-            .unwrap();
+        let f = contact_frame(
+            0,
+            Space::Planar,
+            &[-0.8, 0.6, 0.0],
+            None,
+            &Settings::DEFAULT,
+        )
+        .unwrap();
         assert!((f.tangent() - Vector3::new(-0.6, -0.8, 0.0)).norm() < 1e-15);
     }
 
@@ -194,7 +206,10 @@ mod tests {
         let s = Settings::DEFAULT;
         assert!(matches!(
             contact_frame(2, Space::Spatial, &[0.0, 0.0, 0.0], None, &s),
-            Err(Error::ZeroVector { place: Place::Contact(2), field: Field::Normal })
+            Err(Error::ZeroVector {
+                place: Place::Contact(2),
+                field: Field::Normal
+            })
         ));
         assert!(matches!(
             contact_frame(0, Space::Spatial, &[1.1, 0.0, 0.0], None, &s),
@@ -205,7 +220,13 @@ mod tests {
             Err(Error::NonFinite { .. })
         ));
         assert!(matches!(
-            contact_frame(1, Space::Spatial, &[1.0, 0.0, 0.0], Some(&[0.6, 0.8, 0.0]), &s),
+            contact_frame(
+                1,
+                Space::Spatial,
+                &[1.0, 0.0, 0.0],
+                Some(&[0.6, 0.8, 0.0]),
+                &s
+            ),
             Err(Error::NotOrthogonal { contact: 1, .. })
         ));
         assert!(matches!(

@@ -211,7 +211,9 @@ impl<const N: usize> Mat<N> {
 
     /// Largest absolute entry (0 for an empty matrix).
     pub fn max_abs(&self) -> f64 {
-        self.as_slice().iter().fold(0.0, |m, &x| m.max(libm::fabs(x)))
+        self.as_slice()
+            .iter()
+            .fold(0.0, |m, &x| m.max(libm::fabs(x)))
     }
 
     /// True when every entry is finite.
@@ -245,7 +247,11 @@ mod tests {
         assert_eq!((m.rows(), m.cols()), (2, 3));
         assert!(matches!(
             Mat::<6>::zeros(3, 3),
-            Err(Error::Capacity { needed: 9, capacity: 6, .. })
+            Err(Error::Capacity {
+                needed: 9,
+                capacity: 6,
+                ..
+            })
         ));
         assert!(Mat::<6>::zeros(usize::MAX, 2).is_err());
     }

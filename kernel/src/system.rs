@@ -147,7 +147,11 @@ impl<const C: usize, const N: usize> System<C, N> {
                 }
                 if let Some(c) = row.iter().position(|x| !x.is_finite()) {
                     return Err(Error::NonFinite {
-                        place: Place::Matrix { name, row: r, col: c },
+                        place: Place::Matrix {
+                            name,
+                            row: r,
+                            col: c,
+                        },
                         field: crate::error::Field::Entry,
                     });
                 }
