@@ -1,1 +1,1063 @@
-//! (in progress)
+//! A bounded, dense, allocation-free primal simplex for the small linear
+//! programs of section 28.5: LP1 (28.36–28.40), LP2 and LP3, and the
+//! "contact forces for a given wrench" LP.
+//!
+//! # The problem
+//!
+//! **Maximise** `c^T x` subject to rows `a_i^T x (<= | >= | =) b_i` and bounds
+//! `lo_j <= x_j <= hi_j`, where `lo_j` may be `-inf` and `hi_j` may be `+inf`
+//! (a free variable has both infinite). New variables default to
+//! `0 <= x_j < +inf` and objective coefficient 0.
+//!
+//! The caller writes the problem straight into a caller-owned
+//! [`SimplexWorkspace`] (no allocation, no intermediate matrix):
+//!
+//! ```
+//! use grasp_kernel::simplex::{Relation, SimplexSettings, SimplexWorkspace, Status};
+//! // maximise x + y  s.t.  x + 2y <= 4,  3x + y <= 6,  x, y >= 0
+//! let mut ws = SimplexWorkspace::<64, 16>::new();
+//! ws.begin(2).unwrap();
+//! ws.set_objective(&[1.0, 1.0]).unwrap();
+//! ws.add_row(&[1.0, 2.0], Relation::Le, 4.0).unwrap();
+//! ws.add_row(&[3.0, 1.0], Relation::Le, 6.0).unwrap();
+//! let r = ws.solve(&SimplexSettings::DEFAULT).unwrap();
+//! assert_eq!(r.status, Status::Optimal);
+//! assert!((r.objective - 2.8).abs() < 1e-12);          // x = 1.6, y = 1.2
+//! assert!((ws.solution()[0] - 1.6).abs() < 1e-12);
+//! ```
+//!
+//! # The method
+//!
+//! Every row i gets a *logical* variable `s_i = a_i^T x` whose bounds carry the
+//! relation: `<=` gives `(-inf, b_i]`, `>=` gives `[b_i, +inf)`, `=` gives
+//! `[b_i, b_i]`. The start basis is all logicals; every structural variable
+//! starts non-basic at a finite bound (its lower one if finite, else its upper
+//! one, else 0 when free). The tableau is kept in *condensed* (Tucker) form: one
+//! row per basic variable and one column per **non-basic** variable only,
+//! `x_B = x_B0 + T (x_N - x_N0)`, so it has `m x n` entries (rows x
+//! structural variables) and never grows.
+//!
+//! 1. *Equality elimination.* Each logical of an `=` row is pivoted out of the
+//!    basis at once, on its row's largest entry (partial pivoting), moving the
+//!    point onto the equality. A non-basic fixed variable can never re-enter,
+//!    so its column is deleted: after this step the tableau has
+//!    `m x (n - m_eq)` entries, which is how equality rows (G lambda = 0 in
+//!    LP1–LP3) are eliminated cheaply. Fixed structural variables
+//!    (`lo == hi`) are deleted the same way before the start.
+//! 2. *Phase I* (only if a basic variable is now out of its bounds):
+//!    maximise minus the sum of the bound violations, the composite Phase I.
+//!    A step stops at the first basic variable that reaches a bound it is
+//!    moving towards, or that becomes feasible, so the Phase I objective never
+//!    decreases. If it stops improving while a violation remains, the problem
+//!    is [`Status::Infeasible`].
+//! 3. *Phase II*: maximise `c^T x` from the feasible basis. No blocking row
+//!    and an entering variable without an opposite bound is
+//!    [`Status::Unbounded`].
+//!
+//! Pricing is Dantzig's largest reduced cost; after
+//! [`SimplexSettings::bland_after`] consecutive degenerate pivots it switches
+//! to **Bland's rule** (entering: the eligible variable of smallest index;
+//! leaving: among the rows the ratio test admits, the one whose basic variable
+//! has the smallest index) until a pivot makes progress again. A cycle is made
+//! of degenerate pivots only, so it would run under Bland's rule, which cannot
+//! cycle: the method terminates (Beale's example is in the tests). The ratio
+//! test is Harris' two-pass test (bounds relaxed by the feasibility tolerance
+//! in the first pass, the largest pivot among the admitted rows in the
+//! second), which keeps pivots away from tiny elements. An entering variable
+//! with two finite bounds whose span is shorter than every ratio just moves to
+//! its other bound (a *bound flip*, no pivot).
+//!
+//! # Bounds on the work
+//!
+//! Every loop is bounded by the dimensions: a pivot touches at most
+//! `m x n` entries; the equality elimination does at most `m_eq` pivots; the
+//! Phase I/II loop does at most `pivot_limit_factor * (m + n)` iterations
+//! ([`SimplexSettings::pivot_limit_factor`], default 20). The simplex method
+//! has no polynomial worst-case bound, so this is a practical cap (the LPs of
+//! the chapter need about `m` pivots): reaching it is
+//! [`Status::IterationLimit`], never a hang and never a wrong answer.
+//!
+//! # Errors and outcomes
+//!
+//! `Err` only for malformed input, checked when the input is given (a
+//! non-finite coefficient, right-hand side or objective entry, a NaN bound, a
+//! wrong length, an index outside the problem, over capacity) or at the start
+//! of [`SimplexWorkspace::solve`] (bad settings). Infeasible, unbounded and
+//! iteration-limited problems are a [`Status`]. A variable with `lo > hi`, or
+//! with `lo = +inf` or `hi = -inf`, makes the problem infeasible (an empty
+//! set, not malformed input).
+
+use crate::error::{Error, Field, Item, Place};
+use crate::mat::dot;
+
+/// The relation of a row `a^T x (rel) b`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Relation {
+    /// `a^T x <= b`.
+    Le,
+    /// `a^T x >= b`.
+    Ge,
+    /// `a^T x = b`.
+    Eq,
+}
+
+/// The outcome of a solve (an outcome, not an error).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// An optimal solution was found.
+    Optimal,
+    /// No point satisfies every row and bound (to within the feasibility tolerance).
+    Infeasible,
+    /// The objective grows without limit on the feasible set.
+    Unbounded,
+    /// The pivot limit was reached before the method finished.
+    IterationLimit,
+}
+
+impl Status {
+    /// Lower-case name ("optimal", "infeasible", "unbounded", "iteration limit").
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Optimal => "optimal",
+            Status::Infeasible => "infeasible",
+            Status::Unbounded => "unbounded",
+            Status::IterationLimit => "iteration limit",
+        }
+    }
+}
+
+impl core::fmt::Display for Status {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Tolerances and limits of the simplex, each with a documented default.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimplexSettings {
+    /// Absolute part of the feasibility tolerance: a value `x` is within a
+    /// bound `b` when it violates it by at most
+    /// `feasibility_abs + feasibility_rel * |b|` (default 1e-9).
+    pub feasibility_abs: f64,
+    /// Relative part of the feasibility tolerance (default 1e-9).
+    pub feasibility_rel: f64,
+    /// Absolute part of the optimality tolerance: a reduced cost `r` makes a
+    /// variable eligible to enter when `|r| > optimality_abs + optimality_rel
+    /// * max_j |c_j|` (Phase II; Phase I uses `optimality_abs`, its costs being
+    /// sums of +-1 rows). Default 1e-9.
+    pub optimality_abs: f64,
+    /// Relative part of the optimality tolerance (default 1e-9).
+    pub optimality_rel: f64,
+    /// Smallest tableau entry accepted as a pivot (default 1e-9).
+    pub pivot_tol: f64,
+    /// Consecutive degenerate pivots after which pricing switches from
+    /// Dantzig's rule to Bland's rule (0: Bland's rule throughout). Default 8.
+    pub bland_after: usize,
+    /// The Phase I/II loop does at most `pivot_limit_factor * (rows +
+    /// variables)` iterations (pivots or bound flips); must be >= 1, default 20.
+    pub pivot_limit_factor: usize,
+}
+
+impl Default for SimplexSettings {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+impl SimplexSettings {
+    /// The documented defaults.
+    pub const DEFAULT: SimplexSettings = SimplexSettings {
+        feasibility_abs: 1e-9,
+        feasibility_rel: 1e-9,
+        optimality_abs: 1e-9,
+        optimality_rel: 1e-9,
+        pivot_tol: 1e-9,
+        bland_after: 8,
+        pivot_limit_factor: 20,
+    };
+
+    /// Checks every tolerance is finite and in [0, 1), `pivot_tol > 0` and
+    /// `pivot_limit_factor >= 1`.
+    pub fn validate(&self) -> Result<(), Error> {
+        let ok = |x: f64| x.is_finite() && (0.0..1.0).contains(&x);
+        let checks = [
+            (self.feasibility_abs, "feasibility_abs"),
+            (self.feasibility_rel, "feasibility_rel"),
+            (self.optimality_abs, "optimality_abs"),
+            (self.optimality_rel, "optimality_rel"),
+            (self.pivot_tol, "pivot_tol"),
+        ];
+        for (v, name) in checks {
+            if !ok(v) {
+                return Err(Error::BadSetting { name });
+            }
+        }
+        if self.pivot_tol <= 0.0 {
+            return Err(Error::BadSetting { name: "pivot_tol" });
+        }
+        if self.pivot_limit_factor == 0 {
+            return Err(Error::BadSetting {
+                name: "pivot_limit_factor",
+            });
+        }
+        Ok(())
+    }
+
+    #[inline]
+    fn ftol(&self, bound: f64) -> f64 {
+        self.feasibility_abs + self.feasibility_rel * libm::fabs(bound)
+    }
+}
+
+/// What a solve reports; the primal solution is in the workspace
+/// ([`SimplexWorkspace::solution`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimplexResult {
+    /// The outcome.
+    pub status: Status,
+    /// `c^T x`, recomputed from the solution: the optimum when
+    /// [`Status::Optimal`]; `+inf` when [`Status::Unbounded`]; `-inf` (the
+    /// supremum over an empty set) when [`Status::Infeasible`]; at
+    /// [`Status::IterationLimit`] the value at the last point, which may be
+    /// infeasible.
+    pub objective: f64,
+    /// Pivots and bound flips done, the equality elimination included.
+    pub pivots: usize,
+}
+
+impl SimplexResult {
+    const EMPTY: SimplexResult = SimplexResult {
+        status: Status::IterationLimit,
+        objective: 0.0,
+        pivots: 0,
+    };
+}
+
+/// The caller-owned buffers of one LP: a flat tableau of `T` entries (rows x
+/// variables must fit) and per-variable and per-row data for `L` lines
+/// (variables + rows must fit). `const fn new`, so it can be a `static`; a
+/// solve touches only the used part, never the whole capacity.
+///
+/// Life cycle: [`begin`](Self::begin), then bounds, objective and rows in any
+/// order, then [`solve`](Self::solve). The solve transforms the tableau in
+/// place: to solve another problem, call `begin` again. Reading the solution
+/// ([`solution`](Self::solution), [`value`](Self::value),
+/// [`activities`](Self::activities)) is valid after a solve.
+#[derive(Debug, Clone)]
+pub struct SimplexWorkspace<const T: usize, const L: usize> {
+    tab: [f64; T],
+    n: usize,
+    m: usize,
+    ncols: usize,
+    lo: [f64; L],
+    hi: [f64; L],
+    x: [f64; L],
+    c: [f64; L],
+    dj: [f64; L],
+    cost1: [f64; L],
+    scratch: [f64; L],
+    row_var: [usize; L],
+    col_var: [usize; L],
+    rejected: [bool; L],
+    solved: bool,
+    result: SimplexResult,
+}
+
+impl<const T: usize, const L: usize> Default for SimplexWorkspace<T, L> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+#[inline]
+fn at(s: &[f64], i: usize) -> f64 {
+    s.get(i).copied().unwrap_or(0.0)
+}
+
+#[inline]
+fn put(s: &mut [f64], i: usize, v: f64) {
+    if let Some(x) = s.get_mut(i) {
+        *x = v;
+    }
+}
+
+#[inline]
+fn idx(s: &[usize], i: usize) -> usize {
+    s.get(i).copied().unwrap_or(0)
+}
+
+const EDIT_AFTER_SOLVE: Error = Error::BadSetting {
+    name: "SimplexWorkspace: call begin() before editing a solved problem",
+};
+
+impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
+    /// An empty workspace; `const`, so it can initialise a `static`.
+    pub const fn new() -> Self {
+        Self {
+            tab: [0.0; T],
+            n: 0,
+            m: 0,
+            ncols: 0,
+            lo: [0.0; L],
+            hi: [0.0; L],
+            x: [0.0; L],
+            c: [0.0; L],
+            dj: [0.0; L],
+            cost1: [0.0; L],
+            scratch: [0.0; L],
+            row_var: [0; L],
+            col_var: [0; L],
+            rejected: [false; L],
+            solved: false,
+            result: SimplexResult::EMPTY,
+        }
+    }
+
+    /// Tableau capacity in entries.
+    pub const TABLEAU_CAPACITY: usize = T;
+    /// Capacity in lines (variables + rows).
+    pub const LINE_CAPACITY: usize = L;
+
+    /// Starts a problem of `n_vars` variables, each `0 <= x_j < +inf` with
+    /// objective coefficient 0, and no rows. `n_vars > L` is
+    /// [`Error::Capacity`] ([`Item::LpColumns`]).
+    pub fn begin(&mut self, n_vars: usize) -> Result<(), Error> {
+        if n_vars > L || n_vars > T {
+            return Err(Error::Capacity {
+                item: Item::LpColumns,
+                needed: n_vars,
+                capacity: L.min(T),
+            });
+        }
+        self.n = n_vars;
+        self.m = 0;
+        self.ncols = 0;
+        self.solved = false;
+        self.result = SimplexResult::EMPTY;
+        for v in self.lo.iter_mut().take(n_vars) {
+            *v = 0.0;
+        }
+        for v in self.hi.iter_mut().take(n_vars) {
+            *v = f64::INFINITY;
+        }
+        for v in self.c.iter_mut().take(n_vars) {
+            *v = 0.0;
+        }
+        Ok(())
+    }
+
+    /// Number of variables n.
+    pub fn n_vars(&self) -> usize {
+        self.n
+    }
+
+    /// Number of rows m.
+    pub fn n_rows(&self) -> usize {
+        self.m
+    }
+
+    fn check_var(&self, var: usize) -> Result<(), Error> {
+        if self.solved {
+            return Err(EDIT_AFTER_SOLVE);
+        }
+        if var >= self.n {
+            return Err(Error::Dimension {
+                name: 'x',
+                expected: self.n,
+                found: var,
+            });
+        }
+        Ok(())
+    }
+
+    /// Sets `lo <= x_var <= hi`; `lo` may be `-inf`, `hi` may be `+inf`.
+    /// NaN is [`Error::NonFinite`]; `lo > hi` is allowed and makes the problem
+    /// infeasible.
+    pub fn set_bounds(&mut self, var: usize, lo: f64, hi: f64) -> Result<(), Error> {
+        self.check_var(var)?;
+        if lo.is_nan() || hi.is_nan() {
+            return Err(Error::NonFinite {
+                place: Place::Matrix {
+                    name: 'x',
+                    row: var,
+                    col: 0,
+                },
+                field: Field::Entry,
+            });
+        }
+        put(&mut self.lo, var, lo);
+        put(&mut self.hi, var, hi);
+        Ok(())
+    }
+
+    /// Sets the objective coefficient of one variable (maximised).
+    pub fn set_objective_coef(&mut self, var: usize, c: f64) -> Result<(), Error> {
+        self.check_var(var)?;
+        if !c.is_finite() {
+            return Err(Error::NonFinite {
+                place: Place::Matrix {
+                    name: 'c',
+                    row: 0,
+                    col: var,
+                },
+                field: Field::Entry,
+            });
+        }
+        put(&mut self.c, var, c);
+        Ok(())
+    }
+
+    /// Sets the whole objective `c` (length n_vars); `c^T x` is maximised.
+    pub fn set_objective(&mut self, c: &[f64]) -> Result<(), Error> {
+        if self.solved {
+            return Err(EDIT_AFTER_SOLVE);
+        }
+        if c.len() != self.n {
+            return Err(Error::Dimension {
+                name: 'c',
+                expected: self.n,
+                found: c.len(),
+            });
+        }
+        if let Some(j) = c.iter().position(|v| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                place: Place::Matrix {
+                    name: 'c',
+                    row: 0,
+                    col: j,
+                },
+                field: Field::Entry,
+            });
+        }
+        if let Some(dst) = self.c.get_mut(..self.n) {
+            dst.copy_from_slice(c);
+        }
+        Ok(())
+    }
+
+    /// Adds the row `coeffs^T x (rel) rhs` (dense, length n_vars) and returns
+    /// its index.
+    pub fn add_row(&mut self, coeffs: &[f64], rel: Relation, rhs: f64) -> Result<usize, Error> {
+        if coeffs.len() != self.n {
+            return Err(Error::Dimension {
+                name: 'A',
+                expected: self.n,
+                found: coeffs.len(),
+            });
+        }
+        self.add_row_with(rel, rhs, |row| row.copy_from_slice(coeffs))
+    }
+
+    /// Adds a sparse row `sum_k coef_k x_{var_k} (rel) rhs` from
+    /// `(var, coef)` terms (a repeated variable adds up) and returns its index.
+    pub fn add_sparse_row(
+        &mut self,
+        terms: &[(usize, f64)],
+        rel: Relation,
+        rhs: f64,
+    ) -> Result<usize, Error> {
+        if let Some(&(v, _)) = terms.iter().find(|t| t.0 >= self.n) {
+            return Err(Error::Dimension {
+                name: 'x',
+                expected: self.n,
+                found: v,
+            });
+        }
+        self.add_row_with(rel, rhs, |row| {
+            for &(v, a) in terms {
+                if let Some(x) = row.get_mut(v) {
+                    *x += a;
+                }
+            }
+        })
+    }
+
+    /// Adds a row written in place: `fill` receives the zeroed coefficient
+    /// slice (length n_vars) and writes `a`; the row is `a^T x (rel) rhs`.
+    /// Lets a caller write G, F or J^T rows straight into the tableau with no
+    /// buffer of its own. Returns the row's index. A non-finite coefficient is
+    /// [`Error::NonFinite`] and the row is not added.
+    pub fn add_row_with<F: FnOnce(&mut [f64])>(
+        &mut self,
+        rel: Relation,
+        rhs: f64,
+        fill: F,
+    ) -> Result<usize, Error> {
+        if self.solved {
+            return Err(EDIT_AFTER_SOLVE);
+        }
+        let n = self.n;
+        let i = self.m;
+        let lines_cap = L.saturating_sub(n);
+        let rows_cap = T.checked_div(n).unwrap_or(usize::MAX);
+        let cap = lines_cap.min(rows_cap);
+        if i >= cap {
+            return Err(Error::Capacity {
+                item: Item::LpRows,
+                needed: i + 1,
+                capacity: cap,
+            });
+        }
+        if !rhs.is_finite() {
+            return Err(Error::NonFinite {
+                place: Place::Matrix {
+                    name: 'b',
+                    row: i,
+                    col: 0,
+                },
+                field: Field::Entry,
+            });
+        }
+        let start = i * n;
+        let Some(row) = self.tab.get_mut(start..start + n) else {
+            return Err(Error::Capacity {
+                item: Item::LpRows,
+                needed: i + 1,
+                capacity: cap,
+            });
+        };
+        for v in row.iter_mut() {
+            *v = 0.0;
+        }
+        fill(row);
+        if let Some(j) = row.iter().position(|v| !v.is_finite()) {
+            return Err(Error::NonFinite {
+                place: Place::Matrix {
+                    name: 'A',
+                    row: i,
+                    col: j,
+                },
+                field: Field::Entry,
+            });
+        }
+        let (lo, hi) = match rel {
+            Relation::Le => (f64::NEG_INFINITY, rhs),
+            Relation::Ge => (rhs, f64::INFINITY),
+            Relation::Eq => (rhs, rhs),
+        };
+        put(&mut self.lo, n + i, lo);
+        put(&mut self.hi, n + i, hi);
+        put(&mut self.c, n + i, 0.0);
+        self.m = i + 1;
+        Ok(i)
+    }
+
+    /// The values of the n variables after a solve (at the optimum when the
+    /// status is [`Status::Optimal`]; the last point otherwise).
+    pub fn solution(&self) -> &[f64] {
+        self.x.get(..self.n).unwrap_or(&[])
+    }
+
+    /// The value of variable `var` after a solve (0 outside the problem).
+    pub fn value(&self, var: usize) -> f64 {
+        if var < self.n { at(&self.x, var) } else { 0.0 }
+    }
+
+    /// The row activities `a_i^T x` after a solve, one per row (tracked by the
+    /// method, not recomputed).
+    pub fn activities(&self) -> &[f64] {
+        self.x.get(self.n..self.n + self.m).unwrap_or(&[])
+    }
+
+    /// The result of the last solve.
+    pub fn result(&self) -> SimplexResult {
+        self.result
+    }
+
+    /// Deletes live column `k` (its variable is non-basic and fixed): the last
+    /// live column moves into its place.
+    fn delete_col(&mut self, k: usize) {
+        let Some(last) = self.ncols.checked_sub(1) else {
+            return;
+        };
+        let n = self.n;
+        if n > 0 {
+            for row in self.tab.chunks_exact_mut(n).take(self.m) {
+                let v = at(row, last);
+                put(row, k, v);
+            }
+        }
+        let v = at(&self.dj, last);
+        put(&mut self.dj, k, v);
+        let cv = idx(&self.col_var, last);
+        if let Some(x) = self.col_var.get_mut(k) {
+            *x = cv;
+        }
+        self.ncols = last;
+    }
+
+    /// Exchange pivot on (row p, live column q): the basic variable of row p
+    /// and the non-basic variable of column q trade places.
+    fn pivot(&mut self, p: usize, q: usize) {
+        let n = self.n;
+        let nc = self.ncols;
+        if n == 0 {
+            return;
+        }
+        let start = p * n;
+        let Some(prow) = self.tab.get_mut(start..start + nc) else {
+            return;
+        };
+        let piv = at(prow, q);
+        let inv = 1.0 / piv;
+        let Some(scr) = self.scratch.get_mut(..nc) else {
+            return;
+        };
+        for (s, t) in scr.iter_mut().zip(prow.iter_mut()) {
+            let r = -*t * inv;
+            *s = r;
+            *t = r;
+        }
+        put(scr, q, inv);
+        put(prow, q, inv);
+        let scr = &*scr;
+        for (i, row) in self.tab.chunks_exact_mut(n).take(self.m).enumerate() {
+            if i == p {
+                continue;
+            }
+            if let Some(row) = row.get_mut(..nc) {
+                let f = at(row, q);
+                if f != 0.0 {
+                    for (t, &s) in row.iter_mut().zip(scr) {
+                        *t += f * s;
+                    }
+                    put(row, q, f * inv);
+                }
+            }
+        }
+        if let Some(dj) = self.dj.get_mut(..nc) {
+            let f = at(dj, q);
+            if f != 0.0 {
+                for (t, &s) in dj.iter_mut().zip(scr) {
+                    *t += f * s;
+                }
+                put(dj, q, f * inv);
+            }
+        }
+        let bv = idx(&self.row_var, p);
+        let nv = idx(&self.col_var, q);
+        if let Some(x) = self.row_var.get_mut(p) {
+            *x = nv;
+        }
+        if let Some(x) = self.col_var.get_mut(q) {
+            *x = bv;
+        }
+    }
+
+    /// Moves the non-basic variable of column q by `delta`, updating every basic value.
+    fn step(&mut self, q: usize, delta: f64) {
+        let n = self.n;
+        if n == 0 || delta == 0.0 {
+            return;
+        }
+        for (i, row) in self.tab.chunks_exact(n).take(self.m).enumerate() {
+            let v = idx(&self.row_var, i);
+            if let Some(x) = self.x.get_mut(v) {
+                *x += at(row, q) * delta;
+            }
+        }
+        let v = idx(&self.col_var, q);
+        if let Some(x) = self.x.get_mut(v) {
+            *x += delta;
+        }
+    }
+
+    /// Column q's entry in row i.
+    #[inline]
+    fn t(&self, i: usize, q: usize) -> f64 {
+        at(&self.tab, i * self.n + q)
+    }
+
+    /// -1, 0, +1: basic variable of row i below its lower bound (+1: wants to
+    /// increase), feasible (0), above its upper bound (-1).
+    #[inline]
+    fn infeasibility(&self, i: usize, s: &SimplexSettings) -> f64 {
+        let v = idx(&self.row_var, i);
+        let (x, lo, hi) = (at(&self.x, v), at(&self.lo, v), at(&self.hi, v));
+        if x < lo - s.ftol(lo) {
+            1.0
+        } else if x > hi + s.ftol(hi) {
+            -1.0
+        } else {
+            0.0
+        }
+    }
+
+    fn finish(&mut self, status: Status, pivots: usize) -> SimplexResult {
+        let objective = match status {
+            Status::Infeasible => f64::NEG_INFINITY,
+            Status::Unbounded => f64::INFINITY,
+            Status::Optimal | Status::IterationLimit => {
+                let n = self.n;
+                dot(
+                    self.c.get(..n).unwrap_or(&[]),
+                    self.x.get(..n).unwrap_or(&[]),
+                )
+            }
+        };
+        self.solved = true;
+        self.result = SimplexResult {
+            status,
+            objective,
+            pivots,
+        };
+        self.result
+    }
+
+    /// Solves the problem (maximises `c^T x`). Bad settings are
+    /// [`Error::BadSetting`], checked first; every other outcome is a
+    /// [`Status`]. A second call without `begin` returns the first result.
+    pub fn solve(&mut self, s: &SimplexSettings) -> Result<SimplexResult, Error> {
+        s.validate()?;
+        if self.solved {
+            return Ok(self.result);
+        }
+        let n = self.n;
+        let m = self.m;
+        let nv = n + m;
+        // Empty bounds: the feasible set is empty.
+        for v in 0..nv {
+            let (lo, hi) = (at(&self.lo, v), at(&self.hi, v));
+            if lo > hi || lo == f64::INFINITY || hi == f64::NEG_INFINITY {
+                return Ok(self.finish(Status::Infeasible, 0));
+            }
+        }
+        // Start: structurals non-basic at a finite bound (0 when free),
+        // logicals basic at s_i = a_i^T x.
+        for j in 0..n {
+            let (lo, hi) = (at(&self.lo, j), at(&self.hi, j));
+            let v = if lo.is_finite() {
+                lo
+            } else if hi.is_finite() {
+                hi
+            } else {
+                0.0
+            };
+            put(&mut self.x, j, v);
+            if let Some(cv) = self.col_var.get_mut(j) {
+                *cv = j;
+            }
+            let c = at(&self.c, j);
+            put(&mut self.dj, j, c);
+        }
+        self.ncols = n;
+        for i in 0..m {
+            let a = if n == 0 {
+                0.0
+            } else {
+                dot(
+                    self.tab.get(i * n..i * n + n).unwrap_or(&[]),
+                    self.x.get(..n).unwrap_or(&[]),
+                )
+            };
+            put(&mut self.x, n + i, a);
+            if let Some(rv) = self.row_var.get_mut(i) {
+                *rv = n + i;
+            }
+        }
+        // Fixed structurals never move: delete their columns.
+        let mut k = 0;
+        for _ in 0..n {
+            if k >= self.ncols {
+                break;
+            }
+            let v = idx(&self.col_var, k);
+            if at(&self.lo, v) == at(&self.hi, v) {
+                self.delete_col(k);
+            } else {
+                k += 1;
+            }
+        }
+        let mut pivots = 0usize;
+        // 1. Equality elimination: pivot each fixed logical out on its row's
+        // largest entry, moving the point onto the equality.
+        for i in 0..m {
+            let v = idx(&self.row_var, i);
+            let target = at(&self.lo, v);
+            if v < n || target != at(&self.hi, v) {
+                continue;
+            }
+            let row = self
+                .tab
+                .get(i * n..i * n + self.ncols)
+                .unwrap_or(&[])
+                .iter();
+            let mut best: Option<(usize, f64)> = None;
+            for (k, &a) in row.enumerate() {
+                let mag = libm::fabs(a);
+                if mag > s.pivot_tol && best.is_none_or(|(_, b)| mag > b) {
+                    best = Some((k, mag));
+                }
+            }
+            let Some((q, _)) = best else {
+                continue;
+            };
+            let delta = (target - at(&self.x, v)) / self.t(i, q);
+            self.step(q, delta);
+            put(&mut self.x, v, target);
+            self.pivot(i, q);
+            self.delete_col(q);
+            pivots += 1;
+        }
+        let cmax = self
+            .c
+            .get(..n)
+            .unwrap_or(&[])
+            .iter()
+            .fold(0.0f64, |a, &c| a.max(libm::fabs(c)));
+        let otol2 = s.optimality_abs + s.optimality_rel * cmax;
+        let limit = s.pivot_limit_factor.saturating_mul(nv.max(1));
+        let mut degenerate = 0usize;
+        for r in self.rejected.iter_mut().take(n) {
+            *r = false;
+        }
+        for _ in 0..limit {
+            let bland = degenerate >= s.bland_after;
+            // Phase I costs: sum of the rows of the infeasible basics, signed.
+            let nc = self.ncols;
+            let mut phase1 = false;
+            if let Some(c1) = self.cost1.get_mut(..nc) {
+                for v in c1.iter_mut() {
+                    *v = 0.0;
+                }
+            }
+            for i in 0..m {
+                let w = self.infeasibility(i, s);
+                if w != 0.0 {
+                    phase1 = true;
+                    let row = self.tab.get(i * n..i * n + nc).unwrap_or(&[]);
+                    if let Some(c1) = self.cost1.get_mut(..nc) {
+                        for (c, &a) in c1.iter_mut().zip(row) {
+                            *c += w * a;
+                        }
+                    }
+                }
+            }
+            let (costs, otol) = if phase1 {
+                (&self.cost1, s.optimality_abs)
+            } else {
+                (&self.dj, otol2)
+            };
+            // Pricing.
+            let mut enter: Option<(usize, f64, f64, usize)> = None; // (col, dir, |r|, var)
+            for k in 0..nc {
+                if self.rejected.get(k).copied().unwrap_or(true) {
+                    continue;
+                }
+                let v = idx(&self.col_var, k);
+                let r = at(costs, k);
+                let xv = at(&self.x, v);
+                let dir = if r > otol && xv < at(&self.hi, v) {
+                    1.0
+                } else if r < -otol && xv > at(&self.lo, v) {
+                    -1.0
+                } else {
+                    continue;
+                };
+                let mag = libm::fabs(r);
+                let better = match enter {
+                    None => true,
+                    Some((_, _, bm, bv)) => {
+                        if bland {
+                            v < bv
+                        } else {
+                            mag > bm
+                        }
+                    }
+                };
+                if better {
+                    enter = Some((k, dir, mag, v));
+                }
+            }
+            let Some((q, dir, _, qv)) = enter else {
+                let status = if phase1 {
+                    Status::Infeasible
+                } else {
+                    Status::Optimal
+                };
+                return Ok(self.finish(status, pivots));
+            };
+            // Ratio test, pass 1 (Harris): the largest step with every bound
+            // relaxed by its feasibility tolerance.
+            let span = at(&self.hi, qv) - at(&self.lo, qv);
+            let mut theta_max = span; // +inf unless both bounds are finite
+            for i in 0..m {
+                if let Some((_, relaxed)) = self.row_ratio(i, q, dir, phase1, s) {
+                    theta_max = theta_max.min(relaxed);
+                }
+            }
+            if theta_max == f64::INFINITY {
+                if phase1 {
+                    // Cannot happen in exact arithmetic (an infeasible row
+                    // moving towards feasibility blocks); skip this column.
+                    put_bool(&mut self.rejected, q, true);
+                    continue;
+                }
+                return Ok(self.finish(Status::Unbounded, pivots));
+            }
+            pivots += 1;
+            if span <= theta_max {
+                // Bound flip: the entering variable crosses to its other bound.
+                self.step(q, dir * span);
+                let b = if dir > 0.0 {
+                    at(&self.hi, qv)
+                } else {
+                    at(&self.lo, qv)
+                };
+                put(&mut self.x, qv, b);
+                degenerate = 0;
+                self.clear_rejected();
+                continue;
+            }
+            // Pass 2: among rows whose exact ratio is within theta_max, the
+            // largest pivot (Bland: the smallest basic index).
+            let mut leave: Option<(usize, f64, f64, usize)> = None; // (row, theta, |rate|, var)
+            for i in 0..m {
+                if let Some((exact, _)) = self.row_ratio(i, q, dir, phase1, s) {
+                    if exact <= theta_max {
+                        let mag = libm::fabs(self.t(i, q));
+                        let v = idx(&self.row_var, i);
+                        let better = match leave {
+                            None => true,
+                            Some((_, _, bm, bv)) => {
+                                if bland {
+                                    v < bv
+                                } else {
+                                    mag > bm
+                                }
+                            }
+                        };
+                        if better {
+                            leave = Some((i, exact, mag, v));
+                        }
+                    }
+                }
+            }
+            let Some((p, theta, _, pv)) = leave else {
+                put_bool(&mut self.rejected, q, true);
+                continue;
+            };
+            // The leaving variable lands on the bound it moves towards (or,
+            // infeasible, on the bound it violated).
+            let rate = self.t(p, q) * dir;
+            let target = self
+                .leaving_target(p, rate, s)
+                .unwrap_or(at(&self.x, pv) + rate * theta);
+            self.step(q, dir * theta);
+            put(&mut self.x, pv, target);
+            self.pivot(p, q);
+            if at(&self.lo, pv) == at(&self.hi, pv) {
+                self.delete_col(q);
+            }
+            if theta > 0.0 {
+                degenerate = 0;
+            } else {
+                degenerate = degenerate.saturating_add(1);
+            }
+            self.clear_rejected();
+        }
+        Ok(self.finish(Status::IterationLimit, pivots))
+    }
+
+    fn clear_rejected(&mut self) {
+        for r in self.rejected.iter_mut().take(self.n) {
+            *r = false;
+        }
+    }
+
+    /// The bound row p's basic variable lands on when column q moves it at
+    /// `rate` per unit step: the bound it moves towards if it is feasible, the
+    /// bound it violates (and now meets) if it is infeasible.
+    fn leaving_target(&self, p: usize, rate: f64, s: &SimplexSettings) -> Option<f64> {
+        let v = idx(&self.row_var, p);
+        let w = self.infeasibility(p, s);
+        let (lo, hi) = (at(&self.lo, v), at(&self.hi, v));
+        let b = if w > 0.0 {
+            lo
+        } else if w < 0.0 {
+            hi
+        } else if rate > 0.0 {
+            hi
+        } else {
+            lo
+        };
+        b.is_finite().then_some(b)
+    }
+
+    /// Ratio of row i for entering column q moving in direction `dir`:
+    /// `(exact, relaxed)` steps at which its basic variable blocks, or `None`
+    /// when it does not block (too small an entry, or no bound ahead).
+    #[inline]
+    fn row_ratio(
+        &self,
+        i: usize,
+        q: usize,
+        dir: f64,
+        phase1: bool,
+        s: &SimplexSettings,
+    ) -> Option<(f64, f64)> {
+        let a = self.t(i, q);
+        if libm::fabs(a) <= s.pivot_tol {
+            return None;
+        }
+        let rate = a * dir;
+        let v = idx(&self.row_var, i);
+        let (x, lo, hi) = (at(&self.x, v), at(&self.lo, v), at(&self.hi, v));
+        let w = if phase1 {
+            self.infeasibility(i, s)
+        } else {
+            0.0
+        };
+        if w > 0.0 {
+            // Below lo: blocks when it becomes feasible.
+            return (rate > 0.0).then(|| {
+                let t = (lo - x) / rate;
+                (t, t)
+            });
+        }
+        if w < 0.0 {
+            return (rate < 0.0).then(|| {
+                let t = (x - hi) / -rate;
+                (t, t)
+            });
+        }
+        if rate > 0.0 {
+            hi.is_finite().then(|| {
+                let t = ((hi - x) / rate).max(0.0);
+                let r = ((hi + s.ftol(hi) - x) / rate).max(0.0);
+                (t, r)
+            })
+        } else {
+            lo.is_finite().then(|| {
+                let t = ((x - lo) / -rate).max(0.0);
+                let r = ((x - lo + s.ftol(lo)) / -rate).max(0.0);
+                (t, r)
+            })
+        }
+    }
+}
+
+#[inline]
+fn put_bool(s: &mut [bool], i: usize, v: bool) {
+    if let Some(x) = s.get_mut(i) {
+        *x = v;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn small_max() {
+        let mut ws = SimplexWorkspace::<64, 16>::new();
+        ws.begin(2).unwrap();
+        ws.set_objective(&[3.0, 2.0]).unwrap();
+        ws.add_row(&[1.0, 1.0], Relation::Le, 4.0).unwrap();
+        ws.add_row(&[1.0, 3.0], Relation::Le, 6.0).unwrap();
+        let r = ws.solve(&SimplexSettings::DEFAULT).unwrap();
+        assert_eq!(r.status, Status::Optimal);
+        // x = 4, y = 0: 12.
+        assert!((r.objective - 12.0).abs() < 1e-12);
+    }
+}

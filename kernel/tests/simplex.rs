@@ -1,0 +1,430 @@
+//! The bounded simplex, per LP class (feasible, infeasible, unbounded,
+//! degenerate, cycling) against values derived by hand, and against microlp
+//! on thousands of random LPs. Every returned solution is re-verified here:
+//! the objective is recomputed from x and every row and bound re-checked,
+//! never trusting the solver's own bookkeeping.
+
+use grasp_kernel::Error;
+use grasp_kernel::simplex::{Relation, SimplexSettings, SimplexWorkspace, Status};
+use proptest::prelude::*;
+
+const INF: f64 = f64::INFINITY;
+
+/// An LP written once, solvable by both solvers.
+#[derive(Debug, Clone)]
+struct Lp {
+    c: Vec<f64>,
+    bounds: Vec<(f64, f64)>,
+    rows: Vec<(Vec<f64>, Relation, f64)>,
+}
+
+impl Lp {
+    fn new(c: &[f64]) -> Self {
+        Lp {
+            c: c.to_vec(),
+            bounds: vec![(0.0, INF); c.len()],
+            rows: vec![],
+        }
+    }
+    fn row(mut self, a: &[f64], rel: Relation, b: f64) -> Self {
+        self.rows.push((a.to_vec(), rel, b));
+        self
+    }
+    fn bound(mut self, j: usize, lo: f64, hi: f64) -> Self {
+        self.bounds[j] = (lo, hi);
+        self
+    }
+
+    fn kernel(&self, s: &SimplexSettings) -> (Status, f64, Vec<f64>, usize) {
+        let mut ws = Box::new(SimplexWorkspace::<1024, 96>::new());
+        ws.begin(self.c.len()).unwrap();
+        ws.set_objective(&self.c).unwrap();
+        for (j, &(lo, hi)) in self.bounds.iter().enumerate() {
+            ws.set_bounds(j, lo, hi).unwrap();
+        }
+        for (a, rel, b) in &self.rows {
+            ws.add_row(a, *rel, *b).unwrap();
+        }
+        let r = ws.solve(s).unwrap();
+        let x = ws.solution().to_vec();
+        if r.status == Status::Optimal {
+            self.verify(&x, r.objective);
+        }
+        (r.status, r.objective, x, r.pivots)
+    }
+
+    /// Independent check of a claimed optimum: bounds, rows, objective.
+    fn verify(&self, x: &[f64], objective: f64) {
+        let tol = 1e-7;
+        for (j, (&(lo, hi), &v)) in self.bounds.iter().zip(x).enumerate() {
+            assert!(
+                v >= lo - tol && v <= hi + tol,
+                "x{j} = {v} outside [{lo}, {hi}]"
+            );
+        }
+        for (i, (a, rel, b)) in self.rows.iter().enumerate() {
+            let s: f64 = a.iter().zip(x).map(|(a, x)| a * x).sum();
+            let scale = 1.0 + b.abs();
+            let ok = match rel {
+                Relation::Le => s <= b + tol * scale,
+                Relation::Ge => s >= b - tol * scale,
+                Relation::Eq => (s - b).abs() <= tol * scale,
+            };
+            assert!(ok, "row {i}: {s} {rel:?} {b} fails at x = {x:?}");
+        }
+        let z: f64 = self.c.iter().zip(x).map(|(c, x)| c * x).sum();
+        assert!((z - objective).abs() <= 1e-12 * (1.0 + z.abs()));
+    }
+
+    fn microlp(&self) -> Result<f64, microlp::Error> {
+        use microlp::{ComparisonOp, OptimizationDirection, Problem};
+        let mut p = Problem::new(OptimizationDirection::Maximize);
+        let vars: Vec<_> = self
+            .c
+            .iter()
+            .zip(&self.bounds)
+            .map(|(&c, &b)| p.add_var(c, b))
+            .collect();
+        for (a, rel, b) in &self.rows {
+            let terms: Vec<_> = vars.iter().copied().zip(a.iter().copied()).collect();
+            let op = match rel {
+                Relation::Le => ComparisonOp::Le,
+                Relation::Ge => ComparisonOp::Ge,
+                Relation::Eq => ComparisonOp::Eq,
+            };
+            p.add_constraint(terms.as_slice(), op, *b);
+        }
+        let out = p.solve()?;
+        Ok(out.solution().map(|s| s.objective()).unwrap_or(f64::NAN))
+    }
+}
+
+fn d() -> SimplexSettings {
+    SimplexSettings::DEFAULT
+}
+
+use Relation::{Eq, Ge, Le};
+
+#[test]
+fn feasible_textbook() {
+    // max 3x + 5y, x <= 4, 2y <= 12, 3x + 2y <= 18: (2, 6), 36 (Hillier-Lieberman).
+    let lp = Lp::new(&[3.0, 5.0])
+        .row(&[1.0, 0.0], Le, 4.0)
+        .row(&[0.0, 2.0], Le, 12.0)
+        .row(&[3.0, 2.0], Le, 18.0);
+    let (st, z, x, _) = lp.kernel(&d());
+    assert_eq!(st, Status::Optimal);
+    assert!((z - 36.0).abs() < 1e-12);
+    assert!((x[0] - 2.0).abs() < 1e-12 && (x[1] - 6.0).abs() < 1e-12);
+}
+
+#[test]
+fn feasible_needs_phase_one() {
+    // min x + y (max -x - y) s.t. x + 2y >= 4, 3x + y >= 6: vertex (8/5, 6/5), 14/5.
+    let lp = Lp::new(&[-1.0, -1.0])
+        .row(&[1.0, 2.0], Ge, 4.0)
+        .row(&[3.0, 1.0], Ge, 6.0);
+    let (st, z, x, _) = lp.kernel(&d());
+    assert_eq!(st, Status::Optimal);
+    assert!((z + 2.8).abs() < 1e-12, "{z}");
+    assert!((x[0] - 1.6).abs() < 1e-12 && (x[1] - 1.2).abs() < 1e-12);
+}
+
+#[test]
+fn equalities_free_and_bounded_variables() {
+    // x free, y in [-1, 2], z in (-inf, 3]; x + y + z = 1, x - y = 0.5;
+    // max  y + 2 z.  x = y + 0.5, so 2y + z = 0.5 and the objective is
+    // y + 2 (0.5 - 2y) = 1 - 3y: y at its lower bound -1, z = 2.5 <= 3,
+    // x = -0.5; objective 4.
+    let lp = Lp::new(&[0.0, 1.0, 2.0])
+        .bound(0, -INF, INF)
+        .bound(1, -1.0, 2.0)
+        .bound(2, -INF, 3.0)
+        .row(&[1.0, 1.0, 1.0], Eq, 1.0)
+        .row(&[1.0, -1.0, 0.0], Eq, 0.5);
+    let (st, z, x, _) = lp.kernel(&d());
+    assert_eq!(st, Status::Optimal);
+    assert!((z - 4.0).abs() < 1e-12, "{z}");
+    assert!((x[0] + 0.5).abs() < 1e-12 && (x[1] + 1.0).abs() < 1e-12);
+    assert!((x[2] - 2.5).abs() < 1e-12);
+}
+
+#[test]
+fn bound_flip_only() {
+    // No rows at all: max x - y with x in [-2, 3], y in [1, 5]: 3 - 1 = 2.
+    let lp = Lp::new(&[1.0, -1.0]).bound(0, -2.0, 3.0).bound(1, 1.0, 5.0);
+    let (st, z, _, pivots) = lp.kernel(&d());
+    assert_eq!(st, Status::Optimal);
+    assert!((z - 2.0).abs() < 1e-15);
+    assert_eq!(pivots, 1, "one bound flip (x), y already at its best bound");
+}
+
+#[test]
+fn infeasible() {
+    let lp = Lp::new(&[1.0, 1.0])
+        .row(&[1.0, 1.0], Le, 1.0)
+        .row(&[1.0, 1.0], Ge, 2.0);
+    let (st, z, _, _) = lp.kernel(&d());
+    assert_eq!(st, Status::Infeasible);
+    assert_eq!(z, f64::NEG_INFINITY);
+    // Inconsistent equalities, and an empty bound interval.
+    let lp = Lp::new(&[0.0, 0.0])
+        .bound(0, -INF, INF)
+        .bound(1, -INF, INF)
+        .row(&[1.0, 1.0], Eq, 1.0)
+        .row(&[2.0, 2.0], Eq, 3.0);
+    assert_eq!(lp.kernel(&d()).0, Status::Infeasible);
+    let lp = Lp::new(&[1.0]).bound(0, 2.0, 1.0);
+    assert_eq!(lp.kernel(&d()).0, Status::Infeasible);
+}
+
+#[test]
+fn unbounded() {
+    let lp = Lp::new(&[1.0, 0.0]).row(&[1.0, -1.0], Le, 1.0);
+    let (st, z, _, _) = lp.kernel(&d());
+    assert_eq!(st, Status::Unbounded);
+    assert_eq!(z, INF);
+    // A free variable unbounded below, objective pushes it down.
+    let lp = Lp::new(&[-1.0]).bound(0, -INF, INF);
+    assert_eq!(lp.kernel(&d()).0, Status::Unbounded);
+}
+
+#[test]
+fn degenerate() {
+    // Degenerate vertex at the origin: three constraints through (0, 0) in
+    // the plane; max x + y with x + y <= 2 as well: optimum 2 on an edge.
+    let lp = Lp::new(&[1.0, 1.0])
+        .row(&[1.0, -1.0], Le, 0.0)
+        .row(&[-1.0, 1.0], Le, 0.0)
+        .row(&[1.0, -2.0], Le, 0.0)
+        .row(&[1.0, 1.0], Le, 2.0);
+    // x = y is forced by the first two rows; then -x <= 0; so x = y = 1.
+    let (st, z, x, _) = lp.kernel(&d());
+    assert_eq!(st, Status::Optimal);
+    assert!((z - 2.0).abs() < 1e-12);
+    assert!((x[0] - 1.0).abs() < 1e-12 && (x[1] - 1.0).abs() < 1e-12);
+}
+
+/// Beale (1955): Dantzig's rule with the lowest-index tie-break cycles here.
+/// max 3/4 x4 - 20 x5 + 1/2 x6 - 6 x7
+/// s.t. 1/4 x4 - 8 x5 - x6 + 9 x7 <= 0
+///      1/2 x4 - 12 x5 - 1/2 x6 + 3 x7 <= 0
+///      x6 <= 1,  x >= 0.
+/// Optimum 5/4 at x4 = 1, x6 = 1 (x5 = x7 = 0): with x6 = 1, the rows give
+/// x4 <= 4 + 32 x5 - 36 x7 and x4 <= 1 + 24 x5 - 6 x7; raising x5 by t adds
+/// 24 t * 3/4 = 18 t to the objective through x4 but costs 20 t.
+fn beale() -> Lp {
+    Lp::new(&[0.75, -20.0, 0.5, -6.0])
+        .row(&[0.25, -8.0, -1.0, 9.0], Le, 0.0)
+        .row(&[0.5, -12.0, -0.5, 3.0], Le, 0.0)
+        .row(&[0.0, 0.0, 1.0, 0.0], Le, 1.0)
+}
+
+#[test]
+fn beale_cycling_example_terminates() {
+    for bland_after in [0, 1, 8, 1000] {
+        let s = SimplexSettings {
+            bland_after,
+            ..SimplexSettings::DEFAULT
+        };
+        let (st, z, x, pivots) = beale().kernel(&s);
+        assert_eq!(st, Status::Optimal, "bland_after = {bland_after}");
+        assert!((z - 1.25).abs() < 1e-12, "{z}");
+        assert!((x[0] - 1.0).abs() < 1e-12 && (x[2] - 1.0).abs() < 1e-12);
+        assert!(pivots < 40, "{pivots}");
+    }
+}
+
+#[test]
+fn iteration_limit_is_a_status() {
+    // A limit of 1 x (m + n) = 7 iterations; Beale with Bland's rule needs more.
+    let s = SimplexSettings {
+        pivot_limit_factor: 1,
+        bland_after: 0,
+        ..SimplexSettings::DEFAULT
+    };
+    let lp = Lp::new(&[1.0; 6])
+        .row(&[1.0, 1.0, 0.0, 0.0, 0.0, 0.0], Le, 1.0)
+        .row(&[0.0, 1.0, 1.0, 0.0, 0.0, 0.0], Le, 1.0)
+        .row(&[0.0, 0.0, 1.0, 1.0, 0.0, 0.0], Le, 1.0)
+        .row(&[0.0, 0.0, 0.0, 1.0, 1.0, 0.0], Le, 1.0)
+        .row(&[0.0, 0.0, 0.0, 0.0, 1.0, 1.0], Le, 1.0)
+        .row(&[1.0, 0.0, 0.0, 0.0, 0.0, 1.0], Le, 1.0);
+    let (st, _, _, pivots) = lp.kernel(&s);
+    // Either it finishes within the limit of 12 or it says it did not.
+    assert!(pivots <= 12);
+    if st == Status::Optimal {
+        let (_, z, _, _) = lp.kernel(&d());
+        assert!((z - 3.0).abs() < 1e-12);
+    } else {
+        assert_eq!(st, Status::IterationLimit);
+    }
+    let tiny = SimplexSettings {
+        pivot_limit_factor: 1,
+        ..SimplexSettings::DEFAULT
+    };
+    // One variable, one row: limit 2; needs 1 pivot.
+    let (st, z, _, _) = Lp::new(&[1.0]).row(&[2.0], Le, 3.0).kernel(&tiny);
+    assert_eq!(st, Status::Optimal);
+    assert!((z - 1.5).abs() < 1e-15);
+}
+
+#[test]
+fn malformed_input_is_an_error() {
+    let mut ws = SimplexWorkspace::<16, 8>::new();
+    assert!(matches!(ws.begin(9), Err(Error::Capacity { .. })));
+    ws.begin(3).unwrap();
+    assert!(matches!(
+        ws.add_row(&[1.0, 2.0], Le, 1.0),
+        Err(Error::Dimension { .. })
+    ));
+    assert!(matches!(
+        ws.add_row(&[1.0, f64::NAN, 0.0], Le, 1.0),
+        Err(Error::NonFinite { .. })
+    ));
+    assert!(matches!(
+        ws.add_row(&[1.0, 1.0, 0.0], Le, f64::INFINITY),
+        Err(Error::NonFinite { .. })
+    ));
+    assert!(matches!(
+        ws.set_bounds(3, 0.0, 1.0),
+        Err(Error::Dimension { .. })
+    ));
+    assert!(matches!(
+        ws.set_bounds(0, f64::NAN, 1.0),
+        Err(Error::NonFinite { .. })
+    ));
+    assert!(matches!(
+        ws.set_objective(&[1.0, f64::INFINITY, 0.0]),
+        Err(Error::NonFinite { .. })
+    ));
+    assert!(matches!(
+        ws.add_sparse_row(&[(5, 1.0)], Le, 1.0),
+        Err(Error::Dimension { .. })
+    ));
+    // Capacity: 16 entries / 3 columns = 5 rows, 8 lines - 3 vars = 5 rows.
+    for _ in 0..5 {
+        ws.add_row(&[1.0, 1.0, 1.0], Le, 1.0).unwrap();
+    }
+    assert!(matches!(
+        ws.add_row(&[1.0, 1.0, 1.0], Le, 1.0),
+        Err(Error::Capacity { .. })
+    ));
+    assert_eq!(ws.n_rows(), 5);
+    let bad = SimplexSettings {
+        pivot_tol: 0.0,
+        ..SimplexSettings::DEFAULT
+    };
+    assert!(matches!(ws.solve(&bad), Err(Error::BadSetting { .. })));
+    let r = ws.solve(&d()).unwrap();
+    assert_eq!(r.status, Status::Optimal); // objective 0: x = 0 is optimal
+}
+
+#[test]
+fn sparse_and_in_place_rows_match_dense() {
+    let mut a = SimplexWorkspace::<64, 16>::new();
+    let mut b = SimplexWorkspace::<64, 16>::new();
+    for ws in [&mut a, &mut b] {
+        ws.begin(3).unwrap();
+        ws.set_objective(&[1.0, 2.0, -1.0]).unwrap();
+    }
+    a.add_row(&[1.0, 1.0, 1.0], Le, 4.0).unwrap();
+    a.add_row(&[0.0, 1.0, -1.0], Le, 1.0).unwrap();
+    b.add_sparse_row(&[(0, 1.0), (1, 0.5), (1, 0.5), (2, 1.0)], Le, 4.0)
+        .unwrap();
+    b.add_row_with(Le, 1.0, |r| {
+        r[1] = 1.0;
+        r[2] = -1.0;
+    })
+    .unwrap();
+    let ra = a.solve(&d()).unwrap();
+    let rb = b.solve(&d()).unwrap();
+    assert_eq!(ra.status, Status::Optimal);
+    // y - z <= 1 and x + y + z <= 4: y = 1 + z, x = 3 - 2z... objective
+    // x + 2y - z = 3 - 2z + 2 + 2z - z = 5 - z: z = 0, x = 3, y = 1: 5.
+    assert!((ra.objective - 5.0).abs() < 1e-12);
+    assert_eq!(ra, rb);
+    assert_eq!(a.solution(), b.solution());
+    assert!((a.activities()[0] - 4.0).abs() < 1e-12);
+}
+
+// ---------------------------------------------------------------------------
+// Random LPs against microlp.
+
+fn rel_strategy() -> impl Strategy<Value = Relation> {
+    prop_oneof![Just(Le), Just(Ge), Just(Eq)]
+}
+
+fn bound_strategy() -> impl Strategy<Value = (f64, f64)> {
+    prop_oneof![
+        4 => Just((0.0, INF)),
+        1 => Just((-INF, INF)),
+        1 => (-3i32..=0).prop_map(|l| (l as f64, INF)),
+        1 => (0i32..=4).prop_map(|h| (-INF, h as f64)),
+        2 => (-3i32..=1, 0i32..=4).prop_map(|(l, w)| (l as f64, (l + w) as f64)),
+    ]
+}
+
+prop_compose! {
+    fn random_lp()(n in 1usize..=5, m in 0usize..=6)
+        (c in prop::collection::vec(-5i32..=5, n),
+         bounds in prop::collection::vec(bound_strategy(), n),
+         rows in prop::collection::vec(
+             (prop::collection::vec(-4i32..=4, n), rel_strategy(), -6i32..=8), m))
+        -> Lp {
+        Lp {
+            c: c.iter().map(|&v| v as f64).collect(),
+            bounds,
+            rows: rows
+                .into_iter()
+                .map(|(a, r, b)| (a.iter().map(|&v| v as f64).collect(), r, b as f64))
+                .collect(),
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 3000, ..ProptestConfig::default() })]
+
+    /// Status agrees with microlp; optimal objectives agree to 1e-9 relative.
+    /// Integer data keep both solvers away from tolerance-sized ambiguities,
+    /// and produce plenty of degenerate vertices and redundant equalities.
+    #[test]
+    fn agrees_with_microlp(lp in random_lp()) {
+        let (st, z, _, _) = lp.kernel(&d());
+        let reference = lp.microlp();
+        match reference {
+            Ok(zr) => {
+                prop_assert_eq!(st, Status::Optimal, "microlp optimum {}", zr);
+                prop_assert!((z - zr).abs() <= 1e-9 * (1.0 + zr.abs()), "{} vs {}", z, zr);
+            }
+            Err(microlp::Error::Infeasible) => prop_assert_eq!(st, Status::Infeasible),
+            Err(microlp::Error::Unbounded) => prop_assert_eq!(st, Status::Unbounded),
+            Err(e) => prop_assert!(false, "microlp failed: {:?}", e),
+        }
+    }
+
+    /// Real-valued data, always feasible (x = 0 satisfies every row, as b >= 0
+    /// for <= rows and equalities are homogeneous) and bounded (box bounds).
+    #[test]
+    fn agrees_with_microlp_real_data(
+        n in 2usize..=7,
+        seed in prop::collection::vec(-1.0f64..1.0, 7 * 9 + 7),
+        m in 1usize..=8,
+    ) {
+        let c: Vec<f64> = seed[..n].to_vec();
+        let mut lp = Lp::new(&c);
+        for j in 0..n {
+            lp = lp.bound(j, -1.0 - seed[j].abs(), 1.0 + seed[(j + 3) % n].abs());
+        }
+        for i in 0..m {
+            let a: Vec<f64> = (0..n).map(|j| seed[7 + (i * 7 + j) % 63]).collect();
+            let (rel, b) = if i % 3 == 2 { (Eq, 0.0) } else { (Le, seed[i].abs()) };
+            lp = lp.row(&a, rel, b);
+        }
+        let (st, z, _, _) = lp.kernel(&d());
+        let zr = lp.microlp().unwrap();
+        prop_assert_eq!(st, Status::Optimal);
+        prop_assert!((z - zr).abs() <= 1e-9 * (1.0 + zr.abs()), "{} vs {}", z, zr);
+    }
+}
