@@ -1,0 +1,268 @@
+//! Property tests of the one-sided Jacobi SVD against its definition and
+//! against nalgebra's (std) SVD as an oracle.
+//!
+//! Epsilons, and why they hold:
+//! - Reconstruction `||U S V^T - A||_F <= 1e-12 ||A||_F`. One-sided Jacobi is
+//!   backward stable column by column: each rotation changes a column by a
+//!   relative O(eps) error, a column takes part in at most `sweeps * (n - 1)`
+//!   rotations, so the bound is of order `sweeps * n * eps`; with n <= 64 and
+//!   the 5–12 sweeps observed, `12 * 64 * 2.2e-16 = 1.7e-13`, below 1e-12.
+//!   The power-of-two pre-scaling is exact and adds nothing.
+//! - Orthonormality of V and of the first `rank` columns of U to 1e-12: V is
+//!   a product of rotations (same count as above); the columns of U are
+//!   orthogonal by the stopping test, `|u_i . u_j| <= m eps`, m <= 64.
+//! - Singular values within `1e-10 sigma_max` of nalgebra's: both methods are
+//!   backward stable, so each is within `O(n eps) ||A||` of the exact values
+//!   (Weyl); 1e-10 leaves room for nalgebra's bidiagonalisation constant.
+#![allow(
+    clippy::indexing_slicing,
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    missing_docs
+)]
+
+use grasp_kernel::svd::{MAX_SWEEPS, SvdWorkspace};
+use grasp_kernel::{Mat, Settings};
+use proptest::prelude::*;
+
+const CAP: usize = 4096;
+
+fn mat_from(m: usize, n: usize, data: &[f64]) -> Mat<CAP> {
+    let mut a = Mat::<CAP>::zeros(m, n).unwrap();
+    a.as_mut_slice().copy_from_slice(&data[..m * n]);
+    a
+}
+
+fn frob(a: &Mat<CAP>) -> f64 {
+    a.as_slice().iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// All the checks of one decomposition; `expected_rank` for constructed
+/// rank-deficient matrices.
+fn check(a: &Mat<CAP>, expected_rank: Option<usize>) -> Result<(), TestCaseError> {
+    let (m, n) = (a.rows(), a.cols());
+    let settings = Settings::DEFAULT;
+    let mut ws = Box::new(SvdWorkspace::<CAP>::new());
+    let r = ws.compute(a, &settings).unwrap();
+    prop_assert!(r.converged, "not converged in {} sweeps", r.sweeps);
+    prop_assert!(r.sweeps <= MAX_SWEEPS);
+    prop_assert_eq!((r.rows, r.cols), (m, n));
+    prop_assert_eq!(r.rank + r.nullity(), n);
+    prop_assert!(r.rank <= m.min(n));
+    let s = ws.sigma();
+    prop_assert_eq!(s.len(), n);
+    for w in s.windows(2) {
+        prop_assert!(w[0] >= w[1], "not sorted: {:?}", s);
+    }
+    let norm = frob(a);
+    let smax = r.sigma_max;
+    let threshold = settings.rank_tol * smax.max(1.0);
+    prop_assert_eq!(r.rank, s.iter().filter(|&&x| x > threshold).count());
+    if let Some(k) = expected_rank {
+        prop_assert_eq!(r.rank, k);
+    }
+
+    // Reconstruction U S V^T = A.
+    let mut err2 = 0.0;
+    for i in 0..m {
+        for j in 0..n {
+            let mut x = 0.0;
+            for k in 0..n {
+                x += ws.u_col(k)[i] * s[k] * ws.v_col(k)[j];
+            }
+            err2 += (x - a.get(i, j)).powi(2);
+        }
+    }
+    prop_assert!(
+        err2.sqrt() <= 1e-12 * norm,
+        "reconstruction error {} for ||A|| = {}",
+        err2.sqrt(),
+        norm
+    );
+
+    // V orthonormal (full n x n), U orthonormal on its first `rank` columns.
+    for p in 0..n {
+        for q in 0..n {
+            let d: f64 = ws
+                .v_col(p)
+                .iter()
+                .zip(ws.v_col(q))
+                .map(|(x, y)| x * y)
+                .sum();
+            let e = if p == q { 1.0 } else { 0.0 };
+            prop_assert!((d - e).abs() <= 1e-12, "V^T V [{p},{q}] = {d}");
+        }
+    }
+    for p in 0..r.rank {
+        for q in 0..r.rank {
+            let d: f64 = ws
+                .u_col(p)
+                .iter()
+                .zip(ws.u_col(q))
+                .map(|(x, y)| x * y)
+                .sum();
+            let e = if p == q { 1.0 } else { 0.0 };
+            prop_assert!((d - e).abs() <= 1e-12, "U^T U [{p},{q}] = {d}");
+        }
+    }
+
+    // Null space: n x nullity, A N small. Its columns are v_k with
+    // sigma_k <= threshold, so ||A N||_F <= sqrt(nullity) * threshold; a
+    // constructed rank-deficient matrix has exact zeros there, so its
+    // computed null vectors must annihilate A to rounding.
+    let mut nb = Mat::<CAP>::new();
+    let k = ws.null_space_into(&mut nb).unwrap();
+    prop_assert_eq!((nb.rows(), nb.cols()), (n, k));
+    let mut an = Mat::<CAP>::new();
+    a.mul_into(&nb, &mut an).unwrap();
+    let bound = if expected_rank.is_some() {
+        1e-12 * norm
+    } else {
+        (k as f64).sqrt() * threshold
+    };
+    prop_assert!(frob(&an) <= bound, "||A N|| = {} > {}", frob(&an), bound);
+
+    // Oracle: nalgebra's singular values.
+    let p = m.min(n);
+    if p > 0 {
+        let na = nalgebra::DMatrix::from_row_slice(m, n, a.as_slice());
+        let mut sv: Vec<f64> = na.singular_values().iter().copied().collect();
+        sv.sort_by(|x, y| y.partial_cmp(x).unwrap());
+        let scale = smax.max(f64::MIN_POSITIVE);
+        for (i, (&x, &y)) in s.iter().zip(&sv).enumerate() {
+            prop_assert!(
+                (x - y).abs() <= 1e-10 * scale,
+                "sigma_{i}: {x} vs nalgebra {y} (sigma_max {smax})"
+            );
+        }
+        for &x in &s[p..] {
+            prop_assert!(x <= 1e-10 * scale, "extra singular value {x}");
+        }
+    }
+    Ok(())
+}
+
+fn entries(len: usize) -> impl Strategy<Value = Vec<f64>> {
+    prop::collection::vec(-1.0f64..1.0, len)
+}
+
+/// A random m x n matrix, m, n in 0..=max.
+fn dense(max: usize) -> impl Strategy<Value = Mat<CAP>> {
+    (0..=max, 0..=max).prop_flat_map(|(m, n)| entries(m * n).prop_map(move |d| mat_from(m, n, &d)))
+}
+
+/// A product X Y of an m x r and an r x n factor, r < min(m, n): rank r.
+fn product(max: usize) -> impl Strategy<Value = (Mat<CAP>, usize)> {
+    (1..=max, 1..=max)
+        .prop_flat_map(|(m, n)| (Just(m), Just(n), 0..m.min(n)))
+        .prop_flat_map(|(m, n, r)| {
+            (entries(m * r), entries(r * n)).prop_map(move |(x, y)| {
+                let x = mat_from(m, r, &x);
+                let y = mat_from(r, n, &y);
+                let mut a = Mat::<CAP>::new();
+                x.mul_into(&y, &mut a).unwrap();
+                (a, r)
+            })
+        })
+}
+
+/// Rows scaled by 10^e, e uniform in [-6, 6].
+fn row_scaled(max: usize) -> impl Strategy<Value = Mat<CAP>> {
+    (1..=max, 1..=max).prop_flat_map(|(m, n)| {
+        (entries(m * n), prop::collection::vec(-6.0f64..6.0, m)).prop_map(move |(d, e)| {
+            let mut a = mat_from(m, n, &d);
+            for (i, &ei) in e.iter().enumerate() {
+                for x in a.row_mut(i) {
+                    *x *= 10f64.powf(ei);
+                }
+            }
+            a
+        })
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    #[test]
+    fn dense_small(a in dense(12)) {
+        check(&a, None)?;
+    }
+
+    #[test]
+    fn rank_deficient_products((a, r) in product(12)) {
+        check(&a, Some(r))?;
+    }
+
+    #[test]
+    fn badly_scaled_rows(a in row_scaled(10)) {
+        check(&a, None)?;
+    }
+}
+
+/// Shapes the subspace analysis meets at the shipped capacities
+/// (G 6 x 64, [G; J^T] 38 x 64, J 64 x 32, J^T 32 x 64) and the full
+/// 64 x 64; fewer cases, as each is large.
+fn capacity_shapes() -> impl Strategy<Value = (Mat<CAP>, Option<usize>)> {
+    let shapes = prop::sample::select(vec![(6, 64), (38, 64), (64, 32), (32, 64), (64, 64)]);
+    (shapes, 0..3usize).prop_flat_map(|((m, n), kind)| {
+        let r = m.min(n) / 2;
+        (entries(m * n), entries(m * r), entries(r * n)).prop_map(move |(d, x, y)| {
+            if kind == 0 {
+                (mat_from(m, n, &d), None)
+            } else {
+                let x = mat_from(m, r, &x);
+                let y = mat_from(r, n, &y);
+                let mut a = Mat::<CAP>::new();
+                x.mul_into(&y, &mut a).unwrap();
+                if kind == 2 {
+                    // Badly scaled columns on top of the rank deficiency.
+                    for i in 0..m {
+                        for (j, v) in a.row_mut(i).iter_mut().enumerate() {
+                            *v *= 10f64.powi((j % 7) as i32 - 3);
+                        }
+                    }
+                }
+                (a, Some(r))
+            }
+        })
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(10))]
+
+    #[test]
+    fn at_capacity((a, r) in capacity_shapes()) {
+        check(&a, r)?;
+    }
+}
+
+#[test]
+fn capacity_is_an_error_not_a_panic() {
+    let mut ws = SvdWorkspace::<CAP>::new();
+    let a = Mat::<{ 2 * CAP }>::zeros(2, 65).unwrap();
+    assert!(matches!(
+        ws.compute(&a, &Settings::DEFAULT),
+        Err(grasp_kernel::Error::Capacity { needed: 4225, .. })
+    ));
+}
+
+#[test]
+fn exactly_rank_one_outer_product() {
+    // u v^T with u = (1, 2, 3), v = (1, -1, 0, 2): sigma = |u| |v|.
+    let u = [1.0, 2.0, 3.0];
+    let v = [1.0, -1.0, 0.0, 2.0];
+    let mut a = Mat::<CAP>::zeros(3, 4).unwrap();
+    for (i, &ui) in u.iter().enumerate() {
+        for (j, &vj) in v.iter().enumerate() {
+            a.set(i, j, ui * vj);
+        }
+    }
+    let mut ws = SvdWorkspace::<CAP>::new();
+    let r = ws.compute(&a, &Settings::DEFAULT).unwrap();
+    assert_eq!(r.rank, 1);
+    assert!((ws.sigma()[0] - 14f64.sqrt() * 6f64.sqrt()).abs() < 1e-14);
+    check(&a, Some(1)).unwrap();
+}
