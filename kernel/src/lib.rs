@@ -16,6 +16,7 @@
 #![warn(missing_docs)]
 
 pub mod closure;
+pub mod cone;
 pub mod contact;
 pub mod error;
 pub mod frame;

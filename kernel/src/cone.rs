@@ -1,0 +1,372 @@
+//! Linearised friction cones (section 28.5.2): generator matrices S_i
+//! (28.43, 28.44), face normals F_i with F_i lambda_i >= 0 (28.45), the exact
+//! planar cone (28.47), the composite F (28.46) and e, E.
+//!
+//! Conventions (SPEC.md section 5), for lambda_i in the contact frame
+//! (f_n, f_t, f_o[, m_n]):
+//! - HF generators s_k = (1, mu cos(2 pi k / n_g), mu sin(2 pi k / n_g)),
+//!   k = 1..n_g; circumscribed cones use mu / cos(pi / n_g).
+//! - HF face k is s_k x s_(k+1), oriented so that F_i (1, 0, 0) > 0, unit length.
+//! - SF: the HF generators with m_n = 0 plus (1, 0, 0, +b upsilon) and
+//!   (1, 0, 0, -b upsilon). Its 2 n_g faces pass through (s_k, s_(k+1), apex+)
+//!   and (s_k, s_(k+1), apex-); each row is the inward normal scaled so that
+//!   its force part has unit length (the HF face k), so a pure force has the
+//!   same slack as in the HF cone. With upsilon = 0 the cone has no interior
+//!   in R^4: its faces are the n_g HF faces (extended by m_n = 0) and the two
+//!   rows +-(0, 0, 0, 1), which force m_n = 0.
+//! - PwoF: F_i = [1]. Planar HF: the exact cone (28.47),
+//!   F_i = (1 / sqrt(1 + mu^2)) [[mu, 1], [mu, -1]], generators (1, +-mu).
+
+use crate::contact::ContactModel;
+use crate::error::{Error, Field, Item, Place};
+use crate::frame::Space;
+use crate::mat::Mat;
+use crate::system::System;
+
+/// Largest n_g accepted.
+pub const MAX_GENERATORS: usize = 64;
+
+/// How the Coulomb cone is linearised.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Approximation {
+    /// Generators on the Coulomb cone: the polyhedral cone lies inside it (28.43).
+    #[default]
+    Inscribed,
+    /// Generators scaled by 1 / cos(pi / n_g): the faces touch the Coulomb cone.
+    Circumscribed,
+}
+
+/// Friction-cone linearisation settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConeSettings {
+    /// n_g, generators per HF cone (3..=MAX_GENERATORS; default 8).
+    pub generators: usize,
+    /// Inscribed (default) or circumscribed.
+    pub approximation: Approximation,
+    /// b, the characteristic length of the SF torsion terms (default 1.0).
+    pub characteristic_length: f64,
+}
+
+impl Default for ConeSettings {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+impl ConeSettings {
+    /// n_g = 8, inscribed, b = 1.
+    pub const DEFAULT: ConeSettings = ConeSettings {
+        generators: 8,
+        approximation: Approximation::Inscribed,
+        characteristic_length: 1.0,
+    };
+
+    /// Checks n_g and b.
+    pub fn validate(&self) -> Result<(), Error> {
+        if self.generators < 3 {
+            return Err(Error::BadSetting {
+                name: "cone.generators",
+            });
+        }
+        if self.generators > MAX_GENERATORS {
+            return Err(Error::Capacity {
+                item: Item::ConeGenerators,
+                needed: self.generators,
+                capacity: MAX_GENERATORS,
+            });
+        }
+        let b = self.characteristic_length;
+        if !(b.is_finite() && b > 0.0) {
+            return Err(Error::BadSetting {
+                name: "cone.characteristic_length",
+            });
+        }
+        Ok(())
+    }
+
+    /// The tangential radius used for the generators: mu, or mu / cos(pi / n_g).
+    fn radius(&self, mu: f64) -> f64 {
+        match self.approximation {
+            Approximation::Inscribed => mu,
+            Approximation::Circumscribed => {
+                mu / libm::cos(core::f64::consts::PI / self.generators as f64)
+            }
+        }
+    }
+}
+
+/// Checks a contact's coefficients before any cone is built.
+fn check(index: usize, mu: f64, torsion: f64) -> Result<(), Error> {
+    let place = Place::Contact(index);
+    for (v, field) in [(mu, Field::Mu), (torsion, Field::Torsion)] {
+        if !v.is_finite() {
+            return Err(Error::NonFinite { place, field });
+        }
+        if v < 0.0 {
+            return Err(Error::Negative { place, field });
+        }
+    }
+    Ok(())
+}
+
+/// Number of generators of contact i's linearised cone.
+pub fn generator_count(model: ContactModel, space: Space, cone: &ConeSettings) -> usize {
+    match (model, space) {
+        (ContactModel::PwoF, _) => 1,
+        (_, Space::Planar) => 2,
+        (ContactModel::HF, Space::Spatial) => cone.generators,
+        (ContactModel::SF, Space::Spatial) => cone.generators + 2,
+    }
+}
+
+/// Number of face rows of contact i's F_i.
+pub fn face_count(model: ContactModel, space: Space, torsion: f64, cone: &ConeSettings) -> usize {
+    match (model, space) {
+        (ContactModel::PwoF, _) => 1,
+        (_, Space::Planar) => 2,
+        (ContactModel::HF, Space::Spatial) => cone.generators,
+        (ContactModel::SF, Space::Spatial) if torsion > 0.0 => 2 * cone.generators,
+        (ContactModel::SF, Space::Spatial) => cone.generators + 2,
+    }
+}
+
+/// HF generator k (0-based, angle 2 pi (k + 1) / n_g) with tangential radius `r`.
+fn hf_generator(k: usize, r: f64, n_g: usize) -> [f64; 3] {
+    let a = 2.0 * core::f64::consts::PI * ((k % n_g) + 1) as f64 / n_g as f64;
+    [1.0, r * libm::cos(a), r * libm::sin(a)]
+}
+
+/// HF face k: s_k x s_(k+1), oriented inward, unit length.
+fn hf_face(k: usize, r: f64, n_g: usize) -> [f64; 3] {
+    let a = hf_generator(k, r, n_g);
+    let b = hf_generator(k + 1, r, n_g);
+    let mut c = [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ];
+    if c[0] < 0.0 {
+        c = c.map(|x| -x);
+    }
+    let n = libm::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+    if n > 0.0 {
+        c.map(|x| x / n)
+    } else {
+        // r = 0: every generator is (1, 0, 0); the cone is the normal ray.
+        [1.0, 0.0, 0.0]
+    }
+}
+
+/// The generator matrix S_i (l_i x n_gen, one generator per column) of a
+/// contact (28.43, 28.44; PwoF: [1]; planar HF: (1, +-mu)).
+pub fn generators<const N: usize>(
+    index: usize,
+    model: ContactModel,
+    space: Space,
+    mu: f64,
+    torsion: f64,
+    cone: &ConeSettings,
+    out: &mut Mat<N>,
+) -> Result<(), Error> {
+    cone.validate()?;
+    check(index, mu, torsion)?;
+    let l = model.len(space);
+    let n = generator_count(model, space, cone);
+    out.reshape(l, n)?;
+    match (model, space) {
+        (ContactModel::PwoF, _) => out.set(0, 0, 1.0),
+        (_, Space::Planar) => {
+            for (k, s) in [1.0, -1.0].into_iter().enumerate() {
+                out.set(0, k, 1.0);
+                out.set(1, k, s * mu);
+            }
+        }
+        (_, Space::Spatial) => {
+            let r = cone.radius(mu);
+            for k in 0..cone.generators {
+                for (a, &v) in hf_generator(k, r, cone.generators).iter().enumerate() {
+                    out.set(a, k, v);
+                }
+            }
+            if model == ContactModel::SF {
+                let bt = cone.characteristic_length * torsion;
+                for (k, s) in [1.0, -1.0].into_iter().enumerate() {
+                    out.set(0, cone.generators + k, 1.0);
+                    out.set(3, cone.generators + k, s * bt);
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Writes the face rows F_i of one contact into `out` at (`row0`, `col0`);
+/// returns the number of rows written. `out` must already have the shape.
+#[allow(clippy::too_many_arguments)]
+fn write_faces<const N: usize>(
+    model: ContactModel,
+    space: Space,
+    mu: f64,
+    torsion: f64,
+    cone: &ConeSettings,
+    out: &mut Mat<N>,
+    row0: usize,
+    col0: usize,
+) -> usize {
+    match (model, space) {
+        (ContactModel::PwoF, _) => {
+            out.set(row0, col0, 1.0);
+            1
+        }
+        (_, Space::Planar) => {
+            let s = 1.0 / libm::sqrt(1.0 + mu * mu);
+            for (k, sign) in [1.0, -1.0].into_iter().enumerate() {
+                out.set(row0 + k, col0, s * mu);
+                out.set(row0 + k, col0 + 1, sign * s);
+            }
+            2
+        }
+        (_, Space::Spatial) => {
+            let n_g = cone.generators;
+            let r = cone.radius(mu);
+            let bt = cone.characteristic_length * torsion;
+            let sf = model == ContactModel::SF;
+            let sets = if sf && bt > 0.0 { 2 } else { 1 };
+            for set in 0..sets {
+                for k in 0..n_g {
+                    let h = hf_face(k, r, n_g);
+                    let row = row0 + set * n_g + k;
+                    for (a, &v) in h.iter().enumerate() {
+                        out.set(row, col0 + a, v);
+                    }
+                    if sf && bt > 0.0 {
+                        // Through apex+ = (1, 0, 0, +bt): h_1 + w_4 bt = 0, and
+                        // through apex- the opposite sign.
+                        let w4 = if set == 0 { -h[0] / bt } else { h[0] / bt };
+                        out.set(row, col0 + 3, w4);
+                    }
+                }
+            }
+            if sf && bt <= 0.0 {
+                out.set(row0 + n_g, col0 + 3, 1.0);
+                out.set(row0 + n_g + 1, col0 + 3, -1.0);
+                n_g + 2
+            } else {
+                sets * n_g
+            }
+        }
+    }
+}
+
+/// The face-normal matrix F_i (n_faces x l_i) of one contact (28.45, 28.47).
+pub fn faces<const N: usize>(
+    index: usize,
+    model: ContactModel,
+    space: Space,
+    mu: f64,
+    torsion: f64,
+    cone: &ConeSettings,
+    out: &mut Mat<N>,
+) -> Result<(), Error> {
+    cone.validate()?;
+    check(index, mu, torsion)?;
+    out.reshape(face_count(model, space, torsion, cone), model.len(space))?;
+    write_faces(model, space, mu, torsion, cone, out, 0, 0);
+    Ok(())
+}
+
+/// Rows of the composite F = Blockdiag(F_1, ..., F_nc) (28.46) for `sys`.
+pub fn friction_rows<const C: usize, const N: usize>(
+    sys: &System<C, N>,
+    cone: &ConeSettings,
+) -> usize {
+    sys.blocks()
+        .iter()
+        .map(|b| face_count(b.model, sys.space, b.torsion, cone))
+        .sum()
+}
+
+/// The composite F = Blockdiag(F_1, ..., F_nc) (28.46), m x l.
+pub fn friction_constraints<const C: usize, const N: usize, const M: usize>(
+    sys: &System<C, N>,
+    cone: &ConeSettings,
+    out: &mut Mat<M>,
+) -> Result<(), Error> {
+    cone.validate()?;
+    for (i, b) in sys.blocks().iter().enumerate() {
+        check(i, b.mu, b.torsion)?;
+    }
+    out.reshape(friction_rows(sys, cone), sys.l())?;
+    let mut row = 0;
+    for b in sys.blocks() {
+        row += write_faces(
+            b.model, sys.space, b.mu, b.torsion, cone, out, row, b.offset,
+        );
+    }
+    Ok(())
+}
+
+/// e = [e_1, ..., e_nc] in R^l: e_i is the first row of H_i, so e lambda is
+/// the sum of the normal force components (LP2, LP3). Written into `out[..l]`.
+pub fn normal_selector<const C: usize, const N: usize>(
+    sys: &System<C, N>,
+    out: &mut [f64],
+) -> Result<(), Error> {
+    if out.len() < sys.l() {
+        return Err(Error::Dimension {
+            name: 'e',
+            expected: sys.l(),
+            found: out.len(),
+        });
+    }
+    out.iter_mut().for_each(|x| *x = 0.0);
+    for b in sys.blocks() {
+        if let Some(x) = out.get_mut(b.offset) {
+            *x = 1.0;
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn planar_cone_is_exact_28_47() {
+        let mut f = Mat::<4>::new();
+        faces(
+            0,
+            ContactModel::HF,
+            Space::Planar,
+            0.75,
+            0.0,
+            &ConeSettings::DEFAULT,
+            &mut f,
+        )
+        .unwrap();
+        // (1, +-mu) lie on the two faces; (1, 0) is strictly inside.
+        for (fnn, ft) in [(1.0, 0.75), (1.0, -0.75)] {
+            let r0 = f.get(0, 0) * fnn + f.get(0, 1) * ft;
+            let r1 = f.get(1, 0) * fnn + f.get(1, 1) * ft;
+            assert!(r0.min(r1).abs() < 1e-15 && r0.max(r1) > 0.0);
+        }
+        assert!((f.get(0, 0) - 0.6).abs() < 1e-15 && (f.get(0, 1) - 0.8).abs() < 1e-15);
+    }
+
+    #[test]
+    fn bad_cone_settings() {
+        let mut f = Mat::<64>::new();
+        let mut c = ConeSettings::DEFAULT;
+        c.generators = 2;
+        assert!(faces(0, ContactModel::HF, Space::Spatial, 1.0, 0.0, &c, &mut f).is_err());
+        c.generators = 8;
+        assert!(matches!(
+            faces(3, ContactModel::HF, Space::Spatial, -1.0, 0.0, &c, &mut f),
+            Err(Error::Negative {
+                place: Place::Contact(3),
+                field: Field::Mu
+            })
+        ));
+    }
+}
