@@ -29,6 +29,9 @@ enum Command {
         /// Print one JSON object instead of text.
         #[arg(long)]
         json: bool,
+        /// Also print orthonormal bases of N(J), N(G^T), N(G), N(J^T), N(G) ∩ N(J^T).
+        #[arg(long)]
+        bases: bool,
     },
     /// Check every fixture with an [expect] table against its published values.
     Validate {
@@ -55,13 +58,13 @@ fn load_dir(dir: &Path) -> Result<Vec<Fixture>, FixtureError> {
 fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
     let settings = Settings::DEFAULT;
     match cli.command {
-        Command::Analyze { file, json } => {
+        Command::Analyze { file, json, bases } => {
             let fx = Fixture::load(&file)?;
             let report = Report::analyze(&fx, &settings)?;
             if json {
-                println!("{}", report.to_json());
+                println!("{}", report.to_json(bases));
             } else {
-                print!("{}", report.to_text());
+                print!("{}", report.to_text(bases));
             }
             Ok(ExitCode::SUCCESS)
         }

@@ -1,6 +1,7 @@
 //! The analysis of one fixture, as JSON (the keys of SPEC.md section 4) and
 //! as readable text.
 
+use grasp_kernel::subspace::{self, CapsWorkspace, Subspaces};
 use grasp_kernel::{Mat, Settings, Space, caps};
 use serde_json::{Value, json};
 
@@ -18,6 +19,16 @@ pub struct Report {
     pub complete: Option<(Box<Mat<{ caps::MAT }>>, Box<Mat<{ caps::MAT }>>)>,
     /// Contacts whose tangent was defaulted (1-based).
     pub defaulted_tangents: Vec<usize>,
+    /// Ranks, nullities, classes, properties (section 28.4).
+    pub subspaces: Subspaces,
+    /// Orthonormal bases, each as a list of basis vectors:
+    /// (key, vectors) for J, GT, G, JT, G_JT.
+    pub bases: Vec<(&'static str, Vec<Vec<f64>>)>,
+}
+
+/// Basis vectors (the columns of `m`).
+pub fn columns<const N: usize>(m: &Mat<N>) -> Vec<Vec<f64>> {
+    rows_t(m)
 }
 
 /// Rows of a kernel matrix as nested vectors.
@@ -55,7 +66,19 @@ impl Report {
             .filter(|(_, b)| b.tangent_defaulted && fx.space == Space::Spatial && b.len > 1)
             .map(|(i, _)| i + 1)
             .collect();
+        let mut ws: Box<CapsWorkspace> = Box::new(CapsWorkspace::new());
+        let subspaces =
+            subspace::analyze(&system, settings, &mut ws).map_err(|e| fx.kernel_error(&e))?;
+        let bases = vec![
+            ("J", columns(ws.null_j())),
+            ("GT", columns(ws.null_gt())),
+            ("G", columns(ws.null_g())),
+            ("JT", columns(ws.null_jt())),
+            ("G_JT", columns(ws.null_g_jt())),
+        ];
         Ok(Report {
+            subspaces,
+            bases,
             name: fx.name.clone(),
             space: fx.space,
             system,
@@ -64,8 +87,8 @@ impl Report {
         })
     }
 
-    /// The JSON object of SPEC.md section 4 (keys not yet computed are omitted).
-    pub fn to_json(&self) -> Value {
+    /// The JSON object of SPEC.md section 4; `bases` adds the null-space bases.
+    pub fn to_json(&self, bases: bool) -> Value {
         let s = &self.system;
         let mut v = json!({
             "name": self.name,
@@ -82,15 +105,69 @@ impl Report {
                 "tangent_defaulted": self.defaulted_tangents.contains(&(i + 1)),
             })).collect::<Vec<_>>(),
         });
-        if let (Some((gt, jt)), Some(obj)) = (&self.complete, v.as_object_mut()) {
-            obj.insert("G_tilde_T".into(), json!(rows(gt.as_ref())));
-            obj.insert("J_tilde".into(), json!(rows(jt.as_ref())));
+        let sub = &self.subspaces;
+        if let Some(obj) = v.as_object_mut() {
+            if let Some((gt, jt)) = &self.complete {
+                obj.insert("G_tilde_T".into(), json!(rows(gt.as_ref())));
+                obj.insert("J_tilde".into(), json!(rows(jt.as_ref())));
+            }
+            obj.insert(
+                "rank".into(),
+                json!({ "G": sub.rank.g, "J": sub.rank.j, "GJ": sub.rank.gj }),
+            );
+            obj.insert(
+                "nullity".into(),
+                json!({ "J": sub.nullity.j, "GT": sub.nullity.gt, "G": sub.nullity.g,
+                        "JT": sub.nullity.jt, "G_JT": sub.nullity.g_jt }),
+            );
+            let c = sub.classes;
+            obj.insert(
+                "classes".into(),
+                json!({ "redundant": c.redundant, "indeterminate": c.indeterminate,
+                        "graspable": c.graspable, "defective": c.defective,
+                        "hyperstatic": c.hyperstatic }),
+            );
+            let p = sub.properties;
+            obj.insert(
+                "properties".into(),
+                json!({ "all_wrenches_possible": p.all_wrenches_possible,
+                        "control_all_wrenches": p.control_all_wrenches,
+                        "control_internal_forces": p.control_internal_forces }),
+            );
+            obj.insert(
+                "svd".into(),
+                json!({ "sweeps": sub.sweeps, "converged": sub.converged }),
+            );
+            if bases {
+                let b: serde_json::Map<String, Value> = self
+                    .bases
+                    .iter()
+                    .map(|(k, v)| (k.to_string(), json!(v)))
+                    .collect();
+                obj.insert("bases".into(), Value::Object(b));
+            }
         }
         v
     }
 
-    /// A readable report.
-    pub fn to_text(&self) -> String {
+    /// Names of the classes that hold.
+    pub fn class_names(&self) -> Vec<&'static str> {
+        let c = self.subspaces.classes;
+        [
+            ("redundant", c.redundant),
+            ("indeterminate", c.indeterminate),
+            ("graspable", c.graspable),
+            ("defective", c.defective),
+            ("hyperstatic", c.hyperstatic),
+        ]
+        .into_iter()
+        .filter(|(_, b)| *b)
+        .map(|(n, _)| n)
+        .collect()
+    }
+
+    /// A readable report; `bases` adds the null-space bases.
+    pub fn to_text(&self, bases: bool) -> String {
         let s = &self.system;
         let mut out = String::new();
         out.push_str(&format!(
@@ -117,6 +194,41 @@ impl Report {
         out.push_str(&matrix_text(&rows(&s.g)));
         out.push_str("\nJ =\n");
         out.push_str(&matrix_text(&rows(&s.j)));
+        let sub = &self.subspaces;
+        out.push_str(&format!(
+            "\nrank: G = {}, J = {}, GJ = {}\n",
+            sub.rank.g, sub.rank.j, sub.rank.gj
+        ));
+        out.push_str(&format!(
+            "dim N(J) = {}, N(G^T) = {}, N(G) = {}, N(J^T) = {}, N(G) ∩ N(J^T) = {}\n",
+            sub.nullity.j, sub.nullity.gt, sub.nullity.g, sub.nullity.jt, sub.nullity.g_jt
+        ));
+        let names = self.class_names();
+        out.push_str(&format!(
+            "classes: {}\n",
+            if names.is_empty() {
+                "none".to_string()
+            } else {
+                names.join(", ")
+            }
+        ));
+        let p = sub.properties;
+        let yn = |b: bool| if b { "yes" } else { "no" };
+        out.push_str(&format!(
+            "all wrenches possible (rank G = n_nu): {}\ncontrol all wrenches (rank GJ = n_nu): {}\ncontrol all internal forces (N(G) ∩ N(J^T) = 0): {}\n",
+            yn(p.all_wrenches_possible),
+            yn(p.control_all_wrenches),
+            yn(p.control_internal_forces)
+        ));
+        if bases {
+            for (k, v) in &self.bases {
+                out.push_str(&format!(
+                    "\nbasis of N({k}) ({} vectors, as rows):\n",
+                    v.len()
+                ));
+                out.push_str(&matrix_text(v));
+            }
+        }
         out
     }
 }

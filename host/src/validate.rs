@@ -109,7 +109,137 @@ pub fn checks(fx: &Fixture, report: &Report) -> Vec<Check> {
 }
 
 /// Checks of quantities that come from the analysis stages.
-fn checks_analysis(_expect: &Expect, _report: &Report, _out: &mut Vec<Check>, _name: &str) {}
+fn checks_analysis(expect: &Expect, report: &Report, out: &mut Vec<Check>, name: &str) {
+    let mut push = |quantity: String, published: String, computed: String, ok: bool| {
+        out.push(Check {
+            fixture: name.to_string(),
+            quantity,
+            published,
+            computed,
+            ok,
+        })
+    };
+    let sub = &report.subspaces;
+    if let Some(r) = &expect.rank {
+        for (k, &v) in r {
+            let c = match k.as_str() {
+                "G" => Some(sub.rank.g),
+                "J" => Some(sub.rank.j),
+                "GJ" => Some(sub.rank.gj),
+                _ => None,
+            };
+            let (computed, ok) =
+                c.map_or(("unknown key".into(), false), |c| (c.to_string(), c == v));
+            push(format!("rank.{k}"), v.to_string(), computed, ok);
+        }
+    }
+    if let Some(r) = &expect.nullity {
+        for (k, &v) in r {
+            let n = sub.nullity;
+            let c = match k.as_str() {
+                "J" => Some(n.j),
+                "GT" => Some(n.gt),
+                "G" => Some(n.g),
+                "JT" => Some(n.jt),
+                "G_JT" => Some(n.g_jt),
+                _ => None,
+            };
+            let (computed, ok) =
+                c.map_or(("unknown key".into(), false), |c| (c.to_string(), c == v));
+            push(format!("nullity.{k}"), v.to_string(), computed, ok);
+        }
+    }
+    if let Some(cl) = &expect.classes {
+        let mut published: Vec<String> = cl.clone();
+        published.sort();
+        let mut computed: Vec<String> =
+            report.class_names().iter().map(|s| s.to_string()).collect();
+        computed.sort();
+        let ok = published == computed;
+        let show = |v: &[String]| {
+            if v.is_empty() {
+                "none".to_string()
+            } else {
+                v.join(", ")
+            }
+        };
+        push("classes".into(), show(&published), show(&computed), ok);
+    }
+    if let Some(p) = &expect.properties {
+        let q = sub.properties;
+        for (k, &v) in p {
+            let c = match k.as_str() {
+                "all_wrenches_possible" => Some(q.all_wrenches_possible),
+                "control_all_wrenches" => Some(q.control_all_wrenches),
+                "control_internal_forces" => Some(q.control_internal_forces),
+                _ => None,
+            };
+            let (computed, ok) =
+                c.map_or(("unknown key".into(), false), |c| (c.to_string(), c == v));
+            push(format!("properties.{k}"), v.to_string(), computed, ok);
+        }
+    }
+    if let Some(b) = &expect.basis {
+        for (k, basis) in b {
+            let computed = report.bases.iter().find(|(n, _)| n == k).map(|(_, v)| v);
+            let Some(computed) = computed else {
+                push(
+                    format!("N({k})"),
+                    "basis".into(),
+                    "unknown key".into(),
+                    false,
+                );
+                continue;
+            };
+            let tol = basis.tol.unwrap_or(0.01);
+            match basis_distance(&basis.vectors, computed) {
+                Ok(d) => {
+                    // Each published entry is within `tol` of the exact one, so the
+                    // published vectors are within tol * sqrt(len) of the subspace.
+                    let len = basis.vectors.first().map_or(0, |v| v.len()) as f64;
+                    let bound = tol * len.sqrt();
+                    push(
+                        format!("N({k}) subspace"),
+                        format!("{} vector(s) ±{tol:e}", basis.vectors.len()),
+                        format!("distance {d:.1e} (bound {bound:.1e})"),
+                        d <= bound,
+                    )
+                }
+                Err(e) => push(format!("N({k}) subspace"), "basis".into(), e, false),
+            }
+        }
+    }
+}
+
+/// Subspace distance (sin of the largest principal angle, see
+/// `grasp_kernel::subspace::subspace_distance`) between published vectors
+/// and computed basis vectors.
+fn basis_distance(published: &[Vec<f64>], computed: &[Vec<f64>]) -> Result<f64, String> {
+    let len = published.first().map_or(0, |v| v.len());
+    let to_mat = |vs: &[Vec<f64>]| -> Result<Box<grasp_kernel::Mat<4096>>, String> {
+        let mut m = Box::new(grasp_kernel::Mat::<4096>::new());
+        m.reshape(len, vs.len()).map_err(|e| e.to_string())?;
+        for (c, v) in vs.iter().enumerate() {
+            if v.len() != len {
+                return Err(format!("vector of length {}, expected {len}", v.len()));
+            }
+            for (r, &x) in v.iter().enumerate() {
+                m.set(r, c, x);
+            }
+        }
+        Ok(m)
+    };
+    let a = to_mat(published)?;
+    let b = to_mat(computed)?;
+    let mut scratch = Box::new(grasp_kernel::Mat::<{ 2 * 4096 + 64 }>::new());
+    grasp_kernel::subspace::subspace_distance(
+        a.as_ref(),
+        b.as_ref(),
+        &grasp_kernel::Settings::DEFAULT,
+        scratch.as_mut(),
+    )
+    .map_err(|e| e.to_string())
+}
 
 /// Text table of checks.
 pub fn table(checks: &[Check]) -> String {
