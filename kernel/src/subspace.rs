@@ -19,23 +19,18 @@ use crate::system::System;
 /// the largest of l^2 (V of G, J^T and the stack), n_q^2, n_nu^2,
 /// l n_q and (n_nu + n_q) l (the working copies).
 pub const fn required_entries(n_nu: usize, l: usize, n_q: usize) -> usize {
-    let mut m = l.saturating_mul(l);
-    let candidates = [
-        n_q.saturating_mul(n_q),
-        n_nu.saturating_mul(n_nu),
+    const fn max(a: usize, b: usize) -> usize {
+        if a > b { a } else { b }
+    }
+    let square = max(
+        l.saturating_mul(l),
+        max(n_q.saturating_mul(n_q), n_nu.saturating_mul(n_nu)),
+    );
+    let copies = max(
         l.saturating_mul(n_q),
         n_nu.saturating_add(n_q).saturating_mul(l),
-        n_nu.saturating_mul(l),
-    ];
-    let mut k = 0;
-    while k < candidates.len() {
-        let c = candidates[k];
-        if c > m {
-            m = c;
-        }
-        k += 1;
-    }
-    m
+    );
+    max(square, copies)
 }
 
 /// Workspace entries for the shipped capacities ([`crate::caps`]): l <= 64,
