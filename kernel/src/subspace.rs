@@ -620,7 +620,9 @@ pub fn subspace_distance<const A: usize, const B: usize, const S: usize>(
     for c in 0..rb {
         // spare <- q_b,c, then project out q_a,0..ra (modified Gram–Schmidt).
         if let Some((qb, r)) = two_rows(scratch, ka + c, spare) {
-            r.copy_from_slice(qb);
+            for (x, &y) in r.iter_mut().zip(qb.iter()) {
+                *x = y;
+            }
         }
         for _pass in 0..2 {
             for p in 0..ra {

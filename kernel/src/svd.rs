@@ -486,7 +486,9 @@ pub(crate) fn two_rows<const N: usize>(
 pub(crate) fn swap_rows<const N: usize>(m: &mut Mat<N>, i: usize, j: usize) {
     let (lo, hi) = if i < j { (i, j) } else { (j, i) };
     if let Some((a, b)) = two_rows(m, lo, hi) {
-        a.swap_with_slice(b);
+        for (x, y) in a.iter_mut().zip(b.iter_mut()) {
+            core::mem::swap(x, y);
+        }
     }
 }
 
