@@ -30,6 +30,7 @@ pub mod subspace;
 pub mod svd;
 pub mod system;
 
+pub use closure::{FormClosure, Lp1Variant, form_closure};
 pub use contact::{Contact, ContactModel};
 pub use error::Error;
 pub use frame::Space;
@@ -37,6 +38,7 @@ pub use grasp::Grasp;
 pub use hand::{Joint, JointKind};
 pub use mat::Mat;
 pub use settings::Settings;
+pub use simplex::{Relation, SimplexSettings, SimplexWorkspace, Status};
 pub use system::System;
 
 /// The capacities the project ships (the CLI's, and the link check's).

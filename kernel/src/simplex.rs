@@ -142,9 +142,9 @@ pub struct SimplexSettings {
     /// Relative part of the feasibility tolerance (default 1e-9).
     pub feasibility_rel: f64,
     /// Absolute part of the optimality tolerance: a reduced cost `r` makes a
-    /// variable eligible to enter when `|r| > optimality_abs + optimality_rel
-    /// * max_j |c_j|` (Phase II; Phase I uses `optimality_abs`, its costs being
-    /// sums of +-1 rows). Default 1e-9.
+    /// variable eligible to enter when
+    /// `|r| > optimality_abs + optimality_rel * max_j |c_j|` (Phase II; Phase I
+    /// uses `optimality_abs`, its costs being sums of +-1 rows). Default 1e-9.
     pub optimality_abs: f64,
     /// Relative part of the optimality tolerance (default 1e-9).
     pub optimality_rel: f64,
@@ -972,15 +972,9 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         let v = idx(&self.row_var, p);
         let w = self.infeasibility(p, s);
         let (lo, hi) = (at(&self.lo, v), at(&self.hi, v));
-        let b = if w > 0.0 {
-            lo
-        } else if w < 0.0 {
-            hi
-        } else if rate > 0.0 {
-            hi
-        } else {
-            lo
-        };
+        // Below lo (w > 0): lo. Above hi: hi. Feasible: the bound ahead.
+        let to_lo = w > 0.0 || (w == 0.0 && rate <= 0.0);
+        let b = if to_lo { lo } else { hi };
         b.is_finite().then_some(b)
     }
 

@@ -4,6 +4,16 @@
 //! the objective is recomputed from x and every row and bound re-checked,
 //! never trusting the solver's own bookkeeping.
 
+// Test helpers outside #[test] functions may unwrap and index (clippy.toml
+// allows it only inside them).
+#![allow(
+    clippy::unwrap_used,
+    clippy::indexing_slicing,
+    clippy::panic,
+    clippy::needless_range_loop,
+    clippy::needless_borrows_for_generic_args
+)]
+
 use grasp_kernel::Error;
 use grasp_kernel::simplex::{Relation, SimplexSettings, SimplexWorkspace, Status};
 use proptest::prelude::*;
