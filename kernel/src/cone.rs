@@ -11,9 +11,12 @@
 //!   (1, 0, 0, -b upsilon). Its 2 n_g faces pass through (s_k, s_(k+1), apex+)
 //!   and (s_k, s_(k+1), apex-); each row is the inward normal scaled so that
 //!   its force part has unit length (the HF face k), so a pure force has the
-//!   same slack as in the HF cone. With upsilon = 0 the cone has no interior
-//!   in R^4: its faces are the n_g HF faces (extended by m_n = 0) and the two
-//!   rows +-(0, 0, 0, 1), which force m_n = 0.
+//!   same slack as in the HF cone. With upsilon = 0 (or mu = 0) the bipyramid
+//!   collapses and the cone has no interior in R^4: its faces are the n_g HF
+//!   faces (with m_n coefficient 0) and two rows bounding the torsion,
+//!   (1, 0, 0, -+1 / (b upsilon)), or +-(0, 0, 0, 1) when upsilon = 0.
+//! - mu = 0: the HF faces are (0, -cos(theta_k), -sin(theta_k)), forcing
+//!   f_t = f_o = 0 (the limit of the faces as mu -> 0).
 //! - PwoF: F_i = [1]. Planar HF: the exact cone (28.47),
 //!   F_i = (1 / sqrt(1 + mu^2)) [[mu, 1], [mu, -1]], generators (1, +-mu).
 
@@ -119,13 +122,20 @@ pub fn generator_count(model: ContactModel, space: Space, cone: &ConeSettings) -
     }
 }
 
-/// Number of face rows of contact i's F_i.
-pub fn face_count(model: ContactModel, space: Space, torsion: f64, cone: &ConeSettings) -> usize {
+/// Number of face rows of contact i's F_i: 1 (PwoF), 2 (planar), n_g (HF),
+/// 2 n_g (SF with mu > 0 and upsilon > 0), n_g + 2 (SF otherwise).
+pub fn face_count(
+    model: ContactModel,
+    space: Space,
+    mu: f64,
+    torsion: f64,
+    cone: &ConeSettings,
+) -> usize {
     match (model, space) {
         (ContactModel::PwoF, _) => 1,
         (_, Space::Planar) => 2,
         (ContactModel::HF, Space::Spatial) => cone.generators,
-        (ContactModel::SF, Space::Spatial) if torsion > 0.0 => 2 * cone.generators,
+        (ContactModel::SF, Space::Spatial) if mu > 0.0 && torsion > 0.0 => 2 * cone.generators,
         (ContactModel::SF, Space::Spatial) => cone.generators + 2,
     }
 }
@@ -136,25 +146,18 @@ fn hf_generator(k: usize, r: f64, n_g: usize) -> [f64; 3] {
     [1.0, r * libm::cos(a), r * libm::sin(a)]
 }
 
-/// HF face k: s_k x s_(k+1), oriented inward, unit length.
+/// HF face k, the plane through s_k and s_(k+1), oriented inward, unit
+/// length: (r cos(pi / n_g), -cos(theta), -sin(theta)) normalised, theta the
+/// mid angle of the two generators. This is s_k x s_(k+1) scaled (both
+/// generators satisfy it: r cos(pi / n_g) - r cos(theta - theta_k) = 0), and
+/// stays right at r = 0 (mu = 0), where the cross product vanishes: the rows
+/// (0, -cos, -sin) then force the tangential force to zero.
 fn hf_face(k: usize, r: f64, n_g: usize) -> [f64; 3] {
-    let a = hf_generator(k, r, n_g);
-    let b = hf_generator(k + 1, r, n_g);
-    let mut c = [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ];
-    if c[0] < 0.0 {
-        c = c.map(|x| -x);
-    }
-    let n = libm::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-    if n > 0.0 {
-        c.map(|x| x / n)
-    } else {
-        // r = 0: every generator is (1, 0, 0); the cone is the normal ray.
-        [1.0, 0.0, 0.0]
-    }
+    let half = core::f64::consts::PI / n_g as f64;
+    let theta = 2.0 * half * ((k % n_g) + 1) as f64 + half;
+    let c = [r * libm::cos(half), -libm::cos(theta), -libm::sin(theta)];
+    let n = libm::sqrt(c[0] * c[0] + 1.0);
+    c.map(|x| x / n)
 }
 
 /// The generator matrix S_i (l_i x n_gen, one generator per column) of a
@@ -231,7 +234,10 @@ fn write_faces<const N: usize>(
             let r = cone.radius(mu);
             let bt = cone.characteristic_length * torsion;
             let sf = model == ContactModel::SF;
-            let sets = if sf && bt > 0.0 { 2 } else { 1 };
+            // The bipyramid's 2 n_g facets exist when both the friction
+            // polygon and the torsion interval have width.
+            let bipyramid = sf && r > 0.0 && bt > 0.0;
+            let sets = if bipyramid { 2 } else { 1 };
             for set in 0..sets {
                 for k in 0..n_g {
                     let h = hf_face(k, r, n_g);
@@ -239,7 +245,7 @@ fn write_faces<const N: usize>(
                     for (a, &v) in h.iter().enumerate() {
                         out.set(row, col0 + a, v);
                     }
-                    if sf && bt > 0.0 {
+                    if bipyramid {
                         // Through apex+ = (1, 0, 0, +bt): h_1 + w_4 bt = 0, and
                         // through apex- the opposite sign.
                         let w4 = if set == 0 { -h[0] / bt } else { h[0] / bt };
@@ -247,13 +253,21 @@ fn write_faces<const N: usize>(
                     }
                 }
             }
-            if sf && bt <= 0.0 {
-                out.set(row0 + n_g, col0 + 3, 1.0);
-                out.set(row0 + n_g + 1, col0 + 3, -1.0);
-                n_g + 2
-            } else {
-                sets * n_g
+            if !sf || bipyramid {
+                return sets * n_g;
             }
+            // Degenerate SF cones: the n_g rows above bound the tangential
+            // force; two more rows bound the torsion, |m_n| <= bt f_n
+            // (bt = 0: m_n = 0).
+            for (k, sign) in [1.0, -1.0].into_iter().enumerate() {
+                if bt > 0.0 {
+                    out.set(row0 + n_g + k, col0, 1.0);
+                    out.set(row0 + n_g + k, col0 + 3, -sign / bt);
+                } else {
+                    out.set(row0 + n_g + k, col0 + 3, sign);
+                }
+            }
+            n_g + 2
         }
     }
 }
@@ -270,7 +284,10 @@ pub fn faces<const N: usize>(
 ) -> Result<(), Error> {
     cone.validate()?;
     check(index, mu, torsion)?;
-    out.reshape(face_count(model, space, torsion, cone), model.len(space))?;
+    out.reshape(
+        face_count(model, space, mu, torsion, cone),
+        model.len(space),
+    )?;
     write_faces(model, space, mu, torsion, cone, out, 0, 0);
     Ok(())
 }
@@ -282,7 +299,7 @@ pub fn friction_rows<const C: usize, const N: usize>(
 ) -> usize {
     sys.blocks()
         .iter()
-        .map(|b| face_count(b.model, sys.space, b.torsion, cone))
+        .map(|b| face_count(b.model, sys.space, b.mu, b.torsion, cone))
         .sum()
 }
 

@@ -237,7 +237,7 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
             for (k, row) in g.iter().take(b).enumerate() {
                 if let Some(dst) = out.row_mut(b * i + k).get_mut(..b) {
                     if let Some(src) = row.get(..b) {
-                        dst.copy_from_slice(src);
+                        crate::mat::copy_into(dst, src);
                     }
                 }
             }

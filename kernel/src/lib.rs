@@ -18,7 +18,9 @@
 pub mod closure;
 pub mod cone;
 pub mod contact;
+pub mod contact_forces;
 pub mod error;
+pub mod force;
 pub mod frame;
 pub mod grasp;
 pub mod hand;

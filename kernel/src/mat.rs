@@ -55,7 +55,7 @@ impl<const N: usize> Mat<N> {
                     found: r.len(),
                 });
             }
-            m.row_mut(i).copy_from_slice(r);
+            copy_into(m.row_mut(i), r);
         }
         Ok(m)
     }
@@ -151,7 +151,7 @@ impl<const N: usize> Mat<N> {
     /// Copies `other` (any capacity) into `self`.
     pub fn copy_from<const M: usize>(&mut self, other: &Mat<M>) -> Result<(), Error> {
         self.reshape(other.rows(), other.cols())?;
-        self.as_mut_slice().copy_from_slice(other.as_slice());
+        copy_into(self.as_mut_slice(), other.as_slice());
         Ok(())
     }
 
@@ -228,6 +228,16 @@ impl<const N: usize> Mat<N> {
             .iter()
             .position(|x| !x.is_finite())
             .map(|k| (k / c, k % c))
+    }
+}
+
+/// Copies `src` into `dst` over their common length. Unlike
+/// `copy_from_slice` it has no length-mismatch panic for the optimiser to
+/// keep.
+#[inline]
+pub fn copy_into(dst: &mut [f64], src: &[f64]) {
+    for (d, &s) in dst.iter_mut().zip(src) {
+        *d = s;
     }
 }
 

@@ -155,7 +155,7 @@ impl<const C: usize, const N: usize> System<C, N> {
                         field: crate::error::Field::Entry,
                     });
                 }
-                m.row_mut(r).copy_from_slice(row);
+                crate::mat::copy_into(m.row_mut(r), row);
             }
         }
         Ok(())

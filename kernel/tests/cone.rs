@@ -1,4 +1,12 @@
 //! Friction cones: faces against generators, inscribed inside circumscribed.
+// Tests may index, unwrap and panic: a failure is the point.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::indexing_slicing,
+    clippy::panic,
+    clippy::needless_range_loop
+)]
 
 use grasp_kernel::cone::{self, Approximation, ConeSettings};
 use grasp_kernel::{ContactModel, Mat, Space};

@@ -4,12 +4,22 @@
 //! Expected matrices are written here from the chapter's symbolic forms
 //! ((28.50), (28.59)–(28.62), Example 1's 12 x 5 J~, Example 3's printed
 //! G~^T and J~), evaluated at the example's numbers, not taken from the code.
+// Tests may index, unwrap and panic: a failure is the point.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::indexing_slicing,
+    clippy::panic,
+    clippy::needless_range_loop
+)]
 
-use grasp_kernel::{Contact, ContactModel, Grasp, Joint, Mat, Settings, Space, System};
+mod common;
+
+use common::*;
+use grasp_kernel::{Contact, ContactModel, Joint, Mat, Settings, Space, System};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use proptest::prelude::*;
 
-type G16 = Grasp<16, 32>;
 type Sys = System<16, 3072>;
 const S: Settings = Settings::DEFAULT;
 
@@ -36,57 +46,6 @@ fn transpose<const N: usize>(m: &Mat<N>) -> Mat<N> {
 }
 
 // ---- Example 1 ----------------------------------------------------------
-
-const L1: f64 = 1.0;
-const L2: f64 = 0.5;
-const L3: f64 = 1.5;
-const L4: f64 = 1.0;
-const L5: f64 = 0.5;
-const L6: f64 = 0.8;
-const L7: f64 = 0.0;
-
-/// (cos, sin) of theta_1, theta_2 (chapter-examples.md: both sines are -0.6).
-const TH: [(f64, f64); 2] = [(-0.8, -0.6), (0.8, -0.6)];
-
-/// Contact-frame vector (a, b, c) of contact i expressed in {N}: a n + b t + c o.
-fn in_n(i: usize, v: [f64; 3]) -> [f64; 3] {
-    let (c, s) = TH[i];
-    let n = [-c, -s, 0.0];
-    let t = [s, -c, 0.0];
-    let o = [0.0, 0.0, 1.0];
-    [0, 1, 2].map(|k| v[0] * n[k] + v[1] * t[k] + v[2] * o[k])
-}
-
-fn example_1(models: [ContactModel; 2]) -> G16 {
-    let mut g = G16::new(Space::Spatial);
-    for (i, m) in models.into_iter().enumerate() {
-        let (c, s) = TH[i];
-        let mut contact = Contact::new([c, s, 0.0], [-c, -s, 0.0], m);
-        contact.tangent = Some([s, -c, 0.0]);
-        contact.mu = 1.0;
-        contact.torsion = 0.5;
-        g.push_contact(contact).unwrap();
-    }
-    let point = |i: usize| [TH[i].0, TH[i].1, 0.0];
-    let origin = |i: usize, off: [f64; 3]| {
-        let o = in_n(i, off);
-        let c = point(i);
-        [c[0] - o[0], c[1] - o[1], c[2] - o[2]]
-    };
-    let r = 0.5f64.sqrt();
-    let joints = [
-        (0, [L2, L1, 0.0], [0.0, 0.0, 1.0]),
-        (0, [L7, L3, 0.0], [0.0, 0.0, 1.0]),
-        (1, [L4, -L5, 0.0], [0.0, -1.0, 0.0]),
-        (1, [L4, -L5, 0.0], [-r, -r, 0.0]),
-        (1, [L6, 0.0, 0.0], [0.0, 0.0, 1.0]),
-    ];
-    for (i, off, axis) in joints {
-        g.push_joint(Joint::revolute(origin(i, off), in_n(i, axis), 1 << i))
-            .unwrap();
-    }
-    g
-}
 
 /// (28.50) for contact i, r = 1: G~_i^T.
 fn partial_gt(i: usize) -> Vec<Vec<f64>> {
@@ -214,42 +173,33 @@ fn example_2_explicit_matrices_28_69_28_70() {
         [0.0, 0.0, -l3 + l4, l5],
         [0.0, 0.0, -l3 + l4, 0.0],
     ];
-    let j: Vec<Vec<f64>> = (0..4).map(|r| jt.iter().map(|row| row[r]).collect()).collect();
+    let j: Vec<Vec<f64>> = (0..4)
+        .map(|r| jt.iter().map(|row| row[r]).collect())
+        .collect();
     let jr: Vec<&[f64]> = j.iter().map(|r| r.as_slice()).collect();
     let mut sys = Sys::new();
     let hf = (ContactModel::HF, 1.0, 0.0);
-    sys.from_matrices(Space::Planar, &g, &jr, &[hf, hf]).unwrap();
+    sys.from_matrices(Space::Planar, &g, &jr, &[hf, hf])
+        .unwrap();
     assert_eq!((sys.n_nu(), sys.l(), sys.n_q()), (3, 4, 7));
     assert_mat(&transpose(&sys.j), &jt.map(|r| r.to_vec()), "J^T (28.70)");
     assert_mat(&sys.g, &g.map(|r| r.to_vec()), "G (28.69)");
     // G_n keeps the normal columns 1 and 3.
     let mut gn = Mat::<64>::new();
     sys.normal_grasp_matrix(&mut gn).unwrap();
-    assert_mat(&gn, &[vec![-0.8, 1.0], vec![0.6, 0.0], vec![l6, 0.0]], "G_n");
+    assert_mat(
+        &gn,
+        &[vec![-0.8, 1.0], vec![0.6, 0.0], vec![l6, 0.0]],
+        "G_n",
+    );
     // l_i must add up: a 3-row J for two HF contacts is refused.
-    assert!(sys.from_matrices(Space::Planar, &g, &jr[..3], &[hf, hf]).is_err());
+    assert!(
+        sys.from_matrices(Space::Planar, &g, &jr[..3], &[hf, hf])
+            .is_err()
+    );
 }
 
 // ---- Example 3 ----------------------------------------------------------
-
-fn example_3() -> G16 {
-    let l = 1.0;
-    let mut g = G16::new(Space::Spatial);
-    for (c, n, t) in [
-        ([-l, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
-        ([0.0, l, 0.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]),
-        ([l, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]),
-    ] {
-        let mut contact = Contact::new(c, n, ContactModel::HF);
-        contact.tangent = Some(t);
-        g.push_contact(contact).unwrap();
-    }
-    let z = [0.0, 0.0, 1.0];
-    g.push_joint(Joint::revolute([-l, -l, 0.0], z, 0b111)).unwrap();
-    g.push_joint(Joint::revolute([-l, l, 0.0], z, 0b110)).unwrap();
-    g.push_joint(Joint::revolute([l, l, 0.0], z, 0b100)).unwrap();
-    g
-}
 
 #[test]
 fn example_3_printed_matrices() {
@@ -310,7 +260,10 @@ fn example_3_printed_matrices() {
     g.system_into(&S, &mut sys).unwrap();
     let hf_rows = [0, 1, 2, 6, 7, 8, 12, 13, 14];
     let gt9: Vec<Vec<f64>> = hf_rows.iter().map(|&r| printed_gt[r].clone()).collect();
-    let j9: Vec<Vec<f64>> = hf_rows.iter().map(|&r| printed_j_tilde[r].clone()).collect();
+    let j9: Vec<Vec<f64>> = hf_rows
+        .iter()
+        .map(|&r| printed_j_tilde[r].clone())
+        .collect();
     assert_mat(&transpose(&sys.g), &gt9, "G^T (9 x 6)");
     // J is the HF rows of J~; the printed 9 x 3 J differs in five signs
     // (chapter-examples.md), e.g. its first row is (l, 0, 0).
@@ -359,9 +312,12 @@ fn arr(v: &Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
+/// (point, (normal, tangent)).
+type RandomContact = (Vector3<f64>, (Vector3<f64>, Vector3<f64>));
+
 /// A random spatial grasp: `n` SF contacts (full rows) and `q` joints.
 fn random_grasp(
-    contacts: &[(Vector3<f64>, (Vector3<f64>, Vector3<f64>))],
+    contacts: &[RandomContact],
     joints: &[(bool, Vector3<f64>, Vector3<f64>, u64)],
     p: Vector3<f64>,
 ) -> G16 {

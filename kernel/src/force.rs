@@ -1,0 +1,399 @@
+//! Force closure (section 28.5.2): LP2 (frictional form closure, metric d*),
+//! LP3 (control of internal forces) and the three-step Approximate Force
+//! Closure Test, with the exact N(G) ∩ N(J^T) = 0 check of Definition 10.
+//!
+//! Both programs are solved exactly as printed, with lambda free (its
+//! tangential components have either sign; the cone rows bound it):
+//!
+//! ```text
+//! LP2: maximise d  s.t.  G lambda = 0,  F lambda - 1 d >= 0,  d >= 0,  e lambda <= n_c
+//! LP3: maximise d  s.t.  G lambda = 0,  J^T lambda = 0,  E^T lambda - 1 d >= 0,
+//!                        d >= 0,  e lambda <= n_c
+//! ```
+//!
+//! (The chapter prints LP3's cone row as `E lambda - 1 d >= 0`; E is l x n_c,
+//! so the row that type-checks is E^T lambda, the normal components.)
+//! F is the composite face matrix of [`crate::cone`] and e selects the normal
+//! components. Both are bounded (every face row has a positive normal part, so
+//! `e lambda <= n_c` bounds d) and feasible (lambda = 0, d = 0), so an
+//! outcome other than optimal can only be the pivot limit.
+
+use crate::cone::{self, ConeSettings, MAX_GENERATORS};
+use crate::error::{Error, Item};
+use crate::mat::Mat;
+use crate::settings::Settings;
+use crate::simplex::{Relation, SimplexResult, SimplexSettings, SimplexWorkspace, Status};
+use crate::subspace::Subspaces;
+use crate::system::System;
+
+/// Face rows of one contact: at most 2 n_g rows of at most 4 entries.
+const FACE_BUF: usize = 2 * MAX_GENERATORS * 4;
+
+/// Buffers of LP2, LP3 and the contact-force solve: the simplex tableau and
+/// one contact's face rows. `const fn new`, so it can be a `static`.
+#[derive(Debug, Clone)]
+pub struct ForceWorkspace<const T: usize, const L: usize> {
+    /// The simplex; after a solve it holds the solution (lambda first, then d).
+    pub lp: SimplexWorkspace<T, L>,
+    faces: Mat<FACE_BUF>,
+}
+
+impl<const T: usize, const L: usize> Default for ForceWorkspace<T, L> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<const T: usize, const L: usize> ForceWorkspace<T, L> {
+    /// Empty buffers.
+    pub const fn new() -> Self {
+        Self {
+            lp: SimplexWorkspace::new(),
+            faces: Mat::new(),
+        }
+    }
+}
+
+/// Tableau entries of LP2 (and of the contact-force LP): (n_nu + faces + 1)
+/// rows x (l + 1) variables.
+pub const fn lp2_entries(n_nu: usize, l: usize, faces: usize) -> usize {
+    (n_nu + faces + 1) * (l + 1)
+}
+
+/// Lines (variables + rows) of LP2.
+pub const fn lp2_lines(n_nu: usize, l: usize, faces: usize) -> usize {
+    (l + 1) + (n_nu + faces + 1)
+}
+
+/// Faces at the shipped capacity: 16 SF contacts with n_g = 8 (2 n_g faces each).
+pub const CAPS_FACES: usize = crate::caps::CONTACTS * 2 * 8;
+/// Tableau entries at the shipped capacity (LP3 needs fewer:
+/// (n_nu + n_q + n_c + 1) x (l + 1) = 55 x 65).
+pub const CAPS_TABLEAU: usize = lp2_entries(6, crate::caps::L, CAPS_FACES);
+/// Lines at the shipped capacity.
+pub const CAPS_LINES: usize = lp2_lines(6, crate::caps::L, CAPS_FACES);
+/// The force workspace at the shipped capacity (n_g = 8; larger n_g on many
+/// SF contacts may need a larger workspace, reported as [`Error::Capacity`]).
+pub type CapsForceWorkspace = ForceWorkspace<CAPS_TABLEAU, CAPS_LINES>;
+
+/// One LP's outcome: d* when optimal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LpOutcome {
+    /// d*, the optimum (`None` unless [`Status::Optimal`]).
+    pub d: Option<f64>,
+    /// The simplex's result.
+    pub result: SimplexResult,
+}
+
+impl LpOutcome {
+    fn from(r: SimplexResult) -> Self {
+        Self {
+            d: (r.status == Status::Optimal).then_some(r.objective),
+            result: r,
+        }
+    }
+}
+
+fn check_lp_capacity<const T: usize, const L: usize>(
+    vars: usize,
+    rows: usize,
+) -> Result<(), Error> {
+    let lines = vars + rows;
+    if lines > L {
+        return Err(Error::Capacity {
+            item: Item::LpRows,
+            needed: lines,
+            capacity: L,
+        });
+    }
+    let entries = vars.saturating_mul(rows);
+    if entries > T {
+        return Err(Error::Capacity {
+            item: Item::LpColumns,
+            needed: entries,
+            capacity: T,
+        });
+    }
+    Ok(())
+}
+
+/// Adds the rows `F_i lambda_i - d >= rhs` of every contact (28.45, 28.46).
+fn add_cone_rows<const C: usize, const N: usize, const T: usize, const L: usize>(
+    sys: &System<C, N>,
+    cone_settings: &ConeSettings,
+    d: usize,
+    ws: &mut ForceWorkspace<T, L>,
+) -> Result<(), Error> {
+    for (i, b) in sys.blocks().iter().enumerate() {
+        cone::faces(
+            i,
+            b.model,
+            sys.space,
+            b.mu,
+            b.torsion,
+            cone_settings,
+            &mut ws.faces,
+        )?;
+        for r in 0..ws.faces.rows() {
+            let face = ws.faces.row(r);
+            ws.lp.add_row_with(Relation::Ge, 0.0, |row| {
+                if let Some(dst) = row.get_mut(b.offset..) {
+                    crate::mat::copy_into(dst, face);
+                }
+                if let Some(x) = row.get_mut(d) {
+                    *x = -1.0;
+                }
+            })?;
+        }
+    }
+    Ok(())
+}
+
+/// Adds `G lambda = rhs` (rhs of length n_nu).
+fn add_equilibrium<const C: usize, const N: usize, const T: usize, const L: usize>(
+    sys: &System<C, N>,
+    rhs: &[f64],
+    lp: &mut SimplexWorkspace<T, L>,
+) -> Result<(), Error> {
+    for a in 0..sys.n_nu() {
+        let b = rhs.get(a).copied().unwrap_or(0.0);
+        lp.add_row_with(Relation::Eq, b, |row| {
+            for (x, &g) in row.iter_mut().zip(sys.g.row(a)) {
+                *x = g;
+            }
+        })?;
+    }
+    Ok(())
+}
+
+/// Adds `e lambda <= budget` (the sum of the normal components).
+fn add_budget<const C: usize, const N: usize, const T: usize, const L: usize>(
+    sys: &System<C, N>,
+    budget: f64,
+    lp: &mut SimplexWorkspace<T, L>,
+) -> Result<(), Error> {
+    lp.add_row_with(Relation::Le, budget, |row| {
+        for b in sys.blocks() {
+            if let Some(x) = row.get_mut(b.offset) {
+                *x = 1.0;
+            }
+        }
+    })?;
+    Ok(())
+}
+
+/// Starts an LP in lambda (l free variables) and d (index l, objective 1).
+fn begin<const C: usize, const N: usize, const T: usize, const L: usize>(
+    sys: &System<C, N>,
+    rows: usize,
+    d_lower: f64,
+    lp: &mut SimplexWorkspace<T, L>,
+) -> Result<usize, Error> {
+    if sys.n_c() == 0 {
+        return Err(Error::EmptyGrasp);
+    }
+    let l = sys.l();
+    check_lp_capacity::<T, L>(l + 1, rows)?;
+    lp.begin(l + 1)?;
+    for k in 0..l {
+        lp.set_bounds(k, f64::NEG_INFINITY, f64::INFINITY)?;
+    }
+    lp.set_bounds(l, d_lower, f64::INFINITY)?;
+    lp.set_objective_coef(l, 1.0)?;
+    Ok(l)
+}
+
+/// LP2: the frictional form closure metric d* (Definition 9).
+pub fn lp2<const C: usize, const N: usize, const T: usize, const L: usize>(
+    sys: &System<C, N>,
+    cone_settings: &ConeSettings,
+    lp_settings: &SimplexSettings,
+    ws: &mut ForceWorkspace<T, L>,
+) -> Result<LpOutcome, Error> {
+    lp2_with(
+        sys,
+        &[],
+        sys.n_c() as f64,
+        0.0,
+        cone_settings,
+        lp_settings,
+        ws,
+    )
+}
+
+/// The LP2 program with right-hand side `G lambda = rhs` (missing entries
+/// are 0), `e lambda <= budget` and `d >= d_lower` (`-inf`: d free). LP2 is
+/// `rhs = 0, budget = n_c, d_lower = 0`; the contact-force solve of
+/// [`crate::contact_forces`] is `rhs = -g`, d free.
+pub fn lp2_with<const C: usize, const N: usize, const T: usize, const L: usize>(
+    sys: &System<C, N>,
+    rhs: &[f64],
+    budget: f64,
+    d_lower: f64,
+    cone_settings: &ConeSettings,
+    lp_settings: &SimplexSettings,
+    ws: &mut ForceWorkspace<T, L>,
+) -> Result<LpOutcome, Error> {
+    cone_settings.validate()?;
+    lp_settings.validate()?;
+    let faces = cone::friction_rows(sys, cone_settings);
+    let d = begin(sys, sys.n_nu() + faces + 1, d_lower, &mut ws.lp)?;
+    add_equilibrium(sys, rhs, &mut ws.lp)?;
+    add_cone_rows(sys, cone_settings, d, ws)?;
+    add_budget(sys, budget, &mut ws.lp)?;
+    Ok(LpOutcome::from(ws.lp.solve(lp_settings)?))
+}
+
+/// LP3: d* > 0 when an internal force with positive normal components
+/// lies in N(G) ∩ N(J^T), that is, cannot be controlled by the joints.
+pub fn lp3<const C: usize, const N: usize, const T: usize, const L: usize>(
+    sys: &System<C, N>,
+    lp_settings: &SimplexSettings,
+    ws: &mut ForceWorkspace<T, L>,
+) -> Result<LpOutcome, Error> {
+    lp_settings.validate()?;
+    let (n_nu, n_q, n_c) = (sys.n_nu(), sys.n_q(), sys.n_c());
+    let d = begin(sys, n_nu + n_q + n_c + 1, 0.0, &mut ws.lp)?;
+    add_equilibrium(sys, &[], &mut ws.lp)?;
+    for q in 0..n_q {
+        ws.lp.add_row_with(Relation::Eq, 0.0, |row| {
+            for (k, x) in row.iter_mut().take(d).enumerate() {
+                *x = sys.j.get(k, q);
+            }
+        })?;
+    }
+    for b in sys.blocks() {
+        ws.lp.add_row_with(Relation::Ge, 0.0, |row| {
+            if let Some(x) = row.get_mut(b.offset) {
+                *x = 1.0;
+            }
+            if let Some(x) = row.get_mut(d) {
+                *x = -1.0;
+            }
+        })?;
+    }
+    add_budget(sys, n_c as f64, &mut ws.lp)?;
+    Ok(LpOutcome::from(ws.lp.solve(lp_settings)?))
+}
+
+/// Why a grasp is not force closed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NotForceClosed {
+    /// Step 1: rank(G) < n_nu.
+    RankDeficient {
+        /// rank(G).
+        rank: usize,
+        /// n_nu.
+        n_nu: usize,
+    },
+    /// Step 2: LP2's d* = 0, no frictional form closure.
+    NoFrictionalFormClosure,
+    /// N(G) ∩ N(J^T) != 0 (Definition 10): some internal forces cannot be
+    /// controlled by the joints.
+    UncontrollableInternalForces {
+        /// dim N(G) ∩ N(J^T).
+        dim: usize,
+    },
+    /// An LP ended without an optimum (pivot limit).
+    Solver(Status),
+}
+
+impl core::fmt::Display for NotForceClosed {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match *self {
+            NotForceClosed::RankDeficient { rank, n_nu } => {
+                write!(f, "rank(G) = {rank} < n_nu = {n_nu}")
+            }
+            NotForceClosed::NoFrictionalFormClosure => {
+                f.write_str("LP2: d* = 0, no frictional form closure")
+            }
+            NotForceClosed::UncontrollableInternalForces { dim } => {
+                write!(
+                    f,
+                    "dim N(G) ∩ N(J^T) = {dim} > 0: internal forces not controllable"
+                )
+            }
+            NotForceClosed::Solver(s) => write!(f, "LP solver stopped: {s}"),
+        }
+    }
+}
+
+/// The verdict of the Approximate Force Closure Test.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceClosure {
+    /// rank(G) (step 1).
+    pub rank_g: usize,
+    /// LP2 (step 2), when the rank test passed.
+    pub lp2: Option<LpOutcome>,
+    /// rank(G) = n_nu and LP2's d* > closed_tol (Definition 9).
+    pub frictional_form_closure: bool,
+    /// LP3 (step 3), when frictional form closure holds.
+    pub lp3: Option<LpOutcome>,
+    /// The exact condition N(G) ∩ N(J^T) = 0.
+    pub internal_forces_controllable: bool,
+    /// Definition 10: frictional form closure and N(G) ∩ N(J^T) = 0.
+    pub closed: bool,
+    /// Why not closed (the first step that failed).
+    pub reason: Option<NotForceClosed>,
+}
+
+/// The Approximate Force Closure Test: rank(G) (from `sub`), LP2, LP3, and
+/// the exact N(G) ∩ N(J^T) = 0 check (from `sub`). `sub` must be the
+/// [`crate::subspace::analyze`] result of the same `sys`.
+pub fn force_closure<const C: usize, const N: usize, const T: usize, const L: usize>(
+    sys: &System<C, N>,
+    sub: &Subspaces,
+    settings: &Settings,
+    cone_settings: &ConeSettings,
+    lp_settings: &SimplexSettings,
+    ws: &mut ForceWorkspace<T, L>,
+) -> Result<ForceClosure, Error> {
+    settings.validate()?;
+    if sub.n_nu != sys.n_nu() || sub.l != sys.l() || sub.n_q != sys.n_q() {
+        return Err(Error::Dimension {
+            name: 'G',
+            expected: sys.l(),
+            found: sub.l,
+        });
+    }
+    let n_nu = sys.n_nu();
+    let controllable = sub.nullity.g_jt == 0;
+    let mut out = ForceClosure {
+        rank_g: sub.rank.g,
+        lp2: None,
+        frictional_form_closure: false,
+        lp3: None,
+        internal_forces_controllable: controllable,
+        closed: false,
+        reason: None,
+    };
+    if sub.rank.g < n_nu {
+        out.reason = Some(NotForceClosed::RankDeficient {
+            rank: sub.rank.g,
+            n_nu,
+        });
+        return Ok(out);
+    }
+    let r2 = lp2(sys, cone_settings, lp_settings, ws)?;
+    out.lp2 = Some(r2);
+    match r2.d {
+        None => {
+            out.reason = Some(NotForceClosed::Solver(r2.result.status));
+            return Ok(out);
+        }
+        Some(d) if d <= settings.closed_tol => {
+            out.reason = Some(NotForceClosed::NoFrictionalFormClosure);
+            return Ok(out);
+        }
+        Some(_) => out.frictional_form_closure = true,
+    }
+    out.lp3 = Some(lp3(sys, lp_settings, ws)?);
+    if controllable {
+        out.closed = true;
+    } else {
+        out.reason = Some(NotForceClosed::UncontrollableInternalForces {
+            dim: sub.nullity.g_jt,
+        });
+    }
+    Ok(out)
+}

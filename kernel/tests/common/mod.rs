@@ -1,0 +1,89 @@
+//! Chapter example grasps shared by the integration tests.
+// Tests may index, unwrap and panic: a failure is the point.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::indexing_slicing,
+    clippy::panic,
+    clippy::needless_range_loop
+)]
+#![allow(dead_code)]
+
+use grasp_kernel::{Contact, ContactModel, Grasp, Joint, Space};
+
+/// The shipped capacities.
+pub type G16 = Grasp<16, 32>;
+
+pub const L1: f64 = 1.0;
+pub const L2: f64 = 0.5;
+pub const L3: f64 = 1.5;
+pub const L4: f64 = 1.0;
+pub const L5: f64 = 0.5;
+pub const L6: f64 = 0.8;
+pub const L7: f64 = 0.0;
+
+/// (cos, sin) of theta_1, theta_2 (chapter-examples.md: both sines are -0.6).
+pub const TH: [(f64, f64); 2] = [(-0.8, -0.6), (0.8, -0.6)];
+
+/// Contact-frame vector (a, b, c) of contact i expressed in {N}: a n + b t + c o.
+pub fn in_n(i: usize, v: [f64; 3]) -> [f64; 3] {
+    let (c, s) = TH[i];
+    let n = [-c, -s, 0.0];
+    let t = [s, -c, 0.0];
+    let o = [0.0, 0.0, 1.0];
+    [0, 1, 2].map(|k| v[0] * n[k] + v[1] * t[k] + v[2] * o[k])
+}
+
+pub fn example_1(models: [ContactModel; 2]) -> G16 {
+    let mut g = G16::new(Space::Spatial);
+    for (i, m) in models.into_iter().enumerate() {
+        let (c, s) = TH[i];
+        let mut contact = Contact::new([c, s, 0.0], [-c, -s, 0.0], m);
+        contact.tangent = Some([s, -c, 0.0]);
+        contact.mu = 1.0;
+        contact.torsion = 0.5;
+        g.push_contact(contact).unwrap();
+    }
+    let point = |i: usize| [TH[i].0, TH[i].1, 0.0];
+    let origin = |i: usize, off: [f64; 3]| {
+        let o = in_n(i, off);
+        let c = point(i);
+        [c[0] - o[0], c[1] - o[1], c[2] - o[2]]
+    };
+    let r = 0.5f64.sqrt();
+    let joints = [
+        (0, [L2, L1, 0.0], [0.0, 0.0, 1.0]),
+        (0, [L7, L3, 0.0], [0.0, 0.0, 1.0]),
+        (1, [L4, -L5, 0.0], [0.0, -1.0, 0.0]),
+        (1, [L4, -L5, 0.0], [-r, -r, 0.0]),
+        (1, [L6, 0.0, 0.0], [0.0, 0.0, 1.0]),
+    ];
+    for (i, off, axis) in joints {
+        g.push_joint(Joint::revolute(origin(i, off), in_n(i, axis), 1 << i))
+            .unwrap();
+    }
+    g
+}
+
+/// Example 3 (l = 1): one finger, three HF contacts (Fig. 28.15).
+pub fn example_3() -> G16 {
+    let l = 1.0;
+    let mut g = G16::new(Space::Spatial);
+    for (c, n, t) in [
+        ([-l, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
+        ([0.0, l, 0.0], [0.0, -1.0, 0.0], [1.0, 0.0, 0.0]),
+        ([l, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]),
+    ] {
+        let mut contact = Contact::new(c, n, ContactModel::HF);
+        contact.tangent = Some(t);
+        g.push_contact(contact).unwrap();
+    }
+    let z = [0.0, 0.0, 1.0];
+    g.push_joint(Joint::revolute([-l, -l, 0.0], z, 0b111))
+        .unwrap();
+    g.push_joint(Joint::revolute([-l, l, 0.0], z, 0b110))
+        .unwrap();
+    g.push_joint(Joint::revolute([l, l, 0.0], z, 0b100))
+        .unwrap();
+    g
+}

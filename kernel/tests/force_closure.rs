@@ -1,0 +1,323 @@
+//! Force closure: Example 1 Part 6, Fig. 28.13, Example 2 with friction,
+//! the contact-force solve, and LP2 against microlp.
+// Tests may index, unwrap and panic: a failure is the point.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::indexing_slicing,
+    clippy::panic,
+    clippy::needless_range_loop
+)]
+
+mod common;
+
+use common::*;
+use grasp_kernel::cone::{self, Approximation, ConeSettings};
+use grasp_kernel::contact_forces::{Resist, contact_forces};
+use grasp_kernel::force::{self, CapsForceWorkspace, NotForceClosed};
+use grasp_kernel::simplex::SimplexSettings;
+use grasp_kernel::subspace::{self, CapsWorkspace};
+use grasp_kernel::{ContactModel, Mat, Settings, Space, System};
+use proptest::prelude::*;
+
+type Sys = System<16, 3072>;
+const S: Settings = Settings::DEFAULT;
+const LP: SimplexSettings = SimplexSettings::DEFAULT;
+
+fn example_1_part_6(mu1: f64, mu2: f64) -> Box<Sys> {
+    let mut g = example_1([ContactModel::SF, ContactModel::HF]);
+    g.contacts_mut()[0].mu = mu1;
+    g.contacts_mut()[1].mu = mu2;
+    let mut sys = Box::new(Sys::new());
+    g.system_into(&S, &mut sys).unwrap();
+    sys
+}
+
+fn closure(sys: &Sys, c: &ConeSettings) -> force::ForceClosure {
+    let mut sws = Box::new(CapsWorkspace::new());
+    let sub = subspace::analyze(sys, &S, &mut sws).unwrap();
+    let mut fws = Box::new(CapsForceWorkspace::new());
+    force::force_closure(sys, &sub, &S, c, &LP, &mut fws).unwrap()
+}
+
+#[test]
+fn example_1_part_6_threshold_is_0_75() {
+    let c = ConeSettings::DEFAULT;
+    let yes = closure(&example_1_part_6(0.76, 0.76), &c);
+    assert!(yes.closed && yes.frictional_form_closure, "{yes:?}");
+    assert!(yes.internal_forces_controllable);
+    assert!(yes.lp2.unwrap().d.unwrap() > 1e-3);
+    for (m1, m2) in [(0.74, 0.76), (0.76, 0.74), (0.74, 0.74)] {
+        let no = closure(&example_1_part_6(m1, m2), &c);
+        assert!(
+            !no.closed && !no.frictional_form_closure,
+            "{m1} {m2}: {no:?}"
+        );
+        assert_eq!(no.reason, Some(NotForceClosed::NoFrictionalFormClosure));
+        assert!(no.lp2.unwrap().d.unwrap().abs() < 1e-9);
+    }
+}
+
+/// Fig. 28.13: mu_2 = 2.0, mu_1 from 0 to 3: d* = 0 below 0.75, positive
+/// above, non-decreasing, constant from mu_1 = mu_2 on.
+#[test]
+fn figure_28_13_sweep() {
+    let c = ConeSettings::DEFAULT;
+    let mut last = 0.0;
+    let mut at_2 = None;
+    for k in 0..=60 {
+        let mu1 = 3.0 * k as f64 / 60.0;
+        let mut ws = Box::new(CapsForceWorkspace::new());
+        let d = force::lp2(&*example_1_part_6(mu1, 2.0), &c, &LP, &mut ws)
+            .unwrap()
+            .d
+            .unwrap();
+        if mu1 < 0.75 - 1e-12 {
+            assert!(d.abs() < 1e-9, "mu1 = {mu1}: d = {d}");
+        } else if mu1 > 0.75 + 1e-12 {
+            assert!(d > 1e-6, "mu1 = {mu1}: d = {d}");
+        }
+        assert!(d >= last - 1e-9, "non-decreasing at mu1 = {mu1}");
+        if (mu1 - 2.0).abs() < 1e-12 {
+            at_2 = Some(d);
+        }
+        if mu1 > 2.0 {
+            assert!(
+                (d - at_2.unwrap()).abs() < 1e-9,
+                "constant from 2.0: {mu1} {d}"
+            );
+        }
+        last = d;
+    }
+}
+
+/// Example 2 with friction: contact 1 slides unless mu_1 exceeds
+/// ft_1 / fn_1 of the internal force in N(G) (chapter-examples.md):
+/// 0.75 with l6 = 0.975, 0.76 with l6 = 1.0.
+#[test]
+fn example_2_friction_threshold() {
+    let (l1, l2, l3, l4, l5, l7, l8) = (2.7, 1.0, 1.7, 1.0, 1.0, 1.3, 1.5);
+    for (l6, lo, hi) in [(0.975, 0.745, 0.755), (1.0, 0.755, 0.765)] {
+        let g: [&[f64]; 3] = [
+            &[-0.8, -0.6, 1.0, 0.0],
+            &[0.6, -0.8, 0.0, 1.0],
+            &[l6, -l7, 0.0, -l8],
+        ];
+        let jt = [
+            [0.8 * l1, 0.6 * l1, 0.0, 0.0],
+            [-0.6 * l2, 0.8 * l2, 0.0, 0.0],
+            [0.0, 0.0, -l1, 0.0],
+            [0.0, 0.0, -l3, 0.0],
+            [0.0, 0.0, -l3, l5],
+            [0.0, 0.0, -l3 + l4, l5],
+            [0.0, 0.0, -l3 + l4, 0.0],
+        ];
+        let j: Vec<Vec<f64>> = (0..4)
+            .map(|r| jt.iter().map(|row| row[r]).collect())
+            .collect();
+        let jr: Vec<&[f64]> = j.iter().map(|r| r.as_slice()).collect();
+        for (mu1, expect) in [(lo, false), (hi, true)] {
+            let mut sys = Box::new(Sys::new());
+            sys.from_matrices(
+                Space::Planar,
+                &g,
+                &jr,
+                &[(ContactModel::HF, mu1, 0.0), (ContactModel::HF, 1.0, 0.0)],
+            )
+            .unwrap();
+            let fc = closure(&sys, &ConeSettings::DEFAULT);
+            assert_eq!(
+                fc.frictional_form_closure, expect,
+                "l6 = {l6}, mu1 = {mu1}: {fc:?}"
+            );
+            assert_eq!(fc.closed, expect);
+        }
+    }
+}
+
+#[test]
+fn hyperstatic_grasp_is_not_force_closed() {
+    let mut g = example_3();
+    for c in g.contacts_mut() {
+        c.mu = 1.0;
+    }
+    let mut sys = Box::new(Sys::new());
+    g.system_into(&S, &mut sys).unwrap();
+    let fc = closure(&sys, &ConeSettings::DEFAULT);
+    assert!(fc.frictional_form_closure);
+    assert!(!fc.closed);
+    assert_eq!(
+        fc.reason,
+        Some(NotForceClosed::UncontrollableInternalForces { dim: 1 })
+    );
+    // The hyperstatic force (0, 1, 0, 2, 0, 0, 0, -1, 0) has zero normal
+    // components at contacts 1 and 3, so LP3 finds no positive one: d* = 0.
+    assert!(fc.lp3.unwrap().d.unwrap().abs() < 1e-9);
+}
+
+#[test]
+fn contact_forces_resist_gravity() {
+    let sys = example_1_part_6(1.0, 1.0);
+    let mut ws = Box::new(CapsForceWorkspace::new());
+    let g = [0.0, -9.81 * 0.1, 0.0, 0.0, 0.0, 0.0];
+    let mut lambda = vec![0.0; sys.l()];
+    let mut tau = vec![0.0; sys.n_q()];
+    let c = ConeSettings::DEFAULT;
+    let r = contact_forces(&*sys, &g, 10.0, &S, &c, &LP, &mut ws, &mut lambda, &mut tau).unwrap();
+    assert_eq!(r.status, Resist::Resisted);
+    check_forces(&sys, &g, &lambda, &tau, &c);
+    // A wrench far beyond what a normal-force budget of 1 can balance (the
+    // cones bound every force component by (1 + mu) times the budget).
+    let big = [0.0, 0.0, 1e3, 0.0, 0.0, 0.0];
+    let r = contact_forces(
+        &*sys,
+        &big,
+        1.0,
+        &S,
+        &c,
+        &LP,
+        &mut ws,
+        &mut lambda,
+        &mut tau,
+    )
+    .unwrap();
+    assert_eq!(r.status, Resist::CannotResist);
+    // Bad input is an error, not a status.
+    assert!(
+        contact_forces(
+            &*sys,
+            &g[..5],
+            1.0,
+            &S,
+            &c,
+            &LP,
+            &mut ws,
+            &mut lambda,
+            &mut tau
+        )
+        .is_err()
+    );
+    assert!(
+        contact_forces(
+            &*sys,
+            &[f64::NAN; 6],
+            1.0,
+            &S,
+            &c,
+            &LP,
+            &mut ws,
+            &mut lambda,
+            &mut tau
+        )
+        .is_err()
+    );
+    assert!(contact_forces(&*sys, &g, 0.0, &S, &c, &LP, &mut ws, &mut lambda, &mut tau).is_err());
+}
+
+/// G lambda = -g to 1e-9, F lambda >= 0, tau = J^T lambda: recomputed here.
+fn check_forces(sys: &Sys, g: &[f64], lambda: &[f64], tau: &[f64], c: &ConeSettings) {
+    for a in 0..sys.n_nu() {
+        let w: f64 = (0..sys.l()).map(|k| sys.g.get(a, k) * lambda[k]).sum();
+        assert!((w + g[a]).abs() < 1e-9, "row {a}: {w} vs {}", -g[a]);
+    }
+    let mut f = Mat::<8192>::new();
+    cone::friction_constraints(sys, c, &mut f).unwrap();
+    for r in 0..f.rows() {
+        let v: f64 = (0..sys.l()).map(|k| f.get(r, k) * lambda[k]).sum();
+        assert!(v >= -1e-9, "face {r}: {v}");
+    }
+    for q in 0..sys.n_q() {
+        let t: f64 = (0..sys.l()).map(|k| sys.j.get(k, q) * lambda[k]).sum();
+        assert!((t - tau[q]).abs() < 1e-12);
+    }
+}
+
+/// LP2 exactly as printed, solved by microlp: (d*, the largest violation of
+/// any constraint by microlp's own point, recomputed here). microlp works to
+/// a feasibility tolerance near 1e-8, so its d* is only as exact as that.
+fn microlp_lp2(sys: &Sys, c: &ConeSettings) -> Option<(f64, f64)> {
+    use microlp::{ComparisonOp, OptimizationDirection, Problem};
+    let mut p = Problem::new(OptimizationDirection::Maximize);
+    let lam: Vec<_> = (0..sys.l())
+        .map(|_| p.add_var(0.0, (f64::NEG_INFINITY, f64::INFINITY)))
+        .collect();
+    let d = p.add_var(1.0, (0.0, f64::INFINITY));
+    for a in 0..sys.n_nu() {
+        let terms: Vec<_> = (0..sys.l()).map(|k| (lam[k], sys.g.get(a, k))).collect();
+        p.add_constraint(&terms, ComparisonOp::Eq, 0.0);
+    }
+    let mut f = Mat::<8192>::new();
+    cone::friction_constraints(sys, c, &mut f).unwrap();
+    for r in 0..f.rows() {
+        let mut terms: Vec<_> = (0..sys.l()).map(|k| (lam[k], f.get(r, k))).collect();
+        terms.push((d, -1.0));
+        p.add_constraint(&terms, ComparisonOp::Ge, 0.0);
+    }
+    let e: Vec<_> = sys.blocks().iter().map(|b| (lam[b.offset], 1.0)).collect();
+    p.add_constraint(&e, ComparisonOp::Le, sys.n_c() as f64);
+    match p.solve().ok()? {
+        microlp::SolveOutcome::Solution(s) => {
+            let lv: Vec<f64> = lam.iter().map(|&v| s.var_value(v)).collect();
+            let dv = s.var_value(d);
+            let mut worst: f64 = 0.0;
+            for a in 0..sys.n_nu() {
+                let w: f64 = (0..sys.l()).map(|k| sys.g.get(a, k) * lv[k]).sum();
+                worst = worst.max(w.abs());
+            }
+            for r in 0..f.rows() {
+                let w: f64 = (0..sys.l()).map(|k| f.get(r, k) * lv[k]).sum::<f64>() - dv;
+                worst = worst.max(-w);
+            }
+            Some((s.objective(), worst))
+        }
+        _ => None,
+    }
+}
+
+prop_compose! {
+    fn contact()(a in 0.0..core::f64::consts::TAU, b in -1.2..1.2f64, tilt in -0.5..0.5f64, mu in 0.05..1.5f64,
+                 tor in 0.0..0.5f64, sf in any::<bool>()) -> (f64, f64, f64, f64, f64, bool) {
+        (a, b, tilt, mu, tor, sf)
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// LP2's d* from the kernel equals microlp's on the same program, for
+    /// random spatial grasps of a sphere (2 to 5 contacts, HF or SF,
+    /// inscribed or circumscribed cones).
+    #[test]
+    fn lp2_matches_microlp(contacts in prop::collection::vec(contact(), 2..6), n_g in 3usize..10, circ in any::<bool>()) {
+        let mut g = G16::new(Space::Spatial);
+        for &(a, b, tilt, mu, tor, sf) in &contacts {
+            let p = [b.cos() * a.cos(), b.cos() * a.sin(), b.sin()];
+            // Normal into the sphere, tilted a little about a tangent.
+            let n0 = [-p[0], -p[1], -p[2]];
+            let t = [-(a.sin()), a.cos(), 0.0];
+            let n = [n0[0] * tilt.cos() + t[0] * tilt.sin(), n0[1] * tilt.cos() + t[1] * tilt.sin(), n0[2] * tilt.cos()];
+            let mut k = grasp_kernel::Contact::new(p, n, if sf { ContactModel::SF } else { ContactModel::HF });
+            k.mu = mu;
+            k.torsion = tor;
+            g.push_contact(k).unwrap();
+        }
+        let mut sys = Box::new(Sys::new());
+        g.system_into(&S, &mut sys).unwrap();
+        let c = ConeSettings { generators: n_g, approximation: if circ { Approximation::Circumscribed } else { Approximation::Inscribed }, characteristic_length: 0.5 };
+        let mut ws = Box::new(CapsForceWorkspace::new());
+        let ours = force::lp2(&*sys, &c, &LP, &mut ws).unwrap();
+        let (theirs, violation) = microlp_lp2(&sys, &c).expect("LP2 is feasible and bounded");
+        let d = ours.d.expect("optimal");
+        // microlp's own points violate these real-valued programs by up to
+        // ~1e-7 (measured here as `violation`), so its d* is good to about
+        // that: the bound is 1e-9 relative plus 10x microlp's violation. The
+        // kernel's point is re-verified feasible to 1e-9 below.
+        prop_assert!(
+            (d - theirs).abs() <= 1e-9 * (1.0 + theirs.abs()) + 10.0 * violation,
+            "kernel {d} microlp {theirs} (microlp's point violates a constraint by {violation:e})"
+        );
+        // Re-verify the kernel's point independently.
+        let lambda: Vec<f64> = (0..sys.l()).map(|k| ws.lp.value(k)).collect();
+        check_forces(&sys, &[0.0; 6], &lambda, &[], &c);
+    }
+}
