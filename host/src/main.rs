@@ -32,6 +32,16 @@ enum Command {
         /// Also print orthonormal bases of N(J), N(G^T), N(G), N(J^T), N(G) ∩ N(J^T).
         #[arg(long)]
         bases: bool,
+        /// External wrench g on the object, n_nu comma-separated values in the
+        /// order (fx, fy, fz, mx, my, mz) (planar: fx, fy, mz): also print the
+        /// contact forces lambda (G lambda = -g, deepest inside the cones) and
+        /// the joint loads tau = J^T lambda.
+        #[arg(long, allow_hyphen_values = true)]
+        wrench: Option<String>,
+        /// Bound on the sum of the normal contact forces for --wrench
+        /// (default n_c * max(1, |g|)).
+        #[arg(long)]
+        budget: Option<f64>,
     },
     /// Check every fixture with an [expect] table against its published values.
     Validate {
@@ -58,9 +68,36 @@ fn load_dir(dir: &Path) -> Result<Vec<Fixture>, FixtureError> {
 fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
     let settings = Settings::DEFAULT;
     match cli.command {
-        Command::Analyze { file, json, bases } => {
+        Command::Analyze {
+            file,
+            json,
+            bases,
+            wrench,
+            budget,
+        } => {
             let fx = Fixture::load(&file)?;
-            let report = Report::analyze(&fx, &settings)?;
+            let mut report = Report::analyze(&fx, &settings)?;
+            if let Some(w) = wrench {
+                let usage = |m: String| FixtureError {
+                    file: file.display().to_string(),
+                    key: "--wrench".into(),
+                    line: None,
+                    message: m,
+                };
+                let g: Vec<f64> = w
+                    .split(',')
+                    .map(|x| x.trim().parse::<f64>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|e| usage(format!("`{w}`: {e}")))?;
+                if g.len() != fx.space.n_nu() {
+                    return Err(usage(format!(
+                        "{} values given, n_nu = {}",
+                        g.len(),
+                        fx.space.n_nu()
+                    )));
+                }
+                report.solve_wrench(&fx, &g, budget, &settings)?;
+            }
             if json {
                 println!("{}", report.to_json(bases));
             } else {

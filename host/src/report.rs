@@ -1,11 +1,42 @@
 //! The analysis of one fixture, as JSON (the keys of SPEC.md section 4) and
 //! as readable text.
 
+use grasp_kernel::closure::{self, FormClosure, Lp1Variant, Lp1Workspace};
+use grasp_kernel::cone::{self, ConeSettings};
+use grasp_kernel::contact_forces::{self, ContactForces, Resist};
+use grasp_kernel::force::{self, CapsForceWorkspace, ForceClosure};
+use grasp_kernel::simplex::SimplexSettings;
 use grasp_kernel::subspace::{self, CapsWorkspace, Subspaces};
 use grasp_kernel::{Mat, Settings, Space, caps};
 use serde_json::{Value, json};
 
-use crate::fixture::{Fixture, FixtureError, Source};
+use crate::fixture::{Approximation, Fixture, FixtureError, Source};
+
+/// The kernel's cone settings for a fixture.
+pub fn cone_settings(fx: &Fixture) -> ConeSettings {
+    ConeSettings {
+        generators: fx.cone.generators,
+        approximation: match fx.cone.approximation {
+            Approximation::Inscribed => cone::Approximation::Inscribed,
+            Approximation::Circumscribed => cone::Approximation::Circumscribed,
+        },
+        characteristic_length: fx.cone.characteristic_length,
+    }
+}
+
+/// Contact forces resisting an external wrench.
+pub struct WrenchReport {
+    /// The wrench g.
+    pub wrench: Vec<f64>,
+    /// The normal-force budget used.
+    pub budget: f64,
+    /// The kernel's outcome.
+    pub result: ContactForces,
+    /// Wrench intensities lambda (l).
+    pub lambda: Vec<f64>,
+    /// Joint loads tau = J^T lambda (n_q).
+    pub tau: Vec<f64>,
+}
 
 /// Everything computed for one fixture.
 pub struct Report {
@@ -24,6 +55,14 @@ pub struct Report {
     /// Orthonormal bases, each as a list of basis vectors:
     /// (key, vectors) for J, GT, G, JT, G_JT.
     pub bases: Vec<(&'static str, Vec<Vec<f64>>)>,
+    /// The Form Closure Test (section 28.5.1), on the fixture's rows.
+    pub form: FormClosure,
+    /// Wrench rows tested for form closure (1-based), when partial.
+    pub rows: Option<Vec<usize>>,
+    /// The Approximate Force Closure Test (section 28.5.2).
+    pub force: ForceClosure,
+    /// Contact forces for `--wrench`.
+    pub wrench: Option<WrenchReport>,
 }
 
 /// Basis vectors (the columns of `m`).
@@ -76,7 +115,26 @@ impl Report {
             ("JT", columns(ws.null_jt())),
             ("G_JT", columns(ws.null_g_jt())),
         ];
+        let lp = SimplexSettings::DEFAULT;
+        let mut cws: Box<Lp1Workspace> = Box::new(Lp1Workspace::new());
+        let form = closure::form_closure(
+            &system,
+            fx.rows.as_deref(),
+            Lp1Variant::Standard,
+            settings,
+            &lp,
+            &mut cws,
+        )
+        .map_err(|e| fx.kernel_error(&e))?;
+        let cone = cone_settings(fx);
+        let mut fws: Box<CapsForceWorkspace> = Box::new(CapsForceWorkspace::new());
+        let force = force::force_closure(&system, &subspaces, settings, &cone, &lp, &mut fws)
+            .map_err(|e| fx.kernel_error(&e))?;
         Ok(Report {
+            form,
+            rows: fx.rows.as_ref().map(|r| r.iter().map(|k| k + 1).collect()),
+            force,
+            wrench: None,
             subspaces,
             bases,
             name: fx.name.clone(),
@@ -85,6 +143,86 @@ impl Report {
             complete,
             defaulted_tangents,
         })
+    }
+
+    /// Solves for the contact forces and joint loads resisting `wrench`
+    /// (n_nu values, (f, m)) with the sum of normal forces at most `budget`
+    /// (default n_c max(1, |g|)).
+    pub fn solve_wrench(
+        &mut self,
+        fx: &Fixture,
+        wrench: &[f64],
+        budget: Option<f64>,
+        settings: &Settings,
+    ) -> Result<(), FixtureError> {
+        let s = &self.system;
+        let norm = wrench.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let budget = budget.unwrap_or(s.n_c() as f64 * norm.max(1.0));
+        let mut lambda = vec![0.0; s.l()];
+        let mut tau = vec![0.0; s.n_q()];
+        let mut fws: Box<CapsForceWorkspace> = Box::new(CapsForceWorkspace::new());
+        let result = contact_forces::contact_forces(
+            s.as_ref(),
+            wrench,
+            budget,
+            settings,
+            &cone_settings(fx),
+            &SimplexSettings::DEFAULT,
+            &mut fws,
+            &mut lambda,
+            &mut tau,
+        )
+        .map_err(|e| FixtureError {
+            file: fx.file.clone(),
+            key: "--wrench".into(),
+            line: None,
+            message: e.to_string(),
+        })?;
+        self.wrench = Some(WrenchReport {
+            wrench: wrench.to_vec(),
+            budget,
+            result,
+            lambda,
+            tau,
+        });
+        Ok(())
+    }
+
+    /// The form-closure JSON object.
+    fn form_json(&self) -> Value {
+        let f = &self.form;
+        let mut v = json!({
+            "closed": f.closed,
+            "d": f.d,
+            "rank_Gn": f.rank_gn,
+            "rows_tested": f.rows,
+        });
+        if let (Some(r), Some(o)) = (&self.rows, v.as_object_mut()) {
+            o.insert("rows".into(), json!(r));
+        }
+        if let (Some(r), Some(o)) = (f.reason, v.as_object_mut()) {
+            o.insert("reason".into(), json!(r.to_string()));
+        }
+        if let (Some(lp), Some(o)) = (f.lp, v.as_object_mut()) {
+            o.insert("pivots".into(), json!(lp.pivots));
+        }
+        v
+    }
+
+    /// The force-closure JSON object.
+    fn force_json(&self) -> Value {
+        let f = &self.force;
+        let mut v = json!({
+            "frictional_form_closure": f.frictional_form_closure,
+            "d_lp2": f.lp2.and_then(|o| o.d),
+            "lp3_d": f.lp3.and_then(|o| o.d),
+            "internal_forces_controllable": f.internal_forces_controllable,
+            "closed": f.closed,
+        });
+        if let (Some(r), Some(o)) = (f.reason, v.as_object_mut()) {
+            o.insert("reason".into(), json!(r.to_string()));
+        }
+        v
     }
 
     /// The JSON object of SPEC.md section 4; `bases` adds the null-space bases.
@@ -113,7 +251,7 @@ impl Report {
             }
             obj.insert(
                 "rank".into(),
-                json!({ "G": sub.rank.g, "J": sub.rank.j, "GJ": sub.rank.gj }),
+                json!({ "G": sub.rank.g, "J": sub.rank.j, "GJ": sub.rank.gj, "Gn": self.form.rank_gn }),
             );
             obj.insert(
                 "nullity".into(),
@@ -138,6 +276,21 @@ impl Report {
                 "svd".into(),
                 json!({ "sweeps": sub.sweeps, "converged": sub.converged }),
             );
+            obj.insert("form_closure".into(), self.form_json());
+            obj.insert("force_closure".into(), self.force_json());
+            if let Some(w) = &self.wrench {
+                obj.insert(
+                    "wrench".into(),
+                    json!({
+                        "g": w.wrench,
+                        "budget": w.budget,
+                        "status": resist_name(w.result.status),
+                        "margin": w.result.margin,
+                        "lambda": w.lambda,
+                        "tau": w.tau,
+                    }),
+                );
+            }
             if bases {
                 let b: serde_json::Map<String, Value> = self
                     .bases
@@ -220,6 +373,42 @@ impl Report {
             yn(p.control_all_wrenches),
             yn(p.control_internal_forces)
         ));
+        let f = &self.form;
+        let what = match &self.rows {
+            Some(r) => format!("partial form closure on rows {r:?}"),
+            None => "form closure".to_string(),
+        };
+        out.push_str(&format!(
+            "\n{what}: {} (rank G_n = {}, LP1 d* = {}{})\n",
+            if f.closed { "yes" } else { "no" },
+            f.rank_gn,
+            f.d.map_or("not computed".into(), |d| format!("{d:.6}")),
+            f.reason.map_or(String::new(), |r| format!("; {r}"))
+        ));
+        let c = &self.force;
+        out.push_str(&format!(
+            "frictional form closure: {} (LP2 d* = {})\nforce closure: {} (LP3 d* = {}; N(G) ∩ N(J^T) = 0: {}){}\n",
+            if c.frictional_form_closure { "yes" } else { "no" },
+            c.lp2.and_then(|o| o.d).map_or("not computed".into(), |d| format!("{d:.6}")),
+            if c.closed { "yes" } else { "no" },
+            c.lp3.and_then(|o| o.d).map_or("not computed".into(), |d| format!("{d:.6}")),
+            yn(c.internal_forces_controllable),
+            c.reason.map_or(String::new(), |r| format!("; {r}"))
+        ));
+        if let Some(w) = &self.wrench {
+            out.push_str(&format!(
+                "\nexternal wrench g = {:?}, normal-force budget {}\n  {} (margin d* = {})\n",
+                w.wrench,
+                w.budget,
+                resist_name(w.result.status),
+                w.result.margin.map_or("none".into(), |d| format!("{d:.6}"))
+            ));
+            out.push_str(&format!(
+                "  lambda = {:?}\n  tau = J^T lambda = {:?}\n",
+                round(&w.lambda),
+                round(&w.tau)
+            ));
+        }
         if bases {
             for (k, v) in &self.bases {
                 out.push_str(&format!(
@@ -251,4 +440,17 @@ pub fn matrix_text(m: &[Vec<f64>]) -> String {
         out.push_str("  (empty)\n");
     }
     out
+}
+
+/// Name of a resist status.
+pub fn resist_name(r: Resist) -> String {
+    match r {
+        Resist::Resisted => "resisted".into(),
+        Resist::CannotResist => "cannot resist".into(),
+        Resist::Solver(s) => format!("solver stopped: {s}"),
+    }
+}
+
+fn round(v: &[f64]) -> Vec<f64> {
+    v.iter().map(|x| (x * 1e6).round() / 1e6 + 0.0).collect()
 }

@@ -179,6 +179,24 @@ fn checks_analysis(expect: &Expect, report: &Report, out: &mut Vec<Check>, name:
             push(format!("properties.{k}"), v.to_string(), computed, ok);
         }
     }
+    for (k, published, computed) in [
+        ("form_closure", expect.form_closure, report.form.closed),
+        (
+            "frictional_form_closure",
+            expect.frictional_form_closure,
+            report.force.frictional_form_closure,
+        ),
+        ("force_closure", expect.force_closure, report.force.closed),
+    ] {
+        if let Some(p) = published {
+            push(
+                k.to_string(),
+                p.to_string(),
+                computed.to_string(),
+                p == computed,
+            );
+        }
+    }
     if let Some(b) = &expect.basis {
         for (k, basis) in b {
             let computed = report.bases.iter().find(|(n, _)| n == k).map(|(_, v)| v);

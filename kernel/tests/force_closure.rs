@@ -232,9 +232,10 @@ fn check_forces(sys: &Sys, g: &[f64], lambda: &[f64], tau: &[f64], c: &ConeSetti
     }
 }
 
-/// LP2 exactly as printed, solved by microlp: (d*, the largest violation of
-/// any constraint by microlp's own point, recomputed here). microlp works to
-/// a feasibility tolerance near 1e-8, so its d* is only as exact as that.
+/// LP2 exactly as printed, solved by microlp at its tightest feasibility
+/// tolerance: (d*, the largest violation of any constraint by microlp's own
+/// point, recomputed here). At microlp's default (1e-7) its points violate
+/// these real-valued programs by ~1e-7 and its d* is only that good.
 fn microlp_lp2(sys: &Sys, c: &ConeSettings) -> Option<(f64, f64)> {
     use microlp::{ComparisonOp, OptimizationDirection, Problem};
     let mut p = Problem::new(OptimizationDirection::Maximize);
@@ -255,7 +256,10 @@ fn microlp_lp2(sys: &Sys, c: &ConeSettings) -> Option<(f64, f64)> {
     }
     let e: Vec<_> = sys.blocks().iter().map(|b| (lam[b.offset], 1.0)).collect();
     p.add_constraint(&e, ComparisonOp::Le, sys.n_c() as f64);
-    match p.solve().ok()? {
+    // microlp's tightest feasibility tolerance (its default is 1e-7).
+    let mut opts = microlp::SolveOptions::default();
+    opts.tolerances.feasibility = 1e-10;
+    match p.solve_with(opts).ok()? {
         microlp::SolveOutcome::Solution(s) => {
             let lv: Vec<f64> = lam.iter().map(|&v| s.var_value(v)).collect();
             let dv = s.var_value(d);
@@ -308,13 +312,10 @@ proptest! {
         let ours = force::lp2(&*sys, &c, &LP, &mut ws).unwrap();
         let (theirs, violation) = microlp_lp2(&sys, &c).expect("LP2 is feasible and bounded");
         let d = ours.d.expect("optimal");
-        // microlp's own points violate these real-valued programs by up to
-        // ~1e-7 (measured here as `violation`), so its d* is good to about
-        // that: the bound is 1e-9 relative plus 10x microlp's violation. The
-        // kernel's point is re-verified feasible to 1e-9 below.
+        prop_assert!(violation <= 1e-9, "microlp's own point violates LP2 by {violation:e}");
         prop_assert!(
-            (d - theirs).abs() <= 1e-9 * (1.0 + theirs.abs()) + 10.0 * violation,
-            "kernel {d} microlp {theirs} (microlp's point violates a constraint by {violation:e})"
+            (d - theirs).abs() <= 1e-9 * (1.0 + theirs.abs()),
+            "kernel {d} microlp {theirs}"
         );
         // Re-verify the kernel's point independently.
         let lambda: Vec<f64> = (0..sys.l()).map(|k| ws.lp.value(k)).collect();
