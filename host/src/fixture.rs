@@ -173,6 +173,8 @@ pub struct Expect {
     pub basis: Option<BTreeMap<String, Basis>>,
     /// Form closure verdict.
     pub form_closure: Option<bool>,
+    /// LP1's optimum d* (28.36), checked to 1e-9.
+    pub form_closure_d: Option<f64>,
     /// Frictional form closure verdict.
     pub frictional_form_closure: Option<bool>,
     /// Force closure verdict.

@@ -197,6 +197,13 @@ fn checks_analysis(expect: &Expect, report: &Report, out: &mut Vec<Check>, name:
             );
         }
     }
+    if let Some(e) = expect.form_closure_d {
+        let (computed, ok) = match report.form.d {
+            Some(d) => (format!("{d:.12}"), (d - e).abs() <= 1e-9),
+            None => ("not computed".to_string(), false),
+        };
+        push("form_closure.d".into(), format!("{e}"), computed, ok);
+    }
     if let Some(b) = &expect.basis {
         for (k, basis) in b {
             let computed = report.bases.iter().find(|(n, _)| n == k).map(|(_, v)| v);
