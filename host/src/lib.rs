@@ -7,4 +7,5 @@
 pub mod builtin;
 pub mod fixture;
 pub mod report;
+pub mod sweep;
 pub mod validate;

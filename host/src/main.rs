@@ -6,7 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use grasp_host::fixture::{Fixture, FixtureError};
 use grasp_host::report::Report;
-use grasp_host::{builtin, validate};
+use grasp_host::{builtin, sweep, validate};
 use grasp_kernel::Settings;
 
 #[derive(Parser)]
@@ -42,6 +42,31 @@ enum Command {
         /// (default n_c * max(1, |g|)).
         #[arg(long)]
         budget: Option<f64>,
+    },
+    /// Re-run the analysis while one value varies (e.g. --set contact.1.mu
+    /// reproduces Fig. 28.13): one CSV row per step on stdout or in --csv.
+    Sweep {
+        /// Fixture file (TOML).
+        file: PathBuf,
+        /// What varies: contact.N.mu, contact.N.torsion, cone.generators,
+        /// cone.characteristic_length.
+        #[arg(long)]
+        set: String,
+        /// First value.
+        #[arg(long, allow_hyphen_values = true)]
+        from: f64,
+        /// Last value.
+        #[arg(long, allow_hyphen_values = true)]
+        to: f64,
+        /// Number of values, both ends included.
+        #[arg(long)]
+        steps: usize,
+        /// Write the CSV here instead of stdout.
+        #[arg(long)]
+        csv: Option<PathBuf>,
+        /// Also write an SVG plot of d* against the value.
+        #[arg(long)]
+        svg: Option<PathBuf>,
     },
     /// Check every fixture with an [expect] table against its published values.
     Validate {
@@ -102,6 +127,45 @@ fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
                 println!("{}", report.to_json(bases));
             } else {
                 print!("{}", report.to_text(bases));
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Sweep {
+            file,
+            set,
+            from,
+            to,
+            steps,
+            csv,
+            svg,
+        } => {
+            let fx = Fixture::load(&file)?;
+            let bad = |key: &str, m: String| FixtureError {
+                file: file.display().to_string(),
+                key: key.into(),
+                line: None,
+                message: m,
+            };
+            let key = sweep::Key::parse(&set).map_err(|m| bad("--set", m))?;
+            if !(from.is_finite() && to.is_finite()) || steps == 0 {
+                return Err(bad(
+                    "--steps",
+                    "need finite --from/--to and --steps >= 1".into(),
+                ));
+            }
+            let rows = sweep::run(&fx, key, &sweep::values(from, to, steps), &settings)?;
+            let text = sweep::csv(&rows);
+            let write = |p: &Path, s: &str| {
+                std::fs::write(p, s).map_err(|e| bad("", format!("{}: {e}", p.display())))
+            };
+            match &csv {
+                Some(p) => write(p, &text)?,
+                None => print!("{text}"),
+            }
+            if let Some(p) = &svg {
+                let title = format!("{}: d* vs {set}", fx.name);
+                let plot = sweep::svg(&rows, &set, &title).map_err(|m| bad("--svg", m))?;
+                write(p, &plot)?;
             }
             Ok(ExitCode::SUCCESS)
         }

@@ -282,3 +282,133 @@ fn the_base_fixture_is_valid_and_an_empty_grasp_is_not() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/x.toml"));
 }
+
+/// Fig. 28.13 through the CLI: the CSV columns of SPEC.md section 4, d* = 0
+/// below mu_1 = 0.75, positive above, non-decreasing, flat from mu_1 = mu_2 = 2.
+#[test]
+fn sweep_reproduces_figure_28_13() {
+    let f = fixtures_dir().join("example-1-fig-28-13.toml");
+    let csv = tmp("sweep/fig.csv", "");
+    let svg = tmp("sweep/fig.svg", "");
+    let out = grasp(&[
+        "sweep",
+        f.to_str().unwrap(),
+        "--set",
+        "contact.1.mu",
+        "--from",
+        "0",
+        "--to",
+        "3",
+        "--steps",
+        "31",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "value,lp1_d,lp2_d,form_closure,frictional_form_closure,force_closure"
+    );
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    assert_eq!(rows.len(), 31);
+    let mut last = 0.0;
+    let mut at_2 = 0.0;
+    for r in &rows {
+        let mu: f64 = r[0].parse().unwrap();
+        assert_eq!(r[1], "", "LP1 is not computed: rank(G_n) = 2");
+        let d: f64 = r[2].parse().unwrap();
+        if mu < 0.75 - 1e-9 {
+            assert!(
+                d.abs() < 1e-9 && r[4] == "false" && r[5] == "false",
+                "{r:?}"
+            );
+        } else if mu > 0.75 + 1e-9 {
+            assert!(d > 0.0 && r[4] == "true" && r[5] == "true", "{r:?}");
+        }
+        assert!(d >= last - 1e-9);
+        if (mu - 2.0).abs() < 1e-9 {
+            at_2 = d;
+        }
+        if mu > 2.0 {
+            assert!((d - at_2).abs() < 1e-9);
+        }
+        last = d;
+    }
+    let plot = std::fs::read_to_string(&svg).unwrap();
+    assert!(plot.starts_with("<svg") && plot.contains("contact.1.mu") && plot.contains("d*"));
+    // Bad keys are usage errors.
+    let out = grasp(&[
+        "sweep",
+        f.to_str().unwrap(),
+        "--set",
+        "contact.9.mu",
+        "--from",
+        "0",
+        "--to",
+        "1",
+        "--steps",
+        "2",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("contact 9 does not exist"));
+    let out = grasp(&[
+        "sweep",
+        f.to_str().unwrap(),
+        "--set",
+        "contact.1.colour",
+        "--from",
+        "0",
+        "--to",
+        "1",
+        "--steps",
+        "2",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn analyze_wrench_prints_forces_and_joint_loads() {
+    let f = fixtures_dir().join("example-1-sf-hf.toml");
+    let out = grasp(&[
+        "analyze",
+        f.to_str().unwrap(),
+        "--json",
+        "--wrench",
+        "0,-1,0,0,0,0",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let w = &v["wrench"];
+    assert_eq!(w["status"], "resisted");
+    let lambda: Vec<f64> = w["lambda"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let g: Vec<Vec<f64>> = serde_json::from_value(v["G"].clone()).unwrap();
+    // G lambda = -g = (0, 1, 0, 0, 0, 0), recomputed from the printed G.
+    for (a, row) in g.iter().enumerate() {
+        let s: f64 = row.iter().zip(&lambda).map(|(x, y)| x * y).sum();
+        let want = if a == 1 { 1.0 } else { 0.0 };
+        assert!((s - want).abs() < 1e-9, "row {a}: {s}");
+    }
+    assert_eq!(w["tau"].as_array().unwrap().len(), 5);
+    let out = grasp(&["analyze", f.to_str().unwrap(), "--wrench", "1,2"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--wrench"));
+}

@@ -1,0 +1,231 @@
+//! `grasp sweep`: re-run the analysis while one value varies (Fig. 28.13 is
+//! `--set contact.1.mu` on Example 1 Part 6), as CSV and an SVG line plot.
+
+use std::fmt::Write as _;
+
+use grasp_kernel::Settings;
+
+use crate::fixture::{Fixture, FixtureError, Source};
+use crate::report::Report;
+
+/// One step of a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// The value set.
+    pub value: f64,
+    /// LP1's d*, when computed.
+    pub lp1_d: Option<f64>,
+    /// LP2's d*, when computed.
+    pub lp2_d: Option<f64>,
+    /// Form closure.
+    pub form_closure: bool,
+    /// Frictional form closure.
+    pub frictional_form_closure: bool,
+    /// Force closure.
+    pub force_closure: bool,
+}
+
+/// What `--set` can vary.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Key {
+    /// `contact.N.mu` (0-based index here).
+    Mu(usize),
+    /// `contact.N.torsion`.
+    Torsion(usize),
+    /// `cone.generators` (rounded to an integer).
+    Generators,
+    /// `cone.characteristic_length`.
+    CharacteristicLength,
+}
+
+impl Key {
+    /// Parses `contact.N.mu`, `contact.N.torsion`, `cone.generators`,
+    /// `cone.characteristic_length` (N is 1-based).
+    pub fn parse(s: &str) -> Result<Key, String> {
+        let parts: Vec<&str> = s.split('.').collect();
+        match parts.as_slice() {
+            ["contact", n, field] => {
+                let i: usize = n
+                    .parse()
+                    .ok()
+                    .filter(|&i| i >= 1)
+                    .ok_or_else(|| format!("`{n}` is not a 1-based contact index"))?;
+                match *field {
+                    "mu" => Ok(Key::Mu(i - 1)),
+                    "torsion" => Ok(Key::Torsion(i - 1)),
+                    f => Err(format!("contact field `{f}` cannot be swept (mu, torsion)")),
+                }
+            }
+            ["cone", "generators"] => Ok(Key::Generators),
+            ["cone", "characteristic_length"] => Ok(Key::CharacteristicLength),
+            _ => Err(format!(
+                "unknown key `{s}` (contact.N.mu, contact.N.torsion, cone.generators, cone.characteristic_length)"
+            )),
+        }
+    }
+}
+
+/// Sets `key` to `value` in a copy of `fx`.
+pub fn with_value(fx: &Fixture, key: Key, value: f64) -> Result<Fixture, String> {
+    let mut f = fx.clone();
+    let n_c = match &f.source {
+        Source::Geometry(g) => g.contacts().len(),
+        Source::Matrices { contacts, .. } => contacts.len(),
+    };
+    match key {
+        Key::Mu(i) | Key::Torsion(i) if i >= n_c => {
+            return Err(format!("contact {} does not exist (n_c = {n_c})", i + 1));
+        }
+        Key::Mu(i) | Key::Torsion(i) => {
+            let mu = matches!(key, Key::Mu(_));
+            match &mut f.source {
+                Source::Geometry(g) => {
+                    let c = &mut g.contacts_mut()[i];
+                    if mu { c.mu = value } else { c.torsion = value }
+                }
+                Source::Matrices { contacts, .. } => {
+                    let c = &mut contacts[i];
+                    if mu { c.1 = value } else { c.2 = value }
+                }
+            }
+        }
+        Key::Generators => {
+            if !(value.is_finite() && value >= 3.0) {
+                return Err(format!("cone.generators = {value}: must be at least 3"));
+            }
+            f.cone.generators = value.round() as usize;
+        }
+        Key::CharacteristicLength => f.cone.characteristic_length = value,
+    }
+    Ok(f)
+}
+
+/// The values of a sweep: `steps` points from `from` to `to`, both ends
+/// included (`steps = 1`: `from` only).
+pub fn values(from: f64, to: f64, steps: usize) -> Vec<f64> {
+    match steps {
+        0 => Vec::new(),
+        1 => vec![from],
+        n => (0..n)
+            .map(|k| from + (to - from) * k as f64 / (n - 1) as f64)
+            .collect(),
+    }
+}
+
+/// Runs the sweep.
+pub fn run(
+    fx: &Fixture,
+    key: Key,
+    values: &[f64],
+    settings: &Settings,
+) -> Result<Vec<Row>, FixtureError> {
+    let mut rows = Vec::with_capacity(values.len());
+    for &v in values {
+        let f = with_value(fx, key, v).map_err(|m| FixtureError {
+            file: fx.file.clone(),
+            key: "--set".into(),
+            line: None,
+            message: m,
+        })?;
+        let r = Report::analyze(&f, settings)?;
+        rows.push(Row {
+            value: v,
+            lp1_d: r.form.d,
+            lp2_d: r.force.lp2.and_then(|o| o.d),
+            form_closure: r.form.closed,
+            frictional_form_closure: r.force.frictional_form_closure,
+            force_closure: r.force.closed,
+        });
+    }
+    Ok(rows)
+}
+
+/// CSV with the columns of SPEC.md section 4.
+pub fn csv(rows: &[Row]) -> String {
+    let mut out =
+        String::from("value,lp1_d,lp2_d,form_closure,frictional_form_closure,force_closure\n");
+    let opt = |d: Option<f64>| d.map_or(String::new(), |d| format!("{d}"));
+    for r in rows {
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{}",
+            r.value,
+            opt(r.lp1_d),
+            opt(r.lp2_d),
+            r.form_closure,
+            r.frictional_form_closure,
+            r.force_closure
+        );
+    }
+    out
+}
+
+/// An SVG line plot of LP1's and LP2's d* against the swept value.
+pub fn svg(rows: &[Row], key: &str, title: &str) -> Result<String, String> {
+    use plotters::prelude::*;
+    let mut buf = String::new();
+    {
+        let root = SVGBackend::with_string(&mut buf, (720, 440)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let (x0, x1) = rows
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| {
+                (a.min(r.value), b.max(r.value))
+            });
+        let (x0, x1) = if x0 < x1 {
+            (x0, x1)
+        } else {
+            (x0 - 1.0, x0 + 1.0)
+        };
+        let ymax = rows
+            .iter()
+            .flat_map(|r| [r.lp1_d, r.lp2_d])
+            .flatten()
+            .fold(0.0f64, f64::max);
+        let ymax = if ymax > 0.0 { ymax * 1.1 } else { 1.0 };
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(44)
+            .y_label_area_size(60)
+            .build_cartesian_2d(x0..x1, 0.0..ymax)
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc(key)
+            .y_desc("d*")
+            .draw()
+            .map_err(|e| e.to_string())?;
+        let lp2: Vec<(f64, f64)> = rows
+            .iter()
+            .filter_map(|r| r.lp2_d.map(|d| (r.value, d)))
+            .collect();
+        if !lp2.is_empty() {
+            chart
+                .draw_series(LineSeries::new(lp2, BLUE.stroke_width(2)))
+                .map_err(|e| e.to_string())?
+                .label("LP2 d* (frictional form closure)")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
+        }
+        let lp1: Vec<(f64, f64)> = rows
+            .iter()
+            .filter_map(|r| r.lp1_d.map(|d| (r.value, d)))
+            .collect();
+        if !lp1.is_empty() {
+            chart
+                .draw_series(LineSeries::new(lp1, RED.stroke_width(2)))
+                .map_err(|e| e.to_string())?
+                .label("LP1 d* (form closure)")
+                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::LowerRight)
+            .draw()
+            .map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(buf)
+}
