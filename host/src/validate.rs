@@ -18,6 +18,9 @@ pub struct Check {
     pub ok: bool,
 }
 
+/// A matrix as rows.
+type Rows = Vec<Vec<f64>>;
+
 /// Largest entry-wise difference, or None when shapes differ.
 fn max_diff(a: &[Vec<f64>], b: &[Vec<f64>]) -> Option<f64> {
     if a.len() != b.len() || a.iter().zip(b).any(|(x, y)| x.len() != y.len()) {
@@ -68,7 +71,7 @@ pub fn checks(fx: &Fixture, report: &Report) -> Vec<Check> {
         .complete
         .as_ref()
         .map(|(gt, jt)| (rows(gt.as_ref()), rows(jt.as_ref())));
-    let matrices: [(&str, &Option<Vec<Vec<f64>>>, Option<Vec<Vec<f64>>>); 6] = [
+    let matrices: [(&str, &Option<Rows>, Option<Rows>); 6] = [
         ("G", &expect.G, Some(rows(&s.g))),
         ("G^T", &expect.GT, Some(rows_t(&s.g))),
         ("J", &expect.J, Some(rows(&s.j))),
