@@ -72,6 +72,9 @@ enum Command {
     Validate {
         /// Directory of fixtures; default: the chapter fixtures built into the binary.
         dir: Option<PathBuf>,
+        /// Print a one-row-per-fixture Markdown summary instead of every check.
+        #[arg(long)]
+        markdown: bool,
     },
 }
 
@@ -169,7 +172,7 @@ fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
             }
             Ok(ExitCode::SUCCESS)
         }
-        Command::Validate { dir } => {
+        Command::Validate { dir, markdown } => {
             let fixtures = match dir {
                 Some(d) => load_dir(&d)?,
                 None => builtin::fixtures()?,
@@ -179,7 +182,11 @@ fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
                 let report = Report::analyze(fx, &settings)?;
                 all.extend(validate::checks(fx, &report));
             }
-            print!("{}", validate::table(&all));
+            if markdown {
+                print!("{}", validate::markdown(&all));
+            } else {
+                print!("{}", validate::table(&all));
+            }
             let bad = all.iter().filter(|c| !c.ok).count();
             let n_fx = fixtures.iter().filter(|f| f.expect.is_some()).count();
             println!(

@@ -311,3 +311,39 @@ pub fn table(checks: &[Check]) -> String {
     }
     out
 }
+
+/// Markdown table of checks, one row per fixture: what was compared and the
+/// result (`cargo run --release -p grasp-host -- validate --markdown`).
+pub fn markdown(checks: &[Check]) -> String {
+    let mut out =
+        String::from("| fixture | checks | quantities compared | result |\n|---|---|---|---|\n");
+    let mut names: Vec<&str> = checks.iter().map(|c| c.fixture.as_str()).collect();
+    names.dedup();
+    for name in names {
+        let mine: Vec<&Check> = checks.iter().filter(|c| c.fixture == name).collect();
+        let bad = mine.iter().filter(|c| !c.ok).count();
+        let mut kinds: Vec<String> = Vec::new();
+        for c in &mine {
+            let k = c
+                .quantity
+                .split('.')
+                .next()
+                .unwrap_or("")
+                .replace(" subspace", "");
+            if !kinds.contains(&k) {
+                kinds.push(k);
+            }
+        }
+        out.push_str(&format!(
+            "| {name} | {} | {} | {} |\n",
+            mine.len(),
+            kinds.join(", "),
+            if bad == 0 {
+                "all agree".to_string()
+            } else {
+                format!("{bad} MISMATCH")
+            }
+        ));
+    }
+    out
+}
