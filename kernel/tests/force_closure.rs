@@ -322,3 +322,118 @@ proptest! {
         check_forces(&sys, &[0.0; 6], &lambda, &[], &c);
     }
 }
+
+/// A random spatial grasp of the unit sphere from `contact()` tuples.
+fn sphere_grasp(contacts: &[(f64, f64, f64, f64, f64, bool)]) -> Box<Sys> {
+    let mut g = G16::new(Space::Spatial);
+    for &(a, b, tilt, mu, tor, sf) in contacts {
+        let p = [b.cos() * a.cos(), b.cos() * a.sin(), b.sin()];
+        let t = [-(a.sin()), a.cos(), 0.0];
+        let n = [
+            -p[0] * tilt.cos() + t[0] * tilt.sin(),
+            -p[1] * tilt.cos() + t[1] * tilt.sin(),
+            -p[2] * tilt.cos(),
+        ];
+        let mut k = grasp_kernel::Contact::new(
+            p,
+            n,
+            if sf {
+                ContactModel::SF
+            } else {
+                ContactModel::HF
+            },
+        );
+        k.mu = mu;
+        k.torsion = tor;
+        g.push_contact(k).unwrap();
+    }
+    let mut sys = Box::new(Sys::new());
+    g.system_into(&S, &mut sys).unwrap();
+    sys
+}
+
+fn lp2_d(sys: &Sys, c: &ConeSettings) -> f64 {
+    let mut ws = Box::new(CapsForceWorkspace::new());
+    force::lp2(sys, c, &LP, &mut ws).unwrap().d.unwrap()
+}
+
+const INSCRIBED: ConeSettings = ConeSettings::DEFAULT;
+const CIRCUMSCRIBED: ConeSettings = ConeSettings {
+    approximation: Approximation::Circumscribed,
+    ..ConeSettings::DEFAULT
+};
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// Form closure implies frictional form closure for the same contacts
+    /// with any mu > 0: a strictly positive lambda_n in N(G_n) is an interior
+    /// point of every friction cone with zero tangential force. Planar
+    /// grasps of four to six contacts; the form-closed ones are kept.
+    #[test]
+    fn form_closure_implies_frictional_form_closure(
+        contacts in prop::collection::vec((-1.0..1.0f64, -1.0..1.0f64, 0.0..core::f64::consts::TAU), 4..7),
+        mu in 0.01..2.0f64,
+    ) {
+        use grasp_kernel::closure::{self, Lp1Variant, Lp1Workspace};
+        let build = |model: ContactModel| {
+            let mut g = G16::new(Space::Planar);
+            for &(x, y, th) in &contacts {
+                let mut k = grasp_kernel::Contact::new([x, y, 0.0], [th.cos(), th.sin(), 0.0], model);
+                k.mu = mu;
+                g.push_contact(k).unwrap();
+            }
+            let mut sys = Box::new(Sys::new());
+            g.system_into(&S, &mut sys).unwrap();
+            sys
+        };
+        let frictionless = build(ContactModel::PwoF);
+        let mut ws = Box::new(Lp1Workspace::new());
+        let fc = closure::form_closure(&*frictionless, None, Lp1Variant::Standard, &S, &LP, &mut ws).unwrap();
+        prop_assume!(fc.closed);
+        let d = lp2_d(&build(ContactModel::HF), &INSCRIBED);
+        prop_assert!(d > S.closed_tol, "form closed (LP1 d* = {:?}) but LP2 d* = {d}", fc.d);
+    }
+
+    /// The circumscribed cone contains the inscribed one, so a grasp that is
+    /// frictionally form closed with the inscribed cone is with the
+    /// circumscribed one.
+    #[test]
+    fn inscribed_closure_implies_circumscribed(contacts in prop::collection::vec(contact(), 2..6)) {
+        let sys = sphere_grasp(&contacts);
+        let inner = lp2_d(&sys, &INSCRIBED);
+        let outer = lp2_d(&sys, &CIRCUMSCRIBED);
+        if inner > S.closed_tol {
+            prop_assert!(outer > S.closed_tol, "inscribed d* = {inner}, circumscribed d* = {outer}");
+        }
+    }
+
+    /// The controller's lambda satisfies G lambda = -g to 1e-9 and
+    /// F lambda >= 0 whenever it reports Resisted, and a frictionally form
+    /// closed grasp resists every wrench given a large enough budget.
+    #[test]
+    fn contact_forces_balance_and_stay_in_the_cones(
+        contacts in prop::collection::vec(contact(), 2..6),
+        g in prop::collection::vec(-2.0..2.0f64, 6),
+    ) {
+        let sys = sphere_grasp(&contacts);
+        // Definition 9: rank(G) = n_nu and an internal force inside the cones.
+        let ffc = {
+            let fc = closure(&sys, &INSCRIBED);
+            fc.frictional_form_closure && fc.lp2.and_then(|o| o.d).unwrap_or(0.0) > 1e-6
+        };
+        let mut ws = Box::new(CapsForceWorkspace::new());
+        let mut lambda = vec![0.0; sys.l()];
+        let mut tau = vec![0.0; sys.n_q()];
+        let budget = 1e4;
+        let r = contact_forces(&*sys, &g, budget, &S, &INSCRIBED, &LP, &mut ws, &mut lambda, &mut tau).unwrap();
+        if r.status == Resist::Resisted {
+            check_forces(&sys, &g, &lambda, &tau, &INSCRIBED);
+            let normals: f64 = sys.blocks().iter().map(|b| lambda[b.offset]).sum();
+            prop_assert!(normals <= budget * (1.0 + 1e-9));
+        }
+        if ffc {
+            prop_assert_eq!(r.status, Resist::Resisted);
+        }
+    }
+}
