@@ -551,7 +551,8 @@ impl Fixture {
             | Error::ZeroVector { place, field }
             | Error::NotUnit { place, field, .. }
             | Error::Negative { place, field }
-            | Error::NotInPlane { place, field } => Some((place, Some(field))),
+            | Error::NotInPlane { place, field }
+            | Error::TooLarge { place, field, .. } => Some((place, Some(field))),
             Error::NotOrthogonal { contact, .. } => {
                 Some((Place::Contact(contact), Some(Field::Tangent)))
             }

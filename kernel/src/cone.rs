@@ -91,8 +91,9 @@ impl ConeSettings {
     fn radius(&self, mu: f64) -> f64 {
         match self.approximation {
             Approximation::Inscribed => mu,
+            // Clamped: mu near f64::MAX would overflow to an infinite radius.
             Approximation::Circumscribed => {
-                mu / libm::cos(core::f64::consts::PI / self.generators as f64)
+                (mu / libm::cos(core::f64::consts::PI / self.generators as f64)).min(f64::MAX)
             }
         }
     }
@@ -135,14 +136,35 @@ pub fn face_count(
         (ContactModel::PwoF, _) => 1,
         (_, Space::Planar) => 2,
         (ContactModel::HF, Space::Spatial) => cone.generators,
-        (ContactModel::SF, Space::Spatial) if mu > 0.0 && torsion > 0.0 => 2 * cone.generators,
+        (ContactModel::SF, Space::Spatial)
+            if bipyramid(cone.radius(mu), torsion_width(cone, torsion)) =>
+        {
+            2 * cone.generators
+        }
         (ContactModel::SF, Space::Spatial) => cone.generators + 2,
     }
 }
 
+/// b upsilon, the half-width of an SF cone's torsion interval at unit normal
+/// force, or 0 when its reciprocal overflows (a denormal torsion, which is
+/// zero for every purpose of the cone and would make the facet rows
+/// infinite).
+fn torsion_width(cone: &ConeSettings, torsion: f64) -> f64 {
+    let bt = cone.characteristic_length * torsion;
+    if (1.0 / bt).is_finite() { bt } else { 0.0 }
+}
+
+/// The SF cone is the 2 n_g-facet bipyramid when both the friction polygon
+/// (radius r) and the torsion interval (half-width bt) have width. The one
+/// predicate [`face_count`] and the face writer share, so the rows counted
+/// are the rows written.
+fn bipyramid(r: f64, bt: f64) -> bool {
+    r > 0.0 && bt > 0.0
+}
+
 /// HF generator k (0-based, angle 2 pi (k + 1) / n_g) with tangential radius `r`.
 fn hf_generator(k: usize, r: f64, n_g: usize) -> [f64; 3] {
-    let a = 2.0 * core::f64::consts::PI * ((k % n_g) + 1) as f64 / n_g as f64;
+    let a = 2.0 * core::f64::consts::PI * (k.checked_rem(n_g).unwrap_or(0) + 1) as f64 / n_g as f64;
     [1.0, r * libm::cos(a), r * libm::sin(a)]
 }
 
@@ -154,9 +176,11 @@ fn hf_generator(k: usize, r: f64, n_g: usize) -> [f64; 3] {
 /// (0, -cos, -sin) then force the tangential force to zero.
 fn hf_face(k: usize, r: f64, n_g: usize) -> [f64; 3] {
     let half = core::f64::consts::PI / n_g as f64;
-    let theta = 2.0 * half * ((k % n_g) + 1) as f64 + half;
+    let theta = 2.0 * half * (k.checked_rem(n_g).unwrap_or(0) + 1) as f64 + half;
     let c = [r * libm::cos(half), -libm::cos(theta), -libm::sin(theta)];
-    let n = libm::sqrt(c[0] * c[0] + 1.0);
+    // hypot, not sqrt(c0^2 + 1): c0^2 overflows for mu above ~1e154, which
+    // would turn every face into zeros (and the cone into a lie).
+    let n = libm::hypot(c[0], 1.0);
     c.map(|x| x / n)
 }
 
@@ -222,7 +246,8 @@ fn write_faces<const N: usize>(
             1
         }
         (_, Space::Planar) => {
-            let s = 1.0 / libm::sqrt(1.0 + mu * mu);
+            // hypot: 1 + mu^2 overflows for mu above ~1e154.
+            let s = 1.0 / libm::hypot(1.0, mu);
             for (k, sign) in [1.0, -1.0].into_iter().enumerate() {
                 out.set(row0 + k, col0, s * mu);
                 out.set(row0 + k, col0 + 1, sign * s);
@@ -232,11 +257,11 @@ fn write_faces<const N: usize>(
         (_, Space::Spatial) => {
             let n_g = cone.generators;
             let r = cone.radius(mu);
-            let bt = cone.characteristic_length * torsion;
+            let bt = torsion_width(cone, torsion);
             let sf = model == ContactModel::SF;
             // The bipyramid's 2 n_g facets exist when both the friction
             // polygon and the torsion interval have width.
-            let bipyramid = sf && r > 0.0 && bt > 0.0;
+            let bipyramid = sf && bipyramid(r, bt);
             let sets = if bipyramid { 2 } else { 1 };
             for set in 0..sets {
                 for k in 0..n_g {

@@ -45,8 +45,9 @@ pub struct ContactForces {
 
 /// Solves for lambda (written to `lambda`, length l) and tau = J^T lambda
 /// (written to `tau`, length n_q) resisting the external wrench `g`
-/// (length n_nu, order (f, m)). `budget` bounds the sum of the normal
-/// forces (finite, > 0); the margin scales with it. When the status is not
+/// (length n_nu, order (f, m); entries finite and within
+/// [`Settings::max_magnitude`]). `budget` bounds the sum of the normal
+/// forces (in (0, max_magnitude]); the margin scales with it. When the status is not
 /// [`Resist::Resisted`] the outputs hold the LP's last point (or zeros).
 #[allow(clippy::too_many_arguments)]
 pub fn contact_forces<const C: usize, const N: usize, const T: usize, const L: usize>(
@@ -79,7 +80,21 @@ pub fn contact_forces<const C: usize, const N: usize, const T: usize, const L: u
             field: Field::Entry,
         });
     }
-    if !(budget.is_finite() && budget > 0.0) {
+    if let Some(row) = g
+        .iter()
+        .position(|x| libm::fabs(*x) > settings.max_magnitude)
+    {
+        return Err(Error::TooLarge {
+            place: Place::Matrix {
+                name: 'g',
+                row,
+                col: 0,
+            },
+            field: Field::Entry,
+            limit: settings.max_magnitude,
+        });
+    }
+    if !(budget.is_finite() && budget > 0.0 && budget <= settings.max_magnitude) {
         return Err(Error::BadSetting { name: "budget" });
     }
     if lambda.len() != l {

@@ -143,6 +143,16 @@ pub enum Error {
         /// Its Euclidean length.
         norm: f64,
     },
+    /// A finite value whose magnitude exceeds
+    /// [`crate::Settings::max_magnitude`].
+    TooLarge {
+        /// Where it is.
+        place: Place,
+        /// Which value.
+        field: Field,
+        /// The limit it exceeds.
+        limit: f64,
+    },
     /// A tangent whose dot product with the normal exceeds
     /// [`crate::Settings::orthogonality_tol`].
     NotOrthogonal {
@@ -218,6 +228,15 @@ impl fmt::Display for Error {
             Error::NotUnit { place, field, norm } => {
                 write!(f, "{place}: {field} is not unit (length {})", Num(norm))
             }
+            Error::TooLarge {
+                place,
+                field,
+                limit,
+            } => write!(
+                f,
+                "{place}: {field} exceeds the magnitude limit {}",
+                Num(limit)
+            ),
             Error::NotOrthogonal { contact, dot } => write!(
                 f,
                 "contact {}: tangent is not orthogonal to the normal (|n.t| = {})",

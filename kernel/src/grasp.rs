@@ -91,7 +91,12 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
         if self.contacts.is_empty() {
             return Err(Error::EmptyGrasp);
         }
-        check_finite(&self.object_origin, Place::Object, Field::ObjectOrigin)?;
+        check_coordinates(
+            &self.object_origin,
+            Place::Object,
+            Field::ObjectOrigin,
+            settings,
+        )?;
         if self.space == Space::Planar && self.object_origin[2] != 0.0 {
             return Err(Error::NotInPlane {
                 place: Place::Object,
@@ -101,7 +106,7 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
         let mut frames = Vec::new();
         for (i, c) in self.contacts.iter().enumerate() {
             let place = Place::Contact(i);
-            check_finite(&c.point, place, Field::Point)?;
+            check_coordinates(&c.point, place, Field::Point, settings)?;
             if self.space == Space::Planar && c.point[2] != 0.0 {
                 return Err(Error::NotInPlane {
                     place,
@@ -116,7 +121,7 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
         let n_c = self.contacts.len();
         for (j, joint) in self.joints.iter().enumerate() {
             let place = Place::Joint(j);
-            check_finite(&joint.origin, place, Field::Origin)?;
+            check_coordinates(&joint.origin, place, Field::Origin, settings)?;
             let z = check_unit(&joint.axis, place, Field::Axis, settings)?;
             // A locked joint contributes no column, so its axis need not be planar
             // (Example 1, Part 3 locks the two out-of-plane joints 3 and 4).
@@ -298,6 +303,24 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
         }
         Ok(())
     }
+}
+
+/// Checks a position is finite and within `settings.max_magnitude`.
+fn check_coordinates(
+    v: &[f64; 3],
+    place: Place,
+    field: Field,
+    settings: &Settings,
+) -> Result<(), Error> {
+    check_finite(v, place, field)?;
+    if v.iter().any(|x| libm::fabs(*x) > settings.max_magnitude) {
+        return Err(Error::TooLarge {
+            place,
+            field,
+            limit: settings.max_magnitude,
+        });
+    }
+    Ok(())
 }
 
 /// Iterates the three columns of R as (column, column) pairs (the second copy

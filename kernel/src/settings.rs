@@ -17,6 +17,12 @@ pub struct Settings {
     /// A closure metric d* counts as positive ("closed") when it exceeds this
     /// (default 1e-9).
     pub closed_tol: f64,
+    /// Largest magnitude accepted for a coordinate (contact point, joint
+    /// origin, object origin), an explicit G or J entry, and an external
+    /// wrench or force budget (default 1e50). Beyond it the products the
+    /// analysis forms (GJ, the simplex's pivots) can overflow; no physical
+    /// grasp comes near it in any unit system. Must be finite and >= 1.
+    pub max_magnitude: f64,
 }
 
 impl Default for Settings {
@@ -32,9 +38,11 @@ impl Settings {
         orthogonality_tol: 1e-6,
         rank_tol: 1e-9,
         closed_tol: 1e-9,
+        max_magnitude: 1e50,
     };
 
-    /// Checks every tolerance is finite and in [0, 1).
+    /// Checks every tolerance is finite and in [0, 1), and `max_magnitude`
+    /// finite and at least 1.
     pub fn validate(&self) -> Result<(), Error> {
         let ok = |x: f64| x.is_finite() && (0.0..1.0).contains(&x);
         if !ok(self.unit_tol) {
@@ -50,6 +58,11 @@ impl Settings {
         }
         if !ok(self.closed_tol) {
             return Err(Error::BadSetting { name: "closed_tol" });
+        }
+        if !(self.max_magnitude.is_finite() && self.max_magnitude >= 1.0) {
+            return Err(Error::BadSetting {
+                name: "max_magnitude",
+            });
         }
         Ok(())
     }

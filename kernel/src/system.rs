@@ -94,7 +94,9 @@ impl<const C: usize, const N: usize> System<C, N> {
 
     /// Builds a system from explicit G (n_nu x l, row slices) and J (l x n_q)
     /// and each contact's (model, mu, torsion). The contacts' l_i must add up
-    /// to l. `j` may be empty (no hand: n_q = 0).
+    /// to l. `j` may be empty (no hand: n_q = 0). Entries must be finite
+    /// ([`Error::NonFinite`]) and within the default
+    /// [`crate::Settings::max_magnitude`] ([`Error::TooLarge`]).
     pub fn from_matrices(
         &mut self,
         space: Space,
@@ -153,6 +155,18 @@ impl<const C: usize, const N: usize> System<C, N> {
                             col: c,
                         },
                         field: crate::error::Field::Entry,
+                    });
+                }
+                let limit = crate::Settings::DEFAULT.max_magnitude;
+                if let Some(c) = row.iter().position(|x| libm::fabs(*x) > limit) {
+                    return Err(Error::TooLarge {
+                        place: Place::Matrix {
+                            name,
+                            row: r,
+                            col: c,
+                        },
+                        field: crate::error::Field::Entry,
+                        limit,
                     });
                 }
                 crate::mat::copy_into(m.row_mut(r), row);
