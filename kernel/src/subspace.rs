@@ -9,15 +9,19 @@
 //! but not unique: compare them with [`subspace_distance`] /
 //! [`same_subspace`], never entry by entry.
 
-use crate::error::{Error, Field, Place};
+use crate::error::{Error, Field, Item, Place};
 use crate::mat::{Mat, dot};
 use crate::settings::Settings;
-use crate::svd::{Svd, SvdWorkspace, swap_rows, two_rows};
+use crate::svd::{Factors, Svd, SvdWorkspace, swap_rows, two_rows};
 use crate::system::System;
 
 /// Entries a [`SubspaceWorkspace`] needs for a system with `n_nu`, `l`, `n_q`:
-/// the largest of l^2 (V of G, J^T and the stack), n_q^2, n_nu^2,
-/// l n_q and (n_nu + n_q) l (the working copies).
+/// the largest of l^2 (V of G and of J^T in the least-norm solves, the
+/// complement bases of [`analyze`]), n_q^2, n_nu^2, l n_q (the working
+/// copies) and (n_nu + n_q) l. The last term is the stacked [G; J^T] that
+/// [`analyze`] no longer decomposes; it is kept so that this bound, which
+/// callers size their `static`s by, does not change (it never exceeds l^2
+/// for a spatial grasp with n_q <= l - 6).
 pub const fn required_entries(n_nu: usize, l: usize, n_q: usize) -> usize {
     const fn max(a: usize, b: usize) -> usize {
         if a > b { a } else { b }
@@ -134,7 +138,7 @@ pub struct LeastNorm {
 
 /// Caller-owned buffers for [`analyze`] and the least-norm solves, `W`
 /// entries per matrix (see [`required_entries`]; [`CapsWorkspace`] fits the
-/// shipped capacities). About `8 * W * 8` bytes: keep it in a `static` or a
+/// shipped capacities). About `9 * W * 8` bytes: keep it in a `static` or a
 /// box, not on a small stack.
 #[derive(Debug, Clone)]
 pub struct SubspaceWorkspace<const W: usize> {
@@ -144,6 +148,8 @@ pub struct SubspaceWorkspace<const W: usize> {
     null_g: Mat<W>,
     null_jt: Mat<W>,
     null_g_jt: Mat<W>,
+    /// Rows of a complement basis before they are transposed.
+    scratch: Mat<W>,
 }
 
 impl<const W: usize> Default for SubspaceWorkspace<W> {
@@ -162,6 +168,7 @@ impl<const W: usize> SubspaceWorkspace<W> {
             null_g: Mat::new(),
             null_jt: Mat::new(),
             null_g_jt: Mat::new(),
+            scratch: Mat::new(),
         }
     }
 
@@ -186,12 +193,13 @@ impl<const W: usize> SubspaceWorkspace<W> {
         &self.null_jt
     }
     /// Orthonormal basis of N(G) ∩ N(J^T) (l x nullity), the null space of
-    /// the stacked [G; J^T]: hyperstatic forces (Definition 5).
+    /// the stacked [G; J^T], computed as N_G null(J^T N_G): hyperstatic
+    /// forces (Definition 5).
     pub fn null_g_jt(&self) -> &Mat<W> {
         &self.null_g_jt
     }
-    /// The SVD buffers of the last decomposition (the stack [G; J^T] after
-    /// [`analyze`]).
+    /// The SVD buffers of the last decomposition (J^T N_G or its transpose
+    /// after [`analyze`], see there; V may be absent).
     pub fn svd(&self) -> &SvdWorkspace<W> {
         &self.svd
     }
@@ -238,14 +246,51 @@ fn fill_row<const N: usize>(m: &Mat<N>, k: usize, col: &mut [f64]) {
     }
 }
 
+/// Writes, from a decomposition of `A` (m x n) held in `svd`, orthonormal
+/// bases of N(A) (n x (n - rank), the trailing columns of V) into `null_a`
+/// and of N(A^T) (m x (m - rank), the complement of the left singular
+/// vectors) into `null_at`, using `scratch` for the rows of the latter.
+fn both_null_spaces<const W: usize>(
+    svd: &SvdWorkspace<W>,
+    null_a: &mut Mat<W>,
+    null_at: &mut Mat<W>,
+    scratch: &mut Mat<W>,
+) -> Result<(), Error> {
+    svd.null_space_into(null_a)?;
+    svd.left_null_rows_into(scratch)?;
+    scratch.transpose_into(null_at)
+}
+
 /// Ranks, null spaces, classes and properties of `sys` (section 28.4).
 ///
-/// Six decompositions, all with `settings.rank_tol`: G (rank, N(G)), G^T
-/// (N(G^T)), J (rank, N(J)), J^T (N(J^T)), GJ (rank) and the stack
-/// [G; J^T] (N(G) ∩ N(J^T)). The nullities of G^T and J^T are taken from
-/// rank(G) and rank(J), so rank + nullity always adds up. Errors:
-/// a bad setting, a G or J of the wrong shape or not finite, or `W` too small
-/// ([`Error::Capacity`]; see [`required_entries`]).
+/// Four one-sided Jacobi decompositions, each of whichever orientation has
+/// fewer columns (a sweep costs about cols^2 rows), all with the one rank
+/// rule of [`crate::svd`], `sigma > settings.rank_tol * max(1, sigma_max)`:
+///
+/// 1. G or G^T (fewer columns; G^T when n_nu <= l): rank(G), with
+///    sigma_max = sigma_max(G). N(G) and N(G^T) both come from this one
+///    decomposition: one is the trailing columns of V, the other the
+///    orthogonal complement of the left singular vectors with
+///    `sigma > tol` (they span R(G) or R(G^T)), completed by Gram–Schmidt
+///    ([`SvdWorkspace`]'s `left_null_rows_into`).
+/// 2. J or J^T likewise (J when n_q <= l): rank(J) with sigma_max(J), N(J)
+///    and N(J^T).
+/// 3. GJ or (GJ)^T, singular values only (no V): rank(GJ) with
+///    sigma_max(GJ).
+/// 4. N(G) ∩ N(J^T) = N_G null(J^T N_G), N_G the orthonormal basis of N(G)
+///    from step 1 (k = dim N(G) columns): the n_q x k matrix J^T N_G (or its
+///    transpose, fewer columns) is decomposed, and its singular values count
+///    with **sigma_max = sigma_max(J)**, the scale of J^T of which it is the
+///    restriction to N(G) (sigma_max(J^T N_G) <= sigma_max(J) because N_G
+///    has orthonormal columns). The stacked [G; J^T] has the same null
+///    space; its sigma_max lies between max(sigma_max(G), sigma_max(J)) and
+///    their root sum of squares.
+///
+/// Nullities follow from the ranks (n_q - rank(J), n_nu - rank(G),
+/// l - rank(G), l - rank(J), k - rank(J^T N_G)), so rank + nullity always
+/// adds up and every basis has exactly that many columns. Errors: a bad
+/// setting, a G or J of the wrong shape or not finite, or `W` too small
+/// ([`Error::Capacity`] with `needed` = [`required_entries`]).
 pub fn analyze<const C: usize, const N: usize, const W: usize>(
     sys: &System<C, N>,
     settings: &Settings,
@@ -254,6 +299,14 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
     settings.validate()?;
     check_system(sys)?;
     let (n_nu, l, n_q) = (sys.n_nu(), sys.l(), sys.n_q());
+    let needed = required_entries(n_nu, l, n_q);
+    if needed > W {
+        return Err(Error::Capacity {
+            item: Item::MatrixEntries,
+            needed,
+            capacity: W,
+        });
+    }
     let (g, j) = (&sys.g, &sys.j);
     let mut sweeps = 0;
     let mut converged = true;
@@ -262,62 +315,120 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
         converged &= s.converged;
     };
 
-    // G: rank(G), N(G) (Definition 3).
-    let sg = ws
-        .svd
-        .compute_columns(n_nu, l, 'G', settings, |k, c| fill_col(g, k, c))?;
+    // 1. G: rank(G), N(G) (Definition 3) and N(G^T) (Definition 2).
+    let sg = if n_nu <= l {
+        // G^T (l x n_nu): V gives N(G^T), U's complement N(G).
+        let s = ws
+            .svd
+            .compute_columns(l, n_nu, 'G', settings, |k, c| fill_row(g, k, c))?;
+        both_null_spaces(&ws.svd, &mut ws.null_gt, &mut ws.null_g, &mut ws.scratch)?;
+        s
+    } else {
+        let s = ws
+            .svd
+            .compute_columns(n_nu, l, 'G', settings, |k, c| fill_col(g, k, c))?;
+        both_null_spaces(&ws.svd, &mut ws.null_g, &mut ws.null_gt, &mut ws.scratch)?;
+        s
+    };
     note(&sg);
     let rank_g = sg.rank;
-    ws.svd.null_space_into(&mut ws.null_g)?;
 
-    // G^T: N(G^T) (Definition 2), n_nu - rank(G) columns.
-    let sgt = ws
-        .svd
-        .compute_columns(l, n_nu, 'G', settings, |k, c| fill_row(g, k, c))?;
-    note(&sgt);
-    ws.svd
-        .trailing_v_into(n_nu.saturating_sub(rank_g), &mut ws.null_gt)?;
-
-    // J: rank(J), N(J) (Definition 1).
-    let sj = ws
-        .svd
-        .compute_columns(l, n_q, 'J', settings, |k, c| fill_col(j, k, c))?;
+    // 2. J: rank(J), N(J) (Definition 1) and N(J^T) (Definition 4).
+    let sj = if n_q <= l {
+        let s = ws
+            .svd
+            .compute_columns(l, n_q, 'J', settings, |k, c| fill_col(j, k, c))?;
+        both_null_spaces(&ws.svd, &mut ws.null_j, &mut ws.null_jt, &mut ws.scratch)?;
+        s
+    } else {
+        // J^T (n_q x l): V gives N(J^T), U's complement N(J).
+        let s = ws
+            .svd
+            .compute_columns(n_q, l, 'J', settings, |k, c| fill_row(j, k, c))?;
+        both_null_spaces(&ws.svd, &mut ws.null_jt, &mut ws.null_j, &mut ws.scratch)?;
+        s
+    };
     note(&sj);
     let rank_j = sj.rank;
-    ws.svd.null_space_into(&mut ws.null_j)?;
 
-    // J^T: N(J^T) (Definition 4), l - rank(J) columns.
-    let sjt = ws
-        .svd
-        .compute_columns(n_q, l, 'J', settings, |k, c| fill_row(j, k, c))?;
-    note(&sjt);
-    ws.svd
-        .trailing_v_into(l.saturating_sub(rank_j), &mut ws.null_jt)?;
-
-    // GJ: rank(GJ) (Table 28.5). Column k of GJ is G times column k of J.
-    let sgj = ws.svd.compute_columns(n_nu, n_q, 'G', settings, |k, c| {
-        for (a, x) in c.iter_mut().enumerate() {
-            *x = g
-                .row(a)
-                .iter()
-                .enumerate()
-                .map(|(b, &v)| v * j.get(b, k))
-                .sum();
-        }
-    })?;
+    // 3. GJ: rank(GJ) (Table 28.5), singular values only. The product is
+    // formed once in the scratch buffer (row-major, contiguous updates).
+    g.mul_into(j, &mut ws.scratch)?;
+    let gj = &ws.scratch;
+    let sgj = if n_q <= n_nu {
+        ws.svd
+            .decompose(n_nu, n_q, 'G', settings, Factors::WITHOUT_V, |k, c| {
+                fill_col(gj, k, c)
+            })?
+    } else {
+        ws.svd
+            .decompose(n_q, n_nu, 'G', settings, Factors::WITHOUT_V, |a, c| {
+                fill_row(gj, a, c)
+            })?
+    };
     note(&sgj);
     let rank_gj = sgj.rank;
 
-    // [G; J^T]: N(G) ∩ N(J^T) (Definition 5). Column k is (G e_k, J^T e_k).
-    let sst = ws
-        .svd
-        .compute_columns(n_nu + n_q, l, 'G', settings, |k, c| {
-            let (top, bottom) = c.split_at_mut(n_nu.min(c.len()));
-            fill_col(g, k, top);
-            fill_row(j, k, bottom);
+    // 4. N(G) ∩ N(J^T) (Definition 5) = N_G null(J^T N_G).
+    let k = ws.null_g.cols();
+    let by_j = Factors {
+        v: true,
+        sigma_floor: sj.sigma_max,
+    };
+    let null_g = &ws.null_g;
+    let g_jt = if k <= n_q {
+        // J^T N_G (n_q x k): the trailing columns of V (k x k) give its
+        // null space y, and N_G y the intersection.
+        // Column c of J^T N_G is sum_i N_G[i, c] (row i of J).
+        let s = ws.svd.decompose(n_q, k, 'J', settings, by_j, |c, col| {
+            for i in 0..l {
+                let w = null_g.get(i, c);
+                for (x, &v) in col.iter_mut().zip(j.row(i)) {
+                    *x += w * v;
+                }
+            }
         })?;
-    note(&sst);
-    let g_jt = ws.svd.null_space_into(&mut ws.null_g_jt)?;
+        note(&s);
+        let kk = s.nullity();
+        ws.null_g_jt.reshape(l, kk)?;
+        let first = k - kk;
+        for i in 0..l {
+            let row = null_g.row(i);
+            for (c, x) in ws.null_g_jt.row_mut(i).iter_mut().enumerate() {
+                *x = dot(row, ws.svd.v_col(first + c));
+            }
+        }
+        kk
+    } else {
+        // (J^T N_G)^T = N_G^T J (k x n_q, fewer columns): the complement of
+        // its left singular vectors in R^k is the null space of J^T N_G.
+        let s = ws.svd.decompose(
+            k,
+            n_q,
+            'J',
+            settings,
+            Factors { v: false, ..by_j },
+            // Column q of N_G^T J is sum_i J[i, q] (row i of N_G).
+            |q, col| {
+                for i in 0..l {
+                    let w = j.get(i, q);
+                    for (x, &v) in col.iter_mut().zip(null_g.row(i)) {
+                        *x += w * v;
+                    }
+                }
+            },
+        )?;
+        note(&s);
+        let kk = ws.svd.left_null_rows_into(&mut ws.scratch)?;
+        ws.null_g_jt.reshape(l, kk)?;
+        for i in 0..l {
+            let row = null_g.row(i);
+            for (c, x) in ws.null_g_jt.row_mut(i).iter_mut().enumerate() {
+                *x = dot(row, ws.scratch.row(c));
+            }
+        }
+        kk
+    };
 
     let nullity = Nullities {
         j: n_q.saturating_sub(rank_j),

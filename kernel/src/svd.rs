@@ -96,6 +96,34 @@ impl Svd {
     };
 }
 
+/// What a decomposition keeps, for callers inside the kernel that need less
+/// than the full factorisation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Factors {
+    /// Accumulate V (the n x n right factor). Without it a sweep costs
+    /// `m / (m + n)` as much and V is left 0 x 0.
+    pub v: bool,
+    /// Floor under sigma_max in the rank rule: a singular value counts when
+    /// it exceeds `rank_tol * max(1, sigma_max, sigma_floor)`. 0 gives the
+    /// kernel's rule on this matrix alone; a caller decomposing a restriction
+    /// `A Q` (Q with orthonormal columns) passes sigma_max(A), so the rule is
+    /// measured against the scale of A.
+    pub sigma_floor: f64,
+}
+
+impl Factors {
+    /// U, S and V; the rank rule on the matrix itself.
+    pub const WITH_V: Factors = Factors {
+        v: true,
+        sigma_floor: 0.0,
+    };
+    /// U and S only; the rank rule on the matrix itself.
+    pub const WITHOUT_V: Factors = Factors {
+        v: false,
+        sigma_floor: 0.0,
+    };
+}
+
 /// Caller-owned buffers of the SVD `A = U S V^T` of an m x n matrix A, with
 /// capacity `N` entries per factor.
 ///
@@ -198,6 +226,25 @@ impl<const N: usize> SvdWorkspace<N> {
         n: usize,
         name: char,
         settings: &Settings,
+        fill: F,
+    ) -> Result<Svd, Error>
+    where
+        F: FnMut(usize, &mut [f64]),
+    {
+        self.decompose(m, n, name, settings, Factors::WITH_V, fill)
+    }
+
+    /// [`compute_columns`](Self::compute_columns) with the choices of
+    /// [`Factors`]: without accumulating V (then V is 0 x 0 and
+    /// [`trailing_v_into`](Self::trailing_v_into) is an error), and with a
+    /// floor under the sigma_max of the rank rule.
+    pub(crate) fn decompose<F>(
+        &mut self,
+        m: usize,
+        n: usize,
+        name: char,
+        settings: &Settings,
+        factors: Factors,
         mut fill: F,
     ) -> Result<Svd, Error>
     where
@@ -205,7 +252,16 @@ impl<const N: usize> SvdWorkspace<N> {
     {
         settings.validate()?;
         self.info = Svd::EMPTY;
-        self.vt.reshape(n, n)?;
+        if factors.v {
+            self.vt.reshape(n, n)?;
+        } else {
+            // Checked as if V were kept, so the capacity contract (n * n <= N)
+            // does not depend on the choice.
+            if n.saturating_mul(n) > N {
+                self.vt.reshape(n, n)?;
+            }
+            self.vt.reshape(0, 0)?;
+        }
         self.ut.reshape(n, m)?;
         self.s.reshape(1, n)?;
         for k in 0..n {
@@ -234,13 +290,16 @@ impl<const N: usize> SvdWorkspace<N> {
                 *x *= scale;
             }
         }
-        for k in 0..n {
-            self.vt.set(k, k, 1.0);
+        if factors.v {
+            for k in 0..n {
+                self.vt.set(k, k, 1.0);
+            }
         }
 
         let frob2 = dot(self.ut.as_slice(), self.ut.as_slice());
         let floor = NEGLIGIBLE_COLUMN * NEGLIGIBLE_COLUMN * frob2;
         let tol = ORTHOGONALITY_EPS * (m.max(1) as f64);
+        let tol2 = tol * tol;
         let mut sweeps = 0;
         let mut converged = n < 2;
         while !converged && sweeps < self.max_sweeps {
@@ -248,7 +307,8 @@ impl<const N: usize> SvdWorkspace<N> {
             let mut rotated = false;
             for i in 0..n {
                 for j in (i + 1)..n {
-                    if let Some((c, s)) = orthogonalise_pair(&mut self.ut, i, j, tol, floor) {
+                    if let Some((c, s)) = orthogonalise_pair(&mut self.ut, i, j, tol2, floor) {
+                        // A no-op when V is not kept (0 x 0).
                         if let Some((vi, vj)) = two_rows(&mut self.vt, i, j) {
                             rotate(vi, vj, c, s);
                         }
@@ -297,7 +357,7 @@ impl<const N: usize> SvdWorkspace<N> {
         }
 
         let sigma_max = self.s.get(0, 0);
-        let threshold = settings.rank_tol * sigma_max.max(1.0);
+        let threshold = settings.rank_tol * sigma_max.max(factors.sigma_floor).max(1.0);
         let rank = self.sigma().iter().filter(|&&s| s > threshold).count();
         self.info = Svd {
             rows: m,
@@ -359,11 +419,11 @@ impl<const N: usize> SvdWorkspace<N> {
         out: &mut Mat<M>,
     ) -> Result<(), Error> {
         let n = self.info.cols;
-        if count > n {
+        if count > n || self.vt.rows() != n {
             return Err(Error::Dimension {
                 name: 'V',
                 expected: n,
-                found: count,
+                found: if count > n { count } else { self.vt.rows() },
             });
         }
         out.reshape(n, count)?;
@@ -380,6 +440,112 @@ impl<const N: usize> SvdWorkspace<N> {
     pub fn null_space_into<const M: usize>(&self, out: &mut Mat<M>) -> Result<usize, Error> {
         let k = self.info.nullity();
         self.trailing_v_into(k, out)?;
+        Ok(k)
+    }
+
+    /// Orthonormal basis of N(A^T), the orthogonal complement of R(A) in
+    /// R^m, written as the **rows** of `rows` ((m - rank) x m; use
+    /// [`Mat::transpose_into`] for the columns). It completes the left
+    /// singular vectors u_0..u_{rank-1} (orthonormal, spanning R(A)) by
+    /// Gram–Schmidt against unit vectors: each new row starts from the e_i
+    /// with the largest component outside the span so far (at least
+    /// `sqrt(remaining / m)`, so never a cancellation), and is orthogonalised
+    /// twice ("twice is enough", Giraud et al. 2005). This is how the kernel
+    /// gets N(G^T) from the decomposition that gives N(G), and N(J^T) from
+    /// the one that gives N(J), without decomposing the transpose.
+    /// Returns m - rank.
+    pub(crate) fn left_null_rows_into<const S: usize>(
+        &self,
+        rows: &mut Mat<S>,
+    ) -> Result<usize, Error> {
+        let m = self.info.rows;
+        let r = self.info.rank.min(m);
+        let k = m - r;
+        rows.reshape(k, m)?;
+        let Some(last) = k.checked_sub(1) else {
+            return Ok(0);
+        };
+        // The last row, free until the last step, holds the squared norm of
+        // every e_i outside the span so far: 1 - sum over the span's basis
+        // of the squared i-th entries.
+        {
+            let res = rows.row_mut(last);
+            for x in res.iter_mut() {
+                *x = 1.0;
+            }
+            for q in 0..r {
+                for (x, &u) in res.iter_mut().zip(self.ut.row(q)) {
+                    *x -= u * u;
+                }
+            }
+        }
+        for c in 0..k {
+            let res = rows.row(last);
+            let mut best = 0;
+            let mut best_val = f64::NEG_INFINITY;
+            for (i, &x) in res.iter().enumerate() {
+                if x > best_val {
+                    best = i;
+                    best_val = x;
+                }
+            }
+            // First pass from e_best: the projection coefficients are the
+            // best-th entries, no dot products needed.
+            {
+                let cur = rows.row_mut(c);
+                for (i, x) in cur.iter_mut().enumerate() {
+                    *x = if i == best { 1.0 } else { 0.0 };
+                }
+                for q in 0..r {
+                    let u = self.ut.row(q);
+                    let d = u.get(best).copied().unwrap_or(0.0);
+                    for (x, &y) in cur.iter_mut().zip(u) {
+                        *x -= d * y;
+                    }
+                }
+            }
+            for p in 0..c {
+                if let Some((prev, cur)) = two_rows(rows, p, c) {
+                    let d = prev.get(best).copied().unwrap_or(0.0);
+                    for (x, &y) in cur.iter_mut().zip(prev.iter()) {
+                        *x -= d * y;
+                    }
+                }
+            }
+            // Second pass with dot products (the re-orthogonalisation).
+            {
+                let cur = rows.row_mut(c);
+                for q in 0..r {
+                    let u = self.ut.row(q);
+                    let d = dot(u, cur);
+                    for (x, &y) in cur.iter_mut().zip(u) {
+                        *x -= d * y;
+                    }
+                }
+            }
+            for p in 0..c {
+                if let Some((prev, cur)) = two_rows(rows, p, c) {
+                    let d = dot(prev, cur);
+                    for (x, &y) in cur.iter_mut().zip(prev.iter()) {
+                        *x -= d * y;
+                    }
+                }
+            }
+            let cur = rows.row_mut(c);
+            let norm = libm::sqrt(dot(cur, cur));
+            if norm > 0.0 {
+                for x in cur.iter_mut() {
+                    *x /= norm;
+                }
+            }
+            if c < last {
+                if let Some((cur, res)) = two_rows(rows, c, last) {
+                    for (x, &u) in res.iter_mut().zip(cur.iter()) {
+                        *x -= u * u;
+                    }
+                }
+            }
+        }
         Ok(k)
     }
 
@@ -427,29 +593,47 @@ impl<const N: usize> SvdWorkspace<N> {
 
 /// Rotates columns i < j of the working matrix (rows i, j of `ut`) so they
 /// become orthogonal, unless they already are or one is negligible. Returns
-/// the rotation (c, s) applied.
+/// the rotation (c, s) applied. `tol2` is the square of the orthogonality
+/// threshold: the pair is left alone when `gamma^2 <= tol2 * alpha * beta`,
+/// the same test as `|gamma| <= tol sqrt(alpha) sqrt(beta)` without the two
+/// square roots (no overflow or underflow: the entries are scaled into
+/// [0.5, 1) and both norms exceed the negligible-column floor).
+#[inline]
 fn orthogonalise_pair<const N: usize>(
     ut: &mut Mat<N>,
     i: usize,
     j: usize,
-    tol: f64,
+    tol2: f64,
     floor: f64,
 ) -> Option<(f64, f64)> {
     let (a, b) = two_rows(ut, i, j)?;
-    let alpha = dot(a, a);
-    let beta = dot(b, b);
+    // alpha = a.a, beta = b.b, gamma = a.b in one pass over the two columns.
+    let (mut alpha, mut beta, mut gamma) = (0.0, 0.0, 0.0);
+    for (&x, &y) in a.iter().zip(b.iter()) {
+        alpha += x * x;
+        beta += y * y;
+        gamma += x * y;
+    }
     if alpha <= floor || beta <= floor {
         return None;
     }
-    let gamma = dot(a, b);
-    if libm::fabs(gamma) <= tol * libm::sqrt(alpha) * libm::sqrt(beta) {
+    if gamma * gamma <= tol2 * alpha * beta {
         return None;
     }
     // Zero the off-diagonal of [[alpha, gamma], [gamma, beta]]: t is the
     // smaller root of t^2 + 2 zeta t - 1 = 0 (|t| <= 1, an inner rotation).
+    // |zeta| < sqrt(max(alpha, beta) / min(alpha, beta)) / (2 tol) <=
+    // 1 / (2 tol eps) ~ 1e31 (both norms above the floor, the test above),
+    // far below the overflow of zeta^2; the guard is kept for safety.
     let zeta = (beta - alpha) / (2.0 * gamma);
     let sign = if zeta >= 0.0 { 1.0 } else { -1.0 };
-    let t = sign / (libm::fabs(zeta) + libm::hypot(1.0, zeta));
+    let az = libm::fabs(zeta);
+    let root = if az < 1e150 {
+        libm::sqrt(1.0 + zeta * zeta)
+    } else {
+        az
+    };
+    let t = sign / (az + root);
     let c = 1.0 / libm::sqrt(1.0 + t * t);
     let s = c * t;
     rotate(a, b, c, s);
