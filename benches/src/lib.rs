@@ -292,7 +292,7 @@ pub fn case(name: &str) -> Case {
         .into_iter()
         .find(|f| f.name == name)
         .unwrap_or_else(|| panic!("no case {name}"));
-    let cone = grasp_host::report::cone_settings(&fx);
+    let cone = fx.cone;
     match fx.source {
         Source::Geometry(grasp) => Case {
             name: name.to_string(),

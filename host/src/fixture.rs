@@ -7,6 +7,7 @@
 use std::collections::BTreeMap;
 use std::fmt;
 
+use grasp_kernel::cone::{Approximation, ConeSettings};
 use grasp_kernel::error::{Field, Place};
 use grasp_kernel::{Contact, ContactModel, Error, Joint, JointKind, Settings, Space, caps};
 use serde::Deserialize;
@@ -61,14 +62,12 @@ enum KindName {
     Prismatic,
 }
 
-/// How friction cones are linearised.
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq, Default)]
+/// `approximation = "inscribed" | "circumscribed"` (see
+/// [`grasp_kernel::cone::Approximation`]).
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
-pub enum Approximation {
-    /// Generators on the Coulomb cone (28.43).
-    #[default]
+enum ApproximationName {
     Inscribed,
-    /// Generators scaled by 1 / cos(pi / n_g).
     Circumscribed,
 }
 
@@ -76,7 +75,7 @@ pub enum Approximation {
 #[serde(deny_unknown_fields)]
 struct ConeSpec {
     generators: Option<usize>,
-    approximation: Option<Approximation>,
+    approximation: Option<ApproximationName>,
     characteristic_length: Option<f64>,
 }
 
@@ -196,27 +195,6 @@ struct FixtureFile {
     joints: Vec<JointSpec>,
     matrices: Option<MatricesSpec>,
     expect: Option<Expect>,
-}
-
-/// Cone linearisation settings of a fixture.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ConeSettings {
-    /// n_g per HF cone.
-    pub generators: usize,
-    /// Inscribed or circumscribed.
-    pub approximation: Approximation,
-    /// b (SF torsion terms).
-    pub characteristic_length: f64,
-}
-
-impl Default for ConeSettings {
-    fn default() -> Self {
-        Self {
-            generators: 8,
-            approximation: Approximation::Inscribed,
-            characteristic_length: 1.0,
-        }
-    }
 }
 
 /// Where the grasp comes from.
@@ -363,21 +341,27 @@ impl Fixture {
             SpaceName::Planar => Space::Planar,
         };
         let cone_spec = raw.cone.unwrap_or_default();
+        let d = ConeSettings::DEFAULT;
         let cone = ConeSettings {
-            generators: cone_spec.generators.unwrap_or(8),
-            approximation: cone_spec.approximation.unwrap_or_default(),
-            characteristic_length: cone_spec.characteristic_length.unwrap_or(1.0),
+            generators: cone_spec.generators.unwrap_or(d.generators),
+            approximation: match cone_spec.approximation {
+                None => d.approximation,
+                Some(ApproximationName::Inscribed) => Approximation::Inscribed,
+                Some(ApproximationName::Circumscribed) => Approximation::Circumscribed,
+            },
+            characteristic_length: cone_spec
+                .characteristic_length
+                .unwrap_or(d.characteristic_length),
         };
-        if cone.generators < 3 {
-            return Err(err(file, "cone.generators", None, "must be at least 3"));
-        }
-        if !(cone.characteristic_length.is_finite() && cone.characteristic_length > 0.0) {
-            return Err(err(
-                file,
-                "cone.characteristic_length",
-                None,
-                "must be positive and finite",
-            ));
+        // The kernel's own check, reported against the fixture's key.
+        if let Err(e) = cone.validate() {
+            let key = match e {
+                Error::BadSetting {
+                    name: "cone.characteristic_length",
+                } => "cone.characteristic_length",
+                _ => "cone.generators",
+            };
+            return Err(err(file, key, None, e.to_string()));
         }
         let n_nu = space.n_nu();
         let rows = match raw.analysis.and_then(|a| a.rows) {

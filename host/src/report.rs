@@ -2,7 +2,6 @@
 //! as readable text.
 
 use grasp_kernel::closure::{self, FormClosure, Lp1Variant, Lp1Workspace};
-use grasp_kernel::cone::{self, ConeSettings};
 use grasp_kernel::contact_forces::{self, ContactForces, Resist};
 use grasp_kernel::force::{self, CapsForceWorkspace, ForceClosure};
 use grasp_kernel::simplex::SimplexSettings;
@@ -10,19 +9,7 @@ use grasp_kernel::subspace::{self, CapsWorkspace, Subspaces};
 use grasp_kernel::{Mat, Settings, Space, caps};
 use serde_json::{Value, json};
 
-use crate::fixture::{Approximation, Fixture, FixtureError, Source};
-
-/// The kernel's cone settings for a fixture.
-pub fn cone_settings(fx: &Fixture) -> ConeSettings {
-    ConeSettings {
-        generators: fx.cone.generators,
-        approximation: match fx.cone.approximation {
-            Approximation::Inscribed => cone::Approximation::Inscribed,
-            Approximation::Circumscribed => cone::Approximation::Circumscribed,
-        },
-        characteristic_length: fx.cone.characteristic_length,
-    }
-}
+use crate::fixture::{Fixture, FixtureError, Source};
 
 /// Contact forces resisting an external wrench.
 pub struct WrenchReport {
@@ -126,7 +113,7 @@ impl Report {
             &mut cws,
         )
         .map_err(|e| fx.kernel_error(&e))?;
-        let cone = cone_settings(fx);
+        let cone = fx.cone;
         let mut fws: Box<CapsForceWorkspace> = Box::new(CapsForceWorkspace::new());
         let force = force::force_closure(&system, &subspaces, settings, &cone, &lp, &mut fws)
             .map_err(|e| fx.kernel_error(&e))?;
@@ -166,7 +153,7 @@ impl Report {
             wrench,
             budget,
             settings,
-            &cone_settings(fx),
+            &fx.cone,
             &SimplexSettings::DEFAULT,
             &mut fws,
             &mut lambda,

@@ -20,8 +20,8 @@
 //! - PwoF: F_i = [1]. Planar HF: the exact cone (28.47),
 //!   F_i = (1 / sqrt(1 + mu^2)) [[mu, 1], [mu, -1]], generators (1, +-mu).
 
-use crate::contact::ContactModel;
-use crate::error::{Error, Field, Item, Place};
+use crate::contact::{ContactModel, check_coefficients};
+use crate::error::{Error, Item};
 use crate::frame::Space;
 use crate::mat::Mat;
 use crate::system::System;
@@ -97,20 +97,6 @@ impl ConeSettings {
             }
         }
     }
-}
-
-/// Checks a contact's coefficients before any cone is built.
-fn check(index: usize, mu: f64, torsion: f64) -> Result<(), Error> {
-    let place = Place::Contact(index);
-    for (v, field) in [(mu, Field::Mu), (torsion, Field::Torsion)] {
-        if !v.is_finite() {
-            return Err(Error::NonFinite { place, field });
-        }
-        if v < 0.0 {
-            return Err(Error::Negative { place, field });
-        }
-    }
-    Ok(())
 }
 
 /// Number of generators of contact i's linearised cone.
@@ -196,7 +182,7 @@ pub fn generators<const N: usize>(
     out: &mut Mat<N>,
 ) -> Result<(), Error> {
     cone.validate()?;
-    check(index, mu, torsion)?;
+    check_coefficients(index, mu, torsion)?;
     let l = model.len(space);
     let n = generator_count(model, space, cone);
     out.reshape(l, n)?;
@@ -308,7 +294,7 @@ pub fn faces<const N: usize>(
     out: &mut Mat<N>,
 ) -> Result<(), Error> {
     cone.validate()?;
-    check(index, mu, torsion)?;
+    check_coefficients(index, mu, torsion)?;
     out.reshape(
         face_count(model, space, mu, torsion, cone),
         model.len(space),
@@ -336,7 +322,7 @@ pub fn friction_constraints<const C: usize, const N: usize, const M: usize>(
 ) -> Result<(), Error> {
     cone.validate()?;
     for (i, b) in sys.blocks().iter().enumerate() {
-        check(i, b.mu, b.torsion)?;
+        check_coefficients(i, b.mu, b.torsion)?;
     }
     out.reshape(friction_rows(sys, cone), sys.l())?;
     let mut row = 0;
@@ -373,6 +359,7 @@ pub fn normal_selector<const C: usize, const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::error::{Field, Place};
 
     #[test]
     fn planar_cone_is_exact_28_47() {

@@ -75,15 +75,8 @@ impl Contact {
     }
 }
 
-/// Checks a contact's friction data: finite, non-negative, and a model that
-/// exists in `space`.
-pub fn check_friction(
-    index: usize,
-    model: ContactModel,
-    mu: f64,
-    torsion: f64,
-    space: Space,
-) -> Result<(), Error> {
+/// Checks contact `index`'s coefficients mu and upsilon: finite and non-negative.
+pub fn check_coefficients(index: usize, mu: f64, torsion: f64) -> Result<(), Error> {
     let place = Place::Contact(index);
     for (v, field) in [(mu, Field::Mu), (torsion, Field::Torsion)] {
         if !v.is_finite() {
@@ -93,6 +86,19 @@ pub fn check_friction(
             return Err(Error::Negative { place, field });
         }
     }
+    Ok(())
+}
+
+/// Checks a contact's friction data: finite, non-negative coefficients
+/// ([`check_coefficients`]) and a model that exists in `space`.
+pub fn check_friction(
+    index: usize,
+    model: ContactModel,
+    mu: f64,
+    torsion: f64,
+    space: Space,
+) -> Result<(), Error> {
+    check_coefficients(index, mu, torsion)?;
     if space == Space::Planar && model == ContactModel::SF {
         return Err(Error::ModelNotPlanar { contact: index });
     }
