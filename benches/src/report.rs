@@ -794,7 +794,8 @@ pub fn readme(target: &str, out: &str, readme: &str) -> Result<(), String> {
 
     s.push_str("\n### Scaling\n\n");
     s.push_str(
-        "Random seeded grasps of a unit sphere (`grasp_benches::random_grasp`): HF contacts with mu in [0.4, 1), \
+        "Random seeded grasps (`grasp_benches::random_grasp`): points on the unit sphere, inward normals tilted \
+         from the radial by up to 27 degrees, HF contacts with mu in [0.4, 1), \
          two revolute joints per contact for the contact sweep; 8 HF contacts for the joint sweep. LP1 and LP2 \
          do not involve J, so only the full analysis and the subspaces are swept over joints. \
          Data: [`docs/bench/scaling.csv`](docs/bench/scaling.csv); plot written by `grasp-bench scaling` \
