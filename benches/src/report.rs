@@ -124,7 +124,7 @@ pub const ROWS: &[Row] = &[
         Some("nalgebra-svd"),
     ),
     row(
-        "subspaces + classes (6 SVDs)",
+        "subspaces + classes",
         "subspaces",
         "kernel",
         EX1,
@@ -133,7 +133,7 @@ pub const ROWS: &[Row] = &[
         Some("nalgebra-subspaces"),
     ),
     row(
-        "subspaces + classes (6 SVDs)",
+        "subspaces + classes",
         "subspaces",
         "kernel",
         EX1,
@@ -837,7 +837,7 @@ fn bound(
             "the peer's full analysis of Example 1 takes {peer} and is bounded below by scipy's per-call cost \
              of `linprog` (LP2 alone {lp2}, LP3 {lp3}: HiGHS set-up and scipy's input checks, on programs of \
              8 to 10 variables); 1000x would need the kernel's full analysis ({full}, {ins} instructions) \
-             under {need}, about what its subspace analysis alone takes ({subs}: six one-sided Jacobi SVDs).",
+             under {need}, about what its subspace analysis alone takes ({subs}: its one-sided Jacobi SVDs).",
             peer = t(peer_full),
             lp2 = t(peer_lp2),
             lp3 = t(peer_lp3),
@@ -859,7 +859,7 @@ fn bound(
             .map(|(n, x)| format!("{n} {}", t(*x)))
             .collect();
         format!(
-            "the full analysis ({}, {} instructions) is the sum of its stages: {}; the subspace analysis (six \
+            "the full analysis ({}, {} instructions) is the sum of its stages: {}; the subspace analysis (its \
              one-sided Jacobi SVDs) and LP2 (the simplex on {} rows) dominate.",
             t(med("full", "kernel", EX1)),
             c(ic("full", EX1)),
