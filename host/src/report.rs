@@ -435,6 +435,7 @@ pub fn resist_name(r: Resist) -> String {
         Resist::Resisted => "resisted".into(),
         Resist::CannotResist => "cannot resist".into(),
         Resist::Solver(s) => format!("solver stopped: {s}"),
+        Resist::Inaccurate => "no verdict: the LP's point failed the independent check".into(),
     }
 }
 

@@ -30,6 +30,9 @@ pub enum Resist {
     CannotResist,
     /// The simplex stopped at its pivot limit.
     Solver(Status),
+    /// The simplex reported an optimum whose point fails the independent
+    /// check of [`crate::force::LpOutcome::violation`]: no verdict.
+    Inaccurate,
 }
 
 /// Outcome of [`contact_forces`].
@@ -131,6 +134,7 @@ pub fn contact_forces<const C: usize, const N: usize, const T: usize, const L: u
         *t = (0..l).map(|k| sys.j.get(k, q) * ws.lp.value(k)).sum();
     }
     let status = match (r.result.status, r.d) {
+        _ if r.inaccurate() => Resist::Inaccurate,
         (Status::Optimal, Some(d)) if d >= -settings.closed_tol => Resist::Resisted,
         (Status::Optimal, _) | (Status::Infeasible, _) => Resist::CannotResist,
         (s, _) => Resist::Solver(s),

@@ -76,22 +76,95 @@ pub const CAPS_LINES: usize = lp2_lines(6, crate::caps::L, CAPS_FACES);
 /// SF contacts may need a larger workspace, reported as [`Error::Capacity`]).
 pub type CapsForceWorkspace = ForceWorkspace<CAPS_TABLEAU, CAPS_LINES>;
 
-/// One LP's outcome: d* when optimal.
+/// The independent check of an optimal point accepts a relative violation of
+/// at most `VERIFY_FACTOR * (feasibility_abs + feasibility_rel)` of the
+/// simplex's settings (2e-8 with the defaults).
+pub const VERIFY_FACTOR: f64 = 10.0;
+
+/// One LP's outcome: d* when optimal and verified.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LpOutcome {
-    /// d*, the optimum (`None` unless [`Status::Optimal`]).
+    /// d*, the optimum: `None` unless [`Status::Optimal`] *and* the point
+    /// passed the independent check (see [`LpOutcome::violation`]).
     pub d: Option<f64>,
     /// The simplex's result.
     pub result: SimplexResult,
+    /// The largest relative violation of any row of the printed program by
+    /// the returned point, recomputed here from G, F (or J^T) and the right
+    /// -hand sides, not from the simplex's tableau: each row `a^T x (rel) b`
+    /// contributes `violation / (1 + sum_k |a_k x_k| + |b|)`.
+    pub violation: f64,
 }
 
 impl LpOutcome {
-    fn from(r: SimplexResult) -> Self {
+    /// The point failed the independent check: the simplex said optimal but
+    /// its point violates the program (a numerical failure, reported, never
+    /// a wrong verdict).
+    pub fn inaccurate(&self) -> bool {
+        self.result.status == Status::Optimal && self.d.is_none()
+    }
+
+    fn verified(r: SimplexResult, violation: f64, lp: &SimplexSettings) -> Self {
+        let tol = VERIFY_FACTOR * (lp.feasibility_abs + lp.feasibility_rel);
+        let ok = r.status == Status::Optimal && violation <= tol;
         Self {
-            d: (r.status == Status::Optimal).then_some(r.objective),
+            d: ok.then_some(r.objective),
             result: r,
+            violation,
         }
     }
+}
+
+/// Accumulates the largest relative row violation.
+struct Violation(f64);
+
+impl Violation {
+    /// Row `sum_k terms (rel) b` with `sum` its value and `abs` the sum of the
+    /// absolute values of its terms.
+    fn row(&mut self, sum: f64, abs: f64, rel: Relation, b: f64) {
+        let v = match rel {
+            Relation::Eq => libm::fabs(sum - b),
+            Relation::Le => (sum - b).max(0.0),
+            Relation::Ge => (b - sum).max(0.0),
+        };
+        let r = v / (1.0 + abs + libm::fabs(b));
+        // A NaN violation counts as infinite.
+        self.0 = if r.is_nan() {
+            f64::INFINITY
+        } else {
+            self.0.max(r)
+        };
+    }
+}
+
+/// `(sum, sum of |terms|)` of `a . x` over the common length.
+fn dot_abs(a: impl Iterator<Item = f64>, x: impl Iterator<Item = f64>) -> (f64, f64) {
+    a.zip(x).fold((0.0, 0.0), |(s, t), (a, x)| {
+        let p = a * x;
+        (s + p, t + libm::fabs(p))
+    })
+}
+
+/// Relative violation of `G lambda = rhs` and `e lambda <= budget` by the
+/// point in `ws` (lambda first, then d).
+fn verify_common<const C: usize, const N: usize, const T: usize, const L: usize>(
+    sys: &System<C, N>,
+    rhs: &[f64],
+    budget: f64,
+    ws: &ForceWorkspace<T, L>,
+    v: &mut Violation,
+) {
+    let l = sys.l();
+    let x = |k: usize| ws.lp.value(k);
+    for a in 0..sys.n_nu() {
+        let (sum, abs) = dot_abs(sys.g.row(a).iter().copied(), (0..l).map(x));
+        v.row(sum, abs, Relation::Eq, rhs.get(a).copied().unwrap_or(0.0));
+    }
+    let (sum, abs) = sys.blocks().iter().fold((0.0, 0.0), |(s, t), b| {
+        let n = x(b.offset);
+        (s + n, t + libm::fabs(n))
+    });
+    v.row(sum, abs, Relation::Le, budget);
 }
 
 fn check_lp_capacity<const T: usize, const L: usize>(
@@ -241,7 +314,37 @@ pub fn lp2_with<const C: usize, const N: usize, const T: usize, const L: usize>(
     add_equilibrium(sys, rhs, &mut ws.lp)?;
     add_cone_rows(sys, cone_settings, d, ws)?;
     add_budget(sys, budget, &mut ws.lp)?;
-    Ok(LpOutcome::from(ws.lp.solve(lp_settings)?))
+    let r = ws.lp.solve(lp_settings)?;
+    // Independent check of the point against the printed program.
+    let mut v = Violation(0.0);
+    verify_common(sys, rhs, budget, ws, &mut v);
+    let dv = ws.lp.value(d);
+    v.row(
+        dv,
+        libm::fabs(dv),
+        Relation::Ge,
+        if d_lower.is_finite() { d_lower } else { dv },
+    );
+    for (i, b) in sys.blocks().iter().enumerate() {
+        cone::faces(
+            i,
+            b.model,
+            sys.space,
+            b.mu,
+            b.torsion,
+            cone_settings,
+            &mut ws.faces,
+        )?;
+        for r in 0..ws.faces.rows() {
+            let face = ws.faces.row(r);
+            let (sum, abs) = dot_abs(
+                face.iter().copied(),
+                (b.offset..b.offset + face.len()).map(|k| ws.lp.value(k)),
+            );
+            v.row(sum - dv, abs + libm::fabs(dv), Relation::Ge, 0.0);
+        }
+    }
+    Ok(LpOutcome::verified(r, v.0, lp_settings))
 }
 
 /// LP3: d* > 0 when an internal force with positive normal components
@@ -273,11 +376,28 @@ pub fn lp3<const C: usize, const N: usize, const T: usize, const L: usize>(
         })?;
     }
     add_budget(sys, n_c as f64, &mut ws.lp)?;
-    Ok(LpOutcome::from(ws.lp.solve(lp_settings)?))
+    let r = ws.lp.solve(lp_settings)?;
+    // Independent check of the point against the printed program.
+    let mut v = Violation(0.0);
+    verify_common(sys, &[], n_c as f64, ws, &mut v);
+    let dv = ws.lp.value(d);
+    v.row(dv, libm::fabs(dv), Relation::Ge, 0.0);
+    for q in 0..n_q {
+        let (sum, abs) = dot_abs(
+            (0..d).map(|k| sys.j.get(k, q)),
+            (0..d).map(|k| ws.lp.value(k)),
+        );
+        v.row(sum, abs, Relation::Eq, 0.0);
+    }
+    for b in sys.blocks() {
+        let n = ws.lp.value(b.offset);
+        v.row(n - dv, libm::fabs(n) + libm::fabs(dv), Relation::Ge, 0.0);
+    }
+    Ok(LpOutcome::verified(r, v.0, lp_settings))
 }
 
 /// Why a grasp is not force closed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum NotForceClosed {
     /// Step 1: rank(G) < n_nu.
     RankDeficient {
@@ -296,6 +416,12 @@ pub enum NotForceClosed {
     },
     /// An LP ended without an optimum (pivot limit).
     Solver(Status),
+    /// The simplex reported an optimum whose point fails the independent
+    /// check (a numerical failure; the verdict is withheld).
+    Inaccurate {
+        /// The largest relative violation found ([`LpOutcome::violation`]).
+        violation: f64,
+    },
 }
 
 impl core::fmt::Display for NotForceClosed {
@@ -314,6 +440,11 @@ impl core::fmt::Display for NotForceClosed {
                 )
             }
             NotForceClosed::Solver(s) => write!(f, "LP solver stopped: {s}"),
+            NotForceClosed::Inaccurate { violation } => write!(
+                f,
+                "the LP's optimal point fails the independent check (relative violation {})",
+                crate::error::Num(violation)
+            ),
         }
     }
 }
@@ -377,6 +508,12 @@ pub fn force_closure<const C: usize, const N: usize, const T: usize, const L: us
     let r2 = lp2(sys, cone_settings, lp_settings, ws)?;
     out.lp2 = Some(r2);
     match r2.d {
+        None if r2.inaccurate() => {
+            out.reason = Some(NotForceClosed::Inaccurate {
+                violation: r2.violation,
+            });
+            return Ok(out);
+        }
         None => {
             out.reason = Some(NotForceClosed::Solver(r2.result.status));
             return Ok(out);

@@ -354,7 +354,8 @@ fn sphere_grasp(contacts: &[(f64, f64, f64, f64, f64, bool)]) -> Box<Sys> {
 
 fn lp2_d(sys: &Sys, c: &ConeSettings) -> f64 {
     let mut ws = Box::new(CapsForceWorkspace::new());
-    force::lp2(sys, c, &LP, &mut ws).unwrap().d.unwrap()
+    let o = force::lp2(sys, c, &LP, &mut ws).unwrap();
+    o.d.unwrap_or_else(|| panic!("LP2 not verified: {o:?}"))
 }
 
 const INSCRIBED: ConeSettings = ConeSettings::DEFAULT;
