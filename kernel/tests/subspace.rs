@@ -241,39 +241,8 @@ fn ex1(m1: ContactModel, m2: ContactModel) -> Sys {
 
 use ContactModel::{HF, PwoF, SF};
 
-#[test]
-fn example_1_complete_hand_jacobian_matches_the_chapter() {
-    // The printed J~ (12 x 5), rows (n, t, o, rot n, rot t, rot o) per contact.
-    let r = core::f64::consts::FRAC_1_SQRT_2;
-    let printed: [[f64; 5]; 12] = [
-        [-L1, -L3, 0.0, 0.0, 0.0],
-        [L2, L7, 0.0, 0.0, 0.0],
-        [0.0; 5],
-        [0.0; 5],
-        [0.0; 5],
-        [1.0, 1.0, 0.0, 0.0, 0.0],
-        [0.0; 5],
-        [0.0, 0.0, 0.0, 0.0, L6],
-        [0.0, 0.0, L4, (L4 + L5) * r, 0.0],
-        [0.0, 0.0, 0.0, -r, 0.0],
-        [0.0, 0.0, -1.0, -r, 0.0],
-        [0.0, 0.0, 0.0, 0.0, 1.0],
-    ];
-    let mut jt = Mat::<64>::new();
-    ex1_grasp(HF, HF)
-        .complete_hand_jacobian(&S, &mut jt)
-        .unwrap();
-    assert_eq!((jt.rows(), jt.cols()), (12, 5));
-    for (i, row) in printed.iter().enumerate() {
-        for (k, &v) in row.iter().enumerate() {
-            assert!(
-                (jt.get(i, k) - v).abs() < 1e-12,
-                "J~[{i},{k}] = {} vs {v}",
-                jt.get(i, k)
-            );
-        }
-    }
-}
+// The printed J~ of Example 1 and G~^T, J~ of Example 3 are checked entry
+// by entry in tests/geometry.rs.
 
 /// Table 28.8: nullities and classes of the four model combinations.
 #[test]
@@ -628,71 +597,6 @@ fn ex3_grasp(l: f64) -> Grasp<3, 3> {
         g.push_joint(Joint::revolute(origin, z, mask)).unwrap();
     }
     g
-}
-
-#[test]
-fn example_3_geometry_reproduces_the_printed_complete_matrices() {
-    let l = 1.0;
-    let g = ex3_grasp(l);
-    // Printed G~^T (18 x 6).
-    let gt: [[f64; 6]; 18] = [
-        [1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-        [0.0, 1.0, 0.0, 0.0, 0.0, -l],
-        [0.0, 0.0, 1.0, 0.0, l, 0.0],
-        [0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
-        [0.0, 0.0, 0.0, 0.0, 1.0, 0.0],
-        [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
-        [0.0, -1.0, 0.0, 0.0, 0.0, 0.0],
-        [1.0, 0.0, 0.0, 0.0, 0.0, -l],
-        [0.0, 0.0, 1.0, l, 0.0, 0.0],
-        [0.0, 0.0, 0.0, 0.0, -1.0, 0.0],
-        [0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
-        [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
-        [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-        [0.0, -1.0, 0.0, 0.0, 0.0, -l],
-        [0.0, 0.0, 1.0, 0.0, -l, 0.0],
-        [0.0, 0.0, 0.0, -1.0, 0.0, 0.0],
-        [0.0, 0.0, 0.0, 0.0, -1.0, 0.0],
-        [0.0, 0.0, 0.0, 0.0, 0.0, 1.0],
-    ];
-    // Printed J~ (18 x 3).
-    let jt: [[f64; 3]; 18] = [
-        [-l, 0.0, 0.0],
-        [0.0; 3],
-        [0.0; 3],
-        [0.0; 3],
-        [0.0; 3],
-        [1.0, 0.0, 0.0],
-        [-l, -l, 0.0],
-        [-2.0 * l, 0.0, 0.0],
-        [0.0; 3],
-        [0.0; 3],
-        [0.0; 3],
-        [1.0, 1.0, 0.0],
-        [l, -l, -l],
-        [-2.0 * l, -2.0 * l, 0.0],
-        [0.0; 3],
-        [0.0; 3],
-        [0.0; 3],
-        [1.0, 1.0, 1.0],
-    ];
-    let mut m = Mat::<128>::new();
-    g.complete_grasp_matrix_t(&S, &mut m).unwrap();
-    for (i, row) in gt.iter().enumerate() {
-        for (k, &v) in row.iter().enumerate() {
-            assert!((m.get(i, k) - v).abs() < 1e-15, "G~^T[{i},{k}]");
-        }
-    }
-    g.complete_hand_jacobian(&S, &mut m).unwrap();
-    for (i, row) in jt.iter().enumerate() {
-        for (k, &v) in row.iter().enumerate() {
-            assert!(
-                (m.get(i, k) - v).abs() < 1e-15,
-                "J~[{i},{k}] = {} vs {v}",
-                m.get(i, k)
-            );
-        }
-    }
 }
 
 /// Table 28.9 and the published bases of Example 3, Part 3.
