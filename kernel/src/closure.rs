@@ -90,7 +90,7 @@ pub enum Lp1Variant {
 }
 
 /// Why d* was not computed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum NotComputed {
     /// Step 1 failed: rank(G_n) < number of wrench rows tested (n_nu, or the
     /// rows kept for partial form closure).
@@ -108,6 +108,13 @@ pub enum NotComputed {
     /// The simplex ended without an optimum (an iteration limit, or a
     /// numerically infeasible or unbounded LP1, which exact arithmetic rules out).
     Solver(Status),
+    /// The simplex reported an optimum whose lambda fails the independent
+    /// check against the printed LP1 (relative violation above
+    /// [`crate::force::VERIFY_FACTOR`] times the feasibility tolerances).
+    Inaccurate {
+        /// The largest relative violation.
+        violation: f64,
+    },
 }
 
 impl fmt::Display for NotComputed {
@@ -121,6 +128,11 @@ impl fmt::Display for NotComputed {
                 f.write_str("no lambda in N(G_n) with 1^T lambda = n_c")
             }
             NotComputed::Solver(s) => write!(f, "LP solver stopped: {s}"),
+            NotComputed::Inaccurate { violation } => write!(
+                f,
+                "LP1's optimal point fails the independent check (relative violation {})",
+                crate::error::Num(violation)
+            ),
         }
     }
 }
@@ -474,6 +486,15 @@ pub fn form_closure<
     }
     let r = solve_lp1(sys, &set, variant, lp_settings, &mut ws.lp)?;
     out.lp = Some(r);
+    if r.status == Status::Optimal {
+        let violation = lp1_violation(sys, &set, variant, &ws.lp);
+        let tol = crate::force::VERIFY_FACTOR
+            * (lp_settings.feasibility_abs + lp_settings.feasibility_rel);
+        if violation > tol {
+            out.reason = Some(NotComputed::Inaccurate { violation });
+            return Ok(out);
+        }
+    }
     match (variant, r.status) {
         (Lp1Variant::Binary, Status::Optimal) => {
             out.closed = true;
@@ -492,4 +513,56 @@ pub fn form_closure<
         (_, status) => out.reason = Some(NotComputed::Solver(status)),
     }
     Ok(out)
+}
+
+/// Largest relative violation of the printed LP1 (28.37)–(28.40) (or the
+/// variant's rows) by the point in `ws`, recomputed from G_n: each row
+/// `a^T x (rel) b` contributes `violation / (1 + sum_k |a_k x_k| + |b|)`.
+fn lp1_violation<const C: usize, const N: usize, const T: usize, const L: usize>(
+    sys: &System<C, N>,
+    set: &RowSet,
+    variant: Lp1Variant,
+    ws: &SimplexWorkspace<T, L>,
+) -> f64 {
+    let n_c = sys.n_c();
+    let (d, shift) = match variant {
+        Lp1Variant::Binary => (1.0, 0.0),
+        _ => {
+            let d = ws.value(n_c);
+            (d, d)
+        }
+    };
+    // lambda = mu + d (Standard, Signed) or lambda = x (Binary, lambda >= 1).
+    let lambda = |i: usize| ws.value(i) + shift;
+    let mut worst: f64 = 0.0;
+    let mut note = |v: f64, scale: f64| {
+        let r = v / (1.0 + scale);
+        worst = if r.is_nan() {
+            f64::INFINITY
+        } else {
+            worst.max(r)
+        };
+    };
+    for &a in set.as_slice() {
+        let (sum, abs) = (0..n_c).fold((0.0, 0.0), |(s, t), i| {
+            let p = gn(sys, a, i) * lambda(i);
+            (s + p, t + libm::fabs(p))
+        });
+        note(libm::fabs(sum), abs);
+    }
+    let mut total = 0.0;
+    let mut total_abs = 0.0;
+    for i in 0..n_c {
+        let x = lambda(i);
+        note((d - x).max(0.0), libm::fabs(x) + libm::fabs(d));
+        total += x;
+        total_abs += libm::fabs(x);
+    }
+    let nc = n_c as f64;
+    match variant {
+        Lp1Variant::Binary => {}
+        Lp1Variant::Standard => note((total - nc).max(0.0), total_abs + nc),
+        Lp1Variant::Signed { .. } => note(libm::fabs(total - nc), total_abs + nc),
+    }
+    worst
 }
