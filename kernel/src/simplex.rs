@@ -54,13 +54,45 @@
 //!    and an entering variable without an opposite bound is
 //!    [`Status::Unbounded`].
 //!
+//! *Scaling.* Before the start, rows and then columns whose largest entry
+//! lies outside [2^-10, 2^16) are multiplied by a power of 2 that brings it
+//! to the band's nearest edge (a factor that would overflow a bound, a
+//! right-hand side or a cost is skipped). Powers of 2 are exact, so the
+//! scaled program has the same optimum and the solution is unscaled exactly.
+//! Every tolerance below then applies to the scaled program: the pivot
+//! tolerance and the feasibility tolerances are relative to the size of the
+//! rows and columns, not to the units the caller wrote them in (a grasp in
+//! micrometres or in kilometres is the same LP).
+//!
+//! *Certification.* The scaled rows are kept (`m x n` more entries, the
+//! size of the tableau again), and no outcome is claimed from the tableau's
+//! incrementally updated numbers alone. When pricing finds no improving
+//! column, or an improving column finds no blocking row, the tableau is
+//! first checked against the original rows (a checksum of its columns) and
+//! the reduced costs are recomputed from it; pricing then runs again. Before
+//! [`Status::Optimal`] or [`Status::Infeasible`] is returned, the basic
+//! values are recomputed from the non-basic ones and the original rows (a
+//! dense LU with partial pivoting of the basic structural columns, one step
+//! of iterative refinement) and the bounds are re-checked on that point. A
+//! drifted tableau, a point that the recomputation shows infeasible (or
+//! feasible, for a claimed infeasibility), or an improving column that was
+//! rejected for its pivots leads to a rebuild of the tableau from the
+//! original rows (at most four per solve) and more pivots. If that does not
+//! settle it, the outcome is [`Status::Numerical`], never a wrong answer.
+//! [`Status::Unbounded`] additionally needs every row the ratio test skipped
+//! (an entry between `1e-3 pivot_tol` and `pivot_tol`) to have no finite
+//! bound ahead.
+//!
 //! Pricing is Dantzig's largest reduced cost; after
 //! [`SimplexSettings::bland_after`] consecutive degenerate pivots it switches
 //! to **Bland's rule** (entering: the eligible variable of smallest index;
 //! leaving: among the rows the ratio test admits, the one whose basic variable
 //! has the smallest index) until a pivot makes progress again. A cycle is made
 //! of degenerate pivots only, so it would run under Bland's rule, which cannot
-//! cycle: the method terminates (Beale's example is in the tests). The ratio
+//! cycle: the method terminates (Beale's example is in the tests). A pivot
+//! counts as degenerate when its objective gain is below `1e-3` of the
+//! feasibility tolerance, and under Bland's rule the ratio test is the
+//! textbook one (the smallest exact ratio). Otherwise the ratio
 //! test is Harris' two-pass test (bounds relaxed by the feasibility tolerance
 //! in the first pass, the largest pivot among the admitted rows in the
 //! second), which keeps pivots away from tiny elements. An entering variable
@@ -71,8 +103,10 @@
 //!
 //! Every loop is bounded by the dimensions: a pivot touches at most
 //! `m x n` entries; the equality elimination does at most `m_eq` pivots; the
-//! Phase I/II loop does at most `pivot_limit_factor * (m + n)` iterations
-//! ([`SimplexSettings::pivot_limit_factor`], default 20). The simplex method
+//! Phase I/II loop does at most `pivot_limit_factor * (m + n)` pivots and
+//! bound flips ([`SimplexSettings::pivot_limit_factor`], default 20), and
+//! fewer than `n + 3` passes without one after each pivot or rebuild; a
+//! rebuild is at most `n` pivots, the refinement an `n x n` LU. The simplex method
 //! has no polynomial worst-case bound, so this is a practical cap (the LPs of
 //! the chapter need about `m` pivots): reaching it is
 //! [`Status::IterationLimit`], never a hang and never a wrong answer.
@@ -112,16 +146,23 @@ pub enum Status {
     Unbounded,
     /// The pivot limit was reached before the method finished.
     IterationLimit,
+    /// The method could not certify its answer: after rebuilding the tableau
+    /// from the original rows as often as allowed, the point still failed the
+    /// residual check, or an improving column had only pivots too small to
+    /// take. Reported instead of an answer that may be wrong.
+    Numerical,
 }
 
 impl Status {
-    /// Lower-case name ("optimal", "infeasible", "unbounded", "iteration limit").
+    /// Lower-case name ("optimal", "infeasible", "unbounded", "iteration
+    /// limit", "numerical trouble").
     pub fn name(self) -> &'static str {
         match self {
             Status::Optimal => "optimal",
             Status::Infeasible => "infeasible",
             Status::Unbounded => "unbounded",
             Status::IterationLimit => "iteration limit",
+            Status::Numerical => "numerical trouble",
         }
     }
 }
@@ -234,8 +275,9 @@ impl SimplexResult {
 }
 
 /// The caller-owned buffers of one LP: a flat tableau of `T` entries (rows x
-/// variables must fit) and per-variable and per-row data for `L` lines
-/// (variables + rows must fit). `const fn new`, so it can be a `static`; a
+/// variables must fit), a copy of the scaled rows of `T` entries more (for
+/// the certification), and per-variable and per-row data for `L` lines
+/// (variables + rows must fit): `16 T + 98 L` bytes and a few words. `const fn new`, so it can be a `static`; a
 /// solve touches only the used part, never the whole capacity.
 ///
 /// Life cycle: [`begin`](Self::begin), then bounds, objective and rows in any
@@ -259,6 +301,17 @@ pub struct SimplexWorkspace<const T: usize, const L: usize> {
     row_var: [usize; L],
     col_var: [usize; L],
     rejected: [bool; L],
+    /// The rows as given, scaled (see "Scaling"): `m x n` entries, kept to
+    /// re-check and rebuild the tableau from the original data.
+    orig: [f64; T],
+    /// Per line: original value = scaled value * `unscale` (a power of 2).
+    unscale: [f64; L],
+    /// Per line: basic in the basis being rebuilt.
+    mark: [bool; L],
+    /// Per structural: its column in the refinement system (`usize::MAX`: none).
+    pos: [usize; L],
+    /// Row interchanges of the refinement LU.
+    piv: [usize; L],
     solved: bool,
     result: SimplexResult,
 }
@@ -308,6 +361,11 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             row_var: [0; L],
             col_var: [0; L],
             rejected: [false; L],
+            orig: [0.0; T],
+            unscale: [1.0; L],
+            mark: [false; L],
+            pos: [0; L],
+            piv: [0; L],
             solved: false,
             result: SimplexResult::EMPTY,
         }
@@ -553,8 +611,8 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         if var < self.n { at(&self.x, var) } else { 0.0 }
     }
 
-    /// The row activities `a_i^T x` after a solve, one per row (tracked by the
-    /// method, not recomputed).
+    /// The row activities `a_i^T x` after a solve, one per row (after an
+    /// optimal or infeasible outcome, recomputed from the original rows).
     pub fn activities(&self) -> &[f64] {
         self.x.get(self.n..self.n + self.m).unwrap_or(&[])
     }
@@ -684,10 +742,15 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     }
 
     fn finish(&mut self, status: Status, pivots: usize) -> SimplexResult {
+        // Back to the units of the problem as given (powers of 2: exact).
+        let lines = self.n + self.m;
+        for (x, &f) in self.x.iter_mut().zip(&self.unscale).take(lines) {
+            *x *= f;
+        }
         let objective = match status {
             Status::Infeasible => f64::NEG_INFINITY,
             Status::Unbounded => f64::INFINITY,
-            Status::Optimal | Status::IterationLimit => {
+            Status::Optimal | Status::IterationLimit | Status::Numerical => {
                 let n = self.n;
                 dot(
                     self.c.get(..n).unwrap_or(&[]),
@@ -704,6 +767,419 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         self.result
     }
 
+    /// The objective coefficient of line `v` in the scaled problem.
+    #[inline]
+    fn cost(&self, v: usize) -> f64 {
+        if v < self.n {
+            at(&self.c, v) * at(&self.unscale, v)
+        } else {
+            0.0
+        }
+    }
+
+    /// Equilibrates the problem by powers of 2 (exact, so the optimum of the
+    /// program as given is unchanged): each row whose largest entry is
+    /// outside [2^-10, 2^16) is scaled to bring it to the nearest edge, then
+    /// each column likewise (rows and columns already in the band keep
+    /// their scale, and the pivoting order its meaning). A factor that would
+    /// make a bound, right-hand side or cost overflow is left at 1. Copies
+    /// the scaled rows to `orig`.
+    fn equilibrate(&mut self) {
+        let (n, m) = (self.n, self.m);
+        for f in self.unscale.iter_mut().take(n + m) {
+            *f = 1.0;
+        }
+        if n == 0 {
+            return;
+        }
+        let pow2 = |amax: f64| -> Option<f64> {
+            if !(amax > 0.0 && amax.is_finite()) {
+                return None;
+            }
+            // amax in [2^(e-1), 2^e): moved into the band [2^(lo-1), 2^hi).
+            let (_, e) = libm::frexp(amax);
+            let e = e.clamp(-1000, 1000);
+            let shift = e.clamp(SCALE_BAND.0, SCALE_BAND.1) - e;
+            (shift != 0).then(|| libm::ldexp(1.0, shift))
+        };
+        let finite_after = |v: f64, f: f64| !v.is_finite() || (v * f).is_finite();
+        for (i, row) in self.tab.chunks_exact_mut(n).take(m).enumerate() {
+            let amax = row.iter().fold(0.0f64, |a, &x| a.max(libm::fabs(x)));
+            let Some(r) = pow2(amax) else { continue };
+            let v = n + i;
+            let (lo, hi) = (at(&self.lo, v), at(&self.hi, v));
+            if !(finite_after(lo, r) && finite_after(hi, r)) {
+                continue;
+            }
+            for a in row.iter_mut() {
+                *a *= r;
+            }
+            put(&mut self.lo, v, lo * r);
+            put(&mut self.hi, v, hi * r);
+            put(&mut self.unscale, v, 1.0 / r);
+        }
+        for j in 0..n {
+            let amax = self
+                .tab
+                .chunks_exact(n)
+                .take(m)
+                .fold(0.0f64, |a, row| a.max(libm::fabs(at(row, j))));
+            let Some(f) = pow2(amax) else { continue };
+            // Column j times f: x_j = f x'_j, so x'_j's bounds are lo / f
+            // and its cost c f.
+            let (lo, hi, c) = (at(&self.lo, j), at(&self.hi, j), at(&self.c, j));
+            let g = 1.0 / f;
+            if !(finite_after(lo, g) && finite_after(hi, g) && (c * f).is_finite()) {
+                continue;
+            }
+            for row in self.tab.chunks_exact_mut(n).take(m) {
+                if let Some(a) = row.get_mut(j) {
+                    *a *= f;
+                }
+            }
+            put(&mut self.lo, j, lo * g);
+            put(&mut self.hi, j, hi * g);
+            put(&mut self.unscale, j, f);
+        }
+        let mn = (m * n).min(T);
+        if let (Some(dst), Some(src)) = (self.orig.get_mut(..mn), self.tab.get(..mn)) {
+            dst.copy_from_slice(src);
+        }
+    }
+
+    /// Deletes the live columns of fixed non-basic variables.
+    fn delete_fixed_cols(&mut self) {
+        let mut k = 0;
+        for _ in 0..self.n {
+            if k >= self.ncols {
+                break;
+            }
+            let v = idx(&self.col_var, k);
+            if at(&self.lo, v) == at(&self.hi, v) {
+                self.delete_col(k);
+            } else {
+                k += 1;
+            }
+        }
+    }
+
+    /// The reduced costs of the live columns from the tableau:
+    /// `d_k = c_{N_k} + sum_i c_{B_i} T_ik`.
+    fn recompute_dj(&mut self) {
+        let (n, nc) = (self.n, self.ncols);
+        for k in 0..nc {
+            let c = self.cost(idx(&self.col_var, k));
+            put(&mut self.dj, k, c);
+        }
+        for i in 0..self.m {
+            let cb = self.cost(idx(&self.row_var, i));
+            if cb == 0.0 {
+                continue;
+            }
+            let row = self.tab.get(i * n..i * n + nc).unwrap_or(&[]);
+            if let Some(dj) = self.dj.get_mut(..nc) {
+                for (d, &a) in dj.iter_mut().zip(row) {
+                    *d += cb * a;
+                }
+            }
+        }
+    }
+
+    /// Checks the tableau against the original rows: its live columns,
+    /// summed (a checksum), must be a direction along which `A x - s` stays
+    /// 0, to a tolerance relative to the terms. A tableau that drifted fails.
+    fn consistent(&mut self, s: &SimplexSettings) -> bool {
+        let (n, m, nc) = (self.n, self.m, self.ncols);
+        let ttol = (s.feasibility_abs + s.feasibility_rel).max(1e-12);
+        let rows = self.orig.get(..m * n).unwrap_or(&[]);
+        // Tableau checksum: every live non-basic moves by 1, the basics by
+        // the row sums of the tableau.
+        let lines = n + m;
+        if let Some(dx) = self.scratch.get_mut(..lines) {
+            for v in dx.iter_mut() {
+                *v = 0.0;
+            }
+        }
+        for k in 0..nc {
+            let v = idx(&self.col_var, k);
+            put(&mut self.scratch, v, 1.0);
+        }
+        for i in 0..m {
+            let u: f64 = self.tab.get(i * n..i * n + nc).unwrap_or(&[]).iter().sum();
+            let v = idx(&self.row_var, i);
+            put(&mut self.scratch, v, u);
+        }
+        let dx = self.scratch.get(..n).unwrap_or(&[]);
+        if n > 0 {
+            for (i, row) in rows.chunks_exact(n).enumerate() {
+                let (sum, abs) = dot_abs(row, dx);
+                let ds = at(&self.scratch, n + i);
+                let r = libm::fabs(sum - ds);
+                // A NaN fails too.
+                if r.is_nan() || r > ttol * (1.0 + abs + libm::fabs(ds)) {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    /// Rebuilds the tableau of the current basis from the original rows
+    /// (Gauss-Jordan from the all-logical basis, each basic structural
+    /// pivoted in on its column's largest eligible entry), then recomputes
+    /// the basic values from the non-basic ones and the reduced costs. A
+    /// structural whose column has no usable pivot left stays non-basic at
+    /// its current value (its logical stays basic).
+    fn reinvert(&mut self, s: &SimplexSettings) {
+        let (n, m) = (self.n, self.m);
+        let lines = n + m;
+        for b in self.mark.iter_mut().take(lines) {
+            *b = false;
+        }
+        for i in 0..m {
+            let v = idx(&self.row_var, i);
+            put_bool(&mut self.mark, v, true);
+        }
+        let mn = (m * n).min(T);
+        if let (Some(dst), Some(src)) = (self.tab.get_mut(..mn), self.orig.get(..mn)) {
+            dst.copy_from_slice(src);
+        }
+        self.ncols = n;
+        for (k, cv) in self.col_var.iter_mut().enumerate().take(n) {
+            *cv = k;
+        }
+        for (i, rv) in self.row_var.iter_mut().enumerate().take(m) {
+            *rv = n + i;
+        }
+        let floor = 1e-3 * s.pivot_tol;
+        for j in 0..n {
+            if !self.mark.get(j).copied().unwrap_or(false) {
+                continue;
+            }
+            let mut best: Option<(usize, f64)> = None;
+            for i in 0..m {
+                let v = idx(&self.row_var, i);
+                if v < n || self.mark.get(v).copied().unwrap_or(true) {
+                    continue;
+                }
+                let a = libm::fabs(self.t(i, j));
+                if a > floor && best.is_none_or(|(_, b)| a > b) {
+                    best = Some((i, a));
+                }
+            }
+            if let Some((p, _)) = best {
+                self.pivot(p, j);
+            }
+        }
+        // x_B = T x_N: the relation s = A x is homogeneous and so is every
+        // exchange of it.
+        for i in 0..m {
+            let row = self.tab.get(i * n..i * n + n).unwrap_or(&[]);
+            let mut sum = 0.0;
+            for (k, &a) in row.iter().enumerate() {
+                sum += a * at(&self.x, idx(&self.col_var, k));
+            }
+            let v = idx(&self.row_var, i);
+            put(&mut self.x, v, sum);
+        }
+        self.delete_fixed_cols();
+        self.recompute_dj();
+        self.clear_rejected();
+    }
+
+    /// Recomputes the basic values from the non-basic ones and the original
+    /// rows: the basic structurals solve the square system of the rows whose
+    /// logical is non-basic (dense LU with partial pivoting, one step of
+    /// iterative refinement), then each basic logical is its row's activity.
+    /// Overwrites the tableau (its storage holds the LU): afterwards either
+    /// finish or [`reinvert`](Self::reinvert). False when the system is
+    /// singular to working precision (the point is left as it was).
+    fn refine(&mut self) -> bool {
+        let (n, m) = (self.n, self.m);
+        for b in self.mark.iter_mut().take(n + m) {
+            *b = false;
+        }
+        for p in self.pos.iter_mut().take(n) {
+            *p = usize::MAX;
+        }
+        let mut k = 0usize;
+        for i in 0..m {
+            let v = idx(&self.row_var, i);
+            put_bool(&mut self.mark, v, true);
+            if v < n {
+                if let Some(p) = self.pos.get_mut(v) {
+                    *p = k;
+                }
+                k += 1;
+            }
+        }
+        if k > 0 {
+            if k * k > T || 2 * k > L {
+                return false;
+            }
+            if !self.factor_and_solve(k) {
+                return false;
+            }
+        }
+        // Basic logicals: their rows' activities.
+        for i in 0..m {
+            let v = n + i;
+            if self.mark.get(v).copied().unwrap_or(false) {
+                let row = self.orig.get(i * n..i * n + n).unwrap_or(&[]);
+                let a = dot(row, self.x.get(..n).unwrap_or(&[]));
+                put(&mut self.x, v, a);
+            }
+        }
+        self.x.iter().take(n + m).all(|x| !x.is_nan())
+    }
+
+    /// Residual `s_i - a_i^T x` of each row with a non-basic logical, in
+    /// order, into `scratch[..k]`, over the non-basic structurals only when
+    /// `nonbasic_only` (the right-hand side of the refinement system), else
+    /// over all of x; writes the system's matrix into `tab[..k*k]` when
+    /// `matrix`.
+    fn refine_rhs(&mut self, k: usize, nonbasic_only: bool, matrix: bool) {
+        let (n, m) = (self.n, self.m);
+        let mut r = 0usize;
+        for i in 0..m {
+            if self.mark.get(n + i).copied().unwrap_or(true) {
+                continue;
+            }
+            let row = self.orig.get(i * n..i * n + n).unwrap_or(&[]);
+            let mut sum = at(&self.x, n + i);
+            for (j, &a) in row.iter().enumerate() {
+                let c = idx(&self.pos, j);
+                if c < k {
+                    if matrix {
+                        put(&mut self.tab, r * k + c, a);
+                    }
+                    if nonbasic_only {
+                        continue;
+                    }
+                }
+                sum -= a * at(&self.x, j);
+            }
+            put(&mut self.scratch, r, sum);
+            r += 1;
+        }
+    }
+
+    /// LU with partial pivoting of the refinement system (see
+    /// [`refine`](Self::refine)), its solution into the basic structurals,
+    /// then one step of iterative refinement.
+    fn factor_and_solve(&mut self, k: usize) -> bool {
+        self.refine_rhs(k, true, true);
+        // Factor in place: tab[r * k + c]; row interchanges in piv.
+        let mut amax = 0.0f64;
+        for v in self.tab.iter().take(k * k) {
+            amax = amax.max(libm::fabs(*v));
+        }
+        if !amax.is_finite() {
+            return false;
+        }
+        let tiny = amax * 1e-14;
+        for c in 0..k {
+            let mut p = c;
+            let mut best = 0.0f64;
+            for r in c..k {
+                let a = libm::fabs(at(&self.tab, r * k + c));
+                if a > best {
+                    best = a;
+                    p = r;
+                }
+            }
+            if best <= tiny || best.is_nan() {
+                return false;
+            }
+            if let Some(x) = self.piv.get_mut(c) {
+                *x = p;
+            }
+            if p != c {
+                for j in 0..k {
+                    swap_at(&mut self.tab, c * k + j, p * k + j);
+                }
+            }
+            let d = at(&self.tab, c * k + c);
+            for r in c + 1..k {
+                let f = at(&self.tab, r * k + c) / d;
+                put(&mut self.tab, r * k + c, f);
+                if f != 0.0 {
+                    for j in c + 1..k {
+                        let v = at(&self.tab, r * k + j) - f * at(&self.tab, c * k + j);
+                        put(&mut self.tab, r * k + j, v);
+                    }
+                }
+            }
+        }
+        // Solve, set the basics, then correct once with the residual.
+        for pass in 0..2 {
+            if pass == 1 {
+                self.refine_rhs(k, false, false);
+            }
+            self.lu_solve(k);
+            for i in 0..self.m {
+                let v = idx(&self.row_var, i);
+                let c = idx(&self.pos, v.min(self.n.saturating_sub(1)));
+                if v < self.n && c < k {
+                    let dx = at(&self.scratch, c);
+                    let x = if pass == 0 { dx } else { at(&self.x, v) + dx };
+                    put(&mut self.x, v, x);
+                }
+            }
+        }
+        true
+    }
+
+    /// Solves the factored system in place on `scratch[..k]`.
+    fn lu_solve(&mut self, k: usize) {
+        // The interchanges first (the factors hold them in final positions).
+        for c in 0..k {
+            let p = idx(&self.piv, c);
+            if p != c && p < k {
+                swap_at(&mut self.scratch, c, p);
+            }
+        }
+        for c in 0..k {
+            let b = at(&self.scratch, c);
+            if b != 0.0 {
+                for r in c + 1..k {
+                    let v = at(&self.scratch, r) - at(&self.tab, r * k + c) * b;
+                    put(&mut self.scratch, r, v);
+                }
+            }
+        }
+        for c in (0..k).rev() {
+            let mut v = at(&self.scratch, c);
+            for j in c + 1..k {
+                v -= at(&self.tab, c * k + j) * at(&self.scratch, j);
+            }
+            put(&mut self.scratch, c, v / at(&self.tab, c * k + c));
+        }
+    }
+
+    /// Whether every basic variable is within its bounds (to the feasibility
+    /// tolerance).
+    fn basics_feasible(&self, s: &SimplexSettings) -> bool {
+        (0..self.m).all(|i| {
+            let v = idx(&self.row_var, i);
+            self.infeasibility(i, s) == 0.0 && !at(&self.x, v).is_nan()
+        })
+    }
+
+    /// Whether a row the ratio test skipped (its entry at most `pivot_tol`
+    /// but above `1e-3 pivot_tol`, more than rounding noise) has a finite
+    /// bound ahead of column q moving in `dir`: then "no blocking row" is not
+    /// a proof of unboundedness.
+    fn weakly_blocked(&self, q: usize, dir: f64, s: &SimplexSettings) -> bool {
+        let noise = 1e-3 * s.pivot_tol;
+        (0..self.m).any(|i| {
+            let a = self.t(i, q) * dir;
+            let a = if libm::fabs(a) > noise { a } else { 0.0 };
+            let v = idx(&self.row_var, i);
+            (a > 0.0 && at(&self.hi, v).is_finite()) || (a < 0.0 && at(&self.lo, v).is_finite())
+        })
+    }
+
     /// Solves the problem (maximises `c^T x`). Bad settings are
     /// [`Error::BadSetting`], checked first; every other outcome is a
     /// [`Status`]. A second call without `begin` returns the first result.
@@ -715,6 +1191,9 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         let n = self.n;
         let m = self.m;
         let nv = n + m;
+        for f in self.unscale.iter_mut().take(nv) {
+            *f = 1.0;
+        }
         // Empty bounds: the feasible set is empty.
         for v in 0..nv {
             let (lo, hi) = (at(&self.lo, v), at(&self.hi, v));
@@ -722,6 +1201,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                 return Ok(self.finish(Status::Infeasible, 0));
             }
         }
+        self.equilibrate();
         // Start: structurals non-basic at a finite bound (0 when free),
         // logicals basic at s_i = a_i^T x.
         for j in 0..n {
@@ -737,7 +1217,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             if let Some(cv) = self.col_var.get_mut(j) {
                 *cv = j;
             }
-            let c = at(&self.c, j);
+            let c = self.cost(j);
             put(&mut self.dj, j, c);
         }
         self.ncols = n;
@@ -756,18 +1236,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             }
         }
         // Fixed structurals never move: delete their columns.
-        let mut k = 0;
-        for _ in 0..n {
-            if k >= self.ncols {
-                break;
-            }
-            let v = idx(&self.col_var, k);
-            if at(&self.lo, v) == at(&self.hi, v) {
-                self.delete_col(k);
-            } else {
-                k += 1;
-            }
-        }
+        self.delete_fixed_cols();
         let mut pivots = 0usize;
         // 1. Equality elimination: pivot each fixed logical out on its row's
         // largest entry, moving the point onto the equality.
@@ -794,24 +1263,28 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             };
             let delta = (target - at(&self.x, v)) / self.t(i, q);
             self.step(q, delta);
-            put(&mut self.x, v, target);
             self.pivot(i, q);
+            // Land exactly on the equality, moving the basics consistently.
+            let rest = target - at(&self.x, v);
+            self.step(q, rest);
             self.delete_col(q);
             pivots += 1;
         }
-        let cmax = self
-            .c
-            .get(..n)
-            .unwrap_or(&[])
-            .iter()
-            .fold(0.0f64, |a, &c| a.max(libm::fabs(c)));
+        let cmax = (0..n).fold(0.0f64, |a, j| a.max(libm::fabs(self.cost(j))));
         let otol2 = s.optimality_abs + s.optimality_rel * cmax;
         let limit = s.pivot_limit_factor.saturating_mul(nv.max(1));
         let mut degenerate = 0usize;
-        for r in self.rejected.iter_mut().take(n) {
-            *r = false;
-        }
-        for _ in 0..limit {
+        // The current basis passed `consistent` and its reduced costs were
+        // recomputed since the last pivot.
+        let mut certified = false;
+        let mut rebuilds = 0usize;
+        self.clear_rejected();
+        // The loop also prices without pivoting (a certification, rejected
+        // columns, a rebuild): fewer than n + 3 such passes follow each
+        // pivot or rebuild. `limit` counts pivots and bound flips.
+        let passes = limit.saturating_add(1 + MAX_REBUILDS).saturating_mul(n + 3);
+        let mut done = 0usize;
+        for _ in 0..passes {
             let bland = degenerate >= s.bland_after;
             // Phase I costs: sum of the rows of the infeasible basics, signed.
             let nc = self.ncols;
@@ -840,10 +1313,8 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             };
             // Pricing.
             let mut enter: Option<(usize, f64, f64, usize)> = None; // (col, dir, |r|, var)
+            let mut skipped = false;
             for k in 0..nc {
-                if self.rejected.get(k).copied().unwrap_or(true) {
-                    continue;
-                }
                 let v = idx(&self.col_var, k);
                 let r = at(costs, k);
                 let xv = at(&self.x, v);
@@ -854,6 +1325,10 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                 } else {
                     continue;
                 };
+                if self.rejected.get(k).copied().unwrap_or(true) {
+                    skipped = true;
+                    continue;
+                }
                 let mag = libm::fabs(r);
                 let better = match enter {
                     None => true,
@@ -869,22 +1344,59 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                     enter = Some((k, dir, mag, v));
                 }
             }
-            let Some((q, dir, _, qv)) = enter else {
-                let status = if phase1 {
-                    Status::Infeasible
-                } else {
-                    Status::Optimal
-                };
-                return Ok(self.finish(status, pivots));
+            let Some((q, dir, rmag, qv)) = enter else {
+                // No improving column: certify before claiming an outcome.
+                if !certified && !skipped && self.consistent(s) {
+                    self.recompute_dj();
+                    certified = true;
+                    continue;
+                }
+                if certified && !skipped {
+                    // Recompute the point from the original rows; claim the
+                    // outcome only if it still holds there.
+                    if self.refine() && self.basics_feasible(s) != phase1 {
+                        let status = if phase1 {
+                            Status::Infeasible
+                        } else {
+                            Status::Optimal
+                        };
+                        return Ok(self.finish(status, pivots));
+                    }
+                    // The tableau's storage now holds the LU: rebuild it.
+                    if rebuilds < MAX_REBUILDS {
+                        rebuilds += 1;
+                        self.reinvert(s);
+                        certified = false;
+                        degenerate = 0;
+                        continue;
+                    }
+                    return Ok(self.finish(Status::Numerical, pivots));
+                }
+                // Drift, or an improving column rejected for its pivots.
+                if rebuilds < MAX_REBUILDS {
+                    rebuilds += 1;
+                    self.reinvert(s);
+                    certified = false;
+                    degenerate = 0;
+                    continue;
+                }
+                return Ok(self.finish(Status::Numerical, pivots));
             };
             // Ratio test, pass 1 (Harris): the largest step with every bound
             // relaxed by its feasibility tolerance.
             let span = at(&self.hi, qv) - at(&self.lo, qv);
             let mut theta_max = span; // +inf unless both bounds are finite
+            let mut theta_min = span; // the textbook (exact) ratio
             for i in 0..m {
-                if let Some((_, relaxed)) = self.row_ratio(i, q, dir, phase1, s) {
+                if let Some((exact, relaxed)) = self.row_ratio(i, q, dir, phase1, s) {
                     theta_max = theta_max.min(relaxed);
+                    theta_min = theta_min.min(exact);
                 }
+            }
+            if bland {
+                // Bland's rule terminates with the textbook ratio test only:
+                // the rows of the smallest exact ratio.
+                theta_max = theta_min;
             }
             if theta_max == f64::INFINITY {
                 if phase1 {
@@ -893,18 +1405,41 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                     put_bool(&mut self.rejected, q, true);
                     continue;
                 }
+                if !certified {
+                    // Unboundedness only from a tableau checked against the rows.
+                    if self.consistent(s) {
+                        self.recompute_dj();
+                        certified = true;
+                    } else if rebuilds < MAX_REBUILDS {
+                        rebuilds += 1;
+                        self.reinvert(s);
+                        degenerate = 0;
+                    } else {
+                        return Ok(self.finish(Status::Numerical, pivots));
+                    }
+                    continue;
+                }
+                if self.weakly_blocked(q, dir, s) {
+                    put_bool(&mut self.rejected, q, true);
+                    continue;
+                }
                 return Ok(self.finish(Status::Unbounded, pivots));
             }
+            if done >= limit {
+                return Ok(self.finish(Status::IterationLimit, pivots));
+            }
+            done += 1;
             pivots += 1;
+            certified = false;
             if span <= theta_max {
                 // Bound flip: the entering variable crosses to its other bound.
-                self.step(q, dir * span);
                 let b = if dir > 0.0 {
                     at(&self.hi, qv)
                 } else {
                     at(&self.lo, qv)
                 };
-                put(&mut self.x, qv, b);
+                let delta = b - at(&self.x, qv);
+                self.step(q, delta);
                 degenerate = 0;
                 self.clear_rejected();
                 continue;
@@ -940,16 +1475,22 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             // The leaving variable lands on the bound it moves towards (or,
             // infeasible, on the bound it violated).
             let rate = self.t(p, q) * dir;
-            let target = self
-                .leaving_target(p, rate, s)
-                .unwrap_or(at(&self.x, pv) + rate * theta);
+            let target = self.leaving_target(p, rate, s);
             self.step(q, dir * theta);
-            put(&mut self.x, pv, target);
             self.pivot(p, q);
+            if let Some(b) = target {
+                // Now non-basic in column q: move it onto the bound exactly,
+                // the basics with it, so the point stays on s = A x.
+                let rest = b - at(&self.x, pv);
+                self.step(q, rest);
+            }
             if at(&self.lo, pv) == at(&self.hi, pv) {
                 self.delete_col(q);
             }
-            if theta > 0.0 {
+            // Progress: the (Phase I or II) objective gained more than
+            // rounding; a rounding-sized step counts as degenerate, or
+            // Dantzig's rule could cycle on it without Bland taking over.
+            if theta * rmag > DEGENERATE_GAIN * (s.feasibility_abs + s.feasibility_rel) {
                 degenerate = 0;
             } else {
                 degenerate = degenerate.saturating_add(1);
@@ -1028,6 +1569,36 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                 (t, r)
             })
         }
+    }
+}
+
+/// Row and column maxima with a binary exponent in this band (magnitudes in
+/// [2^-10, 2^16)) are left as given; others are scaled to its nearest edge.
+const SCALE_BAND: (i32, i32) = (-9, 16);
+
+/// A pivot whose objective gain is at most this fraction of the feasibility
+/// tolerance counts as degenerate (for the switch to Bland's rule).
+const DEGENERATE_GAIN: f64 = 1e-3;
+
+/// Rebuilds of the tableau from the original rows allowed per solve.
+const MAX_REBUILDS: usize = 4;
+
+/// `(sum, sum of |terms|)` of `a . x`.
+#[inline]
+fn dot_abs(a: &[f64], x: &[f64]) -> (f64, f64) {
+    a.iter().zip(x).fold((0.0, 0.0), |(s, t), (&a, &x)| {
+        let p = a * x;
+        (s + p, t + libm::fabs(p))
+    })
+}
+
+/// Swaps entries i and j (nothing when either is outside the slice).
+#[inline]
+fn swap_at(s: &mut [f64], i: usize, j: usize) {
+    let (a, b) = (at(s, i), at(s, j));
+    if i < s.len() && j < s.len() {
+        put(s, i, b);
+        put(s, j, a);
     }
 }
 

@@ -104,7 +104,11 @@ impl Lp {
             };
             p.add_constraint(terms.as_slice(), op, *b);
         }
-        let out = p.solve()?;
+        // microlp's tightest feasibility tolerance (its default, 1e-7, leaves
+        // its own optimum off by ~1e-9 on some of these integer programs).
+        let mut opts = microlp::SolveOptions::default();
+        opts.tolerances.feasibility = 1e-10;
+        let out = p.solve_with(opts)?;
         Ok(out.solution().map(|s| s.objective()).unwrap_or(f64::NAN))
     }
 }
