@@ -482,17 +482,42 @@ fn check_vec(v: &[f64], name: char, len: usize) -> Result<(), Error> {
     Ok(())
 }
 
-/// `sqrt(sum_i (f(i) - b_i)^2)` over the entries of `b`.
+/// Checks a right-hand side: length, finite, and within
+/// [`Settings::max_magnitude`] ([`Error::TooLarge`]).
+fn check_rhs(v: &[f64], name: char, len: usize, settings: &Settings) -> Result<(), Error> {
+    check_vec(v, name, len)?;
+    if let Some(row) = v
+        .iter()
+        .position(|x| libm::fabs(*x) > settings.max_magnitude)
+    {
+        return Err(Error::TooLarge {
+            place: Place::Matrix { name, row, col: 0 },
+            field: Field::Entry,
+            limit: settings.max_magnitude,
+        });
+    }
+    Ok(())
+}
+
+/// `sqrt(sum_i (f(i) - b_i)^2)` over the entries of `b`, scaled by the
+/// largest |f(i) - b_i| first so the squares cannot overflow.
 fn residual(b: &[f64], f: impl Fn(usize) -> f64) -> f64 {
-    libm::sqrt(
-        b.iter()
-            .enumerate()
-            .map(|(i, &bi)| {
-                let r = f(i) - bi;
-                r * r
-            })
-            .sum(),
-    )
+    let scale = b
+        .iter()
+        .enumerate()
+        .fold(0.0f64, |m, (i, &bi)| m.max(libm::fabs(f(i) - bi)));
+    if scale == 0.0 || !scale.is_finite() {
+        return scale;
+    }
+    let sum: f64 = b
+        .iter()
+        .enumerate()
+        .map(|(i, &bi)| {
+            let r = (f(i) - bi) / scale;
+            r * r
+        })
+        .sum();
+    scale * libm::sqrt(sum)
 }
 
 /// Least-norm joint velocities (28.24): `q' = J^+ nu_cc`; every solution is
@@ -508,7 +533,7 @@ pub fn joint_velocity<const C: usize, const N: usize, const W: usize>(
     settings.validate()?;
     check_system(sys)?;
     let (l, n_q, j) = (sys.l(), sys.n_q(), &sys.j);
-    check_vec(nu_cc, 'b', l)?;
+    check_rhs(nu_cc, 'b', l, settings)?;
     check_vec(q_dot, 'x', n_q)?;
     let s = ws
         .svd
@@ -536,7 +561,7 @@ pub fn object_twist<const C: usize, const N: usize, const W: usize>(
     settings.validate()?;
     check_system(sys)?;
     let (n_nu, l, g) = (sys.n_nu(), sys.l(), &sys.g);
-    check_vec(nu_cc, 'b', l)?;
+    check_rhs(nu_cc, 'b', l, settings)?;
     check_vec(nu, 'x', n_nu)?;
     let s = ws
         .svd
@@ -566,7 +591,7 @@ pub fn contact_force_for_wrench<const C: usize, const N: usize, const W: usize>(
     settings.validate()?;
     check_system(sys)?;
     let (n_nu, l, g) = (sys.n_nu(), sys.l(), &sys.g);
-    check_vec(wrench, 'g', n_nu)?;
+    check_rhs(wrench, 'g', n_nu, settings)?;
     check_vec(lambda, 'x', l)?;
     let s = ws
         .svd
@@ -609,7 +634,7 @@ pub fn contact_force_for_torque<const C: usize, const N: usize, const W: usize>(
     settings.validate()?;
     check_system(sys)?;
     let (l, n_q, j) = (sys.l(), sys.n_q(), &sys.j);
-    check_vec(tau, 'b', n_q)?;
+    check_rhs(tau, 'b', n_q, settings)?;
     check_vec(lambda, 'x', l)?;
     let s = ws
         .svd

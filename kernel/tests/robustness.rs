@@ -1795,13 +1795,20 @@ fn huge_mu_lp2_is_finite_and_monotone() {
 /// (the squares in `subspace::residual` overflow), though the solution is
 /// exact. `kernel/src/subspace.rs` is being reworked; un-ignore when fixed
 /// (e.g. a scaled norm, or `max_magnitude` checked on right-hand sides).
+/// Row 13 for the least-norm solves: a right-hand side beyond
+/// `max_magnitude` is `TooLarge`; at the limit (1e50 per entry) the residual
+/// and the solution stay finite (the residual is computed scaled).
 #[test]
-#[ignore = "subspace.rs: least-norm residual overflows to inf for a 1e300 right-hand side"]
 fn least_norm_residual_is_finite_for_huge_rhs() {
     let sys = sys_of(&base());
     let mut ws = Box::new(CapsWorkspace::new());
-    let nu_cc = vec![1e300; sys.l()];
     let mut q_dot = vec![0.0; sys.n_q()];
+    let nu_cc = vec![1e300; sys.l()];
+    assert!(matches!(
+        subspace::joint_velocity(&*sys, &S, &nu_cc, &mut q_dot, &mut ws),
+        Err(grasp_kernel::Error::TooLarge { .. })
+    ));
+    let nu_cc = vec![S.max_magnitude; sys.l()];
     let r = subspace::joint_velocity(&*sys, &S, &nu_cc, &mut q_dot, &mut ws).unwrap();
     assert!(
         r.residual.is_finite() && q_dot.iter().all(|x| x.is_finite()),
