@@ -1790,12 +1790,9 @@ fn huge_mu_lp2_is_finite_and_monotone() {
     }
 }
 
-/// Regression for the fuzzer's first find (fuzz/artifacts, `analysis`): a
-/// least-norm solve with a right-hand side of 1e300 returns residual = inf
-/// (the squares in `subspace::residual` overflow), though the solution is
-/// exact. `kernel/src/subspace.rs` is being reworked; un-ignore when fixed
-/// (e.g. a scaled norm, or `max_magnitude` checked on right-hand sides).
-/// Row 13 for the least-norm solves: a right-hand side beyond
+/// Regression for the fuzzer's first find (`fuzz/regressions/analysis`): a
+/// least-norm solve with a right-hand side of 1e300 returned residual = inf
+/// (the squares in `subspace::residual` overflowed). Row 13 for the least-norm solves: a right-hand side beyond
 /// `max_magnitude` is `TooLarge`; at the limit (1e50 per entry) the residual
 /// and the solution stay finite (the residual is computed scaled).
 #[test]
