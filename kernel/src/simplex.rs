@@ -54,7 +54,8 @@
 //!    and an entering variable without an opposite bound is
 //!    [`Status::Unbounded`].
 //!
-//! *Scaling.* Before the start, rows and then columns whose largest entry
+//! *Scaling.* Before the start, columns with extreme entries (beyond about
+//! 1e12 or below 1e-12), then rows, then columns whose largest entry
 //! lies outside [2^-10, 2^16) are multiplied by a power of 2 that brings it
 //! to the band's nearest edge (a factor that would overflow a bound, a
 //! right-hand side or a cost is skipped). Powers of 2 are exact, so the
@@ -82,6 +83,14 @@
 //! [`Status::Unbounded`] additionally needs every row the ratio test skipped
 //! (an entry between `1e-3 pivot_tol` and `pivot_tol`) to have no finite
 //! bound ahead.
+//!
+//! *Perturbation.* When Phase II stalls at a degenerate vertex
+//! ([`SimplexSettings::bland_after`] degenerate pivots), the bounds of every
+//! basic variable that is not fixed are widened once, by a pseudo-random
+//! quarter to half of its feasibility tolerance, so the ratios are no longer
+//! all 0; the true bounds are restored (and non-basics outside them moved
+//! back onto them) before any outcome is certified, and on entering Phase I.
+//! Only then, if pivots stay degenerate, does Bland's rule take over.
 //!
 //! Pricing is Dantzig's largest reduced cost; after
 //! [`SimplexSettings::bland_after`] consecutive degenerate pivots it switches
@@ -277,7 +286,7 @@ impl SimplexResult {
 /// The caller-owned buffers of one LP: a flat tableau of `T` entries (rows x
 /// variables must fit), a copy of the scaled rows of `T` entries more (for
 /// the certification), and per-variable and per-row data for `L` lines
-/// (variables + rows must fit): `16 T + 98 L` bytes and a few words. `const fn new`, so it can be a `static`; a
+/// (variables + rows must fit): `16 T + 106 L` bytes and a few words. `const fn new`, so it can be a `static`; a
 /// solve touches only the used part, never the whole capacity.
 ///
 /// Life cycle: [`begin`](Self::begin), then bounds, objective and rows in any
@@ -312,6 +321,8 @@ pub struct SimplexWorkspace<const T: usize, const L: usize> {
     pos: [usize; L],
     /// Row interchanges of the refinement LU.
     piv: [usize; L],
+    /// Per line: how far its bounds are widened (see "Perturbation").
+    shift: [f64; L],
     solved: bool,
     result: SimplexResult,
 }
@@ -366,6 +377,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             mark: [false; L],
             pos: [0; L],
             piv: [0; L],
+            shift: [0.0; L],
             solved: false,
             result: SimplexResult::EMPTY,
         }
@@ -778,9 +790,10 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     }
 
     /// Equilibrates the problem by powers of 2 (exact, so the optimum of the
-    /// program as given is unchanged): each row whose largest entry is
-    /// outside [2^-10, 2^16) is scaled to bring it to the nearest edge, then
-    /// each column likewise (rows and columns already in the band keep
+    /// program as given is unchanged): columns with extreme entries (see
+    /// [`EXTREME_BAND`]) first, then each row whose largest entry is outside
+    /// [2^-10, 2^16) is scaled to bring it to the nearest edge, then each
+    /// column likewise (rows and columns already in the band keep
     /// their scale, and the pivoting order its meaning). A factor that would
     /// make a bound, right-hand side or cost overflow is left at 1. Copies
     /// the scaled rows to `orig`.
@@ -792,20 +805,13 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         if n == 0 {
             return;
         }
-        let pow2 = |amax: f64| -> Option<f64> {
-            if !(amax > 0.0 && amax.is_finite()) {
-                return None;
-            }
-            // amax in [2^(e-1), 2^e): moved into the band [2^(lo-1), 2^hi).
-            let (_, e) = libm::frexp(amax);
-            let e = e.clamp(-1000, 1000);
-            let shift = e.clamp(SCALE_BAND.0, SCALE_BAND.1) - e;
-            (shift != 0).then(|| libm::ldexp(1.0, shift))
-        };
+        self.scale_cols(EXTREME_BAND);
         let finite_after = |v: f64, f: f64| !v.is_finite() || (v * f).is_finite();
         for (i, row) in self.tab.chunks_exact_mut(n).take(m).enumerate() {
             let amax = row.iter().fold(0.0f64, |a, &x| a.max(libm::fabs(x)));
-            let Some(r) = pow2(amax) else { continue };
+            let Some(r) = pow2_into(amax, SCALE_BAND) else {
+                continue;
+            };
             let v = n + i;
             let (lo, hi) = (at(&self.lo, v), at(&self.hi, v));
             if !(finite_after(lo, r) && finite_after(hi, r)) {
@@ -818,18 +824,36 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             put(&mut self.hi, v, hi * r);
             put(&mut self.unscale, v, 1.0 / r);
         }
+        self.scale_cols(SCALE_BAND);
+        let mn = (m * n).min(T);
+        if let (Some(dst), Some(src)) = (self.orig.get_mut(..mn), self.tab.get(..mn)) {
+            dst.copy_from_slice(src);
+        }
+    }
+
+    /// Scales each column whose largest entry lies outside `band` (binary
+    /// exponents) to the band's nearest edge.
+    fn scale_cols(&mut self, band: (i32, i32)) {
+        let (n, m) = (self.n, self.m);
+        if n == 0 {
+            return;
+        }
+        let finite_after = |v: f64, f: f64| !v.is_finite() || (v * f).is_finite();
         for j in 0..n {
             let amax = self
                 .tab
                 .chunks_exact(n)
                 .take(m)
                 .fold(0.0f64, |a, row| a.max(libm::fabs(at(row, j))));
-            let Some(f) = pow2(amax) else { continue };
+            let Some(f) = pow2_into(amax, band) else {
+                continue;
+            };
             // Column j times f: x_j = f x'_j, so x'_j's bounds are lo / f
             // and its cost c f.
-            let (lo, hi, c) = (at(&self.lo, j), at(&self.hi, j), at(&self.c, j));
+            let (lo, hi) = (at(&self.lo, j), at(&self.hi, j));
+            let u = at(&self.unscale, j) * f;
             let g = 1.0 / f;
-            if !(finite_after(lo, g) && finite_after(hi, g) && (c * f).is_finite()) {
+            if !(finite_after(lo, g) && finite_after(hi, g) && (at(&self.c, j) * u).is_finite()) {
                 continue;
             }
             for row in self.tab.chunks_exact_mut(n).take(m) {
@@ -839,11 +863,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             }
             put(&mut self.lo, j, lo * g);
             put(&mut self.hi, j, hi * g);
-            put(&mut self.unscale, j, f);
-        }
-        let mn = (m * n).min(T);
-        if let (Some(dst), Some(src)) = (self.orig.get_mut(..mn), self.tab.get(..mn)) {
-            dst.copy_from_slice(src);
+            put(&mut self.unscale, j, u);
         }
     }
 
@@ -1166,6 +1186,57 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         })
     }
 
+    /// Widens the bounds of every basic variable that is not fixed by a
+    /// pseudo-random amount between a quarter and a half of its feasibility
+    /// tolerance, so that the ratios of a degenerate vertex are no longer
+    /// all 0 and Dantzig's rule progresses.
+    fn perturb(&mut self, s: &SimplexSettings) {
+        for v in self.shift.iter_mut().take(self.n + self.m) {
+            *v = 0.0;
+        }
+        for i in 0..self.m {
+            let v = idx(&self.row_var, i);
+            let (lo, hi) = (at(&self.lo, v), at(&self.hi, v));
+            if lo == hi {
+                continue;
+            }
+            // Weyl sequence: spread in [0.25, 0.5).
+            let frac = libm::fmod(0.618_033_988_749_895 * (v as f64 + 1.0), 1.0);
+            let w = 0.25 + 0.25 * frac;
+            let d = w * s.ftol(if lo.is_finite() { lo } else { hi });
+            put(&mut self.shift, v, d);
+            put(&mut self.lo, v, lo - d);
+            put(&mut self.hi, v, hi + d);
+        }
+    }
+
+    /// Restores the bounds [`perturb`](Self::perturb) widened; a non-basic
+    /// variable left outside its restored bound moves onto it (the basics
+    /// with it).
+    fn unperturb(&mut self) {
+        for v in 0..self.n + self.m {
+            let d = at(&self.shift, v);
+            if d != 0.0 {
+                let (lo, hi) = (at(&self.lo, v), at(&self.hi, v));
+                put(&mut self.lo, v, lo + d);
+                put(&mut self.hi, v, hi - d);
+                put(&mut self.shift, v, 0.0);
+            }
+        }
+        for k in 0..self.ncols {
+            let v = idx(&self.col_var, k);
+            let (x, lo, hi) = (at(&self.x, v), at(&self.lo, v), at(&self.hi, v));
+            let target = if x < lo {
+                lo
+            } else if x > hi {
+                hi
+            } else {
+                continue;
+            };
+            self.step(k, target - x);
+        }
+    }
+
     /// Whether a row the ratio test skipped (its entry at most `pivot_tol`
     /// but above `1e-3 pivot_tol`, more than rounding noise) has a finite
     /// bound ahead of column q moving in `dir`: then "no blocking row" is not
@@ -1284,6 +1355,8 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         // pivot or rebuild. `limit` counts pivots and bound flips.
         let passes = limit.saturating_add(1 + MAX_REBUILDS).saturating_mul(n + 3);
         let mut done = 0usize;
+        let mut perturbed = false;
+        let mut perturb_used = false;
         for _ in 0..passes {
             let bland = degenerate >= s.bland_after;
             // Phase I costs: sum of the rows of the infeasible basics, signed.
@@ -1305,6 +1378,22 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                         }
                     }
                 }
+            }
+            if phase1 && perturbed {
+                // The widened bounds are for Phase II's degenerate vertices.
+                self.unperturb();
+                perturbed = false;
+                certified = false;
+                continue;
+            }
+            if !phase1 && degenerate >= s.bland_after && !perturb_used && s.bland_after > 0 {
+                // A degenerate stall in Phase II: widen the basics' bounds a
+                // little (once per solve) before Bland's rule takes over.
+                self.perturb(s);
+                perturbed = true;
+                perturb_used = true;
+                degenerate = 0;
+                continue;
             }
             let (costs, otol) = if phase1 {
                 (&self.cost1, s.optimality_abs)
@@ -1349,6 +1438,13 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                 if !certified && !skipped && self.consistent(s) {
                     self.recompute_dj();
                     certified = true;
+                    continue;
+                }
+                if certified && !skipped && perturbed {
+                    // Back to the true bounds, then price again from there.
+                    self.unperturb();
+                    perturbed = false;
+                    certified = false;
                     continue;
                 }
                 if certified && !skipped {
@@ -1579,6 +1675,24 @@ const SCALE_BAND: (i32, i32) = (-9, 16);
 /// A pivot whose objective gain is at most this fraction of the feasibility
 /// tolerance counts as degenerate (for the switch to Bland's rule).
 const DEGENERATE_GAIN: f64 = 1e-3;
+
+/// Columns with a largest entry outside this band (magnitudes in [2^-41,
+/// 2^40), about 1e-12 to 1e12) are scaled before the rows: a variable with
+/// huge coefficients (a torsion over a tiny patch) is rescaled itself, rather
+/// than the rows it appears in, which would drown every other entry.
+const EXTREME_BAND: (i32, i32) = (-40, 40);
+
+/// A power of 2 moving `amax` in [2^(e-1), 2^e) into [2^(lo-1), 2^hi);
+/// `None` when it is already there (or 0, or not finite).
+fn pow2_into(amax: f64, band: (i32, i32)) -> Option<f64> {
+    if !(amax > 0.0 && amax.is_finite()) {
+        return None;
+    }
+    let (_, e) = libm::frexp(amax);
+    let e = e.clamp(-1000, 1000);
+    let shift = e.clamp(band.0, band.1) - e;
+    (shift != 0).then(|| libm::ldexp(1.0, shift))
+}
 
 /// Rebuilds of the tableau from the original rows allowed per solve.
 const MAX_REBUILDS: usize = 4;

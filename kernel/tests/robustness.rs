@@ -427,11 +427,11 @@ fn random_full_capacity_grasps_are_finite_consistent_and_within_limits() {
     random_grasps(200);
 }
 
-/// The issue's "few thousand": 3000 grasps. Some fail the independent
-/// re-check of LP2's lambda (|G lambda| above 1e-9 relative): a simplex
-/// accuracy finding, reported; `kernel/src/simplex.rs` is being reworked.
+/// The issue's "few thousand": 3000 grasps. (Some once failed the
+/// independent re-check of LP2's lambda, |G lambda| above 1e-9 relative, and
+/// grasp 322 reached the pivot limit; the simplex now re-solves its point
+/// from the original rows and perturbs degenerate vertices.)
 #[test]
-#[ignore = "simplex.rs: LP2's lambda violates G lambda = 0 beyond 1e-9 on some of 3000 random grasps"]
 fn random_3000_full_capacity_grasps() {
     random_grasps(3000);
 }
@@ -1767,9 +1767,8 @@ fn svd_sweep_limit_is_reported_not_looped_on() {
 
 /// Regression for a simplex finding (issue 6): on a random full-capacity
 /// grasp with every mu huge (the cones themselves are finite and right, see
-/// row 13), the simplex reports LP2 Unbounded (it is bounded).
+/// row 13), the simplex reported LP2 Unbounded (it is bounded).
 #[test]
-#[ignore = "simplex.rs: LP2 with mu = 1e150..f64::MAX on a random 16-contact grasp is reported Unbounded"]
 fn huge_mu_lp2_is_finite_and_monotone() {
     let mut rng = Rng(3);
     // Huge and tiny friction: finite, monotone, and at the limits right.

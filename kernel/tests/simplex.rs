@@ -442,3 +442,174 @@ proptest! {
         prop_assert!((z - zr).abs() <= 1e-9 * (1.0 + zr.abs()), "{} vs {}", z, zr);
     }
 }
+
+// ---------------------------------------------------------------------------
+// Regressions from the grasp LPs (LP2 and the contact-force LP).
+
+mod grasp_lps {
+    use grasp_kernel::cone::{self, Approximation, ConeSettings};
+    use grasp_kernel::contact_forces::{Resist, contact_forces};
+    use grasp_kernel::force::{self, CapsForceWorkspace};
+    use grasp_kernel::simplex::{SimplexSettings, Status};
+    use grasp_kernel::{Contact, ContactModel, Joint, JointKind, Mat, Settings, Space, caps};
+
+    const LP: SimplexSettings = SimplexSettings::DEFAULT;
+
+    /// 12 contacts on a sphere of radius `r` (normals tilted inwards), HF
+    /// and SF mixed, torsion proportional to `r`.
+    fn sphere(r: f64) -> Box<caps::System> {
+        let mut g = Box::new(caps::Grasp::new(Space::Spatial));
+        for k in 0..12 {
+            let a = 2.399_963 * k as f64;
+            let z = 1.0 - (2 * k + 1) as f64 / 12.0;
+            let s = (1.0 - z * z).sqrt();
+            let p = [s * a.cos(), s * a.sin(), z];
+            let t = [-(a.sin()), a.cos(), 0.0];
+            let tilt = 0.3 * ((k % 3) as f64 - 1.0);
+            let n = [
+                -p[0] * tilt.cos() + t[0] * tilt.sin(),
+                -p[1] * tilt.cos() + t[1] * tilt.sin(),
+                -p[2] * tilt.cos(),
+            ];
+            let model = if k % 2 == 0 {
+                ContactModel::HF
+            } else {
+                ContactModel::SF
+            };
+            let mut c = Contact::new(p.map(|x| x * r), n, model);
+            c.mu = 0.2 + 0.1 * (k % 5) as f64;
+            c.torsion = 0.1 * r;
+            g.push_contact(c).unwrap();
+        }
+        let mut sys = Box::new(caps::System::new());
+        g.system_into(&Settings::DEFAULT, &mut sys).unwrap();
+        sys
+    }
+
+    fn lp2_d(sys: &caps::System) -> (Status, Option<f64>) {
+        let mut ws = Box::new(CapsForceWorkspace::new());
+        let o = force::lp2(sys, &ConeSettings::DEFAULT, &LP, &mut ws).unwrap();
+        (o.result.status, o.d)
+    }
+
+    /// Issue 1: lengths in um or in units of 1e6 m used to make LP2 look
+    /// unbounded (an absolute pivot tolerance dropped every blocking row of
+    /// 1e-6-sized entries). d* is unit-free.
+    #[test]
+    fn lp2_is_unit_free() {
+        let (st, d) = lp2_d(&sphere(1.0));
+        assert_eq!(st, Status::Optimal);
+        let d = d.unwrap();
+        assert!(d > 0.0);
+        for r in [1e-6, 1e-3, 1e3, 1e6] {
+            let (st, ds) = lp2_d(&sphere(r));
+            assert_eq!(st, Status::Optimal, "scale {r:e}");
+            let ds = ds.unwrap();
+            assert!((ds - d).abs() < 1e-7, "scale {r:e}: {ds} vs {d}");
+        }
+    }
+
+    /// Issue 3: fuzz/regressions/analysis/crash-69b6720f (decoded with
+    /// grasp_fuzz::decode): an SF contact with torsion 2.6e-48 (face entries
+    /// near 1e48) made the contact-force LP report Resisted with a face
+    /// slack of -2e32. Whatever the verdict, a Resisted lambda is inside
+    /// every cone.
+    #[test]
+    fn fuzz_crash_69b6720f_resisted_means_inside_the_cones() {
+        let mut g = Box::new(caps::Grasp::new(Space::Spatial));
+        g.object_origin = [0.28125, -2.239013671875, 0.7236328125];
+        let contacts = [
+            (
+                [-0.00362939453125, -0.0010908203125, 0.000141845703125],
+                [0.0, 0.0, 1.0],
+                Some([-0.9277350720185639, 0.3732393818271462, 0.0]),
+                ContactModel::HF,
+                2.4595947265625,
+                1.4127197265625,
+            ),
+            (
+                [-0.0035845947265625002, 0.00153369140625, -0.0034677734375],
+                [0.0, 0.0, 1.0],
+                None,
+                ContactModel::SF,
+                2.290283203125,
+                2.290283203125,
+            ),
+            (
+                [-0.002290283203125, -0.002290283203125, -0.002290283203125],
+                [
+                    -0.5773502691896257,
+                    -0.5773502691896257,
+                    -0.5773502691896257,
+                ],
+                None,
+                ContactModel::SF,
+                2.290283203125,
+                2.5658541216885078e-48,
+            ),
+            (
+                [-0.002290283203125, -0.0022012939453125, -0.0013680419921875],
+                [0.0, 0.0, 1.0],
+                None,
+                ContactModel::PwoF,
+                3.2686767578125,
+                1e300,
+            ),
+        ];
+        for (p, n, t, model, mu, torsion) in contacts {
+            let mut c = Contact::new(p, n, model);
+            c.tangent = t;
+            c.mu = mu;
+            c.torsion = torsion;
+            g.push_contact(c).unwrap();
+        }
+        let mut j = Joint::revolute(
+            [-0.0014537353515625, 0.0023665771484375, -0.0004493408203125],
+            [-0.5505298703686701, -0.620788197972493, 0.5581566761133654],
+            2,
+        );
+        j.kind = JointKind::Prismatic;
+        j.locked = true;
+        g.push_joint(j).unwrap();
+        let s = Settings::DEFAULT;
+        let mut sys = Box::new(caps::System::new());
+        g.system_into(&s, &mut sys).unwrap();
+        let cone = ConeSettings {
+            generators: 7,
+            approximation: Approximation::Circumscribed,
+            characteristic_length: 1.0,
+        };
+        let wrench = [
+            -0.4158935546875,
+            -3.010009765625,
+            3.3990478515625,
+            -0.472900390625,
+            3.005615234375,
+            0.6754150390625,
+        ];
+        let mut ws = Box::new(CapsForceWorkspace::new());
+        let mut lam = vec![0.0; sys.l()];
+        let mut tau = vec![0.0; sys.n_q()];
+        let budget = 1.0 + sys.n_c() as f64;
+        let c = contact_forces(
+            &*sys, &wrench, budget, &s, &cone, &LP, &mut ws, &mut lam, &mut tau,
+        )
+        .unwrap();
+        // The simplex's own claim is checked too: an optimal point that
+        // fails force.rs' independent check would be a simplex lie.
+        assert!(!c.lp.inaccurate(), "{c:?}");
+        if c.status == Resist::Resisted {
+            let mut f = Box::new(Mat::<{ 64 * 2 * 64 * 4 }>::new());
+            cone::friction_constraints(&*sys, &cone, &mut f).unwrap();
+            let scale = lam.iter().fold(1.0f64, |a, x| a.max(x.abs()));
+            for r in 0..f.rows() {
+                let v: f64 = f.row(r).iter().zip(&lam).map(|(a, b)| a * b).sum();
+                assert!(v >= -1e-6 * scale, "resisted lambda outside face {r}: {v}");
+            }
+            for a in 0..sys.n_nu() {
+                let w: f64 = (0..sys.l()).map(|k| sys.g.get(a, k) * lam[k]).sum();
+                assert!((w + wrench[a]).abs() < 1e-9 * (1.0 + scale), "row {a}");
+            }
+        }
+    }
+}
