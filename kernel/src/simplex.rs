@@ -802,50 +802,87 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         for f in self.unscale.iter_mut().take(n + m) {
             *f = 1.0;
         }
-        if n == 0 {
-            return;
-        }
-        self.scale_cols(EXTREME_BAND);
-        let finite_after = |v: f64, f: f64| !v.is_finite() || (v * f).is_finite();
-        for (i, row) in self.tab.chunks_exact_mut(n).take(m).enumerate() {
-            let amax = row.iter().fold(0.0f64, |a, &x| a.max(libm::fabs(x)));
-            let Some(r) = pow2_into(amax, SCALE_BAND) else {
-                continue;
-            };
-            let v = n + i;
-            let (lo, hi) = (at(&self.lo, v), at(&self.hi, v));
-            if !(finite_after(lo, r) && finite_after(hi, r)) {
-                continue;
+        if n > 0 && !self.in_band() {
+            let mut changed = self.col_maxima_scale(EXTREME_BAND, false);
+            let finite_after = |v: f64, f: f64| !v.is_finite() || (v * f).is_finite();
+            for (i, row) in self.tab.chunks_exact_mut(n).take(m).enumerate() {
+                let amax = row.iter().fold(0.0f64, |a, &x| a.max(libm::fabs(x)));
+                let Some(r) = pow2_into(amax, SCALE_BAND) else {
+                    continue;
+                };
+                let v = n + i;
+                let (lo, hi) = (at(&self.lo, v), at(&self.hi, v));
+                if !(finite_after(lo, r) && finite_after(hi, r)) {
+                    continue;
+                }
+                for a in row.iter_mut() {
+                    *a *= r;
+                }
+                put(&mut self.lo, v, lo * r);
+                put(&mut self.hi, v, hi * r);
+                put(&mut self.unscale, v, 1.0 / r);
+                changed = true;
             }
-            for a in row.iter_mut() {
-                *a *= r;
-            }
-            put(&mut self.lo, v, lo * r);
-            put(&mut self.hi, v, hi * r);
-            put(&mut self.unscale, v, 1.0 / r);
+            self.col_maxima_scale(SCALE_BAND, !changed);
         }
-        self.scale_cols(SCALE_BAND);
         let mn = (m * n).min(T);
         if let (Some(dst), Some(src)) = (self.orig.get_mut(..mn), self.tab.get(..mn)) {
             dst.copy_from_slice(src);
         }
     }
 
-    /// Scales each column whose largest entry lies outside `band` (binary
-    /// exponents) to the band's nearest edge.
-    fn scale_cols(&mut self, band: (i32, i32)) {
+    /// One pass: whether every row's and every column's largest entry lies
+    /// in [`SCALE_BAND`] already (the common case: nothing to scale).
+    fn in_band(&mut self) -> bool {
         let (n, m) = (self.n, self.m);
         if n == 0 {
-            return;
+            return true;
+        }
+        let Some(cm) = self.scratch.get_mut(..n) else {
+            return false;
+        };
+        for v in cm.iter_mut() {
+            *v = 0.0;
+        }
+        let ok = |a: f64| a == 0.0 || pow2_into(a, SCALE_BAND).is_none();
+        let mut rows_ok = true;
+        for row in self.tab.chunks_exact(n).take(m) {
+            let mut rmax = 0.0f64;
+            for (c, &a) in cm.iter_mut().zip(row) {
+                let a = libm::fabs(a);
+                *c = c.max(a);
+                rmax = rmax.max(a);
+            }
+            rows_ok &= ok(rmax);
+        }
+        rows_ok && cm.iter().all(|&c| ok(c))
+    }
+
+    /// Scales each column whose largest entry lies outside `band` (binary
+    /// exponents) to the band's nearest edge; the column maxima are computed
+    /// in one pass into `scratch[..n]` (or reused from the last call when
+    /// `reuse`). Returns whether a column was scaled.
+    fn col_maxima_scale(&mut self, band: (i32, i32), reuse: bool) -> bool {
+        let (n, m) = (self.n, self.m);
+        if n == 0 {
+            return false;
+        }
+        if !reuse {
+            if let Some(cm) = self.scratch.get_mut(..n) {
+                for v in cm.iter_mut() {
+                    *v = 0.0;
+                }
+                for row in self.tab.chunks_exact(n).take(m) {
+                    for (c, &a) in cm.iter_mut().zip(row) {
+                        *c = c.max(libm::fabs(a));
+                    }
+                }
+            }
         }
         let finite_after = |v: f64, f: f64| !v.is_finite() || (v * f).is_finite();
+        let mut any = false;
         for j in 0..n {
-            let amax = self
-                .tab
-                .chunks_exact(n)
-                .take(m)
-                .fold(0.0f64, |a, row| a.max(libm::fabs(at(row, j))));
-            let Some(f) = pow2_into(amax, band) else {
+            let Some(f) = pow2_into(at(&self.scratch, j), band) else {
                 continue;
             };
             // Column j times f: x_j = f x'_j, so x'_j's bounds are lo / f
@@ -864,7 +901,9 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             put(&mut self.lo, j, lo * g);
             put(&mut self.hi, j, hi * g);
             put(&mut self.unscale, j, u);
+            any = true;
         }
+        any
     }
 
     /// Deletes the live columns of fixed non-basic variables.
@@ -1033,7 +1072,24 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                 k += 1;
             }
         }
-        if k > 0 {
+        // The residuals of the rows with a non-basic logical first: when
+        // they are at rounding level the point is already the solution of
+        // the system (to working precision) and the LU is skipped.
+        let mut exact = true;
+        for i in 0..m {
+            if self.mark.get(n + i).copied().unwrap_or(true) {
+                continue;
+            }
+            let row = self.orig.get(i * n..i * n + n).unwrap_or(&[]);
+            let (sum, abs) = dot_abs(row, self.x.get(..n).unwrap_or(&[]));
+            let sv = at(&self.x, n + i);
+            let r = libm::fabs(sv - sum);
+            if r.is_nan() || r > REFINE_TOL * (1.0 + abs + libm::fabs(sv)) {
+                exact = false;
+                break;
+            }
+        }
+        if k > 0 && !exact {
             if k * k > T || 2 * k > L {
                 return false;
             }
@@ -1088,12 +1144,15 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     /// [`refine`](Self::refine)), its solution into the basic structurals,
     /// then one step of iterative refinement.
     fn factor_and_solve(&mut self, k: usize) -> bool {
+        if k == 0 {
+            return true;
+        }
         self.refine_rhs(k, true, true);
         // Factor in place: tab[r * k + c]; row interchanges in piv.
-        let mut amax = 0.0f64;
-        for v in self.tab.iter().take(k * k) {
-            amax = amax.max(libm::fabs(*v));
-        }
+        let Some(lu) = self.tab.get_mut(..k * k) else {
+            return false;
+        };
+        let amax = lu.iter().fold(0.0f64, |a, &v| a.max(libm::fabs(v)));
         if !amax.is_finite() {
             return false;
         }
@@ -1101,32 +1160,43 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         for c in 0..k {
             let mut p = c;
             let mut best = 0.0f64;
-            for r in c..k {
-                let a = libm::fabs(at(&self.tab, r * k + c));
+            for (r, row) in lu.chunks_exact(k).enumerate().skip(c) {
+                let a = libm::fabs(at(row, c));
                 if a > best {
                     best = a;
                     p = r;
                 }
             }
-            if best <= tiny || best.is_nan() {
+            if best <= tiny {
                 return false;
             }
             if let Some(x) = self.piv.get_mut(c) {
                 *x = p;
             }
+            let Some((upper, lower)) = lu.split_at_mut_checked((c + 1) * k) else {
+                return false;
+            };
+            let Some(prow) = upper.get_mut(c * k..) else {
+                return false;
+            };
             if p != c {
-                for j in 0..k {
-                    swap_at(&mut self.tab, c * k + j, p * k + j);
+                let start = p.saturating_sub(c + 1) * k;
+                if let Some(other) = lower.get_mut(start..start + k) {
+                    for (x, y) in prow.iter_mut().zip(other.iter_mut()) {
+                        core::mem::swap(x, y);
+                    }
                 }
             }
-            let d = at(&self.tab, c * k + c);
-            for r in c + 1..k {
-                let f = at(&self.tab, r * k + c) / d;
-                put(&mut self.tab, r * k + c, f);
+            let d = at(prow, c);
+            let prest = prow.get(c + 1..).unwrap_or(&[]);
+            for row in lower.chunks_exact_mut(k) {
+                let f = at(row, c) / d;
+                put(row, c, f);
                 if f != 0.0 {
-                    for j in c + 1..k {
-                        let v = at(&self.tab, r * k + j) - f * at(&self.tab, c * k + j);
-                        put(&mut self.tab, r * k + j, v);
+                    if let Some(rest) = row.get_mut(c + 1..) {
+                        for (x, &u) in rest.iter_mut().zip(prest) {
+                            *x -= f * u;
+                        }
                     }
                 }
             }
@@ -1152,28 +1222,32 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
 
     /// Solves the factored system in place on `scratch[..k]`.
     fn lu_solve(&mut self, k: usize) {
+        if k == 0 {
+            return;
+        }
+        let (Some(lu), Some(b)) = (self.tab.get(..k * k), self.scratch.get_mut(..k)) else {
+            return;
+        };
         // The interchanges first (the factors hold them in final positions).
         for c in 0..k {
             let p = idx(&self.piv, c);
             if p != c && p < k {
-                swap_at(&mut self.scratch, c, p);
+                swap_at(b, c, p);
             }
         }
-        for c in 0..k {
-            let b = at(&self.scratch, c);
-            if b != 0.0 {
-                for r in c + 1..k {
-                    let v = at(&self.scratch, r) - at(&self.tab, r * k + c) * b;
-                    put(&mut self.scratch, r, v);
-                }
-            }
+        for (c, row) in lu.chunks_exact(k).enumerate() {
+            // Row c of L (below the diagonal) times the solved part.
+            let lower = row.get(..c).unwrap_or(&[]);
+            let sum: f64 = lower.iter().zip(b.iter()).map(|(l, y)| l * y).sum();
+            let v = at(b, c) - sum;
+            put(b, c, v);
         }
-        for c in (0..k).rev() {
-            let mut v = at(&self.scratch, c);
-            for j in c + 1..k {
-                v -= at(&self.tab, c * k + j) * at(&self.scratch, j);
-            }
-            put(&mut self.scratch, c, v / at(&self.tab, c * k + c));
+        for (c, row) in lu.chunks_exact(k).enumerate().rev() {
+            let upper = row.get(c + 1..).unwrap_or(&[]);
+            let done = b.get(c + 1..).unwrap_or(&[]);
+            let sum: f64 = upper.iter().zip(done).map(|(u, x)| u * x).sum();
+            let v = (at(b, c) - sum) / at(row, c);
+            put(b, c, v);
         }
     }
 
@@ -1684,8 +1758,15 @@ const EXTREME_BAND: (i32, i32) = (-40, 40);
 
 /// A power of 2 moving `amax` in [2^(e-1), 2^e) into [2^(lo-1), 2^hi);
 /// `None` when it is already there (or 0, or not finite).
+#[inline]
 fn pow2_into(amax: f64, band: (i32, i32)) -> Option<f64> {
     if !(amax > 0.0 && amax.is_finite()) {
+        return None;
+    }
+    // The common case, inside the band, without frexp.
+    // 2^e for a normal exponent, from its bits.
+    let pow2 = |e: i32| f64::from_bits(((e + 1023).clamp(1, 2046) as u64) << 52);
+    if amax >= pow2(band.0 - 1) && amax < pow2(band.1) {
         return None;
     }
     let (_, e) = libm::frexp(amax);
@@ -1693,6 +1774,10 @@ fn pow2_into(amax: f64, band: (i32, i32)) -> Option<f64> {
     let shift = e.clamp(band.0, band.1) - e;
     (shift != 0).then(|| libm::ldexp(1.0, shift))
 }
+
+/// A row residual below this (relative to the row's terms) needs no
+/// re-solve of the basic values.
+const REFINE_TOL: f64 = 1e-13;
 
 /// Rebuilds of the tableau from the original rows allowed per solve.
 const MAX_REBUILDS: usize = 4;
