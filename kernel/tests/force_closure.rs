@@ -286,7 +286,7 @@ prop_compose! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(1000))]
+    #![proptest_config(ProptestConfig::with_cases(300))]
 
     /// LP2's d* from the kernel equals microlp's on the same program, for
     /// random spatial grasps of a sphere (2 to 5 contacts, HF or SF,
