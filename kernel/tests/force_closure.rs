@@ -410,19 +410,23 @@ proptest! {
     }
 
     /// The controller's lambda satisfies G lambda = -g to 1e-9 and
-    /// F lambda >= 0 whenever it reports Resisted, and a frictionally form
-    /// closed grasp resists every wrench given a large enough budget.
+    /// F lambda >= 0 whenever it reports Resisted; and it finds forces
+    /// whenever they provably exist within the budget. With frictional form
+    /// closure, lambda_int from LP2 (margin d > 0, e lambda_int <= n_c) and
+    /// lambda_p = -G^+ g (G lambda_p = -g), lambda = lambda_p + t lambda_int
+    /// with t = budget / (2 n_c) balances g and has face slack at least
+    /// t d - max_r |F_r| |lambda_p|, and normal sum at most
+    /// budget / 2 + sqrt(n_c) |lambda_p|. When both bounds show it feasible
+    /// with margin >= 0, the solve must say Resisted.
     #[test]
     fn contact_forces_balance_and_stay_in_the_cones(
         contacts in prop::collection::vec(contact(), 2..6),
         g in prop::collection::vec(-2.0..2.0f64, 6),
     ) {
+        use grasp_kernel::subspace::contact_force_for_wrench;
         let sys = sphere_grasp(&contacts);
-        // Definition 9: rank(G) = n_nu and an internal force inside the cones.
-        let ffc = {
-            let fc = closure(&sys, &INSCRIBED);
-            fc.frictional_form_closure && fc.lp2.and_then(|o| o.d).unwrap_or(0.0) > 1e-6
-        };
+        let fc = closure(&sys, &INSCRIBED);
+        let d_int = fc.lp2.and_then(|o| o.d).unwrap_or(0.0);
         let mut ws = Box::new(CapsForceWorkspace::new());
         let mut lambda = vec![0.0; sys.l()];
         let mut tau = vec![0.0; sys.n_q()];
@@ -433,8 +437,24 @@ proptest! {
             let normals: f64 = sys.blocks().iter().map(|b| lambda[b.offset]).sum();
             prop_assert!(normals <= budget * (1.0 + 1e-9));
         }
-        if ffc {
-            prop_assert_eq!(r.status, Resist::Resisted);
+        if fc.frictional_form_closure {
+            let mut sws = Box::new(CapsWorkspace::new());
+            let mut lp = vec![0.0; sys.l()];
+            let ln = contact_force_for_wrench(&*sys, &S, &g, &mut lp, &mut sws).unwrap();
+            prop_assume!(ln.residual < 1e-9);
+            let norm_p = lp.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let mut f = Mat::<8192>::new();
+            cone::friction_constraints(&*sys, &INSCRIBED, &mut f).unwrap();
+            let fmax = (0..f.rows())
+                .map(|i| f.row(i).iter().map(|x| x * x).sum::<f64>().sqrt())
+                .fold(0.0, f64::max);
+            let n_c = sys.n_c() as f64;
+            let t = budget / (2.0 * n_c);
+            let provable = t * d_int > fmax * norm_p * (1.0 + 1e-6)
+                && n_c.sqrt() * norm_p <= budget / 2.0;
+            if provable {
+                prop_assert_eq!(r.status, Resist::Resisted);
+            }
         }
     }
 }
