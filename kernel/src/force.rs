@@ -190,12 +190,13 @@ fn check_lp_capacity<const T: usize, const L: usize>(
     Ok(())
 }
 
-/// Adds the rows `F_i lambda_i - d >= rhs` of every contact (28.45, 28.46).
-fn add_cone_rows<const C: usize, const N: usize, const T: usize, const L: usize>(
+/// Calls `f(offset, face row, lp)` for every face row of every contact's
+/// F_i (28.45, 28.46), building each contact's faces in the workspace.
+fn each_face<const C: usize, const N: usize, const T: usize, const L: usize>(
     sys: &System<C, N>,
     cone_settings: &ConeSettings,
-    d: usize,
     ws: &mut ForceWorkspace<T, L>,
+    mut f: impl FnMut(usize, &[f64], &mut SimplexWorkspace<T, L>) -> Result<(), Error>,
 ) -> Result<(), Error> {
     for (i, b) in sys.blocks().iter().enumerate() {
         cone::faces(
@@ -208,18 +209,30 @@ fn add_cone_rows<const C: usize, const N: usize, const T: usize, const L: usize>
             &mut ws.faces,
         )?;
         for r in 0..ws.faces.rows() {
-            let face = ws.faces.row(r);
-            ws.lp.add_row_with(Relation::Ge, 0.0, |row| {
-                if let Some(dst) = row.get_mut(b.offset..) {
-                    crate::mat::copy_into(dst, face);
-                }
-                if let Some(x) = row.get_mut(d) {
-                    *x = -1.0;
-                }
-            })?;
+            f(b.offset, ws.faces.row(r), &mut ws.lp)?;
         }
     }
     Ok(())
+}
+
+/// Adds the rows `F_i lambda_i - d >= 0` of every contact (28.45, 28.46).
+fn add_cone_rows<const C: usize, const N: usize, const T: usize, const L: usize>(
+    sys: &System<C, N>,
+    cone_settings: &ConeSettings,
+    d: usize,
+    ws: &mut ForceWorkspace<T, L>,
+) -> Result<(), Error> {
+    each_face(sys, cone_settings, ws, |offset, face, lp| {
+        lp.add_row_with(Relation::Ge, 0.0, |row| {
+            if let Some(dst) = row.get_mut(offset..) {
+                crate::mat::copy_into(dst, face);
+            }
+            if let Some(x) = row.get_mut(d) {
+                *x = -1.0;
+            }
+        })
+        .map(|_| ())
+    })
 }
 
 /// Adds `G lambda = rhs` (rhs of length n_nu).
@@ -325,25 +338,14 @@ pub fn lp2_with<const C: usize, const N: usize, const T: usize, const L: usize>(
         Relation::Ge,
         if d_lower.is_finite() { d_lower } else { dv },
     );
-    for (i, b) in sys.blocks().iter().enumerate() {
-        cone::faces(
-            i,
-            b.model,
-            sys.space,
-            b.mu,
-            b.torsion,
-            cone_settings,
-            &mut ws.faces,
-        )?;
-        for r in 0..ws.faces.rows() {
-            let face = ws.faces.row(r);
-            let (sum, abs) = dot_abs(
-                face.iter().copied(),
-                (b.offset..b.offset + face.len()).map(|k| ws.lp.value(k)),
-            );
-            v.row(sum - dv, abs + libm::fabs(dv), Relation::Ge, 0.0);
-        }
-    }
+    each_face(sys, cone_settings, ws, |offset, face, lp| {
+        let (sum, abs) = dot_abs(
+            face.iter().copied(),
+            (offset..offset + face.len()).map(|k| lp.value(k)),
+        );
+        v.row(sum - dv, abs + libm::fabs(dv), Relation::Ge, 0.0);
+        Ok(())
+    })?;
     Ok(LpOutcome::verified(r, v.0, lp_settings))
 }
 
