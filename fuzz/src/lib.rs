@@ -288,8 +288,10 @@ pub fn analysis(data: &[u8]) {
 
     let mut fws = Box::new(CapsForceWorkspace::new());
     if let Ok(o) = force::lp2(&*sys, &cone, &lp, &mut fws) {
-        if o.result.status == Status::Optimal {
-            let d = o.d.expect("optimal has d");
+        // An optimum whose point fails the independent check has no d
+        // (`LpOutcome::inaccurate`): reported, never a verdict.
+        if o.result.status == Status::Optimal && !o.inaccurate() {
+            let d = o.d.expect("verified optimum has d");
             assert!(d.is_finite() && d >= -1e-9, "LP2 d* = {d}");
         }
     }

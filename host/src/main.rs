@@ -68,7 +68,7 @@ enum Command {
         #[arg(long)]
         svg: Option<PathBuf>,
     },
-    /// Check every fixture with an [expect] table against its published values.
+    /// Check every fixture with an `[expect]` table against its published values.
     Validate {
         /// Directory of fixtures; default: the chapter fixtures built into the binary.
         dir: Option<PathBuf>,

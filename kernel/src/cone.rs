@@ -17,7 +17,7 @@
 //!   (1, 0, 0, -+1 / (b upsilon)), or +-(0, 0, 0, 1) when upsilon = 0.
 //! - mu = 0: the HF faces are (0, -cos(theta_k), -sin(theta_k)), forcing
 //!   f_t = f_o = 0 (the limit of the faces as mu -> 0).
-//! - PwoF: F_i = [1]. Planar HF: the exact cone (28.47),
+//! - PwoF: F_i = \[1\]. Planar HF: the exact cone (28.47),
 //!   F_i = (1 / sqrt(1 + mu^2)) [[mu, 1], [mu, -1]], generators (1, +-mu).
 
 use crate::contact::{ContactModel, check_coefficients};
@@ -171,7 +171,7 @@ fn hf_face(k: usize, r: f64, n_g: usize) -> [f64; 3] {
 }
 
 /// The generator matrix S_i (l_i x n_gen, one generator per column) of a
-/// contact (28.43, 28.44; PwoF: [1]; planar HF: (1, +-mu)).
+/// contact (28.43, 28.44; PwoF: \[1\]; planar HF: (1, +-mu)).
 pub fn generators<const N: usize>(
     index: usize,
     model: ContactModel,
