@@ -285,9 +285,10 @@ impl<const N: usize> SvdWorkspace<N> {
         let amax = self.ut.max_abs();
         let exp = if amax > 0.0 { libm::frexp(amax).1 } else { 0 };
         if exp != 0 {
-            let scale = libm::ldexp(1.0, -exp);
+            // Per entry, not by a factor 2^-exp: for a subnormal amax that
+            // factor would overflow to inf (and 0 * inf is NaN).
             for x in self.ut.as_mut_slice() {
-                *x *= scale;
+                *x = libm::ldexp(*x, -exp);
             }
         }
         if factors.v {
@@ -757,6 +758,18 @@ mod tests {
         // (the absolute floor of the rank rule, SPEC section 5).
         let a = Mat::<16>::from_rows(&[&[1e-12, 0.0], &[0.0, 1e-12]]).unwrap();
         assert_eq!(ws.compute(&a, &settings()).unwrap().rank, 0);
+        // Subnormal entries (about 18 significant bits at 1e-318): finite
+        // factors, not NaN (the fuzzer's find), sigma right to their precision.
+        let t = 1e-318;
+        let a = Mat::<16>::from_rows(&[&[3.0 * t, 0.0], &[0.0, 4.0 * t]]).unwrap();
+        ws.compute(&a, &settings()).unwrap();
+        assert!(
+            ws.sigma()
+                .iter()
+                .chain(ws.vt().as_slice())
+                .all(|x| x.is_finite())
+        );
+        assert!(libm::fabs(ws.sigma()[0] / (4.0 * t) - 1.0) < 1e-4);
         // Huge and tiny scales survive the squares.
         for scale in [1e300, 1e-300] {
             let a = Mat::<16>::from_rows(&[&[3.0 * scale, 0.0], &[0.0, 4.0 * scale]]).unwrap();
