@@ -11,23 +11,9 @@
     clippy::panic
 )]
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-fn grasp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_grasp"))
-        .args(args)
-        .output()
-        .expect("run grasp")
-}
-
-fn tmp(name: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("grasp-bad-input-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
+use common::{analyze, rejects_text};
 
 const BASE: &str = r#"name = "base"
 space = "spatial"
@@ -70,34 +56,6 @@ J = [[1.0, 0.0], [0.0, 1.0], [1.0, 1.0], [0.0, 0.5]]
 "#;
 
 /// Runs `grasp analyze FILE --json [extra]` on `text`.
-fn analyze(case: &str, text: &str, extra: &[&str]) -> (Option<i32>, String, String, String) {
-    let file = format!("{case}.toml");
-    let p = tmp(&file, text);
-    let mut args = vec!["analyze", p.to_str().unwrap(), "--json"];
-    args.extend_from_slice(extra);
-    let out = grasp(&args);
-    (
-        out.status.code(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-        file,
-    )
-}
-
-/// Exit 2, empty stdout, one stderr line naming the file and every needle.
-fn rejects_text(case: &str, text: &str, extra: &[&str], needles: &[&str]) {
-    let (code, out, err, file) = analyze(case, text, extra);
-    assert_eq!(code, Some(2), "{case}: {err}");
-    assert!(out.is_empty(), "{case}: partial report: {out}");
-    assert!(err.starts_with("error: "), "{case}: {err}");
-    assert_eq!(err.trim_end().lines().count(), 1, "{case}: {err}");
-    assert!(err.contains(&file), "{case}: file not named: {err}");
-    assert!(!err.contains("panicked"), "{case}: {err}");
-    for n in needles {
-        assert!(err.contains(n), "{case}: `{n}` missing in: {err}");
-    }
-}
-
 /// BASE with the first `from` replaced by `to`, rejected.
 fn rejects(case: &str, from: &str, to: &str, needles: &[&str]) {
     assert!(BASE.contains(from), "{case}: pattern `{from}`");

@@ -1,28 +1,9 @@
 //! The `grasp` binary end to end: JSON for every fixture, exit codes, and a
 //! named error (never a panic or a partial report) for every malformed input.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn grasp(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_grasp"))
-        .args(args)
-        .output()
-        .expect("run grasp")
-}
-
-fn fixtures_dir() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures")
-}
-
-fn tmp(name: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("grasp-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::create_dir_all(p.parent().unwrap()).unwrap();
-    std::fs::write(&p, text).unwrap();
-    p
-}
+use common::{fixtures_dir, grasp, rejects_text, tmp};
 
 #[test]
 fn analyze_json_for_every_fixture() {
@@ -133,21 +114,7 @@ fn rejects(case: &str, from: &str, to: &str, needles: &[&str]) {
         assert!(BASE.contains(from), "{case}: pattern");
         BASE.replacen(from, to, 1)
     };
-    rejects_text(case, &text, needles);
-}
-
-fn rejects_text(case: &str, text: &str, needles: &[&str]) {
-    let file = format!("{case}.toml");
-    let p = tmp(&file, text);
-    let out = grasp(&["analyze", p.to_str().unwrap(), "--json"]);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{case}: {err}");
-    assert!(out.stdout.is_empty(), "{case}: partial report");
-    assert!(err.contains(&file), "{case}: file not named: {err}");
-    assert!(!err.contains("panicked"), "{case}: {err}");
-    for n in needles {
-        assert!(err.contains(n), "{case}: `{n}` missing in: {err}");
-    }
+    rejects_text(case, &text, &[], needles);
 }
 
 #[test]
@@ -237,11 +204,13 @@ fn malformed_inputs_exit_2_with_a_named_error() {
     rejects_text(
         "planar-sf",
         &planar.replacen("\"HF\"", "\"SF\"", 1),
+        &[],
         &["contact.1.model", "soft-finger"],
     );
     rejects_text(
         "planar-z",
         &planar.replacen("[-1.0, 0.0]", "[-1.0, 0.0, 0.5]", 1),
+        &[],
         &["contact.1.point", "plane"],
     );
     let many: String = (0..17)
