@@ -154,20 +154,73 @@ fn hf_generator(k: usize, r: f64, n_g: usize) -> [f64; 3] {
     [1.0, r * libm::cos(a), r * libm::sin(a)]
 }
 
-/// HF face k, the plane through s_k and s_(k+1), oriented inward, unit
-/// length: (r cos(pi / n_g), -cos(theta), -sin(theta)) normalised, theta the
-/// mid angle of the two generators. This is s_k x s_(k+1) scaled (both
-/// generators satisfy it: r cos(pi / n_g) - r cos(theta - theta_k) = 0), and
-/// stays right at r = 0 (mu = 0), where the cross product vanishes: the rows
-/// (0, -cos, -sin) then force the tangential force to zero.
-fn hf_face(k: usize, r: f64, n_g: usize) -> [f64; 3] {
-    let half = core::f64::consts::PI / n_g as f64;
-    let theta = 2.0 * half * (k.checked_rem(n_g).unwrap_or(0) + 1) as f64 + half;
-    let c = [r * libm::cos(half), -libm::cos(theta), -libm::sin(theta)];
+/// The directions of the HF faces of an n_g-generator cone, shared by every
+/// contact with that n_g: cos(pi / n_g) and, per face k, the cosine and sine
+/// of its mid angle theta_k = 2 pi (k + 1) / n_g + pi / n_g. Computing them
+/// once per program instead of once per face row keeps the trigonometry out
+/// of the LP set-up (LP2 writes every face twice: as a row and to verify).
+#[derive(Debug, Clone, Copy)]
+pub struct FaceAngles {
+    n_g: usize,
+    cos_half: f64,
+    dirs: [[f64; 2]; MAX_GENERATORS],
+}
+
+impl FaceAngles {
+    /// No angles yet (n_g = 0); [`FaceAngles::new`] fills them.
+    pub const EMPTY: FaceAngles = FaceAngles {
+        n_g: 0,
+        cos_half: 1.0,
+        dirs: [[0.0; 2]; MAX_GENERATORS],
+    };
+
+    /// The angles of n_g faces (n_g above [`MAX_GENERATORS`] is clamped;
+    /// [`ConeSettings::validate`] rejects it first).
+    pub fn new(n_g: usize) -> Self {
+        let mut a = Self::EMPTY;
+        a.set(n_g);
+        a
+    }
+
+    /// Recomputes the angles for `n_g` unless they are already for it.
+    pub fn set(&mut self, n_g: usize) {
+        let n_g = n_g.min(MAX_GENERATORS);
+        if self.n_g == n_g {
+            return;
+        }
+        let half = core::f64::consts::PI / n_g as f64;
+        self.n_g = n_g;
+        self.cos_half = libm::cos(half);
+        for (k, d) in self.dirs.iter_mut().take(n_g).enumerate() {
+            let theta = 2.0 * half * (k + 1) as f64 + half;
+            *d = [libm::cos(theta), libm::sin(theta)];
+        }
+    }
+
+    /// n_g.
+    pub fn generators(&self) -> usize {
+        self.n_g
+    }
+}
+
+/// The HF faces of radius `r`: face k is the plane through s_k and
+/// s_(k+1), oriented inward, unit length: (r cos(pi / n_g), -cos(theta_k),
+/// -sin(theta_k)) normalised, theta_k the mid angle of the two generators.
+/// This is s_k x s_(k+1) scaled (both generators satisfy it:
+/// r cos(pi / n_g) - r cos(theta_k - angle of s_k) = 0), and stays right at
+/// r = 0 (mu = 0), where the cross product vanishes: the rows
+/// (0, -cos, -sin) then force the tangential force to zero. All faces have
+/// the same norm, computed once.
+fn hf_faces(r: f64, angles: &FaceAngles) -> impl Iterator<Item = [f64; 3]> + '_ {
+    let c0 = r * angles.cos_half;
     // hypot, not sqrt(c0^2 + 1): c0^2 overflows for mu above ~1e154, which
     // would turn every face into zeros (and the cone into a lie).
-    let n = libm::hypot(c[0], 1.0);
-    c.map(|x| x / n)
+    let n = libm::hypot(c0, 1.0);
+    angles
+        .dirs
+        .iter()
+        .take(angles.n_g)
+        .map(move |&[c, s]| [c0 / n, -c / n, -s / n])
 }
 
 /// The generator matrix S_i (l_i x n_gen, one generator per column) of a
@@ -222,6 +275,7 @@ fn write_faces<const N: usize>(
     mu: f64,
     torsion: f64,
     cone: &ConeSettings,
+    angles: &FaceAngles,
     out: &mut Mat<N>,
     row0: usize,
     col0: usize,
@@ -250,8 +304,7 @@ fn write_faces<const N: usize>(
             let bipyramid = sf && bipyramid(r, bt);
             let sets = if bipyramid { 2 } else { 1 };
             for set in 0..sets {
-                for k in 0..n_g {
-                    let h = hf_face(k, r, n_g);
+                for (k, h) in hf_faces(r, angles).enumerate() {
                     let row = row0 + set * n_g + k;
                     for (a, &v) in h.iter().enumerate() {
                         out.set(row, col0 + a, v);
@@ -294,12 +347,36 @@ pub fn faces<const N: usize>(
     out: &mut Mat<N>,
 ) -> Result<(), Error> {
     cone.validate()?;
+    let angles = FaceAngles::new(cone.generators);
+    faces_with(index, model, space, mu, torsion, cone, &angles, out)
+}
+
+/// [`faces`] with the face directions computed once by the caller
+/// ([`FaceAngles::new`]`(cone.generators)`); angles for another n_g are
+/// [`Error::BadSetting`].
+#[allow(clippy::too_many_arguments)]
+pub fn faces_with<const N: usize>(
+    index: usize,
+    model: ContactModel,
+    space: Space,
+    mu: f64,
+    torsion: f64,
+    cone: &ConeSettings,
+    angles: &FaceAngles,
+    out: &mut Mat<N>,
+) -> Result<(), Error> {
+    cone.validate()?;
+    if angles.n_g != cone.generators {
+        return Err(Error::BadSetting {
+            name: "cone: face angles computed for another n_g",
+        });
+    }
     check_coefficients(index, mu, torsion)?;
     out.reshape(
         face_count(model, space, mu, torsion, cone),
         model.len(space),
     )?;
-    write_faces(model, space, mu, torsion, cone, out, 0, 0);
+    write_faces(model, space, mu, torsion, cone, angles, out, 0, 0);
     Ok(())
 }
 
@@ -325,10 +402,11 @@ pub fn friction_constraints<const C: usize, const N: usize, const M: usize>(
         check_coefficients(i, b.mu, b.torsion)?;
     }
     out.reshape(friction_rows(sys, cone), sys.l())?;
+    let angles = FaceAngles::new(cone.generators);
     let mut row = 0;
     for b in sys.blocks() {
         row += write_faces(
-            b.model, sys.space, b.mu, b.torsion, cone, out, row, b.offset,
+            b.model, sys.space, b.mu, b.torsion, cone, &angles, out, row, b.offset,
         );
     }
     Ok(())
@@ -397,5 +475,51 @@ mod tests {
                 field: Field::Mu
             })
         ));
+    }
+
+    #[test]
+    fn face_angles_must_match_n_g() {
+        let mut f = Mat::<64>::new();
+        let c = ConeSettings::DEFAULT;
+        let wrong = FaceAngles::new(6);
+        assert!(matches!(
+            faces_with(
+                0,
+                ContactModel::HF,
+                Space::Spatial,
+                1.0,
+                0.0,
+                &c,
+                &wrong,
+                &mut f
+            ),
+            Err(Error::BadSetting { .. })
+        ));
+        // The HF face through s_k and s_(k+1) is their cross product,
+        // normalised (an independent formula for the same plane).
+        let a = FaceAngles::new(8);
+        faces_with(
+            0,
+            ContactModel::HF,
+            Space::Spatial,
+            0.7,
+            0.0,
+            &c,
+            &a,
+            &mut f,
+        )
+        .unwrap();
+        for k in 0..8 {
+            let (s0, s1) = (hf_generator(k, 0.7, 8), hf_generator(k + 1, 0.7, 8));
+            let x = [
+                s0[1] * s1[2] - s0[2] * s1[1],
+                s0[2] * s1[0] - s0[0] * s1[2],
+                s0[0] * s1[1] - s0[1] * s1[0],
+            ];
+            let n = libm::sqrt(x.iter().map(|v| v * v).sum::<f64>());
+            for (a, v) in x.iter().enumerate() {
+                assert!((f.get(k, a) - v / n).abs() < 1e-14, "face {k} entry {a}");
+            }
+        }
     }
 }

@@ -36,6 +36,7 @@ pub struct ForceWorkspace<const T: usize, const L: usize> {
     /// The simplex; after a solve it holds the solution (lambda first, then d).
     pub lp: SimplexWorkspace<T, L>,
     faces: Mat<FACE_BUF>,
+    angles: cone::FaceAngles,
 }
 
 impl<const T: usize, const L: usize> Default for ForceWorkspace<T, L> {
@@ -50,6 +51,7 @@ impl<const T: usize, const L: usize> ForceWorkspace<T, L> {
         Self {
             lp: SimplexWorkspace::new(),
             faces: Mat::new(),
+            angles: cone::FaceAngles::EMPTY,
         }
     }
 }
@@ -198,14 +200,17 @@ fn each_face<const C: usize, const N: usize, const T: usize, const L: usize>(
     ws: &mut ForceWorkspace<T, L>,
     mut f: impl FnMut(usize, &[f64], &mut SimplexWorkspace<T, L>) -> Result<(), Error>,
 ) -> Result<(), Error> {
+    cone_settings.validate()?;
+    ws.angles.set(cone_settings.generators);
     for (i, b) in sys.blocks().iter().enumerate() {
-        cone::faces(
+        cone::faces_with(
             i,
             b.model,
             sys.space,
             b.mu,
             b.torsion,
             cone_settings,
+            &ws.angles,
             &mut ws.faces,
         )?;
         for r in 0..ws.faces.rows() {

@@ -286,7 +286,7 @@ impl SimplexResult {
 /// The caller-owned buffers of one LP: a flat tableau of `T` entries (rows x
 /// variables must fit), a copy of the scaled rows of `T` entries more (for
 /// the certification), and per-variable and per-row data for `L` lines
-/// (variables + rows must fit): `16 T + 106 L` bytes and a few words. `const fn new`, so it can be a `static`; a
+/// (variables + rows must fit): `16 T + 114 L` bytes and a few words. `const fn new`, so it can be a `static`; a
 /// solve touches only the used part, never the whole capacity.
 ///
 /// Life cycle: [`begin`](Self::begin), then bounds, objective and rows in any
@@ -323,6 +323,8 @@ pub struct SimplexWorkspace<const T: usize, const L: usize> {
     piv: [usize; L],
     /// Per line: how far its bounds are widened (see "Perturbation").
     shift: [f64; L],
+    /// Per row: its exact ratio in the current ratio test (+inf: no block).
+    ratio: [f64; L],
     solved: bool,
     result: SimplexResult,
 }
@@ -378,6 +380,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             pos: [0; L],
             piv: [0; L],
             shift: [0.0; L],
+            ratio: [0.0; L],
             solved: false,
             result: SimplexResult::EMPTY,
         }
@@ -832,7 +835,9 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     }
 
     /// One pass: whether every row's and every column's largest entry lies
-    /// in [`SCALE_BAND`] already (the common case: nothing to scale).
+    /// in [`SCALE_BAND`] already (the common case: nothing to scale). Plain
+    /// comparisons (the entries are finite, checked when the rows were
+    /// added), so the pass vectorises; it stops at the first row outside.
     fn in_band(&mut self) -> bool {
         let (n, m) = (self.n, self.m);
         if n == 0 {
@@ -844,18 +849,26 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         for v in cm.iter_mut() {
             *v = 0.0;
         }
-        let ok = |a: f64| a == 0.0 || pow2_into(a, SCALE_BAND).is_none();
-        let mut rows_ok = true;
+        let (lo_edge, hi_edge) = band_edges(SCALE_BAND);
+        // A zero row or column is left alone, as pow2_into leaves it.
+        let below = |amax: f64| amax > 0.0 && amax < lo_edge;
         for row in self.tab.chunks_exact(n).take(m) {
             let mut rmax = 0.0f64;
             for (c, &a) in cm.iter_mut().zip(row) {
                 let a = libm::fabs(a);
-                *c = c.max(a);
-                rmax = rmax.max(a);
+                if a > *c {
+                    *c = a;
+                }
+                if a > rmax {
+                    rmax = a;
+                }
             }
-            rows_ok &= ok(rmax);
+            if rmax >= hi_edge || below(rmax) {
+                return false;
+            }
         }
-        rows_ok && cm.iter().all(|&c| ok(c))
+        // Every entry is below hi_edge now: only the lower edge is left.
+        !cm.iter().any(|&c| below(c))
     }
 
     /// Scales each column whose largest entry lies outside `band` (binary
@@ -1558,10 +1571,16 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             let mut theta_max = span; // +inf unless both bounds are finite
             let mut theta_min = span; // the textbook (exact) ratio
             for i in 0..m {
-                if let Some((exact, relaxed)) = self.row_ratio(i, q, dir, phase1, s) {
-                    theta_max = theta_max.min(relaxed);
-                    theta_min = theta_min.min(exact);
-                }
+                let exact = match self.row_ratio(i, q, dir, phase1, s) {
+                    Some((exact, relaxed)) => {
+                        theta_max = theta_max.min(relaxed);
+                        theta_min = theta_min.min(exact);
+                        exact
+                    }
+                    None => f64::INFINITY,
+                };
+                // Kept for pass 2 (+inf: the row does not block).
+                put(&mut self.ratio, i, exact);
             }
             if bland {
                 // Bland's rule terminates with the textbook ratio test only:
@@ -1617,24 +1636,25 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             // Pass 2: among rows whose exact ratio is within theta_max, the
             // largest pivot (Bland: the smallest basic index).
             let mut leave: Option<(usize, f64, f64, usize)> = None; // (row, theta, |rate|, var)
+            // theta_max is finite here, so a non-blocking row (+inf) is never
+            // admitted.
             for i in 0..m {
-                if let Some((exact, _)) = self.row_ratio(i, q, dir, phase1, s) {
-                    if exact <= theta_max {
-                        let mag = libm::fabs(self.t(i, q));
-                        let v = idx(&self.row_var, i);
-                        let better = match leave {
-                            None => true,
-                            Some((_, _, bm, bv)) => {
-                                if bland {
-                                    v < bv
-                                } else {
-                                    mag > bm
-                                }
+                let exact = at(&self.ratio, i);
+                if exact <= theta_max {
+                    let mag = libm::fabs(self.t(i, q));
+                    let v = idx(&self.row_var, i);
+                    let better = match leave {
+                        None => true,
+                        Some((_, _, bm, bv)) => {
+                            if bland {
+                                v < bv
+                            } else {
+                                mag > bm
                             }
-                        };
-                        if better {
-                            leave = Some((i, exact, mag, v));
                         }
+                    };
+                    if better {
+                        leave = Some((i, exact, mag, v));
                     }
                 }
             }
@@ -1756,6 +1776,14 @@ const DEGENERATE_GAIN: f64 = 1e-3;
 /// than the rows it appears in, which would drown every other entry.
 const EXTREME_BAND: (i32, i32) = (-40, 40);
 
+/// The band's edges as magnitudes: [2^(lo-1), 2^hi) (normal exponents, from
+/// their bits).
+#[inline]
+fn band_edges(band: (i32, i32)) -> (f64, f64) {
+    let pow2 = |e: i32| f64::from_bits(((e + 1023).clamp(1, 2046) as u64) << 52);
+    (pow2(band.0 - 1), pow2(band.1))
+}
+
 /// A power of 2 moving `amax` in [2^(e-1), 2^e) into [2^(lo-1), 2^hi);
 /// `None` when it is already there (or 0, or not finite).
 #[inline]
@@ -1764,9 +1792,8 @@ fn pow2_into(amax: f64, band: (i32, i32)) -> Option<f64> {
         return None;
     }
     // The common case, inside the band, without frexp.
-    // 2^e for a normal exponent, from its bits.
-    let pow2 = |e: i32| f64::from_bits(((e + 1023).clamp(1, 2046) as u64) << 52);
-    if amax >= pow2(band.0 - 1) && amax < pow2(band.1) {
+    let (lo_edge, hi_edge) = band_edges(band);
+    if amax >= lo_edge && amax < hi_edge {
         return None;
     }
     let (_, e) = libm::frexp(amax);

@@ -132,6 +132,32 @@ fn feasible_textbook() {
     assert!((x[0] - 2.0).abs() < 1e-12 && (x[1] - 6.0).abs() < 1e-12);
 }
 
+/// Equilibration: the same program with its rows written in units of
+/// 1e-12 or 1e12 (entries far below the pivot tolerance 1e-9, or far above
+/// 1) has the same optimum, x = (1.6, 1.2), objective 2.8; and a variable
+/// measured in units of 1e-12 (its column tiny, its optimum 1.6e12) is found
+/// too. Without the scaling the 1e-12 rows offer no pivot at all.
+#[test]
+fn rows_and_columns_in_any_units() {
+    for u in [1e-12, 2f64.powi(-11), 1.0, 1e12] {
+        let lp =
+            Lp::new(&[1.0, 1.0])
+                .row(&[u, 2.0 * u], Le, 4.0 * u)
+                .row(&[3.0 * u, u], Le, 6.0 * u);
+        let (st, z, x, _) = lp.kernel(&d());
+        assert_eq!(st, Status::Optimal, "unit {u:e}");
+        assert!((z - 2.8).abs() < 1e-12, "unit {u:e}: {z}");
+        assert!((x[0] - 1.6).abs() < 1e-12 && (x[1] - 1.2).abs() < 1e-12);
+    }
+    let lp = Lp::new(&[1e-12, 1.0])
+        .row(&[1e-12, 2.0], Le, 4.0)
+        .row(&[3e-12, 1.0], Le, 6.0);
+    let (st, z, x, _) = lp.kernel(&d());
+    assert_eq!(st, Status::Optimal);
+    assert!((z - 2.8).abs() < 1e-12, "{z}");
+    assert!((x[0] / 1.6e12 - 1.0).abs() < 1e-12 && (x[1] - 1.2).abs() < 1e-12);
+}
+
 #[test]
 fn feasible_needs_phase_one() {
     // min x + y (max -x - y) s.t. x + 2y >= 4, 3x + y >= 6: vertex (8/5, 6/5), 14/5.
