@@ -1321,6 +1321,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                 continue;
             };
             self.step(k, target - x);
+            put(&mut self.x, v, target);
         }
     }
 
@@ -1425,6 +1426,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             // Land exactly on the equality, moving the basics consistently.
             let rest = target - at(&self.x, v);
             self.step(q, rest);
+            put(&mut self.x, v, target);
             self.delete_col(q);
             pivots += 1;
         }
@@ -1444,17 +1446,25 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         let mut done = 0usize;
         let mut perturbed = false;
         let mut perturb_used = false;
+        // Every basic is within its bounds (see Phase I below).
+        let mut feasible = false;
         for _ in 0..passes {
             let bland = degenerate >= s.bland_after;
             // Phase I costs: sum of the rows of the infeasible basics, signed.
+            // Skipped while a feasible basis is known: Phase II's ratio test
+            // keeps every basic within its bound plus tolerance, so only a
+            // rebuild or restored bounds can make it infeasible again (and
+            // the certification re-checks every bound before an outcome).
             let nc = self.ncols;
             let mut phase1 = false;
-            if let Some(c1) = self.cost1.get_mut(..nc) {
-                for v in c1.iter_mut() {
-                    *v = 0.0;
+            if !feasible {
+                if let Some(c1) = self.cost1.get_mut(..nc) {
+                    for v in c1.iter_mut() {
+                        *v = 0.0;
+                    }
                 }
             }
-            for i in 0..m {
+            for i in (0..m).take(if feasible { 0 } else { m }) {
                 let w = self.infeasibility(i, s);
                 if w != 0.0 {
                     phase1 = true;
@@ -1466,9 +1476,11 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                     }
                 }
             }
+            feasible = !phase1;
             if phase1 && perturbed {
                 // The widened bounds are for Phase II's degenerate vertices.
                 self.unperturb();
+                feasible = false;
                 perturbed = false;
                 certified = false;
                 continue;
@@ -1530,6 +1542,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                 if certified && !skipped && perturbed {
                     // Back to the true bounds, then price again from there.
                     self.unperturb();
+                    feasible = false;
                     perturbed = false;
                     certified = false;
                     continue;
@@ -1549,6 +1562,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                     if rebuilds < MAX_REBUILDS {
                         rebuilds += 1;
                         self.reinvert(s);
+                        feasible = false;
                         certified = false;
                         degenerate = 0;
                         continue;
@@ -1559,6 +1573,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                 if rebuilds < MAX_REBUILDS {
                     rebuilds += 1;
                     self.reinvert(s);
+                    feasible = false;
                     certified = false;
                     degenerate = 0;
                     continue;
@@ -1567,10 +1582,26 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             };
             // Ratio test, pass 1 (Harris): the largest step with every bound
             // relaxed by its feasibility tolerance.
-            let span = at(&self.hi, qv) - at(&self.lo, qv);
+            // How far the entering variable can move before its own bound
+            // ahead (+inf when it has none). A non-basic sits on a bound
+            // exactly (the steps below land it there), except a free one or
+            // one a rebuild left between its bounds: measured from x, not
+            // as hi - lo, so it never steps past that bound.
+            let xq = at(&self.x, qv);
+            let span = if dir > 0.0 {
+                at(&self.hi, qv) - xq
+            } else {
+                xq - at(&self.lo, qv)
+            }
+            .max(0.0);
             let mut theta_max = span; // +inf unless both bounds are finite
             let mut theta_min = span; // the textbook (exact) ratio
+            // A row whose entry is too small to pivot on does not block, but
+            // its basic still moves: then feasibility must be re-checked.
+            let mut unblocked_move = false;
             for i in 0..m {
+                let a = self.t(i, q);
+                unblocked_move |= a != 0.0 && libm::fabs(a) <= s.pivot_tol;
                 let exact = match self.row_ratio(i, q, dir, phase1, s) {
                     Some((exact, relaxed)) => {
                         theta_max = theta_max.min(relaxed);
@@ -1602,6 +1633,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                     } else if rebuilds < MAX_REBUILDS {
                         rebuilds += 1;
                         self.reinvert(s);
+                        feasible = false;
                         degenerate = 0;
                     } else {
                         return Ok(self.finish(Status::Numerical, pivots));
@@ -1612,6 +1644,11 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                     put_bool(&mut self.rejected, q, true);
                     continue;
                 }
+                if !self.basics_feasible(s) {
+                    // A ray from an infeasible point proves nothing: Phase I.
+                    feasible = false;
+                    continue;
+                }
                 return Ok(self.finish(Status::Unbounded, pivots));
             }
             if done >= limit {
@@ -1620,6 +1657,9 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             done += 1;
             pivots += 1;
             certified = false;
+            if unblocked_move {
+                feasible = false;
+            }
             if span <= theta_max {
                 // Bound flip: the entering variable crosses to its other bound.
                 let b = if dir > 0.0 {
@@ -1629,6 +1669,8 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                 };
                 let delta = b - at(&self.x, qv);
                 self.step(q, delta);
+                // x + (b - x) may round off b: land on it exactly.
+                put(&mut self.x, qv, b);
                 degenerate = 0;
                 self.clear_rejected();
                 continue;
@@ -1673,6 +1715,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                 // the basics with it, so the point stays on s = A x.
                 let rest = b - at(&self.x, pv);
                 self.step(q, rest);
+                put(&mut self.x, pv, b);
             }
             if at(&self.lo, pv) == at(&self.hi, pv) {
                 self.delete_col(q);

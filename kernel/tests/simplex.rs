@@ -133,10 +133,10 @@ fn feasible_textbook() {
 }
 
 /// Equilibration: the same program with its rows written in units of
-/// 1e-12 or 1e12 (entries far below the pivot tolerance 1e-9, or far above
-/// 1) has the same optimum, x = (1.6, 1.2), objective 2.8; and a variable
-/// measured in units of 1e-12 (its column tiny, its optimum 1.6e12) is found
-/// too. Without the scaling the 1e-12 rows offer no pivot at all.
+/// 1e-12 or 1e12 (entries far below the pivot tolerance 1e-9, or far
+/// above one) has the same optimum, x = (1.6, 1.2), objective 2.8; so does a
+/// variable measured in units of 1e-12 (its column tiny, its optimum
+/// 1.6e12). Without the scaling the 1e-12 rows offer no pivot at all.
 #[test]
 fn rows_and_columns_in_any_units() {
     for u in [1e-12, 2f64.powi(-11), 1.0, 1e12] {
@@ -637,5 +637,58 @@ mod grasp_lps {
                 assert!((w + wrench[a]).abs() < 1e-9 * (1.0 + scale), "row {a}");
             }
         }
+    }
+}
+
+/// Regression (found by `agrees_with_microlp_real_data`): a bound flip left
+/// x_3 two ulps below its upper bound, so pricing let it increase again
+/// with a step limit of the whole hi - lo; it entered the basis far above
+/// its bound. Steps now land on bounds exactly and the entering variable's
+/// limit is measured from its value. The optimum is microlp's, 7.5399077...
+#[test]
+fn entering_variable_never_passes_its_own_bound() {
+    let c = [
+        0.7296526499602829,
+        -0.8512704013969226,
+        0.9155638557019724,
+        0.7413435765335104,
+        -0.44528913660442787,
+        0.6541555043910134,
+    ];
+    let mut lp = Lp::new(&c);
+    for j in 0..6 {
+        lp = lp.bound(j, -1.0 - c[j].abs(), 1.0 + c[(j + 3) % 6].abs());
+    }
+    let lp = lp
+        .row(
+            &[
+                -0.26413312471337047,
+                0.7612870439791016,
+                0.05810115146139974,
+                0.8944840922728745,
+                0.6085233796213778,
+                -0.020082651681698843,
+            ],
+            Le,
+            c[0].abs(),
+        )
+        .row(
+            &[
+                -0.930603452771915,
+                0.0,
+                -0.9584004523922484,
+                -0.2837251543725483,
+                0.0,
+                -0.9078661318746764,
+            ],
+            Le,
+            c[1].abs(),
+        );
+    let (st, z, x, _) = lp.kernel(&d());
+    assert_eq!(st, Status::Optimal);
+    let zr = lp.microlp().unwrap();
+    assert!((z - zr).abs() <= 1e-12 * (1.0 + zr.abs()), "{z} vs {zr}");
+    for (j, (&v, &(lo, hi))) in x.iter().zip(&lp.bounds).enumerate() {
+        assert!(lo <= v && v <= hi, "x_{j} = {v} outside [{lo}, {hi}]");
     }
 }
