@@ -82,7 +82,11 @@
 //! settle it, the outcome is [`Status::Numerical`], never a wrong answer.
 //! [`Status::Unbounded`] additionally needs every row the ratio test skipped
 //! (an entry between `1e-3 pivot_tol` and `pivot_tol`) to have no finite
-//! bound ahead.
+//! bound ahead, and every basic variable to be within its bounds when
+//! re-checked. Phase II's ratio test keeps the basis feasible, so the
+//! Phase I check of every basic runs only after a rebuild, restored bounds or
+//! a step that moved a row whose entry was too small to block; every step
+//! lands its variable on its bound exactly.
 //!
 //! *Perturbation.* When Phase II stalls at a degenerate vertex
 //! ([`SimplexSettings::bland_after`] degenerate pivots), the bounds of every
