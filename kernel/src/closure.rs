@@ -275,11 +275,15 @@ fn rank_of<const C: usize, const N: usize, const S: usize>(
     svd: &mut SvdWorkspace<S>,
 ) -> Result<usize, Error> {
     let r = set.as_slice();
+    // Moment rows in units of the grasp's characteristic length, as in the
+    // subspace analysis (an exact power of 2; 1 for most grasps).
+    let f = sys.length_factor();
     // The SVD of G_n^T (n_c x k): its column k is wrench row r[k] of G_n.
     let info = svd.compute_columns(sys.n_c(), set.len, 'G', settings, |k, col| {
         let a = r.get(k).copied().unwrap_or(usize::MAX);
+        let w = if sys.is_moment_row(a) { f } else { 1.0 };
         for (i, x) in col.iter_mut().enumerate() {
-            *x = gn(sys, a, i);
+            *x = gn(sys, a, i) * w;
         }
     })?;
     Ok(info.rank)

@@ -301,7 +301,32 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
                 }
             }
         }
-        Ok(())
+        sys.set_units(
+            self.characteristic_length(),
+            self.joints
+                .iter()
+                .filter(|j| !j.locked)
+                .map(|j| j.kind == JointKind::Prismatic),
+        )
+    }
+
+    /// The largest distance of a contact point or a revolute joint's origin
+    /// from the object origin: the unit in which the subspace analysis
+    /// measures lengths (see [`System::characteristic_length`]).
+    pub fn characteristic_length(&self) -> f64 {
+        let o = self.object_origin;
+        let dist = |p: &[f64; 3]| {
+            let d = [p[0] - o[0], p[1] - o[1], p[2] - o[2]];
+            libm::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+        };
+        let contacts = self.contacts.iter().map(|c| dist(&c.point));
+        let joints = self
+            .joints
+            .iter()
+            .filter(|j| !j.locked && j.kind == JointKind::Revolute)
+            .map(|j| dist(&j.origin));
+        let l = contacts.chain(joints).fold(0.0f64, f64::max);
+        if l > 0.0 && l.is_finite() { l } else { 1.0 }
     }
 }
 

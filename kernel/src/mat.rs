@@ -247,6 +247,32 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
+/// The band's edges as magnitudes: [2^(lo-1), 2^hi) (normal exponents, from
+/// their bits).
+#[inline]
+pub(crate) fn band_edges(band: (i32, i32)) -> (f64, f64) {
+    let pow2 = |e: i32| f64::from_bits(((e + 1023).clamp(1, 2046) as u64) << 52);
+    (pow2(band.0 - 1), pow2(band.1))
+}
+
+/// A power of 2 moving `amax` in [2^(e-1), 2^e) into [2^(lo-1), 2^hi);
+/// `None` when it is already there (or 0, or not finite).
+#[inline]
+pub(crate) fn pow2_into(amax: f64, band: (i32, i32)) -> Option<f64> {
+    if !(amax > 0.0 && amax.is_finite()) {
+        return None;
+    }
+    // The common case, inside the band, without frexp.
+    let (lo_edge, hi_edge) = band_edges(band);
+    if amax >= lo_edge && amax < hi_edge {
+        return None;
+    }
+    let (_, e) = libm::frexp(amax);
+    let e = e.clamp(-1000, 1000);
+    let shift = e.clamp(band.0, band.1) - e;
+    (shift != 0).then(|| libm::ldexp(1.0, shift))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -135,7 +135,7 @@
 //! set, not malformed input).
 
 use crate::error::{Error, Field, Item, Place};
-use crate::mat::dot;
+use crate::mat::{band_edges, dot, pow2_into};
 
 /// The relation of a row `a^T x (rel) b`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -1606,7 +1606,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             for i in 0..m {
                 let a = self.t(i, q);
                 unblocked_move |= a != 0.0 && libm::fabs(a) <= s.pivot_tol;
-                let exact = match self.row_ratio(i, q, dir, phase1, s) {
+                let exact = match self.row_ratio(i, a, dir, phase1, s) {
                     Some((exact, relaxed)) => {
                         theta_max = theta_max.min(relaxed);
                         theta_min = theta_min.min(exact);
@@ -1756,19 +1756,19 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         b.is_finite().then_some(b)
     }
 
-    /// Ratio of row i for entering column q moving in direction `dir`:
+    /// Ratio of row i, whose entry in the entering column is `a`, for that
+    /// column moving in direction `dir`:
     /// `(exact, relaxed)` steps at which its basic variable blocks, or `None`
     /// when it does not block (too small an entry, or no bound ahead).
     #[inline]
     fn row_ratio(
         &self,
         i: usize,
-        q: usize,
+        a: f64,
         dir: f64,
         phase1: bool,
         s: &SimplexSettings,
     ) -> Option<(f64, f64)> {
-        let a = self.t(i, q);
         if libm::fabs(a) <= s.pivot_tol {
             return None;
         }
@@ -1822,32 +1822,6 @@ const DEGENERATE_GAIN: f64 = 1e-3;
 /// huge coefficients (a torsion over a tiny patch) is rescaled itself, rather
 /// than the rows it appears in, which would drown every other entry.
 const EXTREME_BAND: (i32, i32) = (-40, 40);
-
-/// The band's edges as magnitudes: [2^(lo-1), 2^hi) (normal exponents, from
-/// their bits).
-#[inline]
-fn band_edges(band: (i32, i32)) -> (f64, f64) {
-    let pow2 = |e: i32| f64::from_bits(((e + 1023).clamp(1, 2046) as u64) << 52);
-    (pow2(band.0 - 1), pow2(band.1))
-}
-
-/// A power of 2 moving `amax` in [2^(e-1), 2^e) into [2^(lo-1), 2^hi);
-/// `None` when it is already there (or 0, or not finite).
-#[inline]
-fn pow2_into(amax: f64, band: (i32, i32)) -> Option<f64> {
-    if !(amax > 0.0 && amax.is_finite()) {
-        return None;
-    }
-    // The common case, inside the band, without frexp.
-    let (lo_edge, hi_edge) = band_edges(band);
-    if amax >= lo_edge && amax < hi_edge {
-        return None;
-    }
-    let (_, e) = libm::frexp(amax);
-    let e = e.clamp(-1000, 1000);
-    let shift = e.clamp(band.0, band.1) - e;
-    (shift != 0).then(|| libm::ldexp(1.0, shift))
-}
 
 /// A row residual below this (relative to the row's terms) needs no
 /// re-solve of the basic values.

@@ -34,7 +34,12 @@ pub const fn required_entries(n_nu: usize, l: usize, n_q: usize) -> usize {
         l.saturating_mul(n_q),
         n_nu.saturating_add(n_q).saturating_mul(l),
     );
-    max(square, copies)
+    // The scale factors of the units equilibration (one per row and column
+    // of [G; J^T]); never the largest term for l >= 2.
+    max(
+        max(square, copies),
+        n_nu.saturating_add(l).saturating_add(n_q),
+    )
 }
 
 /// Workspace entries for the shipped capacities ([`crate::caps`]): l <= 64,
@@ -150,6 +155,9 @@ pub struct SubspaceWorkspace<const W: usize> {
     null_g_jt: Mat<W>,
     /// Rows of a complement basis before they are transposed.
     scratch: Mat<W>,
+    /// The units equilibration of [`analyze`]: one row, the factors of the
+    /// n_nu wrench rows, then the l contact components, then the n_q joints.
+    scale: Mat<W>,
 }
 
 impl<const W: usize> Default for SubspaceWorkspace<W> {
@@ -169,6 +177,7 @@ impl<const W: usize> SubspaceWorkspace<W> {
             null_jt: Mat::new(),
             null_g_jt: Mat::new(),
             scratch: Mat::new(),
+            scale: Mat::new(),
         }
     }
 
@@ -261,6 +270,101 @@ fn both_null_spaces<const W: usize>(
     scratch.transpose_into(null_at)
 }
 
+/// The factors that measure the system's lengths in units of its
+/// characteristic length L (see [`analyze`], "Units") into `scale` (one
+/// row: n_nu wrench-row factors, l contact-component factors, n_q joint
+/// factors). With f = 2^k, L f in [1/2, 1): moment rows of G times f,
+/// torsion components times 1 / f, prismatic joints times 1 / f. Returns
+/// whether f is not 1 ([`System::length_factor`]).
+fn equilibrate<const C: usize, const N: usize, const W: usize>(
+    sys: &System<C, N>,
+    scale: &mut Mat<W>,
+) -> Result<bool, Error> {
+    let (n_nu, l, n_q) = (sys.n_nu(), sys.l(), sys.n_q());
+    scale.reshape(1, n_nu + l + n_q)?;
+    let out = scale.row_mut(0);
+    for x in out.iter_mut() {
+        *x = 1.0;
+    }
+    let f = sys.length_factor();
+    if f == 1.0 {
+        return Ok(false);
+    }
+    for a in (0..n_nu).filter(|&a| sys.is_moment_row(a)) {
+        put_at(out, a, f);
+    }
+    for b in sys.blocks() {
+        if b.model == crate::contact::ContactModel::SF && b.len == 4 {
+            put_at(out, n_nu + b.offset + 3, 1.0 / f);
+        }
+    }
+    for q in 0..n_q {
+        if sys.joint_is_prismatic(q) {
+            put_at(out, n_nu + l + q, 1.0 / f);
+        }
+    }
+    Ok(true)
+}
+
+#[inline]
+fn at_or_1(s: &[f64], i: usize) -> f64 {
+    s.get(i).copied().unwrap_or(1.0)
+}
+
+#[inline]
+fn put_at(s: &mut [f64], i: usize, v: f64) {
+    if let Some(x) = s.get_mut(i) {
+        *x = v;
+    }
+}
+
+/// Maps a basis from the equilibrated coordinates back to the system's:
+/// row i of `basis` times `factor(i)`, then its columns orthonormalised
+/// again (modified Gram–Schmidt with one re-orthogonalisation pass; each
+/// column is first divided by its largest entry, so factors up to 2^1000
+/// cannot overflow the norms). The map is diagonal and invertible, so the
+/// columns stay independent and span exactly the mapped subspace. Uses
+/// `scratch` for the transposed basis.
+fn unscale_basis<const W: usize>(
+    basis: &mut Mat<W>,
+    factor: impl Fn(usize) -> f64,
+    scratch: &mut Mat<W>,
+) -> Result<(), Error> {
+    basis.transpose_into(scratch)?;
+    for c in 0..scratch.rows() {
+        {
+            let cur = scratch.row_mut(c);
+            for (i, x) in cur.iter_mut().enumerate() {
+                *x *= factor(i);
+            }
+            let m = cur.iter().fold(0.0f64, |a, &x| a.max(libm::fabs(x)));
+            if m > 0.0 {
+                for x in cur.iter_mut() {
+                    *x /= m;
+                }
+            }
+        }
+        for _ in 0..2 {
+            for p in 0..c {
+                if let Some((prev, cur)) = two_rows(scratch, p, c) {
+                    let d = dot(prev, cur);
+                    for (x, &y) in cur.iter_mut().zip(prev.iter()) {
+                        *x -= d * y;
+                    }
+                }
+            }
+        }
+        let cur = scratch.row_mut(c);
+        let norm = libm::sqrt(dot(cur, cur));
+        if norm > 0.0 {
+            for x in cur.iter_mut() {
+                *x /= norm;
+            }
+        }
+    }
+    scratch.transpose_into(basis)
+}
+
 /// Ranks, null spaces, classes and properties of `sys` (section 28.4).
 ///
 /// Four one-sided Jacobi decompositions, each of whichever orientation has
@@ -286,6 +390,23 @@ fn both_null_spaces<const W: usize>(
 ///    space; its sigma_max lies between max(sigma_max(G), sigma_max(J)) and
 ///    their root sum of squares.
 ///
+/// # Units
+///
+/// The rank rule compares singular values, and G and J mix lengths with
+/// pure numbers (moment rows, revolute against prismatic joints), so the
+/// same grasp written in micrometres or in megametres would have its ranks
+/// decided on differently conditioned matrices. The decompositions above are
+/// therefore of the system with its lengths measured in units of its
+/// characteristic length L ([`System::characteristic_length`], as the
+/// chapter takes non-dimensional values with "l4 the unit length"): with the
+/// exact power of 2 f of [`System::length_factor`], the moment rows of G are
+/// multiplied by f, the torsion components of SF contacts by 1 / f, the
+/// prismatic joints by 1 / f and J by f. This is a change of units, so the
+/// ranks, the null spaces and the classes of the exact system are unchanged;
+/// the bases are mapped back to the system's units and orthonormalised
+/// again. When L lies in [2^-4, 2^4) (every chapter example), f = 1 and
+/// nothing is scaled. A system from explicit matrices has L = 1.
+///
 /// Nullities follow from the ranks (n_q - rank(J), n_nu - rank(G),
 /// l - rank(G), l - rank(J), k - rank(J^T N_G)), so rank + nullity always
 /// adds up and every basis has exactly that many columns. Errors: a bad
@@ -308,6 +429,18 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
         });
     }
     let (g, j) = (&sys.g, &sys.j);
+    let scaled = equilibrate(sys, &mut ws.scale)?;
+    let sc = ws.scale.row(0);
+    // The factors of the equilibrated G' = R G D and J' = D J Q (1 when
+    // nothing is scaled: then every product below is exact).
+    let rg = |a: usize| at_or_1(sc, a);
+    let dl = |k: usize| at_or_1(sc, n_nu + k);
+    let dq = |q: usize| at_or_1(sc, n_nu + l + q);
+    // J' = f D J Q: the factor f (a power of 2) makes its translational
+    // entries dimensionless too, so that the rank rule's max(1, sigma_max)
+    // sees J' at its true size; GJ likewise.
+    let f = sys.length_factor();
+    let dj = |k: usize| f * at_or_1(sc, n_nu + k);
     let mut sweeps = 0;
     let mut converged = true;
     let mut note = |s: &Svd| {
@@ -318,15 +451,19 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
     // 1. G: rank(G), N(G) (Definition 3) and N(G^T) (Definition 2).
     let sg = if n_nu <= l {
         // G^T (l x n_nu): V gives N(G^T), U's complement N(G).
-        let s = ws
-            .svd
-            .compute_columns(l, n_nu, 'G', settings, |k, c| fill_row(g, k, c))?;
+        let s = ws.svd.compute_columns(l, n_nu, 'G', settings, |a, c| {
+            for (k, x) in c.iter_mut().enumerate() {
+                *x = rg(a) * g.get(a, k) * dl(k);
+            }
+        })?;
         both_null_spaces(&ws.svd, &mut ws.null_gt, &mut ws.null_g, &mut ws.scratch)?;
         s
     } else {
-        let s = ws
-            .svd
-            .compute_columns(n_nu, l, 'G', settings, |k, c| fill_col(g, k, c))?;
+        let s = ws.svd.compute_columns(n_nu, l, 'G', settings, |k, c| {
+            for (a, x) in c.iter_mut().enumerate() {
+                *x = rg(a) * g.get(a, k) * dl(k);
+            }
+        })?;
         both_null_spaces(&ws.svd, &mut ws.null_g, &mut ws.null_gt, &mut ws.scratch)?;
         s
     };
@@ -335,41 +472,51 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
 
     // 2. J: rank(J), N(J) (Definition 1) and N(J^T) (Definition 4).
     let sj = if n_q <= l {
-        let s = ws
-            .svd
-            .compute_columns(l, n_q, 'J', settings, |k, c| fill_col(j, k, c))?;
+        let s = ws.svd.compute_columns(l, n_q, 'J', settings, |q, c| {
+            for (i, x) in c.iter_mut().enumerate() {
+                *x = dj(i) * j.get(i, q) * dq(q);
+            }
+        })?;
         both_null_spaces(&ws.svd, &mut ws.null_j, &mut ws.null_jt, &mut ws.scratch)?;
         s
     } else {
         // J^T (n_q x l): V gives N(J^T), U's complement N(J).
-        let s = ws
-            .svd
-            .compute_columns(n_q, l, 'J', settings, |k, c| fill_row(j, k, c))?;
+        let s = ws.svd.compute_columns(n_q, l, 'J', settings, |i, c| {
+            for (q, x) in c.iter_mut().enumerate() {
+                *x = dj(i) * j.get(i, q) * dq(q);
+            }
+        })?;
         both_null_spaces(&ws.svd, &mut ws.null_jt, &mut ws.null_j, &mut ws.scratch)?;
         s
     };
     note(&sj);
     let rank_j = sj.rank;
 
-    // 3. GJ: rank(GJ) (Table 28.5), singular values only. The product is
-    // formed once in the scratch buffer (row-major, contiguous updates).
+    // 3. GJ: rank(GJ) (Table 28.5), singular values only, of R (GJ) Q (the
+    // same rank). The product is formed once in the scratch buffer
+    // (row-major, contiguous updates).
     g.mul_into(j, &mut ws.scratch)?;
     let gj = &ws.scratch;
     let sgj = if n_q <= n_nu {
         ws.svd
-            .decompose(n_nu, n_q, 'G', settings, Factors::WITHOUT_V, |k, c| {
-                fill_col(gj, k, c)
+            .decompose(n_nu, n_q, 'G', settings, Factors::WITHOUT_V, |q, c| {
+                for (a, x) in c.iter_mut().enumerate() {
+                    *x = f * rg(a) * gj.get(a, q) * dq(q);
+                }
             })?
     } else {
         ws.svd
             .decompose(n_q, n_nu, 'G', settings, Factors::WITHOUT_V, |a, c| {
-                fill_row(gj, a, c)
+                for (q, x) in c.iter_mut().enumerate() {
+                    *x = f * rg(a) * gj.get(a, q) * dq(q);
+                }
             })?
     };
     note(&sgj);
     let rank_gj = sgj.rank;
 
-    // 4. N(G) ∩ N(J^T) (Definition 5) = N_G null(J^T N_G).
+    // 4. N(G') ∩ N(J'^T) (Definition 5) = N_G' null(J'^T N_G'), in the
+    // equilibrated contact components.
     let k = ws.null_g.cols();
     let by_j = Factors {
         v: true,
@@ -377,14 +524,14 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
     };
     let null_g = &ws.null_g;
     let g_jt = if k <= n_q {
-        // J^T N_G (n_q x k): the trailing columns of V (k x k) give its
-        // null space y, and N_G y the intersection.
-        // Column c of J^T N_G is sum_i N_G[i, c] (row i of J).
+        // J'^T N_G' (n_q x k): the trailing columns of V (k x k) give its
+        // null space y, and N_G' y the intersection.
+        // Column c of J'^T N_G' is sum_i N_G'[i, c] (row i of J').
         let s = ws.svd.decompose(n_q, k, 'J', settings, by_j, |c, col| {
             for i in 0..l {
-                let w = null_g.get(i, c);
-                for (x, &v) in col.iter_mut().zip(j.row(i)) {
-                    *x += w * v;
+                let w = null_g.get(i, c) * dj(i);
+                for (q, (x, &v)) in col.iter_mut().zip(j.row(i)).enumerate() {
+                    *x += w * v * dq(q);
                 }
             }
         })?;
@@ -400,18 +547,18 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
         }
         kk
     } else {
-        // (J^T N_G)^T = N_G^T J (k x n_q, fewer columns): the complement of
-        // its left singular vectors in R^k is the null space of J^T N_G.
+        // (J'^T N_G')^T = N_G'^T J' (k x n_q, fewer columns): the complement
+        // of its left singular vectors in R^k is the null space of J'^T N_G'.
         let s = ws.svd.decompose(
             k,
             n_q,
             'J',
             settings,
             Factors { v: false, ..by_j },
-            // Column q of N_G^T J is sum_i J[i, q] (row i of N_G).
+            // Column q of N_G'^T J' is sum_i J'[i, q] (row i of N_G').
             |q, col| {
                 for i in 0..l {
-                    let w = j.get(i, q);
+                    let w = dj(i) * j.get(i, q) * dq(q);
                     for (x, &v) in col.iter_mut().zip(null_g.row(i)) {
                         *x += w * v;
                     }
@@ -429,6 +576,17 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
         }
         kk
     };
+
+    // Back to the system's coordinates: N(G) = D N(G'), N(G^T) = R N(G'^T),
+    // N(J) = Q N(J'), N(J^T) = D N(J'^T), and the intersection is D times
+    // the equilibrated one.
+    if scaled {
+        unscale_basis(&mut ws.null_g, dl, &mut ws.scratch)?;
+        unscale_basis(&mut ws.null_jt, dl, &mut ws.scratch)?;
+        unscale_basis(&mut ws.null_g_jt, dl, &mut ws.scratch)?;
+        unscale_basis(&mut ws.null_gt, rg, &mut ws.scratch)?;
+        unscale_basis(&mut ws.null_j, dq, &mut ws.scratch)?;
+    }
 
     let nullity = Nullities {
         j: n_q.saturating_sub(rank_j),

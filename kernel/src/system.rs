@@ -10,6 +10,12 @@ use crate::error::{Error, Item, Place};
 use crate::frame::Space;
 use crate::mat::Mat;
 
+/// A characteristic length in [2^-4, 2^4) is used as the length unit as it
+/// is; one outside is brought to [1/2, 1) by a power of 2
+/// ([`System::length_factor`]). Binary exponents: magnitudes in
+/// [2^(lo - 1), 2^hi).
+pub const UNITS_BAND: (i32, i32) = (-3, 4);
+
 /// One contact's block of columns of G (rows of J).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactBlock {
@@ -37,6 +43,10 @@ pub struct System<const C: usize, const N: usize> {
     /// The hand Jacobian J = H J~, l x n_q (28.18).
     pub j: Mat<N>,
     blocks: Vec<ContactBlock, C>,
+    /// The grasp's characteristic length (see [`System::characteristic_length`]).
+    length: f64,
+    /// Per column of J: the joint is prismatic (its rate is a length per time).
+    prismatic: Vec<bool, N>,
 }
 
 impl<const C: usize, const N: usize> Default for System<C, N> {
@@ -53,6 +63,8 @@ impl<const C: usize, const N: usize> System<C, N> {
             g: Mat::new(),
             j: Mat::new(),
             blocks: Vec::new(),
+            length: 1.0,
+            prismatic: Vec::new(),
         }
     }
 
@@ -60,6 +72,8 @@ impl<const C: usize, const N: usize> System<C, N> {
     pub(crate) fn begin(&mut self, space: Space, l: usize, n_q: usize) -> Result<(), Error> {
         self.space = space;
         self.blocks.clear();
+        self.length = 1.0;
+        self.prismatic.clear();
         self.g.reshape(space.n_nu(), l)?;
         self.j.reshape(l, n_q)?;
         Ok(())
@@ -173,6 +187,66 @@ impl<const C: usize, const N: usize> System<C, N> {
             }
         }
         Ok(())
+    }
+
+    /// Records the units of the geometry: the characteristic length (a
+    /// positive finite length; anything else is taken as 1) and, per
+    /// column of J, whether the joint is prismatic.
+    pub(crate) fn set_units(
+        &mut self,
+        length: f64,
+        prismatic: impl Iterator<Item = bool>,
+    ) -> Result<(), Error> {
+        self.length = if length.is_finite() && length > 0.0 {
+            length
+        } else {
+            1.0
+        };
+        self.prismatic.clear();
+        for p in prismatic {
+            self.prismatic.push(p).map_err(|_| Error::Capacity {
+                item: Item::MatrixEntries,
+                needed: N + 1,
+                capacity: N,
+            })?;
+        }
+        Ok(())
+    }
+
+    /// The grasp's characteristic length: for a system built from geometry,
+    /// the largest distance of a contact point or a revolute joint's origin
+    /// from the object origin (1 when that is 0); for explicit matrices, 1
+    /// (they are analysed in the units they are written in). The subspace
+    /// analysis measures lengths in this unit before it decides ranks
+    /// ([`crate::subspace::analyze`], "Units").
+    pub fn characteristic_length(&self) -> f64 {
+        self.length
+    }
+
+    /// The factor that measures lengths in units of the characteristic
+    /// length L for the rank decisions: 1 when L lies in [2^-4, 2^4)
+    /// ([`UNITS_BAND`]: the lengths are used as given), else the power of 2
+    /// f with L f in [1/2, 1) (exact, so scaling by it loses nothing).
+    pub fn length_factor(&self) -> f64 {
+        match crate::mat::pow2_into(self.length, UNITS_BAND) {
+            Some(_) => crate::mat::pow2_into(self.length, (0, 0)).unwrap_or(1.0),
+            None => 1.0,
+        }
+    }
+
+    /// Whether wrench row `a` of G is a moment row (rows 3..6 spatial, row 2
+    /// planar): its entries are lengths.
+    pub fn is_moment_row(&self, a: usize) -> bool {
+        match self.space {
+            Space::Spatial => (3..6).contains(&a),
+            Space::Planar => a == 2,
+        }
+    }
+
+    /// Whether column q of J is a prismatic joint (false for explicit
+    /// matrices and out of range).
+    pub fn joint_is_prismatic(&self, q: usize) -> bool {
+        self.prismatic.get(q).copied().unwrap_or(false)
     }
 
     /// n_nu.

@@ -1559,13 +1559,13 @@ fn degenerate_badly_scaled_units_mm_vs_m() {
     same_verdicts_at_scales(&[1e3, 1e-3]);
 }
 
-/// Regression for a simplex finding (issue 6): grasp 2 of this set scaled by
-/// 1e-6 (a 1 m object in km... of 1e6: lengths in um) makes the kernel's
-/// simplex report LP2 as Unbounded after 205 pivots, although LP2 is
-/// bounded (e lambda <= n_c). `kernel/src/simplex.rs` is being reworked;
-/// un-ignore when fixed.
+/// Lengths in um or in units of 1e6 m: same ranks, classes and verdicts.
+/// Grasp 8 of this set in units of 1e6 once lost rank(J) (29 -> 28): its
+/// revolute columns grow with the unit and its prismatic ones do not, so
+/// sigma_min / sigma_max fell from 2e-3 to 7e-15, below the relative rank
+/// tolerance. The analysis now measures lengths in units of the grasp's
+/// characteristic length (`System::length_factor`); 1e9 and 1e-9 too.
 #[test]
-#[ignore = "simplex.rs: LP2 on a grasp scaled by 1e-6 is reported Unbounded (it is bounded)"]
 fn degenerate_badly_scaled_units_um_and_1e6() {
     same_verdicts_at_scales(&[1e6, 1e-6]);
 }
@@ -1810,4 +1810,139 @@ fn least_norm_residual_is_finite_for_huge_rhs() {
         r.residual.is_finite() && q_dot.iter().all(|x| x.is_finite()),
         "{r:?}"
     );
+}
+
+/// The five bases after the units equilibration (lengths far from 1, so it
+/// is active) are orthonormal and annihilated by their matrix: |a_r . v| <=
+/// 1e-9 |a_r| for every row a_r and unit basis vector v (a basis left in the
+/// equilibrated coordinates fails this by orders of magnitude: its torsion
+/// and prismatic components are off by the factor 2^20).
+#[test]
+fn bases_in_any_units_are_orthonormal_null_spaces() {
+    fn check(
+        name: &str,
+        basis: &Mat<{ subspace::CAPS_ENTRIES }>,
+        dim: usize,
+        rows: usize,
+        a: impl Fn(usize, usize) -> f64,
+        n: usize,
+    ) {
+        assert_eq!((basis.rows(), basis.cols()), (n, dim), "{name}");
+        for k in 0..dim {
+            for p in 0..=k {
+                let d: f64 = (0..n).map(|i| basis.get(i, k) * basis.get(i, p)).sum();
+                let want = if p == k { 1.0 } else { 0.0 };
+                assert!((d - want).abs() < 1e-10, "{name}: <v{k}, v{p}> = {d}");
+            }
+            for r in 0..rows {
+                let sum: f64 = (0..n).map(|i| a(r, i) * basis.get(i, k)).sum();
+                let row = (0..n).map(|i| a(r, i) * a(r, i)).sum::<f64>().sqrt();
+                assert!(
+                    sum.abs() <= 1e-9 * row,
+                    "{name}: row {r}: {sum}, |row| {row}"
+                );
+            }
+        }
+    }
+    for k in 0..20 {
+        let space = if k % 3 == 0 {
+            Space::Planar
+        } else {
+            Space::Spatial
+        };
+        for s in [1e6, 1e-6] {
+            let mut rng = Rng(2000 + k);
+            let g = scaled(&random_grasp(&mut rng, space, 1.0), s);
+            let sys = sys_of(&g);
+            assert_ne!(sys.length_factor(), 1.0, "the equilibration is active");
+            let mut ws = Box::new(CapsWorkspace::new());
+            let sub = subspace::analyze(&*sys, &S, &mut ws).unwrap();
+            let (n_nu, l, n_q) = (sys.n_nu(), sys.l(), sys.n_q());
+            let (gm, jm) = (&sys.g, &sys.j);
+            check(
+                "N(G)",
+                ws.null_g(),
+                sub.nullity.g,
+                n_nu,
+                |r, i| gm.get(r, i),
+                l,
+            );
+            check(
+                "N(G^T)",
+                ws.null_gt(),
+                sub.nullity.gt,
+                l,
+                |r, i| gm.get(i, r),
+                n_nu,
+            );
+            check(
+                "N(J)",
+                ws.null_j(),
+                sub.nullity.j,
+                l,
+                |r, i| jm.get(r, i),
+                n_q,
+            );
+            check(
+                "N(J^T)",
+                ws.null_jt(),
+                sub.nullity.jt,
+                n_q,
+                |r, i| jm.get(i, r),
+                l,
+            );
+            check(
+                "N(G) & N(J^T)",
+                ws.null_g_jt(),
+                sub.nullity.g_jt,
+                n_nu,
+                |r, i| gm.get(r, i),
+                l,
+            );
+            check(
+                "N(G) & N(J^T)",
+                ws.null_g_jt(),
+                sub.nullity.g_jt,
+                n_q,
+                |r, i| jm.get(i, r),
+                l,
+            );
+        }
+    }
+}
+
+/// The characteristic length is the farthest contact point or revolute
+/// joint origin from the object origin; prismatic and locked joints do not
+/// count, and a length in [2^-4, 2^4) leaves the analysis in the units given.
+#[test]
+fn characteristic_length_and_its_factor() {
+    let mut g = G16::new(Space::Spatial);
+    g.object_origin = [1.0, 0.0, 0.0];
+    g.push_contact(Contact::new(
+        [4.0, 0.0, 0.0],
+        [-1.0, 0.0, 0.0],
+        ContactModel::HF,
+    ))
+    .unwrap();
+    g.push_contact(Contact::new(
+        [1.0, 2.0, 0.0],
+        [0.0, -1.0, 0.0],
+        ContactModel::HF,
+    ))
+    .unwrap();
+    g.push_joint(Joint::revolute([1.0, 0.0, 5.0], [0.0, 0.0, 1.0], 1))
+        .unwrap();
+    g.push_joint(Joint::prismatic([1.0, 0.0, 0.0], 2)).unwrap();
+    let mut locked = Joint::revolute([100.0, 0.0, 0.0], [0.0, 0.0, 1.0], 1);
+    locked.locked = true;
+    g.push_joint(locked).unwrap();
+    assert_eq!(g.characteristic_length(), 5.0);
+    let sys = sys_of(&g);
+    assert_eq!(sys.characteristic_length(), 5.0);
+    assert_eq!(sys.length_factor(), 1.0);
+    assert!(!sys.joint_is_prismatic(0) && sys.joint_is_prismatic(1));
+    // In mm: 5000 in [2^12, 2^13), brought to [1/2, 1) by 2^-13.
+    let sys = sys_of(&scaled(&g, 1e3));
+    assert_eq!(sys.length_factor(), 2f64.powi(-13));
+    assert!((0.5..1.0).contains(&(sys.characteristic_length() * sys.length_factor())));
 }
