@@ -565,14 +565,15 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         }
         let n = self.n;
         let i = self.m;
-        let lines_cap = L.saturating_sub(n);
-        let rows_cap = T.checked_div(n).unwrap_or(usize::MAX);
-        let cap = lines_cap.min(rows_cap);
-        if i >= cap {
+        // Row i fits when its line and its n tableau entries do (no integer
+        // division on this path: it runs once per row of every LP).
+        let fits = n.saturating_add(i) < L && (i + 1).saturating_mul(n) <= T;
+        let cap = || L.saturating_sub(n).min(T.checked_div(n).unwrap_or(usize::MAX));
+        if !fits {
             return Err(Error::Capacity {
                 item: Item::LpRows,
                 needed: i + 1,
-                capacity: cap,
+                capacity: cap(),
             });
         }
         if !rhs.is_finite() {
@@ -590,7 +591,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             return Err(Error::Capacity {
                 item: Item::LpRows,
                 needed: i + 1,
-                capacity: cap,
+                capacity: cap(),
             });
         };
         for v in row.iter_mut() {
@@ -1793,16 +1794,19 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                 (t, t)
             });
         }
+        // One division per blocking row: both ratios share 1 / |rate|.
         if rate > 0.0 {
             hi.is_finite().then(|| {
-                let t = ((hi - x) / rate).max(0.0);
-                let r = ((hi + s.ftol(hi) - x) / rate).max(0.0);
+                let inv = 1.0 / rate;
+                let t = ((hi - x) * inv).max(0.0);
+                let r = ((hi + s.ftol(hi) - x) * inv).max(0.0);
                 (t, r)
             })
         } else {
             lo.is_finite().then(|| {
-                let t = ((x - lo) / -rate).max(0.0);
-                let r = ((x - lo + s.ftol(lo)) / -rate).max(0.0);
+                let inv = -1.0 / rate;
+                let t = ((x - lo) * inv).max(0.0);
+                let r = ((x - lo + s.ftol(lo)) * inv).max(0.0);
                 (t, r)
             })
         }
