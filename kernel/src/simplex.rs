@@ -290,7 +290,7 @@ impl SimplexResult {
 /// The caller-owned buffers of one LP: a flat tableau of `T` entries (rows x
 /// variables must fit), a copy of the scaled rows of `T` entries more (for
 /// the certification), and per-variable and per-row data for `L` lines
-/// (variables + rows must fit): `16 T + 114 L` bytes and a few words. `const fn new`, so it can be a `static`; a
+/// (variables + rows must fit): `16 T + 122 L` bytes and a few words. `const fn new`, so it can be a `static`; a
 /// solve touches only the used part, never the whole capacity.
 ///
 /// Life cycle: [`begin`](Self::begin), then bounds, objective and rows in any
@@ -329,6 +329,10 @@ pub struct SimplexWorkspace<const T: usize, const L: usize> {
     shift: [f64; L],
     /// Per row: its exact ratio in the current ratio test (+inf: no block).
     ratio: [f64; L],
+    /// Per variable: the largest |entry| of its column in the rows added.
+    colmax: [f64; L],
+    /// Every row added so far has its largest entry in [`SCALE_BAND`].
+    rows_in_band: bool,
     solved: bool,
     result: SimplexResult,
 }
@@ -385,6 +389,8 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             piv: [0; L],
             shift: [0.0; L],
             ratio: [0.0; L],
+            colmax: [0.0; L],
+            rows_in_band: true,
             solved: false,
             result: SimplexResult::EMPTY,
         }
@@ -420,6 +426,10 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         for v in self.c.iter_mut().take(n_vars) {
             *v = 0.0;
         }
+        for v in self.colmax.iter_mut().take(n_vars) {
+            *v = 0.0;
+        }
+        self.rows_in_band = true;
         Ok(())
     }
 
@@ -568,7 +578,10 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         // Row i fits when its line and its n tableau entries do (no integer
         // division on this path: it runs once per row of every LP).
         let fits = n.saturating_add(i) < L && (i + 1).saturating_mul(n) <= T;
-        let cap = || L.saturating_sub(n).min(T.checked_div(n).unwrap_or(usize::MAX));
+        let cap = || {
+            L.saturating_sub(n)
+                .min(T.checked_div(n).unwrap_or(usize::MAX))
+        };
         if !fits {
             return Err(Error::Capacity {
                 item: Item::LpRows,
@@ -598,7 +611,32 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             *v = 0.0;
         }
         fill(row);
-        if let Some(j) = row.iter().position(|v| !v.is_finite()) {
+        // One pass: finiteness, and the row and column maxima the solve's
+        // scaling starts from (see `in_band`). NaN fails `a < inf` too.
+        let mut rmax = 0.0f64;
+        let mut finite = true;
+        let Some(cm) = self.colmax.get_mut(..n) else {
+            return Err(Error::Capacity {
+                item: Item::LpColumns,
+                needed: n,
+                capacity: L,
+            });
+        };
+        for (c, &v) in cm.iter_mut().zip(row.iter()) {
+            let a = libm::fabs(v);
+            finite &= a < f64::INFINITY;
+            if a > *c {
+                *c = a;
+            }
+            if a > rmax {
+                rmax = a;
+            }
+        }
+        if !finite {
+            let j = row.iter().position(|v| !v.is_finite()).unwrap_or(0);
+            // The maxima may hold this row's entries: the scaling then
+            // recomputes them from the tableau.
+            self.rows_in_band = false;
             return Err(Error::NonFinite {
                 place: Place::Matrix {
                     name: 'A',
@@ -608,6 +646,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                 field: Field::Entry,
             });
         }
+        self.rows_in_band &= !out_of_band(rmax);
         let (lo, hi) = match rel {
             Relation::Le => (f64::NEG_INFINITY, rhs),
             Relation::Ge => (rhs, f64::INFINITY),
@@ -839,41 +878,17 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         }
     }
 
-    /// One pass: whether every row's and every column's largest entry lies
-    /// in [`SCALE_BAND`] already (the common case: nothing to scale). Plain
-    /// comparisons (the entries are finite, checked when the rows were
-    /// added), so the pass vectorises; it stops at the first row outside.
-    fn in_band(&mut self) -> bool {
-        let (n, m) = (self.n, self.m);
-        if n == 0 {
-            return true;
-        }
-        let Some(cm) = self.scratch.get_mut(..n) else {
-            return false;
-        };
-        for v in cm.iter_mut() {
-            *v = 0.0;
-        }
-        let (lo_edge, hi_edge) = band_edges(SCALE_BAND);
-        // A zero row or column is left alone, as pow2_into leaves it.
-        let below = |amax: f64| amax > 0.0 && amax < lo_edge;
-        for row in self.tab.chunks_exact(n).take(m) {
-            let mut rmax = 0.0f64;
-            for (c, &a) in cm.iter_mut().zip(row) {
-                let a = libm::fabs(a);
-                if a > *c {
-                    *c = a;
-                }
-                if a > rmax {
-                    rmax = a;
-                }
-            }
-            if rmax >= hi_edge || below(rmax) {
-                return false;
-            }
-        }
-        // Every entry is below hi_edge now: only the lower edge is left.
-        !cm.iter().any(|&c| below(c))
+    /// Whether every row's and every column's largest entry lies in
+    /// [`SCALE_BAND`] already (the common case: nothing to scale), from the
+    /// maxima [`add_row_with`](Self::add_row_with) kept.
+    fn in_band(&self) -> bool {
+        self.rows_in_band
+            && !self
+                .colmax
+                .get(..self.n)
+                .unwrap_or(&[])
+                .iter()
+                .any(|&c| out_of_band(c))
     }
 
     /// Scales each column whose largest entry lies outside `band` (binary
@@ -1811,6 +1826,15 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             })
         }
     }
+}
+
+/// A row or column whose largest |entry| is `amax` needs scaling: outside
+/// [`SCALE_BAND`] (a zero row or column is left alone, as [`pow2_into`]
+/// leaves it).
+#[inline]
+fn out_of_band(amax: f64) -> bool {
+    let (lo_edge, hi_edge) = band_edges(SCALE_BAND);
+    amax >= hi_edge || (amax > 0.0 && amax < lo_edge)
 }
 
 /// Row and column maxima with a binary exponent in this band (magnitudes in

@@ -158,6 +158,23 @@ fn rows_and_columns_in_any_units() {
     assert!((x[0] / 1.6e12 - 1.0).abs() < 1e-12 && (x[1] - 1.2).abs() < 1e-12);
 }
 
+/// A row rejected for a NaN leaves no trace in the scaling: its 1 in
+/// column 0 would make that column look well scaled, while the rows that
+/// follow have only 1e-12 there (x in units of 1e-12; optimum x = 1.6e12).
+#[test]
+fn rejected_row_does_not_skew_the_scaling() {
+    let mut ws = Box::new(SimplexWorkspace::<64, 16>::new());
+    ws.begin(2).unwrap();
+    ws.set_objective(&[1e-12, 1.0]).unwrap();
+    assert!(ws.add_row(&[1.0, f64::NAN], Le, 1.0).is_err());
+    ws.add_row(&[1e-12, 2.0], Le, 4.0).unwrap();
+    ws.add_row(&[3e-12, 1.0], Le, 6.0).unwrap();
+    let r = ws.solve(&d()).unwrap();
+    assert_eq!(r.status, Status::Optimal);
+    assert!((r.objective - 2.8).abs() < 1e-12, "{}", r.objective);
+    assert!((ws.solution()[0] / 1.6e12 - 1.0).abs() < 1e-12);
+}
+
 #[test]
 fn feasible_needs_phase_one() {
     // min x + y (max -x - y) s.t. x + 2y >= 4, 3x + y >= 6: vertex (8/5, 6/5), 14/5.
