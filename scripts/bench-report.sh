@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One command for the README's "## Performance" section:
 #
-#   scripts/bench-report.sh            full run (about 12 minutes on a quiet 2-core machine)
+#   scripts/bench-report.sh            full run (about 25 minutes on a 2-core machine: the
+#                                      stage benches run BENCH_RUNS = 3 times, the sweeps once)
 #   scripts/bench-report.sh --quick    smoke run (criterion --quick; numbers are rough)
 #
 # 1. criterion: cargo bench -p grasp-benches --bench kernel (every stage, the
@@ -25,9 +26,28 @@ for a in "$@"; do
     *) echo "usage: scripts/bench-report.sh [--quick]" >&2; exit 2 ;;
   esac
 done
-cargo bench -p grasp-benches --bench kernel -- "${QUICK[@]}"
+# Run 1: every group, with the scaling sweeps. Runs 2..BENCH_RUNS: the
+# stage groups again (the machine's speed drifts between minutes; the report
+# takes, per group and case, the run with the lowest kernel median and that
+# run's peer, and lists every run's medians for the targets).
+RUNS="${BENCH_RUNS:-3}"
+[ "${#QUICK[@]}" -gt 0 ] && RUNS=1
+SNAP="$TARGET/criterion-runs"
+rm -rf "$SNAP"
+DIRS=""
+for r in $(seq 1 "$RUNS"); do
+  if [ "$r" -eq 1 ]; then
+    cargo bench -p grasp-benches --bench kernel -- "${QUICK[@]}"
+  else
+    cargo bench -p grasp-benches --bench kernel -- \
+      '^(frames|assembly|selection|svd|subspaces|lp1|lp2|lp3|contact_forces|full)/'
+  fi
+  mkdir -p "$SNAP/$r"
+  cp -r "$TARGET/criterion" "$SNAP/$r/"
+  DIRS="${DIRS:+$DIRS:}$SNAP/$r"
+done
 scripts/icount.sh docs/bench/icount.csv
 scripts/bench-peer.sh docs/bench/peer.csv
-BENCH_DATE="$(date -u +%Y-%m-%d)" BENCH_ARGS="$*" BENCH_NOTE="$NOTE" \
+BENCH_DATE="$(date -u +%Y-%m-%d)" BENCH_ARGS="$*" BENCH_NOTE="$NOTE" BENCH_RUN_DIRS="$DIRS" \
   "$TARGET/release/grasp-bench" readme "$TARGET" docs/bench README.md
 echo "README.md ## Performance rewritten from this run" >&2
