@@ -313,9 +313,17 @@ proptest! {
         let (theirs, violation) = microlp_lp2(&sys, &c).expect("LP2 is feasible and bounded");
         let d = ours.d.expect("optimal");
         prop_assert!(violation <= 1e-9, "microlp's own point violates LP2 by {violation:e}");
+        // Not worse than microlp's point (feasible to 1e-9, checked above).
+        let tol = 1e-9 * (1.0 + theirs.abs());
+        prop_assert!(d >= theirs - tol, "kernel {d} below microlp {theirs}");
+        // Above it only when the kernel's own point, re-checked against the
+        // printed program, proves microlp stopped short: microlp's
+        // "optimal" holds at its final vertex, not to a stated tolerance
+        // (see `microlp_can_stop_short_of_the_optimum`).
         prop_assert!(
-            (d - theirs).abs() <= 1e-9 * (1.0 + theirs.abs()),
-            "kernel {d} microlp {theirs}"
+            d <= theirs + tol || ours.violation <= 1e-12,
+            "kernel {d} microlp {theirs}, kernel's point violates by {:e}",
+            ours.violation
         );
         // Re-verify the kernel's point independently.
         let lambda: Vec<f64> = (0..sys.l()).map(|k| ws.lp.value(k)).collect();
@@ -457,4 +465,46 @@ proptest! {
             }
         }
     }
+}
+
+/// Found by `lp2_matches_microlp`: microlp's d* (0.54151317548) is 3.5e-9
+/// below the kernel's (0.54151317902), while the kernel's lambda satisfies
+/// the printed LP2 to 1e-16: a feasible point with a larger d, so microlp's
+/// answer is the suboptimal one. The comparison therefore accepts the
+/// kernel above microlp only with such a certificate.
+#[test]
+fn microlp_can_stop_short_of_the_optimum() {
+    let contacts: [(f64, f64, f64, f64, f64, bool); 2] = [
+        (
+            4.971159003780481,
+            0.46812621855812686,
+            -0.06330788390995203,
+            1.4506330483275882,
+            0.0,
+            false,
+        ),
+        (
+            1.7669775444035087,
+            -0.35145762745187026,
+            0.03307612373663441,
+            0.9265911795181871,
+            0.010585776274750831,
+            true,
+        ),
+    ];
+    let sys = sphere_grasp(&contacts);
+    let c = ConeSettings {
+        generators: 5,
+        approximation: Approximation::Inscribed,
+        characteristic_length: 0.5,
+    };
+    let mut ws = Box::new(CapsForceWorkspace::new());
+    let ours = force::lp2(&*sys, &c, &LP, &mut ws).unwrap();
+    let d = ours.d.expect("optimal");
+    let (theirs, violation) = microlp_lp2(&sys, &c).unwrap();
+    assert!(violation <= 1e-9);
+    assert!(d > theirs + 1e-9, "kernel {d} microlp {theirs}");
+    assert!(ours.violation <= 1e-12, "{:e}", ours.violation);
+    let lambda: Vec<f64> = (0..sys.l()).map(|k| ws.lp.value(k)).collect();
+    check_forces(&sys, &[0.0; 6], &lambda, &[], &c);
 }
