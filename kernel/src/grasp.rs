@@ -315,9 +315,17 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
     /// measures lengths (see [`System::characteristic_length`]).
     pub fn characteristic_length(&self) -> f64 {
         let o = self.object_origin;
+        // Scaled by the largest component, so lengths near 1e-200 or 1e200
+        // do not underflow or overflow in the squares.
         let dist = |p: &[f64; 3]| {
             let d = [p[0] - o[0], p[1] - o[1], p[2] - o[2]];
-            libm::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2])
+            let m = d.iter().fold(0.0f64, |a, x| a.max(libm::fabs(*x)));
+            if m > 0.0 && m.is_finite() {
+                let [x, y, z] = d.map(|v| v / m);
+                m * libm::sqrt(x * x + y * y + z * z)
+            } else {
+                m
+            }
         };
         let contacts = self.contacts.iter().map(|c| dist(&c.point));
         let joints = self

@@ -318,6 +318,29 @@ fn put_at(s: &mut [f64], i: usize, v: f64) {
     }
 }
 
+/// Scales each row of `m`, then each column, by the power of 2 that brings
+/// its largest |entry| into [1/2, 1) (zero rows and columns stay).
+fn equilibrate_rows_then_cols<const W: usize>(m: &mut Mat<W>) {
+    for a in 0..m.rows() {
+        let row = m.row_mut(a);
+        let amax = row.iter().fold(0.0f64, |x, v| x.max(libm::fabs(*v)));
+        if let Some(f) = crate::mat::pow2_into(amax, (0, 0)) {
+            for x in row.iter_mut() {
+                *x *= f;
+            }
+        }
+    }
+    for q in 0..m.cols() {
+        let amax = (0..m.rows()).fold(0.0f64, |x, a| x.max(libm::fabs(m.get(a, q))));
+        if let Some(f) = crate::mat::pow2_into(amax, (0, 0)) {
+            for a in 0..m.rows() {
+                let v = m.get(a, q);
+                m.set(a, q, v * f);
+            }
+        }
+    }
+}
+
 /// Maps a basis from the equilibrated coordinates back to the system's:
 /// row i of `basis` times `factor(i)`, then its columns orthonormalised
 /// again (modified Gram–Schmidt with one re-orthogonalisation pass; each
@@ -492,24 +515,26 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
     note(&sj);
     let rank_j = sj.rank;
 
-    // 3. GJ: rank(GJ) (Table 28.5), singular values only, of R (GJ) Q (the
-    // same rank). The product is formed once in the scratch buffer
-    // (row-major, contiguous updates).
+    // 3. GJ: rank(GJ) (Table 28.5), singular values only. The product is
+    // formed once in the scratch buffer (row-major, contiguous updates).
+    // With SF contacts GJ is not a change of units of anything (its moment
+    // rows mix torsion terms of order 1 with terms of order L^2), so when
+    // lengths are rescaled its rows and then its columns are equilibrated
+    // by powers of 2 instead (rank-preserving, and finite for any L).
     g.mul_into(j, &mut ws.scratch)?;
+    if scaled {
+        equilibrate_rows_then_cols(&mut ws.scratch);
+    }
     let gj = &ws.scratch;
     let sgj = if n_q <= n_nu {
         ws.svd
-            .decompose(n_nu, n_q, 'G', settings, Factors::WITHOUT_V, |q, c| {
-                for (a, x) in c.iter_mut().enumerate() {
-                    *x = f * rg(a) * gj.get(a, q) * dq(q);
-                }
+            .decompose(n_nu, n_q, 'G', settings, Factors::WITHOUT_V, |k, c| {
+                fill_col(gj, k, c)
             })?
     } else {
         ws.svd
             .decompose(n_q, n_nu, 'G', settings, Factors::WITHOUT_V, |a, c| {
-                for (q, x) in c.iter_mut().enumerate() {
-                    *x = f * rg(a) * gj.get(a, q) * dq(q);
-                }
+                fill_row(gj, a, c)
             })?
     };
     note(&sgj);

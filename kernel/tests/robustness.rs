@@ -1946,3 +1946,42 @@ fn characteristic_length_and_its_factor() {
     assert_eq!(sys.length_factor(), 2f64.powi(-13));
     assert!((0.5..1.0).contains(&(sys.characteristic_length() * sys.length_factor())));
 }
+
+/// Lengths far from 1: L ~ 1e-200 makes the
+/// length factor 2^664, whose square overflows. Every product the analysis
+/// forms stays finite (each factor meets the length it cancels), and the
+/// ranks are those of the same grasp in units of 1 (1e40: near the default
+/// magnitude limit 1e50).
+#[test]
+fn units_near_the_exponent_limits_stay_finite() {
+    for k in 0..10 {
+        let space = if k % 3 == 0 {
+            Space::Planar
+        } else {
+            Space::Spatial
+        };
+        let mut rng = Rng(3000 + k);
+        let g = random_grasp(&mut rng, space, 1.0);
+        let mut w1 = Box::new(CapsWorkspace::new());
+        let a = subspace::analyze(&*sys_of(&g), &S, &mut w1).unwrap();
+        for s in [1e-200, 1e-100, 1e40] {
+            let sys = sys_of(&scaled(&g, s));
+            let mut ws = Box::new(CapsWorkspace::new());
+            let b = subspace::analyze(&*sys, &S, &mut ws).unwrap();
+            assert_eq!(
+                (b.rank, b.nullity),
+                (a.rank, a.nullity),
+                "grasp {k}, scale {s:e}"
+            );
+            for m in [
+                ws.null_g(),
+                ws.null_gt(),
+                ws.null_j(),
+                ws.null_jt(),
+                ws.null_g_jt(),
+            ] {
+                assert!(m.is_finite(), "grasp {k}, scale {s:e}");
+            }
+        }
+    }
+}
