@@ -200,7 +200,7 @@ fn each_face<const C: usize, const N: usize, const T: usize, const L: usize>(
     ws: &mut ForceWorkspace<T, L>,
     mut f: impl FnMut(usize, &[f64], &mut SimplexWorkspace<T, L>) -> Result<(), Error>,
 ) -> Result<(), Error> {
-    cone_settings.validate()?;
+    // Checked with the cone settings by faces_with, for every contact.
     ws.angles.set(cone_settings.generators);
     for (i, b) in sys.blocks().iter().enumerate() {
         cone::faces_with(

@@ -1538,17 +1538,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                     continue;
                 }
                 let mag = libm::fabs(r);
-                let better = match enter {
-                    None => true,
-                    Some((_, _, bm, bv)) => {
-                        if bland {
-                            v < bv
-                        } else {
-                            mag > bm
-                        }
-                    }
-                };
-                if better {
+                if preferred(bland, mag, v, enter.map(|(_, _, bm, bv)| (bm, bv))) {
                     enter = Some((k, dir, mag, v));
                 }
             }
@@ -1705,17 +1695,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                 if exact <= theta_max {
                     let mag = libm::fabs(self.t(i, q));
                     let v = idx(&self.row_var, i);
-                    let better = match leave {
-                        None => true,
-                        Some((_, _, bm, bv)) => {
-                            if bland {
-                                v < bv
-                            } else {
-                                mag > bm
-                            }
-                        }
-                    };
-                    if better {
+                    if preferred(bland, mag, v, leave.map(|(_, _, bm, bv)| (bm, bv))) {
                         leave = Some((i, exact, mag, v));
                     }
                 }
@@ -1828,9 +1808,28 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     }
 }
 
+/// The choice rule of pricing and of the ratio test's second pass: a
+/// candidate (its magnitude, its variable's index) beats the best so far
+/// when there is none, or, under Bland's rule, when its variable's index is
+/// smaller, otherwise when its magnitude is larger.
+#[inline]
+fn preferred(bland: bool, mag: f64, var: usize, best: Option<(f64, usize)>) -> bool {
+    match best {
+        None => true,
+        Some((bm, bv)) => {
+            if bland {
+                var < bv
+            } else {
+                mag > bm
+            }
+        }
+    }
+}
+
 /// A row or column whose largest |entry| is `amax` needs scaling: outside
 /// [`SCALE_BAND`] (a zero row or column is left alone, as [`pow2_into`]
-/// leaves it).
+/// leaves it). The band test of `pow2_into` without its other cases: this
+/// runs once per added row.
 #[inline]
 fn out_of_band(amax: f64) -> bool {
     let (lo_edge, hi_edge) = band_edges(SCALE_BAND);

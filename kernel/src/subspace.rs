@@ -275,11 +275,11 @@ fn both_null_spaces<const W: usize>(
 /// row: n_nu wrench-row factors, l contact-component factors, n_q joint
 /// factors). With f = 2^k, L f in [1/2, 1): moment rows of G times f,
 /// torsion components times 1 / f, prismatic joints times 1 / f. Returns
-/// whether f is not 1 ([`System::length_factor`]).
+/// f ([`System::length_factor`]; 1: nothing is scaled).
 fn equilibrate<const C: usize, const N: usize, const W: usize>(
     sys: &System<C, N>,
     scale: &mut Mat<W>,
-) -> Result<bool, Error> {
+) -> Result<f64, Error> {
     let (n_nu, l, n_q) = (sys.n_nu(), sys.l(), sys.n_q());
     scale.reshape(1, n_nu + l + n_q)?;
     let out = scale.row_mut(0);
@@ -288,7 +288,7 @@ fn equilibrate<const C: usize, const N: usize, const W: usize>(
     }
     let f = sys.length_factor();
     if f == 1.0 {
-        return Ok(false);
+        return Ok(f);
     }
     for a in (0..n_nu).filter(|&a| sys.is_moment_row(a)) {
         put_at(out, a, f);
@@ -303,7 +303,7 @@ fn equilibrate<const C: usize, const N: usize, const W: usize>(
             put_at(out, n_nu + l + q, 1.0 / f);
         }
     }
-    Ok(true)
+    Ok(f)
 }
 
 #[inline]
@@ -343,48 +343,31 @@ fn equilibrate_rows_then_cols<const W: usize>(m: &mut Mat<W>) {
 
 /// Maps a basis from the equilibrated coordinates back to the system's:
 /// row i of `basis` times `factor(i)`, then its columns orthonormalised
-/// again (modified Gram–Schmidt with one re-orthogonalisation pass; each
-/// column is first divided by its largest entry, so factors up to 2^1000
-/// cannot overflow the norms). The map is diagonal and invertible, so the
-/// columns stay independent and span exactly the mapped subspace. Uses
-/// `scratch` for the transposed basis.
+/// again by [`orthonormalise_block`] (each column is first divided by its
+/// largest entry, so factors up to 2^1000 cannot overflow the norms). The
+/// map is diagonal and invertible, so the columns stay independent and span
+/// exactly the mapped subspace. Uses `scratch` for the transposed basis.
 fn unscale_basis<const W: usize>(
     basis: &mut Mat<W>,
     factor: impl Fn(usize) -> f64,
     scratch: &mut Mat<W>,
 ) -> Result<(), Error> {
     basis.transpose_into(scratch)?;
-    for c in 0..scratch.rows() {
-        {
-            let cur = scratch.row_mut(c);
-            for (i, x) in cur.iter_mut().enumerate() {
-                *x *= factor(i);
-            }
-            let m = cur.iter().fold(0.0f64, |a, &x| a.max(libm::fabs(x)));
-            if m > 0.0 {
-                for x in cur.iter_mut() {
-                    *x /= m;
-                }
-            }
-        }
-        for _ in 0..2 {
-            for p in 0..c {
-                if let Some((prev, cur)) = two_rows(scratch, p, c) {
-                    let d = dot(prev, cur);
-                    for (x, &y) in cur.iter_mut().zip(prev.iter()) {
-                        *x -= d * y;
-                    }
-                }
-            }
-        }
+    let k = scratch.rows();
+    for c in 0..k {
         let cur = scratch.row_mut(c);
-        let norm = libm::sqrt(dot(cur, cur));
-        if norm > 0.0 {
+        for (i, x) in cur.iter_mut().enumerate() {
+            *x *= factor(i);
+        }
+        let m = cur.iter().fold(0.0f64, |a, &x| a.max(libm::fabs(x)));
+        if m > 0.0 {
             for x in cur.iter_mut() {
-                *x /= norm;
+                *x /= m;
             }
         }
     }
+    // Independent columns: a tolerance of 0 drops none.
+    orthonormalise_block(scratch, 0, k, 0.0);
     scratch.transpose_into(basis)
 }
 
@@ -452,7 +435,8 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
         });
     }
     let (g, j) = (&sys.g, &sys.j);
-    let scaled = equilibrate(sys, &mut ws.scale)?;
+    let f = equilibrate(sys, &mut ws.scale)?;
+    let scaled = f != 1.0;
     let sc = ws.scale.row(0);
     // The factors of the equilibrated G' = R G D and J' = D J Q (1 when
     // nothing is scaled: then every product below is exact).
@@ -461,8 +445,7 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
     let dq = |q: usize| at_or_1(sc, n_nu + l + q);
     // J' = f D J Q: the factor f (a power of 2) makes its translational
     // entries dimensionless too, so that the rank rule's max(1, sigma_max)
-    // sees J' at its true size; GJ likewise.
-    let f = sys.length_factor();
+    // sees J' at its true size.
     let dj = |k: usize| f * at_or_1(sc, n_nu + k);
     let mut sweeps = 0;
     let mut converged = true;
