@@ -53,22 +53,20 @@
 #![no_std]
 #![warn(missing_docs)]
 
+pub mod caps;
 pub mod closure;
-pub mod cone;
-pub mod contact;
 pub mod contact_forces;
 pub mod error;
-pub mod force;
-pub mod frame;
-pub mod grasp;
-pub mod hand;
-pub mod mat;
-pub mod nguyen;
+pub mod linalg;
+pub mod lp;
+pub mod model;
 pub mod settings;
-pub mod simplex;
 pub mod subspace;
-pub mod svd;
-pub mod system;
+
+pub use closure::{cone, force, nguyen};
+pub use linalg::{mat, svd};
+pub use lp::simplex;
+pub use model::{contact, frame, grasp, hand, system};
 
 pub use closure::{FormClosure, Lp1Variant, form_closure};
 pub use contact::{Contact, ContactModel};
@@ -80,19 +78,3 @@ pub use mat::Mat;
 pub use settings::Settings;
 pub use simplex::{Relation, SimplexSettings, SimplexWorkspace, Status};
 pub use system::System;
-
-/// The capacities the project ships (the CLI's, and the link check's).
-pub mod caps {
-    /// Contacts per grasp.
-    pub const CONTACTS: usize = 16;
-    /// Joints per hand.
-    pub const JOINTS: usize = 32;
-    /// Largest l: every contact soft-finger.
-    pub const L: usize = 4 * CONTACTS;
-    /// Entries of a G or J buffer: max(n_nu * L, L * JOINTS, 6 n_c * JOINTS).
-    pub const MAT: usize = 6 * CONTACTS * JOINTS;
-    /// The shipped grasp type.
-    pub type Grasp = crate::Grasp<CONTACTS, JOINTS>;
-    /// The shipped system type.
-    pub type System = crate::System<CONTACTS, MAT>;
-}

@@ -1,0 +1,3 @@
+//! Linear programming: the kernel's bounded, certified simplex.
+
+pub mod simplex;
