@@ -31,7 +31,7 @@ use grasp_benches::{
     nalgebra_subspaces, random_name, stack,
 };
 use grasp_benches::{S, SCALING_CONTACTS, SCALING_JOINTS, SCALING_JOINTS_CONTACTS};
-use grasp_benches::{SCALING_JOINTS_PER_CONTACT, contact_forces, lp1, lp2, lp3};
+use grasp_benches::{SCALING_JOINTS_PER_CONTACT, contact_forces, load_solver, lp1, lp2, lp3};
 use grasp_kernel::closure::{self, Lp1Variant};
 use grasp_kernel::subspace;
 use grasp_kernel::svd::SvdWorkspace;
@@ -192,18 +192,9 @@ fn contact_forces_group(c: &mut Criterion) {
         let k = case(name);
         let sys = built(&k);
         let mut ws = Workspaces::new();
-        let mut lambda = vec![0.0; sys.l()];
-        let mut tau = vec![0.0; sys.n_q()];
+        load_solver(&sys, &k.cone, &mut ws.solver);
         group.bench_function(BenchmarkId::new("kernel", name), |b| {
-            b.iter(|| {
-                contact_forces(
-                    black_box(&sys),
-                    &k.cone,
-                    &mut ws.force,
-                    &mut lambda,
-                    &mut tau,
-                )
-            })
+            b.iter(|| contact_forces(black_box(&mut ws.solver)))
         });
     }
     group.finish();

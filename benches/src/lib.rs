@@ -11,13 +11,15 @@
 
 use grasp_host::builtin;
 use grasp_host::fixture::Source;
+use grasp_kernel::caps::Shipped;
 use grasp_kernel::closure::{self, FormClosure, Lp1Variant, Lp1Workspace};
 use grasp_kernel::cone::{self, ConeSettings};
-use grasp_kernel::contact_forces::{self, ContactForces};
 use grasp_kernel::force::{self, CapsForceWorkspace, ForceClosure};
 use grasp_kernel::simplex::SimplexSettings;
-use grasp_kernel::subspace::{self, CapsWorkspace, Subspaces};
-use grasp_kernel::{Contact, ContactModel, Joint, Mat, Settings, Space, caps};
+use grasp_kernel::subspace::{CapsWorkspace, Subspaces};
+use grasp_kernel::{
+    Analyzer, Config, Contact, ContactForceSolver, ContactModel, Joint, Mat, Settings, Space, caps,
+};
 
 pub mod report;
 
@@ -338,6 +340,10 @@ pub struct Workspaces {
     pub force: Box<CapsForceWorkspace>,
     /// G~^T or J~.
     pub complete: Box<Mat<{ caps::MAT }>>,
+    /// The full analysis, through the kernel's front door.
+    pub analyzer: Box<Analyzer<Shipped>>,
+    /// The per-cycle contact-force solve, through the kernel's front door.
+    pub solver: Box<ContactForceSolver<Shipped>>,
 }
 
 impl Default for Workspaces {
@@ -355,6 +361,8 @@ impl Workspaces {
             lp1: Box::new(Lp1Workspace::new()),
             force: Box::new(CapsForceWorkspace::new()),
             complete: Box::new(Mat::new()),
+            analyzer: Box::new(Analyzer::new()),
+            solver: Box::new(ContactForceSolver::new()),
         }
     }
 }
@@ -374,23 +382,23 @@ pub struct Analysis {
 /// (selection), the subspaces and classes, the Form Closure Test (rank(G_n),
 /// LP1) and the Approximate Force Closure Test (rank(G), LP2, LP3).
 pub fn full_analysis(c: &Case, ws: &mut Workspaces) -> Analysis {
-    c.grasp.system_into(&S, &mut ws.sys).expect("valid grasp");
-    let subspaces = subspace::analyze(&ws.sys, &S, &mut ws.sub).expect("analysis");
-    let form = closure::form_closure(
-        &ws.sys,
-        c.rows.as_deref(),
-        Lp1Variant::Standard,
-        &S,
-        &LP,
-        &mut ws.lp1,
-    )
-    .expect("form closure");
-    let force = force::force_closure(&ws.sys, &subspaces, &S, &c.cone, &LP, &mut ws.force)
-        .expect("force closure");
+    let a = &mut ws.analyzer;
+    a.set_config(config(&c.cone)).expect("valid config");
+    a.set_form_rows(c.rows.as_deref()).expect("valid rows");
+    let r = a.analyze(&c.grasp).expect("analysis");
     Analysis {
-        subspaces,
-        form,
-        force,
+        subspaces: r.subspaces,
+        form: r.form_closure,
+        force: r.force_closure,
+    }
+}
+
+/// The benches' configuration with the case's cone.
+pub fn config(cone: &ConeSettings) -> Config {
+    Config {
+        tolerances: S,
+        cone: *cone,
+        lp: LP,
     }
 }
 
@@ -414,26 +422,25 @@ pub fn lp3(sys: &caps::System, ws: &mut CapsForceWorkspace) -> Option<f64> {
 /// The wrench the contact-force benches resist: unit weight along -z.
 pub const WEIGHT: [f64; 6] = [0.0, 0.0, -1.0, 0.0, 0.0, 0.0];
 
-/// The contact forces resisting [`WEIGHT`] with budget `n_c`.
-pub fn contact_forces(
+/// Loads `sys` into the solver (the geometry step of a controller, done
+/// once), with the case's cone.
+pub fn load_solver(
     sys: &caps::System,
     cone: &ConeSettings,
-    ws: &mut CapsForceWorkspace,
-    lambda: &mut [f64],
-    tau: &mut [f64],
-) -> ContactForces {
-    contact_forces::contact_forces(
-        sys,
-        &WEIGHT[..sys.n_nu()],
-        sys.n_c() as f64,
-        &S,
-        cone,
-        &LP,
-        ws,
-        lambda,
-        tau,
-    )
-    .expect("contact forces")
+    solver: &mut ContactForceSolver<Shipped>,
+) {
+    solver.set_config(config(cone)).expect("valid config");
+    solver.load_system(sys).expect("system fits");
+}
+
+/// One controller cycle: the contact forces resisting [`WEIGHT`] with budget
+/// `n_c` on the loaded system; returns the margin.
+pub fn contact_forces(solver: &mut ContactForceSolver<Shipped>) -> Option<f64> {
+    let (n_nu, n_c) = (solver.system().n_nu(), solver.system().n_c());
+    solver
+        .resist(&WEIGHT[..n_nu], n_c as f64)
+        .expect("contact forces")
+        .margin
 }
 
 // ---- microlp on the same programs ------------------------------------------

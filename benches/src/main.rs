@@ -16,8 +16,8 @@ use std::process::ExitCode;
 
 use grasp_benches::report;
 use grasp_benches::{
-    Workspaces, case, contact_forces, dmatrix, face_rows, full_analysis, lp1, lp2, lp3,
-    microlp_lp1, microlp_lp2, nalgebra_subspaces, stack,
+    Workspaces, case, contact_forces, dmatrix, face_rows, full_analysis, load_solver, lp1, lp2,
+    lp3, microlp_lp1, microlp_lp2, nalgebra_subspaces, stack,
 };
 use grasp_kernel::closure::{self, Lp1Variant};
 use grasp_kernel::subspace;
@@ -101,17 +101,9 @@ fn icount(stage: &str, name: &str, n: usize) -> Result<f64, String> {
         }
         "lp3" => (0..n).for_each(|_| sum += lp3(black_box(&sys), &mut ws.force).unwrap_or(0.0)),
         "contact_forces" => {
-            let mut lambda = vec![0.0; sys.l()];
-            let mut tau = vec![0.0; sys.n_q()];
+            load_solver(&sys, &k.cone, &mut ws.solver);
             for _ in 0..n {
-                let r = contact_forces(
-                    black_box(&sys),
-                    &k.cone,
-                    &mut ws.force,
-                    &mut lambda,
-                    &mut tau,
-                );
-                sum += r.margin.unwrap_or(0.0);
+                sum += contact_forces(black_box(&mut ws.solver)).unwrap_or(0.0);
             }
         }
         "full" => (0..n).for_each(|_| {

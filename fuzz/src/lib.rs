@@ -12,14 +12,17 @@
 //! `fixture`: bytes as text through the TOML fixture parser and, when it
 //! parses, through the whole report (JSON and text).
 
+use grasp_kernel::caps::Shipped;
 use grasp_kernel::closure::{self, Lp1Variant, Lp1Workspace};
 use grasp_kernel::cone::{self, Approximation, ConeSettings};
-use grasp_kernel::contact_forces::{Resist, contact_forces};
 use grasp_kernel::force::{self, CapsForceWorkspace};
 use grasp_kernel::nguyen::{self, NguyenSettings};
 use grasp_kernel::simplex::{SimplexSettings, Status};
 use grasp_kernel::subspace::{self, CapsWorkspace};
-use grasp_kernel::{Contact, ContactModel, Joint, JointKind, Mat, Settings, Space, caps};
+use grasp_kernel::{
+    Analyzer, Config, Contact, ContactForceSolver, ContactModel, Joint, JointKind, Mat, Resist,
+    Settings, Space, caps,
+};
 
 /// Reads values from the fuzzer's bytes; zeros once they run out.
 pub struct Bytes<'a> {
@@ -306,19 +309,38 @@ pub fn analysis(data: &[u8]) {
             assert!(fc.lp2.and_then(|o| o.d).is_some_and(|d| d > s.closed_tol));
         }
     }
-    let mut tau = vec![0.0; n_q];
-    let mut lam = vec![0.0; l];
+    // The front door runs the same pipeline: its analysis must be the one
+    // the stages gave above, and its contact forces must stay in the cones.
+    let config = Config {
+        tolerances: s,
+        cone,
+        lp,
+    };
+    let mut analyzer: Box<Analyzer<Shipped>> = Box::default();
+    if analyzer.set_config(config).is_ok() && analyzer.set_form_rows(rows.as_deref()).is_ok() {
+        if let Ok(a) = analyzer.analyze(&g) {
+            assert_eq!(
+                a.subspaces, sub,
+                "Analyzer's subspaces differ from the stage's"
+            );
+            if let Ok(fc) = force::force_closure(&*sys, &sub, &s, &cone, &lp, &mut fws) {
+                assert_eq!(a.force_closure, fc, "Analyzer's force closure differs");
+            }
+        }
+    }
     let budget = 1.0 + sys.n_c() as f64;
-    if let Ok(c) = contact_forces(
-        &*sys, &wrench, budget, &s, &cone, &lp, &mut fws, &mut lam, &mut tau,
-    ) {
+    let mut solver: Box<ContactForceSolver<Shipped>> = Box::default();
+    let loaded = solver.set_config(config).is_ok() && solver.load_system(&*sys).is_ok();
+    if let (true, Ok(c)) = (loaded, solver.resist(&wrench, budget)) {
+        let (lam, tau) = (c.lambda(), c.tau());
+        assert_eq!((lam.len(), tau.len()), (l, n_q));
         if c.status == Resist::Resisted {
-            assert!(finite(&lam) && finite(&tau) && c.margin.is_some_and(f64::is_finite));
+            assert!(finite(lam) && finite(tau) && c.margin.is_some_and(f64::is_finite));
             let mut f = Box::new(Mat::<{ 64 * 2 * 64 * 4 }>::new());
             if cone::friction_constraints(&*sys, &cone, &mut f).is_ok() {
                 let scale = lam.iter().fold(1.0f64, |a, x| a.max(x.abs()));
                 for r in 0..f.rows() {
-                    let v: f64 = f.row(r).iter().zip(&lam).map(|(a, b)| a * b).sum();
+                    let v: f64 = f.row(r).iter().zip(lam).map(|(a, b)| a * b).sum();
                     assert!(
                         v >= -1e-6 * scale,
                         "resisted lambda outside cone face {r}: {v}"
@@ -366,11 +388,11 @@ pub fn fixture(data: &[u8]) {
         return;
     };
     let s = Settings::DEFAULT;
-    if let Ok(mut r) = grasp_host::report::Report::analyze(&fx, &s) {
+    if let Ok(mut r) = grasp_host::pipeline::analyze(&fx, &s) {
         let _ = r.to_json(true).to_string();
         let _ = r.to_text(true);
         let g = vec![0.5; fx.space.n_nu()];
-        if r.solve_wrench(&fx, &g, None, &s).is_ok() {
+        if grasp_host::pipeline::resist(&mut r, &fx, &g, None, &s).is_ok() {
             let _ = r.to_json(false).to_string();
         }
     }

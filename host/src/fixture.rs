@@ -592,7 +592,13 @@ impl Fixture {
             Source::Matrices { g, j, contacts } => {
                 let gr: Vec<&[f64]> = g.iter().map(|r| r.as_slice()).collect();
                 let jr: Vec<&[f64]> = j.iter().map(|r| r.as_slice()).collect();
-                sys.from_matrices(self.space, &gr, &jr, contacts)
+                let m = grasp_kernel::Matrices {
+                    space: self.space,
+                    g: &gr,
+                    j: &jr,
+                    contacts,
+                };
+                sys.from_matrices(&m, settings)
             }
         }
         .map_err(|e| self.kernel_error(&e))

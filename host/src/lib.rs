@@ -6,6 +6,7 @@
 
 pub mod builtin;
 pub mod fixture;
+pub mod pipeline;
 pub mod report;
 pub mod sweep;
 pub mod validate;

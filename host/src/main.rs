@@ -5,8 +5,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use grasp_host::fixture::{Fixture, FixtureError};
-use grasp_host::report::Report;
-use grasp_host::{builtin, sweep, validate};
+
+use grasp_host::{builtin, pipeline, sweep, validate};
 use grasp_kernel::Settings;
 
 #[derive(Parser)]
@@ -104,7 +104,7 @@ fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
             budget,
         } => {
             let fx = Fixture::load(&file)?;
-            let mut report = Report::analyze(&fx, &settings)?;
+            let mut report = pipeline::analyze(&fx, &settings)?;
             if let Some(w) = wrench {
                 let usage = |m: String| FixtureError {
                     file: file.display().to_string(),
@@ -124,7 +124,7 @@ fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
                         fx.space.n_nu()
                     )));
                 }
-                report.solve_wrench(&fx, &g, budget, &settings)?;
+                pipeline::resist(&mut report, &fx, &g, budget, &settings)?;
             }
             if json {
                 println!("{}", report.to_json(bases));
@@ -179,7 +179,7 @@ fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
             };
             let mut all = Vec::new();
             for fx in fixtures.iter().filter(|f| f.expect.is_some()) {
-                let report = Report::analyze(fx, &settings)?;
+                let report = pipeline::analyze(fx, &settings)?;
                 all.extend(validate::checks(fx, &report));
             }
             if markdown {

@@ -1,15 +1,11 @@
 //! The analysis of one fixture, as JSON (the keys of SPEC.md section 4) and
-//! as readable text.
+//! as readable text. [`crate::pipeline`] computes it; this module only renders.
 
-use grasp_kernel::closure::{self, FormClosure, Lp1Variant, Lp1Workspace};
-use grasp_kernel::contact_forces::{self, ContactForces, Resist};
-use grasp_kernel::force::{self, CapsForceWorkspace, ForceClosure};
-use grasp_kernel::simplex::SimplexSettings;
-use grasp_kernel::subspace::{self, CapsWorkspace, Subspaces};
-use grasp_kernel::{Mat, Settings, Space, caps};
+use grasp_kernel::closure::FormClosure;
+use grasp_kernel::force::ForceClosure;
+use grasp_kernel::subspace::Subspaces;
+use grasp_kernel::{Mat, Resist, Space, caps};
 use serde_json::{Value, json};
-
-use crate::fixture::{Fixture, FixtureError, Source};
 
 /// Contact forces resisting an external wrench.
 pub struct WrenchReport {
@@ -17,8 +13,10 @@ pub struct WrenchReport {
     pub wrench: Vec<f64>,
     /// The normal-force budget used.
     pub budget: f64,
-    /// The kernel's outcome.
-    pub result: ContactForces,
+    /// Resisted or not.
+    pub status: Resist,
+    /// d*, the smallest face slack.
+    pub margin: Option<f64>,
     /// Wrench intensities lambda (l).
     pub lambda: Vec<f64>,
     /// Joint loads tau = J^T lambda (n_q).
@@ -70,111 +68,6 @@ pub fn rows_t<const N: usize>(m: &Mat<N>) -> Vec<Vec<f64>> {
 }
 
 impl Report {
-    /// Runs every analysis the kernel offers on `fx`.
-    pub fn analyze(fx: &Fixture, settings: &Settings) -> Result<Report, FixtureError> {
-        let system = fx.system(settings)?;
-        let complete = match &fx.source {
-            Source::Geometry(g) => {
-                let mut gt = Box::new(Mat::new());
-                let mut jt = Box::new(Mat::new());
-                g.complete_grasp_matrix_t(settings, &mut gt)
-                    .map_err(|e| fx.kernel_error(&e))?;
-                g.complete_hand_jacobian(settings, &mut jt)
-                    .map_err(|e| fx.kernel_error(&e))?;
-                Some((gt, jt))
-            }
-            Source::Matrices { .. } => None,
-        };
-        let defaulted_tangents = system
-            .blocks()
-            .iter()
-            .enumerate()
-            .filter(|(_, b)| b.tangent_defaulted && fx.space == Space::Spatial && b.len > 1)
-            .map(|(i, _)| i + 1)
-            .collect();
-        let mut ws: Box<CapsWorkspace> = Box::new(CapsWorkspace::new());
-        let subspaces =
-            subspace::analyze(&system, settings, &mut ws).map_err(|e| fx.kernel_error(&e))?;
-        let bases = vec![
-            ("J", columns(ws.null_j())),
-            ("GT", columns(ws.null_gt())),
-            ("G", columns(ws.null_g())),
-            ("JT", columns(ws.null_jt())),
-            ("G_JT", columns(ws.null_g_jt())),
-        ];
-        let lp = SimplexSettings::DEFAULT;
-        let mut cws: Box<Lp1Workspace> = Box::new(Lp1Workspace::new());
-        let form = closure::form_closure(
-            &system,
-            fx.rows.as_deref(),
-            Lp1Variant::Standard,
-            settings,
-            &lp,
-            &mut cws,
-        )
-        .map_err(|e| fx.kernel_error(&e))?;
-        let cone = fx.cone;
-        let mut fws: Box<CapsForceWorkspace> = Box::new(CapsForceWorkspace::new());
-        let force = force::force_closure(&system, &subspaces, settings, &cone, &lp, &mut fws)
-            .map_err(|e| fx.kernel_error(&e))?;
-        Ok(Report {
-            form,
-            rows: fx.rows.as_ref().map(|r| r.iter().map(|k| k + 1).collect()),
-            force,
-            wrench: None,
-            subspaces,
-            bases,
-            name: fx.name.clone(),
-            space: fx.space,
-            system,
-            complete,
-            defaulted_tangents,
-        })
-    }
-
-    /// Solves for the contact forces and joint loads resisting `wrench`
-    /// (n_nu values, (f, m)) with the sum of normal forces at most `budget`
-    /// (default n_c max(1, |g|)).
-    pub fn solve_wrench(
-        &mut self,
-        fx: &Fixture,
-        wrench: &[f64],
-        budget: Option<f64>,
-        settings: &Settings,
-    ) -> Result<(), FixtureError> {
-        let s = &self.system;
-        let norm = wrench.iter().map(|x| x * x).sum::<f64>().sqrt();
-        let budget = budget.unwrap_or(s.n_c() as f64 * norm.max(1.0));
-        let mut lambda = vec![0.0; s.l()];
-        let mut tau = vec![0.0; s.n_q()];
-        let mut fws: Box<CapsForceWorkspace> = Box::new(CapsForceWorkspace::new());
-        let result = contact_forces::contact_forces(
-            s.as_ref(),
-            wrench,
-            budget,
-            settings,
-            &fx.cone,
-            &SimplexSettings::DEFAULT,
-            &mut fws,
-            &mut lambda,
-            &mut tau,
-        )
-        .map_err(|e| FixtureError {
-            file: fx.file.clone(),
-            key: "--wrench".into(),
-            line: None,
-            message: e.to_string(),
-        })?;
-        self.wrench = Some(WrenchReport {
-            wrench: wrench.to_vec(),
-            budget,
-            result,
-            lambda,
-            tau,
-        });
-        Ok(())
-    }
-
     /// The form-closure JSON object.
     fn form_json(&self) -> Value {
         let f = &self.form;
@@ -201,8 +94,8 @@ impl Report {
         let f = &self.force;
         let mut v = json!({
             "frictional_form_closure": f.frictional_form_closure,
-            "d_lp2": f.lp2.and_then(|o| o.d),
-            "lp3_d": f.lp3.and_then(|o| o.d),
+            "d_lp2": f.d_lp2,
+            "lp3_d": f.d_lp3,
             "internal_forces_controllable": f.internal_forces_controllable,
             "closed": f.closed,
         });
@@ -271,8 +164,8 @@ impl Report {
                     json!({
                         "g": w.wrench,
                         "budget": w.budget,
-                        "status": resist_name(w.result.status),
-                        "margin": w.result.margin,
+                        "status": resist_name(w.status),
+                        "margin": w.margin,
                         "lambda": w.lambda,
                         "tau": w.tau,
                     }),
@@ -376,9 +269,9 @@ impl Report {
         out.push_str(&format!(
             "frictional form closure: {} (LP2 d* = {})\nforce closure: {} (LP3 d* = {}; N(G) ∩ N(J^T) = 0: {}){}\n",
             if c.frictional_form_closure { "yes" } else { "no" },
-            c.lp2.and_then(|o| o.d).map_or("not computed".into(), |d| format!("{d:.6}")),
+            c.d_lp2.map_or("not computed".into(), |d| format!("{d:.6}")),
             if c.closed { "yes" } else { "no" },
-            c.lp3.and_then(|o| o.d).map_or("not computed".into(), |d| format!("{d:.6}")),
+            c.d_lp3.map_or("not computed".into(), |d| format!("{d:.6}")),
             yn(c.internal_forces_controllable),
             c.reason.map_or(String::new(), |r| format!("; {r}"))
         ));
@@ -387,8 +280,8 @@ impl Report {
                 "\nexternal wrench g = {:?}, normal-force budget {}\n  {} (margin d* = {})\n",
                 w.wrench,
                 w.budget,
-                resist_name(w.result.status),
-                w.result.margin.map_or("none".into(), |d| format!("{d:.6}"))
+                resist_name(w.status),
+                w.margin.map_or("none".into(), |d| format!("{d:.6}"))
             ));
             out.push_str(&format!(
                 "  lambda = {:?}\n  tau = J^T lambda = {:?}\n",

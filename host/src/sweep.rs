@@ -6,7 +6,6 @@ use std::fmt::Write as _;
 use grasp_kernel::Settings;
 
 use crate::fixture::{Fixture, FixtureError, Source};
-use crate::report::Report;
 
 /// One step of a sweep.
 #[derive(Debug, Clone, PartialEq)]
@@ -127,11 +126,11 @@ pub fn run(
             line: None,
             message: m,
         })?;
-        let r = Report::analyze(&f, settings)?;
+        let r = crate::pipeline::analyze(&f, settings)?;
         rows.push(Row {
             value: v,
             lp1_d: r.form.d,
-            lp2_d: r.force.lp2.and_then(|o| o.d),
+            lp2_d: r.force.d_lp2,
             form_closure: r.form.closed,
             frictional_form_closure: r.force.frictional_form_closure,
             force_closure: r.force.closed,

@@ -1,14 +1,181 @@
-//! The capacities the project ships (the CLI's, and the link check's).
+//! Capacities: one type chosen once sizes every buffer of the front-door
+//! types ([`crate::Analyzer`], [`crate::ContactForceSolver`]).
+//!
+//! A capacity is a zero-sized type implementing [`Capacity`], made by the
+//! [`capacity!`](crate::capacity) macro from three numbers: contacts, joints
+//! and cone generators (n_g at which every contact, all soft fingers, fits the
+//! LPs at once). Every buffer size is computed from them by the `const fn`s
+//! below, so a user never works one out by hand. Two presets ship:
+//!
+//! | preset | contacts | joints | n_g |
+//! |---|---:|---:|---:|
+//! | [`Shipped`] (the CLI's) | 16 | 32 | 8 |
+//! | [`Small`] (a three-finger hand) | 4 | 12 | 8 |
+//!
+//! ```
+//! grasp_kernel::capacity!(
+//!     /// Five contacts, fifteen joints.
+//!     pub MyHand { contacts: 5, joints: 15, generators: 8 }
+//! );
+//! static ANALYZER: grasp_kernel::Analyzer<MyHand> = grasp_kernel::Analyzer::new();
+//! ```
+//!
+//! A grasp beyond the capacity (more contacts or joints, or more cone faces
+//! than n_g on every contact gives) is an [`crate::Error::Capacity`], found
+//! before any work.
 
-/// Contacts per grasp.
+/// Contacts per grasp at the shipped capacity.
 pub const CONTACTS: usize = 16;
-/// Joints per hand.
+/// Joints per hand at the shipped capacity.
 pub const JOINTS: usize = 32;
-/// Largest l: every contact soft-finger.
+/// Largest l at the shipped capacity: every contact soft-finger.
 pub const L: usize = 4 * CONTACTS;
-/// Entries of a G or J buffer: max(n_nu * L, L * JOINTS, 6 n_c * JOINTS).
+/// Entries of a complete G~^T (6 n_c x 6) or J~ (6 n_c x n_q) buffer at the
+/// shipped capacity: 6 n_c n_q.
 pub const MAT: usize = 6 * CONTACTS * JOINTS;
 /// The shipped grasp type.
 pub type Grasp = crate::Grasp<CONTACTS, JOINTS>;
-/// The shipped system type.
+/// A system buffer at the shipped capacity (as large as [`MAT`], so it also
+/// holds explicit matrices of any shape up to it).
 pub type System = crate::System<CONTACTS, MAT>;
+
+const fn max(a: usize, b: usize) -> usize {
+    if a > b { a } else { b }
+}
+
+/// Largest l for `contacts` contacts: every contact soft-finger (l_i = 4).
+pub const fn components(contacts: usize) -> usize {
+    4 * contacts
+}
+
+/// Entries of a [`crate::System`] buffer: G (6 x l) and J (l x n_q) at most.
+pub const fn system_entries(contacts: usize, joints: usize) -> usize {
+    let l = components(contacts);
+    max(6 * l, max(l * joints, joints))
+}
+
+/// Entries of a [`crate::subspace::SubspaceWorkspace`]
+/// ([`crate::subspace::required_entries`] of the largest system).
+pub const fn subspace_entries(contacts: usize, joints: usize) -> usize {
+    crate::subspace::required_entries(6, components(contacts), joints)
+}
+
+/// Tableau entries of LP1 (28.36–28.40): (n_nu + 1) rows x (n_c + 1) variables.
+pub const fn lp1_entries(contacts: usize) -> usize {
+    7 * (contacts + 1)
+}
+
+/// Lines (variables + rows) of LP1.
+pub const fn lp1_lines(contacts: usize) -> usize {
+    contacts + 1 + 7
+}
+
+/// Entries of the SVD of G_n for rank(G_n): n_nu x n_c, and its n_nu x n_nu
+/// factor (so never below 36).
+pub const fn lp1_svd_entries(contacts: usize) -> usize {
+    max(6 * contacts, 36)
+}
+
+/// Face rows of every cone at once: 2 n_g per soft-finger contact (28.46).
+pub const fn faces(contacts: usize, generators: usize) -> usize {
+    2 * generators * contacts
+}
+
+/// Rows of the largest force program: LP2 and the contact-force LP
+/// (n_nu + faces + 1) or LP3 (n_nu + n_q + n_c + 1).
+pub const fn force_rows(contacts: usize, joints: usize, generators: usize) -> usize {
+    max(
+        6 + faces(contacts, generators) + 1,
+        6 + joints + contacts + 1,
+    )
+}
+
+/// Tableau entries of the force programs: rows x (l + 1) variables.
+pub const fn force_entries(contacts: usize, joints: usize, generators: usize) -> usize {
+    force_rows(contacts, joints, generators) * (components(contacts) + 1)
+}
+
+/// Lines (variables + rows) of the force programs.
+pub const fn force_lines(contacts: usize, joints: usize, generators: usize) -> usize {
+    components(contacts) + 1 + force_rows(contacts, joints, generators)
+}
+
+/// Entries of the cached face rows: at most 4 entries per face row.
+pub const fn face_entries(contacts: usize, generators: usize) -> usize {
+    4 * faces(contacts, generators)
+}
+
+/// A capacity: how many contacts, joints and cone generators the buffers of
+/// the front-door types hold. Implement it with [`capacity!`](crate::capacity),
+/// which sizes the buffer types from the three numbers.
+pub trait Capacity: 'static {
+    /// Contacts per grasp.
+    const CONTACTS: usize;
+    /// Joints per hand.
+    const JOINTS: usize;
+    /// Cone generators n_g at which every contact, all soft fingers, fits.
+    const GENERATORS: usize;
+    /// The grasp type of this capacity.
+    type Grasp;
+    /// The buffers of [`crate::Analyzer`].
+    type Analysis: crate::analysis::AnalysisBuffers<Grasp = Self::Grasp>;
+    /// The buffers of [`crate::ContactForceSolver`].
+    type Forces: crate::controller::ForceBuffers<Grasp = Self::Grasp>;
+    /// Empty analysis buffers (all zero), for `const` construction.
+    const ANALYSIS: Self::Analysis;
+    /// Empty solver buffers (all zero), for `const` construction.
+    const FORCES: Self::Forces;
+}
+
+/// Defines a capacity type (see [`Capacity`]):
+/// `capacity!(pub Name { contacts: C, joints: Q, generators: G });`.
+#[macro_export]
+macro_rules! capacity {
+    ($(#[$meta:meta])* $vis:vis $name:ident {
+        contacts: $c:expr, joints: $q:expr, generators: $g:expr $(,)?
+    }) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        $vis struct $name;
+
+        impl $crate::caps::Capacity for $name {
+            const CONTACTS: usize = $c;
+            const JOINTS: usize = $q;
+            const GENERATORS: usize = $g;
+            type Grasp = $crate::Grasp<{ $c }, { $q }>;
+            type Analysis = $crate::analysis::AnalysisWorkspace<
+                { $c },
+                { $q },
+                { $crate::caps::system_entries($c, $q) },
+                { $crate::caps::subspace_entries($c, $q) },
+                { $crate::caps::lp1_entries($c) },
+                { $crate::caps::lp1_lines($c) },
+                { $crate::caps::lp1_svd_entries($c) },
+                { $crate::caps::force_entries($c, $q, $g) },
+                { $crate::caps::force_lines($c, $q, $g) },
+                { $crate::caps::face_entries($c, $g) },
+            >;
+            type Forces = $crate::controller::SolverWorkspace<
+                { $c },
+                { $q },
+                { $crate::caps::system_entries($c, $q) },
+                { $crate::caps::force_entries($c, $q, $g) },
+                { $crate::caps::force_lines($c, $q, $g) },
+                { $crate::caps::face_entries($c, $g) },
+                { $crate::caps::components($c) },
+            >;
+            const ANALYSIS: Self::Analysis = $crate::analysis::AnalysisWorkspace::new();
+            const FORCES: Self::Forces = $crate::controller::SolverWorkspace::new();
+        }
+    };
+}
+
+capacity!(
+    /// The shipped capacity (the CLI's): 16 contacts, 32 joints, n_g = 8.
+    pub Shipped { contacts: CONTACTS, joints: JOINTS, generators: 8 }
+);
+
+capacity!(
+    /// A three-finger hand: 4 contacts, 12 joints, n_g = 8.
+    pub Small { contacts: 4, joints: 12, generators: 8 }
+);

@@ -63,6 +63,9 @@ pub enum Item {
     LpColumns,
     /// Generators of a linearised friction cone.
     ConeGenerators,
+    /// Face rows of all linearised friction cones at once (28.46): the
+    /// capacity's n_g on every contact, soft fingers.
+    ConeFaces,
     /// Rows selected for partial closure.
     SelectedRows,
 }
@@ -76,6 +79,7 @@ impl fmt::Display for Item {
             Item::LpRows => "LP rows",
             Item::LpColumns => "LP columns",
             Item::ConeGenerators => "cone generators",
+            Item::ConeFaces => "cone faces",
             Item::SelectedRows => "selected rows",
         })
     }
@@ -213,6 +217,14 @@ pub enum Error {
         /// Its name.
         name: &'static str,
     },
+    /// An argument of a call out of its documented range (a force budget).
+    BadArgument {
+        /// Its name.
+        name: &'static str,
+    },
+    /// A per-cycle call before any grasp was loaded
+    /// ([`crate::ContactForceSolver::load`]).
+    NotLoaded,
     /// A wrench row index outside 0..n_nu, or repeated.
     BadRow {
         /// The row index (0-based; printed 1-based).
@@ -273,6 +285,8 @@ impl fmt::Display for Error {
             } => write!(f, "{name}: size {found}, expected {expected}"),
             Error::EmptyGrasp => f.write_str("the grasp has no contacts"),
             Error::BadSetting { name } => write!(f, "setting {name} is out of range"),
+            Error::BadArgument { name } => write!(f, "argument {name} is out of range"),
+            Error::NotLoaded => f.write_str("no grasp is loaded: call load first"),
             Error::BadRow { row } => {
                 write!(f, "wrench row {} is out of range or repeated", row + 1)
             }

@@ -12,8 +12,8 @@
 mod common;
 
 use common::*;
+use grasp_kernel::Resist;
 use grasp_kernel::cone::{self, Approximation, ConeSettings};
-use grasp_kernel::contact_forces::{Resist, contact_forces};
 use grasp_kernel::force::{self, CapsForceWorkspace, NotForceClosed};
 use grasp_kernel::simplex::SimplexSettings;
 use grasp_kernel::subspace::{self, CapsWorkspace};
@@ -119,10 +119,13 @@ fn example_2_friction_threshold() {
         for (mu1, expect) in [(lo, false), (hi, true)] {
             let mut sys = Box::new(Sys::new());
             sys.from_matrices(
-                Space::Planar,
-                &g,
-                &jr,
-                &[(ContactModel::HF, mu1, 0.0), (ContactModel::HF, 1.0, 0.0)],
+                &grasp_kernel::Matrices {
+                    space: Space::Planar,
+                    g: &g,
+                    j: &jr,
+                    contacts: &[(ContactModel::HF, mu1, 0.0), (ContactModel::HF, 1.0, 0.0)],
+                },
+                &grasp_kernel::Settings::DEFAULT,
             )
             .unwrap();
             let fc = closure(&sys, &ConeSettings::DEFAULT);
@@ -158,60 +161,20 @@ fn hyperstatic_grasp_is_not_force_closed() {
 #[test]
 fn contact_forces_resist_gravity() {
     let sys = example_1_part_6(1.0, 1.0);
-    let mut ws = Box::new(CapsForceWorkspace::new());
     let g = [0.0, -9.81 * 0.1, 0.0, 0.0, 0.0, 0.0];
-    let mut lambda = vec![0.0; sys.l()];
-    let mut tau = vec![0.0; sys.n_q()];
     let c = ConeSettings::DEFAULT;
-    let r = contact_forces(&*sys, &g, 10.0, &S, &c, &LP, &mut ws, &mut lambda, &mut tau).unwrap();
+    let r = common::resist(&*sys, &g, 10.0, &common::config(&S, &c, &LP)).unwrap();
     assert_eq!(r.status, Resist::Resisted);
-    check_forces(&sys, &g, &lambda, &tau, &c);
+    check_forces(&sys, &g, &r.lambda, &r.tau, &c);
     // A wrench far beyond what a normal-force budget of 1 can balance (the
     // cones bound every force component by (1 + mu) times the budget).
     let big = [0.0, 0.0, 1e3, 0.0, 0.0, 0.0];
-    let r = contact_forces(
-        &*sys,
-        &big,
-        1.0,
-        &S,
-        &c,
-        &LP,
-        &mut ws,
-        &mut lambda,
-        &mut tau,
-    )
-    .unwrap();
+    let r = common::resist(&*sys, &big, 1.0, &common::config(&S, &c, &LP)).unwrap();
     assert_eq!(r.status, Resist::CannotResist);
     // Bad input is an error, not a status.
-    assert!(
-        contact_forces(
-            &*sys,
-            &g[..5],
-            1.0,
-            &S,
-            &c,
-            &LP,
-            &mut ws,
-            &mut lambda,
-            &mut tau
-        )
-        .is_err()
-    );
-    assert!(
-        contact_forces(
-            &*sys,
-            &[f64::NAN; 6],
-            1.0,
-            &S,
-            &c,
-            &LP,
-            &mut ws,
-            &mut lambda,
-            &mut tau
-        )
-        .is_err()
-    );
-    assert!(contact_forces(&*sys, &g, 0.0, &S, &c, &LP, &mut ws, &mut lambda, &mut tau).is_err());
+    assert!(common::resist(&*sys, &g[..5], 1.0, &common::config(&S, &c, &LP)).is_err());
+    assert!(common::resist(&*sys, &[f64::NAN; 6], 1.0, &common::config(&S, &c, &LP)).is_err());
+    assert!(common::resist(&*sys, &g, 0.0, &common::config(&S, &c, &LP)).is_err());
 }
 
 /// G lambda = -g to 1e-9, F lambda >= 0, tau = J^T lambda: recomputed here.
@@ -435,13 +398,11 @@ proptest! {
         let sys = sphere_grasp(&contacts);
         let fc = closure(&sys, &INSCRIBED);
         let d_int = fc.lp2.and_then(|o| o.d).unwrap_or(0.0);
-        let mut ws = Box::new(CapsForceWorkspace::new());
-        let mut lambda = vec![0.0; sys.l()];
-        let mut tau = vec![0.0; sys.n_q()];
         let budget = 1e4;
-        let r = contact_forces(&*sys, &g, budget, &S, &INSCRIBED, &LP, &mut ws, &mut lambda, &mut tau).unwrap();
+        let r = common::resist(&*sys, &g, budget, &common::config(&S, &INSCRIBED, &LP)).unwrap();
+        let lambda = &r.lambda;
         if r.status == Resist::Resisted {
-            check_forces(&sys, &g, &lambda, &tau, &INSCRIBED);
+            check_forces(&sys, &g, lambda, &r.tau, &INSCRIBED);
             let normals: f64 = sys.blocks().iter().map(|b| lambda[b.offset]).sum();
             prop_assert!(normals <= budget * (1.0 + 1e-9));
         }

@@ -15,10 +15,10 @@
     clippy::needless_borrows_for_generic_args
 )]
 
-use grasp_kernel::closure::{self, Lp1Variant, Lp1Workspace, NotComputed};
+use grasp_kernel::closure::{self, Lp1Variant, Lp1Workspace, NotComputed, form_closure};
 use grasp_kernel::nguyen::{self, NguyenSettings};
 use grasp_kernel::simplex::{Relation, SimplexSettings, SimplexWorkspace, Status};
-use grasp_kernel::{Contact, ContactModel, Error, Grasp, Settings, Space, System, form_closure};
+use grasp_kernel::{Contact, ContactModel, Error, Grasp, Settings, Space, System};
 use nalgebra::{Rotation3, Vector3};
 use proptest::prelude::*;
 

@@ -179,8 +179,16 @@ fn example_2_explicit_matrices_28_69_28_70() {
     let jr: Vec<&[f64]> = j.iter().map(|r| r.as_slice()).collect();
     let mut sys = Sys::new();
     let hf = (ContactModel::HF, 1.0, 0.0);
-    sys.from_matrices(Space::Planar, &g, &jr, &[hf, hf])
-        .unwrap();
+    sys.from_matrices(
+        &grasp_kernel::Matrices {
+            space: Space::Planar,
+            g: &g,
+            j: &jr,
+            contacts: &[hf, hf],
+        },
+        &grasp_kernel::Settings::DEFAULT,
+    )
+    .unwrap();
     assert_eq!((sys.n_nu(), sys.l(), sys.n_q()), (3, 4, 7));
     assert_mat(&transpose(&sys.j), &jt.map(|r| r.to_vec()), "J^T (28.70)");
     assert_mat(&sys.g, &g.map(|r| r.to_vec()), "G (28.69)");
@@ -194,8 +202,16 @@ fn example_2_explicit_matrices_28_69_28_70() {
     );
     // l_i must add up: a 3-row J for two HF contacts is refused.
     assert!(
-        sys.from_matrices(Space::Planar, &g, &jr[..3], &[hf, hf])
-            .is_err()
+        sys.from_matrices(
+            &grasp_kernel::Matrices {
+                space: Space::Planar,
+                g: &g,
+                j: &jr[..3],
+                contacts: &[hf, hf]
+            },
+            &grasp_kernel::Settings::DEFAULT
+        )
+        .is_err()
     );
 }
 

@@ -21,9 +21,11 @@
     clippy::too_many_arguments
 )]
 
+mod common;
+
+use grasp_kernel::Resist;
 use grasp_kernel::closure::{self, Lp1Variant, Lp1Workspace, NotComputed};
 use grasp_kernel::cone::{self, ConeSettings};
-use grasp_kernel::contact_forces::{Resist, contact_forces};
 use grasp_kernel::error::{Field, Item, Place};
 use grasp_kernel::force::{self, CapsForceWorkspace, NotForceClosed};
 use grasp_kernel::nguyen::{self, NguyenSettings};
@@ -324,21 +326,17 @@ fn full_analysis(sys: &Sys, cone: &ConeSettings, rng: &mut Rng, worst: &mut Wors
 
     // Contact forces for a random wrench: when resisted, G lambda = -g and
     // lambda inside every cone; tau = J^T lambda.
-    let mut lam = vec![0.0; l];
-    let mut tau = vec![0.0; n_q];
     let budget = n_c as f64 * norm(&wrench).max(1.0);
-    let cf = contact_forces(
-        sys, &wrench, budget, &S, cone, &LP, &mut fws, &mut lam, &mut tau,
-    )
-    .unwrap();
+    let cf = common::resist(sys, &wrench, budget, &common::config(&S, cone, &LP)).unwrap();
     check_lp(&cf.lp.result, lp2_lines, worst);
-    assert!(lam.iter().chain(&tau).all(|v| v.is_finite()));
+    let (lam, tau) = (&cf.lambda, &cf.tau);
+    assert!(lam.iter().chain(tau).all(|v| v.is_finite()));
     if cf.status == Resist::Resisted {
         let m = cf.margin.unwrap();
         let minus: Vec<f64> = wrench.iter().map(|x| -x).collect();
-        assert!(rel_residual(&sys.g, &lam, &minus) < 1e-9);
+        assert!(rel_residual(&sys.g, lam, &minus) < 1e-9);
         for r in 0..f.rows() {
-            let s: f64 = f.row(r).iter().zip(&lam).map(|(a, b)| a * b).sum();
+            let s: f64 = f.row(r).iter().zip(lam).map(|(a, b)| a * b).sum();
             assert!(s >= m - 1e-7 && s >= -1e-7, "face {r}: {s}");
         }
         for q in 0..n_q {
@@ -571,10 +569,13 @@ fn row_01_nan_and_infinity_anywhere() {
         let hf = (ContactModel::HF, 0.5, 0.0);
         let e = sys
             .from_matrices(
-                Space::Planar,
-                &[&[1.0, 0.0], &[0.0, bad], &[0.0, 0.0]],
-                &[],
-                &[hf],
+                &grasp_kernel::Matrices {
+                    space: Space::Planar,
+                    g: &[&[1.0, 0.0], &[0.0, bad], &[0.0, 0.0]],
+                    j: &[],
+                    contacts: &[hf],
+                },
+                &grasp_kernel::Settings::DEFAULT,
             )
             .unwrap_err();
         assert_eq!(
@@ -591,10 +592,13 @@ fn row_01_nan_and_infinity_anywhere() {
         assert_eq!(e.to_string(), "G[2, 2]: matrix entry is not finite");
         let e = sys
             .from_matrices(
-                Space::Planar,
-                &[&[1.0, 0.0], &[0.0, 1.0], &[0.0, 0.0]],
-                &[&[bad], &[0.0]],
-                &[hf],
+                &grasp_kernel::Matrices {
+                    space: Space::Planar,
+                    g: &[&[1.0, 0.0], &[0.0, 1.0], &[0.0, 0.0]],
+                    j: &[&[bad], &[0.0]],
+                    contacts: &[hf],
+                },
+                &grasp_kernel::Settings::DEFAULT,
             )
             .unwrap_err();
         assert_eq!(
@@ -627,10 +631,8 @@ fn row_01_nan_and_infinity_anywhere() {
             )
         );
         let mut fws = Box::new(CapsForceWorkspace::new());
-        let (mut lam, mut tau) = (vec![0.0; sys.l()], vec![0.0; sys.n_q()]);
         let w = [0.0, 0.0, bad, 0.0, 0.0, 0.0];
-        let e = contact_forces(&*sys, &w, 2.0, &S, &CONE, &LP, &mut fws, &mut lam, &mut tau)
-            .unwrap_err();
+        let e = common::resist(&*sys, &w, 2.0, &common::config(&S, &CONE, &LP)).unwrap_err();
         assert_eq!(
             e,
             nf(
@@ -642,11 +644,8 @@ fn row_01_nan_and_infinity_anywhere() {
                 Field::Entry
             )
         );
-        let e = contact_forces(
-            &*sys, &[0.0; 6], bad, &S, &CONE, &LP, &mut fws, &mut lam, &mut tau,
-        )
-        .unwrap_err();
-        assert_eq!(e, Error::BadSetting { name: "budget" });
+        let e = common::resist(&*sys, &[0.0; 6], bad, &common::config(&S, &CONE, &LP)).unwrap_err();
+        assert_eq!(e, Error::BadArgument { name: "budget" });
         let bad_s = Settings { rank_tol: bad, ..S };
         assert_eq!(
             subspace::analyze(&*sys, &bad_s, &mut ws).unwrap_err(),
@@ -819,10 +818,13 @@ fn row_04_negative_or_nan_friction() {
     let mut sys = Box::new(Sys::new());
     let e = sys
         .from_matrices(
-            Space::Planar,
-            &[&[1.0, 0.0], &[0.0, 1.0], &[0.0, 0.0]],
-            &[],
-            &[(ContactModel::HF, -1.0, 0.0)],
+            &grasp_kernel::Matrices {
+                space: Space::Planar,
+                g: &[&[1.0, 0.0], &[0.0, 1.0], &[0.0, 0.0]],
+                j: &[],
+                contacts: &[(ContactModel::HF, -1.0, 0.0)],
+            },
+            &grasp_kernel::Settings::DEFAULT,
         )
         .unwrap_err();
     assert_eq!(
@@ -959,7 +961,7 @@ fn row_07_capacities_exceeded() {
         subspace::analyze(&*sys, &S, &mut ws),
         Err(Error::Capacity { .. })
     ));
-    let mut fws = Box::new(force::ForceWorkspace::<1000, 100>::new());
+    let mut fws = Box::new(force::ForceWorkspace::<1000, 100, 1000>::new());
     assert!(matches!(
         force::lp2(&*sys, &CONE, &LP, &mut fws),
         Err(Error::Capacity { .. })
@@ -974,10 +976,13 @@ fn row_07_capacities_exceeded() {
     let p = (ContactModel::PwoF, 0.0, 0.0);
     let e = s2
         .from_matrices(
-            Space::Planar,
-            &[&[1.0, 0.0], &[0.0, 1.0], &[0.0, 0.0]],
-            &[],
-            &[p, p],
+            &grasp_kernel::Matrices {
+                space: Space::Planar,
+                g: &[&[1.0, 0.0], &[0.0, 1.0], &[0.0, 0.0]],
+                j: &[],
+                contacts: &[p, p],
+            },
+            &grasp_kernel::Settings::DEFAULT,
         )
         .unwrap_err();
     assert_eq!(
@@ -1028,13 +1033,29 @@ fn row_08_explicit_matrices_of_inconsistent_sizes() {
     };
     // G must have n_nu rows, each of l = sum l_i entries.
     assert_eq!(
-        sys.from_matrices(Space::Planar, &g3[..2], &[], &[hf, hf])
-            .unwrap_err(),
+        sys.from_matrices(
+            &grasp_kernel::Matrices {
+                space: Space::Planar,
+                g: &g3[..2],
+                j: &[],
+                contacts: &[hf, hf]
+            },
+            &grasp_kernel::Settings::DEFAULT
+        )
+        .unwrap_err(),
         dim('G', 3, 2)
     );
     assert_eq!(
-        sys.from_matrices(Space::Spatial, &g3, &[], &[hf, hf])
-            .unwrap_err(),
+        sys.from_matrices(
+            &grasp_kernel::Matrices {
+                space: Space::Spatial,
+                g: &g3,
+                j: &[],
+                contacts: &[hf, hf]
+            },
+            &grasp_kernel::Settings::DEFAULT
+        )
+        .unwrap_err(),
         dim('G', 6, 3)
     );
     let short: [&[f64]; 3] = [
@@ -1043,27 +1064,59 @@ fn row_08_explicit_matrices_of_inconsistent_sizes() {
         &[0.0, 0.0, 1.0, -1.0],
     ];
     let e = sys
-        .from_matrices(Space::Planar, &short, &[], &[hf, hf])
+        .from_matrices(
+            &grasp_kernel::Matrices {
+                space: Space::Planar,
+                g: &short,
+                j: &[],
+                contacts: &[hf, hf],
+            },
+            &grasp_kernel::Settings::DEFAULT,
+        )
         .unwrap_err();
     assert_eq!(e, dim('G', 4, 3));
     assert_eq!(e.to_string(), "G: size 3, expected 4");
     let pw = (ContactModel::PwoF, 0.0, 0.0);
     assert_eq!(
-        sys.from_matrices(Space::Planar, &g3, &[], &[hf, pw])
-            .unwrap_err(),
+        sys.from_matrices(
+            &grasp_kernel::Matrices {
+                space: Space::Planar,
+                g: &g3,
+                j: &[],
+                contacts: &[hf, pw]
+            },
+            &grasp_kernel::Settings::DEFAULT
+        )
+        .unwrap_err(),
         dim('G', 3, 4)
     );
     // J must have l rows, all of one length.
     let j: [&[f64]; 3] = [&[1.0], &[0.0], &[1.0]];
     assert_eq!(
-        sys.from_matrices(Space::Planar, &g3, &j, &[hf, hf])
-            .unwrap_err(),
+        sys.from_matrices(
+            &grasp_kernel::Matrices {
+                space: Space::Planar,
+                g: &g3,
+                j: &j,
+                contacts: &[hf, hf]
+            },
+            &grasp_kernel::Settings::DEFAULT
+        )
+        .unwrap_err(),
         dim('J', 4, 3)
     );
     let ragged: [&[f64]; 4] = [&[1.0, 0.0], &[0.0], &[1.0, 1.0], &[0.0, 1.0]];
     assert_eq!(
-        sys.from_matrices(Space::Planar, &g3, &ragged, &[hf, hf])
-            .unwrap_err(),
+        sys.from_matrices(
+            &grasp_kernel::Matrices {
+                space: Space::Planar,
+                g: &g3,
+                j: &ragged,
+                contacts: &[hf, hf]
+            },
+            &grasp_kernel::Settings::DEFAULT
+        )
+        .unwrap_err(),
         dim('J', 2, 1)
     );
     // A system analysed with a stale shape is refused, not misread.
@@ -1100,8 +1153,16 @@ fn row_09_empty_grasps() {
     );
     let mut sys = Box::new(Sys::new());
     assert_eq!(
-        sys.from_matrices(Space::Planar, &[&[], &[], &[]], &[], &[])
-            .unwrap_err(),
+        sys.from_matrices(
+            &grasp_kernel::Matrices {
+                space: Space::Planar,
+                g: &[&[], &[], &[]],
+                j: &[],
+                contacts: &[]
+            },
+            &grasp_kernel::Settings::DEFAULT
+        )
+        .unwrap_err(),
         Error::EmptyGrasp
     );
     let mut cws = Box::new(Lp1Workspace::new());
@@ -1174,44 +1235,9 @@ fn row_11_wrong_vector_lengths() {
         subspace::contact_force_for_torque(&*sys, &S, &[0.0; 5], &mut lam, &mut ws).unwrap_err(),
         dim('b', n_q, 5)
     );
-    let mut fws = Box::new(CapsForceWorkspace::new());
-    let mut tau = vec![0.0; n_q];
     assert_eq!(
-        contact_forces(
-            &*sys, &[0.0; 5], 1.0, &S, &CONE, &LP, &mut fws, &mut lam, &mut tau
-        )
-        .unwrap_err(),
+        common::resist(&*sys, &[0.0; 5], 1.0, &common::config(&S, &CONE, &LP)).unwrap_err(),
         dim('g', 6, 5)
-    );
-    assert_eq!(
-        contact_forces(
-            &*sys,
-            &[0.0; 6],
-            1.0,
-            &S,
-            &CONE,
-            &LP,
-            &mut fws,
-            &mut [0.0; 2],
-            &mut tau
-        )
-        .unwrap_err(),
-        dim('x', l, 2)
-    );
-    assert_eq!(
-        contact_forces(
-            &*sys,
-            &[0.0; 6],
-            1.0,
-            &S,
-            &CONE,
-            &LP,
-            &mut fws,
-            &mut lam,
-            &mut []
-        )
-        .unwrap_err(),
-        dim('t', n_q, 0)
     );
     let mut lp = Box::new(SimplexWorkspace::<64, 16>::new());
     lp.begin(2).unwrap();
@@ -1257,10 +1283,13 @@ fn row_13_huge_and_tiny_numbers() {
     let mut sys = Box::new(Sys::new());
     let e = sys
         .from_matrices(
-            Space::Planar,
-            &[&[1.0, 0.0], &[0.0, 1e300], &[0.0, 0.0]],
-            &[],
-            &[(ContactModel::HF, 0.5, 0.0)],
+            &grasp_kernel::Matrices {
+                space: Space::Planar,
+                g: &[&[1.0, 0.0], &[0.0, 1e300], &[0.0, 0.0]],
+                j: &[],
+                contacts: &[(ContactModel::HF, 0.5, 0.0)],
+            },
+            &grasp_kernel::Settings::DEFAULT,
         )
         .unwrap_err();
     assert_eq!(
@@ -1275,18 +1304,11 @@ fn row_13_huge_and_tiny_numbers() {
         )
     );
     let s1 = sys_of(&base());
-    let mut fws = Box::new(CapsForceWorkspace::new());
-    let (mut lam, mut tau) = (vec![0.0; s1.l()], vec![0.0; s1.n_q()]);
-    let e = contact_forces(
+    let e = common::resist(
         &*s1,
         &[1e300, 0.0, 0.0, 0.0, 0.0, 0.0],
         1.0,
-        &S,
-        &CONE,
-        &LP,
-        &mut fws,
-        &mut lam,
-        &mut tau,
+        &common::config(&S, &CONE, &LP),
     )
     .unwrap_err();
     assert_eq!(
@@ -1300,12 +1322,7 @@ fn row_13_huge_and_tiny_numbers() {
             Field::Entry
         )
     );
-    assert!(
-        contact_forces(
-            &*s1, &[0.0; 6], 1e300, &S, &CONE, &LP, &mut fws, &mut lam, &mut tau
-        )
-        .is_err()
-    );
+    assert!(common::resist(&*s1, &[0.0; 6], 1e300, &common::config(&S, &CONE, &LP)).is_err());
     // At the limit: accepted, finite answers.
     let mut g = base();
     g.contacts_mut()[0].point = [-1e50, 0.0, 0.0];

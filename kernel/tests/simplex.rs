@@ -14,6 +14,8 @@
     clippy::needless_borrows_for_generic_args
 )]
 
+mod common;
+
 use grasp_kernel::Error;
 use grasp_kernel::simplex::{Relation, SimplexSettings, SimplexWorkspace, Status};
 use proptest::prelude::*;
@@ -490,8 +492,8 @@ proptest! {
 // Regressions from the grasp LPs (LP2 and the contact-force LP).
 
 mod grasp_lps {
+    use grasp_kernel::Resist;
     use grasp_kernel::cone::{self, Approximation, ConeSettings};
-    use grasp_kernel::contact_forces::{Resist, contact_forces};
     use grasp_kernel::force::{self, CapsForceWorkspace};
     use grasp_kernel::simplex::{SimplexSettings, Status};
     use grasp_kernel::{Contact, ContactModel, Joint, JointKind, Mat, Settings, Space, caps};
@@ -630,14 +632,15 @@ mod grasp_lps {
             3.005615234375,
             0.6754150390625,
         ];
-        let mut ws = Box::new(CapsForceWorkspace::new());
-        let mut lam = vec![0.0; sys.l()];
-        let mut tau = vec![0.0; sys.n_q()];
         let budget = 1.0 + sys.n_c() as f64;
-        let c = contact_forces(
-            &*sys, &wrench, budget, &s, &cone, &LP, &mut ws, &mut lam, &mut tau,
+        let c = crate::common::resist(
+            &*sys,
+            &wrench,
+            budget,
+            &crate::common::config(&s, &cone, &LP),
         )
         .unwrap();
+        let lam = &c.lambda;
         // The simplex's own claim is checked too: an optimal point that
         // fails force.rs' independent check would be a simplex lie.
         assert!(!c.lp.inaccurate(), "{c:?}");
@@ -646,7 +649,7 @@ mod grasp_lps {
             cone::friction_constraints(&*sys, &cone, &mut f).unwrap();
             let scale = lam.iter().fold(1.0f64, |a, x| a.max(x.abs()));
             for r in 0..f.rows() {
-                let v: f64 = f.row(r).iter().zip(&lam).map(|(a, b)| a * b).sum();
+                let v: f64 = f.row(r).iter().zip(lam).map(|(a, b)| a * b).sum();
                 assert!(v >= -1e-6 * scale, "resisted lambda outside face {r}: {v}");
             }
             for a in 0..sys.n_nu() {

@@ -464,8 +464,16 @@ fn ex2(l6: f64, gcols: &[usize], joints: &[usize], models: &[ContactModel]) -> S
     let jref: Vec<&[f64]> = jrows.iter().map(|r| r.as_slice()).collect();
     let contacts: Vec<(ContactModel, f64, f64)> = models.iter().map(|&m| (m, 1.0, 0.0)).collect();
     let mut sys = Sys::new();
-    sys.from_matrices(Space::Planar, &gref, &jref, &contacts)
-        .unwrap();
+    sys.from_matrices(
+        &grasp_kernel::Matrices {
+            space: Space::Planar,
+            g: &gref,
+            j: &jref,
+            contacts: &contacts,
+        },
+        &grasp_kernel::Settings::DEFAULT,
+    )
+    .unwrap();
     sys
 }
 
@@ -869,14 +877,17 @@ fn rank_tolerance_is_honoured() {
     let mut sys = Sys::new();
     let eps = 1e-7;
     sys.from_matrices(
-        Space::Planar,
-        &[
-            &[1.0, 0.0, 1.0, 0.0],
-            &[0.0, 1.0, 0.0, 1.0],
-            &[0.0, 0.0, eps, 0.0],
-        ],
-        &[],
-        &[(HF, 0.0, 0.0), (HF, 0.0, 0.0)],
+        &grasp_kernel::Matrices {
+            space: Space::Planar,
+            g: &[
+                &[1.0, 0.0, 1.0, 0.0],
+                &[0.0, 1.0, 0.0, 1.0],
+                &[0.0, 0.0, eps, 0.0],
+            ],
+            j: &[],
+            contacts: &[(HF, 0.0, 0.0), (HF, 0.0, 0.0)],
+        },
+        &grasp_kernel::Settings::DEFAULT,
     )
     .unwrap();
     let mut w = ws();
@@ -953,8 +964,16 @@ fn random_system() -> impl Strategy<Value = (BigSys, usize, usize)> {
                 Space::Spatial
             };
             let mut sys = BigSys::new();
-            sys.from_matrices(space, &gref, &jref, &vec![(PwoF, 0.0, 0.0); l])
-                .unwrap();
+            sys.from_matrices(
+                &grasp_kernel::Matrices {
+                    space,
+                    g: &gref,
+                    j: &jref,
+                    contacts: &vec![(PwoF, 0.0, 0.0); l],
+                },
+                &grasp_kernel::Settings::DEFAULT,
+            )
+            .unwrap();
             (sys, rg, rj)
         })
 }

@@ -19,15 +19,18 @@ use core::fmt::Write;
 use core::hint::black_box;
 use core::panic::PanicInfo;
 
+use grasp_kernel::caps::{Capacity, Shipped, Small};
 use grasp_kernel::closure::{self, Lp1Variant, Lp1Workspace};
 use grasp_kernel::cone::{self, ConeSettings};
-use grasp_kernel::contact_forces::contact_forces;
 use grasp_kernel::force::{self, CapsForceWorkspace};
 use grasp_kernel::nguyen::{self, NguyenSettings};
 use grasp_kernel::simplex::{Relation, SimplexSettings, SimplexWorkspace};
 use grasp_kernel::subspace::{self, CapsWorkspace};
 use grasp_kernel::svd::SvdWorkspace;
-use grasp_kernel::{Contact, ContactModel, Joint, Mat, Settings, Space, caps};
+use grasp_kernel::{
+    Analyzer, Config, Contact, ContactForceSolver, ContactModel, Grasp, Joint, Mat, Settings,
+    Space, caps,
+};
 
 unsafe extern "C" {
     fn grasp_kernel_reachable_panic() -> !;
@@ -70,6 +73,11 @@ static MAT_B: Global<BigMat> = Global::new(Mat::new());
 static FACES: Global<FaceMat> = Global::new(Mat::new());
 static SCRATCH: Global<Mat<{ 2 * subspace::CAPS_ENTRIES }>> = Global::new(Mat::new());
 static LP: Global<SimplexWorkspace<256, 32>> = Global::new(SimplexWorkspace::new());
+static ANALYZER: Global<Analyzer<Shipped>> = Global::new(Analyzer::new());
+static SOLVER: Global<ContactForceSolver<Shipped>> = Global::new(ContactForceSolver::new());
+static SMALL_ANALYZER: Global<Analyzer<Small>> = Global::new(Analyzer::new());
+static SMALL_SOLVER: Global<ContactForceSolver<Small>> = Global::new(ContactForceSolver::new());
+static SMALL_GRASP: Global<<Small as Capacity>::Grasp> = Global::new(Grasp::new(Space::Spatial));
 
 /// stdout through libc's `write`, for the measurements.
 struct Out;
@@ -102,8 +110,8 @@ fn fold_display(acc: u64, e: &dyn core::fmt::Display) -> u64 {
     sink.0
 }
 
-fn example_1(g: &mut caps::Grasp, models: [ContactModel; 2]) {
-    *g = caps::Grasp::new(black_box(Space::Spatial));
+fn example_1<const C: usize, const Q: usize>(g: &mut Grasp<C, Q>, models: [ContactModel; 2]) {
+    *g = Grasp::new(black_box(Space::Spatial));
     let th = black_box([(-0.8, -0.6), (0.8, -0.6)]);
     for (i, (c, s)) in th.into_iter().enumerate() {
         let model = models.get(i).copied().unwrap_or(ContactModel::PwoF);
@@ -241,7 +249,15 @@ fn stage_geometry(settings: &Settings, acc: &mut u64) -> u32 {
     ]);
     let hf = (ContactModel::HF, black_box(1.0), 0.0);
     if sys
-        .from_matrices(Space::Planar, &rows, &[], &[hf, hf])
+        .from_matrices(
+            &grasp_kernel::Matrices {
+                space: Space::Planar,
+                g: &rows,
+                j: &[],
+                contacts: &[hf, hf],
+            },
+            &grasp_kernel::Settings::DEFAULT,
+        )
         .is_ok()
     {
         *acc = fold(*acc, sys.g.get(2, 1));
@@ -485,32 +501,86 @@ fn stage_force(settings: &Settings, lp: &SimplexSettings, acc: &mut u64) -> u32 
         }
         Err(_) => failures += 1,
     }
-    for r in [
-        force::lp2(sys, &cone, lp, ws),
-        force::lp3(sys, lp, ws),
-        force::lp2_with(sys, &[0.0, 0.0, 1.0], 16.0, 0.0, &cone, lp, ws),
-    ] {
+    for r in [force::lp2(sys, &cone, lp, ws), force::lp3(sys, lp, ws)] {
         match r {
             Ok(o) => *acc = fold(*acc, o.d.unwrap_or(-1.0)),
             Err(_) => failures += 1,
         }
     }
+    failures
+}
+
+/// The front door at both shipped presets: the full analysis of Example 1
+/// (Small) and of the current system (Shipped, explicit matrices), and
+/// contact-force cycles.
+#[inline(never)]
+fn stage_front_door(settings: &Settings, lp: &SimplexSettings, acc: &mut u64) -> u32 {
+    let mut failures = 0;
+    let config = Config {
+        tolerances: *settings,
+        cone: black_box(ConeSettings::DEFAULT),
+        lp: *lp,
+    };
     let g = black_box([0.0, 0.0, -9.81, 0.0, 0.1, 0.0]);
-    let mut lambda = [0.0; caps::L];
-    let mut tau = [0.0; caps::JOINTS];
-    match contact_forces(
-        sys,
-        &g,
-        160.0,
-        settings,
-        &cone,
-        lp,
-        ws,
-        &mut lambda,
-        &mut tau,
-    ) {
-        Ok(c) => *acc = fold(*acc, c.margin.unwrap_or(-1.0) + lambda[0] + tau[0]),
+    let small = SMALL_GRASP.get();
+    example_1(small, [ContactModel::SF, ContactModel::HF]);
+    let (a, s) = (SMALL_ANALYZER.get(), SMALL_SOLVER.get());
+    if a.set_config(config).is_err() || s.set_config(config).is_err() {
+        failures += 1;
+    }
+    match a.analyze(small) {
+        Ok(r) => *acc = fold(*acc, r.force_closure.d_lp2.unwrap_or(-1.0)),
         Err(_) => failures += 1,
+    }
+    if a.set_form_rows(Some(&[0, 1])).is_err() || a.analyze(small).is_err() {
+        failures += 1;
+    }
+    let _ = a.set_form_rows(None);
+    failures += resist_cycles(s.load(small), s, &g, acc);
+    let (big, sys) = (ANALYZER.get(), SYS.get());
+    let rows: [&[f64]; 0] = [];
+    let m = grasp_kernel::Matrices {
+        space: Space::Planar,
+        g: &rows,
+        j: &[],
+        contacts: &[],
+    };
+    // Explicit matrices without contacts: an error, never a panic.
+    if big.set_config(config).is_err() || big.analyze_matrices(&m).is_ok() {
+        failures += 1;
+    }
+    match big.analyze(GRASP.get()) {
+        Ok(r) => *acc = fold(*acc, r.subspaces.rank.g as f64),
+        Err(_) => failures += 1,
+    }
+    let solver = SOLVER.get();
+    if solver.set_config(config).is_err() {
+        failures += 1;
+    }
+    failures += resist_cycles(solver.load_system(sys), solver, &g, acc);
+    failures
+}
+
+/// Ten cycles on a loaded solver (any capacity).
+fn resist_cycles<K: Capacity>(
+    loaded: Result<(), grasp_kernel::Error>,
+    s: &mut ContactForceSolver<K>,
+    g: &[f64; 6],
+    acc: &mut u64,
+) -> u32 {
+    if loaded.is_err() {
+        return 1;
+    }
+    let mut failures = 0;
+    for k in 0..10 {
+        match s.resist(g, black_box(16.0 + k as f64)) {
+            Ok(c) => {
+                let first = c.lambda().first().copied().unwrap_or(0.0);
+                let t = c.tau().first().copied().unwrap_or(0.0);
+                *acc = fold(*acc, c.margin.unwrap_or(-1.0) + first + t);
+            }
+            Err(_) => failures += 1,
+        }
     }
     failures
 }
@@ -521,6 +591,7 @@ fn all_stages(settings: &Settings, lp: &SimplexSettings, acc: &mut u64) -> u32 {
         + stage_subspaces(settings, acc)
         + stage_form_closure(settings, lp, acc)
         + stage_force(settings, lp, acc)
+        + stage_front_door(settings, lp, acc)
 }
 
 #[unsafe(no_mangle)]
@@ -560,6 +631,13 @@ pub extern "C" fn main(_argc: i32, _argv: *const *const u8) -> i32 {
         used(top)
     );
     let top = paint();
+    failures += stage_front_door(&settings, &lp, &mut acc);
+    let _ = writeln!(
+        out,
+        "  Analyzer, ContactForceSolver (both presets)     {}",
+        used(top)
+    );
+    let top = paint();
     failures += all_stages(&settings, &lp, &mut acc);
     let _ = writeln!(
         out,
@@ -567,7 +645,17 @@ pub extern "C" fn main(_argc: i32, _argv: *const *const u8) -> i32 {
         used(top)
     );
     let _ = writeln!(out, "size_of at the shipped capacities (bytes):");
-    let sizes: [(&str, usize); 12] = [
+    let sizes: [(&str, usize); 16] = [
+        ("Analyzer<caps::Shipped>", size_of::<Analyzer<Shipped>>()),
+        (
+            "ContactForceSolver<caps::Shipped>",
+            size_of::<ContactForceSolver<Shipped>>(),
+        ),
+        ("Analyzer<caps::Small>", size_of::<Analyzer<Small>>()),
+        (
+            "ContactForceSolver<caps::Small>",
+            size_of::<ContactForceSolver<Small>>(),
+        ),
         ("caps::Grasp (Grasp<16, 32>)", size_of::<caps::Grasp>()),
         ("caps::System (System<16, 3072>)", size_of::<caps::System>()),
         ("Mat<{caps::MAT}> (3072 entries)", size_of::<BigMat>()),

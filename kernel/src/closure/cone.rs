@@ -266,20 +266,30 @@ pub fn generators<const N: usize>(
     Ok(())
 }
 
-/// Writes the face rows F_i of one contact into `out` at (`row0`, `col0`);
-/// returns the number of rows written. `out` must already have the shape.
-#[allow(clippy::too_many_arguments)]
-fn write_faces<const N: usize>(
+/// What one contact's linearised cone depends on.
+#[derive(Debug, Clone, Copy)]
+struct ContactCone {
     model: ContactModel,
     space: Space,
     mu: f64,
     torsion: f64,
+}
+
+/// Writes the face rows F_i of one contact into `out` at (`row0`, `col0`);
+/// returns the number of rows written. `out` must already have the shape.
+fn write_faces<const N: usize>(
+    c: &ContactCone,
     cone: &ConeSettings,
     angles: &FaceAngles,
     out: &mut Mat<N>,
-    row0: usize,
-    col0: usize,
+    (row0, col0): (usize, usize),
 ) -> usize {
+    let ContactCone {
+        model,
+        space,
+        mu,
+        torsion,
+    } = *c;
     match (model, space) {
         (ContactModel::PwoF, _) => {
             out.set(row0, col0, 1.0);
@@ -347,37 +357,71 @@ pub fn faces<const N: usize>(
     out: &mut Mat<N>,
 ) -> Result<(), Error> {
     cone.validate()?;
-    let angles = FaceAngles::new(cone.generators);
-    faces_with(index, model, space, mu, torsion, cone, &angles, out)
-}
-
-/// [`faces`] with the face directions computed once by the caller
-/// ([`FaceAngles::new`]`(cone.generators)`); angles for another n_g are
-/// [`Error::BadSetting`].
-#[allow(clippy::too_many_arguments)]
-pub fn faces_with<const N: usize>(
-    index: usize,
-    model: ContactModel,
-    space: Space,
-    mu: f64,
-    torsion: f64,
-    cone: &ConeSettings,
-    angles: &FaceAngles,
-    out: &mut Mat<N>,
-) -> Result<(), Error> {
-    cone.validate()?;
-    if angles.n_g != cone.generators {
-        return Err(Error::BadSetting {
-            name: "cone: face angles computed for another n_g",
-        });
-    }
     check_coefficients(index, mu, torsion)?;
+    let angles = FaceAngles::new(cone.generators);
     out.reshape(
         face_count(model, space, mu, torsion, cone),
         model.len(space),
     )?;
-    write_faces(model, space, mu, torsion, cone, angles, out, 0, 0);
+    let c = ContactCone {
+        model,
+        space,
+        mu,
+        torsion,
+    };
+    write_faces(&c, cone, &angles, out, (0, 0));
     Ok(())
+}
+
+/// Every contact's face rows F_i in order (28.45, 28.46), one row per face
+/// with its first l_i entries used, `out` reshaped to (faces x 4); `cone`
+/// must be valid and `angles` computed for its n_g. Read back with
+/// [`table_rows`].
+pub(crate) fn face_table<const C: usize, const N: usize, const M: usize>(
+    sys: &System<C, N>,
+    cone: &ConeSettings,
+    angles: &FaceAngles,
+    out: &mut Mat<M>,
+) -> Result<(), Error> {
+    for (i, b) in sys.blocks().iter().enumerate() {
+        check_coefficients(i, b.mu, b.torsion)?;
+    }
+    let rows = friction_rows(sys, cone);
+    if rows.saturating_mul(4) > M {
+        return Err(Error::Capacity {
+            item: Item::ConeFaces,
+            needed: rows,
+            capacity: M / 4,
+        });
+    }
+    out.reshape(rows, 4)?;
+    let mut row = 0;
+    for b in sys.blocks() {
+        let c = ContactCone {
+            model: b.model,
+            space: sys.space,
+            mu: b.mu,
+            torsion: b.torsion,
+        };
+        row += write_faces(&c, cone, angles, out, (row, 0));
+    }
+    Ok(())
+}
+
+/// The rows of a [`face_table`] of the same `sys` and `cone`: (the contact's
+/// first column in lambda, the face row's l_i entries).
+pub(crate) fn table_rows<'a, const C: usize, const N: usize, const M: usize>(
+    sys: &'a System<C, N>,
+    cone: &'a ConeSettings,
+    table: &'a Mat<M>,
+) -> impl Iterator<Item = (usize, &'a [f64])> + 'a {
+    let mut first = 0;
+    sys.blocks().iter().flat_map(move |b| {
+        let n = face_count(b.model, sys.space, b.mu, b.torsion, cone);
+        let rows = first..first + n;
+        first += n;
+        rows.map(move |r| (b.offset, table.row(r).get(..b.len).unwrap_or(&[])))
+    })
 }
 
 /// Rows of the composite F = Blockdiag(F_1, ..., F_nc) (28.46) for `sys`.
@@ -405,9 +449,13 @@ pub fn friction_constraints<const C: usize, const N: usize, const M: usize>(
     let angles = FaceAngles::new(cone.generators);
     let mut row = 0;
     for b in sys.blocks() {
-        row += write_faces(
-            b.model, sys.space, b.mu, b.torsion, cone, &angles, out, row, b.offset,
-        );
+        let c = ContactCone {
+            model: b.model,
+            space: sys.space,
+            mu: b.mu,
+            torsion: b.torsion,
+        };
+        row += write_faces(&c, cone, &angles, out, (row, b.offset));
     }
     Ok(())
 }
@@ -478,37 +526,12 @@ mod tests {
     }
 
     #[test]
-    fn face_angles_must_match_n_g() {
+    fn faces_are_normalised_generator_cross_products() {
         let mut f = Mat::<64>::new();
         let c = ConeSettings::DEFAULT;
-        let wrong = FaceAngles::new(6);
-        assert!(matches!(
-            faces_with(
-                0,
-                ContactModel::HF,
-                Space::Spatial,
-                1.0,
-                0.0,
-                &c,
-                &wrong,
-                &mut f
-            ),
-            Err(Error::BadSetting { .. })
-        ));
         // The HF face through s_k and s_(k+1) is their cross product,
         // normalised (an independent formula for the same plane).
-        let a = FaceAngles::new(8);
-        faces_with(
-            0,
-            ContactModel::HF,
-            Space::Spatial,
-            0.7,
-            0.0,
-            &c,
-            &a,
-            &mut f,
-        )
-        .unwrap();
+        faces(0, ContactModel::HF, Space::Spatial, 0.7, 0.0, &c, &mut f).unwrap();
         for k in 0..8 {
             let (s0, s1) = (hf_generator(k, 0.7, 8), hf_generator(k + 1, 0.7, 8));
             let x = [

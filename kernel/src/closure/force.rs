@@ -18,34 +18,35 @@
 //! `e lambda <= n_c` bounds d) and feasible (lambda = 0, d = 0), so an
 //! outcome other than optimal can only be the pivot limit.
 
-use crate::cone::{self, ConeSettings, MAX_GENERATORS};
+use crate::cone::{self, ConeSettings};
+use crate::config::Settings;
 use crate::error::{Error, Item};
 use crate::mat::Mat;
-use crate::settings::Settings;
 use crate::simplex::{Relation, SimplexResult, SimplexSettings, SimplexWorkspace, Status};
 use crate::subspace::Subspaces;
 use crate::system::System;
 
-/// Face rows of one contact: at most 2 n_g rows of at most 4 entries.
-const FACE_BUF: usize = 2 * MAX_GENERATORS * 4;
-
-/// Buffers of LP2, LP3 and the contact-force solve: the simplex tableau and
-/// one contact's face rows. `const fn new`, so it can be a `static`.
+/// Buffers of LP2, LP3 and the contact-force programs: the simplex tableau
+/// (`T` entries, `L` lines) and every contact's face rows at once (`F`
+/// entries, at most 4 per face row), built once per program (or once per
+/// [`crate::ContactForceSolver::load`]). `const fn new`, so it can be a
+/// `static`.
 #[derive(Debug, Clone)]
-pub struct ForceWorkspace<const T: usize, const L: usize> {
+pub struct ForceWorkspace<const T: usize, const L: usize, const F: usize> {
     /// The simplex; after a solve it holds the solution (lambda first, then d).
     pub lp: SimplexWorkspace<T, L>,
-    faces: Mat<FACE_BUF>,
+    /// Face rows of every contact in order, each row's first l_i entries used.
+    faces: Mat<F>,
     angles: cone::FaceAngles,
 }
 
-impl<const T: usize, const L: usize> Default for ForceWorkspace<T, L> {
+impl<const T: usize, const L: usize, const F: usize> Default for ForceWorkspace<T, L, F> {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<const T: usize, const L: usize> ForceWorkspace<T, L> {
+impl<const T: usize, const L: usize, const F: usize> ForceWorkspace<T, L, F> {
     /// Empty buffers.
     pub const fn new() -> Self {
         Self {
@@ -54,29 +55,29 @@ impl<const T: usize, const L: usize> ForceWorkspace<T, L> {
             angles: cone::FaceAngles::EMPTY,
         }
     }
-}
 
-/// Tableau entries of LP2 (and of the contact-force LP): (n_nu + faces + 1)
-/// rows x (l + 1) variables.
-pub const fn lp2_entries(n_nu: usize, l: usize, faces: usize) -> usize {
-    (n_nu + faces + 1) * (l + 1)
-}
-
-/// Lines (variables + rows) of LP2.
-pub const fn lp2_lines(n_nu: usize, l: usize, faces: usize) -> usize {
-    (l + 1) + (n_nu + faces + 1)
+    /// Builds the face rows F_i of every contact of `sys` (28.45, 28.46)
+    /// into the workspace; `cone` must be valid.
+    pub(crate) fn load_faces<const C: usize, const N: usize>(
+        &mut self,
+        sys: &System<C, N>,
+        cone: &ConeSettings,
+    ) -> Result<(), Error> {
+        self.angles.set(cone.generators);
+        cone::face_table(sys, cone, &self.angles, &mut self.faces)
+    }
 }
 
 /// Faces at the shipped capacity: 16 SF contacts with n_g = 8 (2 n_g faces each).
-pub const CAPS_FACES: usize = crate::caps::CONTACTS * 2 * 8;
-/// Tableau entries at the shipped capacity (LP3 needs fewer:
-/// (n_nu + n_q + n_c + 1) x (l + 1) = 55 x 65).
-pub const CAPS_TABLEAU: usize = lp2_entries(6, crate::caps::L, CAPS_FACES);
-/// Lines at the shipped capacity.
-pub const CAPS_LINES: usize = lp2_lines(6, crate::caps::L, CAPS_FACES);
-/// The force workspace at the shipped capacity (n_g = 8; larger n_g on many
-/// SF contacts may need a larger workspace, reported as [`Error::Capacity`]).
-pub type CapsForceWorkspace = ForceWorkspace<CAPS_TABLEAU, CAPS_LINES>;
+pub const CAPS_FACES: usize = crate::caps::faces(crate::caps::CONTACTS, 8);
+/// The force workspace at the shipped capacity (n_g = 8 on every contact;
+/// larger n_g on fewer contacts fits while the faces add up to at most
+/// [`CAPS_FACES`], else [`Error::Capacity`]).
+pub type CapsForceWorkspace = ForceWorkspace<
+    { crate::caps::force_entries(crate::caps::CONTACTS, crate::caps::JOINTS, 8) },
+    { crate::caps::force_lines(crate::caps::CONTACTS, crate::caps::JOINTS, 8) },
+    { crate::caps::face_entries(crate::caps::CONTACTS, 8) },
+>;
 
 /// The independent check of an optimal point accepts a relative violation of
 /// at most `VERIFY_FACTOR * (feasibility_abs + feasibility_rel)` of the
@@ -147,17 +148,28 @@ fn dot_abs(a: impl Iterator<Item = f64>, x: impl Iterator<Item = f64>) -> (f64, 
     })
 }
 
+/// The right-hand sides of an LP2-shaped program: `G lambda = rhs` (missing
+/// entries are 0), `e lambda <= budget`, `d >= d_lower` (`-inf`: d free).
+/// LP2 is `rhs = 0, budget = n_c, d_lower = 0`; the contact-force solve of
+/// [`crate::ContactForceSolver`] is `rhs = -g`, d free.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Lp2Program<'a> {
+    pub(crate) rhs: &'a [f64],
+    pub(crate) budget: f64,
+    pub(crate) d_lower: f64,
+}
+
 /// Relative violation of `G lambda = rhs` and `e lambda <= budget` by the
-/// point in `ws` (lambda first, then d).
+/// point in `lp` (lambda first, then d).
 fn verify_common<const C: usize, const N: usize, const T: usize, const L: usize>(
     sys: &System<C, N>,
     rhs: &[f64],
     budget: f64,
-    ws: &ForceWorkspace<T, L>,
+    lp: &SimplexWorkspace<T, L>,
     v: &mut Violation,
 ) {
     let l = sys.l();
-    let x = |k: usize| ws.lp.value(k);
+    let x = |k: usize| lp.value(k);
     for a in 0..sys.n_nu() {
         let (sum, abs) = dot_abs(sys.g.row(a).iter().copied(), (0..l).map(x));
         v.row(sum, abs, Relation::Eq, rhs.get(a).copied().unwrap_or(0.0));
@@ -192,52 +204,25 @@ fn check_lp_capacity<const T: usize, const L: usize>(
     Ok(())
 }
 
-/// Calls `f(offset, face row, lp)` for every face row of every contact's
-/// F_i (28.45, 28.46), building each contact's faces in the workspace.
-fn each_face<const C: usize, const N: usize, const T: usize, const L: usize>(
-    sys: &System<C, N>,
-    cone_settings: &ConeSettings,
-    ws: &mut ForceWorkspace<T, L>,
-    mut f: impl FnMut(usize, &[f64], &mut SimplexWorkspace<T, L>) -> Result<(), Error>,
-) -> Result<(), Error> {
-    // Checked with the cone settings by faces_with, for every contact.
-    ws.angles.set(cone_settings.generators);
-    for (i, b) in sys.blocks().iter().enumerate() {
-        cone::faces_with(
-            i,
-            b.model,
-            sys.space,
-            b.mu,
-            b.torsion,
-            cone_settings,
-            &ws.angles,
-            &mut ws.faces,
-        )?;
-        for r in 0..ws.faces.rows() {
-            f(b.offset, ws.faces.row(r), &mut ws.lp)?;
-        }
-    }
-    Ok(())
-}
-
-/// Adds the rows `F_i lambda_i - d >= 0` of every contact (28.45, 28.46).
-fn add_cone_rows<const C: usize, const N: usize, const T: usize, const L: usize>(
+/// Adds the rows `F_i lambda_i - d >= 0` of every contact (28.45, 28.46)
+/// from the face rows in the workspace.
+fn add_cone_rows<const C: usize, const N: usize, const T: usize, const L: usize, const F: usize>(
     sys: &System<C, N>,
     cone_settings: &ConeSettings,
     d: usize,
-    ws: &mut ForceWorkspace<T, L>,
+    ws: &mut ForceWorkspace<T, L, F>,
 ) -> Result<(), Error> {
-    each_face(sys, cone_settings, ws, |offset, face, lp| {
-        lp.add_row_with(Relation::Ge, 0.0, |row| {
+    for (offset, face) in cone::table_rows(sys, cone_settings, &ws.faces) {
+        ws.lp.add_row_with(Relation::Ge, 0.0, |row| {
             if let Some(dst) = row.get_mut(offset..) {
                 crate::mat::copy_into(dst, face);
             }
             if let Some(x) = row.get_mut(d) {
                 *x = -1.0;
             }
-        })
-        .map(|_| ())
-    })
+        })?;
+    }
+    Ok(())
 }
 
 /// Adds `G lambda = rhs` (rhs of length n_nu).
@@ -295,39 +280,55 @@ fn begin<const C: usize, const N: usize, const T: usize, const L: usize>(
 }
 
 /// LP2: the frictional form closure metric d* (Definition 9).
-pub fn lp2<const C: usize, const N: usize, const T: usize, const L: usize>(
+pub fn lp2<const C: usize, const N: usize, const T: usize, const L: usize, const F: usize>(
     sys: &System<C, N>,
     cone_settings: &ConeSettings,
     lp_settings: &SimplexSettings,
-    ws: &mut ForceWorkspace<T, L>,
-) -> Result<LpOutcome, Error> {
-    lp2_with(
-        sys,
-        &[],
-        sys.n_c() as f64,
-        0.0,
-        cone_settings,
-        lp_settings,
-        ws,
-    )
-}
-
-/// The LP2 program with right-hand side `G lambda = rhs` (missing entries
-/// are 0), `e lambda <= budget` and `d >= d_lower` (`-inf`: d free). LP2 is
-/// `rhs = 0, budget = n_c, d_lower = 0`; the contact-force solve of
-/// [`crate::contact_forces`] is `rhs = -g`, d free.
-pub fn lp2_with<const C: usize, const N: usize, const T: usize, const L: usize>(
-    sys: &System<C, N>,
-    rhs: &[f64],
-    budget: f64,
-    d_lower: f64,
-    cone_settings: &ConeSettings,
-    lp_settings: &SimplexSettings,
-    ws: &mut ForceWorkspace<T, L>,
+    ws: &mut ForceWorkspace<T, L, F>,
 ) -> Result<LpOutcome, Error> {
     cone_settings.validate()?;
     lp_settings.validate()?;
-    let faces = cone::friction_rows(sys, cone_settings);
+    lp2_checked(sys, cone_settings, lp_settings, ws)
+}
+
+/// [`lp2`] with settings already validated.
+fn lp2_checked<const C: usize, const N: usize, const T: usize, const L: usize, const F: usize>(
+    sys: &System<C, N>,
+    cone_settings: &ConeSettings,
+    lp_settings: &SimplexSettings,
+    ws: &mut ForceWorkspace<T, L, F>,
+) -> Result<LpOutcome, Error> {
+    ws.load_faces(sys, cone_settings)?;
+    let program = Lp2Program {
+        rhs: &[],
+        budget: sys.n_c() as f64,
+        d_lower: 0.0,
+    };
+    solve_lp2(sys, &program, cone_settings, lp_settings, ws)
+}
+
+/// Solves an LP2-shaped program on the face rows already in `ws`
+/// ([`ForceWorkspace::load_faces`] of the same `sys` and cone), with
+/// validated settings, and checks the point against the printed program.
+pub(crate) fn solve_lp2<
+    const C: usize,
+    const N: usize,
+    const T: usize,
+    const L: usize,
+    const F: usize,
+>(
+    sys: &System<C, N>,
+    program: &Lp2Program<'_>,
+    cone_settings: &ConeSettings,
+    lp_settings: &SimplexSettings,
+    ws: &mut ForceWorkspace<T, L, F>,
+) -> Result<LpOutcome, Error> {
+    let faces = ws.faces.rows();
+    let Lp2Program {
+        rhs,
+        budget,
+        d_lower,
+    } = *program;
     let d = begin(sys, sys.n_nu() + faces + 1, d_lower, &mut ws.lp)?;
     add_equilibrium(sys, rhs, &mut ws.lp)?;
     add_cone_rows(sys, cone_settings, d, ws)?;
@@ -335,7 +336,7 @@ pub fn lp2_with<const C: usize, const N: usize, const T: usize, const L: usize>(
     let r = ws.lp.solve(lp_settings)?;
     // Independent check of the point against the printed program.
     let mut v = Violation(0.0);
-    verify_common(sys, rhs, budget, ws, &mut v);
+    verify_common(sys, rhs, budget, &ws.lp, &mut v);
     let dv = ws.lp.value(d);
     v.row(
         dv,
@@ -343,37 +344,45 @@ pub fn lp2_with<const C: usize, const N: usize, const T: usize, const L: usize>(
         Relation::Ge,
         if d_lower.is_finite() { d_lower } else { dv },
     );
-    each_face(sys, cone_settings, ws, |offset, face, lp| {
+    for (offset, face) in cone::table_rows(sys, cone_settings, &ws.faces) {
         let (sum, abs) = dot_abs(
             face.iter().copied(),
-            (offset..offset + face.len()).map(|k| lp.value(k)),
+            (offset..offset + face.len()).map(|k| ws.lp.value(k)),
         );
         v.row(sum - dv, abs + libm::fabs(dv), Relation::Ge, 0.0);
-        Ok(())
-    })?;
+    }
     Ok(LpOutcome::verified(r, v.0, lp_settings))
 }
 
 /// LP3: d* > 0 when an internal force with positive normal components
 /// lies in N(G) ∩ N(J^T), that is, cannot be controlled by the joints.
-pub fn lp3<const C: usize, const N: usize, const T: usize, const L: usize>(
+pub fn lp3<const C: usize, const N: usize, const T: usize, const L: usize, const F: usize>(
     sys: &System<C, N>,
     lp_settings: &SimplexSettings,
-    ws: &mut ForceWorkspace<T, L>,
+    ws: &mut ForceWorkspace<T, L, F>,
 ) -> Result<LpOutcome, Error> {
     lp_settings.validate()?;
+    lp3_checked(sys, lp_settings, &mut ws.lp)
+}
+
+/// [`lp3`] with settings already validated.
+fn lp3_checked<const C: usize, const N: usize, const T: usize, const L: usize>(
+    sys: &System<C, N>,
+    lp_settings: &SimplexSettings,
+    lp: &mut SimplexWorkspace<T, L>,
+) -> Result<LpOutcome, Error> {
     let (n_nu, n_q, n_c) = (sys.n_nu(), sys.n_q(), sys.n_c());
-    let d = begin(sys, n_nu + n_q + n_c + 1, 0.0, &mut ws.lp)?;
-    add_equilibrium(sys, &[], &mut ws.lp)?;
+    let d = begin(sys, n_nu + n_q + n_c + 1, 0.0, lp)?;
+    add_equilibrium(sys, &[], lp)?;
     for q in 0..n_q {
-        ws.lp.add_row_with(Relation::Eq, 0.0, |row| {
+        lp.add_row_with(Relation::Eq, 0.0, |row| {
             for (k, x) in row.iter_mut().take(d).enumerate() {
                 *x = sys.j.get(k, q);
             }
         })?;
     }
     for b in sys.blocks() {
-        ws.lp.add_row_with(Relation::Ge, 0.0, |row| {
+        lp.add_row_with(Relation::Ge, 0.0, |row| {
             if let Some(x) = row.get_mut(b.offset) {
                 *x = 1.0;
             }
@@ -382,22 +391,19 @@ pub fn lp3<const C: usize, const N: usize, const T: usize, const L: usize>(
             }
         })?;
     }
-    add_budget(sys, n_c as f64, &mut ws.lp)?;
-    let r = ws.lp.solve(lp_settings)?;
+    add_budget(sys, n_c as f64, lp)?;
+    let r = lp.solve(lp_settings)?;
     // Independent check of the point against the printed program.
     let mut v = Violation(0.0);
-    verify_common(sys, &[], n_c as f64, ws, &mut v);
-    let dv = ws.lp.value(d);
+    verify_common(sys, &[], n_c as f64, lp, &mut v);
+    let dv = lp.value(d);
     v.row(dv, libm::fabs(dv), Relation::Ge, 0.0);
     for q in 0..n_q {
-        let (sum, abs) = dot_abs(
-            (0..d).map(|k| sys.j.get(k, q)),
-            (0..d).map(|k| ws.lp.value(k)),
-        );
+        let (sum, abs) = dot_abs((0..d).map(|k| sys.j.get(k, q)), (0..d).map(|k| lp.value(k)));
         v.row(sum, abs, Relation::Eq, 0.0);
     }
     for b in sys.blocks() {
-        let n = ws.lp.value(b.offset);
+        let n = lp.value(b.offset);
         v.row(n - dv, libm::fabs(n) + libm::fabs(dv), Relation::Ge, 0.0);
     }
     Ok(LpOutcome::verified(r, v.0, lp_settings))
@@ -463,10 +469,15 @@ pub struct ForceClosure {
     pub rank_g: usize,
     /// LP2 (step 2), when the rank test passed.
     pub lp2: Option<LpOutcome>,
+    /// LP2's d* (the JSON key `d_lp2`): `None` when LP2 was not solved or
+    /// had no verified optimum.
+    pub d_lp2: Option<f64>,
     /// rank(G) = n_nu and LP2's d* > closed_tol (Definition 9).
     pub frictional_form_closure: bool,
     /// LP3 (step 3), when frictional form closure holds.
     pub lp3: Option<LpOutcome>,
+    /// LP3's d*, when solved and verified.
+    pub d_lp3: Option<f64>,
     /// The exact condition N(G) ∩ N(J^T) = 0.
     pub internal_forces_controllable: bool,
     /// Definition 10: frictional form closure and N(G) ∩ N(J^T) = 0.
@@ -478,15 +489,44 @@ pub struct ForceClosure {
 /// The Approximate Force Closure Test: rank(G) (from `sub`), LP2, LP3, and
 /// the exact N(G) ∩ N(J^T) = 0 check (from `sub`). `sub` must be the
 /// [`crate::subspace::analyze`] result of the same `sys`.
-pub fn force_closure<const C: usize, const N: usize, const T: usize, const L: usize>(
+pub fn force_closure<
+    const C: usize,
+    const N: usize,
+    const T: usize,
+    const L: usize,
+    const F: usize,
+>(
     sys: &System<C, N>,
     sub: &Subspaces,
     settings: &Settings,
     cone_settings: &ConeSettings,
     lp_settings: &SimplexSettings,
-    ws: &mut ForceWorkspace<T, L>,
+    ws: &mut ForceWorkspace<T, L, F>,
 ) -> Result<ForceClosure, Error> {
     settings.validate()?;
+    cone_settings.validate()?;
+    lp_settings.validate()?;
+    let config = crate::Config {
+        tolerances: *settings,
+        cone: *cone_settings,
+        lp: *lp_settings,
+    };
+    force_closure_checked(sys, sub, &config, ws)
+}
+
+/// [`force_closure`] with a validated configuration.
+pub(crate) fn force_closure_checked<
+    const C: usize,
+    const N: usize,
+    const T: usize,
+    const L: usize,
+    const F: usize,
+>(
+    sys: &System<C, N>,
+    sub: &Subspaces,
+    config: &crate::Config,
+    ws: &mut ForceWorkspace<T, L, F>,
+) -> Result<ForceClosure, Error> {
     if sub.n_nu != sys.n_nu() || sub.l != sys.l() || sub.n_q != sys.n_q() {
         return Err(Error::Dimension {
             name: 'G',
@@ -499,8 +539,10 @@ pub fn force_closure<const C: usize, const N: usize, const T: usize, const L: us
     let mut out = ForceClosure {
         rank_g: sub.rank.g,
         lp2: None,
+        d_lp2: None,
         frictional_form_closure: false,
         lp3: None,
+        d_lp3: None,
         internal_forces_controllable: controllable,
         closed: false,
         reason: None,
@@ -512,8 +554,9 @@ pub fn force_closure<const C: usize, const N: usize, const T: usize, const L: us
         });
         return Ok(out);
     }
-    let r2 = lp2(sys, cone_settings, lp_settings, ws)?;
+    let r2 = lp2_checked(sys, &config.cone, &config.lp, ws)?;
     out.lp2 = Some(r2);
+    out.d_lp2 = r2.d;
     match r2.d {
         None if r2.inaccurate() => {
             out.reason = Some(NotForceClosed::Inaccurate {
@@ -525,13 +568,15 @@ pub fn force_closure<const C: usize, const N: usize, const T: usize, const L: us
             out.reason = Some(NotForceClosed::Solver(r2.result.status));
             return Ok(out);
         }
-        Some(d) if d <= settings.closed_tol => {
+        Some(d) if d <= config.tolerances.closed_tol => {
             out.reason = Some(NotForceClosed::NoFrictionalFormClosure);
             return Ok(out);
         }
         Some(_) => out.frictional_form_closure = true,
     }
-    out.lp3 = Some(lp3(sys, lp_settings, ws)?);
+    let r3 = lp3_checked(sys, &config.lp, &mut ws.lp)?;
+    out.lp3 = Some(r3);
+    out.d_lp3 = r3.d;
     if controllable {
         out.closed = true;
     } else {

@@ -67,8 +67,8 @@
 
 use core::fmt;
 
+use crate::config::Settings;
 use crate::error::{Error, Item};
-use crate::settings::Settings;
 use crate::simplex::{Relation, SimplexResult, SimplexSettings, SimplexWorkspace, Status};
 use crate::svd::SvdWorkspace;
 use crate::system::System;
@@ -182,15 +182,14 @@ impl<const T: usize, const L: usize, const S: usize> ClosureWorkspace<T, L, S> {
     }
 }
 
-/// Tableau entries LP1 needs at the shipped capacity: (n_nu + 1) rows x
-/// (n_c + 1) variables (Binary: n_nu x n_c).
-pub const LP1_TABLEAU: usize = 7 * (crate::caps::CONTACTS + 1);
-/// Lines LP1 needs at the shipped capacity: (n_c + 1) variables + (n_nu + 1) rows.
-pub const LP1_LINES: usize = crate::caps::CONTACTS + 1 + 7;
-/// SVD entries rank(G_n) needs at the shipped capacity: n_nu x n_c.
-pub const LP1_SVD: usize = 6 * crate::caps::CONTACTS;
-/// The closure workspace at the shipped capacity.
-pub type Lp1Workspace = ClosureWorkspace<LP1_TABLEAU, LP1_LINES, LP1_SVD>;
+/// The closure workspace at the shipped capacity (sizes from
+/// [`crate::caps::lp1_entries`], [`crate::caps::lp1_lines`],
+/// [`crate::caps::lp1_svd_entries`]).
+pub type Lp1Workspace = ClosureWorkspace<
+    { crate::caps::lp1_entries(crate::caps::CONTACTS) },
+    { crate::caps::lp1_lines(crate::caps::CONTACTS) },
+    { crate::caps::lp1_svd_entries(crate::caps::CONTACTS) },
+>;
 
 /// The wrench rows to test: at most 6, validated.
 #[derive(Debug, Clone, Copy)]
@@ -459,6 +458,29 @@ pub fn form_closure<
 ) -> Result<FormClosure, Error> {
     settings.validate()?;
     lp_settings.validate()?;
+    let config = crate::Config {
+        tolerances: *settings,
+        lp: *lp_settings,
+        ..crate::Config::DEFAULT
+    };
+    form_closure_checked(sys, rows, variant, &config, ws)
+}
+
+/// [`form_closure`] with a validated configuration (its cone is not used).
+pub(crate) fn form_closure_checked<
+    const C: usize,
+    const N: usize,
+    const T: usize,
+    const L: usize,
+    const S: usize,
+>(
+    sys: &System<C, N>,
+    rows: Option<&[usize]>,
+    variant: Lp1Variant,
+    config: &crate::Config,
+    ws: &mut ClosureWorkspace<T, L, S>,
+) -> Result<FormClosure, Error> {
+    let (settings, lp_settings) = (&config.tolerances, &config.lp);
     check_system(sys)?;
     check_variant(variant)?;
     let set = RowSet::new(sys.n_nu(), rows)?;

@@ -45,9 +45,9 @@
 //! [`NguyenSettings::interior_tol`]. It is a dimensionless, crude distance
 //! from the boundary, not LP1's d*.
 
+use crate::config::Settings;
 use crate::error::{Error, Field, Place};
 use crate::frame::check_unit;
-use crate::settings::Settings;
 
 /// Geometric tolerances of Nguyen's test.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -38,9 +38,9 @@
 //! reconstruction exact to rounding, only the columns of `U` may be less
 //! orthogonal than the test below.
 
+use crate::config::Settings;
 use crate::error::{Error, Field, Place};
 use crate::mat::{Mat, dot};
-use crate::settings::Settings;
 
 /// Sweep limit of the Jacobi iteration (see the module documentation for why
 /// it suffices).

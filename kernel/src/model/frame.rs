@@ -3,8 +3,8 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use crate::config::Settings;
 use crate::error::{Error, Field, Place};
-use crate::settings::Settings;
 
 /// Which space a grasp lives in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

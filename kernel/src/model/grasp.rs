@@ -6,12 +6,12 @@
 use heapless::Vec;
 use nalgebra::{Matrix3, Vector3};
 
+use crate::config::Settings;
 use crate::contact::{Contact, check_friction};
 use crate::error::{Error, Field, Item, Place};
 use crate::frame::{Frame, Space, check_finite, check_unit, contact_frame};
 use crate::hand::{Joint, JointKind};
 use crate::mat::Mat;
-use crate::settings::Settings;
 use crate::system::System;
 
 /// A grasp of at most `C` contacts (C <= 64) by a hand of at most `Q` joints.

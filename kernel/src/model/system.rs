@@ -16,6 +16,20 @@ use crate::mat::Mat;
 /// [2^(lo - 1), 2^hi).
 pub const UNITS_BAND: (i32, i32) = (-3, 4);
 
+/// A grasping system given by its matrices instead of its geometry (where the
+/// chapter prints G and J, or a kinematics library supplies J).
+#[derive(Debug, Clone, Copy)]
+pub struct Matrices<'a> {
+    /// Spatial or planar.
+    pub space: Space,
+    /// G, n_nu rows of l entries.
+    pub g: &'a [&'a [f64]],
+    /// J, l rows of n_q entries; empty for no hand (n_q = 0).
+    pub j: &'a [&'a [f64]],
+    /// Each contact's (model, mu, torsion), in column order of G.
+    pub contacts: &'a [(ContactModel, f64, f64)],
+}
+
 /// One contact's block of columns of G (rows of J).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactBlock {
@@ -68,6 +82,13 @@ impl<const C: usize, const N: usize> System<C, N> {
         }
     }
 
+    /// Empties the system (no contacts): nothing is loaded.
+    pub(crate) fn begin_empty(&mut self) {
+        self.blocks.clear();
+        self.prismatic.clear();
+        self.length = 1.0;
+    }
+
     /// Starts a system of `l` contact components and `n_q` joints.
     pub(crate) fn begin(&mut self, space: Space, l: usize, n_q: usize) -> Result<(), Error> {
         self.space = space;
@@ -106,18 +127,23 @@ impl<const C: usize, const N: usize> System<C, N> {
         Ok(offset)
     }
 
-    /// Builds a system from explicit G (n_nu x l, row slices) and J (l x n_q)
-    /// and each contact's (model, mu, torsion). The contacts' l_i must add up
-    /// to l. `j` may be empty (no hand: n_q = 0). Entries must be finite
-    /// ([`Error::NonFinite`]) and within the default
-    /// [`crate::Settings::max_magnitude`] ([`Error::TooLarge`]).
+    /// Builds a system from explicit matrices ([`Matrices`]): G (n_nu x l,
+    /// row slices), J (l x n_q) and each contact's (model, mu, torsion). The
+    /// contacts' l_i must add up to l. `j` may be empty (no hand: n_q = 0).
+    /// Entries must be finite ([`Error::NonFinite`]) and within
+    /// `settings.max_magnitude` ([`Error::TooLarge`]).
     pub fn from_matrices(
         &mut self,
-        space: Space,
-        g: &[&[f64]],
-        j: &[&[f64]],
-        contacts: &[(ContactModel, f64, f64)],
+        m: &Matrices<'_>,
+        settings: &crate::Settings,
     ) -> Result<(), Error> {
+        let Matrices {
+            space,
+            g,
+            j,
+            contacts,
+        } = *m;
+        let limit = settings.max_magnitude;
         if contacts.is_empty() {
             return Err(Error::EmptyGrasp);
         }
@@ -171,7 +197,6 @@ impl<const C: usize, const N: usize> System<C, N> {
                         field: crate::error::Field::Entry,
                     });
                 }
-                let limit = crate::Settings::DEFAULT.max_magnitude;
                 if let Some(c) = row.iter().position(|x| libm::fabs(*x) > limit) {
                     return Err(Error::TooLarge {
                         place: Place::Matrix {
@@ -187,6 +212,21 @@ impl<const C: usize, const N: usize> System<C, N> {
             }
         }
         Ok(())
+    }
+
+    /// Copies `other` (a system of any capacity) into this one; more
+    /// contacts, joints or entries than this one holds is [`Error::Capacity`].
+    pub fn copy_from<const C2: usize, const N2: usize>(
+        &mut self,
+        other: &System<C2, N2>,
+    ) -> Result<(), Error> {
+        self.begin(other.space, other.l(), other.n_q())?;
+        for b in other.blocks() {
+            self.push_contact(b.model, b.mu, b.torsion, b.tangent_defaulted)?;
+        }
+        self.g.copy_from(&other.g)?;
+        self.j.copy_from(&other.j)?;
+        self.set_units(other.length, other.prismatic.iter().copied())
     }
 
     /// Records the units of the geometry: the characteristic length (a

@@ -9,9 +9,9 @@
 //! but not unique: compare them with [`subspace_distance`] /
 //! [`same_subspace`], never entry by entry.
 
+use crate::config::Settings;
 use crate::error::{Error, Field, Item, Place};
 use crate::mat::{Mat, dot};
-use crate::settings::Settings;
 use crate::svd::{Factors, Svd, SvdWorkspace, swap_rows, two_rows};
 use crate::system::System;
 

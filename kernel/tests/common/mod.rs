@@ -87,3 +87,49 @@ pub fn example_3() -> G16 {
         .unwrap();
     g
 }
+
+/// What one [`grasp_kernel::ContactForceSolver::resist`] cycle returned, with
+/// lambda and tau copied out.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Resisted {
+    pub status: grasp_kernel::Resist,
+    pub margin: Option<f64>,
+    pub lp: grasp_kernel::force::LpOutcome,
+    pub lambda: Vec<f64>,
+    pub tau: Vec<f64>,
+}
+
+/// Loads `sys` into a fresh shipped-capacity solver configured with `config`
+/// and resists `g` within `budget` (the controller's per-cycle solve).
+pub fn resist<const C: usize, const N: usize>(
+    sys: &grasp_kernel::System<C, N>,
+    g: &[f64],
+    budget: f64,
+    config: &grasp_kernel::Config,
+) -> Result<Resisted, grasp_kernel::Error> {
+    let mut solver: Box<grasp_kernel::ContactForceSolver<grasp_kernel::caps::Shipped>> =
+        Box::default();
+    solver.set_config(*config)?;
+    solver.load_system(sys)?;
+    let f = solver.resist(g, budget)?;
+    Ok(Resisted {
+        status: f.status,
+        margin: f.margin,
+        lp: f.lp,
+        lambda: f.lambda().to_vec(),
+        tau: f.tau().to_vec(),
+    })
+}
+
+/// The configuration of (tolerances, cone, simplex) settings.
+pub fn config(
+    tolerances: &grasp_kernel::Settings,
+    cone: &grasp_kernel::cone::ConeSettings,
+    lp: &grasp_kernel::SimplexSettings,
+) -> grasp_kernel::Config {
+    grasp_kernel::Config {
+        tolerances: *tolerances,
+        cone: *cone,
+        lp: *lp,
+    }
+}

@@ -1,6 +1,11 @@
-//! Every tolerance the kernel uses, as named fields with documented defaults.
+//! The kernel's one configuration: every tolerance (SPEC.md section 5), the
+//! friction-cone linearisation (28.43–28.47) and the simplex's settings,
+//! validated once when it is set on a front-door type
+//! ([`crate::Analyzer::set_config`], [`crate::ContactForceSolver::set_config`]).
 
+use crate::cone::ConeSettings;
 use crate::error::Error;
+use crate::simplex::SimplexSettings;
 
 /// Tolerances of the geometric and rank tests (SPEC.md section 5).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -64,6 +69,45 @@ impl Settings {
                 name: "max_magnitude",
             });
         }
+        Ok(())
+    }
+}
+
+/// Everything a front-door type can be configured with. The defaults are the
+/// documented ones of each part; [`Config::validate`] checks them all, and the
+/// front-door types accept a configuration only through it, so no call
+/// re-validates settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Config {
+    /// Geometric, rank and closure tolerances.
+    pub tolerances: Settings,
+    /// How friction cones are linearised (n_g, inscribed or circumscribed, b).
+    pub cone: ConeSettings,
+    /// The simplex's tolerances and limits.
+    pub lp: SimplexSettings,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+impl Config {
+    /// The documented defaults: [`Settings::DEFAULT`], [`ConeSettings::DEFAULT`]
+    /// (n_g = 8, inscribed, b = 1), [`SimplexSettings::DEFAULT`].
+    pub const DEFAULT: Config = Config {
+        tolerances: Settings::DEFAULT,
+        cone: ConeSettings::DEFAULT,
+        lp: SimplexSettings::DEFAULT,
+    };
+
+    /// Checks every part ([`Settings::validate`], [`ConeSettings::validate`],
+    /// [`SimplexSettings::validate`]).
+    pub fn validate(&self) -> Result<(), Error> {
+        self.tolerances.validate()?;
+        self.cone.validate()?;
+        self.lp.validate()?;
         Ok(())
     }
 }

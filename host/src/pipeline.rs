@@ -1,0 +1,143 @@
+//! Runs the kernel on a fixture through its front door: one
+//! [`Analyzer`] for the full analysis, one [`ContactForceSolver`] for an
+//! external wrench. The results go into a [`Report`], which only renders.
+
+use grasp_kernel::caps::Shipped;
+use grasp_kernel::simplex::SimplexSettings;
+use grasp_kernel::{
+    Analysis, Analyzer, Config, ContactForceSolver, Mat, Matrices, Settings, Space, caps,
+};
+
+use crate::fixture::{Fixture, FixtureError, Source};
+use crate::report::{Report, WrenchReport, columns};
+
+/// The analyzer's configuration for a fixture: the given tolerances, the
+/// fixture's cone, the simplex's defaults.
+fn config(fx: &Fixture, settings: &Settings) -> Config {
+    Config {
+        tolerances: *settings,
+        cone: fx.cone,
+        lp: SimplexSettings::DEFAULT,
+    }
+}
+
+/// Loads `fx` into `analyzer` and runs the full analysis.
+fn run(
+    fx: &Fixture,
+    settings: &Settings,
+    analyzer: &mut Analyzer<Shipped>,
+) -> Result<Analysis, FixtureError> {
+    let err = |e: grasp_kernel::Error| fx.kernel_error(&e);
+    analyzer.set_config(config(fx, settings)).map_err(err)?;
+    analyzer.set_form_rows(fx.rows.as_deref()).map_err(err)?;
+    match &fx.source {
+        Source::Geometry(g) => analyzer.analyze(g).copied(),
+        Source::Matrices { g, j, contacts } => {
+            let gr: Vec<&[f64]> = g.iter().map(|r| r.as_slice()).collect();
+            let jr: Vec<&[f64]> = j.iter().map(|r| r.as_slice()).collect();
+            let m = Matrices {
+                space: fx.space,
+                g: &gr,
+                j: &jr,
+                contacts,
+            };
+            analyzer.analyze_matrices(&m).copied()
+        }
+    }
+    .map_err(err)
+}
+
+/// Complete G~^T and J~ of a geometry fixture (28.14).
+type Complete = (Box<Mat<{ caps::MAT }>>, Box<Mat<{ caps::MAT }>>);
+
+fn complete(fx: &Fixture, settings: &Settings) -> Result<Option<Complete>, FixtureError> {
+    match &fx.source {
+        Source::Geometry(g) => {
+            let mut gt = Box::new(Mat::new());
+            let mut jt = Box::new(Mat::new());
+            g.complete_grasp_matrix_t(settings, &mut gt)
+                .map_err(|e| fx.kernel_error(&e))?;
+            g.complete_hand_jacobian(settings, &mut jt)
+                .map_err(|e| fx.kernel_error(&e))?;
+            Ok(Some((gt, jt)))
+        }
+        Source::Matrices { .. } => Ok(None),
+    }
+}
+
+/// Runs every analysis the kernel offers on `fx` (`grasp analyze`).
+pub fn analyze(fx: &Fixture, settings: &Settings) -> Result<Report, FixtureError> {
+    let mut analyzer: Box<Analyzer<Shipped>> = Box::new(Analyzer::new());
+    let analysis = run(fx, settings, &mut analyzer)?;
+    let complete = complete(fx, settings)?;
+    let mut system = Box::new(caps::System::new());
+    system
+        .copy_from(analyzer.system())
+        .map_err(|e| fx.kernel_error(&e))?;
+    let defaulted_tangents = system
+        .blocks()
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.tangent_defaulted && fx.space == Space::Spatial && b.len > 1)
+        .map(|(i, _)| i + 1)
+        .collect();
+    let ws = analyzer.bases();
+    let bases = vec![
+        ("J", columns(ws.null_j())),
+        ("GT", columns(ws.null_gt())),
+        ("G", columns(ws.null_g())),
+        ("JT", columns(ws.null_jt())),
+        ("G_JT", columns(ws.null_g_jt())),
+    ];
+    Ok(Report {
+        form: analysis.form_closure,
+        rows: fx.rows.as_ref().map(|r| r.iter().map(|k| k + 1).collect()),
+        force: analysis.force_closure,
+        wrench: None,
+        subspaces: analysis.subspaces,
+        bases,
+        name: fx.name.clone(),
+        space: fx.space,
+        system,
+        complete,
+        defaulted_tangents,
+    })
+}
+
+/// Solves for the contact forces and joint loads resisting `wrench` (n_nu
+/// values, (f, m)) with the sum of normal forces at most `budget` (default
+/// n_c max(1, |g|)), on the system of `report`.
+pub fn resist(
+    report: &mut Report,
+    fx: &Fixture,
+    wrench: &[f64],
+    budget: Option<f64>,
+    settings: &Settings,
+) -> Result<(), FixtureError> {
+    let s = &report.system;
+    let norm = wrench.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let budget = budget.unwrap_or(s.n_c() as f64 * norm.max(1.0));
+    let err = |e: grasp_kernel::Error| FixtureError {
+        file: fx.file.clone(),
+        key: "--wrench".into(),
+        line: None,
+        message: e.to_string(),
+    };
+    let mut solver: Box<ContactForceSolver<Shipped>> = Box::new(ContactForceSolver::new());
+    solver
+        .set_config(config(fx, settings))
+        .map_err(|e| fx.kernel_error(&e))?;
+    solver
+        .load_system(s.as_ref())
+        .map_err(|e| fx.kernel_error(&e))?;
+    let f = solver.resist(wrench, budget).map_err(err)?;
+    report.wrench = Some(WrenchReport {
+        wrench: wrench.to_vec(),
+        budget,
+        status: f.status,
+        margin: f.margin,
+        lambda: f.lambda().to_vec(),
+        tau: f.tau().to_vec(),
+    });
+    Ok(())
+}

@@ -1,0 +1,355 @@
+//! The full analysis of a grasp in one call: G and J (28.18), the subspaces,
+//! grasp classes and desirable properties (section 28.4, Tables 28.4 and
+//! 28.5), the Form Closure Test (28.32–28.40) and the Approximate Force
+//! Closure Test (LP2, LP3, Definitions 9 and 10) — what `grasp analyze`
+//! reports.
+//!
+//! [`Analyzer`] owns every buffer, sized by one [`Capacity`] type, and is
+//! `const`-constructible, so it can sit in a `static`:
+//!
+//! ```
+//! use grasp_kernel::{Analyzer, Contact, ContactModel, Joint, Space, caps};
+//!
+//! // Example 1 of the chapter, Part 5: contact 1 soft finger, contact 2 hard
+//! // finger, joints 1-2 on finger 1, joints 3-5 on finger 2.
+//! let mut grasp = <caps::Small as caps::Capacity>::Grasp::new(Space::Spatial);
+//! for (c, s, model) in [(-0.8, -0.6, ContactModel::SF), (0.8, -0.6, ContactModel::HF)] {
+//!     let mut k = Contact::new([c, s, 0.0], [-c, -s, 0.0], model);
+//!     k.tangent = Some([s, -c, 0.0]);
+//!     k.mu = 1.0;
+//!     k.torsion = 0.5;
+//!     grasp.push_contact(k)?;
+//! }
+//! let z = [0.0, 0.0, 1.0];
+//! grasp.push_joint(Joint::revolute([-0.6, -1.7, 0.0], z, 0b01))?;
+//! grasp.push_joint(Joint::revolute([0.1, -1.8, 0.0], z, 0b01))?;
+//! grasp.push_joint(Joint::revolute([1.3, -1.6, 0.0], [0.6, 0.8, 0.0], 0b10))?;
+//! grasp.push_joint(Joint::prismatic([0.6, 0.8, 0.0], 0b10))?;
+//! grasp.push_joint(Joint::revolute([1.44, -1.08, 0.0], z, 0b10))?;
+//!
+//! let mut analyzer = Box::new(Analyzer::<caps::Small>::new()); // or a `static`
+//! let a = analyzer.analyze(&grasp)?;
+//! // The chapter's ranks, and force closure (Part 6, mu = 1).
+//! assert_eq!((a.subspaces.rank.g, a.subspaces.rank.j, a.subspaces.rank.gj), (6, 4, 4));
+//! assert!(!a.form_closure.closed); // rank(G_n) = 2 < 6
+//! assert!(a.force_closure.frictional_form_closure && a.force_closure.closed);
+//! # Ok::<(), grasp_kernel::Error>(())
+//! ```
+
+use crate::caps::{self, Capacity};
+use crate::closure::{self, ClosureWorkspace, FormClosure, Lp1Variant};
+use crate::config::{Config, Settings};
+use crate::error::Error;
+use crate::force::{self, ForceClosure, ForceWorkspace};
+use crate::frame::Space;
+use crate::grasp::Grasp;
+use crate::subspace::{self, SubspaceWorkspace, Subspaces};
+use crate::system::{Matrices, System};
+
+/// The dimensions of the analysed system.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Dims {
+    /// n_nu: 6 spatial, 3 planar.
+    pub n_nu: usize,
+    /// n_c, contacts.
+    pub n_c: usize,
+    /// l, transmitted contact components.
+    pub l: usize,
+    /// n_q, unlocked joints.
+    pub n_q: usize,
+}
+
+/// Everything [`Analyzer::analyze`] computes; the matrices and null-space
+/// bases stay in the analyzer ([`Analyzer::system`], [`Analyzer::bases`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Analysis {
+    /// Spatial or planar.
+    pub space: Space,
+    /// n_nu, n_c, l, n_q.
+    pub dims: Dims,
+    /// Ranks, nullities, classes, properties (section 28.4).
+    pub subspaces: Subspaces,
+    /// The Form Closure Test (section 28.5.1), on the rows set with
+    /// [`Analyzer::set_form_rows`] (all by default).
+    pub form_closure: FormClosure,
+    /// The Approximate Force Closure Test (section 28.5.2).
+    pub force_closure: ForceClosure,
+}
+
+/// The buffers of one [`Analyzer`]: the system, the subspace workspace, the
+/// form-closure workspace and the force-closure workspace. Sized by
+/// [`capacity!`](crate::capacity); the sizes are checked at compile time.
+#[derive(Debug, Clone)]
+pub struct AnalysisWorkspace<
+    const C: usize,
+    const Q: usize,
+    const N: usize,
+    const W: usize,
+    const T1: usize,
+    const L1: usize,
+    const S1: usize,
+    const T: usize,
+    const L: usize,
+    const F: usize,
+> {
+    system: System<C, N>,
+    subspace: SubspaceWorkspace<W>,
+    form: ClosureWorkspace<T1, L1, S1>,
+    force: ForceWorkspace<T, L, F>,
+}
+
+impl<
+    const C: usize,
+    const Q: usize,
+    const N: usize,
+    const W: usize,
+    const T1: usize,
+    const L1: usize,
+    const S1: usize,
+    const T: usize,
+    const L: usize,
+    const F: usize,
+> AnalysisWorkspace<C, Q, N, W, T1, L1, S1, T, L, F>
+{
+    /// Empty buffers. A size too small for `C` contacts and `Q` joints fails
+    /// to compile.
+    pub const fn new() -> Self {
+        const {
+            assert!(N >= caps::system_entries(C, Q), "system buffer too small");
+            assert!(
+                W >= caps::subspace_entries(C, Q),
+                "subspace buffer too small"
+            );
+            assert!(T1 >= caps::lp1_entries(C) && L1 >= caps::lp1_lines(C));
+            assert!(S1 >= caps::lp1_svd_entries(C), "G_n SVD buffer too small");
+            assert!(T >= caps::force_entries(C, Q, 3) && L >= caps::force_lines(C, Q, 3));
+            assert!(F >= caps::face_entries(C, 3), "face buffer too small");
+        }
+        Self {
+            system: System::new(),
+            subspace: SubspaceWorkspace::new(),
+            form: ClosureWorkspace::new(),
+            force: ForceWorkspace::new(),
+        }
+    }
+}
+
+impl<
+    const C: usize,
+    const Q: usize,
+    const N: usize,
+    const W: usize,
+    const T1: usize,
+    const L1: usize,
+    const S1: usize,
+    const T: usize,
+    const L: usize,
+    const F: usize,
+> Default for AnalysisWorkspace<C, Q, N, W, T1, L1, S1, T, L, F>
+{
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// What [`Analyzer`] needs of its buffers; implemented by
+/// [`AnalysisWorkspace`] for every size. Use it through [`Analyzer`].
+pub trait AnalysisBuffers {
+    /// The grasp type that fits.
+    type Grasp;
+    /// The system type held.
+    type System;
+    /// The subspace workspace type held (it keeps the null-space bases).
+    type Subspace;
+    /// Selects G and J of `grasp` into the system (28.18).
+    fn load_grasp(&mut self, grasp: &Self::Grasp, settings: &Settings) -> Result<(), Error>;
+    /// Copies explicit matrices into the system.
+    fn load_matrices(&mut self, m: &Matrices<'_>, settings: &Settings) -> Result<(), Error>;
+    /// Analyses the loaded system with a validated configuration and the
+    /// wrench rows of the Form Closure Test (`None`: all).
+    fn run(&mut self, config: &Config, rows: Option<&[usize]>) -> Result<Analysis, Error>;
+    /// The loaded system.
+    fn system(&self) -> &Self::System;
+    /// The subspace workspace, holding the bases of the last analysis.
+    fn subspace(&self) -> &Self::Subspace;
+}
+
+impl<
+    const C: usize,
+    const Q: usize,
+    const N: usize,
+    const W: usize,
+    const T1: usize,
+    const L1: usize,
+    const S1: usize,
+    const T: usize,
+    const L: usize,
+    const F: usize,
+> AnalysisBuffers for AnalysisWorkspace<C, Q, N, W, T1, L1, S1, T, L, F>
+{
+    type Grasp = Grasp<C, Q>;
+    type System = System<C, N>;
+    type Subspace = SubspaceWorkspace<W>;
+
+    fn load_grasp(&mut self, grasp: &Grasp<C, Q>, settings: &Settings) -> Result<(), Error> {
+        grasp.system_into(settings, &mut self.system)
+    }
+
+    fn load_matrices(&mut self, m: &Matrices<'_>, settings: &Settings) -> Result<(), Error> {
+        self.system.from_matrices(m, settings)
+    }
+
+    fn run(&mut self, config: &Config, rows: Option<&[usize]>) -> Result<Analysis, Error> {
+        let sys = &self.system;
+        let subspaces = subspace::analyze(sys, &config.tolerances, &mut self.subspace)?;
+        let form_closure =
+            closure::form_closure_checked(sys, rows, Lp1Variant::Standard, config, &mut self.form)?;
+        let force_closure = force::force_closure_checked(sys, &subspaces, config, &mut self.force)?;
+        Ok(Analysis {
+            space: sys.space,
+            dims: Dims {
+                n_nu: sys.n_nu(),
+                n_c: sys.n_c(),
+                l: sys.l(),
+                n_q: sys.n_q(),
+            },
+            subspaces,
+            form_closure,
+            force_closure,
+        })
+    }
+
+    fn system(&self) -> &System<C, N> {
+        &self.system
+    }
+
+    fn subspace(&self) -> &SubspaceWorkspace<W> {
+        &self.subspace
+    }
+}
+
+/// Wrench rows of a partial Form Closure Test: at most n_nu <= 6, 0-based.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct FormRows {
+    rows: [usize; 6],
+    len: usize,
+    partial: bool,
+}
+
+impl FormRows {
+    const ALL: FormRows = FormRows {
+        rows: [0; 6],
+        len: 0,
+        partial: false,
+    };
+
+    fn as_option(&self) -> Option<&[usize]> {
+        if self.partial {
+            Some(self.rows.get(..self.len).unwrap_or(&[]))
+        } else {
+            None
+        }
+    }
+}
+
+/// The full analysis of a grasp, with every buffer owned (see the module
+/// docs). `K` is the capacity ([`caps::Shipped`], [`caps::Small`], or one
+/// made with [`capacity!`](crate::capacity)).
+pub struct Analyzer<K: Capacity> {
+    buffers: K::Analysis,
+    config: Config,
+    rows: FormRows,
+    last: Option<Analysis>,
+}
+
+impl<K: Capacity> Default for Analyzer<K> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<K: Capacity> Analyzer<K> {
+    /// An analyzer with [`Config::DEFAULT`] and empty buffers; `const`, so it
+    /// can initialise a `static`.
+    pub const fn new() -> Self {
+        Self {
+            buffers: K::ANALYSIS,
+            config: Config::DEFAULT,
+            rows: FormRows::ALL,
+            last: None,
+        }
+    }
+
+    /// Sets the configuration after validating it (the only validation:
+    /// no call re-checks it).
+    pub fn set_config(&mut self, config: Config) -> Result<(), Error> {
+        config.validate()?;
+        self.config = config;
+        Ok(())
+    }
+
+    /// The configuration in use.
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+
+    /// Tests partial form closure on these wrench rows only (0-based, at most
+    /// 6, each below n_nu and none repeated, checked when a grasp is
+    /// analysed); `None` tests all n_nu rows (the default). Force closure
+    /// always uses every row.
+    pub fn set_form_rows(&mut self, rows: Option<&[usize]>) -> Result<(), Error> {
+        self.rows = match rows {
+            None => FormRows::ALL,
+            Some(r) => {
+                let mut f = FormRows {
+                    rows: [0; 6],
+                    len: r.len(),
+                    partial: true,
+                };
+                if r.len() > f.rows.len() {
+                    return Err(Error::BadRow { row: r.len() - 1 });
+                }
+                for (d, &x) in f.rows.iter_mut().zip(r) {
+                    *d = x;
+                }
+                f
+            }
+        };
+        Ok(())
+    }
+
+    /// Analyses a grasp given by its geometry.
+    pub fn analyze(&mut self, grasp: &K::Grasp) -> Result<&Analysis, Error> {
+        self.last = None;
+        self.buffers.load_grasp(grasp, &self.config.tolerances)?;
+        self.finish()
+    }
+
+    /// Analyses a grasp given by its matrices G and J.
+    pub fn analyze_matrices(&mut self, m: &Matrices<'_>) -> Result<&Analysis, Error> {
+        self.last = None;
+        self.buffers.load_matrices(m, &self.config.tolerances)?;
+        self.finish()
+    }
+
+    fn finish(&mut self) -> Result<&Analysis, Error> {
+        let a = self.buffers.run(&self.config, self.rows.as_option())?;
+        Ok(self.last.insert(a))
+    }
+
+    /// The last successful analysis.
+    pub fn analysis(&self) -> Option<&Analysis> {
+        self.last.as_ref()
+    }
+
+    /// The system (G, J, contact blocks) of the last grasp loaded.
+    pub fn system(&self) -> &<K::Analysis as AnalysisBuffers>::System {
+        self.buffers.system()
+    }
+
+    /// The null-space bases of the last analysis
+    /// ([`SubspaceWorkspace::null_j`] and the others).
+    pub fn bases(&self) -> &<K::Analysis as AnalysisBuffers>::Subspace {
+        self.buffers.subspace()
+    }
+}

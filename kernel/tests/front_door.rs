@@ -1,0 +1,268 @@
+//! The front door: `Analyzer` and `ContactForceSolver` sized by one capacity
+//! type, at several capacities (1, 2, 3, 5 contacts and the two presets),
+//! each filled to the brim; one configuration validated once; the chapter's
+//! Example 1 through both types.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::indexing_slicing,
+    clippy::panic
+)]
+
+mod common;
+
+use grasp_kernel::caps::{self, Capacity, Shipped, Small};
+use grasp_kernel::error::Item;
+use grasp_kernel::{
+    Analyzer, Config, Contact, ContactForceSolver, ContactModel, Error, Grasp, Joint, Resist,
+    Settings, Space,
+};
+
+grasp_kernel::capacity!(One {
+    contacts: 1,
+    joints: 3,
+    generators: 8
+});
+grasp_kernel::capacity!(Two {
+    contacts: 2,
+    joints: 4,
+    generators: 8
+});
+grasp_kernel::capacity!(Three {
+    contacts: 3,
+    joints: 9,
+    generators: 8
+});
+grasp_kernel::capacity!(Five {
+    contacts: 5,
+    joints: 15,
+    generators: 8
+});
+grasp_kernel::capacity!(FewJoints {
+    contacts: 6,
+    joints: 1,
+    generators: 4
+});
+
+/// A grasp with exactly `C` soft-finger contacts on the unit sphere (the
+/// largest l = 4 C) and `Q` joints, each moving one contact: every buffer at
+/// its largest.
+fn full<const C: usize, const Q: usize>() -> Grasp<C, Q> {
+    let mut g = Grasp::new(Space::Spatial);
+    for i in 0..C {
+        let a = 2.0 * core::f64::consts::PI * i as f64 / C as f64 + 0.3;
+        let (c, s) = (a.cos() * 0.8, a.sin() * 0.8);
+        let z = if i % 2 == 0 { 0.6 } else { -0.6 };
+        let mut k = Contact::new([c, s, z], [-c, -s, -z], ContactModel::SF);
+        k.mu = 0.7;
+        k.torsion = 0.3;
+        g.push_contact(k).unwrap();
+    }
+    for j in 0..Q {
+        let axis = [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]][j % 3];
+        let origin = [j as f64 * 0.1 - 1.0, -1.5, 0.2 * (j % 3) as f64];
+        g.push_joint(Joint::revolute(origin, axis, 1 << (j % C)))
+            .unwrap();
+    }
+    g
+}
+
+/// Analysis and contact forces at capacity `K`, with the grasp filled to
+/// `C` contacts and `Q` joints: no capacity error anywhere, and the verdicts
+/// of the stage functions run on the same system.
+fn at_capacity<K: Capacity<Grasp = Grasp<C, Q>>, const C: usize, const Q: usize>() {
+    assert_eq!((K::CONTACTS, K::JOINTS), (C, Q));
+    let g = full::<C, Q>();
+    let mut config = Config::DEFAULT;
+    config.cone.generators = K::GENERATORS;
+    let mut a: Box<Analyzer<K>> = Box::default();
+    a.set_config(config).unwrap();
+    let r = *a
+        .analyze(&g)
+        .unwrap_or_else(|e| panic!("{C} contacts, {Q} joints: {e}"));
+    assert_eq!((r.dims.n_c, r.dims.l, r.dims.n_q), (C, 4 * C, Q));
+    // Rank-nullity on both sides: a mis-sized buffer that truncated a
+    // matrix would break it.
+    let s = r.subspaces;
+    assert_eq!(s.rank.g + s.nullity.g, 4 * C);
+    assert_eq!(s.rank.j + s.nullity.j, Q);
+    assert_eq!(s.rank.g + s.nullity.gt, 6);
+    // The same system through the stage functions at the shipped capacity.
+    let mut sys = Box::new(caps::System::new());
+    g.system_into(&Settings::DEFAULT, &mut sys).unwrap();
+    let mut sws = Box::new(grasp_kernel::subspace::CapsWorkspace::new());
+    let sub = grasp_kernel::subspace::analyze(&*sys, &Settings::DEFAULT, &mut sws).unwrap();
+    assert_eq!(sub, s);
+    let mut fws = Box::new(grasp_kernel::force::CapsForceWorkspace::new());
+    let fc = grasp_kernel::force::force_closure(
+        &*sys,
+        &sub,
+        &Settings::DEFAULT,
+        &config.cone,
+        &grasp_kernel::SimplexSettings::DEFAULT,
+        &mut fws,
+    )
+    .unwrap();
+    assert_eq!(fc, r.force_closure);
+    // Two soft fingers or more span every wrench: LP2 ran on every face.
+    assert_eq!(r.force_closure.lp2.is_some(), C >= 2);
+    let mut solver: Box<ContactForceSolver<K>> = Box::default();
+    solver.set_config(config).unwrap();
+    solver.load(&g).unwrap();
+    let f = solver
+        .resist(&[0.0, 0.0, -1.0, 0.0, 0.0, 0.0], 10.0)
+        .unwrap();
+    assert_eq!((f.lambda().len(), f.tau().len()), (4 * C, Q));
+    // One contact more than the capacity is an error naming contacts.
+    let mut over = g.clone();
+    let k = Contact::new([0.0, 0.0, 1.0], [0.0, 0.0, -1.0], ContactModel::HF);
+    assert_eq!(
+        over.push_contact(k),
+        Err(Error::Capacity {
+            item: Item::Contacts,
+            needed: C + 1,
+            capacity: C
+        })
+    );
+}
+
+#[test]
+fn every_buffer_fits_at_every_capacity() {
+    at_capacity::<One, 1, 3>();
+    at_capacity::<Two, 2, 4>();
+    at_capacity::<Three, 3, 9>();
+    at_capacity::<Five, 5, 15>();
+    at_capacity::<Small, 4, 12>();
+    at_capacity::<Shipped, 16, 32>();
+}
+
+/// LP3 has more rows than LP2 when joints outnumber faces; with few joints
+/// and n_g = 4 the sizes come from LP2. Both fill at their capacity.
+#[test]
+fn lp3_and_lp2_sizes_both_fit() {
+    grasp_kernel::capacity!(ManyJoints {
+        contacts: 2,
+        joints: 40,
+        generators: 3
+    });
+    at_capacity::<ManyJoints, 2, 40>();
+    let g = full::<6, 1>();
+    let mut a: Box<Analyzer<FewJoints>> = Box::default();
+    let mut c = Config::DEFAULT;
+    c.cone.generators = 4;
+    a.set_config(c).unwrap();
+    a.analyze(&g).unwrap();
+    // More generators than the capacity was sized for, on every contact:
+    // an error before any work, never a truncated LP.
+    c.cone.generators = 8;
+    a.set_config(c).unwrap();
+    assert_eq!(
+        a.analyze(&g).unwrap_err(),
+        Error::Capacity {
+            item: Item::ConeFaces,
+            needed: 6 * 16,
+            capacity: 6 * 8
+        }
+    );
+    assert!(a.analysis().is_none(), "a failed analysis leaves no result");
+}
+
+/// Example 1, Part 5 (SF at contact 1, HF at contact 2, five joints): the
+/// chapter's ranks, nullities, classes and verdicts (chapter-examples.md).
+#[test]
+fn example_1_through_the_front_door() {
+    let g = common::example_1([ContactModel::SF, ContactModel::HF]);
+    let mut a: Box<Analyzer<Shipped>> = Box::default();
+    let r = a.analyze(&g).unwrap();
+    let s = r.subspaces;
+    assert_eq!((s.rank.g, s.rank.j, s.rank.gj), (6, 4, 4));
+    assert_eq!(
+        (
+            s.nullity.j,
+            s.nullity.gt,
+            s.nullity.g,
+            s.nullity.jt,
+            s.nullity.g_jt
+        ),
+        (1, 0, 1, 3, 0)
+    );
+    assert!(s.classes.redundant && s.classes.graspable && s.classes.defective);
+    assert!(!s.classes.indeterminate && !s.classes.hyperstatic);
+    assert!(!r.form_closure.closed);
+    assert_eq!(r.form_closure.rank_gn, 2);
+    assert!(r.force_closure.frictional_form_closure && r.force_closure.closed);
+    assert_eq!(r.force_closure.d_lp2, r.force_closure.lp2.and_then(|o| o.d));
+    // The bases are the analyzer's: N(G) has one column, N(J^T) three.
+    assert_eq!(a.bases().null_g().cols(), 1);
+    assert_eq!(a.bases().null_jt().cols(), 3);
+    assert_eq!(a.system().l(), 7);
+}
+
+/// A configuration is validated when it is set; a bad one is refused and the
+/// previous one stays.
+#[test]
+fn config_is_validated_once_when_set() {
+    let mut a: Box<Analyzer<Small>> = Box::default();
+    let mut bad = Config::DEFAULT;
+    bad.tolerances.rank_tol = f64::NAN;
+    assert_eq!(
+        a.set_config(bad),
+        Err(Error::BadSetting { name: "rank_tol" })
+    );
+    bad = Config::DEFAULT;
+    bad.cone.generators = 2;
+    assert!(a.set_config(bad).is_err());
+    bad = Config::DEFAULT;
+    bad.lp.pivot_limit_factor = 0;
+    assert!(a.set_config(bad).is_err());
+    assert_eq!(*a.config(), Config::DEFAULT);
+    let mut s: Box<ContactForceSolver<Small>> = Box::default();
+    assert!(s.set_config(bad).is_err());
+    assert_eq!(*s.config(), Config::DEFAULT);
+}
+
+#[test]
+fn solver_states_and_arguments() {
+    let mut s: Box<ContactForceSolver<Small>> = Box::default();
+    assert_eq!(s.resist(&[0.0; 6], 1.0).unwrap_err(), Error::NotLoaded);
+    let g = common::example_1([ContactModel::SF, ContactModel::HF]);
+    let mut small = <Small as Capacity>::Grasp::new(Space::Spatial);
+    for c in g.contacts() {
+        small.push_contact(*c).unwrap();
+    }
+    for j in g.joints() {
+        small.push_joint(*j).unwrap();
+    }
+    s.load(&small).unwrap();
+    assert_eq!(
+        s.resist(&[0.0; 6], 0.0).unwrap_err(),
+        Error::BadArgument { name: "budget" }
+    );
+    assert!(matches!(
+        s.resist(&[0.0; 5], 1.0),
+        Err(Error::Dimension { name: 'g', .. })
+    ));
+    // Example 1 holds a light weight with a budget of 2 (chapter Part 6:
+    // frictional form closure with mu = 1).
+    let w = [0.0, -0.5, 0.0, 0.0, 0.0, 0.0];
+    let f = s.resist(&w, 2.0).unwrap();
+    assert_eq!(f.status, Resist::Resisted);
+    let (lam, tau, inscribed) = (f.lambda().to_vec(), f.tau().to_vec(), f.margin.unwrap());
+    // G lambda = -g, recomputed from the solver's own G.
+    let sys = s.system();
+    for (a, wa) in w.iter().enumerate() {
+        let v: f64 = (0..7).map(|k| sys.g.get(a, k) * lam[k]).sum();
+        assert!((v + wa).abs() < 1e-9, "row {a}: {v}");
+    }
+    for (q, t) in tau.iter().enumerate() {
+        let v: f64 = (0..7).map(|k| sys.j.get(k, q) * lam[k]).sum();
+        assert!((v - t).abs() < 1e-12);
+    }
+    // A new configuration rebuilds the faces of the loaded grasp: the
+    // circumscribed cone is larger, so the margin can only grow.
+    let mut c = Config::DEFAULT;
+    c.cone.approximation = grasp_kernel::cone::Approximation::Circumscribed;
+    s.set_config(c).unwrap();
+    let wider = s.resist(&w, 2.0).unwrap().margin.unwrap();
+    assert!(wider > inscribed + 1e-6, "{wider} vs {inscribed}");
+}
