@@ -16,7 +16,7 @@ use core::cell::RefCell;
 use std::time::Instant;
 
 use critical_section::Mutex;
-use grasp_kernel::caps::{Capacity, Small};
+use grasp_kernel::caps::{GraspOf, Small};
 use grasp_kernel::{Contact, ContactForceSolver, ContactModel, Error, Joint, Resist, Space};
 
 /// The solver a controller keeps for the whole run: zero-initialised at
@@ -33,8 +33,8 @@ const GRAVITY: f64 = 9.81;
 /// Example 1's grasp: contacts at (-0.8, -0.6, 0) (SF) and (0.8, -0.6, 0)
 /// (HF) on the unit sphere, normals into the object, mu = 1, upsilon = 0.5;
 /// joints 1-2 move contact 1, joints 3-5 move contact 2.
-fn example_1() -> Result<<Small as Capacity>::Grasp, Error> {
-    let mut g = <Small as Capacity>::Grasp::new(Space::Spatial);
+fn example_1() -> Result<GraspOf<Small>, Error> {
+    let mut g = GraspOf::<Small>::new(Space::Spatial);
     for (c, s, model) in [
         (-0.8, -0.6, ContactModel::SF),
         (0.8, -0.6, ContactModel::HF),

@@ -12,7 +12,7 @@
 //!
 //! // Example 1 of the chapter, Part 5: contact 1 soft finger, contact 2 hard
 //! // finger, joints 1-2 on finger 1, joints 3-5 on finger 2.
-//! let mut grasp = <caps::Small as caps::Capacity>::Grasp::new(Space::Spatial);
+//! let mut grasp = caps::GraspOf::<caps::Small>::new(Space::Spatial);
 //! for (c, s, model) in [(-0.8, -0.6, ContactModel::SF), (0.8, -0.6, ContactModel::HF)] {
 //!     let mut k = Contact::new([c, s, 0.0], [-c, -s, 0.0], model);
 //!     k.tangent = Some([s, -c, 0.0]);

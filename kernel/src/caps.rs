@@ -127,6 +127,9 @@ pub trait Capacity: 'static {
     const FORCES: Self::Forces;
 }
 
+/// The grasp type of capacity `K`: `caps::GraspOf::<caps::Small>::new(space)`.
+pub type GraspOf<K> = <K as Capacity>::Grasp;
+
 /// Defines a capacity type (see [`Capacity`]):
 /// `capacity!(pub Name { contacts: C, joints: Q, generators: G });`.
 #[macro_export]

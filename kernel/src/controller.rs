@@ -23,7 +23,7 @@
 //! ```
 //! use grasp_kernel::{Contact, ContactForceSolver, ContactModel, Joint, Resist, Space, caps};
 //!
-//! let mut grasp = <caps::Small as caps::Capacity>::Grasp::new(Space::Spatial);
+//! let mut grasp = caps::GraspOf::<caps::Small>::new(Space::Spatial);
 //! for (c, s, model) in [(-0.8, -0.6, ContactModel::SF), (0.8, -0.6, ContactModel::HF)] {
 //!     let mut k = Contact::new([c, s, 0.0], [-c, -s, 0.0], model);
 //!     k.mu = 1.0;

@@ -38,7 +38,7 @@
 //! ```
 //! use grasp_kernel::{Analyzer, ContactForceSolver, Resist, caps};
 //! # use grasp_kernel::{Contact, ContactModel, Joint, Space};
-//! # let mut grasp = <caps::Small as caps::Capacity>::Grasp::new(Space::Spatial);
+//! # let mut grasp = caps::GraspOf::<caps::Small>::new(Space::Spatial);
 //! # for (c, s, model) in [(-0.8, -0.6, ContactModel::SF), (0.8, -0.6, ContactModel::HF)] {
 //! #     let mut k = Contact::new([c, s, 0.0], [-c, -s, 0.0], model);
 //! #     k.mu = 1.0;
@@ -93,3 +93,8 @@ pub use hand::{Joint, JointKind};
 pub use mat::Mat;
 pub use simplex::{Relation, SimplexSettings, SimplexWorkspace, Status};
 pub use system::{Matrices, System};
+
+/// The README's Rust examples, compiled and run as doc-tests.
+#[cfg(doctest)]
+#[doc = include_str!("../../README.md")]
+pub struct ReadmeDoctests;

@@ -601,80 +601,54 @@ pub extern "C" fn main(_argc: i32, _argv: *const *const u8) -> i32 {
     let mut acc = 0u64;
     let mut failures = 0u32;
     let mut out = Out;
-    let _ = writeln!(out, "peak stack (bytes), workspaces in statics:");
-    let top = paint();
-    failures += stage_geometry(&settings, &mut acc);
-    let _ = writeln!(
-        out,
-        "  geometry (G~, J~, G, J; 16 SF contacts, 32 joints) {}",
-        used(top)
-    );
-    let top = paint();
-    failures += stage_subspaces(&settings, &mut acc);
-    let _ = writeln!(
-        out,
-        "  subspaces, least-norm solves, SVD               {}",
-        used(top)
-    );
-    let top = paint();
-    failures += stage_form_closure(&settings, &lp, &mut acc);
-    let _ = writeln!(
-        out,
-        "  form closure (3 variants), Nguyen, simplex      {}",
-        used(top)
-    );
-    let top = paint();
-    failures += stage_force(&settings, &lp, &mut acc);
-    let _ = writeln!(
-        out,
-        "  cones, LP2, LP3, force closure, contact forces  {}",
-        used(top)
-    );
-    let top = paint();
-    failures += stage_front_door(&settings, &lp, &mut acc);
-    let _ = writeln!(
-        out,
-        "  Analyzer, ContactForceSolver (both presets)     {}",
-        used(top)
-    );
-    let top = paint();
-    failures += all_stages(&settings, &lp, &mut acc);
-    let _ = writeln!(
-        out,
-        "  full analysis (all of the above, one call)      {}",
-        used(top)
-    );
-    let _ = writeln!(out, "size_of at the shipped capacities (bytes):");
+    // The README's memory tables (scripts/readme-memory.sh copies them).
+    let _ = writeln!(out, "| stage (workspaces in statics) | peak stack (bytes) |");
+    let _ = writeln!(out, "|---|---:|");
+    let stages: [(&str, fn(&Settings, &SimplexSettings, &mut u64) -> u32); 6] = [
+        ("geometry: G~, J~, G, J (16 SF contacts, 32 joints)", |s, _, a| {
+            stage_geometry(s, a)
+        }),
+        ("subspaces, least-norm solves, SVD, subspace distance", |s, _, a| {
+            stage_subspaces(s, a)
+        }),
+        ("form closure (3 variants, partial rows), Nguyen, simplex", stage_form_closure),
+        ("cones, LP2, LP3, force closure", stage_force),
+        ("`Analyzer::analyze`, `ContactForceSolver::load` / `resist` (both presets)", stage_front_door),
+        ("all of the above, one call", all_stages),
+    ];
+    for (name, stage) in stages {
+        let top = paint();
+        failures += stage(&settings, &lp, &mut acc);
+        let _ = writeln!(out, "| {name} | {} |", used(top));
+    }
+    let _ = writeln!(out);
+    let _ = writeln!(out, "| type | size_of (bytes) |");
+    let _ = writeln!(out, "|---|---:|");
     let sizes: [(&str, usize); 16] = [
-        ("Analyzer<caps::Shipped>", size_of::<Analyzer<Shipped>>()),
+        ("`Analyzer<caps::Shipped>`", size_of::<Analyzer<Shipped>>()),
+        ("`ContactForceSolver<caps::Shipped>`", size_of::<ContactForceSolver<Shipped>>()),
+        ("`Analyzer<caps::Small>`", size_of::<Analyzer<Small>>()),
+        ("`ContactForceSolver<caps::Small>`", size_of::<ContactForceSolver<Small>>()),
+        ("`caps::Grasp` (`Grasp<16, 32>`)", size_of::<caps::Grasp>()),
+        ("`caps::System` (`System<16, 3072>`)", size_of::<caps::System>()),
+        ("`Mat<{caps::MAT}>` (3072 entries)", size_of::<BigMat>()),
+        ("`subspace::CapsWorkspace`", size_of::<CapsWorkspace>()),
         (
-            "ContactForceSolver<caps::Shipped>",
-            size_of::<ContactForceSolver<Shipped>>(),
-        ),
-        ("Analyzer<caps::Small>", size_of::<Analyzer<Small>>()),
-        (
-            "ContactForceSolver<caps::Small>",
-            size_of::<ContactForceSolver<Small>>(),
-        ),
-        ("caps::Grasp (Grasp<16, 32>)", size_of::<caps::Grasp>()),
-        ("caps::System (System<16, 3072>)", size_of::<caps::System>()),
-        ("Mat<{caps::MAT}> (3072 entries)", size_of::<BigMat>()),
-        ("subspace::CapsWorkspace", size_of::<CapsWorkspace>()),
-        (
-            "svd::SvdWorkspace<CAPS_ENTRIES>",
+            "`svd::SvdWorkspace<CAPS_ENTRIES>`",
             size_of::<SvdWorkspace<{ subspace::CAPS_ENTRIES }>>(),
         ),
-        ("closure::Lp1Workspace", size_of::<Lp1Workspace>()),
-        ("force::CapsForceWorkspace", size_of::<CapsForceWorkspace>()),
-        ("Contact", size_of::<Contact>()),
-        ("Joint", size_of::<Joint>()),
-        ("Settings", size_of::<Settings>()),
-        ("subspace::Subspaces", size_of::<subspace::Subspaces>()),
-        ("force::ForceClosure", size_of::<force::ForceClosure>()),
+        ("`closure::Lp1Workspace`", size_of::<Lp1Workspace>()),
+        ("`force::CapsForceWorkspace`", size_of::<CapsForceWorkspace>()),
+        ("`Contact`", size_of::<Contact>()),
+        ("`Joint`", size_of::<Joint>()),
+        ("`Config`", size_of::<Config>()),
+        ("`subspace::Subspaces`", size_of::<subspace::Subspaces>()),
+        ("`force::ForceClosure`", size_of::<force::ForceClosure>()),
     ];
     for (name, n) in sizes {
-        let _ = writeln!(out, "  {name:<34} {n}");
+        let _ = writeln!(out, "| {name} | {n} |");
     }
+    let _ = writeln!(out);
     black_box(acc);
     let _ = writeln!(out, "link check: {failures} failures, checksum {acc:016x}");
     // Exit 0 when every call that must succeed did, and the bad input failed.
