@@ -247,6 +247,39 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
+/// `(sum, sum of |terms|)` of the dot product `a . x` over the common
+/// length: the sum and the scale a residual of it is measured against.
+#[inline]
+pub(crate) fn dot_abs(
+    a: impl IntoIterator<Item = f64>,
+    x: impl IntoIterator<Item = f64>,
+) -> (f64, f64) {
+    a.into_iter().zip(x).fold((0.0, 0.0), |(s, t), (a, x)| {
+        let p = a * x;
+        (s + p, t + libm::fabs(p))
+    })
+}
+
+/// Entry i of `s`, 0 outside it.
+#[inline]
+pub(crate) fn at(s: &[f64], i: usize) -> f64 {
+    s.get(i).copied().unwrap_or(0.0)
+}
+
+/// Sets entry i of `s` (nothing outside it).
+#[inline]
+pub(crate) fn put(s: &mut [f64], i: usize, v: f64) {
+    if let Some(x) = s.get_mut(i) {
+        *x = v;
+    }
+}
+
+/// Index entry i of `s`, 0 outside it.
+#[inline]
+pub(crate) fn idx(s: &[usize], i: usize) -> usize {
+    s.get(i).copied().unwrap_or(0)
+}
+
 /// The band's edges as magnitudes: [2^(lo-1), 2^hi) (normal exponents, from
 /// their bits).
 #[inline]

@@ -1,5 +1,7 @@
-//! Dense linear algebra on fixed-capacity buffers: the matrix type and the
-//! kernel's own panic-free SVD.
+//! Dense linear algebra on fixed-capacity buffers: the matrix type, the
+//! kernel's own panic-free SVD, a dense LU and the Gram–Schmidt
+//! orthonormalisation.
 
+pub(crate) mod lu;
 pub mod mat;
 pub mod svd;

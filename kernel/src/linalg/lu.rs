@@ -1,0 +1,144 @@
+//! Dense LU factorisation with partial pivoting on a flat, row-major
+//! `k x k` slice, panic-free: the simplex's certification solves its square
+//! system of basic structural columns with it (one step of iterative
+//! refinement follows in the caller).
+
+use super::mat::{at, idx, put};
+
+/// Relative pivot floor: a column whose largest candidate pivot is at most
+/// this fraction of the largest |entry| of the matrix is singular to working
+/// precision.
+const SINGULAR: f64 = 1e-14;
+
+/// Factors the row-major `k x k` matrix in `lu[..k * k]` in place, `P A = L U`
+/// (L unit lower triangular below the diagonal, U on and above it), the row
+/// interchange of step `c` in `piv[c]`. False when an entry is infinite,
+/// when a column's largest candidate pivot is at most [`SINGULAR`] times the
+/// largest |entry| (singular to working precision), or when `lu` is shorter
+/// than `k * k`. A NaN entry is not detected here: it reaches the solution,
+/// which the caller checks.
+pub(crate) fn factor(lu: &mut [f64], k: usize, piv: &mut [usize]) -> bool {
+    let Some(lu) = lu.get_mut(..k * k) else {
+        return false;
+    };
+    let amax = lu.iter().fold(0.0f64, |a, &v| a.max(libm::fabs(v)));
+    if !amax.is_finite() {
+        return false;
+    }
+    let tiny = amax * SINGULAR;
+    for c in 0..k {
+        let mut p = c;
+        let mut best = 0.0f64;
+        for (r, row) in lu.chunks_exact(k).enumerate().skip(c) {
+            let a = libm::fabs(at(row, c));
+            if a > best {
+                best = a;
+                p = r;
+            }
+        }
+        if best <= tiny {
+            return false;
+        }
+        if let Some(x) = piv.get_mut(c) {
+            *x = p;
+        }
+        let Some((upper, lower)) = lu.split_at_mut_checked((c + 1) * k) else {
+            return false;
+        };
+        let Some(prow) = upper.get_mut(c * k..) else {
+            return false;
+        };
+        if p != c {
+            let start = p.saturating_sub(c + 1) * k;
+            if let Some(other) = lower.get_mut(start..start + k) {
+                for (x, y) in prow.iter_mut().zip(other.iter_mut()) {
+                    core::mem::swap(x, y);
+                }
+            }
+        }
+        let d = at(prow, c);
+        let prest = prow.get(c + 1..).unwrap_or(&[]);
+        for row in lower.chunks_exact_mut(k) {
+            let f = at(row, c) / d;
+            put(row, c, f);
+            if f != 0.0 {
+                if let Some(rest) = row.get_mut(c + 1..) {
+                    for (x, &u) in rest.iter_mut().zip(prest) {
+                        *x -= f * u;
+                    }
+                }
+            }
+        }
+    }
+    true
+}
+
+/// Solves `A x = b` in place on `b[..k]` with the factors [`factor`] left in
+/// `lu` and `piv` (nothing when a slice is too short).
+pub(crate) fn solve(lu: &[f64], k: usize, piv: &[usize], b: &mut [f64]) {
+    if k == 0 {
+        return;
+    }
+    let (Some(lu), Some(b)) = (lu.get(..k * k), b.get_mut(..k)) else {
+        return;
+    };
+    // The interchanges first (the factors hold them in final positions).
+    for c in 0..k {
+        let p = idx(piv, c);
+        if p != c && p < k {
+            swap_at(b, c, p);
+        }
+    }
+    for (c, row) in lu.chunks_exact(k).enumerate() {
+        // Row c of L (below the diagonal) times the solved part.
+        let lower = row.get(..c).unwrap_or(&[]);
+        let sum: f64 = lower.iter().zip(b.iter()).map(|(l, y)| l * y).sum();
+        let v = at(b, c) - sum;
+        put(b, c, v);
+    }
+    for (c, row) in lu.chunks_exact(k).enumerate().rev() {
+        let upper = row.get(c + 1..).unwrap_or(&[]);
+        let done = b.get(c + 1..).unwrap_or(&[]);
+        let sum: f64 = upper.iter().zip(done).map(|(u, x)| u * x).sum();
+        let v = (at(b, c) - sum) / at(row, c);
+        put(b, c, v);
+    }
+}
+
+/// Swaps entries i and j (nothing when either is outside the slice).
+#[inline]
+fn swap_at(s: &mut [f64], i: usize, j: usize) {
+    let (a, b) = (at(s, i), at(s, j));
+    if i < s.len() && j < s.len() {
+        put(s, i, b);
+        put(s, j, a);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn solves_with_interchanges() {
+        // A = [[0, 2, 1], [1, 1, 0], [3, 0, 1]] needs row interchanges;
+        // x = (1, -1, 2) gives b = A x = (0, 0, 5).
+        let mut lu = [0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 1.0];
+        let mut piv = [0usize; 3];
+        assert!(factor(&mut lu, 3, &mut piv));
+        let mut b = [0.0, 0.0, 5.0];
+        solve(&lu, 3, &piv, &mut b);
+        for (x, e) in b.iter().zip([1.0, -1.0, 2.0]) {
+            assert!((x - e).abs() < 1e-14, "{b:?}");
+        }
+    }
+
+    #[test]
+    fn singular_and_short_inputs_are_refused() {
+        // Rank 1: the second column has no pivot left.
+        let mut lu = [1.0, 2.0, 2.0, 4.0];
+        assert!(!factor(&mut lu, 2, &mut [0; 2]));
+        assert!(!factor(&mut [1.0, f64::INFINITY, 0.0, 1.0], 2, &mut [0; 2]));
+        assert!(!factor(&mut [1.0; 3], 2, &mut [0; 2]));
+    }
+}

@@ -1,0 +1,262 @@
+//! Certification (see "Certification" in the module docs): the consistency
+//! check of the tableau against the original rows, the recomputation of the
+//! basic values (refinement) and the rebuild of the tableau (re-inversion).
+
+use super::{SimplexSettings, SimplexWorkspace, put_bool};
+use crate::linalg::lu;
+use crate::mat::{at, dot, dot_abs, idx, put};
+
+impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
+    /// Checks the tableau against the original rows: its live columns,
+    /// summed (a checksum), must be a direction along which `A x - s` stays
+    /// 0, to a tolerance relative to the terms. A tableau that drifted fails.
+    pub(super) fn consistent(&mut self, s: &SimplexSettings) -> bool {
+        let (n, m, nc) = (self.prog.n, self.prog.m, self.tab.ncols);
+        let ttol = (s.feasibility_abs + s.feasibility_rel).max(1e-12);
+        let rows = self.cert.orig.get(..m * n).unwrap_or(&[]);
+        // Tableau checksum: every live non-basic moves by 1, the basics by
+        // the row sums of the tableau.
+        let lines = n + m;
+        if let Some(dx) = self.tab.scratch.get_mut(..lines) {
+            for v in dx.iter_mut() {
+                *v = 0.0;
+            }
+        }
+        for k in 0..nc {
+            let v = idx(&self.tab.col_var, k);
+            put(&mut self.tab.scratch, v, 1.0);
+        }
+        for i in 0..m {
+            let u: f64 = self
+                .tab
+                .cells
+                .get(i * n..i * n + nc)
+                .unwrap_or(&[])
+                .iter()
+                .sum();
+            let v = idx(&self.tab.row_var, i);
+            put(&mut self.tab.scratch, v, u);
+        }
+        let dx = self.tab.scratch.get(..n).unwrap_or(&[]);
+        if n > 0 {
+            for (i, row) in rows.chunks_exact(n).enumerate() {
+                let (sum, abs) = dot_abs(row.iter().copied(), dx.iter().copied());
+                let ds = at(&self.tab.scratch, n + i);
+                let r = libm::fabs(sum - ds);
+                // A NaN fails too.
+                if r.is_nan() || r > ttol * (1.0 + abs + libm::fabs(ds)) {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    /// Rebuilds the tableau of the current basis from the original rows
+    /// (Gauss-Jordan from the all-logical basis, each basic structural
+    /// pivoted in on its column's largest eligible entry), then recomputes
+    /// the basic values from the non-basic ones and the reduced costs. A
+    /// structural whose column has no usable pivot left stays non-basic at
+    /// its current value (its logical stays basic).
+    pub(super) fn reinvert(&mut self, s: &SimplexSettings) {
+        let (n, m) = (self.prog.n, self.prog.m);
+        let lines = n + m;
+        for b in self.cert.mark.iter_mut().take(lines) {
+            *b = false;
+        }
+        for i in 0..m {
+            let v = idx(&self.tab.row_var, i);
+            put_bool(&mut self.cert.mark, v, true);
+        }
+        let mn = (m * n).min(T);
+        if let (Some(dst), Some(src)) = (self.tab.cells.get_mut(..mn), self.cert.orig.get(..mn)) {
+            dst.copy_from_slice(src);
+        }
+        self.tab.ncols = n;
+        for (k, cv) in self.tab.col_var.iter_mut().enumerate().take(n) {
+            *cv = k;
+        }
+        for (i, rv) in self.tab.row_var.iter_mut().enumerate().take(m) {
+            *rv = n + i;
+        }
+        let floor = 1e-3 * s.pivot_tol;
+        for j in 0..n {
+            if !self.cert.mark.get(j).copied().unwrap_or(false) {
+                continue;
+            }
+            let mut best: Option<(usize, f64)> = None;
+            for i in 0..m {
+                let v = idx(&self.tab.row_var, i);
+                if v < n || self.cert.mark.get(v).copied().unwrap_or(true) {
+                    continue;
+                }
+                let a = libm::fabs(self.t(i, j));
+                if a > floor && best.is_none_or(|(_, b)| a > b) {
+                    best = Some((i, a));
+                }
+            }
+            if let Some((p, _)) = best {
+                self.pivot(p, j);
+            }
+        }
+        // x_B = T x_N: the relation s = A x is homogeneous and so is every
+        // exchange of it.
+        for i in 0..m {
+            let row = self.tab.cells.get(i * n..i * n + n).unwrap_or(&[]);
+            let mut sum = 0.0;
+            for (k, &a) in row.iter().enumerate() {
+                sum += a * at(&self.prog.x, idx(&self.tab.col_var, k));
+            }
+            let v = idx(&self.tab.row_var, i);
+            put(&mut self.prog.x, v, sum);
+        }
+        self.delete_fixed_cols();
+        self.recompute_dj();
+        self.clear_rejected();
+    }
+
+    /// Recomputes the basic values from the non-basic ones and the original
+    /// rows: the basic structurals solve the square system of the rows whose
+    /// logical is non-basic (dense LU with partial pivoting, one step of
+    /// iterative refinement), then each basic logical is its row's activity.
+    /// Overwrites the tableau (its storage holds the LU): afterwards either
+    /// finish or [`reinvert`](Self::reinvert). False when the system is
+    /// singular to working precision (the point is left as it was).
+    pub(super) fn refine(&mut self) -> bool {
+        let (n, m) = (self.prog.n, self.prog.m);
+        for b in self.cert.mark.iter_mut().take(n + m) {
+            *b = false;
+        }
+        for p in self.cert.pos.iter_mut().take(n) {
+            *p = usize::MAX;
+        }
+        let mut k = 0usize;
+        for i in 0..m {
+            let v = idx(&self.tab.row_var, i);
+            put_bool(&mut self.cert.mark, v, true);
+            if v < n {
+                if let Some(p) = self.cert.pos.get_mut(v) {
+                    *p = k;
+                }
+                k += 1;
+            }
+        }
+        // The residuals of the rows with a non-basic logical first: when
+        // they are at rounding level the point is already the solution of
+        // the system (to working precision) and the LU is skipped.
+        let mut exact = true;
+        for i in 0..m {
+            if self.cert.mark.get(n + i).copied().unwrap_or(true) {
+                continue;
+            }
+            let row = self.cert.orig.get(i * n..i * n + n).unwrap_or(&[]);
+            let (sum, abs) = dot_abs(
+                row.iter().copied(),
+                self.prog.x.get(..n).unwrap_or(&[]).iter().copied(),
+            );
+            let sv = at(&self.prog.x, n + i);
+            let r = libm::fabs(sv - sum);
+            if r.is_nan() || r > REFINE_TOL * (1.0 + abs + libm::fabs(sv)) {
+                exact = false;
+                break;
+            }
+        }
+        if k > 0 && !exact {
+            if k * k > T || 2 * k > L {
+                return false;
+            }
+            if !self.factor_and_solve(k) {
+                return false;
+            }
+        }
+        // Basic logicals: their rows' activities.
+        for i in 0..m {
+            let v = n + i;
+            if self.cert.mark.get(v).copied().unwrap_or(false) {
+                let row = self.cert.orig.get(i * n..i * n + n).unwrap_or(&[]);
+                let a = dot(row, self.prog.x.get(..n).unwrap_or(&[]));
+                put(&mut self.prog.x, v, a);
+            }
+        }
+        self.prog.x.iter().take(n + m).all(|x| !x.is_nan())
+    }
+
+    /// Residual `s_i - a_i^T x` of each row with a non-basic logical, in
+    /// order, into `scratch[..k]`, over the non-basic structurals only when
+    /// `nonbasic_only` (the right-hand side of the refinement system), else
+    /// over all of x; writes the system's matrix into `tab[..k*k]` when
+    /// `matrix`.
+    pub(super) fn refine_rhs(&mut self, k: usize, nonbasic_only: bool, matrix: bool) {
+        let (n, m) = (self.prog.n, self.prog.m);
+        let mut r = 0usize;
+        for i in 0..m {
+            if self.cert.mark.get(n + i).copied().unwrap_or(true) {
+                continue;
+            }
+            let row = self.cert.orig.get(i * n..i * n + n).unwrap_or(&[]);
+            let mut sum = at(&self.prog.x, n + i);
+            for (j, &a) in row.iter().enumerate() {
+                let c = idx(&self.cert.pos, j);
+                if c < k {
+                    if matrix {
+                        put(&mut self.tab.cells, r * k + c, a);
+                    }
+                    if nonbasic_only {
+                        continue;
+                    }
+                }
+                sum -= a * at(&self.prog.x, j);
+            }
+            put(&mut self.tab.scratch, r, sum);
+            r += 1;
+        }
+    }
+
+    /// LU with partial pivoting of the refinement system (see
+    /// [`refine`](Self::refine)), its solution into the basic structurals,
+    /// then one step of iterative refinement.
+    pub(super) fn factor_and_solve(&mut self, k: usize) -> bool {
+        if k == 0 {
+            return true;
+        }
+        self.refine_rhs(k, true, true);
+        // Factor in place: cells[r * k + c]; row interchanges in piv.
+        if !lu::factor(&mut self.tab.cells, k, &mut self.cert.piv) {
+            return false;
+        }
+        // Solve, set the basics, then correct once with the residual.
+        for pass in 0..2 {
+            if pass == 1 {
+                self.refine_rhs(k, false, false);
+            }
+            lu::solve(&self.tab.cells, k, &self.cert.piv, &mut self.tab.scratch);
+            for i in 0..self.prog.m {
+                let v = idx(&self.tab.row_var, i);
+                let c = idx(&self.cert.pos, v.min(self.prog.n.saturating_sub(1)));
+                if v < self.prog.n && c < k {
+                    let dx = at(&self.tab.scratch, c);
+                    let x = if pass == 0 {
+                        dx
+                    } else {
+                        at(&self.prog.x, v) + dx
+                    };
+                    put(&mut self.prog.x, v, x);
+                }
+            }
+        }
+        true
+    }
+
+    /// Whether every basic variable is within its bounds (to the feasibility
+    /// tolerance).
+    pub(super) fn basics_feasible(&self, s: &SimplexSettings) -> bool {
+        (0..self.prog.m).all(|i| {
+            let v = idx(&self.tab.row_var, i);
+            self.infeasibility(i, s) == 0.0 && !at(&self.prog.x, v).is_nan()
+        })
+    }
+}
+
+/// A row residual below this (relative to the row's terms) needs no
+/// re-solve of the basic values.
+const REFINE_TOL: f64 = 1e-13;

@@ -1,0 +1,63 @@
+//! Perturbation of the basics' bounds at a degenerate vertex (see
+//! "Perturbation" in the module docs).
+
+use super::{SimplexSettings, SimplexWorkspace};
+use crate::mat::{at, idx, put};
+
+impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
+    /// Widens the bounds of every basic variable that is not fixed by a
+    /// pseudo-random amount between a quarter and a half of its feasibility
+    /// tolerance, so that the ratios of a degenerate vertex are no longer
+    /// all 0 and Dantzig's rule progresses.
+    pub(super) fn perturb(&mut self, s: &SimplexSettings) {
+        for v in self.shift.iter_mut().take(self.prog.n + self.prog.m) {
+            *v = 0.0;
+        }
+        for i in 0..self.prog.m {
+            let v = idx(&self.tab.row_var, i);
+            let (lo, hi) = (at(&self.prog.lo, v), at(&self.prog.hi, v));
+            if lo == hi {
+                continue;
+            }
+            // Weyl sequence: spread in [0.25, 0.5).
+            let frac = libm::fmod(0.618_033_988_749_895 * (v as f64 + 1.0), 1.0);
+            let w = 0.25 + 0.25 * frac;
+            let d = w * s.ftol(if lo.is_finite() { lo } else { hi });
+            put(&mut self.shift, v, d);
+            put(&mut self.prog.lo, v, lo - d);
+            put(&mut self.prog.hi, v, hi + d);
+        }
+    }
+
+    /// Restores the bounds [`perturb`](Self::perturb) widened; a non-basic
+    /// variable left outside its restored bound moves onto it (the basics
+    /// with it).
+    pub(super) fn unperturb(&mut self) {
+        for v in 0..self.prog.n + self.prog.m {
+            let d = at(&self.shift, v);
+            if d != 0.0 {
+                let (lo, hi) = (at(&self.prog.lo, v), at(&self.prog.hi, v));
+                put(&mut self.prog.lo, v, lo + d);
+                put(&mut self.prog.hi, v, hi - d);
+                put(&mut self.shift, v, 0.0);
+            }
+        }
+        for k in 0..self.tab.ncols {
+            let v = idx(&self.tab.col_var, k);
+            let (x, lo, hi) = (
+                at(&self.prog.x, v),
+                at(&self.prog.lo, v),
+                at(&self.prog.hi, v),
+            );
+            let target = if x < lo {
+                lo
+            } else if x > hi {
+                hi
+            } else {
+                continue;
+            };
+            self.step(k, target - x);
+            put(&mut self.prog.x, v, target);
+        }
+    }
+}

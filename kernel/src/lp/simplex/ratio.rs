@@ -1,0 +1,299 @@
+//! Pricing (Dantzig's rule, Bland's rule after a degenerate stall) and the
+//! ratio test (Harris' two passes, the textbook test under Bland's rule).
+
+use super::{SimplexSettings, SimplexWorkspace};
+use crate::mat::{at, idx, put};
+
+/// A pivot whose objective gain is at most this fraction of the feasibility
+/// tolerance counts as degenerate (for the switch to Bland's rule).
+pub(super) const DEGENERATE_GAIN: f64 = 1e-3;
+
+/// The entering column pricing chose.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Entering {
+    /// Its live column.
+    pub col: usize,
+    /// +1: the variable increases; -1: it decreases.
+    pub dir: f64,
+    /// |reduced cost|.
+    pub mag: f64,
+    /// Its variable.
+    pub var: usize,
+}
+
+impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
+    /// Phase I costs into `cost1`: the sum of the tableau rows of the
+    /// infeasible basics, signed. Returns whether any basic is infeasible.
+    pub(super) fn phase1_costs(&mut self, s: &SimplexSettings) -> bool {
+        let (n, nc) = (self.prog.n, self.tab.ncols);
+        let mut phase1 = false;
+        if let Some(c1) = self.price.cost1.get_mut(..nc) {
+            for v in c1.iter_mut() {
+                *v = 0.0;
+            }
+        }
+        for i in 0..self.prog.m {
+            let w = self.infeasibility(i, s);
+            if w != 0.0 {
+                phase1 = true;
+                let row = self.tab.cells.get(i * n..i * n + nc).unwrap_or(&[]);
+                if let Some(c1) = self.price.cost1.get_mut(..nc) {
+                    for (c, &a) in c1.iter_mut().zip(row) {
+                        *c += w * a;
+                    }
+                }
+            }
+        }
+        phase1
+    }
+
+    /// Pricing: the entering column (Dantzig's largest |reduced cost|, or
+    /// Bland's smallest index), and whether an eligible column was skipped
+    /// as rejected.
+    pub(super) fn price_in(
+        &self,
+        phase1: bool,
+        otol: f64,
+        bland: bool,
+    ) -> (Option<Entering>, bool) {
+        let costs = if phase1 {
+            &self.price.cost1
+        } else {
+            &self.tab.dj
+        };
+        let mut enter: Option<Entering> = None;
+        let mut skipped = false;
+        for k in 0..self.tab.ncols {
+            let v = idx(&self.tab.col_var, k);
+            let r = at(costs, k);
+            let xv = at(&self.prog.x, v);
+            let dir = if r > otol && xv < at(&self.prog.hi, v) {
+                1.0
+            } else if r < -otol && xv > at(&self.prog.lo, v) {
+                -1.0
+            } else {
+                continue;
+            };
+            if self.price.rejected.get(k).copied().unwrap_or(true) {
+                skipped = true;
+                continue;
+            }
+            let mag = libm::fabs(r);
+            if preferred(bland, mag, v, enter.map(|e| (e.mag, e.var))) {
+                enter = Some(Entering {
+                    col: k,
+                    dir,
+                    mag,
+                    var: v,
+                });
+            }
+        }
+        (enter, skipped)
+    }
+
+    /// Ratio test, pass 1 (Harris): the largest step with every bound
+    /// relaxed by its feasibility tolerance (under Bland's rule the textbook
+    /// ratio), each row's exact ratio kept in `ratio` for pass 2. Returns
+    /// the entering variable's span to its own bound ahead, that step, and
+    /// whether a row too small to block moves.
+    pub(super) fn ratio_pass1(
+        &mut self,
+        e: &Entering,
+        phase1: bool,
+        bland: bool,
+        s: &SimplexSettings,
+    ) -> (f64, f64, bool) {
+        let (q, dir) = (e.col, e.dir);
+        // How far the entering variable can move before its own bound
+        // ahead (+inf when it has none). A non-basic sits on a bound
+        // exactly (the steps land it there), except a free one or
+        // one a rebuild left between its bounds: measured from x, not
+        // as hi - lo, so it never steps past that bound.
+        let xq = at(&self.prog.x, e.var);
+        let span = if dir > 0.0 {
+            at(&self.prog.hi, e.var) - xq
+        } else {
+            xq - at(&self.prog.lo, e.var)
+        }
+        .max(0.0);
+        let mut theta_max = span; // +inf unless both bounds are finite
+        let mut theta_min = span; // the textbook (exact) ratio
+        // A row whose entry is too small to pivot on does not block, but
+        // its basic still moves: then feasibility must be re-checked.
+        let mut unblocked_move = false;
+        for i in 0..self.prog.m {
+            let a = self.t(i, q);
+            unblocked_move |= a != 0.0 && libm::fabs(a) <= s.pivot_tol;
+            let exact = match self.row_ratio(i, a, dir, phase1, s) {
+                Some((exact, relaxed)) => {
+                    theta_max = theta_max.min(relaxed);
+                    theta_min = theta_min.min(exact);
+                    exact
+                }
+                None => f64::INFINITY,
+            };
+            // Kept for pass 2 (+inf: the row does not block).
+            put(&mut self.price.ratio, i, exact);
+        }
+        if bland {
+            // Bland's rule terminates with the textbook ratio test only:
+            // the rows of the smallest exact ratio.
+            theta_max = theta_min;
+        }
+        (span, theta_max, unblocked_move)
+    }
+
+    /// Ratio test, pass 2: among rows whose exact ratio is within
+    /// `theta_max` (finite, so a non-blocking row is never admitted), the
+    /// largest pivot in column q (Bland: the smallest basic index). Returns
+    /// the leaving row and its ratio.
+    pub(super) fn ratio_pass2(
+        &self,
+        q: usize,
+        theta_max: f64,
+        bland: bool,
+    ) -> Option<(usize, f64)> {
+        let mut leave: Option<(usize, f64, f64, usize)> = None; // (row, theta, |rate|, var)
+        for i in 0..self.prog.m {
+            let exact = at(&self.price.ratio, i);
+            if exact <= theta_max {
+                let mag = libm::fabs(self.t(i, q));
+                let v = idx(&self.tab.row_var, i);
+                if preferred(bland, mag, v, leave.map(|(_, _, bm, bv)| (bm, bv))) {
+                    leave = Some((i, exact, mag, v));
+                }
+            }
+        }
+        leave.map(|(p, theta, _, _)| (p, theta))
+    }
+
+    /// -1, 0, +1: basic variable of row i below its lower bound (+1: wants to
+    /// increase), feasible (0), above its upper bound (-1).
+    #[inline]
+    pub(super) fn infeasibility(&self, i: usize, s: &SimplexSettings) -> f64 {
+        let v = idx(&self.tab.row_var, i);
+        let (x, lo, hi) = (
+            at(&self.prog.x, v),
+            at(&self.prog.lo, v),
+            at(&self.prog.hi, v),
+        );
+        if x < lo - s.ftol(lo) {
+            1.0
+        } else if x > hi + s.ftol(hi) {
+            -1.0
+        } else {
+            0.0
+        }
+    }
+
+    pub(super) fn clear_rejected(&mut self) {
+        for r in self.price.rejected.iter_mut().take(self.prog.n) {
+            *r = false;
+        }
+    }
+
+    /// The bound row p's basic variable lands on when column q moves it at
+    /// `rate` per unit step: the bound it moves towards if it is feasible, the
+    /// bound it violates (and now meets) if it is infeasible.
+    pub(super) fn leaving_target(&self, p: usize, rate: f64, s: &SimplexSettings) -> Option<f64> {
+        let v = idx(&self.tab.row_var, p);
+        let w = self.infeasibility(p, s);
+        let (lo, hi) = (at(&self.prog.lo, v), at(&self.prog.hi, v));
+        // Below lo (w > 0): lo. Above hi: hi. Feasible: the bound ahead.
+        let to_lo = w > 0.0 || (w == 0.0 && rate <= 0.0);
+        let b = if to_lo { lo } else { hi };
+        b.is_finite().then_some(b)
+    }
+
+    /// Ratio of row i, whose entry in the entering column is `a`, for that
+    /// column moving in direction `dir`:
+    /// `(exact, relaxed)` steps at which its basic variable blocks, or `None`
+    /// when it does not block (too small an entry, or no bound ahead).
+    #[inline]
+    pub(super) fn row_ratio(
+        &self,
+        i: usize,
+        a: f64,
+        dir: f64,
+        phase1: bool,
+        s: &SimplexSettings,
+    ) -> Option<(f64, f64)> {
+        if libm::fabs(a) <= s.pivot_tol {
+            return None;
+        }
+        let rate = a * dir;
+        let v = idx(&self.tab.row_var, i);
+        let (x, lo, hi) = (
+            at(&self.prog.x, v),
+            at(&self.prog.lo, v),
+            at(&self.prog.hi, v),
+        );
+        let w = if phase1 {
+            self.infeasibility(i, s)
+        } else {
+            0.0
+        };
+        if w > 0.0 {
+            // Below lo: blocks when it becomes feasible.
+            return (rate > 0.0).then(|| {
+                let t = (lo - x) / rate;
+                (t, t)
+            });
+        }
+        if w < 0.0 {
+            return (rate < 0.0).then(|| {
+                let t = (x - hi) / -rate;
+                (t, t)
+            });
+        }
+        // One division per blocking row: both ratios share 1 / |rate|.
+        if rate > 0.0 {
+            hi.is_finite().then(|| {
+                let inv = 1.0 / rate;
+                let t = ((hi - x) * inv).max(0.0);
+                let r = ((hi + s.ftol(hi) - x) * inv).max(0.0);
+                (t, r)
+            })
+        } else {
+            lo.is_finite().then(|| {
+                let inv = -1.0 / rate;
+                let t = ((x - lo) * inv).max(0.0);
+                let r = ((x - lo + s.ftol(lo)) * inv).max(0.0);
+                (t, r)
+            })
+        }
+    }
+
+    /// Whether a row the ratio test skipped (its entry at most `pivot_tol`
+    /// but above `1e-3 pivot_tol`, more than rounding noise) has a finite
+    /// bound ahead of column q moving in `dir`: then "no blocking row" is not
+    /// a proof of unboundedness.
+    pub(super) fn weakly_blocked(&self, q: usize, dir: f64, s: &SimplexSettings) -> bool {
+        let noise = 1e-3 * s.pivot_tol;
+        (0..self.prog.m).any(|i| {
+            let a = self.t(i, q) * dir;
+            let a = if libm::fabs(a) > noise { a } else { 0.0 };
+            let v = idx(&self.tab.row_var, i);
+            (a > 0.0 && at(&self.prog.hi, v).is_finite())
+                || (a < 0.0 && at(&self.prog.lo, v).is_finite())
+        })
+    }
+}
+
+/// The choice rule of pricing and of the ratio test's second pass: a
+/// candidate (its magnitude, its variable's index) beats the best so far
+/// when there is none, or, under Bland's rule, when its variable's index is
+/// smaller, otherwise when its magnitude is larger.
+#[inline]
+fn preferred(bland: bool, mag: f64, var: usize, best: Option<(f64, usize)>) -> bool {
+    match best {
+        None => true,
+        Some((bm, bv)) => {
+            if bland {
+                var < bv
+            } else {
+                mag > bm
+            }
+        }
+    }
+}
