@@ -267,3 +267,193 @@ fn exactly_rank_one_outer_product() {
     assert!((ws.sigma()[0] - 14f64.sqrt() * 6f64.sqrt()).abs() < 1e-14);
     check(&a, Some(1)).unwrap();
 }
+
+/// The unit tests of the decomposition, on small matrices with known factors.
+mod unit {
+    use grasp_kernel::error::{Error, Field, Place};
+    use grasp_kernel::svd::{MAX_SWEEPS, SvdWorkspace};
+    use grasp_kernel::{Mat, Settings};
+
+    fn settings() -> Settings {
+        Settings::DEFAULT
+    }
+
+    #[test]
+    fn diagonal_sorted() {
+        let a =
+            Mat::<16>::from_rows(&[&[1.0, 0.0, 0.0], &[0.0, -3.0, 0.0], &[0.0, 0.0, 2.0]]).unwrap();
+        let mut ws = SvdWorkspace::<16>::new();
+        let r = ws.compute(&a, &settings()).unwrap();
+        assert_eq!(r.rank, 3);
+        assert!(r.converged);
+        assert_eq!(ws.sigma(), &[3.0, 2.0, 1.0]);
+        // v_0 = +-e2 and u_0 = -+e2.
+        assert_eq!(libm::fabs(ws.v_col(0)[1]), 1.0);
+        assert_eq!(ws.v_col(0)[1] * ws.u_col(0)[1], -1.0);
+    }
+
+    #[test]
+    fn wide_null_space() {
+        // [1 1 0; 0 0 1]: null space (1, -1, 0) / sqrt 2.
+        let a = Mat::<16>::from_rows(&[&[1.0, 1.0, 0.0], &[0.0, 0.0, 1.0]]).unwrap();
+        let mut ws = SvdWorkspace::<16>::new();
+        let r = ws.compute(&a, &settings()).unwrap();
+        assert_eq!((r.rank, r.nullity()), (2, 1));
+        let mut n = Mat::<16>::new();
+        assert_eq!(ws.null_space_into(&mut n).unwrap(), 1);
+        assert_eq!((n.rows(), n.cols()), (3, 1));
+        let h = core::f64::consts::FRAC_1_SQRT_2;
+        assert!(libm::fabs(libm::fabs(n.get(0, 0)) - h) < 1e-15);
+        assert!(libm::fabs(n.get(0, 0) + n.get(1, 0)) < 1e-15);
+        assert_eq!(n.get(2, 0), 0.0);
+        let sig = ws.sigma();
+        assert!(libm::fabs(sig[0] - core::f64::consts::SQRT_2) < 1e-15);
+        assert!(libm::fabs(sig[1] - 1.0) < 1e-15);
+        assert!(sig[2] < 1e-16);
+        // The null direction's U column is zero.
+        assert!(ws.u_col(2).iter().all(|&x| x == 0.0));
+    }
+
+    #[test]
+    fn transpose_matches() {
+        let a = Mat::<16>::from_rows(&[&[1.0, 2.0, 3.0], &[4.0, 5.0, 6.0]]).unwrap();
+        let mut w1 = SvdWorkspace::<16>::new();
+        let mut w2 = SvdWorkspace::<16>::new();
+        w1.compute(&a, &settings()).unwrap();
+        let r2 = w2.compute_transpose(&a, &settings()).unwrap();
+        assert_eq!((r2.rows, r2.cols, r2.rank), (3, 2, 2));
+        for (x, y) in w1.sigma().iter().zip(w2.sigma()) {
+            assert!(libm::fabs(x - y) < 1e-13);
+        }
+    }
+
+    #[test]
+    fn empty_zero_and_tiny() {
+        let mut ws = SvdWorkspace::<16>::new();
+        let r = ws
+            .compute(&Mat::<16>::zeros(0, 0).unwrap(), &settings())
+            .unwrap();
+        assert_eq!((r.rank, r.nullity(), r.converged), (0, 0, true));
+        let r = ws
+            .compute(&Mat::<16>::zeros(0, 3).unwrap(), &settings())
+            .unwrap();
+        assert_eq!((r.rank, r.nullity()), (0, 3));
+        assert_eq!(ws.v_col(2), &[0.0, 0.0, 1.0]);
+        let r = ws
+            .compute(&Mat::<16>::zeros(3, 0).unwrap(), &settings())
+            .unwrap();
+        assert_eq!((r.rank, r.nullity()), (0, 0));
+        let r = ws
+            .compute(&Mat::<16>::zeros(3, 3).unwrap(), &settings())
+            .unwrap();
+        assert_eq!((r.rank, r.sigma_max), (0, 0.0));
+        // Entries of 1e-12: sigma = 1e-12 < 1e-9 * max(1, sigma_max), rank 0
+        // (the absolute floor of the rank rule, SPEC section 5).
+        let a = Mat::<16>::from_rows(&[&[1e-12, 0.0], &[0.0, 1e-12]]).unwrap();
+        assert_eq!(ws.compute(&a, &settings()).unwrap().rank, 0);
+        // Subnormal entries (about 18 significant bits at 1e-318): finite
+        // factors, not NaN (the fuzzer's find), sigma right to their precision.
+        let t = 1e-318;
+        let a = Mat::<16>::from_rows(&[&[3.0 * t, 0.0], &[0.0, 4.0 * t]]).unwrap();
+        ws.compute(&a, &settings()).unwrap();
+        assert!(
+            ws.sigma()
+                .iter()
+                .chain(ws.vt().as_slice())
+                .all(|x| x.is_finite())
+        );
+        assert!(libm::fabs(ws.sigma()[0] / (4.0 * t) - 1.0) < 1e-4);
+        // Huge and tiny scales survive the squares.
+        for scale in [1e300, 1e-300] {
+            let a = Mat::<16>::from_rows(&[&[3.0 * scale, 0.0], &[0.0, 4.0 * scale]]).unwrap();
+            let r = ws.compute(&a, &settings()).unwrap();
+            assert!(libm::fabs(ws.sigma()[0] / scale - 4.0) < 1e-15, "{scale}");
+            assert!(libm::fabs(ws.sigma()[1] / scale - 3.0) < 1e-15, "{scale}");
+            assert_eq!(r.rank, if scale > 1.0 { 2 } else { 0 });
+        }
+    }
+
+    #[test]
+    fn errors() {
+        let mut ws = SvdWorkspace::<4>::new();
+        let a = Mat::<16>::zeros(1, 3).unwrap();
+        assert!(matches!(
+            ws.compute(&a, &settings()),
+            Err(Error::Capacity {
+                needed: 9,
+                capacity: 4,
+                ..
+            })
+        ));
+        let mut a = Mat::<16>::zeros(2, 2).unwrap();
+        a.set(1, 0, f64::NAN);
+        let e = ws.compute(&a, &settings()).unwrap_err();
+        assert_eq!(
+            e,
+            Error::NonFinite {
+                place: Place::Matrix {
+                    name: 'A',
+                    row: 1,
+                    col: 0
+                },
+                field: Field::Entry
+            }
+        );
+        let e = ws.compute_transpose(&a, &settings()).unwrap_err();
+        assert_eq!(
+            e,
+            Error::NonFinite {
+                place: Place::Matrix {
+                    name: 'A',
+                    row: 1,
+                    col: 0
+                },
+                field: Field::Entry
+            }
+        );
+        a.set(1, 0, f64::INFINITY);
+        assert!(matches!(
+            ws.compute(&a, &settings()),
+            Err(Error::NonFinite { .. })
+        ));
+        let bad = Settings {
+            rank_tol: f64::NAN,
+            ..Settings::DEFAULT
+        };
+        assert!(matches!(
+            ws.compute(&Mat::<4>::zeros(1, 1).unwrap(), &bad),
+            Err(Error::BadSetting { name: "rank_tol" })
+        ));
+    }
+
+    #[test]
+    fn sweep_limit_is_reported() {
+        let a = Mat::<16>::from_rows(&[
+            &[4.0, 1.0, 2.0, 0.5],
+            &[1.0, 3.0, 0.0, 1.0],
+            &[2.0, 0.0, 5.0, 2.0],
+            &[0.5, 1.0, 2.0, 6.0],
+        ])
+        .unwrap();
+        let mut ws = SvdWorkspace::<16>::new();
+        ws.set_max_sweeps(1);
+        let r = ws.compute(&a, &settings()).unwrap();
+        assert_eq!((r.sweeps, r.converged), (1, false));
+        ws.set_max_sweeps(usize::MAX);
+        let r = ws.compute(&a, &settings()).unwrap();
+        assert!(r.converged && r.sweeps <= MAX_SWEEPS && r.sweeps > 1);
+    }
+
+    #[test]
+    fn pseudoinverse_solve() {
+        // A = [1 1; 1 1]: A^+ b = (b1 + b2) / 4 (1, 1).
+        let a = Mat::<16>::from_rows(&[&[1.0, 1.0], &[1.0, 1.0]]).unwrap();
+        let mut ws = SvdWorkspace::<16>::new();
+        assert_eq!(ws.compute(&a, &settings()).unwrap().rank, 1);
+        let mut x = [0.0; 2];
+        ws.solve(&[1.0, 3.0], &mut x).unwrap();
+        assert!(libm::fabs(x[0] - 1.0) < 1e-15 && libm::fabs(x[1] - 1.0) < 1e-15);
+        assert!(ws.solve(&[1.0], &mut x).is_err());
+        assert!(ws.solve(&[1.0, f64::NAN], &mut x).is_err());
+    }
+}

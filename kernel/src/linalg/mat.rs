@@ -280,6 +280,32 @@ pub(crate) fn idx(s: &[usize], i: usize) -> usize {
     s.get(i).copied().unwrap_or(0)
 }
 
+/// Rows i < j of `m`, both mutable. `None` when i >= j or out of shape.
+pub(crate) fn two_rows<const N: usize>(
+    m: &mut Mat<N>,
+    i: usize,
+    j: usize,
+) -> Option<(&mut [f64], &mut [f64])> {
+    if i >= j || j >= m.rows() {
+        return None;
+    }
+    let c = m.cols();
+    let (head, tail) = m.as_mut_slice().split_at_mut_checked(j * c)?;
+    let a = head.get_mut(i * c..i * c + c)?;
+    let b = tail.get_mut(..c)?;
+    Some((a, b))
+}
+
+/// Swaps rows i and j of `m` (no-op when equal or out of shape).
+pub(crate) fn swap_rows<const N: usize>(m: &mut Mat<N>, i: usize, j: usize) {
+    let (lo, hi) = if i < j { (i, j) } else { (j, i) };
+    if let Some((a, b)) = two_rows(m, lo, hi) {
+        for (x, y) in a.iter_mut().zip(b.iter_mut()) {
+            core::mem::swap(x, y);
+        }
+    }
+}
+
 /// The band's edges as magnitudes: [2^(lo-1), 2^hi) (normal exponents, from
 /// their bits).
 #[inline]

@@ -1,0 +1,108 @@
+//! Units: the system measured in its characteristic length (see
+//! [`analyze`](super::analyze), "Units"), and the bases mapped back.
+
+use crate::error::Error;
+use crate::linalg::gram_schmidt::orthonormalise_block;
+use crate::mat::Mat;
+use crate::system::System;
+
+/// The factors that measure the system's lengths in units of its
+/// characteristic length L (see [`analyze`], "Units") into `scale` (one
+/// row: n_nu wrench-row factors, l contact-component factors, n_q joint
+/// factors). With f = 2^k, L f in [1/2, 1): moment rows of G times f,
+/// torsion components times 1 / f, prismatic joints times 1 / f. Returns
+/// f ([`System::length_factor`]; 1: nothing is scaled).
+pub(super) fn equilibrate<const C: usize, const N: usize, const W: usize>(
+    sys: &System<C, N>,
+    scale: &mut Mat<W>,
+) -> Result<f64, Error> {
+    let (n_nu, l, n_q) = (sys.n_nu(), sys.l(), sys.n_q());
+    scale.reshape(1, n_nu + l + n_q)?;
+    let out = scale.row_mut(0);
+    for x in out.iter_mut() {
+        *x = 1.0;
+    }
+    let f = sys.length_factor();
+    if f == 1.0 {
+        return Ok(f);
+    }
+    for a in (0..n_nu).filter(|&a| sys.is_moment_row(a)) {
+        put_at(out, a, f);
+    }
+    for b in sys.blocks() {
+        if b.model == crate::contact::ContactModel::SF && b.len == 4 {
+            put_at(out, n_nu + b.offset + 3, 1.0 / f);
+        }
+    }
+    for q in 0..n_q {
+        if sys.joint_is_prismatic(q) {
+            put_at(out, n_nu + l + q, 1.0 / f);
+        }
+    }
+    Ok(f)
+}
+
+#[inline]
+pub(super) fn at_or_1(s: &[f64], i: usize) -> f64 {
+    s.get(i).copied().unwrap_or(1.0)
+}
+
+#[inline]
+fn put_at(s: &mut [f64], i: usize, v: f64) {
+    if let Some(x) = s.get_mut(i) {
+        *x = v;
+    }
+}
+
+/// Scales each row of `m`, then each column, by the power of 2 that brings
+/// its largest |entry| into [1/2, 1) (zero rows and columns stay).
+pub(super) fn equilibrate_rows_then_cols<const W: usize>(m: &mut Mat<W>) {
+    for a in 0..m.rows() {
+        let row = m.row_mut(a);
+        let amax = row.iter().fold(0.0f64, |x, v| x.max(libm::fabs(*v)));
+        if let Some(f) = crate::mat::pow2_into(amax, (0, 0)) {
+            for x in row.iter_mut() {
+                *x *= f;
+            }
+        }
+    }
+    for q in 0..m.cols() {
+        let amax = (0..m.rows()).fold(0.0f64, |x, a| x.max(libm::fabs(m.get(a, q))));
+        if let Some(f) = crate::mat::pow2_into(amax, (0, 0)) {
+            for a in 0..m.rows() {
+                let v = m.get(a, q);
+                m.set(a, q, v * f);
+            }
+        }
+    }
+}
+
+/// Maps a basis from the equilibrated coordinates back to the system's:
+/// row i of `basis` times `factor(i)`, then its columns orthonormalised
+/// again by [`orthonormalise_block`] (each column is first divided by its
+/// largest entry, so factors up to 2^1000 cannot overflow the norms). The
+/// map is diagonal and invertible, so the columns stay independent and span
+/// exactly the mapped subspace. Uses `scratch` for the transposed basis.
+pub(super) fn unscale_basis<const W: usize>(
+    basis: &mut Mat<W>,
+    factor: impl Fn(usize) -> f64,
+    scratch: &mut Mat<W>,
+) -> Result<(), Error> {
+    basis.transpose_into(scratch)?;
+    let k = scratch.rows();
+    for c in 0..k {
+        let cur = scratch.row_mut(c);
+        for (i, x) in cur.iter_mut().enumerate() {
+            *x *= factor(i);
+        }
+        let m = cur.iter().fold(0.0f64, |a, &x| a.max(libm::fabs(x)));
+        if m > 0.0 {
+            for x in cur.iter_mut() {
+                *x /= m;
+            }
+        }
+    }
+    // Independent columns: a tolerance of 0 drops none.
+    orthonormalise_block(scratch, 0, k, 0.0);
+    scratch.transpose_into(basis)
+}
