@@ -298,6 +298,32 @@ impl<const N: usize> SvdWorkspace<N> {
             }
         }
 
+        let (sweeps, converged) = self.sweep(m, n);
+        self.sort_and_normalise(n);
+        if exp != 0 {
+            for s in self.s.as_mut_slice() {
+                *s = libm::ldexp(*s, exp);
+            }
+        }
+
+        let sigma_max = self.s.get(0, 0);
+        let threshold = settings.rank_tol * sigma_max.max(factors.sigma_floor).max(1.0);
+        let rank = self.sigma().iter().filter(|&&s| s > threshold).count();
+        self.info = Svd {
+            rows: m,
+            cols: n,
+            rank,
+            sigma_max,
+            sweeps,
+            converged,
+        };
+        Ok(self.info)
+    }
+
+    /// The one-sided Jacobi sweeps on the rows of U^T (and V^T when kept)
+    /// until no pair needs a rotation or the sweep limit: `(sweeps,
+    /// converged)`.
+    fn sweep(&mut self, m: usize, n: usize) -> (usize, bool) {
         let frob2 = dot(self.ut.as_slice(), self.ut.as_slice());
         let floor = NEGLIGIBLE_COLUMN * NEGLIGIBLE_COLUMN * frob2;
         let tol = ORTHOGONALITY_EPS * (m.max(1) as f64);
@@ -320,8 +346,12 @@ impl<const N: usize> SvdWorkspace<N> {
             }
             converged = !rotated;
         }
+        (sweeps, converged)
+    }
 
-        // Singular values (scaled), then sort descending with U and V.
+    /// The singular values from the row norms of U^T (scaled), sorted
+    /// descending with U and V, and U's rows normalised.
+    fn sort_and_normalise(&mut self, n: usize) {
         for (k, s) in self.s.as_mut_slice().iter_mut().enumerate() {
             let r = self.ut.row(k);
             *s = libm::sqrt(dot(r, r));
@@ -352,24 +382,6 @@ impl<const N: usize> SvdWorkspace<N> {
                 }
             }
         }
-        if exp != 0 {
-            for s in self.s.as_mut_slice() {
-                *s = libm::ldexp(*s, exp);
-            }
-        }
-
-        let sigma_max = self.s.get(0, 0);
-        let threshold = settings.rank_tol * sigma_max.max(factors.sigma_floor).max(1.0);
-        let rank = self.sigma().iter().filter(|&&s| s > threshold).count();
-        self.info = Svd {
-            rows: m,
-            cols: n,
-            rank,
-            sigma_max,
-            sweeps,
-            converged,
-        };
-        Ok(self.info)
     }
 
     /// The summary of the last decomposition.

@@ -93,16 +93,13 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
     let (g, j) = (&sys.g, &sys.j);
     let f = equilibrate(sys, &mut ws.scale)?;
     let scaled = f != 1.0;
-    let sc = ws.scale.row(0);
-    // The factors of the equilibrated G' = R G D and J' = D J Q (1 when
-    // nothing is scaled: then every product below is exact).
-    let rg = |a: usize| at_or_1(sc, a);
-    let dl = |k: usize| at_or_1(sc, n_nu + k);
-    let dq = |q: usize| at_or_1(sc, n_nu + l + q);
-    // J' = f D J Q: the factor f (a power of 2) makes its translational
-    // entries dimensionless too, so that the rank rule's max(1, sigma_max)
-    // sees J' at its true size.
-    let dj = |k: usize| f * at_or_1(sc, n_nu + k);
+    let u = Units {
+        sc: ws.scale.row(0),
+        n_nu,
+        l,
+        f,
+    };
+    let cx = Context { sys, u, settings };
     let mut sweeps = 0;
     let mut converged = true;
     let mut note = |s: &Svd| {
@@ -110,110 +107,248 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
         converged &= s.converged;
     };
 
-    // 1. G: rank(G), N(G) (Definition 3) and N(G^T) (Definition 2).
-    let sg = if n_nu <= l {
-        // G^T (l x n_nu): V gives N(G^T), U's complement N(G).
-        let s = ws.svd.compute_columns(l, n_nu, 'G', settings, |a, c| {
-            for (k, x) in c.iter_mut().enumerate() {
-                *x = rg(a) * g.get(a, k) * dl(k);
-            }
-        })?;
-        both_null_spaces(&ws.svd, &mut ws.null_gt, &mut ws.null_g, &mut ws.scratch)?;
-        s
-    } else {
-        let s = ws.svd.compute_columns(n_nu, l, 'G', settings, |k, c| {
-            for (a, x) in c.iter_mut().enumerate() {
-                *x = rg(a) * g.get(a, k) * dl(k);
-            }
-        })?;
-        both_null_spaces(&ws.svd, &mut ws.null_g, &mut ws.null_gt, &mut ws.scratch)?;
-        s
+    // 1. G: rank(G), N(G) (Definition 3) and N(G^T) (Definition 2); G^T
+    // (l x n_nu) when n_nu <= l: V gives N(G^T), U's complement N(G).
+    let shape_g = Shape {
+        rows: n_nu,
+        cols: l,
+        name: 'G',
+        transpose: n_nu <= l,
     };
+    let sg = null_spaces(
+        &mut ws.svd,
+        shape_g,
+        settings,
+        |a, k| u.rg(a) * g.get(a, k) * u.dl(k),
+        (&mut ws.null_g, &mut ws.null_gt),
+        &mut ws.scratch,
+    )?;
     note(&sg);
-    let rank_g = sg.rank;
 
-    // 2. J: rank(J), N(J) (Definition 1) and N(J^T) (Definition 4).
-    let sj = if n_q <= l {
-        let s = ws.svd.compute_columns(l, n_q, 'J', settings, |q, c| {
-            for (i, x) in c.iter_mut().enumerate() {
-                *x = dj(i) * j.get(i, q) * dq(q);
-            }
-        })?;
-        both_null_spaces(&ws.svd, &mut ws.null_j, &mut ws.null_jt, &mut ws.scratch)?;
-        s
-    } else {
-        // J^T (n_q x l): V gives N(J^T), U's complement N(J).
-        let s = ws.svd.compute_columns(n_q, l, 'J', settings, |i, c| {
-            for (q, x) in c.iter_mut().enumerate() {
-                *x = dj(i) * j.get(i, q) * dq(q);
-            }
-        })?;
-        both_null_spaces(&ws.svd, &mut ws.null_jt, &mut ws.null_j, &mut ws.scratch)?;
-        s
+    // 2. J: rank(J), N(J) (Definition 1) and N(J^T) (Definition 4); J^T
+    // (n_q x l) when n_q > l: V gives N(J^T), U's complement N(J).
+    let shape_j = Shape {
+        rows: l,
+        cols: n_q,
+        name: 'J',
+        transpose: n_q > l,
     };
+    let sj = null_spaces(
+        &mut ws.svd,
+        shape_j,
+        settings,
+        |i, q| u.dj(i) * j.get(i, q) * u.dq(q),
+        (&mut ws.null_j, &mut ws.null_jt),
+        &mut ws.scratch,
+    )?;
     note(&sj);
-    let rank_j = sj.rank;
 
-    // 3. GJ: rank(GJ) (Table 28.5), singular values only. The product is
-    // formed once in the scratch buffer (row-major, contiguous updates).
-    // With SF contacts GJ is not a change of units of anything (its moment
-    // rows mix torsion terms of order 1 with terms of order L^2), so when
-    // lengths are rescaled its rows and then its columns are equilibrated
-    // by powers of 2 instead (rank-preserving, and finite for any L).
-    g.mul_into(j, &mut ws.scratch)?;
-    if scaled {
-        equilibrate_rows_then_cols(&mut ws.scratch);
-    }
-    let gj = &ws.scratch;
-    let sgj = if n_q <= n_nu {
-        ws.svd
-            .decompose(n_nu, n_q, 'G', settings, Factors::WITHOUT_V, |k, c| {
-                fill_col(gj, k, c)
-            })?
-    } else {
-        ws.svd
-            .decompose(n_q, n_nu, 'G', settings, Factors::WITHOUT_V, |a, c| {
-                fill_row(gj, a, c)
-            })?
-    };
+    // 3. GJ: rank(GJ) (Table 28.5), singular values only.
+    let sgj = rank_gj(sys, scaled, settings, &mut ws.svd, &mut ws.scratch)?;
     note(&sgj);
-    let rank_gj = sgj.rank;
 
     // 4. N(G') ∩ N(J'^T) (Definition 5) = N_G' null(J'^T N_G'), in the
     // equilibrated contact components.
-    let k = ws.null_g.cols();
+    let (g_jt, s4) = intersection(
+        &cx,
+        sj.sigma_max,
+        &mut ws.svd,
+        &ws.null_g,
+        &mut ws.null_g_jt,
+        &mut ws.scratch,
+    )?;
+    note(&s4);
+
+    // Back to the system's coordinates: N(G) = D N(G'), N(G^T) = R N(G'^T),
+    // N(J) = Q N(J'), N(J^T) = D N(J'^T), and the intersection is D times
+    // the equilibrated one.
+    if scaled {
+        let (rg, dl, dq) = (|a| u.rg(a), |k| u.dl(k), |q| u.dq(q));
+        unscale_basis(&mut ws.null_g, dl, &mut ws.scratch)?;
+        unscale_basis(&mut ws.null_jt, dl, &mut ws.scratch)?;
+        unscale_basis(&mut ws.null_g_jt, dl, &mut ws.scratch)?;
+        unscale_basis(&mut ws.null_gt, rg, &mut ws.scratch)?;
+        unscale_basis(&mut ws.null_j, dq, &mut ws.scratch)?;
+    }
+    let rank = Ranks {
+        g: sg.rank,
+        j: sj.rank,
+        gj: sgj.rank,
+    };
+    Ok(Subspaces::from_ranks(
+        (n_nu, l, n_q),
+        rank,
+        g_jt,
+        (sweeps, converged),
+    ))
+}
+
+/// The factors of the equilibrated G' = R G D and J' = D J Q (see "Units";
+/// 1 when nothing is scaled: then every product is exact), from the one-row
+/// factor matrix [`equilibrate`] wrote.
+#[derive(Clone, Copy)]
+struct Units<'a> {
+    sc: &'a [f64],
+    n_nu: usize,
+    l: usize,
+    /// The length factor f.
+    f: f64,
+}
+
+impl Units<'_> {
+    /// R: wrench row a of G.
+    #[inline]
+    fn rg(&self, a: usize) -> f64 {
+        at_or_1(self.sc, a)
+    }
+    /// D: contact component k.
+    #[inline]
+    fn dl(&self, k: usize) -> f64 {
+        at_or_1(self.sc, self.n_nu + k)
+    }
+    /// Q: joint q.
+    #[inline]
+    fn dq(&self, q: usize) -> f64 {
+        at_or_1(self.sc, self.n_nu + self.l + q)
+    }
+    /// J' = f D J Q: the factor f (a power of 2) makes its translational
+    /// entries dimensionless too, so that the rank rule's max(1, sigma_max)
+    /// sees J' at its true size.
+    #[inline]
+    fn dj(&self, k: usize) -> f64 {
+        self.f * at_or_1(self.sc, self.n_nu + k)
+    }
+}
+
+/// The read-only inputs of the steps of [`analyze`].
+struct Context<'a, const C: usize, const N: usize> {
+    sys: &'a System<C, N>,
+    u: Units<'a>,
+    settings: &'a Settings,
+}
+
+/// A matrix A of `rows x cols` named `name`, decomposed as A^T when
+/// `transpose` (the orientation with fewer columns).
+#[derive(Clone, Copy)]
+struct Shape {
+    rows: usize,
+    cols: usize,
+    name: char,
+    transpose: bool,
+}
+
+/// Decomposes the matrix A of `shape` whose entry (r, c) is `entry(r, c)`
+/// and writes orthonormal bases of N(A) and N(A^T) into `bases` (in that
+/// order), both from the one decomposition.
+fn null_spaces<const W: usize>(
+    svd: &mut SvdWorkspace<W>,
+    shape: Shape,
+    settings: &Settings,
+    entry: impl Fn(usize, usize) -> f64,
+    bases: (&mut Mat<W>, &mut Mat<W>),
+    scratch: &mut Mat<W>,
+) -> Result<Svd, Error> {
+    let Shape {
+        rows,
+        cols,
+        name,
+        transpose,
+    } = shape;
+    let (null_a, null_at) = bases;
+    if transpose {
+        let s = svd.compute_columns(cols, rows, name, settings, |r, col| {
+            for (c, x) in col.iter_mut().enumerate() {
+                *x = entry(r, c);
+            }
+        })?;
+        both_null_spaces(svd, null_at, null_a, scratch)?;
+        Ok(s)
+    } else {
+        let s = svd.compute_columns(rows, cols, name, settings, |c, col| {
+            for (r, x) in col.iter_mut().enumerate() {
+                *x = entry(r, c);
+            }
+        })?;
+        both_null_spaces(svd, null_a, null_at, scratch)?;
+        Ok(s)
+    }
+}
+
+/// rank(GJ): the product is formed once in `scratch` (row-major,
+/// contiguous updates) and decomposed without V. With SF contacts GJ is not
+/// a change of units of anything (its moment rows mix torsion terms of
+/// order 1 with terms of order L^2), so when lengths are rescaled its rows
+/// and then its columns are equilibrated by powers of 2 instead
+/// (rank-preserving, and finite for any L).
+fn rank_gj<const C: usize, const N: usize, const W: usize>(
+    sys: &System<C, N>,
+    scaled: bool,
+    settings: &Settings,
+    svd: &mut SvdWorkspace<W>,
+    scratch: &mut Mat<W>,
+) -> Result<Svd, Error> {
+    let (n_nu, n_q) = (sys.n_nu(), sys.n_q());
+    sys.g.mul_into(&sys.j, scratch)?;
+    if scaled {
+        equilibrate_rows_then_cols(scratch);
+    }
+    let gj = &*scratch;
+    if n_q <= n_nu {
+        svd.decompose(n_nu, n_q, 'G', settings, Factors::WITHOUT_V, |k, c| {
+            fill_col(gj, k, c)
+        })
+    } else {
+        svd.decompose(n_q, n_nu, 'G', settings, Factors::WITHOUT_V, |a, c| {
+            fill_row(gj, a, c)
+        })
+    }
+}
+
+/// N(G') ∩ N(J'^T) = N_G' null(J'^T N_G') into `out` (l x k'), N_G' the
+/// basis of N(G') in `null_g` (k columns); the singular values of the
+/// restriction count against `sigma_floor` = sigma_max(J'). Returns k' and
+/// the decomposition's report.
+fn intersection<const C: usize, const N: usize, const W: usize>(
+    cx: &Context<'_, C, N>,
+    sigma_floor: f64,
+    svd: &mut SvdWorkspace<W>,
+    null_g: &Mat<W>,
+    out: &mut Mat<W>,
+    scratch: &mut Mat<W>,
+) -> Result<(usize, Svd), Error> {
+    let (u, j, settings) = (cx.u, &cx.sys.j, cx.settings);
+    let (l, n_q) = (cx.sys.l(), cx.sys.n_q());
+    let k = null_g.cols();
     let by_j = Factors {
         v: true,
-        sigma_floor: sj.sigma_max,
+        sigma_floor,
     };
-    let null_g = &ws.null_g;
-    let g_jt = if k <= n_q {
+    if k <= n_q {
         // J'^T N_G' (n_q x k): the trailing columns of V (k x k) give its
         // null space y, and N_G' y the intersection.
         // Column c of J'^T N_G' is sum_i N_G'[i, c] (row i of J').
-        let s = ws.svd.decompose(n_q, k, 'J', settings, by_j, |c, col| {
+        let s = svd.decompose(n_q, k, 'J', settings, by_j, |c, col| {
             for i in 0..l {
-                let w = null_g.get(i, c) * dj(i);
+                let w = null_g.get(i, c) * u.dj(i);
                 for (q, (x, &v)) in col.iter_mut().zip(j.row(i)).enumerate() {
-                    *x += w * v * dq(q);
+                    *x += w * v * u.dq(q);
                 }
             }
         })?;
-        note(&s);
         let kk = s.nullity();
-        ws.null_g_jt.reshape(l, kk)?;
+        out.reshape(l, kk)?;
         let first = k - kk;
         for i in 0..l {
             let row = null_g.row(i);
-            for (c, x) in ws.null_g_jt.row_mut(i).iter_mut().enumerate() {
-                *x = dot(row, ws.svd.v_col(first + c));
+            for (c, x) in out.row_mut(i).iter_mut().enumerate() {
+                *x = dot(row, svd.v_col(first + c));
             }
         }
-        kk
+        Ok((kk, s))
     } else {
         // (J'^T N_G')^T = N_G'^T J' (k x n_q, fewer columns): the complement
         // of its left singular vectors in R^k is the null space of J'^T N_G'.
-        let s = ws.svd.decompose(
+        let s = svd.decompose(
             k,
             n_q,
             'J',
@@ -222,66 +357,63 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
             // Column q of N_G'^T J' is sum_i J'[i, q] (row i of N_G').
             |q, col| {
                 for i in 0..l {
-                    let w = dj(i) * j.get(i, q) * dq(q);
+                    let w = u.dj(i) * j.get(i, q) * u.dq(q);
                     for (x, &v) in col.iter_mut().zip(null_g.row(i)) {
                         *x += w * v;
                     }
                 }
             },
         )?;
-        note(&s);
-        let kk = ws.svd.left_null_rows_into(&mut ws.scratch)?;
-        ws.null_g_jt.reshape(l, kk)?;
+        let kk = svd.left_null_rows_into(scratch)?;
+        out.reshape(l, kk)?;
         for i in 0..l {
             let row = null_g.row(i);
-            for (c, x) in ws.null_g_jt.row_mut(i).iter_mut().enumerate() {
-                *x = dot(row, ws.scratch.row(c));
+            for (c, x) in out.row_mut(i).iter_mut().enumerate() {
+                *x = dot(row, scratch.row(c));
             }
         }
-        kk
-    };
-
-    // Back to the system's coordinates: N(G) = D N(G'), N(G^T) = R N(G'^T),
-    // N(J) = Q N(J'), N(J^T) = D N(J'^T), and the intersection is D times
-    // the equilibrated one.
-    if scaled {
-        unscale_basis(&mut ws.null_g, dl, &mut ws.scratch)?;
-        unscale_basis(&mut ws.null_jt, dl, &mut ws.scratch)?;
-        unscale_basis(&mut ws.null_g_jt, dl, &mut ws.scratch)?;
-        unscale_basis(&mut ws.null_gt, rg, &mut ws.scratch)?;
-        unscale_basis(&mut ws.null_j, dq, &mut ws.scratch)?;
+        Ok((kk, s))
     }
+}
 
-    let nullity = Nullities {
-        j: n_q.saturating_sub(rank_j),
-        gt: n_nu.saturating_sub(rank_g),
-        g: l.saturating_sub(rank_g),
-        jt: l.saturating_sub(rank_j),
-        g_jt,
-    };
-    Ok(Subspaces {
-        n_nu,
-        l,
-        n_q,
-        rank: Ranks {
-            g: rank_g,
-            j: rank_j,
-            gj: rank_gj,
-        },
-        nullity,
-        classes: Classes {
-            redundant: nullity.j > 0,
-            indeterminate: nullity.gt > 0,
-            graspable: nullity.g > 0,
-            defective: nullity.jt > 0,
-            hyperstatic: nullity.g_jt > 0,
-        },
-        properties: Properties {
-            all_wrenches_possible: rank_g == n_nu,
-            control_all_wrenches: rank_g == n_nu && rank_gj == n_nu,
-            control_internal_forces: nullity.g_jt == 0,
-        },
-        sweeps,
-        converged,
-    })
+impl Subspaces {
+    /// The nullities, classes (Table 28.4) and properties (Table 28.5) that
+    /// follow from the dimensions `(n_nu, l, n_q)`, the ranks and
+    /// dim N(G) ∩ N(J^T); `report` is `(sweeps, converged)`.
+    fn from_ranks(
+        dims: (usize, usize, usize),
+        rank: Ranks,
+        g_jt: usize,
+        report: (usize, bool),
+    ) -> Subspaces {
+        let (n_nu, l, n_q) = dims;
+        let nullity = Nullities {
+            j: n_q.saturating_sub(rank.j),
+            gt: n_nu.saturating_sub(rank.g),
+            g: l.saturating_sub(rank.g),
+            jt: l.saturating_sub(rank.j),
+            g_jt,
+        };
+        Subspaces {
+            n_nu,
+            l,
+            n_q,
+            rank,
+            nullity,
+            classes: Classes {
+                redundant: nullity.j > 0,
+                indeterminate: nullity.gt > 0,
+                graspable: nullity.g > 0,
+                defective: nullity.jt > 0,
+                hyperstatic: nullity.g_jt > 0,
+            },
+            properties: Properties {
+                all_wrenches_possible: rank.g == n_nu,
+                control_all_wrenches: rank.g == n_nu && rank.gj == n_nu,
+                control_internal_forces: nullity.g_jt == 0,
+            },
+            sweeps: report.0,
+            converged: report.1,
+        }
+    }
 }
