@@ -24,6 +24,7 @@ pub(super) struct Entering {
 impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     /// Phase I costs into `cost1`: the sum of the tableau rows of the
     /// infeasible basics, signed. Returns whether any basic is infeasible.
+    #[inline(always)]
     pub(super) fn phase1_costs(&mut self, s: &SimplexSettings) -> bool {
         let (n, nc) = (self.prog.n, self.tab.ncols);
         let mut phase1 = false;
@@ -50,6 +51,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     /// Pricing: the entering column (Dantzig's largest |reduced cost|, or
     /// Bland's smallest index), and whether an eligible column was skipped
     /// as rejected.
+    #[inline(always)]
     pub(super) fn price_in(
         &self,
         phase1: bool,
@@ -96,6 +98,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     /// ratio), each row's exact ratio kept in `ratio` for pass 2. Returns
     /// the entering variable's span to its own bound ahead, that step, and
     /// whether a row too small to block moves.
+    #[inline(always)]
     pub(super) fn ratio_pass1(
         &mut self,
         e: &Entering,
@@ -147,6 +150,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     /// `theta_max` (finite, so a non-blocking row is never admitted), the
     /// largest pivot in column q (Bland: the smallest basic index). Returns
     /// the leaving row and its ratio.
+    #[inline(always)]
     pub(super) fn ratio_pass2(
         &self,
         q: usize,

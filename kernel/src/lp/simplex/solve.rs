@@ -118,6 +118,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
 
     /// One iteration: Phase I costs, pricing, the ratio test and the pivot
     /// or bound flip; `None` when it moved, else the step to take instead.
+    #[inline(always)]
     fn iterate(&mut self, run: &mut Run, s: &SimplexSettings) -> Option<Recovery> {
         let bland = run.degenerate >= s.bland_after;
         // Phase I costs, skipped while a feasible basis is known: Phase II's
@@ -254,6 +255,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     }
 
     /// Carries out a recovery step; `Some` with the outcome to finish with.
+    #[inline(always)]
     fn recover(&mut self, step: Recovery, run: &mut Run, s: &SimplexSettings) -> Option<Status> {
         match step {
             Recovery::Recertify => {

@@ -87,6 +87,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     /// Moves the entering column `e` by `theta` and exchanges it with row p's
     /// basic, which lands on the bound it moves towards (or, infeasible, on
     /// the bound it violated); a fixed leaving variable's column is deleted.
+    #[inline(always)]
     pub(super) fn exchange(&mut self, p: usize, e: &Entering, theta: f64, s: &SimplexSettings) {
         let q = e.col;
         let pv = idx(&self.tab.row_var, p);
