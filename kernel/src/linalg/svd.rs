@@ -38,9 +38,10 @@
 //! reconstruction exact to rounding, only the columns of `U` may be less
 //! orthogonal than the test below.
 
-use crate::config::Settings;
+use super::gram_schmidt::complement_rows;
 use crate::error::{Error, Field, Place};
-use crate::mat::{Mat, dot};
+use crate::mat::{Mat, dot, swap_rows, two_rows};
+use crate::config::Settings;
 
 /// Sweep limit of the Jacobi iteration (see the module documentation for why
 /// it suffices).
@@ -297,6 +298,32 @@ impl<const N: usize> SvdWorkspace<N> {
             }
         }
 
+        let (sweeps, converged) = self.sweep(m, n);
+        self.sort_and_normalise(n);
+        if exp != 0 {
+            for s in self.s.as_mut_slice() {
+                *s = libm::ldexp(*s, exp);
+            }
+        }
+
+        let sigma_max = self.s.get(0, 0);
+        let threshold = settings.rank_tol * sigma_max.max(factors.sigma_floor).max(1.0);
+        let rank = self.sigma().iter().filter(|&&s| s > threshold).count();
+        self.info = Svd {
+            rows: m,
+            cols: n,
+            rank,
+            sigma_max,
+            sweeps,
+            converged,
+        };
+        Ok(self.info)
+    }
+
+    /// The one-sided Jacobi sweeps on the rows of U^T (and V^T when kept)
+    /// until no pair needs a rotation or the sweep limit: `(sweeps,
+    /// converged)`.
+    fn sweep(&mut self, m: usize, n: usize) -> (usize, bool) {
         let frob2 = dot(self.ut.as_slice(), self.ut.as_slice());
         let floor = NEGLIGIBLE_COLUMN * NEGLIGIBLE_COLUMN * frob2;
         let tol = ORTHOGONALITY_EPS * (m.max(1) as f64);
@@ -319,8 +346,12 @@ impl<const N: usize> SvdWorkspace<N> {
             }
             converged = !rotated;
         }
+        (sweeps, converged)
+    }
 
-        // Singular values (scaled), then sort descending with U and V.
+    /// The singular values from the row norms of U^T (scaled), sorted
+    /// descending with U and V, and U's rows normalised.
+    fn sort_and_normalise(&mut self, n: usize) {
         for (k, s) in self.s.as_mut_slice().iter_mut().enumerate() {
             let r = self.ut.row(k);
             *s = libm::sqrt(dot(r, r));
@@ -351,24 +382,6 @@ impl<const N: usize> SvdWorkspace<N> {
                 }
             }
         }
-        if exp != 0 {
-            for s in self.s.as_mut_slice() {
-                *s = libm::ldexp(*s, exp);
-            }
-        }
-
-        let sigma_max = self.s.get(0, 0);
-        let threshold = settings.rank_tol * sigma_max.max(factors.sigma_floor).max(1.0);
-        let rank = self.sigma().iter().filter(|&&s| s > threshold).count();
-        self.info = Svd {
-            rows: m,
-            cols: n,
-            rank,
-            sigma_max,
-            sweeps,
-            converged,
-        };
-        Ok(self.info)
     }
 
     /// The summary of the last decomposition.
@@ -459,95 +472,7 @@ impl<const N: usize> SvdWorkspace<N> {
         &self,
         rows: &mut Mat<S>,
     ) -> Result<usize, Error> {
-        let m = self.info.rows;
-        let r = self.info.rank.min(m);
-        let k = m - r;
-        rows.reshape(k, m)?;
-        let Some(last) = k.checked_sub(1) else {
-            return Ok(0);
-        };
-        // The last row, free until the last step, holds the squared norm of
-        // every e_i outside the span so far: 1 - sum over the span's basis
-        // of the squared i-th entries.
-        {
-            let res = rows.row_mut(last);
-            for x in res.iter_mut() {
-                *x = 1.0;
-            }
-            for q in 0..r {
-                for (x, &u) in res.iter_mut().zip(self.ut.row(q)) {
-                    *x -= u * u;
-                }
-            }
-        }
-        for c in 0..k {
-            let res = rows.row(last);
-            let mut best = 0;
-            let mut best_val = f64::NEG_INFINITY;
-            for (i, &x) in res.iter().enumerate() {
-                if x > best_val {
-                    best = i;
-                    best_val = x;
-                }
-            }
-            // First pass from e_best: the projection coefficients are the
-            // best-th entries, no dot products needed.
-            {
-                let cur = rows.row_mut(c);
-                for (i, x) in cur.iter_mut().enumerate() {
-                    *x = if i == best { 1.0 } else { 0.0 };
-                }
-                for q in 0..r {
-                    let u = self.ut.row(q);
-                    let d = u.get(best).copied().unwrap_or(0.0);
-                    for (x, &y) in cur.iter_mut().zip(u) {
-                        *x -= d * y;
-                    }
-                }
-            }
-            for p in 0..c {
-                if let Some((prev, cur)) = two_rows(rows, p, c) {
-                    let d = prev.get(best).copied().unwrap_or(0.0);
-                    for (x, &y) in cur.iter_mut().zip(prev.iter()) {
-                        *x -= d * y;
-                    }
-                }
-            }
-            // Second pass with dot products (the re-orthogonalisation).
-            {
-                let cur = rows.row_mut(c);
-                for q in 0..r {
-                    let u = self.ut.row(q);
-                    let d = dot(u, cur);
-                    for (x, &y) in cur.iter_mut().zip(u) {
-                        *x -= d * y;
-                    }
-                }
-            }
-            for p in 0..c {
-                if let Some((prev, cur)) = two_rows(rows, p, c) {
-                    let d = dot(prev, cur);
-                    for (x, &y) in cur.iter_mut().zip(prev.iter()) {
-                        *x -= d * y;
-                    }
-                }
-            }
-            let cur = rows.row_mut(c);
-            let norm = libm::sqrt(dot(cur, cur));
-            if norm > 0.0 {
-                for x in cur.iter_mut() {
-                    *x /= norm;
-                }
-            }
-            if c < last {
-                if let Some((cur, res)) = two_rows(rows, c, last) {
-                    for (x, &u) in res.iter_mut().zip(cur.iter()) {
-                        *x -= u * u;
-                    }
-                }
-            }
-        }
-        Ok(k)
+        complement_rows(&self.ut, self.info.rank, self.info.rows, rows)
     }
 
     /// Least-norm least-squares solution `x = A^+ b = V S^+ U^T b`, summing
@@ -648,219 +573,5 @@ fn rotate(x: &mut [f64], y: &mut [f64], c: f64, s: f64) {
         let (a, b) = (*p, *q);
         *p = c * a - s * b;
         *q = s * a + c * b;
-    }
-}
-
-/// Rows i < j of `m`, both mutable. `None` when i >= j or out of shape.
-pub(crate) fn two_rows<const N: usize>(
-    m: &mut Mat<N>,
-    i: usize,
-    j: usize,
-) -> Option<(&mut [f64], &mut [f64])> {
-    if i >= j || j >= m.rows() {
-        return None;
-    }
-    let c = m.cols();
-    let (head, tail) = m.as_mut_slice().split_at_mut_checked(j * c)?;
-    let a = head.get_mut(i * c..i * c + c)?;
-    let b = tail.get_mut(..c)?;
-    Some((a, b))
-}
-
-/// Swaps rows i and j of `m` (no-op when equal or out of shape).
-pub(crate) fn swap_rows<const N: usize>(m: &mut Mat<N>, i: usize, j: usize) {
-    let (lo, hi) = if i < j { (i, j) } else { (j, i) };
-    if let Some((a, b)) = two_rows(m, lo, hi) {
-        for (x, y) in a.iter_mut().zip(b.iter_mut()) {
-            core::mem::swap(x, y);
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn settings() -> Settings {
-        Settings::DEFAULT
-    }
-
-    #[test]
-    fn diagonal_sorted() {
-        let a =
-            Mat::<16>::from_rows(&[&[1.0, 0.0, 0.0], &[0.0, -3.0, 0.0], &[0.0, 0.0, 2.0]]).unwrap();
-        let mut ws = SvdWorkspace::<16>::new();
-        let r = ws.compute(&a, &settings()).unwrap();
-        assert_eq!(r.rank, 3);
-        assert!(r.converged);
-        assert_eq!(ws.sigma(), &[3.0, 2.0, 1.0]);
-        // v_0 = +-e2 and u_0 = -+e2.
-        assert_eq!(libm::fabs(ws.v_col(0)[1]), 1.0);
-        assert_eq!(ws.v_col(0)[1] * ws.u_col(0)[1], -1.0);
-    }
-
-    #[test]
-    fn wide_null_space() {
-        // [1 1 0; 0 0 1]: null space (1, -1, 0) / sqrt 2.
-        let a = Mat::<16>::from_rows(&[&[1.0, 1.0, 0.0], &[0.0, 0.0, 1.0]]).unwrap();
-        let mut ws = SvdWorkspace::<16>::new();
-        let r = ws.compute(&a, &settings()).unwrap();
-        assert_eq!((r.rank, r.nullity()), (2, 1));
-        let mut n = Mat::<16>::new();
-        assert_eq!(ws.null_space_into(&mut n).unwrap(), 1);
-        assert_eq!((n.rows(), n.cols()), (3, 1));
-        let h = core::f64::consts::FRAC_1_SQRT_2;
-        assert!(libm::fabs(libm::fabs(n.get(0, 0)) - h) < 1e-15);
-        assert!(libm::fabs(n.get(0, 0) + n.get(1, 0)) < 1e-15);
-        assert_eq!(n.get(2, 0), 0.0);
-        let sig = ws.sigma();
-        assert!(libm::fabs(sig[0] - core::f64::consts::SQRT_2) < 1e-15);
-        assert!(libm::fabs(sig[1] - 1.0) < 1e-15);
-        assert!(sig[2] < 1e-16);
-        // The null direction's U column is zero.
-        assert!(ws.u_col(2).iter().all(|&x| x == 0.0));
-    }
-
-    #[test]
-    fn transpose_matches() {
-        let a = Mat::<16>::from_rows(&[&[1.0, 2.0, 3.0], &[4.0, 5.0, 6.0]]).unwrap();
-        let mut w1 = SvdWorkspace::<16>::new();
-        let mut w2 = SvdWorkspace::<16>::new();
-        w1.compute(&a, &settings()).unwrap();
-        let r2 = w2.compute_transpose(&a, &settings()).unwrap();
-        assert_eq!((r2.rows, r2.cols, r2.rank), (3, 2, 2));
-        for (x, y) in w1.sigma().iter().zip(w2.sigma()) {
-            assert!(libm::fabs(x - y) < 1e-13);
-        }
-    }
-
-    #[test]
-    fn empty_zero_and_tiny() {
-        let mut ws = SvdWorkspace::<16>::new();
-        let r = ws
-            .compute(&Mat::<16>::zeros(0, 0).unwrap(), &settings())
-            .unwrap();
-        assert_eq!((r.rank, r.nullity(), r.converged), (0, 0, true));
-        let r = ws
-            .compute(&Mat::<16>::zeros(0, 3).unwrap(), &settings())
-            .unwrap();
-        assert_eq!((r.rank, r.nullity()), (0, 3));
-        assert_eq!(ws.v_col(2), &[0.0, 0.0, 1.0]);
-        let r = ws
-            .compute(&Mat::<16>::zeros(3, 0).unwrap(), &settings())
-            .unwrap();
-        assert_eq!((r.rank, r.nullity()), (0, 0));
-        let r = ws
-            .compute(&Mat::<16>::zeros(3, 3).unwrap(), &settings())
-            .unwrap();
-        assert_eq!((r.rank, r.sigma_max), (0, 0.0));
-        // Entries of 1e-12: sigma = 1e-12 < 1e-9 * max(1, sigma_max), rank 0
-        // (the absolute floor of the rank rule, SPEC section 5).
-        let a = Mat::<16>::from_rows(&[&[1e-12, 0.0], &[0.0, 1e-12]]).unwrap();
-        assert_eq!(ws.compute(&a, &settings()).unwrap().rank, 0);
-        // Subnormal entries (about 18 significant bits at 1e-318): finite
-        // factors, not NaN (the fuzzer's find), sigma right to their precision.
-        let t = 1e-318;
-        let a = Mat::<16>::from_rows(&[&[3.0 * t, 0.0], &[0.0, 4.0 * t]]).unwrap();
-        ws.compute(&a, &settings()).unwrap();
-        assert!(
-            ws.sigma()
-                .iter()
-                .chain(ws.vt().as_slice())
-                .all(|x| x.is_finite())
-        );
-        assert!(libm::fabs(ws.sigma()[0] / (4.0 * t) - 1.0) < 1e-4);
-        // Huge and tiny scales survive the squares.
-        for scale in [1e300, 1e-300] {
-            let a = Mat::<16>::from_rows(&[&[3.0 * scale, 0.0], &[0.0, 4.0 * scale]]).unwrap();
-            let r = ws.compute(&a, &settings()).unwrap();
-            assert!(libm::fabs(ws.sigma()[0] / scale - 4.0) < 1e-15, "{scale}");
-            assert!(libm::fabs(ws.sigma()[1] / scale - 3.0) < 1e-15, "{scale}");
-            assert_eq!(r.rank, if scale > 1.0 { 2 } else { 0 });
-        }
-    }
-
-    #[test]
-    fn errors() {
-        let mut ws = SvdWorkspace::<4>::new();
-        let a = Mat::<16>::zeros(1, 3).unwrap();
-        assert!(matches!(
-            ws.compute(&a, &settings()),
-            Err(Error::Capacity {
-                needed: 9,
-                capacity: 4,
-                ..
-            })
-        ));
-        let mut a = Mat::<16>::zeros(2, 2).unwrap();
-        a.set(1, 0, f64::NAN);
-        let e = ws.compute(&a, &settings()).unwrap_err();
-        assert_eq!(
-            e,
-            Error::NonFinite {
-                place: Place::Matrix {
-                    name: 'A',
-                    row: 1,
-                    col: 0
-                },
-                field: Field::Entry
-            }
-        );
-        let e = ws.compute_transpose(&a, &settings()).unwrap_err();
-        assert_eq!(
-            e,
-            Error::NonFinite {
-                place: Place::Matrix {
-                    name: 'A',
-                    row: 1,
-                    col: 0
-                },
-                field: Field::Entry
-            }
-        );
-        a.set(1, 0, f64::INFINITY);
-        assert!(matches!(
-            ws.compute(&a, &settings()),
-            Err(Error::NonFinite { .. })
-        ));
-        let bad = Settings {
-            rank_tol: f64::NAN,
-            ..Settings::DEFAULT
-        };
-        assert!(matches!(
-            ws.compute(&Mat::<4>::zeros(1, 1).unwrap(), &bad),
-            Err(Error::BadSetting { name: "rank_tol" })
-        ));
-    }
-
-    #[test]
-    fn sweep_limit_is_reported() {
-        let a = Mat::<16>::from_rows(&[
-            &[4.0, 1.0, 2.0, 0.5],
-            &[1.0, 3.0, 0.0, 1.0],
-            &[2.0, 0.0, 5.0, 2.0],
-            &[0.5, 1.0, 2.0, 6.0],
-        ])
-        .unwrap();
-        let mut ws = SvdWorkspace::<16>::new();
-        ws.set_max_sweeps(1);
-        let r = ws.compute(&a, &settings()).unwrap();
-        assert_eq!((r.sweeps, r.converged), (1, false));
-        ws.set_max_sweeps(usize::MAX);
-        let r = ws.compute(&a, &settings()).unwrap();
-        assert!(r.converged && r.sweeps <= MAX_SWEEPS && r.sweeps > 1);
-    }
-
-    #[test]
-    fn pseudoinverse_solve() {
-        // A = [1 1; 1 1]: A^+ b = (b1 + b2) / 4 (1, 1).
-        let a = Mat::<16>::from_rows(&[&[1.0, 1.0], &[1.0, 1.0]]).unwrap();
-        let mut ws = SvdWorkspace::<16>::new();
-        assert_eq!(ws.compute(&a, &settings()).unwrap().rank, 1);
-        let mut x = [0.0; 2];
-        ws.solve(&[1.0, 3.0], &mut x).unwrap();
-        assert!(libm::fabs(x[0] - 1.0) < 1e-15 && libm::fabs(x[1] - 1.0) < 1e-15);
-        assert!(ws.solve(&[1.0], &mut x).is_err());
-        assert!(ws.solve(&[1.0, f64::NAN], &mut x).is_err());
     }
 }

@@ -1,0 +1,419 @@
+//! The ranks, null spaces, classes and properties of a grasping system
+//! (section 28.4, Definitions 1–5, Tables 28.4 and 28.5).
+
+use super::units::{at_or_1, equilibrate, equilibrate_rows_then_cols, unscale_basis};
+use super::{
+    Classes, Nullities, Properties, Ranks, SubspaceWorkspace, Subspaces, check_system, fill_col,
+    fill_row, required_entries,
+};
+use crate::error::{Error, Item};
+use crate::mat::{Mat, dot};
+use crate::config::Settings;
+use crate::svd::{Factors, Svd, SvdWorkspace};
+use crate::system::System;
+
+/// Writes, from a decomposition of `A` (m x n) held in `svd`, orthonormal
+/// bases of N(A) (n x (n - rank), the trailing columns of V) into `null_a`
+/// and of N(A^T) (m x (m - rank), the complement of the left singular
+/// vectors) into `null_at`, using `scratch` for the rows of the latter.
+fn both_null_spaces<const W: usize>(
+    svd: &SvdWorkspace<W>,
+    null_a: &mut Mat<W>,
+    null_at: &mut Mat<W>,
+    scratch: &mut Mat<W>,
+) -> Result<(), Error> {
+    svd.null_space_into(null_a)?;
+    svd.left_null_rows_into(scratch)?;
+    scratch.transpose_into(null_at)
+}
+
+/// Ranks, null spaces, classes and properties of `sys` (section 28.4).
+///
+/// Four one-sided Jacobi decompositions, each of whichever orientation has
+/// fewer columns (a sweep costs about cols^2 rows), all with the one rank
+/// rule of [`crate::svd`], `sigma > settings.rank_tol * max(1, sigma_max)`:
+///
+/// 1. G or G^T (fewer columns; G^T when n_nu <= l): rank(G), with
+///    sigma_max = sigma_max(G). N(G) and N(G^T) both come from this one
+///    decomposition: one is the trailing columns of V, the other the
+///    orthogonal complement of the left singular vectors with
+///    `sigma > tol` (they span R(G) or R(G^T)), completed by Gram–Schmidt
+///    ([`SvdWorkspace`]'s `left_null_rows_into`).
+/// 2. J or J^T likewise (J when n_q <= l): rank(J) with sigma_max(J), N(J)
+///    and N(J^T).
+/// 3. GJ or (GJ)^T, singular values only (no V): rank(GJ) with
+///    sigma_max(GJ).
+/// 4. N(G) ∩ N(J^T) = N_G null(J^T N_G), N_G the orthonormal basis of N(G)
+///    from step 1 (k = dim N(G) columns): the n_q x k matrix J^T N_G (or its
+///    transpose, fewer columns) is decomposed, and its singular values count
+///    with **sigma_max = sigma_max(J)**, the scale of J^T of which it is the
+///    restriction to N(G) (sigma_max(J^T N_G) <= sigma_max(J) because N_G
+///    has orthonormal columns). The stacked [G; J^T] has the same null
+///    space; its sigma_max lies between max(sigma_max(G), sigma_max(J)) and
+///    their root sum of squares.
+///
+/// # Units
+///
+/// The rank rule compares singular values, and G and J mix lengths with
+/// pure numbers (moment rows, revolute against prismatic joints), so the
+/// same grasp written in micrometres or in megametres would have its ranks
+/// decided on differently conditioned matrices. The decompositions above are
+/// therefore of the system with its lengths measured in units of its
+/// characteristic length L ([`System::characteristic_length`], as the
+/// chapter takes non-dimensional values with "l4 the unit length"): with the
+/// exact power of 2 f of [`System::length_factor`], the moment rows of G are
+/// multiplied by f, the torsion components of SF contacts by 1 / f, the
+/// prismatic joints by 1 / f and J by f. This is a change of units, so the
+/// ranks, the null spaces and the classes of the exact system are unchanged;
+/// the bases are mapped back to the system's units and orthonormalised
+/// again. When L lies in [2^-4, 2^4) (every chapter example), f = 1 and
+/// nothing is scaled. A system from explicit matrices has L = 1.
+///
+/// Nullities follow from the ranks (n_q - rank(J), n_nu - rank(G),
+/// l - rank(G), l - rank(J), k - rank(J^T N_G)), so rank + nullity always
+/// adds up and every basis has exactly that many columns. Errors: a bad
+/// setting, a G or J of the wrong shape or not finite, or `W` too small
+/// ([`Error::Capacity`] with `needed` = [`required_entries`]).
+pub fn analyze<const C: usize, const N: usize, const W: usize>(
+    sys: &System<C, N>,
+    settings: &Settings,
+    ws: &mut SubspaceWorkspace<W>,
+) -> Result<Subspaces, Error> {
+    settings.validate()?;
+    check_system(sys)?;
+    let (n_nu, l, n_q) = (sys.n_nu(), sys.l(), sys.n_q());
+    let needed = required_entries(n_nu, l, n_q);
+    if needed > W {
+        return Err(Error::Capacity {
+            item: Item::MatrixEntries,
+            needed,
+            capacity: W,
+        });
+    }
+    let (g, j) = (&sys.g, &sys.j);
+    let f = equilibrate(sys, &mut ws.scale)?;
+    let scaled = f != 1.0;
+    let u = Units {
+        sc: ws.scale.row(0),
+        n_nu,
+        l,
+        f,
+    };
+    let cx = Context { sys, u, settings };
+    let mut sweeps = 0;
+    let mut converged = true;
+    let mut note = |s: &Svd| {
+        sweeps = sweeps.max(s.sweeps);
+        converged &= s.converged;
+    };
+
+    // 1. G: rank(G), N(G) (Definition 3) and N(G^T) (Definition 2); G^T
+    // (l x n_nu) when n_nu <= l: V gives N(G^T), U's complement N(G).
+    let shape_g = Shape {
+        rows: n_nu,
+        cols: l,
+        name: 'G',
+        transpose: n_nu <= l,
+    };
+    let sg = null_spaces(
+        &mut ws.svd,
+        shape_g,
+        settings,
+        |a, k| u.rg(a) * g.get(a, k) * u.dl(k),
+        (&mut ws.null_g, &mut ws.null_gt),
+        &mut ws.scratch,
+    )?;
+    note(&sg);
+
+    // 2. J: rank(J), N(J) (Definition 1) and N(J^T) (Definition 4); J^T
+    // (n_q x l) when n_q > l: V gives N(J^T), U's complement N(J).
+    let shape_j = Shape {
+        rows: l,
+        cols: n_q,
+        name: 'J',
+        transpose: n_q > l,
+    };
+    let sj = null_spaces(
+        &mut ws.svd,
+        shape_j,
+        settings,
+        |i, q| u.dj(i) * j.get(i, q) * u.dq(q),
+        (&mut ws.null_j, &mut ws.null_jt),
+        &mut ws.scratch,
+    )?;
+    note(&sj);
+
+    // 3. GJ: rank(GJ) (Table 28.5), singular values only.
+    let sgj = rank_gj(sys, scaled, settings, &mut ws.svd, &mut ws.scratch)?;
+    note(&sgj);
+
+    // 4. N(G') ∩ N(J'^T) (Definition 5) = N_G' null(J'^T N_G'), in the
+    // equilibrated contact components.
+    let (g_jt, s4) = intersection(
+        &cx,
+        sj.sigma_max,
+        &mut ws.svd,
+        &ws.null_g,
+        &mut ws.null_g_jt,
+        &mut ws.scratch,
+    )?;
+    note(&s4);
+
+    // Back to the system's coordinates: N(G) = D N(G'), N(G^T) = R N(G'^T),
+    // N(J) = Q N(J'), N(J^T) = D N(J'^T), and the intersection is D times
+    // the equilibrated one.
+    if scaled {
+        let (rg, dl, dq) = (|a| u.rg(a), |k| u.dl(k), |q| u.dq(q));
+        unscale_basis(&mut ws.null_g, dl, &mut ws.scratch)?;
+        unscale_basis(&mut ws.null_jt, dl, &mut ws.scratch)?;
+        unscale_basis(&mut ws.null_g_jt, dl, &mut ws.scratch)?;
+        unscale_basis(&mut ws.null_gt, rg, &mut ws.scratch)?;
+        unscale_basis(&mut ws.null_j, dq, &mut ws.scratch)?;
+    }
+    let rank = Ranks {
+        g: sg.rank,
+        j: sj.rank,
+        gj: sgj.rank,
+    };
+    Ok(Subspaces::from_ranks(
+        (n_nu, l, n_q),
+        rank,
+        g_jt,
+        (sweeps, converged),
+    ))
+}
+
+/// The factors of the equilibrated G' = R G D and J' = D J Q (see "Units";
+/// 1 when nothing is scaled: then every product is exact), from the one-row
+/// factor matrix [`equilibrate`] wrote.
+#[derive(Clone, Copy)]
+struct Units<'a> {
+    sc: &'a [f64],
+    n_nu: usize,
+    l: usize,
+    /// The length factor f.
+    f: f64,
+}
+
+impl Units<'_> {
+    /// R: wrench row a of G.
+    #[inline]
+    fn rg(&self, a: usize) -> f64 {
+        at_or_1(self.sc, a)
+    }
+    /// D: contact component k.
+    #[inline]
+    fn dl(&self, k: usize) -> f64 {
+        at_or_1(self.sc, self.n_nu + k)
+    }
+    /// Q: joint q.
+    #[inline]
+    fn dq(&self, q: usize) -> f64 {
+        at_or_1(self.sc, self.n_nu + self.l + q)
+    }
+    /// J' = f D J Q: the factor f (a power of 2) makes its translational
+    /// entries dimensionless too, so that the rank rule's max(1, sigma_max)
+    /// sees J' at its true size.
+    #[inline]
+    fn dj(&self, k: usize) -> f64 {
+        self.f * at_or_1(self.sc, self.n_nu + k)
+    }
+}
+
+/// The read-only inputs of the steps of [`analyze`].
+struct Context<'a, const C: usize, const N: usize> {
+    sys: &'a System<C, N>,
+    u: Units<'a>,
+    settings: &'a Settings,
+}
+
+/// A matrix A of `rows x cols` named `name`, decomposed as A^T when
+/// `transpose` (the orientation with fewer columns).
+#[derive(Clone, Copy)]
+struct Shape {
+    rows: usize,
+    cols: usize,
+    name: char,
+    transpose: bool,
+}
+
+/// Decomposes the matrix A of `shape` whose entry (r, c) is `entry(r, c)`
+/// and writes orthonormal bases of N(A) and N(A^T) into `bases` (in that
+/// order), both from the one decomposition.
+fn null_spaces<const W: usize>(
+    svd: &mut SvdWorkspace<W>,
+    shape: Shape,
+    settings: &Settings,
+    entry: impl Fn(usize, usize) -> f64,
+    bases: (&mut Mat<W>, &mut Mat<W>),
+    scratch: &mut Mat<W>,
+) -> Result<Svd, Error> {
+    let Shape {
+        rows,
+        cols,
+        name,
+        transpose,
+    } = shape;
+    let (null_a, null_at) = bases;
+    if transpose {
+        let s = svd.compute_columns(cols, rows, name, settings, |r, col| {
+            for (c, x) in col.iter_mut().enumerate() {
+                *x = entry(r, c);
+            }
+        })?;
+        both_null_spaces(svd, null_at, null_a, scratch)?;
+        Ok(s)
+    } else {
+        let s = svd.compute_columns(rows, cols, name, settings, |c, col| {
+            for (r, x) in col.iter_mut().enumerate() {
+                *x = entry(r, c);
+            }
+        })?;
+        both_null_spaces(svd, null_a, null_at, scratch)?;
+        Ok(s)
+    }
+}
+
+/// rank(GJ): the product is formed once in `scratch` (row-major,
+/// contiguous updates) and decomposed without V. With SF contacts GJ is not
+/// a change of units of anything (its moment rows mix torsion terms of
+/// order 1 with terms of order L^2), so when lengths are rescaled its rows
+/// and then its columns are equilibrated by powers of 2 instead
+/// (rank-preserving, and finite for any L).
+fn rank_gj<const C: usize, const N: usize, const W: usize>(
+    sys: &System<C, N>,
+    scaled: bool,
+    settings: &Settings,
+    svd: &mut SvdWorkspace<W>,
+    scratch: &mut Mat<W>,
+) -> Result<Svd, Error> {
+    let (n_nu, n_q) = (sys.n_nu(), sys.n_q());
+    sys.g.mul_into(&sys.j, scratch)?;
+    if scaled {
+        equilibrate_rows_then_cols(scratch);
+    }
+    let gj = &*scratch;
+    if n_q <= n_nu {
+        svd.decompose(n_nu, n_q, 'G', settings, Factors::WITHOUT_V, |k, c| {
+            fill_col(gj, k, c)
+        })
+    } else {
+        svd.decompose(n_q, n_nu, 'G', settings, Factors::WITHOUT_V, |a, c| {
+            fill_row(gj, a, c)
+        })
+    }
+}
+
+/// N(G') ∩ N(J'^T) = N_G' null(J'^T N_G') into `out` (l x k'), N_G' the
+/// basis of N(G') in `null_g` (k columns); the singular values of the
+/// restriction count against `sigma_floor` = sigma_max(J'). Returns k' and
+/// the decomposition's report.
+fn intersection<const C: usize, const N: usize, const W: usize>(
+    cx: &Context<'_, C, N>,
+    sigma_floor: f64,
+    svd: &mut SvdWorkspace<W>,
+    null_g: &Mat<W>,
+    out: &mut Mat<W>,
+    scratch: &mut Mat<W>,
+) -> Result<(usize, Svd), Error> {
+    let (u, j, settings) = (cx.u, &cx.sys.j, cx.settings);
+    let (l, n_q) = (cx.sys.l(), cx.sys.n_q());
+    let k = null_g.cols();
+    let by_j = Factors {
+        v: true,
+        sigma_floor,
+    };
+    if k <= n_q {
+        // J'^T N_G' (n_q x k): the trailing columns of V (k x k) give its
+        // null space y, and N_G' y the intersection.
+        // Column c of J'^T N_G' is sum_i N_G'[i, c] (row i of J').
+        let s = svd.decompose(n_q, k, 'J', settings, by_j, |c, col| {
+            for i in 0..l {
+                let w = null_g.get(i, c) * u.dj(i);
+                for (q, (x, &v)) in col.iter_mut().zip(j.row(i)).enumerate() {
+                    *x += w * v * u.dq(q);
+                }
+            }
+        })?;
+        let kk = s.nullity();
+        out.reshape(l, kk)?;
+        let first = k - kk;
+        for i in 0..l {
+            let row = null_g.row(i);
+            for (c, x) in out.row_mut(i).iter_mut().enumerate() {
+                *x = dot(row, svd.v_col(first + c));
+            }
+        }
+        Ok((kk, s))
+    } else {
+        // (J'^T N_G')^T = N_G'^T J' (k x n_q, fewer columns): the complement
+        // of its left singular vectors in R^k is the null space of J'^T N_G'.
+        let s = svd.decompose(
+            k,
+            n_q,
+            'J',
+            settings,
+            Factors { v: false, ..by_j },
+            // Column q of N_G'^T J' is sum_i J'[i, q] (row i of N_G').
+            |q, col| {
+                for i in 0..l {
+                    let w = u.dj(i) * j.get(i, q) * u.dq(q);
+                    for (x, &v) in col.iter_mut().zip(null_g.row(i)) {
+                        *x += w * v;
+                    }
+                }
+            },
+        )?;
+        let kk = svd.left_null_rows_into(scratch)?;
+        out.reshape(l, kk)?;
+        for i in 0..l {
+            let row = null_g.row(i);
+            for (c, x) in out.row_mut(i).iter_mut().enumerate() {
+                *x = dot(row, scratch.row(c));
+            }
+        }
+        Ok((kk, s))
+    }
+}
+
+impl Subspaces {
+    /// The nullities, classes (Table 28.4) and properties (Table 28.5) that
+    /// follow from the dimensions `(n_nu, l, n_q)`, the ranks and
+    /// dim N(G) ∩ N(J^T); `report` is `(sweeps, converged)`.
+    fn from_ranks(
+        dims: (usize, usize, usize),
+        rank: Ranks,
+        g_jt: usize,
+        report: (usize, bool),
+    ) -> Subspaces {
+        let (n_nu, l, n_q) = dims;
+        let nullity = Nullities {
+            j: n_q.saturating_sub(rank.j),
+            gt: n_nu.saturating_sub(rank.g),
+            g: l.saturating_sub(rank.g),
+            jt: l.saturating_sub(rank.j),
+            g_jt,
+        };
+        Subspaces {
+            n_nu,
+            l,
+            n_q,
+            rank,
+            nullity,
+            classes: Classes {
+                redundant: nullity.j > 0,
+                indeterminate: nullity.gt > 0,
+                graspable: nullity.g > 0,
+                defective: nullity.jt > 0,
+                hyperstatic: nullity.g_jt > 0,
+            },
+            properties: Properties {
+                all_wrenches_possible: rank.g == n_nu,
+                control_all_wrenches: rank.g == n_nu && rank.gj == n_nu,
+                control_internal_forces: nullity.g_jt == 0,
+            },
+            sweeps: report.0,
+            converged: report.1,
+        }
+    }
+}
