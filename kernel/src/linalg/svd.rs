@@ -39,9 +39,9 @@
 //! orthogonal than the test below.
 
 use super::gram_schmidt::complement_rows;
+use crate::config::Settings;
 use crate::error::{Error, Field, Place};
 use crate::mat::{Mat, dot, swap_rows, two_rows};
-use crate::config::Settings;
 
 /// Sweep limit of the Jacobi iteration (see the module documentation for why
 /// it suffices).

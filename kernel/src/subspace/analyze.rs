@@ -6,9 +6,9 @@ use super::{
     Classes, Nullities, Properties, Ranks, SubspaceWorkspace, Subspaces, check_system, fill_col,
     fill_row, required_entries,
 };
+use crate::config::Settings;
 use crate::error::{Error, Item};
 use crate::mat::{Mat, dot};
-use crate::config::Settings;
 use crate::svd::{Factors, Svd, SvdWorkspace};
 use crate::system::System;
 

@@ -1,10 +1,10 @@
 //! Comparing subspaces, not basis vectors: the distance between two column
 //! spans and the test of equality built on it.
 
+use crate::config::Settings;
 use crate::error::{Error, Field, Place};
 use crate::linalg::gram_schmidt::orthonormalise_block;
 use crate::mat::{Mat, dot, two_rows};
-use crate::config::Settings;
 
 /// Distance between the column spans of `a` and `b` (both with the same
 /// number of rows): the Frobenius norm of `(I - P_a) Q_b`, where `Q_b` is an

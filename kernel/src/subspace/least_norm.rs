@@ -2,9 +2,9 @@
 //! (28.24)–(28.27), from the kernel's SVD pseudoinverse.
 
 use super::{LeastNorm, SubspaceWorkspace, check_system, fill_col, fill_row};
+use crate::config::Settings;
 use crate::error::{Error, Field, Place};
 use crate::mat::dot;
-use crate::config::Settings;
 use crate::system::System;
 
 /// Checks a vector's length and finiteness.

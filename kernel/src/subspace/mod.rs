@@ -20,10 +20,10 @@ pub use least_norm::{
     contact_force_for_torque, contact_force_for_wrench, joint_velocity, object_twist,
 };
 
-use crate::error::{Error, Field, Place};
-use crate::mat::Mat;
 #[cfg(test)]
 use crate::config::Settings;
+use crate::error::{Error, Field, Place};
+use crate::mat::Mat;
 use crate::svd::SvdWorkspace;
 use crate::system::System;
 
