@@ -20,9 +20,12 @@
 
 use crate::cone::{self, ConeSettings};
 use crate::config::Settings;
-use crate::error::{Error, Item};
+use crate::error::Error;
+use crate::linalg::mat::dot_abs;
+use crate::lp::verify::Violation;
+pub use crate::lp::verify::{LpOutcome, VERIFY_FACTOR};
 use crate::mat::Mat;
-use crate::simplex::{Relation, SimplexResult, SimplexSettings, SimplexWorkspace, Status};
+use crate::simplex::{Relation, SimplexSettings, SimplexWorkspace, Status};
 use crate::subspace::Subspaces;
 use crate::system::System;
 
@@ -79,75 +82,6 @@ pub type CapsForceWorkspace = ForceWorkspace<
     { crate::caps::face_entries(crate::caps::CONTACTS, 8) },
 >;
 
-/// The independent check of an optimal point accepts a relative violation of
-/// at most `VERIFY_FACTOR * (feasibility_abs + feasibility_rel)` of the
-/// simplex's settings (2e-8 with the defaults).
-pub const VERIFY_FACTOR: f64 = 10.0;
-
-/// One LP's outcome: d* when optimal and verified.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LpOutcome {
-    /// d*, the optimum: `None` unless [`Status::Optimal`] *and* the point
-    /// passed the independent check (see [`LpOutcome::violation`]).
-    pub d: Option<f64>,
-    /// The simplex's result.
-    pub result: SimplexResult,
-    /// The largest relative violation of any row of the printed program by
-    /// the returned point, recomputed here from G, F (or J^T) and the right
-    /// -hand sides, not from the simplex's tableau: each row `a^T x (rel) b`
-    /// contributes `violation / (1 + sum_k |a_k x_k| + |b|)`.
-    pub violation: f64,
-}
-
-impl LpOutcome {
-    /// The point failed the independent check: the simplex said optimal but
-    /// its point violates the program (a numerical failure, reported, never
-    /// a wrong verdict).
-    pub fn inaccurate(&self) -> bool {
-        self.result.status == Status::Optimal && self.d.is_none()
-    }
-
-    fn verified(r: SimplexResult, violation: f64, lp: &SimplexSettings) -> Self {
-        let tol = VERIFY_FACTOR * (lp.feasibility_abs + lp.feasibility_rel);
-        let ok = r.status == Status::Optimal && violation <= tol;
-        Self {
-            d: ok.then_some(r.objective),
-            result: r,
-            violation,
-        }
-    }
-}
-
-/// Accumulates the largest relative row violation.
-struct Violation(f64);
-
-impl Violation {
-    /// Row `sum_k terms (rel) b` with `sum` its value and `abs` the sum of the
-    /// absolute values of its terms.
-    fn row(&mut self, sum: f64, abs: f64, rel: Relation, b: f64) {
-        let v = match rel {
-            Relation::Eq => libm::fabs(sum - b),
-            Relation::Le => (sum - b).max(0.0),
-            Relation::Ge => (b - sum).max(0.0),
-        };
-        let r = v / (1.0 + abs + libm::fabs(b));
-        // A NaN violation counts as infinite.
-        self.0 = if r.is_nan() {
-            f64::INFINITY
-        } else {
-            self.0.max(r)
-        };
-    }
-}
-
-/// `(sum, sum of |terms|)` of `a . x` over the common length.
-fn dot_abs(a: impl Iterator<Item = f64>, x: impl Iterator<Item = f64>) -> (f64, f64) {
-    a.zip(x).fold((0.0, 0.0), |(s, t), (a, x)| {
-        let p = a * x;
-        (s + p, t + libm::fabs(p))
-    })
-}
-
 /// The right-hand sides of an LP2-shaped program: `G lambda = rhs` (missing
 /// entries are 0), `e lambda <= budget`, `d >= d_lower` (`-inf`: d free).
 /// LP2 is `rhs = 0, budget = n_c, d_lower = 0`; the contact-force solve of
@@ -171,37 +105,14 @@ fn verify_common<const C: usize, const N: usize, const T: usize, const L: usize>
     let l = sys.l();
     let x = |k: usize| lp.value(k);
     for a in 0..sys.n_nu() {
-        let (sum, abs) = dot_abs(sys.g.row(a).iter().copied(), (0..l).map(x));
-        v.row(sum, abs, Relation::Eq, rhs.get(a).copied().unwrap_or(0.0));
+        let b = rhs.get(a).copied().unwrap_or(0.0);
+        v.dot_row(sys.g.row(a).iter().copied(), (0..l).map(x), Relation::Eq, b);
     }
     let (sum, abs) = sys.blocks().iter().fold((0.0, 0.0), |(s, t), b| {
         let n = x(b.offset);
         (s + n, t + libm::fabs(n))
     });
     v.row(sum, abs, Relation::Le, budget);
-}
-
-fn check_lp_capacity<const T: usize, const L: usize>(
-    vars: usize,
-    rows: usize,
-) -> Result<(), Error> {
-    let lines = vars + rows;
-    if lines > L {
-        return Err(Error::Capacity {
-            item: Item::LpRows,
-            needed: lines,
-            capacity: L,
-        });
-    }
-    let entries = vars.saturating_mul(rows);
-    if entries > T {
-        return Err(Error::Capacity {
-            item: Item::LpColumns,
-            needed: entries,
-            capacity: T,
-        });
-    }
-    Ok(())
 }
 
 /// Adds the rows `F_i lambda_i - d >= 0` of every contact (28.45, 28.46)
@@ -265,11 +176,9 @@ fn begin<const C: usize, const N: usize, const T: usize, const L: usize>(
     d_lower: f64,
     lp: &mut SimplexWorkspace<T, L>,
 ) -> Result<usize, Error> {
-    if sys.n_c() == 0 {
-        return Err(Error::EmptyGrasp);
-    }
+    sys.require_contacts()?;
     let l = sys.l();
-    check_lp_capacity::<T, L>(l + 1, rows)?;
+    crate::lp::check_lp_capacity::<T, L>(l + 1, rows)?;
     lp.begin(l + 1)?;
     for k in 0..l {
         lp.set_bounds(k, f64::NEG_INFINITY, f64::INFINITY)?;

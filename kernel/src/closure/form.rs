@@ -69,6 +69,7 @@ use core::fmt;
 
 use crate::config::Settings;
 use crate::error::{Error, Item};
+use crate::lp::verify::Violation;
 use crate::simplex::{Relation, SimplexResult, SimplexSettings, SimplexWorkspace, Status};
 use crate::svd::SvdWorkspace;
 use crate::system::System;
@@ -110,7 +111,7 @@ pub enum NotComputed {
     Solver(Status),
     /// The simplex reported an optimum whose lambda fails the independent
     /// check against the printed LP1 (relative violation above
-    /// [`crate::force::VERIFY_FACTOR`] times the feasibility tolerances).
+    /// [`crate::lp::verify::VERIFY_FACTOR`] times the feasibility tolerances).
     Inaccurate {
         /// The largest relative violation.
         violation: f64,
@@ -246,13 +247,6 @@ fn gn<const C: usize, const N: usize>(sys: &System<C, N>, a: usize, i: usize) ->
     sys.blocks().get(i).map_or(0.0, |b| sys.g.get(a, b.offset))
 }
 
-fn check_system<const C: usize, const N: usize>(sys: &System<C, N>) -> Result<(), Error> {
-    if sys.n_c() == 0 {
-        return Err(Error::EmptyGrasp);
-    }
-    Ok(())
-}
-
 /// rank(G_n) restricted to `rows` (`None`: all n_nu rows), with the kernel's
 /// rank rule: singular values above `rank_tol * max(1, sigma_max)` count
 /// (SVD of [`crate::svd`]). Needs `S >= rows * n_c` and `S >= rows^2`.
@@ -262,7 +256,7 @@ pub fn normal_rank<const C: usize, const N: usize, const S: usize>(
     settings: &Settings,
     svd: &mut SvdWorkspace<S>,
 ) -> Result<usize, Error> {
-    check_system(sys)?;
+    sys.require_contacts()?;
     let set = RowSet::new(sys.n_nu(), rows)?;
     rank_of(sys, &set, settings, svd)
 }
@@ -288,28 +282,6 @@ fn rank_of<const C: usize, const N: usize, const S: usize>(
     Ok(info.rank)
 }
 
-fn check_lp_capacity<const T: usize, const L: usize>(
-    vars: usize,
-    rows: usize,
-) -> Result<(), Error> {
-    if vars > L || vars > T {
-        return Err(Error::Capacity {
-            item: Item::LpColumns,
-            needed: vars,
-            capacity: L.min(T),
-        });
-    }
-    let entries = vars.saturating_mul(rows);
-    if entries > T || vars + rows > L {
-        return Err(Error::Capacity {
-            item: Item::LpRows,
-            needed: rows,
-            capacity: T.checked_div(vars).unwrap_or(0).min(L - vars),
-        });
-    }
-    Ok(())
-}
-
 fn check_variant(v: Lp1Variant) -> Result<(), Error> {
     if let Lp1Variant::Signed { big } = v {
         if !(big.is_finite() && big > 0.0) {
@@ -333,7 +305,7 @@ pub fn lp1<const C: usize, const N: usize, const T: usize, const L: usize>(
     lp_settings: &SimplexSettings,
     ws: &mut SimplexWorkspace<T, L>,
 ) -> Result<SimplexResult, Error> {
-    check_system(sys)?;
+    sys.require_contacts()?;
     check_variant(variant)?;
     lp_settings.validate()?;
     let set = RowSet::new(sys.n_nu(), rows)?;
@@ -353,7 +325,7 @@ fn solve_lp1<const C: usize, const N: usize, const T: usize, const L: usize>(
         Lp1Variant::Binary => (n_c, k),
         _ => (n_c + 1, k + 1),
     };
-    check_lp_capacity::<T, L>(vars, lp_rows)?;
+    crate::lp::check_lp_capacity::<T, L>(vars, lp_rows)?;
     ws.begin(vars)?;
     match variant {
         Lp1Variant::Binary => {
@@ -481,14 +453,14 @@ pub(crate) fn form_closure_checked<
     ws: &mut ClosureWorkspace<T, L, S>,
 ) -> Result<FormClosure, Error> {
     let (settings, lp_settings) = (&config.tolerances, &config.lp);
-    check_system(sys)?;
+    sys.require_contacts()?;
     check_variant(variant)?;
     let set = RowSet::new(sys.n_nu(), rows)?;
     let n_c = sys.n_c();
     let k = set.len;
     match variant {
-        Lp1Variant::Binary => check_lp_capacity::<T, L>(n_c, k)?,
-        _ => check_lp_capacity::<T, L>(n_c + 1, k + 1)?,
+        Lp1Variant::Binary => crate::lp::check_lp_capacity::<T, L>(n_c, k)?,
+        _ => crate::lp::check_lp_capacity::<T, L>(n_c + 1, k + 1)?,
     }
     if n_c.saturating_mul(k) > S || k * k > S {
         return Err(Error::Capacity {
@@ -514,9 +486,7 @@ pub(crate) fn form_closure_checked<
     out.lp = Some(r);
     if r.status == Status::Optimal {
         let violation = lp1_violation(sys, &set, variant, &ws.lp);
-        let tol = crate::force::VERIFY_FACTOR
-            * (lp_settings.feasibility_abs + lp_settings.feasibility_rel);
-        if violation > tol {
+        if violation > crate::lp::verify::tolerance(lp_settings) {
             out.reason = Some(NotComputed::Inaccurate { violation });
             return Ok(out);
         }
@@ -560,35 +530,27 @@ fn lp1_violation<const C: usize, const N: usize, const T: usize, const L: usize>
     };
     // lambda = mu + d (Standard, Signed) or lambda = x (Binary, lambda >= 1).
     let lambda = |i: usize| ws.value(i) + shift;
-    let mut worst: f64 = 0.0;
-    let mut note = |v: f64, scale: f64| {
-        let r = v / (1.0 + scale);
-        worst = if r.is_nan() {
-            f64::INFINITY
-        } else {
-            worst.max(r)
-        };
-    };
+    let mut v = Violation::default();
     for &a in set.as_slice() {
-        let (sum, abs) = (0..n_c).fold((0.0, 0.0), |(s, t), i| {
-            let p = gn(sys, a, i) * lambda(i);
-            (s + p, t + libm::fabs(p))
-        });
-        note(libm::fabs(sum), abs);
+        v.dot_row(
+            (0..n_c).map(|i| gn(sys, a, i)),
+            (0..n_c).map(lambda),
+            Relation::Eq,
+            0.0,
+        );
     }
-    let mut total = 0.0;
-    let mut total_abs = 0.0;
+    let (mut total, mut total_abs) = (0.0, 0.0);
     for i in 0..n_c {
         let x = lambda(i);
-        note((d - x).max(0.0), libm::fabs(x) + libm::fabs(d));
+        v.row(x, libm::fabs(x), Relation::Ge, d);
         total += x;
         total_abs += libm::fabs(x);
     }
     let nc = n_c as f64;
     match variant {
         Lp1Variant::Binary => {}
-        Lp1Variant::Standard => note((total - nc).max(0.0), total_abs + nc),
-        Lp1Variant::Signed { .. } => note(libm::fabs(total - nc), total_abs + nc),
+        Lp1Variant::Standard => v.row(total, total_abs, Relation::Le, nc),
+        Lp1Variant::Signed { .. } => v.row(total, total_abs, Relation::Eq, nc),
     }
-    worst
+    v.0
 }

@@ -1,7 +1,9 @@
-//! Linear programming: the kernel's bounded, certified simplex, and the
-//! capacity check of an LP's size against a [`simplex::SimplexWorkspace`].
+//! Linear programming: the kernel's bounded, certified simplex, the
+//! independent check of its answers ([`verify`]), and the capacity check of
+//! an LP's size against a [`simplex::SimplexWorkspace`].
 
 pub mod simplex;
+pub mod verify;
 
 use crate::error::{Error, Item};
 
@@ -14,7 +16,6 @@ use crate::error::{Error, Item};
 ///
 /// [`begin`]: simplex::SimplexWorkspace::begin
 /// [`add_row`]: simplex::SimplexWorkspace::add_row
-#[allow(dead_code)] // the closure LPs' pre-check
 pub(crate) fn check_lp_capacity<const T: usize, const L: usize>(
     vars: usize,
     rows: usize,

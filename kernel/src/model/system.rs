@@ -214,6 +214,15 @@ impl<const C: usize, const N: usize> System<C, N> {
         Ok(())
     }
 
+    /// [`Error::EmptyGrasp`] when the system has no contacts (nothing to
+    /// analyse or solve for).
+    pub fn require_contacts(&self) -> Result<(), Error> {
+        if self.blocks.is_empty() {
+            return Err(Error::EmptyGrasp);
+        }
+        Ok(())
+    }
+
     /// Copies `other` (a system of any capacity) into this one; more
     /// contacts, joints or entries than this one holds is [`Error::Capacity`].
     pub fn copy_from<const C2: usize, const N2: usize>(

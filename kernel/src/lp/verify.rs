@@ -1,0 +1,88 @@
+//! The independent check of an LP's answer: every optimal point the
+//! simplex returns is re-checked against the printed program (rows rebuilt
+//! from G, F, J^T and the right-hand sides, not from the simplex's tableau),
+//! and accepted only within a stated relative violation. An answer that
+//! fails is `Inaccurate`, never a verdict.
+
+use crate::linalg::mat::dot_abs;
+use crate::simplex::{Relation, SimplexResult, SimplexSettings, Status};
+
+/// The independent check of an optimal point accepts a relative violation of
+/// at most `VERIFY_FACTOR * (feasibility_abs + feasibility_rel)` of the
+/// simplex's settings (2e-8 with the defaults).
+pub const VERIFY_FACTOR: f64 = 10.0;
+
+/// The largest relative violation [`Violation`] accepts with these simplex
+/// settings: [`VERIFY_FACTOR`] times the feasibility tolerances.
+pub fn tolerance(lp: &SimplexSettings) -> f64 {
+    VERIFY_FACTOR * (lp.feasibility_abs + lp.feasibility_rel)
+}
+
+/// One LP's outcome: d* when optimal and verified.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LpOutcome {
+    /// d*, the optimum: `None` unless [`Status::Optimal`] *and* the point
+    /// passed the independent check (see [`LpOutcome::violation`]).
+    pub d: Option<f64>,
+    /// The simplex's result.
+    pub result: SimplexResult,
+    /// The largest relative violation of any row of the printed program by
+    /// the returned point, recomputed from G, F (or J^T) and the right-hand
+    /// sides, not from the simplex's tableau: each row `a^T x (rel) b`
+    /// contributes `violation / (1 + sum_k |a_k x_k| + |b|)`.
+    pub violation: f64,
+}
+
+impl LpOutcome {
+    /// The point failed the independent check: the simplex said optimal but
+    /// its point violates the program (a numerical failure, reported, never
+    /// a wrong verdict).
+    pub fn inaccurate(&self) -> bool {
+        self.result.status == Status::Optimal && self.d.is_none()
+    }
+
+    /// The outcome of `r` whose point has relative violation `violation`.
+    pub(crate) fn verified(r: SimplexResult, violation: f64, lp: &SimplexSettings) -> Self {
+        let ok = r.status == Status::Optimal && violation <= tolerance(lp);
+        Self {
+            d: ok.then_some(r.objective),
+            result: r,
+            violation,
+        }
+    }
+}
+
+/// Accumulates the largest relative row violation of a point.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Violation(pub(crate) f64);
+
+impl Violation {
+    /// Row `sum_k terms (rel) b` with `sum` its value and `abs` the sum of the
+    /// absolute values of its terms: `violation / (1 + abs + |b|)`.
+    pub(crate) fn row(&mut self, sum: f64, abs: f64, rel: Relation, b: f64) {
+        let v = match rel {
+            Relation::Eq => libm::fabs(sum - b),
+            Relation::Le => (sum - b).max(0.0),
+            Relation::Ge => (b - sum).max(0.0),
+        };
+        let r = v / (1.0 + abs + libm::fabs(b));
+        // A NaN violation counts as infinite.
+        self.0 = if r.is_nan() {
+            f64::INFINITY
+        } else {
+            self.0.max(r)
+        };
+    }
+
+    /// Row `a . x (rel) b`.
+    pub(crate) fn dot_row(
+        &mut self,
+        a: impl IntoIterator<Item = f64>,
+        x: impl IntoIterator<Item = f64>,
+        rel: Relation,
+        b: f64,
+    ) {
+        let (sum, abs) = dot_abs(a, x);
+        self.row(sum, abs, rel, b);
+    }
+}
