@@ -3,8 +3,9 @@
 
 use super::{LeastNorm, SubspaceWorkspace, check_system, fill_col, fill_row};
 use crate::error::{Error, Field, Place};
-use crate::mat::dot;
+use crate::mat::{Mat, dot};
 use crate::settings::Settings;
+use crate::svd::{Svd, SvdWorkspace};
 use crate::system::System;
 
 /// Checks a vector's length and finiteness.
@@ -63,6 +64,47 @@ fn residual(b: &[f64], f: impl Fn(usize) -> f64) -> f64 {
     scale * libm::sqrt(sum)
 }
 
+/// The operator A of a least-norm solve: `m x n`, named `name` in errors,
+/// its right-hand side named `rhs`.
+#[derive(Clone, Copy)]
+struct Operator {
+    m: usize,
+    n: usize,
+    name: char,
+    rhs: char,
+}
+
+/// What every least-norm solve shares: checks `b` (m entries) and `x` (n),
+/// decomposes A (column k written by `fill`), leaves N(A) in `null` and the
+/// least-norm solution `A^+ b` in `x`.
+fn decompose_and_solve<const W: usize>(
+    svd: &mut SvdWorkspace<W>,
+    null: &mut Mat<W>,
+    a: Operator,
+    settings: &Settings,
+    fill: impl FnMut(usize, &mut [f64]),
+    (b, x): (&[f64], &mut [f64]),
+) -> Result<Svd, Error> {
+    check_rhs(b, a.rhs, a.m, settings)?;
+    check_vec(x, 'x', a.n)?;
+    let s = svd.compute_columns(a.m, a.n, a.name, settings, fill)?;
+    svd.null_space_into(null)?;
+    svd.solve(b, x)?;
+    Ok(s)
+}
+
+impl LeastNorm {
+    /// The report of a solve decomposed as `s`, with its residual.
+    fn from_svd(s: &Svd, residual: f64) -> LeastNorm {
+        LeastNorm {
+            rank: s.rank,
+            nullity: s.nullity(),
+            residual,
+            converged: s.converged,
+        }
+    }
+}
+
 /// Least-norm joint velocities (28.24): `q' = J^+ nu_cc`; every solution is
 /// `q' + N(J) alpha`, with N(J) left in [`SubspaceWorkspace::null_j`].
 /// `nu_cc` has l entries, `q_dot` n_q.
@@ -76,19 +118,23 @@ pub fn joint_velocity<const C: usize, const N: usize, const W: usize>(
     settings.validate()?;
     check_system(sys)?;
     let (l, n_q, j) = (sys.l(), sys.n_q(), &sys.j);
-    check_rhs(nu_cc, 'b', l, settings)?;
-    check_vec(q_dot, 'x', n_q)?;
-    let s = ws
-        .svd
-        .compute_columns(l, n_q, 'J', settings, |k, c| fill_col(j, k, c))?;
-    ws.svd.null_space_into(&mut ws.null_j)?;
-    ws.svd.solve(nu_cc, q_dot)?;
-    Ok(LeastNorm {
-        rank: s.rank,
-        nullity: s.nullity(),
-        residual: residual(nu_cc, |i| dot(j.row(i), q_dot)),
-        converged: s.converged,
-    })
+    let a = Operator {
+        m: l,
+        n: n_q,
+        name: 'J',
+        rhs: 'b',
+    };
+    let fill = |k, c: &mut [f64]| fill_col(j, k, c);
+    let s = decompose_and_solve(
+        &mut ws.svd,
+        &mut ws.null_j,
+        a,
+        settings,
+        fill,
+        (nu_cc, q_dot),
+    )?;
+    let res = residual(nu_cc, |i| dot(j.row(i), q_dot));
+    Ok(LeastNorm::from_svd(&s, res))
 }
 
 /// Least-norm object twist (28.25): `nu = (G^T)^+ nu_cc`; every solution is
@@ -104,20 +150,16 @@ pub fn object_twist<const C: usize, const N: usize, const W: usize>(
     settings.validate()?;
     check_system(sys)?;
     let (n_nu, l, g) = (sys.n_nu(), sys.l(), &sys.g);
-    check_rhs(nu_cc, 'b', l, settings)?;
-    check_vec(nu, 'x', n_nu)?;
-    let s = ws
-        .svd
-        .compute_columns(l, n_nu, 'G', settings, |k, c| fill_row(g, k, c))?;
-    ws.svd.null_space_into(&mut ws.null_gt)?;
-    ws.svd.solve(nu_cc, nu)?;
+    let a = Operator {
+        m: l,
+        n: n_nu,
+        name: 'G',
+        rhs: 'b',
+    };
+    let fill = |k, c: &mut [f64]| fill_row(g, k, c);
+    let s = decompose_and_solve(&mut ws.svd, &mut ws.null_gt, a, settings, fill, (nu_cc, nu))?;
     let gt_nu = |i: usize| -> f64 { nu.iter().enumerate().map(|(a, &v)| g.get(a, i) * v).sum() };
-    Ok(LeastNorm {
-        rank: s.rank,
-        nullity: s.nullity(),
-        residual: residual(nu_cc, gt_nu),
-        converged: s.converged,
-    })
+    Ok(LeastNorm::from_svd(&s, residual(nu_cc, gt_nu)))
 }
 
 /// Least-norm contact forces that balance an external wrench (28.26):
@@ -134,13 +176,21 @@ pub fn contact_force_for_wrench<const C: usize, const N: usize, const W: usize>(
     settings.validate()?;
     check_system(sys)?;
     let (n_nu, l, g) = (sys.n_nu(), sys.l(), &sys.g);
-    check_rhs(wrench, 'g', n_nu, settings)?;
-    check_vec(lambda, 'x', l)?;
-    let s = ws
-        .svd
-        .compute_columns(n_nu, l, 'G', settings, |k, c| fill_col(g, k, c))?;
-    ws.svd.null_space_into(&mut ws.null_g)?;
-    ws.svd.solve(wrench, lambda)?;
+    let a = Operator {
+        m: n_nu,
+        n: l,
+        name: 'G',
+        rhs: 'g',
+    };
+    let fill = |k, c: &mut [f64]| fill_col(g, k, c);
+    let s = decompose_and_solve(
+        &mut ws.svd,
+        &mut ws.null_g,
+        a,
+        settings,
+        fill,
+        (wrench, lambda),
+    )?;
     for x in lambda.iter_mut() {
         *x = -*x;
     }
@@ -155,12 +205,7 @@ pub fn contact_force_for_wrench<const C: usize, const N: usize, const W: usize>(
             })
             .sum(),
     );
-    Ok(LeastNorm {
-        rank: s.rank,
-        nullity: s.nullity(),
-        residual: res,
-        converged: s.converged,
-    })
+    Ok(LeastNorm::from_svd(&s, res))
 }
 
 /// Least-norm contact forces that produce joint loads `tau` (28.27):
@@ -177,13 +222,21 @@ pub fn contact_force_for_torque<const C: usize, const N: usize, const W: usize>(
     settings.validate()?;
     check_system(sys)?;
     let (l, n_q, j) = (sys.l(), sys.n_q(), &sys.j);
-    check_rhs(tau, 'b', n_q, settings)?;
-    check_vec(lambda, 'x', l)?;
-    let s = ws
-        .svd
-        .compute_columns(n_q, l, 'J', settings, |k, c| fill_row(j, k, c))?;
-    ws.svd.null_space_into(&mut ws.null_jt)?;
-    ws.svd.solve(tau, lambda)?;
+    let a = Operator {
+        m: n_q,
+        n: l,
+        name: 'J',
+        rhs: 'b',
+    };
+    let fill = |k, c: &mut [f64]| fill_row(j, k, c);
+    let s = decompose_and_solve(
+        &mut ws.svd,
+        &mut ws.null_jt,
+        a,
+        settings,
+        fill,
+        (tau, lambda),
+    )?;
     let jt_lambda = |k: usize| -> f64 {
         lambda
             .iter()
@@ -191,10 +244,5 @@ pub fn contact_force_for_torque<const C: usize, const N: usize, const W: usize>(
             .map(|(i, &v)| j.get(i, k) * v)
             .sum()
     };
-    Ok(LeastNorm {
-        rank: s.rank,
-        nullity: s.nullity(),
-        residual: residual(tau, jt_lambda),
-        converged: s.converged,
-    })
+    Ok(LeastNorm::from_svd(&s, residual(tau, jt_lambda)))
 }
