@@ -194,6 +194,7 @@ struct FixtureFile {
     #[serde(default, rename = "joint")]
     joints: Vec<JointSpec>,
     matrices: Option<MatricesSpec>,
+    stiffness: Option<crate::stiffness::StiffnessSpec>,
     expect: Option<Expect>,
 }
 
@@ -232,6 +233,8 @@ pub struct Fixture {
     pub rows: Option<Vec<usize>>,
     /// Published values.
     pub expect: Option<Expect>,
+    /// The `[stiffness]` table ([`crate::stiffness`]).
+    pub stiffness: Option<crate::stiffness::StiffnessSpec>,
     /// Text, for line look-ups in later errors.
     text: String,
 }
@@ -521,10 +524,12 @@ impl Fixture {
             cone,
             rows,
             expect: raw.expect,
+            stiffness: raw.stiffness,
             text: text.to_string(),
         };
         // Build once so every kernel-level error surfaces at load time.
-        fx.system(&Settings::DEFAULT)?;
+        let sys = fx.system(&Settings::DEFAULT)?;
+        crate::stiffness::check(file, text, fx.stiffness.as_ref(), &sys)?;
         Ok(fx)
     }
 

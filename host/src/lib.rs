@@ -6,6 +6,9 @@
 
 pub mod builtin;
 pub mod fixture;
+pub mod measures;
+pub mod quality;
 pub mod report;
+pub mod stiffness;
 pub mod sweep;
 pub mod validate;

@@ -50,6 +50,8 @@ pub struct Report {
     pub force: ForceClosure,
     /// Contact forces for `--wrench`.
     pub wrench: Option<WrenchReport>,
+    /// Grasp quality and stiffness ([`crate::measures`]).
+    pub measures: crate::measures::Measures,
 }
 
 /// Basis vectors (the columns of `m`).
@@ -117,7 +119,16 @@ impl Report {
         let mut fws: Box<CapsForceWorkspace> = Box::new(CapsForceWorkspace::new());
         let force = force::force_closure(&system, &subspaces, settings, &cone, &lp, &mut fws)
             .map_err(|e| fx.kernel_error(&e))?;
+        let measures = crate::measures::Measures::compute(
+            &system,
+            &subspaces.rank,
+            &cone,
+            fx.stiffness.as_ref(),
+            settings,
+        )
+        .map_err(|e| fx.kernel_error(&e))?;
         Ok(Report {
+            measures,
             form,
             rows: fx.rows.as_ref().map(|r| r.iter().map(|k| k + 1).collect()),
             force,
@@ -265,6 +276,7 @@ impl Report {
             );
             obj.insert("form_closure".into(), self.form_json());
             obj.insert("force_closure".into(), self.force_json());
+            self.measures.insert_json(obj);
             if let Some(w) = &self.wrench {
                 obj.insert(
                     "wrench".into(),
@@ -382,6 +394,7 @@ impl Report {
             yn(c.internal_forces_controllable),
             c.reason.map_or(String::new(), |r| format!("; {r}"))
         ));
+        out.push_str(&self.measures.to_text());
         if let Some(w) = &self.wrench {
             out.push_str(&format!(
                 "\nexternal wrench g = {:?}, normal-force budget {}\n  {} (margin d* = {})\n",

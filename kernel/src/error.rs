@@ -218,6 +218,14 @@ pub enum Error {
         /// The row index (0-based; printed 1-based).
         row: usize,
     },
+    /// A stiffness that is not positive and finite
+    /// ([`crate::quality::stiffness`]).
+    NotPositive {
+        /// What it belongs to: `"contact"`, `"joint"` or `"synergy"`.
+        item: &'static str,
+        /// Its index (0-based; printed 1-based).
+        index: usize,
+    },
 }
 
 impl fmt::Display for Error {
@@ -276,6 +284,11 @@ impl fmt::Display for Error {
             Error::BadRow { row } => {
                 write!(f, "wrench row {} is out of range or repeated", row + 1)
             }
+            Error::NotPositive { item, index } => write!(
+                f,
+                "{item} {}: stiffness must be positive and finite",
+                index + 1
+            ),
         }
     }
 }

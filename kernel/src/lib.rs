@@ -60,6 +60,7 @@ pub mod error;
 pub mod linalg;
 pub mod lp;
 pub mod model;
+pub mod quality;
 pub mod settings;
 pub mod subspace;
 
