@@ -37,7 +37,8 @@
 //! options, which merge facets to handle round-off).
 
 use grasp_kernel::cone::{self, ConeSettings};
-use grasp_kernel::{Error, Mat, caps};
+use grasp_kernel::svd::SvdWorkspace;
+use grasp_kernel::{Error, Mat, Settings, caps};
 use qhull::Qh;
 
 /// Largest number of points the L-infinity Minkowski sum may reach.
@@ -113,12 +114,55 @@ pub fn primitive_wrenches(
     Ok(out)
 }
 
+/// The dimension of the affine hull of `points` (each of `dim`
+/// coordinates): the rank of the centred points, from their triangular
+/// factor R (Givens rotations, one point at a time, so any number of points
+/// fits) and the kernel's SVD of R. A singular value counts when it exceeds
+/// [`Settings::rank_tol`] times the largest (scale-free: wrenches have no
+/// natural unit).
+pub fn affine_dimension(points: &[Vec<f64>], dim: usize) -> usize {
+    let n = points.len().max(1) as f64;
+    let mean: Vec<f64> = (0..dim)
+        .map(|a| points.iter().map(|p| p.get(a).copied().unwrap_or(0.0)).sum::<f64>() / n)
+        .collect();
+    let mut r = vec![vec![0.0_f64; dim]; dim];
+    for p in points {
+        let mut x: Vec<f64> = p.iter().zip(&mean).map(|(a, m)| a - m).collect();
+        for k in 0..dim {
+            if x[k] == 0.0 {
+                continue;
+            }
+            let h = r[k][k].hypot(x[k]);
+            let (c, s) = (r[k][k] / h, x[k] / h);
+            for j in k..dim {
+                let (a, b) = (r[k][j], x[j]);
+                r[k][j] = c * a + s * b;
+                x[j] = c * b - s * a;
+            }
+        }
+    }
+    let rows: Vec<&[f64]> = r.iter().map(Vec::as_slice).collect();
+    let settings = Settings::DEFAULT;
+    let mut svd: SvdWorkspace<36> = SvdWorkspace::new();
+    let decomposed = Mat::<36>::from_rows(&rows).and_then(|m| svd.compute(&m, &settings));
+    if decomposed.is_err() {
+        return 0;
+    }
+    let sigma = svd.sigma();
+    let top = sigma.first().copied().unwrap_or(0.0);
+    sigma
+        .iter()
+        .filter(|&&x| top > 0.0 && x > settings.rank_tol * top)
+        .count()
+}
+
 /// The convex hull of `points` (each of `dim` coordinates) and its epsilon
 /// and volume (module documentation).
 pub fn hull(points: &[Vec<f64>], dim: usize) -> Hull {
-    if points.len() <= dim {
+    let spans = affine_dimension(points, dim);
+    if spans < dim {
         return Hull::Flat(format!(
-            "{} wrenches cannot span {dim} dimensions",
+            "the primitive wrenches ({}) span {spans} of {dim} dimensions: no interior",
             points.len()
         ));
     }
@@ -130,13 +174,10 @@ pub fn hull(points: &[Vec<f64>], dim: usize) -> Hull {
         .and_then(|b| b.build_managed(dim, coords).map_err(|e| e.to_string()));
     let qh = match built {
         Ok(qh) => qh,
-        // QH6154: the initial simplex is flat; QH6214: too few points.
-        Err(m) if m.contains("6154") || m.contains("6214") || m.contains("flat") => {
-            return Hull::Flat(format!(
-                "the wrenches do not span {dim} dimensions (coplanar): no interior"
-            ));
+        Err(m) => {
+            let line = m.lines().find(|l| l.contains("QH")).unwrap_or("qhull failed");
+            return Hull::Failed(line.trim().to_string());
         }
-        Err(m) => return Hull::Failed(m.lines().next().unwrap_or("qhull failed").to_string()),
     };
     let scale = points
         .iter()
