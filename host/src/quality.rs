@@ -20,13 +20,16 @@
 //!   union of all w_ik. `gws_volume` is its volume (0 when it is not
 //!   full-dimensional).
 //! - L-infinity (each contact's normal force at most 1): the convex hull of
-//!   the Minkowski sum over contacts of {0} ∪ {w_ik}. The sum has
-//!   prod_i (n_i + 1) points; it is built contact by contact and, once it has
-//!   more than [`PRUNE_AT`] points and spans the wrench space, pruned to its
-//!   hull's vertices (the vertices of a Minkowski sum are sums of vertices).
-//!   When a step would exceed [`MAX_LINF_POINTS`] points the sum stops there
-//!   and `epsilon_linf` is not computed (null, with the contact it stopped
-//!   at in the reason).
+//!   the Minkowski sum over contacts of {0} ∪ {w_ik}, whose
+//!   prod_i (n_i + 1) points are all formed (nearly all of them are vertices
+//!   of the sum, so pruning gains little).
+//!
+//! Qhull's time grows fast with the number of points in six dimensions
+//! (about 1 s for the 729 points of three HF contacts with n_g = 8, 13 s for
+//! the 6561 of four), so a hull of more than [`MAX_HULL_POINTS`] points is
+//! not computed: the sum stops at the first contact that takes it over the
+//! limit, and the value is null with the contact and the count in its
+//! reason (likewise for an L1 union over the limit).
 //!
 //! epsilon is the distance from the origin to the hull's boundary, the
 //! smallest distance to a facet hyperplane, when the origin is interior (all
@@ -41,12 +44,8 @@ use grasp_kernel::svd::SvdWorkspace;
 use grasp_kernel::{Error, Mat, Settings, caps};
 use qhull::Qh;
 
-/// Largest number of points the L-infinity Minkowski sum may reach.
-pub const MAX_LINF_POINTS: usize = 100_000;
-
-/// A partial Minkowski sum with more points than this is pruned to its
-/// hull's vertices before the next contact is added.
-pub const PRUNE_AT: usize = 2_000;
+/// Largest number of points a hull is computed for (module documentation).
+pub const MAX_HULL_POINTS: usize = 1_000;
 
 /// The origin is interior when its distance to every facet exceeds this
 /// times the largest norm of a point of the hull (Qhull's facet offsets are
@@ -123,7 +122,13 @@ pub fn primitive_wrenches(
 pub fn affine_dimension(points: &[Vec<f64>], dim: usize) -> usize {
     let n = points.len().max(1) as f64;
     let mean: Vec<f64> = (0..dim)
-        .map(|a| points.iter().map(|p| p.get(a).copied().unwrap_or(0.0)).sum::<f64>() / n)
+        .map(|a| {
+            points
+                .iter()
+                .map(|p| p.get(a).copied().unwrap_or(0.0))
+                .sum::<f64>()
+                / n
+        })
         .collect();
     let mut r = vec![vec![0.0_f64; dim]; dim];
     for p in points {
@@ -175,7 +180,10 @@ pub fn hull(points: &[Vec<f64>], dim: usize) -> Hull {
     let qh = match built {
         Ok(qh) => qh,
         Err(m) => {
-            let line = m.lines().find(|l| l.contains("QH")).unwrap_or("qhull failed");
+            let line = m
+                .lines()
+                .find(|l| l.contains("QH"))
+                .unwrap_or("qhull failed");
             return Hull::Failed(line.trim().to_string());
         }
     };
@@ -225,9 +233,9 @@ fn linf_hull(per_contact: &[Vec<Vec<f64>>], dim: usize) -> Result<Hull, String> 
     let mut sum: Vec<Vec<f64>> = vec![vec![0.0; dim]];
     for (i, w) in per_contact.iter().enumerate() {
         let next_len = sum.len().saturating_mul(w.len() + 1);
-        if next_len > MAX_LINF_POINTS {
+        if next_len > MAX_HULL_POINTS {
             return Err(format!(
-                "the L-infinity sum stopped at contact {}: {next_len} points, above the limit {MAX_LINF_POINTS}",
+                "the L-infinity sum stopped at contact {}: {next_len} points, above the limit {MAX_HULL_POINTS}",
                 i + 1
             ));
         }
@@ -239,11 +247,6 @@ fn linf_hull(per_contact: &[Vec<Vec<f64>>], dim: usize) -> Result<Hull, String> 
             }
         }
         sum = next;
-        if sum.len() > PRUNE_AT && i + 1 < per_contact.len() {
-            if let Hull::Full { vertices, .. } = hull(&sum, dim) {
-                sum = vertices;
-            }
-        }
     }
     Ok(hull(&sum, dim))
 }
@@ -255,11 +258,20 @@ pub fn ferrari_canny(sys: &caps::System, cone: &ConeSettings) -> Result<FerrariC
     let dim = sys.n_nu();
     let union: Vec<Vec<f64>> = per_contact.iter().flatten().cloned().collect();
     let mut fc = FerrariCanny::default();
-    let (e1, vol, r1) = outcome(hull(&union, dim));
-    fc.epsilon_l1 = e1;
-    fc.gws_volume = vol;
-    if let Some(r) = r1 {
-        fc.reasons.push(("epsilon_l1", r));
+    if union.len() > MAX_HULL_POINTS {
+        let r = format!(
+            "{} primitive wrenches, above the limit {MAX_HULL_POINTS}",
+            union.len()
+        );
+        fc.reasons.push(("epsilon_l1", r.clone()));
+        fc.reasons.push(("gws_volume", r));
+    } else {
+        let (e1, vol, r1) = outcome(hull(&union, dim));
+        fc.epsilon_l1 = e1;
+        fc.gws_volume = vol;
+        if let Some(r) = r1 {
+            fc.reasons.push(("epsilon_l1", r));
+        }
     }
     match linf_hull(&per_contact, dim) {
         Ok(h) => {

@@ -78,9 +78,21 @@ impl Motion {
         let [w, x, y, z] = q.map(|v| v / n);
         Motion {
             r: [
-                [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - z * w), 2.0 * (x * z + y * w)],
-                [2.0 * (x * y + z * w), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - x * w)],
-                [2.0 * (x * z - y * w), 2.0 * (y * z + x * w), 1.0 - 2.0 * (x * x + y * y)],
+                [
+                    1.0 - 2.0 * (y * y + z * z),
+                    2.0 * (x * y - z * w),
+                    2.0 * (x * z + y * w),
+                ],
+                [
+                    2.0 * (x * y + z * w),
+                    1.0 - 2.0 * (x * x + z * z),
+                    2.0 * (y * z - x * w),
+                ],
+                [
+                    2.0 * (x * z - y * w),
+                    2.0 * (y * z + x * w),
+                    1.0 - 2.0 * (x * x + y * y),
+                ],
             ],
             t: [rng.next() * 3.0, rng.next() * 3.0, rng.next() * 3.0],
             scale: 1.0,
@@ -192,7 +204,12 @@ fn close(a: f64, b: f64, tol: f64) -> bool {
 
 fn assert_close5(a: [f64; 5], b: [f64; 5], what: &str) {
     for k in 0..5 {
-        assert!(close(a[k], b[k], TOL), "{what}: index {k}: {} vs {}", a[k], b[k]);
+        assert!(
+            close(a[k], b[k], TOL),
+            "{what}: index {k}: {} vs {}",
+            a[k],
+            b[k]
+        );
     }
 }
 
@@ -256,7 +273,11 @@ fn ellipsoid_volume_scales_as_length_cubed() {
             ..Motion::IDENTITY
         };
         let vs = measures(&hand.system(&m, &order)).ellipsoid_volume;
-        assert!(close(vs, s * s * s * v, TOL), "s = {s}: {vs} vs {}", s * s * s * v);
+        assert!(
+            close(vs, s * s * s * v, TOL),
+            "s = {s}: {vs} vs {}",
+            s * s * s * v
+        );
     }
 }
 
@@ -347,7 +368,9 @@ fn stiffness_matches_dense_reference() {
             kz.iter().map(|x| 1.0 / x),
         ));
         let sm = DMatrix::from_row_slice(n_q, n_z, &s);
-        let c = kc_inv + &j * kq_inv * j.transpose() + &j * &sm * kz_inv * sm.transpose() * j.transpose();
+        let c = kc_inv
+            + &j * kq_inv * j.transpose()
+            + &j * &sm * kz_inv * sm.transpose() * j.transpose();
         let want = &g * c.try_inverse().unwrap() * g.transpose();
         let got = dense(&k);
         assert!(
@@ -394,7 +417,9 @@ fn bad_stiffness_is_named() {
     let mut rng = Rng(5);
     let hand = Hand::random(&mut rng, MODELS[0]);
     let sys = hand.system(&Motion::IDENTITY, &[0, 1, 2]);
-    let kq: Vec<f64> = (0..sys.n_q()).map(|q| if q == 4 { -1.0 } else { 1.0 }).collect();
+    let kq: Vec<f64> = (0..sys.n_q())
+        .map(|q| if q == 4 { -1.0 } else { 1.0 })
+        .collect();
     let kc = [1.0, 0.0, 1.0];
     let mut ws = Box::new(CapsStiffnessWorkspace::new());
     let mut k: Mat<36> = Mat::new();
@@ -410,8 +435,17 @@ fn bad_stiffness_is_named() {
         &mut ws,
         &mut k,
     );
-    assert_eq!(e, Err(Error::NotPositive { item: "joint", index: 4 }));
-    assert_eq!(e.unwrap_err().to_string(), "joint 5: stiffness must be positive and finite");
+    assert_eq!(
+        e,
+        Err(Error::NotPositive {
+            item: "joint",
+            index: 4
+        })
+    );
+    assert_eq!(
+        e.unwrap_err().to_string(),
+        "joint 5: stiffness must be positive and finite"
+    );
     let e = run(
         StiffnessInput {
             contact: Diagonal::Each(&kc),
@@ -421,7 +455,13 @@ fn bad_stiffness_is_named() {
         &mut ws,
         &mut k,
     );
-    assert_eq!(e, Err(Error::NotPositive { item: "contact", index: 1 }));
+    assert_eq!(
+        e,
+        Err(Error::NotPositive {
+            item: "contact",
+            index: 1
+        })
+    );
     let e = run(
         StiffnessInput {
             contact: Diagonal::Scalar(f64::NAN),
@@ -431,7 +471,13 @@ fn bad_stiffness_is_named() {
         &mut ws,
         &mut k,
     );
-    assert!(matches!(e, Err(Error::NotPositive { item: "contact", .. })));
+    assert!(matches!(
+        e,
+        Err(Error::NotPositive {
+            item: "contact",
+            ..
+        })
+    ));
     let s = [1.0; 5];
     let e = run(
         StiffnessInput {
@@ -446,7 +492,10 @@ fn bad_stiffness_is_named() {
         &mut ws,
         &mut k,
     );
-    assert!(matches!(e, Err(Error::Dimension { name: 'S', .. })), "{e:?}");
+    assert!(
+        matches!(e, Err(Error::Dimension { name: 'S', .. })),
+        "{e:?}"
+    );
     // A workspace too small is a capacity error, not a panic.
     let mut small: Box<StiffnessWorkspace<64>> = Box::new(StiffnessWorkspace::new());
     let input = StiffnessInput {
