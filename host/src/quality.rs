@@ -197,7 +197,8 @@ pub fn hull(points: &[Vec<f64>], dim: usize) -> Hull {
     for f in qh.facets() {
         epsilon = epsilon.min(-f.offset());
     }
-    if !(epsilon > INTERIOR_TOL * scale) {
+    // Not interior (or NaN from a degenerate facet): 0.
+    if epsilon.partial_cmp(&(INTERIOR_TOL * scale)) != Some(std::cmp::Ordering::Greater) {
         epsilon = 0.0;
     }
     let vertices = qh

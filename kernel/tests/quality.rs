@@ -111,8 +111,11 @@ impl Motion {
 /// A random hand: `n_c` contacts near the unit sphere (normals inward,
 /// tangents given), one finger of three revolute joints per contact and a
 /// wrist joint moving all of them. `order` permutes the contacts.
+/// A contact's (point, normal, tangent, model).
+type ContactGeometry = ([f64; 3], [f64; 3], [f64; 3], ContactModel);
+
 struct Hand {
-    contacts: Vec<([f64; 3], [f64; 3], [f64; 3], ContactModel)>,
+    contacts: Vec<ContactGeometry>,
     joints: Vec<([f64; 3], [f64; 3], Vec<usize>)>,
     origin: [f64; 3],
 }
