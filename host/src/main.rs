@@ -67,6 +67,16 @@ enum Command {
         /// Also write an SVG plot of d* against the value.
         #[arg(long)]
         svg: Option<PathBuf>,
+        /// A quality measure to add to the CSV and the plot (repeatable):
+        /// sigma_min_G, isotropy_G, ellipsoid_volume, sigma_min_HO,
+        /// uniformity_HO, epsilon_l1, epsilon_linf, gws_volume.
+        #[arg(long)]
+        measure: Vec<String>,
+    },
+    /// A Markdown table of the grasp-quality measures of every fixture.
+    Quality {
+        /// Directory of fixtures; default: the chapter fixtures built into the binary.
+        dir: Option<PathBuf>,
     },
     /// Check every fixture with an `[expect]` table against its published values.
     Validate {
@@ -141,6 +151,7 @@ fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
             steps,
             csv,
             svg,
+            measure,
         } => {
             let fx = Fixture::load(&file)?;
             let bad = |key: &str, m: String| FixtureError {
@@ -156,8 +167,10 @@ fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
                     "need finite --from/--to and --steps >= 1".into(),
                 ));
             }
+            let measures =
+                grasp_host::measures::indices(&measure).map_err(|m| bad("--measure", m))?;
             let rows = sweep::run(&fx, key, &sweep::values(from, to, steps), &settings)?;
-            let text = sweep::csv(&rows);
+            let text = sweep::csv(&rows, &measures);
             let write = |p: &Path, s: &str| {
                 std::fs::write(p, s).map_err(|e| bad("", format!("{}: {e}", p.display())))
             };
@@ -167,9 +180,18 @@ fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
             }
             if let Some(p) = &svg {
                 let title = format!("{}: d* vs {set}", fx.name);
-                let plot = sweep::svg(&rows, &set, &title).map_err(|m| bad("--svg", m))?;
+                let plot =
+                    sweep::svg(&rows, &set, &title, &measures).map_err(|m| bad("--svg", m))?;
                 write(p, &plot)?;
             }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Quality { dir } => {
+            let fixtures = match dir {
+                Some(d) => load_dir(&d)?,
+                None => builtin::fixtures()?,
+            };
+            print!("{}", grasp_host::measures::markdown(&fixtures, &settings)?);
             Ok(ExitCode::SUCCESS)
         }
         Command::Validate { dir, markdown } => {

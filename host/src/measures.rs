@@ -145,3 +145,83 @@ impl Measures {
         out
     }
 }
+
+/// The positions in [`NAMES`] of `names` (for `sweep --measure`).
+pub fn indices(names: &[String]) -> Result<Vec<usize>, String> {
+    names
+        .iter()
+        .map(|n| {
+            NAMES
+                .iter()
+                .position(|m| m == n)
+                .ok_or_else(|| format!("unknown measure `{n}` ({})", NAMES.join(", ")))
+        })
+        .collect()
+}
+
+/// Draws one line per measure in `measures` on a sweep's chart (finite
+/// values only: an infinite uniformity or a value not computed leaves a gap).
+pub fn plot_measures<DB: plotters::prelude::DrawingBackend>(
+    chart: &mut plotters::prelude::ChartContext<
+        '_,
+        DB,
+        plotters::prelude::Cartesian2d<
+            plotters::coord::types::RangedCoordf64,
+            plotters::coord::types::RangedCoordf64,
+        >,
+    >,
+    rows: &[crate::sweep::Row],
+    measures: &[usize],
+) -> Result<(), String> {
+    use plotters::prelude::*;
+    let colours = [GREEN, MAGENTA, CYAN, BLACK, RGBColor(230, 140, 0)];
+    for (n, &m) in measures.iter().enumerate() {
+        let colour = colours.get(n % colours.len()).copied().unwrap_or(BLACK);
+        let points: Vec<(f64, f64)> = rows
+            .iter()
+            .filter_map(|r| {
+                r.measures
+                    .get(m)
+                    .copied()
+                    .flatten()
+                    .filter(|y| y.is_finite())
+                    .map(|y| (r.value, y))
+            })
+            .collect();
+        let name = NAMES.get(m).copied().unwrap_or("");
+        chart
+            .draw_series(LineSeries::new(points, colour.stroke_width(2)))
+            .map_err(|e| e.to_string())?
+            .label(name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
+    }
+    Ok(())
+}
+
+/// A measure as a table cell: 4 significant digits, `inf`, or `–` when not
+/// computed.
+fn cell(v: Option<f64>) -> String {
+    match v {
+        None => "–".into(),
+        Some(x) if x.is_infinite() => "inf".into(),
+        Some(x) if x == 0.0 => "0".into(),
+        Some(x) if (1e-3..1e4).contains(&x.abs()) => format!("{x:.4}"),
+        Some(x) => format!("{x:.3e}"),
+    }
+}
+
+/// `grasp quality`: one Markdown row of the eight measures per fixture.
+pub fn markdown(
+    fixtures: &[crate::fixture::Fixture],
+    settings: &Settings,
+) -> Result<String, crate::fixture::FixtureError> {
+    let mut out = format!("| fixture | {} |\n|---|", NAMES.join(" | "));
+    out.push_str(&"---|".repeat(NAMES.len()));
+    out.push('\n');
+    for fx in fixtures {
+        let r = crate::report::Report::analyze(fx, settings)?;
+        let cells: Vec<String> = NAMES.iter().map(|n| cell(r.measures.value(n))).collect();
+        out.push_str(&format!("| {} | {} |\n", fx.name, cells.join(" | ")));
+    }
+    Ok(out)
+}

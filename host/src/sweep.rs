@@ -23,6 +23,8 @@ pub struct Row {
     pub frictional_form_closure: bool,
     /// Force closure.
     pub force_closure: bool,
+    /// Every quality measure, in the order of [`crate::measures::NAMES`].
+    pub measures: Vec<Option<f64>>,
 }
 
 /// What `--set` can vary.
@@ -135,18 +137,25 @@ pub fn run(
             form_closure: r.form.closed,
             frictional_form_closure: r.force.frictional_form_closure,
             force_closure: r.force.closed,
+            measures: crate::measures::NAMES.map(|n| r.measures.value(n)).to_vec(),
         });
     }
     Ok(rows)
 }
 
-/// CSV with the columns of SPEC.md section 4.
-pub fn csv(rows: &[Row]) -> String {
+/// CSV with the columns of SPEC.md section 4, then one column per measure
+/// in `measures` (names of [`crate::measures::NAMES`]).
+pub fn csv(rows: &[Row], measures: &[usize]) -> String {
     let mut out =
-        String::from("value,lp1_d,lp2_d,form_closure,frictional_form_closure,force_closure\n");
+        String::from("value,lp1_d,lp2_d,form_closure,frictional_form_closure,force_closure");
+    for &m in measures {
+        out.push(',');
+        out.push_str(crate::measures::NAMES.get(m).copied().unwrap_or(""));
+    }
+    out.push('\n');
     let opt = |d: Option<f64>| d.map_or(String::new(), |d| format!("{d}"));
     for r in rows {
-        let _ = writeln!(
+        let _ = write!(
             out,
             "{},{},{},{},{},{}",
             r.value,
@@ -156,12 +165,17 @@ pub fn csv(rows: &[Row]) -> String {
             r.frictional_form_closure,
             r.force_closure
         );
+        for &m in measures {
+            let _ = write!(out, ",{}", opt(r.measures.get(m).copied().flatten()));
+        }
+        out.push('\n');
     }
     out
 }
 
-/// An SVG line plot of LP1's and LP2's d* against the swept value.
-pub fn svg(rows: &[Row], key: &str, title: &str) -> Result<String, String> {
+/// An SVG line plot of LP1's and LP2's d* against the swept value, and of
+/// the quality measures `measures` (indices into [`crate::measures::NAMES`]).
+pub fn svg(rows: &[Row], key: &str, title: &str, measures: &[usize]) -> Result<String, String> {
     use plotters::prelude::*;
     let mut buf = String::new();
     {
@@ -179,8 +193,14 @@ pub fn svg(rows: &[Row], key: &str, title: &str) -> Result<String, String> {
         };
         let ymax = rows
             .iter()
-            .flat_map(|r| [r.lp1_d, r.lp2_d])
+            .flat_map(|r| {
+                let m = measures
+                    .iter()
+                    .map(|&k| r.measures.get(k).copied().flatten());
+                [r.lp1_d, r.lp2_d].into_iter().chain(m)
+            })
             .flatten()
+            .filter(|y| y.is_finite())
             .fold(0.0f64, f64::max);
         let ymax = if ymax > 0.0 { ymax * 1.1 } else { 1.0 };
         let mut chart = ChartBuilder::on(&root)
@@ -193,7 +213,11 @@ pub fn svg(rows: &[Row], key: &str, title: &str) -> Result<String, String> {
         chart
             .configure_mesh()
             .x_desc(key)
-            .y_desc("d*")
+            .y_desc(if measures.is_empty() {
+                "d*"
+            } else {
+                "d*, measures"
+            })
             .draw()
             .map_err(|e| e.to_string())?;
         let lp2: Vec<(f64, f64)> = rows
@@ -218,6 +242,7 @@ pub fn svg(rows: &[Row], key: &str, title: &str) -> Result<String, String> {
                 .label("LP1 d* (form closure)")
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
         }
+        crate::measures::plot_measures(&mut chart, rows, measures)?;
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.8))

@@ -471,3 +471,83 @@ fn bad_stiffness_table_is_named() {
         rejects_text("bad-stiffness", &stiffness_fixture(table), &[], needles);
     }
 }
+
+/// The README's table is the output of `grasp quality` (regenerate it with
+/// that command when a measure changes).
+#[test]
+fn readme_table_is_current() {
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md"))
+            .unwrap();
+    let start = readme.find("<!-- quality:start -->\n").unwrap() + 23;
+    let end = readme.find("<!-- quality:end -->").unwrap();
+    let out = grasp(&["quality"]);
+    assert!(out.status.success());
+    assert_eq!(&readme[start..end], String::from_utf8_lossy(&out.stdout));
+}
+
+/// `sweep --measure` appends the measure columns; each equals what
+/// `analyze` reports for the fixture at that value.
+#[test]
+fn sweep_plots_any_measure() {
+    let dir = common::fixtures_dir();
+    let fx = dir.join("example-1-sf-sf.toml");
+    let svg = common::tmp("sweep-measures.svg", "");
+    let out = grasp(&[
+        "sweep",
+        fx.to_str().unwrap(),
+        "--set",
+        "contact.1.mu",
+        "--from",
+        "1",
+        "--to",
+        "1",
+        "--steps",
+        "1",
+        "--measure",
+        "epsilon_l1",
+        "--measure",
+        "isotropy_G",
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "value,lp1_d,lp2_d,form_closure,frictional_form_closure,force_closure,epsilon_l1,isotropy_G"
+    );
+    let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let v = json_of(&["analyze", fx.to_str().unwrap(), "--json"]);
+    assert_eq!(
+        row[6].parse::<f64>().unwrap(),
+        v["quality"]["epsilon_l1"].as_f64().unwrap()
+    );
+    assert_eq!(
+        row[7].parse::<f64>().unwrap(),
+        v["quality"]["isotropy_G"].as_f64().unwrap()
+    );
+    let plot = std::fs::read_to_string(&svg).unwrap();
+    assert!(plot.contains("epsilon_l1") && plot.contains("isotropy_G"));
+    let bad = grasp(&[
+        "sweep",
+        fx.to_str().unwrap(),
+        "--set",
+        "contact.1.mu",
+        "--from",
+        "1",
+        "--to",
+        "1",
+        "--steps",
+        "1",
+        "--measure",
+        "beauty",
+    ]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("unknown measure `beauty`"));
+}
