@@ -204,7 +204,7 @@ fn cell(v: Option<f64>) -> String {
     match v {
         None => "–".into(),
         Some(x) if x.is_infinite() => "inf".into(),
-        Some(x) if x == 0.0 => "0".into(),
+        Some(0.0) => "0".into(),
         Some(x) if (1e-3..1e4).contains(&x.abs()) => format!("{x:.4}"),
         Some(x) => format!("{x:.3e}"),
     }

@@ -493,17 +493,13 @@ fn sweep_plots_any_measure() {
     let dir = common::fixtures_dir();
     let fx = dir.join("example-1-sf-sf.toml");
     let svg = common::tmp("sweep-measures.svg", "");
-    let out = grasp(&[
-        "sweep",
-        fx.to_str().unwrap(),
-        "--set",
-        "contact.1.mu",
-        "--from",
-        "1",
-        "--to",
-        "1",
-        "--steps",
-        "1",
+    let sweep = |extra: &[&str]| {
+        let mut args = vec!["sweep", fx.to_str().unwrap(), "--set", "contact.1.mu"];
+        args.extend_from_slice(&["--from", "1", "--to", "1", "--steps", "1"]);
+        args.extend_from_slice(extra);
+        grasp(&args)
+    };
+    let out = sweep(&[
         "--measure",
         "epsilon_l1",
         "--measure",
@@ -534,20 +530,7 @@ fn sweep_plots_any_measure() {
     );
     let plot = std::fs::read_to_string(&svg).unwrap();
     assert!(plot.contains("epsilon_l1") && plot.contains("isotropy_G"));
-    let bad = grasp(&[
-        "sweep",
-        fx.to_str().unwrap(),
-        "--set",
-        "contact.1.mu",
-        "--from",
-        "1",
-        "--to",
-        "1",
-        "--steps",
-        "1",
-        "--measure",
-        "beauty",
-    ]);
+    let bad = sweep(&["--measure", "beauty"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("unknown measure `beauty`"));
 }

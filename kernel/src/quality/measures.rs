@@ -36,7 +36,7 @@
 //! (the kernel's own SVD, [`crate::svd`]). The volume is the product of
 //! those n_nu singular values (= sqrt(det(H_O H_O^T))).
 
-use crate::error::{Error, Item};
+use crate::error::Error;
 use crate::mat::Mat;
 use crate::settings::Settings;
 use crate::subspace::Ranks;
@@ -117,13 +117,7 @@ pub fn quality<const C: usize, const N: usize, const W: usize>(
     settings.validate()?;
     let (n_nu, l, n_q) = (sys.n_nu(), sys.l(), sys.n_q());
     let needed = required_entries(n_nu, l, n_q);
-    if needed > W {
-        return Err(Error::Capacity {
-            item: Item::MatrixEntries,
-            needed,
-            capacity: W,
-        });
-    }
+    super::check_entries(needed, W)?;
     if sys.j.rows() != l {
         return Err(Error::Dimension {
             name: 'J',

@@ -12,3 +12,16 @@ pub use stiffness::{
     CapsStiffnessWorkspace, Diagonal, Stiffness, StiffnessInput, StiffnessWorkspace, Synergies,
     grasp_stiffness, synergy_jacobian_into, synergy_system_into,
 };
+
+/// `Err(Capacity)` when a workspace of `capacity` entries cannot hold the
+/// `needed` ones.
+pub(crate) fn check_entries(needed: usize, capacity: usize) -> Result<(), crate::Error> {
+    if needed > capacity {
+        return Err(crate::Error::Capacity {
+            item: crate::error::Item::MatrixEntries,
+            needed,
+            capacity,
+        });
+    }
+    Ok(())
+}

@@ -34,7 +34,7 @@
 //! [`crate::subspace::analyze`] gives its subspaces (what the hand controls
 //! through its n_z synergy inputs).
 
-use crate::error::{Error, Field, Item, Place};
+use crate::error::{Error, Field, Place};
 use crate::mat::Mat;
 use crate::settings::Settings;
 use crate::svd::SvdWorkspace;
@@ -226,13 +226,7 @@ pub fn grasp_stiffness<const C: usize, const N: usize, const W: usize, const K: 
     let (n_nu, l, n_q) = (sys.n_nu(), sys.l(), sys.n_q());
     let n_z = input.synergies.map_or(0, |s| s.n_z);
     let needed = required_entries(n_nu, l, n_q, n_z);
-    if needed > W {
-        return Err(Error::Capacity {
-            item: Item::MatrixEntries,
-            needed,
-            capacity: W,
-        });
-    }
+    super::check_entries(needed, W)?;
     check_len(&input.contact, 'c', [sys.n_c(), l])?;
     check_len(&input.joint, 'q', [n_q, n_q])?;
     for q in 0..n_q {
