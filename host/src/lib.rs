@@ -6,7 +6,10 @@
 
 pub mod builtin;
 pub mod fixture;
+pub mod measures;
 pub mod pipeline;
+pub mod quality;
 pub mod report;
+pub mod stiffness;
 pub mod sweep;
 pub mod validate;

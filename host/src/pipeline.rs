@@ -81,6 +81,14 @@ pub fn analyze(fx: &Fixture, settings: &Settings) -> Result<Report, FixtureError
         .filter(|(_, b)| b.tangent_defaulted && fx.space == Space::Spatial && b.len > 1)
         .map(|(i, _)| i + 1)
         .collect();
+    let measures = crate::measures::Measures::compute(
+        &system,
+        &analysis.subspaces.rank,
+        &fx.cone,
+        fx.stiffness.as_ref(),
+        settings,
+    )
+    .map_err(|e| fx.kernel_error(&e))?;
     let ws = analyzer.bases();
     let bases = vec![
         ("J", columns(ws.null_j())),
@@ -90,6 +98,7 @@ pub fn analyze(fx: &Fixture, settings: &Settings) -> Result<Report, FixtureError
         ("G_JT", columns(ws.null_g_jt())),
     ];
     Ok(Report {
+        measures,
         form: analysis.form_closure,
         rows: fx.rows.as_ref().map(|r| r.iter().map(|k| k + 1).collect()),
         force: analysis.force_closure,

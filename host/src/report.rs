@@ -48,6 +48,8 @@ pub struct Report {
     pub force: ForceClosure,
     /// Contact forces for `--wrench`.
     pub wrench: Option<WrenchReport>,
+    /// Grasp quality and stiffness ([`crate::measures`]).
+    pub measures: crate::measures::Measures,
 }
 
 /// Basis vectors (the columns of `m`).
@@ -158,6 +160,7 @@ impl Report {
             );
             obj.insert("form_closure".into(), self.form_json());
             obj.insert("force_closure".into(), self.force_json());
+            self.measures.insert_json(obj);
             if let Some(w) = &self.wrench {
                 obj.insert(
                     "wrench".into(),
@@ -275,6 +278,7 @@ impl Report {
             yn(c.internal_forces_controllable),
             c.reason.map_or(String::new(), |r| format!("; {r}"))
         ));
+        out.push_str(&self.measures.to_text());
         if let Some(w) = &self.wrench {
             out.push_str(&format!(
                 "\nexternal wrench g = {:?}, normal-force budget {}\n  {} (margin d* = {})\n",

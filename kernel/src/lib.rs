@@ -74,6 +74,7 @@ pub mod error;
 pub mod linalg;
 pub mod lp;
 pub mod model;
+pub mod quality;
 pub mod subspace;
 
 pub use closure::{cone, force, nguyen};

@@ -585,6 +585,64 @@ fn resist_cycles<K: Capacity>(
     failures
 }
 
+static QWS: Global<grasp_kernel::quality::CapsQualityWorkspace> =
+    Global::new(grasp_kernel::quality::CapsQualityWorkspace::new());
+static KWS: Global<grasp_kernel::quality::CapsStiffnessWorkspace> =
+    Global::new(grasp_kernel::quality::CapsStiffnessWorkspace::new());
+static SYN: Global<caps::System> = Global::new(caps::System::new());
+
+#[inline(never)]
+fn stage_quality(settings: &Settings, acc: &mut u64) -> u32 {
+    use grasp_kernel::quality::*;
+    let mut failures = 0;
+    let (sys, ws) = (SYS.get(), SUB.get());
+    let ranks = match subspace::analyze(sys, settings, ws) {
+        Ok(s) => s.rank,
+        Err(_) => return 1,
+    };
+    match quality(sys, &black_box(ranks), settings, QWS.get()) {
+        Ok(q) => *acc = fold(*acc, q.sigma_min_g + q.ellipsoid_volume + q.uniformity_ho),
+        Err(_) => failures += 1,
+    }
+    let kq = black_box([2.0; caps::JOINTS]);
+    let s = black_box([0.5; caps::JOINTS * 4]);
+    let kz = black_box([3.0; 4]);
+    let input = StiffnessInput {
+        contact: Diagonal::Scalar(black_box(1.0)),
+        joint: Diagonal::Each(&kq),
+        synergies: Some(Synergies {
+            s: &s,
+            n_z: 4,
+            stiffness: Diagonal::Each(&kz),
+        }),
+    };
+    let mut k: Mat<36> = Mat::new();
+    match grasp_stiffness(sys, &input, settings, KWS.get(), &mut k) {
+        Ok(_) => *acc = fold(*acc, k.get(2, 3)),
+        Err(e) => {
+            *acc = fold_display(*acc, &e);
+            failures += 1
+        }
+    }
+    let bad = StiffnessInput {
+        contact: Diagonal::Scalar(black_box(-1.0)),
+        ..input
+    };
+    match grasp_stiffness(sys, &bad, settings, KWS.get(), &mut k) {
+        Ok(_) => failures += 1,
+        Err(e) => *acc = fold_display(*acc, &e),
+    }
+    match synergy_system_into(sys, &s, 4, SYN.get()) {
+        Ok(()) => *acc = fold(*acc, SYN.get().j.get(3, 1)),
+        Err(_) => failures += 1,
+    }
+    let m = MAT_A.get();
+    if synergy_jacobian_into(sys, &s, 4, m).is_err() {
+        failures += 1;
+    }
+    failures
+}
+
 #[inline(never)]
 fn all_stages(settings: &Settings, lp: &SimplexSettings, acc: &mut u64) -> u32 {
     stage_geometry(settings, acc)
@@ -592,6 +650,7 @@ fn all_stages(settings: &Settings, lp: &SimplexSettings, acc: &mut u64) -> u32 {
         + stage_form_closure(settings, lp, acc)
         + stage_force(settings, lp, acc)
         + stage_front_door(settings, lp, acc)
+        + stage_quality(settings, acc)
 }
 
 #[unsafe(no_mangle)]
@@ -602,18 +661,32 @@ pub extern "C" fn main(_argc: i32, _argv: *const *const u8) -> i32 {
     let mut failures = 0u32;
     let mut out = Out;
     // The README's memory tables (scripts/readme-memory.sh copies them).
-    let _ = writeln!(out, "| stage (workspaces in statics) | peak stack (bytes) |");
+    let _ = writeln!(
+        out,
+        "| stage (workspaces in statics) | peak stack (bytes) |"
+    );
     let _ = writeln!(out, "|---|---:|");
-    let stages: [(&str, fn(&Settings, &SimplexSettings, &mut u64) -> u32); 6] = [
-        ("geometry: G~, J~, G, J (16 SF contacts, 32 joints)", |s, _, a| {
-            stage_geometry(s, a)
-        }),
-        ("subspaces, least-norm solves, SVD, subspace distance", |s, _, a| {
-            stage_subspaces(s, a)
-        }),
-        ("form closure (3 variants, partial rows), Nguyen, simplex", stage_form_closure),
+    let stages: [(&str, fn(&Settings, &SimplexSettings, &mut u64) -> u32); 7] = [
+        (
+            "geometry: G~, J~, G, J (16 SF contacts, 32 joints)",
+            |s, _, a| stage_geometry(s, a),
+        ),
+        (
+            "subspaces, least-norm solves, SVD, subspace distance",
+            |s, _, a| stage_subspaces(s, a),
+        ),
+        (
+            "form closure (3 variants, partial rows), Nguyen, simplex",
+            stage_form_closure,
+        ),
         ("cones, LP2, LP3, force closure", stage_force),
-        ("`Analyzer::analyze`, `ContactForceSolver::load` / `resist` (both presets)", stage_front_door),
+        (
+            "`Analyzer::analyze`, `ContactForceSolver::load` / `resist` (both presets)",
+            stage_front_door,
+        ),
+        ("quality indices, grasp stiffness, synergies", |s, _, a| {
+            stage_quality(s, a)
+        }),
         ("all of the above, one call", all_stages),
     ];
     for (name, stage) in stages {
@@ -626,11 +699,20 @@ pub extern "C" fn main(_argc: i32, _argv: *const *const u8) -> i32 {
     let _ = writeln!(out, "|---|---:|");
     let sizes: [(&str, usize); 16] = [
         ("`Analyzer<caps::Shipped>`", size_of::<Analyzer<Shipped>>()),
-        ("`ContactForceSolver<caps::Shipped>`", size_of::<ContactForceSolver<Shipped>>()),
+        (
+            "`ContactForceSolver<caps::Shipped>`",
+            size_of::<ContactForceSolver<Shipped>>(),
+        ),
         ("`Analyzer<caps::Small>`", size_of::<Analyzer<Small>>()),
-        ("`ContactForceSolver<caps::Small>`", size_of::<ContactForceSolver<Small>>()),
+        (
+            "`ContactForceSolver<caps::Small>`",
+            size_of::<ContactForceSolver<Small>>(),
+        ),
         ("`caps::Grasp` (`Grasp<16, 32>`)", size_of::<caps::Grasp>()),
-        ("`caps::System` (`System<16, 3072>`)", size_of::<caps::System>()),
+        (
+            "`caps::System` (`System<16, 3072>`)",
+            size_of::<caps::System>(),
+        ),
         ("`Mat<{caps::MAT}>` (3072 entries)", size_of::<BigMat>()),
         ("`subspace::CapsWorkspace`", size_of::<CapsWorkspace>()),
         (
@@ -638,7 +720,10 @@ pub extern "C" fn main(_argc: i32, _argv: *const *const u8) -> i32 {
             size_of::<SvdWorkspace<{ subspace::CAPS_ENTRIES }>>(),
         ),
         ("`closure::Lp1Workspace`", size_of::<Lp1Workspace>()),
-        ("`force::CapsForceWorkspace`", size_of::<CapsForceWorkspace>()),
+        (
+            "`force::CapsForceWorkspace`",
+            size_of::<CapsForceWorkspace>(),
+        ),
         ("`Contact`", size_of::<Contact>()),
         ("`Joint`", size_of::<Joint>()),
         ("`Config`", size_of::<Config>()),
