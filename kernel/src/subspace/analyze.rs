@@ -3,7 +3,7 @@
 
 use super::units::{at_or_1, equilibrate, equilibrate_rows_then_cols, unscale_basis};
 use super::{
-    Classes, Nullities, Properties, Ranks, SubspaceWorkspace, Subspaces, check_system, fill_col,
+    Classes, Nullities, Properties, Ranks, SubspaceWorkspace, Subspaces, check_shapes, fill_col,
     fill_row, required_entries,
 };
 use crate::config::Settings;
@@ -80,7 +80,7 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
     ws: &mut SubspaceWorkspace<W>,
 ) -> Result<Subspaces, Error> {
     settings.validate()?;
-    check_system(sys)?;
+    check_shapes(sys)?;
     let (n_nu, l, n_q) = (sys.n_nu(), sys.l(), sys.n_q());
     let needed = required_entries(n_nu, l, n_q);
     if needed > W {

@@ -1,7 +1,7 @@
 //! Least-norm solutions and their null-space parametrisations
 //! (28.24)–(28.27), from the kernel's SVD pseudoinverse.
 
-use super::{LeastNorm, SubspaceWorkspace, check_system, fill_col, fill_row};
+use super::{LeastNorm, SubspaceWorkspace, check_shapes, fill_col, fill_row};
 use crate::config::Settings;
 use crate::error::{Error, Field, Place};
 use crate::mat::{Mat, dot};
@@ -116,7 +116,7 @@ pub fn joint_velocity<const C: usize, const N: usize, const W: usize>(
     ws: &mut SubspaceWorkspace<W>,
 ) -> Result<LeastNorm, Error> {
     settings.validate()?;
-    check_system(sys)?;
+    check_shapes(sys)?;
     let (l, n_q, j) = (sys.l(), sys.n_q(), &sys.j);
     let a = Operator {
         m: l,
@@ -148,7 +148,7 @@ pub fn object_twist<const C: usize, const N: usize, const W: usize>(
     ws: &mut SubspaceWorkspace<W>,
 ) -> Result<LeastNorm, Error> {
     settings.validate()?;
-    check_system(sys)?;
+    check_shapes(sys)?;
     let (n_nu, l, g) = (sys.n_nu(), sys.l(), &sys.g);
     let a = Operator {
         m: l,
@@ -174,7 +174,7 @@ pub fn contact_force_for_wrench<const C: usize, const N: usize, const W: usize>(
     ws: &mut SubspaceWorkspace<W>,
 ) -> Result<LeastNorm, Error> {
     settings.validate()?;
-    check_system(sys)?;
+    check_shapes(sys)?;
     let (n_nu, l, g) = (sys.n_nu(), sys.l(), &sys.g);
     let a = Operator {
         m: n_nu,
@@ -220,7 +220,7 @@ pub fn contact_force_for_torque<const C: usize, const N: usize, const W: usize>(
     ws: &mut SubspaceWorkspace<W>,
 ) -> Result<LeastNorm, Error> {
     settings.validate()?;
-    check_system(sys)?;
+    check_shapes(sys)?;
     let (l, n_q, j) = (sys.l(), sys.n_q(), &sys.j);
     let a = Operator {
         m: n_q,

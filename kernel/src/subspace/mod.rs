@@ -227,7 +227,7 @@ impl<const W: usize> SubspaceWorkspace<W> {
 }
 
 /// Checks G is n_nu x l, J is l x n_q, and both are finite.
-pub(super) fn check_system<const C: usize, const N: usize>(
+pub(super) fn check_shapes<const C: usize, const N: usize>(
     sys: &System<C, N>,
 ) -> Result<(), Error> {
     if sys.g.rows() != sys.n_nu() {
