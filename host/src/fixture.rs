@@ -4,13 +4,16 @@
 //! Parsing never panics and never returns half a fixture: any problem is a
 //! [`FixtureError`] that names the file, the key and, where known, the line.
 
-use std::collections::BTreeMap;
 use std::fmt;
 
 use grasp_kernel::cone::{Approximation, ConeSettings};
 use grasp_kernel::error::{Field, Place};
-use grasp_kernel::{Contact, ContactModel, Error, Joint, JointKind, Settings, Space, caps};
+use grasp_kernel::{ContactModel, Error, Settings, Space, caps};
 use serde::Deserialize;
+
+pub use crate::expect::{Basis, Dims, Expect};
+use crate::geometry::{ContactSpec, JointSpec, Src};
+use crate::source::{MatricesSpec, Tables, source};
 
 /// A fixture that could not be read, parsed or built.
 #[derive(Debug, Clone, PartialEq)]
@@ -48,20 +51,6 @@ enum SpaceName {
     Planar,
 }
 
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
-enum ModelName {
-    PwoF,
-    HF,
-    SF,
-}
-
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "lowercase")]
-enum KindName {
-    Revolute,
-    Prismatic,
-}
-
 /// `approximation = "inscribed" | "circumscribed"` (see
 /// [`grasp_kernel::cone::Approximation`]).
 #[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
@@ -83,101 +72,6 @@ struct ConeSpec {
 #[serde(deny_unknown_fields)]
 struct AnalysisSpec {
     rows: Option<Vec<usize>>,
-}
-
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ContactSpec {
-    point: Option<Vec<f64>>,
-    normal: Option<Vec<f64>>,
-    tangent: Option<Vec<f64>>,
-    model: ModelName,
-    mu: Option<f64>,
-    torsion: Option<f64>,
-}
-
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct JointSpec {
-    kind: KindName,
-    origin: Option<Vec<f64>>,
-    axis: Option<Vec<f64>>,
-    contacts: Vec<usize>,
-    locked: Option<bool>,
-}
-
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-#[allow(non_snake_case)]
-struct MatricesSpec {
-    G: Vec<Vec<f64>>,
-    J: Option<Vec<Vec<f64>>>,
-}
-
-/// Published dimensions.
-#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
-#[serde(deny_unknown_fields)]
-pub struct Dims {
-    /// n_nu.
-    pub n_nu: Option<usize>,
-    /// n_c.
-    pub n_c: Option<usize>,
-    /// l.
-    pub l: Option<usize>,
-    /// n_q.
-    pub n_q: Option<usize>,
-}
-
-/// A published subspace: the basis vectors the chapter prints, compared as a
-/// subspace to within `tol` (the published rounding).
-#[derive(Debug, Clone, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct Basis {
-    /// Basis vectors (rows here; columns of the chapter's N(.)).
-    pub vectors: Vec<Vec<f64>>,
-    /// Tolerance on the published decimals (default 0.01).
-    pub tol: Option<f64>,
-}
-
-/// The `[expect]` table: published values, all optional.
-#[derive(Debug, Clone, Deserialize, Default, PartialEq)]
-#[serde(deny_unknown_fields)]
-#[allow(non_snake_case)]
-pub struct Expect {
-    /// Dimensions.
-    pub dims: Option<Dims>,
-    /// G, entry by entry.
-    pub G: Option<Vec<Vec<f64>>>,
-    /// G^T, entry by entry (the chapter prints G^T).
-    pub GT: Option<Vec<Vec<f64>>>,
-    /// J, entry by entry.
-    pub J: Option<Vec<Vec<f64>>>,
-    /// J^T, entry by entry.
-    pub JT: Option<Vec<Vec<f64>>>,
-    /// Complete G~^T (28.14), entry by entry.
-    pub G_tilde_T: Option<Vec<Vec<f64>>>,
-    /// Complete J~ (28.14), entry by entry.
-    pub J_tilde: Option<Vec<Vec<f64>>>,
-    /// Tolerance for entry-by-entry matrix checks (default 1e-9).
-    pub matrix_tol: Option<f64>,
-    /// Ranks: keys G, J, GJ, Gn.
-    pub rank: Option<BTreeMap<String, usize>>,
-    /// Nullities: keys J, GT, G, JT, G_JT.
-    pub nullity: Option<BTreeMap<String, usize>>,
-    /// Exactly the classes that hold (others must not).
-    pub classes: Option<Vec<String>>,
-    /// Desirable properties (Table 28.5).
-    pub properties: Option<BTreeMap<String, bool>>,
-    /// Published bases: keys J, GT, G, JT, G_JT.
-    pub basis: Option<BTreeMap<String, Basis>>,
-    /// Form closure verdict.
-    pub form_closure: Option<bool>,
-    /// LP1's optimum d* (28.36), checked to 1e-9.
-    pub form_closure_d: Option<f64>,
-    /// Frictional form closure verdict.
-    pub frictional_form_closure: Option<bool>,
-    /// Force closure verdict.
-    pub force_closure: Option<bool>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -232,11 +126,17 @@ pub struct Fixture {
     pub rows: Option<Vec<usize>>,
     /// Published values.
     pub expect: Option<Expect>,
+    /// Warnings about legal but suspicious input (an outward normal), each
+    /// naming the contact; printed on stderr and in the JSON `warnings`.
+    pub warnings: Vec<String>,
+    /// The contact and joint geometry of a mixed fixture (`[matrices]` G or J
+    /// alone beside the geometry tables), for drawing; `None` otherwise.
+    pub mixed_geometry: Option<Box<caps::Grasp>>,
     /// Text, for line look-ups in later errors.
     text: String,
 }
 
-fn err(
+pub(crate) fn err(
     file: &str,
     key: impl Into<String>,
     line: Option<usize>,
@@ -256,7 +156,7 @@ fn line_of(text: &str, at: usize) -> usize {
 }
 
 /// Line of the `k`-th (0-based) `[[name]]` header, if present.
-fn header_line(text: &str, name: &str, k: usize) -> Option<usize> {
+pub(crate) fn header_line(text: &str, name: &str, k: usize) -> Option<usize> {
     let header = format!("[[{name}]]");
     text.lines()
         .enumerate()
@@ -286,29 +186,6 @@ fn dotted(path: &str) -> String {
         }
     }
     if out == "." { String::new() } else { out }
-}
-
-fn vec3(
-    file: &str,
-    key: &str,
-    line: Option<usize>,
-    v: &[f64],
-    space: Space,
-) -> Result<[f64; 3], FixtureError> {
-    match (space, v.len()) {
-        (Space::Spatial, 3) => Ok([v[0], v[1], v[2]]),
-        (Space::Planar, 2) => Ok([v[0], v[1], 0.0]),
-        (Space::Planar, 3) => Ok([v[0], v[1], v[2]]),
-        (s, n) => Err(err(
-            file,
-            key,
-            line,
-            format!(
-                "expected {} numbers, found {n}",
-                if s == Space::Spatial { "3" } else { "2" }
-            ),
-        )),
-    }
 }
 
 impl Fixture {
@@ -405,113 +282,17 @@ impl Fixture {
                 format!("{} joints, capacity {}", raw.joints.len(), caps::JOINTS),
             ));
         }
-        let model = |m: ModelName| match m {
-            ModelName::PwoF => ContactModel::PwoF,
-            ModelName::HF => ContactModel::HF,
-            ModelName::SF => ContactModel::SF,
-        };
-        let source = if let Some(m) = raw.matrices {
-            if !raw.joints.is_empty() {
-                return Err(err(
-                    file,
-                    "joint",
-                    header_line(text, "joint", 0),
-                    "a fixture with [matrices] gives J directly and has no [[joint]]",
-                ));
-            }
-            let contacts = raw
-                .contacts
-                .iter()
-                .map(|c| {
-                    (
-                        model(c.model),
-                        c.mu.unwrap_or(0.0),
-                        c.torsion.unwrap_or(0.0),
-                    )
-                })
-                .collect();
-            Source::Matrices {
-                g: m.G,
-                j: m.J.unwrap_or_default(),
-                contacts,
-            }
-        } else {
-            let mut grasp = Box::new(caps::Grasp::new(space));
-            if let Some(p) = &raw.object_origin {
-                grasp.object_origin = vec3(file, "object_origin", None, p, space)?;
-            }
-            for (i, c) in raw.contacts.iter().enumerate() {
-                let line = header_line(text, "contact", i);
-                let key = |k: &str| format!("contact.{}.{k}", i + 1);
-                let point = c
-                    .point
-                    .as_ref()
-                    .ok_or_else(|| err(file, key("point"), line, "missing"))?;
-                let normal = c
-                    .normal
-                    .as_ref()
-                    .ok_or_else(|| err(file, key("normal"), line, "missing"))?;
-                let mut contact = Contact::new(
-                    vec3(file, &key("point"), line, point, space)?,
-                    vec3(file, &key("normal"), line, normal, space)?,
-                    model(c.model),
-                );
-                if let Some(t) = &c.tangent {
-                    contact.tangent = Some(vec3(file, &key("tangent"), line, t, space)?);
-                }
-                contact.mu = c.mu.unwrap_or(0.0);
-                contact.torsion = c.torsion.unwrap_or(0.0);
-                grasp
-                    .push_contact(contact)
-                    .map_err(|e| err(file, "contact", line, e.to_string()))?;
-            }
-            for (j, s) in raw.joints.iter().enumerate() {
-                let line = header_line(text, "joint", j);
-                let key = |k: &str| format!("joint.{}.{k}", j + 1);
-                let kind = match s.kind {
-                    KindName::Revolute => JointKind::Revolute,
-                    KindName::Prismatic => JointKind::Prismatic,
-                };
-                let origin = match &s.origin {
-                    Some(o) => vec3(file, &key("origin"), line, o, space)?,
-                    None if kind == JointKind::Prismatic => [0.0; 3],
-                    None => return Err(err(file, key("origin"), line, "missing")),
-                };
-                let axis = match (&s.axis, space, kind) {
-                    (Some(a), Space::Planar, JointKind::Revolute) if a.len() == 3 => {
-                        [a[0], a[1], a[2]]
-                    }
-                    (Some(a), _, _) => vec3(file, &key("axis"), line, a, space)?,
-                    (None, Space::Planar, JointKind::Revolute) => [0.0, 0.0, 1.0],
-                    (None, _, _) => return Err(err(file, key("axis"), line, "missing")),
-                };
-                let mut mask = 0u64;
-                for &c in &s.contacts {
-                    if c == 0 || c > raw.contacts.len() {
-                        return Err(err(
-                            file,
-                            key("contacts"),
-                            line,
-                            format!(
-                                "joint {} moves contact {c}, which the grasp does not have",
-                                j + 1
-                            ),
-                        ));
-                    }
-                    mask |= 1 << (c - 1);
-                }
-                grasp
-                    .push_joint(Joint {
-                        kind,
-                        origin,
-                        axis,
-                        contacts: mask,
-                        locked: s.locked.unwrap_or(false),
-                    })
-                    .map_err(|e| err(file, "joint", line, e.to_string()))?;
-            }
-            Source::Geometry(grasp)
-        };
+        let src = Src { file, text };
+        let (source, mixed_geometry, warnings) = source(
+            src,
+            &Tables {
+                space,
+                object_origin: raw.object_origin.as_deref(),
+                contacts: &raw.contacts,
+                joints: &raw.joints,
+                matrices: raw.matrices.as_ref(),
+            },
+        )?;
         let fx = Fixture {
             file: file.to_string(),
             name: raw.name,
@@ -521,6 +302,8 @@ impl Fixture {
             cone,
             rows,
             expect: raw.expect,
+            warnings,
+            mixed_geometry,
             text: text.to_string(),
         };
         // Build once so every kernel-level error surfaces at load time.
@@ -530,48 +313,22 @@ impl Fixture {
 
     /// Maps a kernel error to the fixture key (and line) it came from.
     pub fn kernel_error(&self, e: &Error) -> FixtureError {
-        let place = match *e {
-            Error::NonFinite { place, field }
-            | Error::ZeroVector { place, field }
-            | Error::NotUnit { place, field, .. }
-            | Error::Negative { place, field }
-            | Error::NotInPlane { place, field }
-            | Error::TooLarge { place, field, .. } => Some((place, Some(field))),
-            Error::NotOrthogonal { contact, .. } => {
-                Some((Place::Contact(contact), Some(Field::Tangent)))
-            }
-            Error::ModelNotPlanar { contact } => Some((Place::Contact(contact), None)),
-            Error::MissingContact { joint, .. } => Some((Place::Joint(joint), None)),
-            _ => None,
-        };
-        let (key, line) = match place {
-            Some((Place::Contact(i), f)) => (
-                format!(
-                    "contact.{}.{}",
-                    i + 1,
-                    f.map_or("model".to_string(), field_key)
-                ),
-                header_line(&self.text, "contact", i),
-            ),
-            Some((Place::Joint(j), f)) => (
-                format!(
-                    "joint.{}.{}",
-                    j + 1,
-                    f.map_or("contacts".to_string(), field_key)
-                ),
-                header_line(&self.text, "joint", j),
-            ),
-            Some((Place::Object, _)) => ("object_origin".to_string(), None),
-            Some((Place::Matrix { name, row, col }, _)) => {
-                (format!("matrices.{name}.{}.{}", row + 1, col + 1), None)
-            }
-            _ => match e {
-                Error::Dimension { name, .. } => (format!("matrices.{name}"), None),
-                Error::Capacity { .. } => ("contact".to_string(), None),
-                _ => (String::new(), None),
+        kernel_error_at(
+            Src {
+                file: &self.file,
+                text: &self.text,
             },
-        };
-        err(&self.file, key, line, e.to_string())
+            e,
+        )
+    }
+
+    /// The contact and joint geometry, when the fixture gives it (geometry
+    /// and mixed fixtures).
+    pub fn geometry(&self) -> Option<&caps::Grasp> {
+        match &self.source {
+            Source::Geometry(g) => Some(g),
+            Source::Matrices { .. } => self.mixed_geometry.as_deref(),
+        }
     }
 
     /// Builds G, J and the contact blocks.
@@ -597,6 +354,52 @@ impl Fixture {
         }
         .map_err(|e| self.kernel_error(&e))
     }
+}
+
+/// Maps a kernel error to the fixture key (and line) it came from.
+pub(crate) fn kernel_error_at(src: Src<'_>, e: &Error) -> FixtureError {
+    let place = match *e {
+        Error::NonFinite { place, field }
+        | Error::ZeroVector { place, field }
+        | Error::NotUnit { place, field, .. }
+        | Error::Negative { place, field }
+        | Error::NotInPlane { place, field }
+        | Error::TooLarge { place, field, .. } => Some((place, Some(field))),
+        Error::NotOrthogonal { contact, .. } => {
+            Some((Place::Contact(contact), Some(Field::Tangent)))
+        }
+        Error::ModelNotPlanar { contact } => Some((Place::Contact(contact), None)),
+        Error::MissingContact { joint, .. } => Some((Place::Joint(joint), None)),
+        _ => None,
+    };
+    let (key, line) = match place {
+        Some((Place::Contact(i), f)) => (
+            format!(
+                "contact.{}.{}",
+                i + 1,
+                f.map_or("model".to_string(), field_key)
+            ),
+            header_line(src.text, "contact", i),
+        ),
+        Some((Place::Joint(j), f)) => (
+            format!(
+                "joint.{}.{}",
+                j + 1,
+                f.map_or("contacts".to_string(), field_key)
+            ),
+            header_line(src.text, "joint", j),
+        ),
+        Some((Place::Object, _)) => ("object_origin".to_string(), None),
+        Some((Place::Matrix { name, row, col }, _)) => {
+            (format!("matrices.{name}.{}.{}", row + 1, col + 1), None)
+        }
+        _ => match e {
+            Error::Dimension { name, .. } => (format!("matrices.{name}"), None),
+            Error::Capacity { .. } => ("contact".to_string(), None),
+            _ => (String::new(), None),
+        },
+    };
+    err(src.file, key, line, e.to_string())
 }
 
 fn field_key(f: Field) -> String {

@@ -5,7 +5,10 @@
 //! chapter's examples.
 
 pub mod builtin;
+pub mod expect;
 pub mod fixture;
+mod geometry;
+mod source;
 pub mod report;
 pub mod sweep;
 pub mod validate;
