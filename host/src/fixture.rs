@@ -150,6 +150,11 @@ pub(crate) fn err(
     }
 }
 
+/// The keys every fixture needs, for the empty-file and missing-key messages.
+const REQUIRED: &str = "a fixture needs `name`, `space` (\"spatial\" or \"planar\") and one \
+     [[contact]] table per contact with `model` (and `point`, `normal`, or a [matrices] table); \
+     see docs/fixtures.md";
+
 /// 1-based line of byte offset `at` in `text`.
 fn line_of(text: &str, at: usize) -> usize {
     text.get(..at).map_or(0, |s| s.matches('\n').count()) + 1
@@ -199,6 +204,15 @@ impl Fixture {
 
     /// Parses fixture text; `file` names it in errors.
     pub fn parse(file: &str, text: &str) -> Result<Fixture, FixtureError> {
+        let blank = |l: &str| l.trim().is_empty() || l.trim_start().starts_with('#');
+        if text.lines().all(blank) {
+            return Err(err(
+                file,
+                "",
+                None,
+                format!("the file is empty (or only comments); {REQUIRED}"),
+            ));
+        }
         let de = toml::de::Deserializer::parse(text).map_err(|e| {
             let line = e.span().map(|s| line_of(text, s.start));
             err(file, "", line, e.message().to_string())
@@ -207,7 +221,11 @@ impl Fixture {
             let key = dotted(&e.path().to_string());
             let inner = e.into_inner();
             let line = inner.span().map(|s| line_of(text, s.start));
-            err(file, key, line, inner.message().to_string())
+            let mut message = inner.message().to_string();
+            if key.is_empty() && message.starts_with("missing field") {
+                message = format!("{message}; {REQUIRED}");
+            }
+            err(file, key, line, message)
         })?;
         Fixture::build(file, text, raw)
     }

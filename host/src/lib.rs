@@ -12,3 +12,4 @@ mod source;
 pub mod report;
 pub mod sweep;
 pub mod validate;
+pub mod verdicts;

@@ -49,9 +49,10 @@ enum Command {
         /// Fixture file (TOML).
         file: PathBuf,
         /// What varies: contact.N.mu, contact.N.torsion, cone.generators,
-        /// cone.characteristic_length.
-        #[arg(long)]
-        set: String,
+        /// cone.characteristic_length. May be repeated: every key given is set
+        /// to the same value at each step (e.g. every contact's mu at once).
+        #[arg(long, required = true)]
+        set: Vec<String>,
         /// First value.
         #[arg(long, allow_hyphen_values = true)]
         from: f64,
@@ -93,6 +94,13 @@ fn load_dir(dir: &Path) -> Result<Vec<Fixture>, FixtureError> {
     paths.iter().map(|p| Fixture::load(p)).collect()
 }
 
+/// Prints each warning on stderr.
+fn warn(warnings: &[String]) {
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+}
+
 fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
     let settings = Settings::DEFAULT;
     match cli.command {
@@ -104,6 +112,7 @@ fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
             budget,
         } => {
             let fx = Fixture::load(&file)?;
+            warn(&fx.warnings);
             let mut report = Report::analyze(&fx, &settings)?;
             if let Some(w) = wrench {
                 let usage = |m: String| FixtureError {
@@ -143,20 +152,26 @@ fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
             svg,
         } => {
             let fx = Fixture::load(&file)?;
+            warn(&fx.warnings);
             let bad = |key: &str, m: String| FixtureError {
                 file: file.display().to_string(),
                 key: key.into(),
                 line: None,
                 message: m,
             };
-            let key = sweep::Key::parse(&set).map_err(|m| bad("--set", m))?;
+            let keys = set
+                .iter()
+                .map(|s| sweep::Key::parse(s))
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|m| bad("--set", m))?;
+            warn(&sweep::ineffective(&fx, &keys));
             if !(from.is_finite() && to.is_finite()) || steps == 0 {
                 return Err(bad(
                     "--steps",
                     "need finite --from/--to and --steps >= 1".into(),
                 ));
             }
-            let rows = sweep::run(&fx, key, &sweep::values(from, to, steps), &settings)?;
+            let rows = sweep::run(&fx, &keys, &sweep::values(from, to, steps), &settings)?;
             let text = sweep::csv(&rows);
             let write = |p: &Path, s: &str| {
                 std::fs::write(p, s).map_err(|e| bad("", format!("{}: {e}", p.display())))
@@ -166,6 +181,7 @@ fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
                 None => print!("{text}"),
             }
             if let Some(p) = &svg {
+                let set = set.join(", ");
                 let title = format!("{}: d* vs {set}", fx.name);
                 let plot = sweep::svg(&rows, &set, &title).map_err(|m| bad("--svg", m))?;
                 write(p, &plot)?;
@@ -189,13 +205,34 @@ fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
             }
             let bad = all.iter().filter(|c| !c.ok).count();
             let n_fx = fixtures.iter().filter(|f| f.expect.is_some()).count();
+            let skipped: Vec<&str> = fixtures
+                .iter()
+                .filter(|f| f.expect.is_none())
+                .map(|f| f.file.as_str())
+                .collect();
+            let skip_note = if skipped.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; {} skipped (no [expect] table): {}",
+                    skipped.len(),
+                    skipped.join(", ")
+                )
+            };
             println!(
-                "\n{} fixtures, {} checks: {} passed, {} failed",
+                "\n{} fixtures, {} checks: {} passed, {} failed{skip_note}",
                 n_fx,
                 all.len(),
                 all.len() - bad,
                 bad
             );
+            if all.is_empty() {
+                eprintln!(
+                    "error: nothing was checked: {} fixtures, none with an [expect] value{skip_note}",
+                    fixtures.len()
+                );
+                return Ok(ExitCode::from(2));
+            }
             Ok(if bad == 0 {
                 ExitCode::SUCCESS
             } else {

@@ -50,6 +50,9 @@ pub struct Report {
     pub force: ForceClosure,
     /// Contact forces for `--wrench`.
     pub wrench: Option<WrenchReport>,
+    /// The fixture's warnings (legal but suspicious input), each naming the
+    /// contact.
+    pub warnings: Vec<String>,
 }
 
 /// Basis vectors (the columns of `m`).
@@ -122,6 +125,7 @@ impl Report {
             rows: fx.rows.as_ref().map(|r| r.iter().map(|k| k + 1).collect()),
             force,
             wrench: None,
+            warnings: fx.warnings.clone(),
             subspaces,
             bases,
             name: fx.name.clone(),
@@ -278,6 +282,9 @@ impl Report {
                     }),
                 );
             }
+            if !self.warnings.is_empty() {
+                obj.insert("warnings".into(), json!(self.warnings));
+            }
             if bases {
                 let b: serde_json::Map<String, Value> = self
                     .bases
@@ -333,7 +340,11 @@ impl Report {
         out.push_str("\nG =\n");
         out.push_str(&matrix_text(&rows(&s.g)));
         out.push_str("\nJ =\n");
-        out.push_str(&matrix_text(&rows(&s.j)));
+        if s.n_q() == 0 {
+            out.push_str("  (no joints)\n");
+        } else {
+            out.push_str(&matrix_text(&rows(&s.j)));
+        }
         let sub = &self.subspaces;
         out.push_str(&format!(
             "\nrank: G = {}, J = {}, GJ = {}\n",
@@ -353,35 +364,13 @@ impl Report {
             }
         ));
         let p = sub.properties;
-        let yn = |b: bool| if b { "yes" } else { "no" };
         out.push_str(&format!(
             "all wrenches possible (rank G = n_nu): {}\ncontrol all wrenches (rank GJ = n_nu): {}\ncontrol all internal forces (N(G) ∩ N(J^T) = 0): {}\n",
-            yn(p.all_wrenches_possible),
-            yn(p.control_all_wrenches),
-            yn(p.control_internal_forces)
+            crate::verdicts::yn(p.all_wrenches_possible),
+            crate::verdicts::yn(p.control_all_wrenches),
+            crate::verdicts::yn(p.control_internal_forces)
         ));
-        let f = &self.form;
-        let what = match &self.rows {
-            Some(r) => format!("partial form closure on rows {r:?}"),
-            None => "form closure".to_string(),
-        };
-        out.push_str(&format!(
-            "\n{what}: {} (rank G_n = {}, LP1 d* = {}{})\n",
-            if f.closed { "yes" } else { "no" },
-            f.rank_gn,
-            f.d.map_or("not computed".into(), |d| format!("{d:.6}")),
-            f.reason.map_or(String::new(), |r| format!("; {r}"))
-        ));
-        let c = &self.force;
-        out.push_str(&format!(
-            "frictional form closure: {} (LP2 d* = {})\nforce closure: {} (LP3 d* = {}; N(G) ∩ N(J^T) = 0: {}){}\n",
-            if c.frictional_form_closure { "yes" } else { "no" },
-            c.lp2.and_then(|o| o.d).map_or("not computed".into(), |d| format!("{d:.6}")),
-            if c.closed { "yes" } else { "no" },
-            c.lp3.and_then(|o| o.d).map_or("not computed".into(), |d| format!("{d:.6}")),
-            yn(c.internal_forces_controllable),
-            c.reason.map_or(String::new(), |r| format!("; {r}"))
-        ));
+        out.push_str(&crate::verdicts::text(self));
         if let Some(w) = &self.wrench {
             out.push_str(&format!(
                 "\nexternal wrench g = {:?}, normal-force budget {}\n  {} (margin d* = {})\n",

@@ -3,7 +3,7 @@
 
 use std::fmt::Write as _;
 
-use grasp_kernel::Settings;
+use grasp_kernel::{ContactModel, Settings};
 
 use crate::fixture::{Fixture, FixtureError, Source};
 use crate::report::Report;
@@ -32,7 +32,7 @@ pub enum Key {
     Mu(usize),
     /// `contact.N.torsion`.
     Torsion(usize),
-    /// `cone.generators` (rounded to an integer).
+    /// `cone.generators` (an integer; any other value is an error).
     Generators,
     /// `cone.characteristic_length`.
     CharacteristicLength,
@@ -93,11 +93,46 @@ pub fn with_value(fx: &Fixture, key: Key, value: f64) -> Result<Fixture, String>
             if !(value.is_finite() && value >= 3.0) {
                 return Err(format!("cone.generators = {value}: must be at least 3"));
             }
-            f.cone.generators = value.round() as usize;
+            if value.fract() != 0.0 {
+                return Err(format!(
+                    "cone.generators = {value}: not an integer (choose --from, --to and --steps so every step is a whole number of generators)"
+                ));
+            }
+            f.cone.generators = value as usize;
         }
         Key::CharacteristicLength => f.cone.characteristic_length = value,
     }
     Ok(f)
+}
+
+/// A warning for each key whose value cannot change the result: the mu of a
+/// frictionless (PwoF) contact, the torsion of a contact that is not SF.
+pub fn ineffective(fx: &Fixture, keys: &[Key]) -> Vec<String> {
+    let models: Vec<ContactModel> = match &fx.source {
+        Source::Geometry(g) => g.contacts().iter().map(|c| c.model).collect(),
+        Source::Matrices { contacts, .. } => contacts.iter().map(|c| c.0).collect(),
+    };
+    let mut out = Vec::new();
+    for &k in keys {
+        let (i, field, useless) = match k {
+            Key::Mu(i) => (i, "mu", models.get(i) == Some(&ContactModel::PwoF)),
+            Key::Torsion(i) => (
+                i,
+                "torsion",
+                models.get(i).is_some_and(|&m| m != ContactModel::SF),
+            ),
+            _ => continue,
+        };
+        if useless {
+            let model = models.get(i).map_or("", |m| m.name());
+            out.push(format!(
+                "--set contact.{}.{field}: contact {} is {model}, whose {field} cannot change the result; every row will be the same",
+                i + 1,
+                i + 1
+            ));
+        }
+    }
+    out
 }
 
 /// The values of a sweep: `steps` points from `from` to `to`, both ends
@@ -112,21 +147,24 @@ pub fn values(from: f64, to: f64, steps: usize) -> Vec<f64> {
     }
 }
 
-/// Runs the sweep.
+/// Runs the sweep, every key in `keys` set to each value in turn.
 pub fn run(
     fx: &Fixture,
-    key: Key,
+    keys: &[Key],
     values: &[f64],
     settings: &Settings,
 ) -> Result<Vec<Row>, FixtureError> {
     let mut rows = Vec::with_capacity(values.len());
     for &v in values {
-        let f = with_value(fx, key, v).map_err(|m| FixtureError {
-            file: fx.file.clone(),
-            key: "--set".into(),
-            line: None,
-            message: m,
-        })?;
+        let mut f = fx.clone();
+        for &key in keys {
+            f = with_value(&f, key, v).map_err(|m| FixtureError {
+                file: fx.file.clone(),
+                key: "--set".into(),
+                line: None,
+                message: m,
+            })?;
+        }
         let r = Report::analyze(&f, settings)?;
         rows.push(Row {
             value: v,
