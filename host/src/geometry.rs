@@ -170,7 +170,14 @@ pub(crate) fn grasp(
     for (j, s) in joints.iter().enumerate() {
         grasp
             .push_joint(joint(src, space, j, s, contacts.len())?)
-            .map_err(|e| err(src.file, "joint", header_line(src.text, "joint", j), e.to_string()))?;
+            .map_err(|e| {
+                err(
+                    src.file,
+                    "joint",
+                    header_line(src.text, "joint", j),
+                    e.to_string(),
+                )
+            })?;
     }
     Ok((grasp, warnings))
 }

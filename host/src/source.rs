@@ -40,7 +40,12 @@ pub(crate) fn source(src: Src<'_>, t: &Tables<'_>) -> Result<Built, FixtureError
     };
     let line = matrices_line(src.text);
     if m.G.is_none() && m.J.is_none() {
-        return Err(err(src.file, "matrices", line, "[matrices] needs G, J or both"));
+        return Err(err(
+            src.file,
+            "matrices",
+            line,
+            "[matrices] needs G, J or both",
+        ));
     }
     if m.J.is_some() && !t.joints.is_empty() {
         return Err(err(
@@ -133,7 +138,10 @@ fn check_g(
             src.file,
             "matrices.G",
             line,
-            format!("G has {} rows; the grasp has n_nu = {n_nu} wrench components", g.len()),
+            format!(
+                "G has {} rows; the grasp has n_nu = {n_nu} wrench components",
+                g.len()
+            ),
         ));
     }
     if let Some(k) = g.iter().position(|r| r.len() != l) {
@@ -175,7 +183,11 @@ fn check_j(
             src.file,
             "matrices.J",
             line,
-            format!("J row {} has {} columns, row 1 has {n_q}", k + 1, j[k].len()),
+            format!(
+                "J row {} has {} columns, row 1 has {n_q}",
+                k + 1,
+                j[k].len()
+            ),
         ));
     }
     Ok(())
@@ -187,4 +199,3 @@ fn matrices_line(text: &str) -> Option<usize> {
         .position(|l| l.trim_start().starts_with("[matrices]"))
         .map(|n| n + 1)
 }
-

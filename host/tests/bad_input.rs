@@ -12,6 +12,8 @@
 )]
 
 mod common;
+mod mixed;
+mod silent;
 
 use common::{analyze, rejects_text};
 
@@ -343,7 +345,7 @@ fn row_08_explicit_matrices_of_inconsistent_sizes() {
         "matrices-and-joints",
         &format!("{MATRICES}\n[[joint]]\nkind = \"revolute\"\ncontacts = [1]\n"),
         &[],
-        &["joint", "no [[joint]]"],
+        &["joint", "J is given twice"],
     );
 }
 
@@ -361,7 +363,7 @@ fn row_09_empty_grasps() {
         &[],
         &["no contacts"],
     );
-    rejects_text("empty-file", "", &[], &["missing field"]);
+    rejects_text("empty-file", "", &[], &["the file is empty", "`name`"]);
 }
 
 #[test]

@@ -211,7 +211,7 @@ fn malformed_inputs_exit_2_with_a_named_error() {
         "planar-z",
         &planar.replacen("[-1.0, 0.0]", "[-1.0, 0.0, 0.5]", 1),
         &[],
-        &["contact.1.point", "plane"],
+        &["contact.1.point", "expected 2 numbers, found 3"],
     );
     let many: String = (0..17)
         .map(|k| {
