@@ -1,5 +1,5 @@
-//! The chapter fixtures compiled into the binary, so `grasp validate` works
-//! from any directory.
+//! The fixtures compiled into the binary (the chapter examples and the
+//! three newcomer grasps), so `grasp validate` works from any directory.
 
 use crate::fixture::{Fixture, FixtureError};
 
@@ -92,6 +92,18 @@ pub const FILES: &[(&str, &str)] = &[
     (
         "example-4-disc-3.toml",
         include_str!("../../fixtures/example-4-disc-3.toml"),
+    ),
+    (
+        "newcomer-parallel-jaw-cube.toml",
+        include_str!("../../fixtures/newcomer-parallel-jaw-cube.toml"),
+    ),
+    (
+        "newcomer-planar-disc.toml",
+        include_str!("../../fixtures/newcomer-planar-disc.toml"),
+    ),
+    (
+        "newcomer-three-fingers-sphere.toml",
+        include_str!("../../fixtures/newcomer-three-fingers-sphere.toml"),
     ),
     (
         "planar-four-contact-closed.toml",
