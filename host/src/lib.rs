@@ -5,6 +5,7 @@
 //! chapter's examples.
 
 pub mod builtin;
+pub mod draw;
 pub mod expect;
 pub mod fixture;
 mod geometry;

@@ -1,4 +1,5 @@
-//! `grasp`: analyze a fixture, validate the chapter's examples, sweep a parameter.
+//! `grasp`: analyze a fixture, validate the chapter's examples, sweep a
+//! parameter, draw a grasp.
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -6,7 +7,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use grasp_host::fixture::{Fixture, FixtureError};
 use grasp_host::report::Report;
-use grasp_host::{builtin, sweep, validate};
+use grasp_host::{builtin, draw, sweep, validate};
 use grasp_kernel::Settings;
 
 #[derive(Parser)]
@@ -68,6 +69,15 @@ enum Command {
         /// Also write an SVG plot of d* against the value.
         #[arg(long)]
         svg: Option<PathBuf>,
+    },
+    /// Draw the grasp as SVG: object origin, contacts, normals, friction
+    /// cones, joint axes (three orthographic views, planar: one).
+    Draw {
+        /// Fixture file (TOML).
+        file: PathBuf,
+        /// Write the SVG here.
+        #[arg(long)]
+        svg: PathBuf,
     },
     /// Check every fixture with an `[expect]` table against its published values.
     Validate {
@@ -186,6 +196,18 @@ fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
                 let plot = sweep::svg(&rows, &set, &title).map_err(|m| bad("--svg", m))?;
                 write(p, &plot)?;
             }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Draw { file, svg } => {
+            let fx = Fixture::load(&file)?;
+            warn(&fx.warnings);
+            let picture = draw::svg(&fx, &settings)?;
+            std::fs::write(&svg, picture).map_err(|e| FixtureError {
+                file: file.display().to_string(),
+                key: "--svg".into(),
+                line: None,
+                message: format!("{}: {e}", svg.display()),
+            })?;
             Ok(ExitCode::SUCCESS)
         }
         Command::Validate { dir, markdown } => {
