@@ -51,7 +51,7 @@ pub struct Expect {
     pub J_tilde: Option<Vec<Vec<f64>>>,
     /// Tolerance for entry-by-entry matrix checks (default 1e-9).
     pub matrix_tol: Option<f64>,
-    /// Ranks: keys G, J, GJ, Gn.
+    /// Ranks: keys G, J, GJ.
     pub rank: Option<BTreeMap<String, usize>>,
     /// Nullities: keys J, GT, G, JT, G_JT.
     pub nullity: Option<BTreeMap<String, usize>>,
