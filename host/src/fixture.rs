@@ -1,4 +1,4 @@
-//! TOML fixtures (SPEC.md section 3): one file is one grasping system, with
+//! TOML fixtures (docs/fixtures.md): one file is one grasping system, with
 //! the chapter's published values in an optional `[expect]` table.
 //!
 //! Parsing never panics and never returns half a fixture: any problem is a

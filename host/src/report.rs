@@ -1,4 +1,4 @@
-//! The analysis of one fixture, as JSON (the keys of SPEC.md section 4) and
+//! The analysis of one fixture, as JSON (the keys of docs/report.md) and
 //! as readable text.
 
 use grasp_kernel::closure::{self, FormClosure, Lp1Variant, Lp1Workspace};
@@ -216,7 +216,7 @@ impl Report {
         v
     }
 
-    /// The JSON object of SPEC.md section 4; `bases` adds the null-space bases.
+    /// The JSON object of docs/report.md; `bases` adds the null-space bases.
     pub fn to_json(&self, bases: bool) -> Value {
         let s = &self.system;
         let mut v = json!({

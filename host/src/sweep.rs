@@ -178,7 +178,7 @@ pub fn run(
     Ok(rows)
 }
 
-/// CSV with the columns of SPEC.md section 4.
+/// CSV with the columns documented in docs/fixtures.md ("Sweeps").
 pub fn csv(rows: &[Row]) -> String {
     let mut out =
         String::from("value,lp1_d,lp2_d,form_closure,frictional_form_closure,force_closure\n");

@@ -198,27 +198,27 @@ fn an_outward_normal_warns_naming_the_contact() {
     assert!(!out.contains("warnings"), "{out}");
 }
 
-fn sweep(file: &str, extra: &[&str]) -> (Option<i32>, String, String) {
+/// Column `k` (0-based) of a sweep's CSV rows.
+fn column(csv: &str, k: usize) -> Vec<&str> {
+    csv.lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(k).unwrap())
+        .collect()
+}
+
+/// `grasp sweep fixtures/FILE ARGS` (ARGS split at spaces).
+fn sweep(file: &str, args: &str) -> (Option<i32>, String, String) {
     let p = fixtures_dir().join(file);
-    let mut args = vec!["sweep", p.to_str().unwrap()];
-    args.extend_from_slice(extra);
-    run(&args)
+    let mut all = vec!["sweep", p.to_str().unwrap()];
+    all.extend(args.split_whitespace());
+    run(&all)
 }
 
 #[test]
 fn sweep_generators_must_be_integers() {
     let (code, out, err) = sweep(
         "example-3-hyperstatic.toml",
-        &[
-            "--set",
-            "cone.generators",
-            "--from",
-            "4",
-            "--to",
-            "5",
-            "--steps",
-            "3",
-        ],
+        "--set cone.generators --from 4 --to 5 --steps 3",
     );
     assert_eq!(code, Some(2), "{err}");
     assert!(out.is_empty(), "{out}");
@@ -228,24 +228,10 @@ fn sweep_generators_must_be_integers() {
     );
     let (code, out, err) = sweep(
         "example-3-hyperstatic.toml",
-        &[
-            "--set",
-            "cone.generators",
-            "--from",
-            "4",
-            "--to",
-            "6",
-            "--steps",
-            "3",
-        ],
+        "--set cone.generators --from 4 --to 6 --steps 3",
     );
     assert_eq!(code, Some(0), "{err}");
-    let values: Vec<&str> = out
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').next().unwrap())
-        .collect();
-    assert_eq!(values, ["4", "5", "6"]);
+    assert_eq!(column(&out, 0), ["4", "5", "6"]);
 }
 
 #[test]
@@ -253,16 +239,7 @@ fn sweeping_a_value_that_cannot_change_the_result_warns() {
     // sphere-frictionless: every contact is PwoF, so mu is not used.
     let (code, out, err) = sweep(
         "sphere-frictionless.toml",
-        &[
-            "--set",
-            "contact.1.mu",
-            "--from",
-            "0",
-            "--to",
-            "1",
-            "--steps",
-            "3",
-        ],
+        "--set contact.1.mu --from 0 --to 1 --steps 3",
     );
     assert_eq!(code, Some(0), "{err}");
     assert!(
@@ -280,16 +257,7 @@ fn sweeping_a_value_that_cannot_change_the_result_warns() {
     // Torsion of an HF contact (example-1-sf-hf's contact 2) warns as well.
     let (_, _, err) = sweep(
         "example-1-sf-hf.toml",
-        &[
-            "--set",
-            "contact.2.torsion",
-            "--from",
-            "0",
-            "--to",
-            "1",
-            "--steps",
-            "2",
-        ],
+        "--set contact.2.torsion --from 0 --to 1 --steps 2",
     );
     assert!(
         err.contains("contact 2 is HF, whose torsion cannot change"),
@@ -302,43 +270,13 @@ fn set_may_be_repeated() {
     // Example 1 Part 6: frictional form closure needs mu_1 > 0.75 and
     // mu_2 > 0.75. Starting from mu = (0.74, 0.76), raising mu_2 alone never
     // closes; raising both to 0.76 does.
-    let both = [
-        "--set",
-        "contact.1.mu",
-        "--set",
-        "contact.2.mu",
-        "--from",
-        "0.74",
-        "--to",
-        "0.76",
-        "--steps",
-        "2",
-    ];
-    let (code, out, err) = sweep("example-1-part-6-mu-074-076.toml", &both);
+    let both = "--set contact.1.mu --set contact.2.mu --from 0.74 --to 0.76 --steps 2";
+    let (code, out, err) = sweep("example-1-part-6-mu-074-076.toml", both);
     assert_eq!(code, Some(0), "{err}");
-    let ffc: Vec<&str> = out
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').nth(4).unwrap())
-        .collect();
-    assert_eq!(ffc, ["false", "true"], "{out}");
-    let one = [
-        "--set",
-        "contact.2.mu",
-        "--from",
-        "0.74",
-        "--to",
-        "0.76",
-        "--steps",
-        "2",
-    ];
-    let (_, out, _) = sweep("example-1-part-6-mu-074-076.toml", &one);
-    let ffc: Vec<&str> = out
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').nth(4).unwrap())
-        .collect();
-    assert_eq!(ffc, ["false", "false"], "{out}");
+    assert_eq!(column(&out, 4), ["false", "true"], "{out}");
+    let one = "--set contact.2.mu --from 0.74 --to 0.76 --steps 2";
+    let (_, out, _) = sweep("example-1-part-6-mu-074-076.toml", one);
+    assert_eq!(column(&out, 4), ["false", "false"], "{out}");
 }
 
 #[test]
