@@ -119,11 +119,11 @@ fn mixed_sizes_are_checked_with_clear_errors() {
         &["joint", "J is given twice"],
     );
     let row = "[1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]";
-    let g6 = format!("G = [{}]", vec![row; 6].join(", "));
+    let g6 = format!("G = [{}]", [row; 6].join(", "));
     accepts("mixed-g-ok", &with(&g6, true), &[]);
     rejects_text(
         "mixed-g-rows",
-        &with(&format!("G = [{}]", vec![row; 5].join(", ")), true),
+        &with(&format!("G = [{}]", [row; 5].join(", ")), true),
         &[],
         &["matrices.G", "G has 5 rows; the grasp has n_nu = 6"],
     );
