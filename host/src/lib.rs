@@ -5,11 +5,16 @@
 //! chapter's examples.
 
 pub mod builtin;
+pub mod draw;
+pub mod expect;
 pub mod fixture;
+mod geometry;
 pub mod measures;
 pub mod pipeline;
 pub mod quality;
 pub mod report;
+mod source;
 pub mod stiffness;
 pub mod sweep;
 pub mod validate;
+pub mod verdicts;
