@@ -49,7 +49,11 @@ fn example_1() -> Result<GraspOf<Small>, Error> {
     g.push_joint(Joint::revolute([-0.6, -1.7, 0.0], z, 0b01))?;
     g.push_joint(Joint::revolute([0.1, -1.8, 0.0], z, 0b01))?;
     g.push_joint(Joint::revolute([1.3, -1.6, 0.0], [0.6, 0.8, 0.0], 0b10))?;
-    g.push_joint(Joint::prismatic([0.6, 0.8, 0.0], 0b10))?;
+    g.push_joint(Joint::revolute(
+        [1.3, -1.6, 0.0],
+        [0.98994949, 0.14142136, 0.0],
+        0b10,
+    ))?;
     g.push_joint(Joint::revolute([1.44, -1.08, 0.0], z, 0b10))?;
     Ok(g)
 }

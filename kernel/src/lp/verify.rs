@@ -12,8 +12,8 @@ use crate::simplex::{Relation, SimplexResult, SimplexSettings, Status};
 /// simplex's settings (2e-8 with the defaults).
 pub const VERIFY_FACTOR: f64 = 10.0;
 
-/// The largest relative violation [`Violation`] accepts with these simplex
-/// settings: [`VERIFY_FACTOR`] times the feasibility tolerances.
+/// The largest relative row violation the independent check accepts with
+/// these simplex settings: [`VERIFY_FACTOR`] times the feasibility tolerances.
 pub fn tolerance(lp: &SimplexSettings) -> f64 {
     VERIFY_FACTOR * (lp.feasibility_abs + lp.feasibility_rel)
 }

@@ -358,6 +358,12 @@ fn check_coordinates(
 
 /// Iterates the three columns of R as (column, column) pairs (the second copy
 /// is the rotational block of R̄ = blockdiag(R, R)).
+/// Built entry by entry: nalgebra's column views keep slicing asserts that
+/// survive optimisation in some builds (a C library, opt-level "s").
 fn frame_rows(r: &Matrix3<f64>) -> impl Iterator<Item = (Vector3<f64>, Vector3<f64>)> + '_ {
-    r.column_iter().map(|c| (c.into_owned(), c.into_owned()))
+    // The storage is column-major: its three arrays are the columns.
+    r.data.0.iter().map(|&[x, y, z]| {
+        let c = Vector3::new(x, y, z);
+        (c, c)
+    })
 }
