@@ -38,7 +38,10 @@ fn analyze_json_for_every_fixture() {
         assert!(v["name"].is_string());
         n += 1;
     }
-    assert!(n >= 11, "found {n} fixtures");
+    // Every shipped fixture was analysed (the next test proves the shipped
+    // set is exactly the directory), and none of the 25 committed ones was lost.
+    assert_eq!(n, grasp_host::builtin::FILES.len(), "analysed {n} fixtures");
+    assert!(n >= 25, "found {n} fixtures, 25 are committed");
 }
 
 #[test]

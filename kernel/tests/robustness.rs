@@ -1537,8 +1537,15 @@ fn degenerate_near_singular_g_contacts_1e_9_apart() {
     assert_eq!(rank(0.0), 1);
     assert_eq!(rank(1e-10), 1);
     assert_eq!(rank(1e-6), 2);
-    let r9 = rank(1e-9);
-    assert!(r9 == 1 || r9 == 2);
+    // The columns are (-1, 0, 0, 0, 0, 0) and (-1, 0, 0, 0, 0, eps) (moment
+    // p x n = (0, 0, eps)), lengths ~1 so the moment rows are not rescaled:
+    // G^T G = [[1, 1], [1, 1 + eps^2]], sigma_max ~ sqrt(2) and sigma_min =
+    // eps / (sigma_max) ~ eps / sqrt(2) (sigma_min sigma_max = |det| = eps).
+    // The rank rule counts sigma > rank_tol max(1, sigma_max) = 1e-9 sqrt(2):
+    // eps = 1e-9 gives sigma_min ~ 7.1e-10 (rank 1), eps = 4e-9 gives ~2.8e-9
+    // (rank 2), each a factor 2 from the threshold.
+    assert_eq!(rank(1e-9), 1);
+    assert_eq!(rank(4e-9), 2);
     // A full grasp with one contact doubled 1e-9 away: same verdicts as doubled exactly.
     let g = cube(ContactModel::HF, 0.5);
     let (mut a, mut b) = (g.clone(), g.clone());
