@@ -61,7 +61,11 @@ fn wrong_value_fails(case: &str, name: &str, from: &str, to: &str, quantity: &st
 
     let bad = fixture_dir(case, name, &edited(name, from, to));
     let (code, out) = validate(&bad);
-    assert_eq!(code, Some(1), "{case}: validate accepted the wrong value:\n{out}");
+    assert_eq!(
+        code,
+        Some(1),
+        "{case}: validate accepted the wrong value:\n{out}"
+    );
     let rows = mismatches(&out);
     assert_eq!(rows.len(), 1, "{case}: one check should fail:\n{out}");
     let cols: Vec<&str> = rows[0].split_whitespace().collect();

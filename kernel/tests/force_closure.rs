@@ -1,5 +1,6 @@
 //! Force closure: Example 1 Part 6, Fig. 28.13, Example 2 with friction,
-//! the contact-force solve, and LP2 against microlp.
+//! the contact-force solve and LP2's properties (LP2 against the
+//! independent oracles: lp2_oracle.rs).
 // Tests may index, unwrap and panic: a failure is the point.
 #![allow(
     clippy::unwrap_used,
@@ -10,6 +11,7 @@
 )]
 
 mod common;
+mod oracle;
 
 use common::*;
 use grasp_kernel::cone::{self, Approximation, ConeSettings};
@@ -18,6 +20,7 @@ use grasp_kernel::force::{self, CapsForceWorkspace, NotForceClosed};
 use grasp_kernel::simplex::SimplexSettings;
 use grasp_kernel::subspace::{self, CapsWorkspace};
 use grasp_kernel::{ContactModel, Mat, Settings, Space, System};
+use oracle::{contact, sphere_grasp};
 use proptest::prelude::*;
 
 type Sys = System<16, 3072>;
@@ -232,134 +235,6 @@ fn check_forces(sys: &Sys, g: &[f64], lambda: &[f64], tau: &[f64], c: &ConeSetti
     }
 }
 
-/// LP2 exactly as printed, solved by microlp at its tightest feasibility
-/// tolerance: (d*, the largest violation of any constraint by microlp's own
-/// point, recomputed here). At microlp's default (1e-7) its points violate
-/// these real-valued programs by ~1e-7 and its d* is only that good.
-fn microlp_lp2(sys: &Sys, c: &ConeSettings) -> Option<(f64, f64)> {
-    use microlp::{ComparisonOp, OptimizationDirection, Problem};
-    let mut p = Problem::new(OptimizationDirection::Maximize);
-    let lam: Vec<_> = (0..sys.l())
-        .map(|_| p.add_var(0.0, (f64::NEG_INFINITY, f64::INFINITY)))
-        .collect();
-    let d = p.add_var(1.0, (0.0, f64::INFINITY));
-    for a in 0..sys.n_nu() {
-        let terms: Vec<_> = (0..sys.l()).map(|k| (lam[k], sys.g.get(a, k))).collect();
-        p.add_constraint(&terms, ComparisonOp::Eq, 0.0);
-    }
-    let mut f = Mat::<8192>::new();
-    cone::friction_constraints(sys, c, &mut f).unwrap();
-    for r in 0..f.rows() {
-        let mut terms: Vec<_> = (0..sys.l()).map(|k| (lam[k], f.get(r, k))).collect();
-        terms.push((d, -1.0));
-        p.add_constraint(&terms, ComparisonOp::Ge, 0.0);
-    }
-    let e: Vec<_> = sys.blocks().iter().map(|b| (lam[b.offset], 1.0)).collect();
-    p.add_constraint(&e, ComparisonOp::Le, sys.n_c() as f64);
-    // microlp's tightest feasibility tolerance (its default is 1e-7).
-    let mut opts = microlp::SolveOptions::default();
-    opts.tolerances.feasibility = 1e-10;
-    match p.solve_with(opts).ok()? {
-        microlp::SolveOutcome::Solution(s) => {
-            let lv: Vec<f64> = lam.iter().map(|&v| s.var_value(v)).collect();
-            let dv = s.var_value(d);
-            let mut worst: f64 = 0.0;
-            for a in 0..sys.n_nu() {
-                let w: f64 = (0..sys.l()).map(|k| sys.g.get(a, k) * lv[k]).sum();
-                worst = worst.max(w.abs());
-            }
-            for r in 0..f.rows() {
-                let w: f64 = (0..sys.l()).map(|k| f.get(r, k) * lv[k]).sum::<f64>() - dv;
-                worst = worst.max(-w);
-            }
-            Some((s.objective(), worst))
-        }
-        _ => None,
-    }
-}
-
-prop_compose! {
-    fn contact()(a in 0.0..core::f64::consts::TAU, b in -1.2..1.2f64, tilt in -0.5..0.5f64, mu in 0.05..1.5f64,
-                 tor in 0.0..0.5f64, sf in any::<bool>()) -> (f64, f64, f64, f64, f64, bool) {
-        (a, b, tilt, mu, tor, sf)
-    }
-}
-
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(300))]
-
-    /// LP2's d* from the kernel equals microlp's on the same program, for
-    /// random spatial grasps of a sphere (2 to 5 contacts, HF or SF,
-    /// inscribed or circumscribed cones).
-    #[test]
-    fn lp2_matches_microlp(contacts in prop::collection::vec(contact(), 2..6), n_g in 3usize..10, circ in any::<bool>()) {
-        let mut g = G16::new(Space::Spatial);
-        for &(a, b, tilt, mu, tor, sf) in &contacts {
-            let p = [b.cos() * a.cos(), b.cos() * a.sin(), b.sin()];
-            // Normal into the sphere, tilted a little about a tangent.
-            let n0 = [-p[0], -p[1], -p[2]];
-            let t = [-(a.sin()), a.cos(), 0.0];
-            let n = [n0[0] * tilt.cos() + t[0] * tilt.sin(), n0[1] * tilt.cos() + t[1] * tilt.sin(), n0[2] * tilt.cos()];
-            let mut k = grasp_kernel::Contact::new(p, n, if sf { ContactModel::SF } else { ContactModel::HF });
-            k.mu = mu;
-            k.torsion = tor;
-            g.push_contact(k).unwrap();
-        }
-        let mut sys = Box::new(Sys::new());
-        g.system_into(&S, &mut sys).unwrap();
-        let c = ConeSettings { generators: n_g, approximation: if circ { Approximation::Circumscribed } else { Approximation::Inscribed }, characteristic_length: 0.5 };
-        let mut ws = Box::new(CapsForceWorkspace::new());
-        let ours = force::lp2(&*sys, &c, &LP, &mut ws).unwrap();
-        let (theirs, violation) = microlp_lp2(&sys, &c).expect("LP2 is feasible and bounded");
-        let d = ours.d.expect("optimal");
-        prop_assert!(violation <= 1e-9, "microlp's own point violates LP2 by {violation:e}");
-        // Not worse than microlp's point (feasible to 1e-9, checked above).
-        let tol = 1e-9 * (1.0 + theirs.abs());
-        prop_assert!(d >= theirs - tol, "kernel {d} below microlp {theirs}");
-        // Above it only when the kernel's own point, re-checked against the
-        // printed program, proves microlp stopped short: microlp's
-        // "optimal" holds at its final vertex, not to a stated tolerance
-        // (see `microlp_can_stop_short_of_the_optimum`).
-        prop_assert!(
-            d <= theirs + tol || ours.violation <= 1e-12,
-            "kernel {d} microlp {theirs}, kernel's point violates by {:e}",
-            ours.violation
-        );
-        // Re-verify the kernel's point independently.
-        let lambda: Vec<f64> = (0..sys.l()).map(|k| ws.lp.value(k)).collect();
-        check_forces(&sys, &[0.0; 6], &lambda, &[], &c);
-    }
-}
-
-/// A random spatial grasp of the unit sphere from `contact()` tuples.
-fn sphere_grasp(contacts: &[(f64, f64, f64, f64, f64, bool)]) -> Box<Sys> {
-    let mut g = G16::new(Space::Spatial);
-    for &(a, b, tilt, mu, tor, sf) in contacts {
-        let p = [b.cos() * a.cos(), b.cos() * a.sin(), b.sin()];
-        let t = [-(a.sin()), a.cos(), 0.0];
-        let n = [
-            -p[0] * tilt.cos() + t[0] * tilt.sin(),
-            -p[1] * tilt.cos() + t[1] * tilt.sin(),
-            -p[2] * tilt.cos(),
-        ];
-        let mut k = grasp_kernel::Contact::new(
-            p,
-            n,
-            if sf {
-                ContactModel::SF
-            } else {
-                ContactModel::HF
-            },
-        );
-        k.mu = mu;
-        k.torsion = tor;
-        g.push_contact(k).unwrap();
-    }
-    let mut sys = Box::new(Sys::new());
-    g.system_into(&S, &mut sys).unwrap();
-    sys
-}
-
 fn lp2_d(sys: &Sys, c: &ConeSettings) -> f64 {
     let mut ws = Box::new(CapsForceWorkspace::new());
     let o = force::lp2(sys, c, &LP, &mut ws).unwrap();
@@ -465,46 +340,4 @@ proptest! {
             }
         }
     }
-}
-
-/// Found by `lp2_matches_microlp`: microlp's d* (0.54151317548) is 3.5e-9
-/// below the kernel's (0.54151317902), while the kernel's lambda satisfies
-/// the printed LP2 to 1e-16: a feasible point with a larger d, so microlp's
-/// answer is the suboptimal one. The comparison therefore accepts the
-/// kernel above microlp only with such a certificate.
-#[test]
-fn microlp_can_stop_short_of_the_optimum() {
-    let contacts: [(f64, f64, f64, f64, f64, bool); 2] = [
-        (
-            4.971159003780481,
-            0.46812621855812686,
-            -0.06330788390995203,
-            1.4506330483275882,
-            0.0,
-            false,
-        ),
-        (
-            1.7669775444035087,
-            -0.35145762745187026,
-            0.03307612373663441,
-            0.9265911795181871,
-            0.010585776274750831,
-            true,
-        ),
-    ];
-    let sys = sphere_grasp(&contacts);
-    let c = ConeSettings {
-        generators: 5,
-        approximation: Approximation::Inscribed,
-        characteristic_length: 0.5,
-    };
-    let mut ws = Box::new(CapsForceWorkspace::new());
-    let ours = force::lp2(&*sys, &c, &LP, &mut ws).unwrap();
-    let d = ours.d.expect("optimal");
-    let (theirs, violation) = microlp_lp2(&sys, &c).unwrap();
-    assert!(violation <= 1e-9);
-    assert!(d > theirs + 1e-9, "kernel {d} microlp {theirs}");
-    assert!(ours.violation <= 1e-12, "{:e}", ours.violation);
-    let lambda: Vec<f64> = (0..sys.l()).map(|k| ws.lp.value(k)).collect();
-    check_forces(&sys, &[0.0; 6], &lambda, &[], &c);
 }

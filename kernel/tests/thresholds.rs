@@ -174,7 +174,10 @@ fn lp1_verdict_follows_a_chosen_closed_tol() {
         closed_tol: d,
         ..Settings::DEFAULT
     };
-    assert!(!lp1(&sys, &at).closed, "d* = closed_tol = {d} is not closed");
+    assert!(
+        !lp1(&sys, &at).closed,
+        "d* = closed_tol = {d} is not closed"
+    );
 }
 
 #[test]
@@ -248,7 +251,6 @@ fn lp2_verdict_follows_a_chosen_closed_tol() {
     );
 }
 
-
 /// With the default simplex settings the verdicts hold a factor 5 from the
 /// threshold: d* = 0.5e-9 not closed, 5e-9 closed (and within the
 /// simplex's 2e-9 feasibility tolerance of the exact value).
@@ -261,6 +263,9 @@ fn verdicts_with_the_default_simplex_settings() {
         assert_eq!(fc.closed, closed, "LP1 exact d* = {d:e}: {fc:?}");
         let fc = lp2(&lp2_grasp(lp2_mu(d)), &s);
         assert!((fc.lp2.unwrap().d.unwrap() - d).abs() <= 2e-9, "{fc:?}");
-        assert_eq!(fc.frictional_form_closure, closed, "LP2 exact d* = {d:e}: {fc:?}");
+        assert_eq!(
+            fc.frictional_form_closure, closed,
+            "LP2 exact d* = {d:e}: {fc:?}"
+        );
     }
 }
