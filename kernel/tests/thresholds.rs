@@ -269,3 +269,53 @@ fn verdicts_with_the_default_simplex_settings() {
         );
     }
 }
+
+/// The contact-force solve's verdict at its threshold (Resisted when the
+/// margin d* >= -closed_tol). The two opposed contacts of [`lp2_grasp`]
+/// with mu = 1 hold a weight w (g = (0, -w, 0)): the x and moment rows give
+/// equal normal forces f and tangential forces w / 2 at each contact, the
+/// budget 2 f <= 2 binds, and the margin is d* = (mu f - w / 2) /
+/// sqrt(1 + mu^2) = (1 - w / 2) / sqrt(2), so w = 2 (1 - sqrt(2) d*).
+#[test]
+fn contact_forces_verdict_at_minus_closed_tol() {
+    use grasp_kernel::contact_forces::{Resist, contact_forces};
+    let s = Settings {
+        closed_tol: 0.25,
+        ..Settings::DEFAULT
+    };
+    let sys = lp2_grasp(1.0);
+    let solve = |d: f64, s: &Settings| {
+        let w = 2.0 * (1.0 - 2f64.sqrt() * d);
+        let mut ws = Box::new(CapsForceWorkspace::new());
+        let (mut lambda, mut tau) = (vec![0.0; sys.l()], vec![0.0; 0]);
+        let c = ConeSettings::DEFAULT;
+        let g = [0.0, -w, 0.0];
+        contact_forces(&*sys, &g, 2.0, s, &c, &LP, &mut ws, &mut lambda, &mut tau).unwrap()
+    };
+    for (d, status) in [
+        (0.1, Resist::Resisted),
+        (-0.25 * (1.0 - 1e-6), Resist::Resisted),
+        (-0.25 * (1.0 + 1e-6), Resist::CannotResist),
+        (-0.5, Resist::CannotResist),
+    ] {
+        let r = solve(d, &s);
+        let m = r.margin.unwrap();
+        assert!(
+            (m - d).abs() <= 1e-9 * (1.0 + d.abs()),
+            "margin {m}, exact {d}"
+        );
+        assert_eq!(r.status, status, "exact margin {d}: {r:?}");
+    }
+    // At closed_tol = -d* exactly: resisted (the bound is inclusive).
+    let r = solve(-0.25, &s);
+    let at = Settings {
+        closed_tol: -r.margin.unwrap(),
+        ..Settings::DEFAULT
+    };
+    assert_eq!(solve(-0.25, &at).status, Resist::Resisted);
+    // With the default closed_tol the margin -0.25 is not resisted.
+    assert_eq!(
+        solve(-0.25, &Settings::DEFAULT).status,
+        Resist::CannotResist
+    );
+}

@@ -18,7 +18,7 @@
 
 use grasp_kernel::cone::{Approximation, ConeSettings};
 use grasp_kernel::{ContactModel, Space, System};
-use std::f64::consts::PI;
+use core::f64::consts::PI;
 
 pub type Sys = System<16, 3072>;
 
@@ -233,11 +233,12 @@ pub struct Clarabel {
 /// e lambda <= n_c: each contact's |components| are at most
 /// (1 + 2 r_max + b upsilon_max) f_n), d* <= v n_c + B |r|_inf. Clarabel's
 /// multipliers z of `A x + s = b` give y = -z_G, w = z_F, v = z_e (clamped
-/// to >= 0); the bound is then recomputed here, exactly, from G and F.
+/// to >= 0); the bound is then recomputed here from G and F, so it holds
+/// whatever Clarabel's accuracy (only its tightness depends on it).
 pub fn clarabel_lp2(sys: &Sys, f: &[Vec<f64>], c: &ConeSettings) -> Clarabel {
     use clarabel::algebra::CscMatrix;
     use clarabel::solver::{
-        DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, ZeroConeT,
+        DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, ZeroConeT,
     };
     let (l, n_nu) = (sys.l(), sys.n_nu());
     let n = l + 1;
@@ -286,32 +287,50 @@ pub fn clarabel_lp2(sys: &Sys, f: &[Vec<f64>], c: &ConeSettings) -> Clarabel {
     let cones = [ZeroConeT(n_nu), NonnegativeConeT(m - n_nu)];
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
-        .tol_gap_abs(1e-11)
-        .tol_gap_rel(1e-11)
-        .tol_feas(1e-11)
+        .tol_gap_abs(1e-13)
+        .tol_gap_rel(1e-13)
+        .tol_feas(1e-13)
         .max_iter(200)
         .build()
         .unwrap();
     let mut solver = DefaultSolver::new(&p, &q, &am, &b, &cones, settings).unwrap();
     solver.solve();
+    // The bound below holds whatever Clarabel's status: a poor solve shows
+    // as a loose bound (a failing check), never as a false pass.
     let sol = &solver.solution;
-    assert!(
-        matches!(
-            sol.status,
-            SolverStatus::Solved | SolverStatus::AlmostSolved
-        ),
-        "Clarabel: {:?}",
-        sol.status
-    );
     let z = &sol.z;
     let y: Vec<f64> = z[..n_nu].iter().map(|x| -x).collect();
-    let w: Vec<f64> = z[n_nu..n_nu + f.len()].iter().map(|x| x.max(0.0)).collect();
-    let v = z[m - 1].max(0.0);
+    let w: Vec<f64> = z[n_nu..n_nu + f.len()].to_vec();
+    let v = z[m - 1];
+    let raw = dual_bound(sys, f, c, &y, &w, v);
+    // The same certificate with the multipliers refined: the faces Clarabel
+    // weighs (its z is ~1e-11 on the others) and exact complementary
+    // slackness, solved by least squares. Both bounds are valid; the
+    // smaller is kept.
+    let refined = [true, false].map(|budget| {
+        refine(sys, f, &w, budget)
+            .map_or(f64::INFINITY, |(y, w, v)| dual_bound(sys, f, c, &y, &w, v))
+    });
+    Clarabel {
+        d: sol.x[l],
+        upper: raw.min(refined[0]).min(refined[1]),
+    }
+}
+
+/// The certificate's bound v n_c + B |r|_inf for multipliers (y, w, v),
+/// after clamping w, v to >= 0 and scaling so that 1^T w >= 1 (see
+/// [`clarabel_lp2`]).
+fn dual_bound(sys: &Sys, f: &[Vec<f64>], c: &ConeSettings, y: &[f64], w: &[f64], v: f64) -> f64 {
+    let n_nu = sys.n_nu();
+    let w: Vec<f64> = w.iter().map(|x| x.max(0.0)).collect();
+    let v = v.max(0.0);
     let sum_w: f64 = w.iter().sum();
-    // Scale (y, w, v) so that 1^T w = 1 when Clarabel's sum is below it.
+    if sum_w <= 0.0 {
+        return f64::INFINITY;
+    }
     let s = if sum_w < 1.0 { 1.0 / sum_w } else { 1.0 };
     let mut resid: f64 = 0.0;
-    for k in 0..l {
+    for k in 0..sys.l() {
         let gy: f64 = (0..n_nu).map(|r| sys.g.get(r, k) * y[r]).sum();
         let fw: f64 = f.iter().zip(&w).map(|(fr, wi)| fr[k] * wi).sum();
         let e = if sys.blocks().iter().any(|b| b.offset == k) {
@@ -333,10 +352,44 @@ pub fn clarabel_lp2(sys: &Sys, f: &[Vec<f64>], c: &ConeSettings) -> Clarabel {
         .fold(0.0, f64::max);
     let n_c = sys.n_c() as f64;
     let bound = n_c * (1.0 + 2.0 * radius + twist);
-    Clarabel {
-        d: sol.x[l],
-        upper: s * v * n_c + bound * resid,
+    s * v * n_c + bound * resid
+}
+
+/// Multipliers (y, w, v) solving the dual equations G^T y + F_A^T w_A -
+/// v e = 0, 1^T w_A = 1 by least squares on the faces A where Clarabel's
+/// w is above 1e-6 of its largest entry; without `budget`, v = 0 (the
+/// dual of a grasp with d* = 0). None when a refined w_A is negative.
+fn refine(sys: &Sys, f: &[Vec<f64>], w: &[f64], budget: bool) -> Option<(Vec<f64>, Vec<f64>, f64)> {
+    let (l, n_nu) = (sys.l(), sys.n_nu());
+    let top = w.iter().copied().fold(0.0, f64::max);
+    let active: Vec<usize> = (0..w.len()).filter(|&r| w[r] > 1e-6 * top).collect();
+    let unknowns = n_nu + active.len() + 1;
+    let mut a = nalgebra::DMatrix::<f64>::zeros(l + 1, unknowns);
+    for k in 0..l {
+        for r in 0..n_nu {
+            a[(k, r)] = sys.g.get(r, k);
+        }
+        for (j, &r) in active.iter().enumerate() {
+            a[(k, n_nu + j)] = f[r][k];
+        }
+        if budget && sys.blocks().iter().any(|b| b.offset == k) {
+            a[(k, unknowns - 1)] = -1.0;
+        }
     }
+    for j in 0..active.len() {
+        a[(l, n_nu + j)] = 1.0;
+    }
+    let mut rhs = nalgebra::DVector::<f64>::zeros(l + 1);
+    rhs[l] = 1.0;
+    let x = a.svd(true, true).solve(&rhs, 1e-14).ok()?;
+    let mut wr = vec![0.0; w.len()];
+    for (j, &r) in active.iter().enumerate() {
+        if x[n_nu + j] < 0.0 {
+            return None;
+        }
+        wr[r] = x[n_nu + j];
+    }
+    Some(((0..n_nu).map(|r| x[r]).collect(), wr, x[unknowns - 1]))
 }
 
 /// The two-sided check of a kernel LP2 answer (d, lambda) against the

@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# Mutation testing with cargo-mutants (`cargo install cargo-mutants`), in
+# bounded slices: one source file per run, a per-mutant test timeout, one job,
+# at low priority. On 2 cores a kernel mutant costs ~1 minute (the release
+# rebuild of the kernel and its test binaries), so slices run across
+# sessions; each slice's results go to docs/mutants/SLICE/mutants.out
+# (caught.txt, missed.txt, unviable.txt, timeout.txt, outcomes.json) and the
+# README's mutation table is read from there.
+#
+#   scripts/mutants.sh SLICE [BUDGET_SECONDS]
+#
+# SLICE: form | force | cone | contact_forces | validate | list
+# BUDGET_SECONDS (default 3600): the whole slice is stopped (SIGINT, so
+# cargo-mutants restores the source) when it runs over; the mutants not
+# reached are then simply absent from the slice's outcomes.
+#
+# The mutants are tested in place (--in-place: the worktree's own release
+# build is reused instead of a fresh copy): do not edit the tree while a
+# slice runs, and check `git status` afterwards.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+slice="${1:-}"
+budget="${2:-3600}"
+case "$slice" in
+  form) file=kernel/src/closure/form.rs ;;
+  force) file=kernel/src/closure/force.rs ;;
+  cone) file=kernel/src/closure/cone.rs ;;
+  contact_forces) file=kernel/src/contact_forces.rs ;;
+  validate) file=host/src/validate.rs ;;
+  list)
+    for f in kernel/src/closure/{form,force,cone}.rs kernel/src/contact_forces.rs host/src/validate.rs; do
+      echo "$f: $(cargo mutants --list --file "$f" | wc -l) mutants"
+    done
+    exit 0
+    ;;
+  *)
+    echo "usage: scripts/mutants.sh form|force|cone|contact_forces|validate|list [BUDGET_SECONDS]" >&2
+    exit 2
+    ;;
+esac
+
+# The test binaries that exercise each file (a narrower set keeps a
+# mutant's rebuild short; a mutant missed here could still be caught by
+# another binary, so "missed" is conservative).
+case "$slice" in
+  form) tests=(--lib --test form_closure --test thresholds) ;;
+  force) tests=(--lib --test force_closure --test lp2_oracle --test sf_cone --test thresholds) ;;
+  cone) tests=(--lib --test cone --test sf_cone --test lp2_oracle --test force_closure) ;;
+  contact_forces) tests=(--test force_closure --test thresholds) ;;
+  validate) tests=(--test validate_checks --test cli) ;;
+esac
+
+out="docs/mutants/$slice"
+mkdir -p "$out"
+status=0
+timeout --signal=INT --kill-after=120 "$budget" \
+  nice -n 15 cargo mutants --in-place --profile release --baseline skip \
+    --file "$file" --timeout 120 --build-timeout 600 -j 1 --no-shuffle \
+    --output "$out" -- "${tests[@]}" || status=$?
+# cargo-mutants exits 2 when mutants were missed, 3 on timeouts; 124 is the
+# budget running out.
+echo "slice $slice: cargo-mutants exit $status; results in $out/mutants.out"
+git diff --quiet -- kernel/src host/src || {
+  echo "the source tree is modified after the run: restore it (git checkout)" >&2
+  exit 1
+}
