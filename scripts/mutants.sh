@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Mutation testing with cargo-mutants (`cargo install cargo-mutants`), in
-# bounded slices: one source file per run, a per-mutant test timeout, one job,
-# at low priority. On 2 cores a kernel mutant costs ~1 minute (the release
-# rebuild of the kernel and its test binaries), so slices run across
-# sessions; each slice's results go to docs/mutants/SLICE/mutants.out
+# bounded slices: one source file per run, a per-mutant test timeout, one job
+# (--in-place tests one mutant at a time),
+# at low priority, in the dev profile (target/debug: a release rebuild of the
+# host costs ~55 s per mutant on 2 cores, a dev one a fraction of it). Slices
+# run across sessions; each slice's results go to docs/mutants/SLICE/mutants.out
 # (caught.txt, missed.txt, unviable.txt, timeout.txt, outcomes.json) and the
 # README's mutation table is read from there.
 #
@@ -14,9 +15,9 @@
 # cargo-mutants restores the source) when it runs over; the mutants not
 # reached are then simply absent from the slice's outcomes.
 #
-# The mutants are tested in place (--in-place: the worktree's own release
-# build is reused instead of a fresh copy): do not edit the tree while a
-# slice runs, and check `git status` afterwards.
+# The mutants are tested in place (--in-place: the worktree's own build is
+# reused instead of a fresh copy): do not edit the tree while a slice runs;
+# the script checks that the source is restored afterwards.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -55,8 +56,8 @@ out="docs/mutants/$slice"
 mkdir -p "$out"
 status=0
 timeout --signal=INT --kill-after=120 "$budget" \
-  nice -n 15 cargo mutants --in-place --profile release --baseline skip \
-    --file "$file" --timeout 120 --build-timeout 600 -j 1 --no-shuffle \
+  nice -n 15 cargo mutants --in-place --baseline skip \
+    --file "$file" --timeout 120 --build-timeout 600 \
     --output "$out" -- "${tests[@]}" || status=$?
 # cargo-mutants exits 2 when mutants were missed, 3 on timeouts; 124 is the
 # budget running out.

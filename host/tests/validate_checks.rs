@@ -140,3 +140,16 @@ fn wrong_basis_fails() {
         "N(G)",
     );
 }
+
+/// G^T of Example 1 (28.65) with one entry off by 0.01: far above the
+/// fixture's matrix tolerance (1e-9).
+#[test]
+fn wrong_matrix_fails() {
+    wrong_value_fails(
+        "matrix",
+        "example-1-sf-hf",
+        "  [0.8, 0.6, 0.0, 0.0, 0.0, 0.0],",
+        "  [0.8, 0.61, 0.0, 0.0, 0.0, 0.0],",
+        "G^T",
+    );
+}
