@@ -52,8 +52,8 @@ fn mismatches(stdout: &str) -> Vec<&str> {
 }
 
 /// Validating `name` with `from` -> `to` fails on exactly one check, the row
-/// of `quantity`; without the edit it passes.
-fn wrong_value_fails(case: &str, name: &str, from: &str, to: &str, quantity: &str) {
+/// of `quantity` (returned); without the edit it passes.
+fn wrong_value_fails(case: &str, name: &str, from: &str, to: &str, quantity: &str) -> String {
     let good = fixture_dir(&format!("{case}-good"), name, &edited(name, from, from));
     let (code, out) = validate(&good);
     assert_eq!(code, Some(0), "{case}: the unedited fixture fails:\n{out}");
@@ -74,11 +74,12 @@ fn wrong_value_fails(case: &str, name: &str, from: &str, to: &str, quantity: &st
         out.contains("1 failed"),
         "{case}: the summary does not count the failure:\n{out}"
     );
+    rows[0].to_string()
 }
 
 #[test]
 fn wrong_rank_fails() {
-    wrong_value_fails(
+    let _ = wrong_value_fails(
         "rank",
         "planar-four-contact-closed",
         "rank = { G = 3 }",
@@ -89,7 +90,7 @@ fn wrong_rank_fails() {
 
 #[test]
 fn wrong_form_closure_verdict_fails() {
-    wrong_value_fails(
+    let _ = wrong_value_fails(
         "verdict",
         "planar-four-contact-closed",
         "form_closure = true",
@@ -100,7 +101,7 @@ fn wrong_form_closure_verdict_fails() {
 
 #[test]
 fn wrong_force_closure_verdict_fails() {
-    wrong_value_fails(
+    let _ = wrong_value_fails(
         "force-verdict",
         "example-1-sf-hf",
         "force_closure = true",
@@ -117,7 +118,7 @@ fn wrong_form_closure_d_fails() {
         .into_iter()
         .enumerate()
     {
-        wrong_value_fails(
+        let _ = wrong_value_fails(
             &format!("d-{k}"),
             "planar-four-contact-closed",
             "form_closure_d = 0.75",
@@ -132,7 +133,7 @@ fn wrong_form_closure_d_fails() {
 /// ~0.6 from the computed subspace, far above the bound 0.01 sqrt(7).
 #[test]
 fn wrong_basis_fails() {
-    wrong_value_fails(
+    let _ = wrong_value_fails(
         "basis",
         "example-1-sf-hf",
         "vectors = [[0.57, -0.42, 0.0, 0.0, 0.57, 0.42, 0.0]]",
@@ -145,11 +146,77 @@ fn wrong_basis_fails() {
 /// fixture's matrix tolerance (1e-9).
 #[test]
 fn wrong_matrix_fails() {
-    wrong_value_fails(
+    let _ = wrong_value_fails(
         "matrix",
         "example-1-sf-hf",
         "  [0.8, 0.6, 0.0, 0.0, 0.0, 0.0],",
         "  [0.8, 0.61, 0.0, 0.0, 0.0, 0.0],",
         "G^T",
     );
+}
+
+/// A published matrix of the wrong shape fails, and the row shows both
+/// shapes: G^T of Example 1 is 7 x 6; without its first row, 6 x 6.
+#[test]
+fn wrong_matrix_shape_fails() {
+    let row = wrong_value_fails(
+        "shape",
+        "example-1-sf-hf",
+        "  [0.8, 0.6, 0.0, 0.0, 0.0, 0.0],\n",
+        "",
+        "G^T",
+    );
+    assert!(row.contains("6 x 6") && row.contains("7 x 6"), "{row}");
+}
+
+/// `rank.GJ` is compared: the computed rank(GJ) (read from `grasp analyze
+/// --json`; what is under test is validate's lookup of the key, not the
+/// rank) passes, one more fails.
+#[test]
+fn rank_gj_is_compared() {
+    let name = "planar-four-contact-closed";
+    let path = fixtures_dir().join(format!("{name}.toml"));
+    let out = grasp(&["analyze", path.to_str().unwrap(), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let gj = v["rank"]["GJ"].as_u64().unwrap();
+    let from = "rank = { G = 3 }";
+    let good = fixture_dir(
+        "gj-good",
+        name,
+        &edited(name, from, &format!("rank = {{ G = 3, GJ = {gj} }}")),
+    );
+    let (code, out) = validate(&good);
+    assert_eq!(code, Some(0), "{out}");
+    assert!(out.contains("rank.GJ"), "{out}");
+    let _ = wrong_value_fails(
+        "gj",
+        name,
+        from,
+        &format!("rank = {{ G = 3, GJ = {} }}", gj + 1),
+        "rank.GJ",
+    );
+}
+
+/// `validate --markdown`: one row per fixture with the number of checks,
+/// the kinds compared and the result. The fixture's [expect] has dims (4
+/// checks), rank.G, form_closure and form_closure_d: 7 checks of 3 kinds.
+#[test]
+fn markdown_summarises_each_fixture() {
+    let name = "planar-four-contact-closed";
+    let from = "rank = { G = 3 }";
+    let good = fixture_dir("md-good", name, &edited(name, from, from));
+    let bad = fixture_dir("md-bad", name, &edited(name, from, "rank = { G = 2 }"));
+    for (dir, result, code) in [(good, "all agree", 0), (bad, "1 MISMATCH", 1)] {
+        let out = grasp(&["validate", dir.to_str().unwrap(), "--markdown"]);
+        assert_eq!(out.status.code(), Some(code));
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            text.starts_with(
+                "| fixture | checks | quantities compared | result |\n|---|---|---|---|\n"
+            ),
+            "{text}"
+        );
+        let row = format!("| {name} | 7 | dims, rank, form_closure | {result} |");
+        assert!(text.contains(&row), "`{row}` missing in:\n{text}");
+    }
 }

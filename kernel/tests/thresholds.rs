@@ -319,3 +319,35 @@ fn contact_forces_verdict_at_minus_closed_tol() {
         Resist::CannotResist
     );
 }
+
+/// The contact-force solve's magnitude bound on the wrench (SPEC.md's
+/// `max_magnitude`, 1e50): an entry at the limit is accepted, one beyond it
+/// is `TooLarge` naming the entry.
+#[test]
+fn contact_forces_wrench_at_the_magnitude_limit() {
+    use grasp_kernel::contact_forces::contact_forces;
+    let s = Settings::DEFAULT;
+    let sys = lp2_grasp(1.0);
+    let mut ws = Box::new(CapsForceWorkspace::new());
+    let mut lambda = vec![0.0; sys.l()];
+    let c = ConeSettings::DEFAULT;
+    let mut run =
+        |g: [f64; 3]| contact_forces(&*sys, &g, 1.0, &s, &c, &LP, &mut ws, &mut lambda, &mut []);
+    assert!(run([0.0, s.max_magnitude, 0.0]).is_ok());
+    assert!(run([0.0, -s.max_magnitude, 0.0]).is_ok());
+    let e = run([0.0, 0.0, 1.5 * s.max_magnitude]).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            grasp_kernel::Error::TooLarge {
+                place: grasp_kernel::error::Place::Matrix {
+                    name: 'g',
+                    row: 2,
+                    col: 0
+                },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+}

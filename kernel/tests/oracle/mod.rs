@@ -16,9 +16,9 @@
 )]
 #![allow(dead_code)]
 
+use core::f64::consts::PI;
 use grasp_kernel::cone::{Approximation, ConeSettings};
 use grasp_kernel::{ContactModel, Space, System};
-use core::f64::consts::PI;
 
 pub type Sys = System<16, 3072>;
 
