@@ -351,3 +351,21 @@ fn contact_forces_wrench_at_the_magnitude_limit() {
         "{e:?}"
     );
 }
+
+/// Step 1 of the Form Closure Test on its own: rank(G_n) of the grasp of
+/// [`lp1_grasp`] is 3 for every eps (the wrenches (1, 0, 0), (0, 1, 0) and
+/// (0, -1, -1) are independent), and 2 on the force rows alone (partial
+/// closure, rows fx, fy).
+#[test]
+fn normal_rank_of_the_threshold_grasp() {
+    use grasp_kernel::closure::normal_rank;
+    use grasp_kernel::svd::SvdWorkspace;
+    let mut svd = Box::new(SvdWorkspace::<96>::new());
+    for eps in [0.0, 1e-9, 0.5] {
+        let sys = lp1_grasp(eps);
+        let s = Settings::DEFAULT;
+        assert_eq!(normal_rank(&*sys, None, &s, &mut svd).unwrap(), 3);
+        assert_eq!(normal_rank(&*sys, Some(&[0, 1]), &s, &mut svd).unwrap(), 2);
+        assert_eq!(normal_rank(&*sys, Some(&[2]), &s, &mut svd).unwrap(), 1);
+    }
+}
