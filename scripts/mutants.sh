@@ -15,6 +15,9 @@
 # cargo-mutants restores the source) when it runs over; the mutants not
 # reached are then simply absent from the slice's outcomes.
 #
+# MUTANTS_ITERATE=1 continues a slice: the mutants already caught or
+# unviable in its output directory are skipped (cargo-mutants --iterate).
+#
 # The mutants are tested in place (--in-place: the worktree's own build is
 # reused instead of a fresh copy): do not edit the tree while a slice runs;
 # the script checks that the source is restored afterwards.
@@ -54,10 +57,12 @@ esac
 
 out="docs/mutants/$slice"
 mkdir -p "$out"
+iterate=()
+[ "${MUTANTS_ITERATE:-0}" = 1 ] && iterate=(--iterate)
 status=0
 timeout --signal=INT --kill-after=120 "$budget" \
   nice -n 15 cargo mutants --in-place --baseline skip \
-    --file "$file" --timeout 120 --build-timeout 600 \
+    --file "$file" --timeout 120 --build-timeout 600 "${iterate[@]}" \
     --output "$out" -- "${tests[@]}" || status=$?
 # cargo-mutants exits 2 when mutants were missed, 3 on timeouts; 124 is the
 # budget running out.
