@@ -1,0 +1,249 @@
+//! The per-cycle contact-force solve of a hand controller (the kernel's
+//! `ContactForceSolver`): lambda with G lambda = -g deepest inside the
+//! linearised friction cones (28.26 with LP2's program), tau = J^T lambda.
+
+use core::ffi::c_void;
+
+use grasp_kernel::caps::{Shipped, Small};
+use grasp_kernel::{ContactForceSolver, ContactForces, Error, Resist};
+
+use crate::analysis::{gk_lp, outcome_lp};
+use crate::grasp::{GraspRef, gk_grasp, grasp_ref};
+use crate::matrices::{gk_matrices, with_matrices};
+use crate::object::{self, Kind, gk_preset};
+use crate::status::{from_error, gk_error_detail, gk_status};
+
+/// A contact-force solver in caller memory (opaque; see `gk_solver_init`).
+pub struct gk_solver {
+    _opaque: [u8; 0],
+}
+
+/// Whether the grasp resists the wrench. An outcome, not an error.
+#[repr(u32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum gk_resist {
+    /// lambda is inside every cone (margin >= -closed_tol).
+    GK_RESISTED = 1,
+    /// No lambda within the cones and the budget balances g.
+    GK_CANNOT_RESIST = 2,
+    /// The simplex stopped without an answer (see `lp`).
+    GK_RESIST_SOLVER = 3,
+    /// The LP's point failed the independent check: no verdict.
+    GK_RESIST_INACCURATE = 4,
+}
+
+/// One cycle's request: the external wrench and where to write lambda, tau.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct gk_resist_request {
+    /// The external wrench g on the object: n_nu doubles, order (f, m).
+    pub wrench: *const f64,
+    /// Entries of `wrench` (must be n_nu).
+    pub wrench_len: usize,
+    /// Bound on the sum of the normal forces, in (0, max magnitude].
+    pub budget: f64,
+    /// Output: l doubles, the wrench intensities lambda.
+    pub lambda: *mut f64,
+    /// Capacity of `lambda` (at least l).
+    pub lambda_len: usize,
+    /// Output: n_q doubles, the joint loads tau = J^T lambda.
+    pub tau: *mut f64,
+    /// Capacity of `tau` (at least n_q; NULL allowed when n_q = 0).
+    pub tau_len: usize,
+}
+
+/// One cycle's answer (lambda and tau went to the request's arrays).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct gk_forces {
+    /// Resisted or not.
+    pub resist: gk_resist,
+    /// The LP's outcome.
+    pub lp: gk_lp,
+    /// `margin` was computed (a verified optimum).
+    pub has_margin: bool,
+    /// d*, the smallest face slack; NaN when not computed.
+    pub margin: f64,
+    /// Entries written to `lambda` (l).
+    pub l: usize,
+    /// Entries written to `tau` (n_q).
+    pub n_q: usize,
+}
+
+fn size_align(preset: u32) -> (usize, usize) {
+    match object::preset(preset) {
+        Ok(gk_preset::GK_PRESET_SMALL) => object::layout::<ContactForceSolver<Small>>(),
+        Ok(gk_preset::GK_PRESET_SHIPPED) => object::layout::<ContactForceSolver<Shipped>>(),
+        Err(_) => (0, 0),
+    }
+}
+
+/// Bytes a solver of `preset` needs; 0 for an unknown preset. Equal to
+/// `GK_SOLVER_SMALL_SIZE` / `GK_SOLVER_SHIPPED_SIZE`.
+#[unsafe(no_mangle)]
+pub extern "C" fn gk_solver_size(preset: u32) -> usize {
+    size_align(preset).0
+}
+
+/// Alignment a solver's memory needs; 0 for an unknown preset.
+#[unsafe(no_mangle)]
+pub extern "C" fn gk_solver_align(preset: u32) -> usize {
+    size_align(preset).1
+}
+
+/// Places a solver of `preset` with the default configuration, nothing
+/// loaded, into the caller's `mem` of `size` bytes; `*out` is the handle.
+#[unsafe(no_mangle)]
+pub extern "C" fn gk_solver_init(
+    mem: *mut c_void,
+    size: usize,
+    preset: u32,
+    out: *mut *mut gk_solver,
+) -> gk_status {
+    let r = (|| {
+        let p = object::preset(preset)?;
+        object::check_ptr(out)?;
+        match p {
+            gk_preset::GK_PRESET_SMALL => {
+                object::place(mem, size, Kind::Solver, p, ContactForceSolver::<Small>::new)?
+            }
+            gk_preset::GK_PRESET_SHIPPED => object::place(
+                mem,
+                size,
+                Kind::Solver,
+                p,
+                ContactForceSolver::<Shipped>::new,
+            )?,
+        }
+        object::write(out, mem.cast::<gk_solver>())
+    })();
+    object::finish(r, core::ptr::null_mut())
+}
+
+fn with_solver<R>(
+    h: *mut gk_solver,
+    small: impl FnOnce(&mut ContactForceSolver<Small>) -> Result<R, gk_error_detail>,
+    shipped: impl FnOnce(&mut ContactForceSolver<Shipped>) -> Result<R, gk_error_detail>,
+) -> Result<R, gk_error_detail> {
+    match object::tag(h.cast(), Kind::Solver)? {
+        // SAFETY: `tag` checked a solver of this preset is there; the call
+        // holds the only reference for its duration.
+        gk_preset::GK_PRESET_SMALL => small(unsafe { object::value_mut(h.cast()) }),
+        // SAFETY: as above.
+        gk_preset::GK_PRESET_SHIPPED => shipped(unsafe { object::value_mut(h.cast()) }),
+    }
+}
+
+fn kernel(r: Result<(), Error>) -> Result<(), gk_error_detail> {
+    r.map_err(|e| from_error(&e))
+}
+
+/// Loads a grasp given by its geometry (same preset): G, J and every
+/// friction face are built here, when the geometry changes. On error
+/// nothing stays loaded.
+#[unsafe(no_mangle)]
+pub extern "C" fn gk_solver_load(
+    solver: *mut gk_solver,
+    grasp: *const gk_grasp,
+    detail: *mut gk_error_detail,
+) -> gk_status {
+    let mismatch = || gk_error_detail::of(gk_status::GK_ERR_PRESET_MISMATCH);
+    let r = grasp_ref(grasp).and_then(|g| {
+        with_solver(
+            solver,
+            |s| match g {
+                GraspRef::Small(g) => kernel(s.load(g)),
+                GraspRef::Shipped(_) => Err(mismatch()),
+            },
+            |s| match g {
+                GraspRef::Shipped(g) => kernel(s.load(g)),
+                GraspRef::Small(_) => Err(mismatch()),
+            },
+        )
+    });
+    object::finish(r, detail)
+}
+
+/// Loads a grasp given by its matrices G and J (see `gk_matrices`).
+#[unsafe(no_mangle)]
+pub extern "C" fn gk_solver_load_matrices(
+    solver: *mut gk_solver,
+    matrices: *const gk_matrices,
+    detail: *mut gk_error_detail,
+) -> gk_status {
+    let r = with_matrices(matrices, &mut |m| {
+        with_solver(
+            solver,
+            |s| kernel(s.load_matrices(m)),
+            |s| kernel(s.load_matrices(m)),
+        )
+    });
+    object::finish(r, detail)
+}
+
+fn answer(
+    f: Result<ContactForces<'_>, Error>,
+    req: &gk_resist_request,
+) -> Result<gk_forces, gk_error_detail> {
+    let f = f.map_err(|e| from_error(&e))?;
+    let (lambda, tau) = (f.lambda(), f.tau());
+    if req.lambda_len < lambda.len() {
+        let d = gk_error_detail::sizes(
+            gk_status::GK_ERR_BUFFER_TOO_SMALL,
+            lambda.len(),
+            req.lambda_len,
+        );
+        return Err(d);
+    }
+    if req.tau_len < tau.len() {
+        let d = gk_error_detail::sizes(gk_status::GK_ERR_BUFFER_TOO_SMALL, tau.len(), req.tau_len);
+        return Err(d);
+    }
+    object::doubles_mut(req.lambda, lambda.len())?.copy_from_slice(lambda);
+    object::doubles_mut(req.tau, tau.len())?.copy_from_slice(tau);
+    let resist = match f.status {
+        Resist::Resisted => gk_resist::GK_RESISTED,
+        Resist::CannotResist => gk_resist::GK_CANNOT_RESIST,
+        Resist::Solver(_) => gk_resist::GK_RESIST_SOLVER,
+        Resist::Inaccurate => gk_resist::GK_RESIST_INACCURATE,
+    };
+    Ok(gk_forces {
+        resist,
+        lp: outcome_lp(Some(&f.lp)),
+        has_margin: f.margin.is_some(),
+        margin: f.margin.unwrap_or(f64::NAN),
+        l: lambda.len(),
+        n_q: tau.len(),
+    })
+}
+
+/// One controller cycle: the contact forces resisting the request's wrench
+/// within its budget, lambda and tau written to the request's arrays and
+/// the verdict to `*out`. Not resisting is an outcome (`out->resist`), not
+/// an error. `GK_ERR_NOT_LOADED` before `gk_solver_load`.
+#[unsafe(no_mangle)]
+pub extern "C" fn gk_solver_resist(
+    solver: *mut gk_solver,
+    request: *const gk_resist_request,
+    out: *mut gk_forces,
+    detail: *mut gk_error_detail,
+) -> gk_status {
+    let r = object::check_ptr(out).and_then(|()| {
+        let req = object::read(request)?;
+        let g = object::doubles(req.wrench, req.wrench_len.min(6))?;
+        if req.wrench_len > 6 {
+            return Err(gk_error_detail::sizes(
+                gk_status::GK_ERR_DIMENSION,
+                6,
+                req.wrench_len,
+            ));
+        }
+        let v = with_solver(
+            solver,
+            |s| answer(s.resist(g, req.budget), &req),
+            |s| answer(s.resist(g, req.budget), &req),
+        )?;
+        object::write(out, v)
+    });
+    object::finish(r, detail)
+}
