@@ -16,9 +16,14 @@
 //!   buffer, an enum value out of range, NaN or out-of-range input gives a
 //!   [`status::gk_status`] error code with a [`status::gk_error_detail`].
 //!
+//! The library is `no_std` when built with `panic = "abort"` (the
+//! workspace's release profile: `cargo build --release -p grasp-capi`).
+//! Test builds unwind, which a `no_std` staticlib cannot, so they link std
+//! (only the test harness uses it; the code is the same).
+//!
 //! Indices in the C API are 1-based, as in the chapter and the fixtures
 //! (contact 1, joint 1, G[1, 1]); 0 means "none".
-#![no_std]
+#![cfg_attr(panic = "abort", no_std)]
 #![allow(non_camel_case_types)]
 
 pub mod analysis;
@@ -29,7 +34,7 @@ pub mod sizes;
 pub mod solver;
 pub mod status;
 
-#[cfg(not(test))]
+#[cfg(all(panic = "abort", not(test)))]
 #[panic_handler]
 fn panic(_info: &core::panic::PanicInfo) -> ! {
     unsafe extern "C" {
