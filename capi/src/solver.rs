@@ -199,8 +199,10 @@ fn answer(
         let d = gk_error_detail::sizes(gk_status::GK_ERR_BUFFER_TOO_SMALL, tau.len(), req.tau_len);
         return Err(d);
     }
-    object::doubles_mut(req.lambda, lambda.len())?.copy_from_slice(lambda);
-    object::doubles_mut(req.tau, tau.len())?.copy_from_slice(tau);
+    let out = object::doubles_mut(req.lambda, lambda.len())?;
+    out.iter_mut().zip(lambda).for_each(|(d, s)| *d = *s);
+    let out = object::doubles_mut(req.tau, tau.len())?;
+    out.iter_mut().zip(tau).for_each(|(d, s)| *d = *s);
     let resist = match f.status {
         Resist::Resisted => gk_resist::GK_RESISTED,
         Resist::CannotResist => gk_resist::GK_CANNOT_RESIST,
