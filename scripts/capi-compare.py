@@ -1,0 +1,41 @@
+#!/usr/bin/env python3
+"""Compares capi/examples/example1.c's "key value" lines with
+`grasp analyze --json`: counts and flags exactly, d* to 1e-9 (absolute).
+Usage: capi-compare.py EXAMPLE1_OUTPUT ANALYZE_JSON"""
+import json
+import math
+import sys
+
+c = dict(line.split(" ", 1) for line in open(sys.argv[1]).read().splitlines())
+r = json.load(open(sys.argv[2]))
+REAL = ("force_closure.d_lp2", "force_closure.lp3_d", "form_closure.d")
+
+
+def rust(key):
+    if key == "rank.Gn":
+        return r["form_closure"]["rank_Gn"]
+    v = r
+    for k in key.split("."):
+        v = v[k]
+    return v
+
+
+bad = []
+for key, text in c.items():
+    if key.startswith(("bad.", "basis.")):
+        continue
+    want = rust(key)
+    if want is None or text == "null":
+        ok = want is None and text == "null"
+    elif isinstance(want, bool):
+        ok = text == ("true" if want else "false")
+    elif key in REAL:
+        ok = math.isclose(float(text), float(want), rel_tol=0, abs_tol=1e-9)
+    else:
+        ok = int(text) == want
+    if not ok:
+        bad.append(f"{key}: C {text}, Rust {want}")
+if bad or len(c) < 30:
+    sys.exit("example1 differs from grasp analyze:\n" + "\n".join(bad or ["too few keys"]))
+print(f"example1: {len(c)} values agree with grasp analyze --json "
+      f"(d_lp2 = {c['force_closure.d_lp2']})")
