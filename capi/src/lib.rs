@@ -34,6 +34,9 @@ pub mod sizes;
 pub mod solver;
 pub mod status;
 
+#[cfg(test)]
+mod tests;
+
 #[cfg(all(panic = "abort", not(test)))]
 #[panic_handler]
 fn panic(_info: &core::panic::PanicInfo) -> ! {

@@ -1,6 +1,7 @@
 //! The committed header `capi/include/grasp_kernel.h` is what cbindgen
 //! generates from `capi/src` now. `GK_WRITE_HEADER=1` writes it instead
 //! (`scripts/capi-header.sh`).
+#![allow(clippy::expect_used)]
 
 use std::path::Path;
 

@@ -1,0 +1,246 @@
+//! The C API called as C calls it: Example 1 of the chapter (ranks and
+//! classes of Part 5, frictional form closure of Part 6), and every kind of
+//! bad argument refused with its code.
+#![allow(
+    clippy::unwrap_used,
+    clippy::indexing_slicing,
+    clippy::needless_range_loop
+)]
+
+extern crate std;
+
+use core::ffi::c_void;
+use core::ptr::{null, null_mut};
+use std::vec;
+use std::vec::Vec;
+
+use crate::analysis::*;
+use crate::grasp::*;
+use crate::object::gk_preset::*;
+use crate::solver::*;
+use crate::status::gk_status::*;
+use crate::status::*;
+
+/// 8-aligned heap memory of `bytes` bytes.
+fn memory(bytes: usize) -> Vec<u64> {
+    vec![0u64; bytes.div_ceil(8)]
+}
+
+fn example_1(mem: &mut [u64], preset: u32) -> *mut gk_grasp {
+    let mut g = null_mut();
+    let size = mem.len() * 8;
+    let s = gk_grasp_init(mem.as_mut_ptr().cast(), size, preset, 1, &mut g);
+    assert_eq!(s, GK_OK);
+    let contact = |c: f64, s: f64, model| gk_contact {
+        point: [c, s, 0.0],
+        normal: [-c, -s, 0.0],
+        tangent: [s, -c, 0.0],
+        has_tangent: 1,
+        model,
+        mu: 1.0,
+        torsion: 0.5,
+    };
+    for c in [contact(-0.8, -0.6, 3), contact(0.8, -0.6, 2)] {
+        assert_eq!(gk_grasp_add_contact(g, &c, null_mut()), GK_OK);
+    }
+    let z = [0.0, 0.0, 1.0];
+    let r = std::f64::consts::FRAC_1_SQRT_2;
+    let joints = [
+        ([-0.6, -1.7, 0.0], z, 1),
+        ([0.1, -1.8, 0.0], z, 1),
+        ([1.3, -1.6, 0.0], [0.6, 0.8, 0.0], 2),
+        (
+            [1.3, -1.6, 0.0],
+            [0.6 * r + 0.8 * r, 0.8 * r - 0.6 * r, 0.0],
+            2,
+        ),
+        ([1.44, -1.08, 0.0], z, 2),
+    ];
+    for (origin, axis, contacts) in joints {
+        let j = gk_joint {
+            kind: 1,
+            locked: 0,
+            origin,
+            axis,
+            contacts,
+        };
+        assert_eq!(gk_grasp_add_joint(g, &j, null_mut()), GK_OK);
+    }
+    g
+}
+
+fn analyzer(mem: &mut [u64], preset: u32) -> *mut gk_analyzer {
+    let mut a = null_mut();
+    let s = gk_analyzer_init(mem.as_mut_ptr().cast(), mem.len() * 8, preset, &mut a);
+    assert_eq!(s, GK_OK);
+    a
+}
+
+#[test]
+fn example_1_at_both_presets() {
+    for preset in [GK_PRESET_SMALL as u32, GK_PRESET_SHIPPED as u32] {
+        let mut gm = memory(gk_grasp_size(preset));
+        let mut am = memory(gk_analyzer_size(preset));
+        let (g, a) = (example_1(&mut gm, preset), analyzer(&mut am, preset));
+        let mut out = core::mem::MaybeUninit::<gk_analysis>::uninit();
+        assert_eq!(gk_analyze(a, g, out.as_mut_ptr(), null_mut()), GK_OK);
+        // SAFETY: gk_analyze returned GK_OK, so it wrote `out`.
+        let r = unsafe { out.assume_init() };
+        // Part 5 of Example 1 (chapter-examples.md): dims, ranks, classes.
+        assert_eq!((r.n_nu, r.n_c, r.l, r.n_q), (6, 2, 7, 5));
+        assert_eq!((r.rank_g, r.rank_j, r.rank_gj), (6, 4, 4));
+        assert_eq!(
+            (r.nullity_j, r.nullity_gt, r.nullity_g, r.nullity_jt),
+            (1, 0, 1, 3)
+        );
+        assert!(r.redundant && r.graspable && r.defective && !r.indeterminate && !r.hyperstatic);
+        // Form closure needs rank(G_n) = 6 but two contacts give 2: no LP1.
+        assert!(!r.form_closure && !r.has_form_d && r.form_d.is_nan());
+        assert_eq!((r.rank_gn, r.form_lp), (2, gk_lp::GK_LP_NOT_SOLVED));
+        // Part 6: mu = 1 > 0.75, frictional form closure and force closure.
+        assert!(r.frictional_form_closure && r.has_d_lp2 && r.d_lp2 > 0.0 && r.force_closure);
+        // N(G) is one vector with G n = 0 (28.67): check against G of (28.65).
+        let mut basis = [f64::NAN; 7];
+        let mut shape = gk_basis_shape { rows: 0, cols: 0 };
+        let s = gk_analyzer_basis(a, 3, basis.as_mut_ptr(), 7, &mut shape, null_mut());
+        assert_eq!((s, shape), (GK_OK, gk_basis_shape { rows: 7, cols: 1 }));
+        let gt: [[f64; 6]; 7] = [
+            [0.8, 0.6, 0.0, 0.0, 0.0, 0.0],
+            [-0.6, 0.8, 0.0, 0.0, 0.0, -1.0],
+            [0.0, 0.0, 1.0, -0.6, 0.8, 0.0],
+            [0.0, 0.0, 0.0, 0.8, 0.6, 0.0],
+            [-0.8, 0.6, 0.0, 0.0, 0.0, 0.0],
+            [-0.6, -0.8, 0.0, 0.0, 0.0, -1.0],
+            [0.0, 0.0, 1.0, -0.6, -0.8, 0.0],
+        ];
+        for row in 0..6 {
+            let gx: f64 = (0..7).map(|k| gt[k][row] * basis[k]).sum();
+            assert!(gx.abs() < 1e-12, "G N(G) != 0 in row {row}: {gx}");
+        }
+        let norm: f64 = basis.iter().map(|x| x * x).sum();
+        assert!((norm - 1.0).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn bad_arguments_are_codes() {
+    let small = GK_PRESET_SMALL as u32;
+    let mut gm = memory(gk_grasp_size(small));
+    let mut am = memory(gk_analyzer_size(small));
+    let mut h = null_mut();
+    let mem: *mut c_void = am.as_mut_ptr().cast();
+    // Too small, misaligned, NULL, unknown preset.
+    assert_eq!(
+        gk_analyzer_init(mem, 64, small, &mut h),
+        GK_ERR_BUFFER_TOO_SMALL
+    );
+    let odd = mem.cast::<u8>().wrapping_add(4).cast();
+    assert_eq!(
+        gk_analyzer_init(odd, am.len() * 8 - 4, small, &mut h),
+        GK_ERR_MISALIGNED
+    );
+    assert_eq!(
+        gk_analyzer_init(null_mut(), 1 << 20, small, &mut h),
+        GK_ERR_NULL_POINTER
+    );
+    assert_eq!(
+        gk_analyzer_init(mem, am.len() * 8, 7, &mut h),
+        GK_ERR_BAD_ENUM
+    );
+    assert_eq!((gk_analyzer_size(7), gk_analyzer_align(0)), (0, 0));
+    // An uninitialised object, and a grasp handed to the analyzer.
+    let g = example_1(&mut gm, small);
+    let mut out = core::mem::MaybeUninit::<gk_analysis>::uninit();
+    let s = gk_analyze(mem.cast(), g, out.as_mut_ptr(), null_mut());
+    assert_eq!(s, GK_ERR_NOT_INITIALIZED);
+    assert_eq!(
+        gk_analyze(g.cast(), g, out.as_mut_ptr(), null_mut()),
+        GK_ERR_NOT_INITIALIZED
+    );
+    // A preset mismatch.
+    let shipped = GK_PRESET_SHIPPED as u32;
+    let mut big = memory(gk_analyzer_size(shipped));
+    let a_big = analyzer(&mut big, shipped);
+    assert_eq!(
+        gk_analyze(a_big, g, out.as_mut_ptr(), null_mut()),
+        GK_ERR_PRESET_MISMATCH
+    );
+    // No analysis yet: no basis.
+    let a = analyzer(&mut am, small);
+    let mut shape = gk_basis_shape { rows: 0, cols: 0 };
+    let s = gk_analyzer_basis(a, 1, null_mut(), 0, &mut shape, null_mut());
+    assert_eq!(s, GK_ERR_NO_ANALYSIS);
+    // A NaN, named: contact 1's mu (a third contact, so the grasp changes).
+    let mut d = gk_error_detail::of(GK_OK);
+    let nan = gk_contact {
+        point: [0.0, 1.0, 0.0],
+        normal: [0.0, -1.0, 0.0],
+        tangent: [0.0; 3],
+        has_tangent: 0,
+        model: 2,
+        mu: f64::NAN,
+        torsion: 0.0,
+    };
+    assert_eq!(gk_grasp_add_contact(g, &nan, &mut d), GK_OK);
+    assert_eq!(
+        gk_analyze(a, g, out.as_mut_ptr(), &mut d),
+        GK_ERR_NON_FINITE
+    );
+    assert_eq!((d.status, d.contact, d.field), (GK_ERR_NON_FINITE, 3, 4));
+    // A bad model enum, 1-based contact.
+    let bad = gk_contact { model: 9, ..nan };
+    assert_eq!(gk_grasp_add_contact(g, &bad, &mut d), GK_ERR_BAD_ENUM);
+    assert_eq!(d.contact, 4);
+    // The solver before a load, with a short lambda buffer afterwards.
+    let mut sm = memory(gk_solver_size(small));
+    let mut solver = null_mut();
+    let s = gk_solver_init(sm.as_mut_ptr().cast(), sm.len() * 8, small, &mut solver);
+    assert_eq!(s, GK_OK);
+    let wrench = [0.0, -1.0, 0.0, 0.0, 0.0, 0.0];
+    let (mut lambda, mut tau) = ([0.0; 7], [0.0; 5]);
+    let mut req = gk_resist_request {
+        wrench: wrench.as_ptr(),
+        wrench_len: 6,
+        budget: 4.0,
+        lambda: lambda.as_mut_ptr(),
+        lambda_len: 7,
+        tau: tau.as_mut_ptr(),
+        tau_len: 5,
+    };
+    let mut f = core::mem::MaybeUninit::<gk_forces>::uninit();
+    assert_eq!(
+        gk_solver_resist(solver, &req, f.as_mut_ptr(), &mut d),
+        GK_ERR_NOT_LOADED
+    );
+    let mut gm2 = memory(gk_grasp_size(small));
+    let g2 = example_1(&mut gm2, small);
+    assert_eq!(gk_solver_load(solver, g2, &mut d), GK_OK);
+    req.lambda_len = 6;
+    let s = gk_solver_resist(solver, &req, f.as_mut_ptr(), &mut d);
+    assert_eq!((s, d.expected, d.found), (GK_ERR_BUFFER_TOO_SMALL, 7, 6));
+    req.lambda_len = 7;
+    req.budget = f64::NAN;
+    assert_eq!(
+        gk_solver_resist(solver, &req, f.as_mut_ptr(), &mut d),
+        GK_ERR_BAD_ARGUMENT
+    );
+    req.budget = 4.0;
+    assert_eq!(
+        gk_solver_resist(solver, &req, f.as_mut_ptr(), &mut d),
+        GK_OK
+    );
+    // SAFETY: GK_OK: `f` was written.
+    let f = unsafe { f.assume_init() };
+    assert_eq!((f.resist, f.l, f.n_q), (gk_resist::GK_RESISTED, 7, 5));
+    assert!(f.has_margin && f.margin >= 0.0);
+    assert_eq!(
+        gk_solver_resist(solver, null(), null_mut(), null_mut()),
+        GK_ERR_NULL_POINTER
+    );
+    // Every status has a message.
+    for s in [0u32, 1, 12, 25, 99, 12345] {
+        // SAFETY: gk_status_str returns a static NUL-terminated string.
+        let msg = unsafe { core::ffi::CStr::from_ptr(gk_status_str(s)) };
+        assert!(!msg.to_bytes().is_empty());
+    }
+}
