@@ -234,11 +234,9 @@ pub extern "C" fn gk_solver_resist(
         let req = object::read(request)?;
         let g = object::doubles(req.wrench, req.wrench_len.min(6))?;
         if req.wrench_len > 6 {
-            return Err(gk_error_detail::sizes(
-                gk_status::GK_ERR_DIMENSION,
-                6,
-                req.wrench_len,
-            ));
+            let mut d = gk_error_detail::sizes(gk_status::GK_ERR_DIMENSION, 6, req.wrench_len);
+            d.matrix = u32::from('g');
+            return Err(d);
         }
         let v = with_solver(
             solver,
