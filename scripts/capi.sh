@@ -23,13 +23,12 @@ objdump -dr --no-show-raw-insn "$tmp/$member" \
   | awk '/^[0-9a-f]+ <.*>:$/ {fn = $2}
          /R_X86_64_.*(panicking|panic_const|panic_bounds|_fail|unwrap_failed|expect_failed)/ {print fn}' \
   | c++filt | sed -E 's/^<//; s/>:$//; s/::h[0-9a-f]{16}$//' | sort -u > "$tmp/sites"
-# Known, kernel-side (see capi/examples/panic_trap.c): Grasp::system_into.
-known='^grasp_kernel::model::grasp::Grasp<_,_>::system_into$'
-if grep -vE "$known" "$tmp/sites"; then
+if [ -s "$tmp/sites" ]; then
+  cat "$tmp/sites" >&2
   echo "the functions above can reach a panic from the C API" >&2
   exit 1
 fi
-echo "no panic reachable from the C API except in $(grep -cE "$known" "$tmp/sites" || true) instance(s) of Grasp::system_into (kernel)"
+echo "no function of the library (kernel and C API, one LTO module) calls a panicking function of core"
 
 echo "-- compile (C11 and C++17, -Wall -Wextra -Werror -pedantic, ASan + UBSan)"
 flags=(-Wall -Wextra -Werror -pedantic -fsanitize=address,undefined -fno-sanitize-recover=all -Icapi/include)

@@ -46,7 +46,7 @@ bool build(gk_grasp *g, gk_error_detail &d) {
         {GK_JOINT_REVOLUTE, 0, {-0.6, -1.7, 0.0}, {0.0, 0.0, 1.0}, 1u},
         {GK_JOINT_REVOLUTE, 0, {0.1, -1.8, 0.0}, {0.0, 0.0, 1.0}, 1u},
         {GK_JOINT_REVOLUTE, 0, {1.3, -1.6, 0.0}, {0.6, 0.8, 0.0}, 2u},
-        {GK_JOINT_PRISMATIC, 0, {0.0, 0.0, 0.0}, {0.6, 0.8, 0.0}, 2u},
+        {GK_JOINT_REVOLUTE, 0, {1.3, -1.6, 0.0}, {0.98994949, 0.14142136, 0.0}, 2u},
         {GK_JOINT_REVOLUTE, 0, {1.44, -1.08, 0.0}, {0.0, 0.0, 1.0}, 2u},
     }};
     for (const auto &c : contacts) {

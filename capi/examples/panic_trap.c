@@ -1,12 +1,11 @@
 /*
  * The panic handler of libgrasp_capi.a calls gk_reachable_panic, defined
- * nowhere in the library, so that a reachable panic fails to link. One
- * kernel function (Grasp::system_into, the G and J of a grasp given by its
- * geometry) still keeps two nalgebra panic branches the optimiser cannot
- * remove in the C library's call context (they cannot fire: both check a
- * 3x3 matrix's column count). Until the kernel removes them, the examples
- * link this trap, and scripts/capi.sh instead checks that no OTHER function
- * of the whole-program-optimised library can reach a panic.
+ * nowhere in the library. scripts/capi.sh proves that no function of the
+ * library (the kernel and the C API, merged into one LTO module) calls a
+ * panicking function of core. The archive still carries core's precompiled
+ * object, whose own panic_fmt keeps a reference to the handler alive in a
+ * plain `gcc ... libgrasp_capi.a` link, so the examples link this trap: it
+ * is never called (the check above), and aborts if it ever were.
  */
 #include <stdlib.h>
 
