@@ -120,11 +120,11 @@ int main(void) {
     gk_contact good = {{-0.8, -0.6, 0.0}, {0.8, 0.6, 0.0}, {-0.6, 0.8, 0.0}, 1, GK_MODEL_SF, 1.0, 0.5};
     if (check(gk_grasp_init(bad_mem, sizeof bad_mem, GK_PRESET_SMALL, GK_SPACE_SPATIAL, &g2), NULL,
               "init") ||
-        check(gk_grasp_add_contact(g2, &good, &d), &d, "add") ||
-        check(gk_grasp_add_contact(g2, &bad, &d), &d, "add")) {
+        check(gk_grasp_add_contact(g2, &good, &d), &d, "add")) {
         return 1;
     }
-    gk_status s = gk_analyze(analyzer, g2, &a, &d);
+    /* Refused when added, naming the contact and the field. */
+    gk_status s = gk_grasp_add_contact(g2, &bad, &d);
     printf("bad.status %u\nbad.message %s\nbad.contact %u\nbad.field %u\nbad.value %.17g\n",
            (unsigned)s, gk_status_str(s), d.contact, d.field, d.value);
     if (s != GK_ERR_NOT_UNIT || d.contact != 2 || d.field != GK_FIELD_NORMAL) {

@@ -1002,7 +1002,9 @@ gk_status gk_grasp_init(void *mem, size_t size, uint32_t preset, uint32_t space,
 
 /**
  * Appends a contact (it becomes contact n_c + 1). `GK_ERR_CAPACITY` past
- * the preset's contacts; values are checked at analysis.
+ * the preset's contacts; the contact's values are checked here with the
+ * default tolerances (a bad one is refused, named in `detail`) and again at
+ * analysis.
  */
 gk_status gk_grasp_add_contact(gk_grasp *grasp, const gk_contact *contact, gk_error_detail *detail);
 

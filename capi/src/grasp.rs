@@ -240,7 +240,9 @@ fn push_joint<const C: usize, const Q: usize>(
 }
 
 /// Appends a contact (it becomes contact n_c + 1). `GK_ERR_CAPACITY` past
-/// the preset's contacts; values are checked at analysis.
+/// the preset's contacts; the contact's values are checked here with the
+/// default tolerances (a bad one is refused, named in `detail`) and again at
+/// analysis.
 #[unsafe(no_mangle)]
 pub extern "C" fn gk_grasp_add_contact(
     grasp: *mut gk_grasp,

@@ -181,16 +181,13 @@ fn bad_arguments_are_codes() {
         mu: f64::NAN,
         torsion: 0.0,
     };
-    assert_eq!(gk_grasp_add_contact(g, &nan, &mut d), GK_OK);
-    assert_eq!(
-        gk_analyze(a, g, out.as_mut_ptr(), &mut d),
-        GK_ERR_NON_FINITE
-    );
+    // Refused when added (the kernel checks a contact when it is pushed).
+    assert_eq!(gk_grasp_add_contact(g, &nan, &mut d), GK_ERR_NON_FINITE);
     assert_eq!((d.status, d.contact, d.field), (GK_ERR_NON_FINITE, 3, 4));
-    // A bad model enum, 1-based contact.
+    // A bad model enum, 1-based contact (still the third: the NaN one was refused).
     let bad = gk_contact { model: 9, ..nan };
     assert_eq!(gk_grasp_add_contact(g, &bad, &mut d), GK_ERR_BAD_ENUM);
-    assert_eq!(d.contact, 4);
+    assert_eq!(d.contact, 3);
     // The solver before a load, with a short lambda buffer afterwards.
     let mut sm = memory(gk_solver_size(small));
     let mut solver = null_mut();

@@ -163,9 +163,12 @@ pub(crate) fn grasp(
         if let Some(w) = outward(i, &contact, &grasp.object_origin) {
             warnings.push(w);
         }
-        grasp
-            .push_contact(contact)
-            .map_err(|e| err(src.file, "contact", line, e.to_string()))?;
+        // The kernel checks the contact when it is pushed: a bad value is
+        // named by its key, a full grasp by its table.
+        grasp.push_contact(contact).map_err(|e| match e {
+            grasp_kernel::Error::Capacity { .. } => err(src.file, "contact", line, e.to_string()),
+            _ => crate::fixture::kernel_error_at(src, &e),
+        })?;
     }
     for (j, s) in joints.iter().enumerate() {
         grasp

@@ -740,17 +740,16 @@ fn row_02_zero_and_non_unit_normals() {
         build_err(&g),
         Error::NotUnit { .. } | Error::ZeroVector { .. }
     ));
-    // Planar normals out of the plane.
+    // Planar normals out of the plane: refused when pushed, naming the contact.
     let mut p = Grasp::<4, 4>::new(Space::Planar);
-    p.push_contact(Contact::new([0.0; 3], [0.0, 0.6, 0.8], ContactModel::HF))
-        .unwrap();
     assert_eq!(
-        build_err(&p),
-        Error::NotInPlane {
+        p.push_contact(Contact::new([0.0; 3], [0.0, 0.6, 0.8], ContactModel::HF)),
+        Err(Error::NotInPlane {
             place: c0,
             field: Field::Normal
-        }
+        })
     );
+    assert!(p.contacts().is_empty(), "a refused contact is not added");
 }
 
 #[test]

@@ -38,7 +38,15 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
     }
 
     /// Adds a contact; over capacity is [`Error::Capacity`].
+    ///
+    /// The contact is checked first, with the default tolerances of
+    /// [`Settings::DEFAULT`] (finite point, unit normal and tangent, tangent
+    /// orthogonal to the normal, in the plane for a planar grasp, friction
+    /// coefficients of its model): a bad contact is refused here, naming it,
+    /// not later by [`Grasp::system_into`] (which checks again with the
+    /// configured tolerances).
     pub fn push_contact(&mut self, c: Contact) -> Result<(), Error> {
+        self.check_contact(self.contacts.len(), &c, &Settings::DEFAULT)?;
         self.contacts.push(c).map_err(|_| Error::Capacity {
             item: Item::Contacts,
             needed: C + 1,
@@ -85,6 +93,21 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
         self.contacts.iter().map(|c| c.model.len(self.space)).sum()
     }
 
+    /// Checks contact `i` (point, frame, friction) and returns its frame R_i.
+    fn check_contact(&self, i: usize, c: &Contact, settings: &Settings) -> Result<Frame, Error> {
+        let place = Place::Contact(i);
+        check_coordinates(&c.point, place, Field::Point, settings)?;
+        if self.space == Space::Planar && c.point[2] != 0.0 {
+            return Err(Error::NotInPlane {
+                place,
+                field: Field::Point,
+            });
+        }
+        let f = contact_frame(i, self.space, &c.normal, c.tangent.as_ref(), settings)?;
+        check_friction(i, c.model, c.mu, c.torsion, self.space)?;
+        Ok(f)
+    }
+
     /// Validates every input and returns the contact frames R_i.
     pub fn frames(&self, settings: &Settings) -> Result<Vec<Frame, C>, Error> {
         settings.validate()?;
@@ -105,16 +128,7 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
         }
         let mut frames = Vec::new();
         for (i, c) in self.contacts.iter().enumerate() {
-            let place = Place::Contact(i);
-            check_coordinates(&c.point, place, Field::Point, settings)?;
-            if self.space == Space::Planar && c.point[2] != 0.0 {
-                return Err(Error::NotInPlane {
-                    place,
-                    field: Field::Point,
-                });
-            }
-            let f = contact_frame(i, self.space, &c.normal, c.tangent.as_ref(), settings)?;
-            check_friction(i, c.model, c.mu, c.torsion, self.space)?;
+            let f = self.check_contact(i, c, settings)?;
             // Cannot fail: frames has capacity C and there are at most C contacts.
             let _ = frames.push(f);
         }
