@@ -30,10 +30,10 @@ case "$slice" in
   form) file=kernel/src/closure/form.rs ;;
   force) file=kernel/src/closure/force.rs ;;
   cone) file=kernel/src/closure/cone.rs ;;
-  contact_forces) file=kernel/src/contact_forces.rs ;;
+  contact_forces) file=kernel/src/controller.rs ;;
   validate) file=host/src/validate.rs ;;
   list)
-    for f in kernel/src/closure/{form,force,cone}.rs kernel/src/contact_forces.rs host/src/validate.rs; do
+    for f in kernel/src/closure/{form,force,cone}.rs kernel/src/controller.rs host/src/validate.rs; do
       echo "$f: $(cargo mutants --list --file "$f" | wc -l) mutants"
     done
     exit 0
@@ -51,7 +51,7 @@ case "$slice" in
   form) tests=(--lib --test form_closure --test thresholds) ;;
   force) tests=(--lib --test force_closure --test lp2_oracle --test sf_cone --test thresholds) ;;
   cone) tests=(--lib --test cone --test sf_cone --test lp2_oracle --test force_closure) ;;
-  contact_forces) tests=(--test force_closure --test thresholds) ;;
+  contact_forces) tests=(--test force_closure --test thresholds --test front_door) ;;
   validate) tests=(--test validate_checks --test cli) ;;
 esac
 
