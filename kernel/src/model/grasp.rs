@@ -46,7 +46,10 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
     /// not later by [`Grasp::system_into`] (which checks again with the
     /// configured tolerances).
     pub fn push_contact(&mut self, c: Contact) -> Result<(), Error> {
-        self.check_contact(self.contacts.len(), &c, &Settings::DEFAULT)?;
+        let (i, d) = (self.contacts.len(), &Settings::DEFAULT);
+        self.check_point(i, &c, d)?;
+        contact_frame(i, self.space, &c.normal, c.tangent.as_ref(), d)?;
+        check_friction(i, c.model, c.mu, c.torsion, self.space)?;
         self.contacts.push(c).map_err(|_| Error::Capacity {
             item: Item::Contacts,
             needed: C + 1,
@@ -93,8 +96,10 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
         self.contacts.iter().map(|c| c.model.len(self.space)).sum()
     }
 
-    /// Checks contact `i` (point, frame, friction) and returns its frame R_i.
-    fn check_contact(&self, i: usize, c: &Contact, settings: &Settings) -> Result<Frame, Error> {
+    /// Checks contact `i`'s point: finite, within the magnitude limit, in the
+    /// plane for a planar grasp (its frame and friction are checked by
+    /// `contact_frame` and `check_friction`).
+    fn check_point(&self, i: usize, c: &Contact, settings: &Settings) -> Result<(), Error> {
         let place = Place::Contact(i);
         check_coordinates(&c.point, place, Field::Point, settings)?;
         if self.space == Space::Planar && c.point[2] != 0.0 {
@@ -103,9 +108,7 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
                 field: Field::Point,
             });
         }
-        let f = contact_frame(i, self.space, &c.normal, c.tangent.as_ref(), settings)?;
-        check_friction(i, c.model, c.mu, c.torsion, self.space)?;
-        Ok(f)
+        Ok(())
     }
 
     /// Validates every input and returns the contact frames R_i.
@@ -128,7 +131,9 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
         }
         let mut frames = Vec::new();
         for (i, c) in self.contacts.iter().enumerate() {
-            let f = self.check_contact(i, c, settings)?;
+            self.check_point(i, c, settings)?;
+            let f = contact_frame(i, self.space, &c.normal, c.tangent.as_ref(), settings)?;
+            check_friction(i, c.model, c.mu, c.torsion, self.space)?;
             // Cannot fail: frames has capacity C and there are at most C contacts.
             let _ = frames.push(f);
         }
