@@ -303,7 +303,8 @@ pub fn analysis(data: &[u8]) {
             assert!(d.is_finite() && d >= -1e-9, "LP3 d* = {d}");
         }
     }
-    if let Ok(fc) = force::force_closure(&*sys, &sub, &s, &cone, &lp, &mut fws) {
+    let stage_fc = force::force_closure(&*sys, &sub, &s, &cone, &lp, &mut fws);
+    if let Ok(fc) = stage_fc {
         if fc.closed {
             assert!(fc.frictional_form_closure && sub.nullity.g_jt == 0 && sub.rank.g == n_nu);
             assert!(fc.lp2.and_then(|o| o.d).is_some_and(|d| d > s.closed_tol));
@@ -323,7 +324,7 @@ pub fn analysis(data: &[u8]) {
                 a.subspaces, sub,
                 "Analyzer's subspaces differ from the stage's"
             );
-            if let Ok(fc) = force::force_closure(&*sys, &sub, &s, &cone, &lp, &mut fws) {
+            if let Ok(fc) = stage_fc {
                 assert_eq!(a.force_closure, fc, "Analyzer's force closure differs");
             }
         }
