@@ -1,17 +1,25 @@
 #!/usr/bin/env python3
 """Compares capi/examples/example1.c's "key value" lines with
 `grasp analyze --json`: counts and flags exactly, d* to 1e-9 (absolute).
-Usage: capi-compare.py EXAMPLE1_OUTPUT ANALYZE_JSON"""
+Keys "partial.K" are compared with the JSON of the same fixture analysed
+with `[analysis] rows = [1, 2, 3]`.
+Usage: capi-compare.py EXAMPLE1_OUTPUT ANALYZE_JSON PARTIAL_JSON"""
 import json
 import math
 import sys
 
 c = dict(line.split(" ", 1) for line in open(sys.argv[1]).read().splitlines())
-r = json.load(open(sys.argv[2]))
+full = json.load(open(sys.argv[2]))
+partial = json.load(open(sys.argv[3]))
 REAL = ("force_closure.d_lp2", "force_closure.lp3_d", "form_closure.d")
 
 
 def rust(key):
+    r = full
+    if key.startswith("partial."):
+        r, key = partial, key[len("partial."):]
+        if key == "form_closure.rank_Gn":
+            return r["form_closure"]["rank_Gn"]
     if key == "rank.Gn":
         return r["form_closure"]["rank_Gn"]
     v = r
@@ -22,7 +30,7 @@ def rust(key):
 
 bad = []
 for key, text in c.items():
-    if key.startswith(("bad.", "basis.")):
+    if key.startswith(("bad.", "basis.", "bad_config.")):
         continue
     want = rust(key)
     if want is None or text == "null":

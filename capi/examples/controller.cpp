@@ -64,9 +64,9 @@ int main() {
     gk_error_detail d{};
     gk_grasp *grasp = nullptr;
     gk_solver *solver = nullptr;
-    if (!ok(gk_grasp_init(grasp_mem, sizeof grasp_mem, GK_PRESET_SMALL, GK_SPACE_SPATIAL, &grasp), d,
+    if (!ok(gk_grasp_init(grasp_mem, sizeof grasp_mem, GK_PRESET_SMALL, GK_SPACE_SPATIAL, &grasp, &d), d,
             "gk_grasp_init") ||
-        !ok(gk_solver_init(solver_mem, sizeof solver_mem, GK_PRESET_SMALL, &solver), d,
+        !ok(gk_solver_init(solver_mem, sizeof solver_mem, GK_PRESET_SMALL, &solver, &d), d,
             "gk_solver_init") ||
         !build(grasp, d) || !ok(gk_solver_load(solver, grasp, &d), d, "gk_solver_load")) {
         return 1;

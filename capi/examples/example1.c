@@ -92,9 +92,9 @@ int main(void) {
     gk_analyzer *analyzer = NULL;
     gk_error_detail d;
     memset(&d, 0, sizeof d);
-    if (check(gk_grasp_init(grasp_mem, sizeof grasp_mem, GK_PRESET_SMALL, GK_SPACE_SPATIAL, &grasp),
-              NULL, "gk_grasp_init") ||
-        check(gk_analyzer_init(analyzer_mem, sizeof analyzer_mem, GK_PRESET_SMALL, &analyzer), NULL,
+    if (check(gk_grasp_init(grasp_mem, sizeof grasp_mem, GK_PRESET_SMALL, GK_SPACE_SPATIAL, &grasp, &d),
+              &d, "gk_grasp_init") ||
+        check(gk_analyzer_init(analyzer_mem, sizeof analyzer_mem, GK_PRESET_SMALL, &analyzer, &d), &d,
               "gk_analyzer_init") ||
         check(build(grasp, &d), &d, "build")) {
         return 1;
@@ -118,7 +118,7 @@ int main(void) {
     gk_grasp *g2 = NULL;
     static _Alignas(GK_GRASP_ALIGN) unsigned char bad_mem[GK_GRASP_SMALL_SIZE];
     gk_contact good = {{-0.8, -0.6, 0.0}, {0.8, 0.6, 0.0}, {-0.6, 0.8, 0.0}, 1, GK_MODEL_SF, 1.0, 0.5};
-    if (check(gk_grasp_init(bad_mem, sizeof bad_mem, GK_PRESET_SMALL, GK_SPACE_SPATIAL, &g2), NULL,
+    if (check(gk_grasp_init(bad_mem, sizeof bad_mem, GK_PRESET_SMALL, GK_SPACE_SPATIAL, &g2, &d), &d,
               "init") ||
         check(gk_grasp_add_contact(g2, &good, &d), &d, "add")) {
         return 1;
@@ -132,13 +132,34 @@ int main(void) {
         return 1;
     }
     /* A too-small buffer and a NULL pointer are errors, never undefined behaviour. */
-    if (gk_analyzer_init(analyzer_mem, 16, GK_PRESET_SMALL, &analyzer) != GK_ERR_BUFFER_TOO_SMALL ||
+    if (gk_analyzer_init(analyzer_mem, 16, GK_PRESET_SMALL, &analyzer, &d) != GK_ERR_BUFFER_TOO_SMALL ||
+        d.expected != GK_ANALYZER_SMALL_SIZE ||
         gk_analyze(NULL, grasp, &a, &d) != GK_ERR_NULL_POINTER ||
-        gk_analyzer_init(analyzer_mem + 1, sizeof analyzer_mem - 1, GK_PRESET_SMALL, &analyzer) !=
-            GK_ERR_MISALIGNED ||
-        gk_grasp_init(bad_mem, sizeof bad_mem, 7u, GK_SPACE_SPATIAL, &g2) != GK_ERR_BAD_ENUM) {
+        gk_analyzer_init(analyzer_mem + 1, sizeof analyzer_mem - 1, GK_PRESET_SMALL, &analyzer,
+                         NULL) != GK_ERR_MISALIGNED ||
+        gk_grasp_init(bad_mem, sizeof bad_mem, 7u, GK_SPACE_SPATIAL, &g2, NULL) != GK_ERR_BAD_ENUM) {
         fprintf(stderr, "a bad argument was not refused\n");
         return 1;
     }
+    /* A configuration is checked once, when it is set; a bad one names the setting. */
+    gk_config config;
+    gk_config_default(&config);
+    config.cone_generators = 2; /* n_g must be at least 3 */
+    s = gk_analyzer_set_config(analyzer, &config, &d);
+    printf("bad_config.status %u\nbad_config.setting %s\n", (unsigned)s, d.setting);
+    if (s != GK_ERR_BAD_SETTING || strcmp(d.setting, "cone.generators") != 0) {
+        fprintf(stderr, "the bad cone setting was not refused by name\n");
+        return 1;
+    }
+    /* Partial form closure on the force rows only (1-based rows 1..3): the
+     * two contacts' normals span only the plane of the fingers, so even the
+     * force rows are not form closed (rank(G_n) = 2 < 3). */
+    const uint32_t force_rows[3] = {1, 2, 3};
+    if (check(gk_analyzer_set_form_rows(analyzer, force_rows, 3, &d), &d, "set_form_rows") ||
+        check(gk_analyze(analyzer, grasp, &a, &d), &d, "gk_analyze (rows 1-3)")) {
+        return 1;
+    }
+    printf("partial.form_closure.rank_Gn %zu\npartial.form_closure.closed %s\n", a.rank_gn,
+           yes(a.form_closure));
     return 0;
 }

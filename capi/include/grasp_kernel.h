@@ -534,6 +534,63 @@ typedef struct gk_grasp gk_grasp;
 typedef struct gk_solver gk_solver;
 
 /**
+ * Where and why a call failed. Indices are 1-based as in the fixtures
+ * (contact 1, joint 1, G[1, 1]); 0 means "none".
+ */
+typedef struct {
+  /**
+   * The status the call returned.
+   */
+  gk_status status;
+  /**
+   * The contact at fault, 1-based; 0 = none.
+   */
+  uint32_t contact;
+  /**
+   * The joint at fault, 1-based; 0 = none.
+   */
+  uint32_t joint;
+  /**
+   * The value at fault (a `gk_field` value).
+   */
+  uint32_t field;
+  /**
+   * The matrix or vector of an entry error or dimension error, as an
+   * ASCII letter: 'G', 'J', 'g' (the wrench), ...; 0 = none.
+   */
+  uint32_t matrix;
+  /**
+   * The entry's row, 1-based; 0 = none.
+   */
+  uint32_t row;
+  /**
+   * The entry's column, 1-based; 0 = none.
+   */
+  uint32_t col;
+  /**
+   * What overflowed (a `gk_item` value) for `GK_ERR_CAPACITY`.
+   */
+  uint32_t item;
+  /**
+   * The size or capacity required; 0 = none.
+   */
+  size_t expected;
+  /**
+   * The size found or needed; 0 = none.
+   */
+  size_t found;
+  /**
+   * A number the error reports (a length, |n . t|, a limit); NaN = none.
+   */
+  double value;
+  /**
+   * The setting or argument at fault, as the kernel names it (e.g.
+   * "rank_tol", "cone.generators", "budget"), NUL-terminated; empty = none.
+   */
+  char setting[32];
+} gk_error_detail;
+
+/**
  * Everything `gk_analyze` computes. A d* that was not computed is NaN
  * with its `has_*` flag false.
  */
@@ -681,58 +738,6 @@ typedef struct {
 } gk_analysis;
 
 /**
- * Where and why a call failed. Indices are 1-based as in the fixtures
- * (contact 1, joint 1, G[1, 1]); 0 means "none".
- */
-typedef struct {
-  /**
-   * The status the call returned.
-   */
-  gk_status status;
-  /**
-   * The contact at fault, 1-based; 0 = none.
-   */
-  uint32_t contact;
-  /**
-   * The joint at fault, 1-based; 0 = none.
-   */
-  uint32_t joint;
-  /**
-   * The value at fault (a `gk_field` value).
-   */
-  uint32_t field;
-  /**
-   * The matrix or vector of an entry error or dimension error, as an
-   * ASCII letter: 'G', 'J', 'g' (the wrench), ...; 0 = none.
-   */
-  uint32_t matrix;
-  /**
-   * The entry's row, 1-based; 0 = none.
-   */
-  uint32_t row;
-  /**
-   * The entry's column, 1-based; 0 = none.
-   */
-  uint32_t col;
-  /**
-   * What overflowed (a `gk_item` value) for `GK_ERR_CAPACITY`.
-   */
-  uint32_t item;
-  /**
-   * The size or capacity required; 0 = none.
-   */
-  size_t expected;
-  /**
-   * The size found or needed; 0 = none.
-   */
-  size_t found;
-  /**
-   * A number the error reports (a length, |n . t|, a limit); NaN = none.
-   */
-  double value;
-} gk_error_detail;
-
-/**
  * One contact's data when G and J are given directly.
  */
 typedef struct {
@@ -799,6 +804,73 @@ typedef struct {
    */
   size_t cols;
 } gk_basis_shape;
+
+/**
+ * Every setting of the kernel, with the defaults of SPEC.md section 5
+ * (`gk_config_default`). Tolerances are relative as documented there.
+ */
+typedef struct {
+  /**
+   * Unit-length tolerance of normals, tangents and axes (default 1e-6).
+   */
+  double unit_tol;
+  /**
+   * Tangent-normal orthogonality tolerance (default 1e-6).
+   */
+  double orthogonality_tol;
+  /**
+   * Rank tolerance, relative to the largest singular value (default 1e-9).
+   */
+  double rank_tol;
+  /**
+   * d* above which a closure LP says "closed" (default 1e-9).
+   */
+  double closed_tol;
+  /**
+   * Largest magnitude accepted in any input (default 1e50).
+   */
+  double max_magnitude;
+  /**
+   * n_g, generators per HF cone (3..=64; default 8).
+   */
+  uint32_t cone_generators;
+  /**
+   * A `gk_cone_approximation` value (default `GK_CONE_INSCRIBED`).
+   */
+  uint32_t cone_approximation;
+  /**
+   * b, the characteristic length of the SF torsion terms (default 1).
+   */
+  double characteristic_length;
+  /**
+   * Simplex: absolute feasibility tolerance (default 1e-9).
+   */
+  double feasibility_abs;
+  /**
+   * Simplex: relative feasibility tolerance (default 1e-9).
+   */
+  double feasibility_rel;
+  /**
+   * Simplex: absolute optimality tolerance (default 1e-9).
+   */
+  double optimality_abs;
+  /**
+   * Simplex: relative optimality tolerance (default 1e-9).
+   */
+  double optimality_rel;
+  /**
+   * Simplex: smallest pivot accepted (default 1e-9).
+   */
+  double pivot_tol;
+  /**
+   * Simplex: degenerate pivots before Bland's rule (0: always Bland).
+   */
+  uint32_t bland_after;
+  /**
+   * Simplex: iterations allowed per (rows + variables), >= 1.
+   */
+  uint32_t pivot_limit_factor;
+} gk_config;
 
 /**
  * One contact, all vectors in the palm frame {N}.
@@ -945,8 +1017,14 @@ size_t gk_analyzer_align(uint32_t preset);
  * Places an analyzer of `preset` with the default configuration (SPEC.md
  * section 5) into the caller's `mem` of `size` bytes; `*out` is the
  * handle (the address of `mem`).
+ * On error `*detail` (when non-NULL) says why: for a too-small or
+ * misaligned `mem`, `expected` is the size or alignment needed.
  */
-gk_status gk_analyzer_init(void *mem, size_t size, uint32_t preset, gk_analyzer **out);
+gk_status gk_analyzer_init(void *mem,
+                           size_t size,
+                           uint32_t preset,
+                           gk_analyzer **out,
+                           gk_error_detail *detail);
 
 /**
  * Analyses a grasp given by its geometry (same preset as the analyzer)
@@ -982,6 +1060,38 @@ gk_status gk_analyzer_basis(gk_analyzer *analyzer,
                             gk_error_detail *detail);
 
 /**
+ * Writes the default configuration (SPEC.md section 5) to `*out`.
+ */
+gk_status gk_config_default(gk_config *out);
+
+/**
+ * Checks `*config` and makes it the analyzer's configuration for the
+ * following analyses. A refused configuration changes nothing.
+ */
+gk_status gk_analyzer_set_config(gk_analyzer *analyzer,
+                                 const gk_config *config,
+                                 gk_error_detail *detail);
+
+/**
+ * Checks `*config` and makes it the solver's configuration; it takes
+ * effect at the next `gk_solver_load` (the cone faces are built there). A
+ * refused configuration changes nothing.
+ */
+gk_status gk_solver_set_config(gk_solver *solver, const gk_config *config, gk_error_detail *detail);
+
+/**
+ * Tests partial form closure on the wrench rows `rows[0..n]` (1-based, at
+ * most 6, each at most n_nu and none repeated; checked when a grasp is
+ * analysed: `GK_ERR_BAD_ROW` with `detail.row`; a 0 entry is refused here,
+ * `GK_ERR_BAD_ROW` with `detail.found` its position); `n` = 0 (rows may be NULL)
+ * tests all rows again. Force closure always uses every row.
+ */
+gk_status gk_analyzer_set_form_rows(gk_analyzer *analyzer,
+                                    const uint32_t *rows,
+                                    size_t n,
+                                    gk_error_detail *detail);
+
+/**
  * Bytes a grasp of `preset` (a `gk_preset` value) needs; 0 for an
  * unknown preset. Equal to `GK_GRASP_SMALL_SIZE` / `GK_GRASP_SHIPPED_SIZE`.
  */
@@ -997,8 +1107,15 @@ size_t gk_grasp_align(uint32_t preset);
  * object origin (0, 0, 0), into the caller's `mem` of `size` bytes
  * (aligned to `gk_grasp_align`). On success `*out` is the handle (the same
  * address as `mem`). Calling it again on the same memory empties the grasp.
+ * On error `*detail` (when non-NULL) says why: for a too-small or
+ * misaligned `mem`, `expected` is the size or alignment needed.
  */
-gk_status gk_grasp_init(void *mem, size_t size, uint32_t preset, uint32_t space, gk_grasp **out);
+gk_status gk_grasp_init(void *mem,
+                        size_t size,
+                        uint32_t preset,
+                        uint32_t space,
+                        gk_grasp **out,
+                        gk_error_detail *detail);
 
 /**
  * Appends a contact (it becomes contact n_c + 1). `GK_ERR_CAPACITY` past
@@ -1036,8 +1153,14 @@ size_t gk_solver_align(uint32_t preset);
 /**
  * Places a solver of `preset` with the default configuration, nothing
  * loaded, into the caller's `mem` of `size` bytes; `*out` is the handle.
+ * On error `*detail` (when non-NULL) says why: for a too-small or
+ * misaligned `mem`, `expected` is the size or alignment needed.
  */
-gk_status gk_solver_init(void *mem, size_t size, uint32_t preset, gk_solver **out);
+gk_status gk_solver_init(void *mem,
+                         size_t size,
+                         uint32_t preset,
+                         gk_solver **out,
+                         gk_error_detail *detail);
 
 /**
  * Loads a grasp given by its geometry (same preset): G, J and every

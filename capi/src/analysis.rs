@@ -235,12 +235,15 @@ pub extern "C" fn gk_analyzer_align(preset: u32) -> usize {
 /// Places an analyzer of `preset` with the default configuration (SPEC.md
 /// section 5) into the caller's `mem` of `size` bytes; `*out` is the
 /// handle (the address of `mem`).
+/// On error `*detail` (when non-NULL) says why: for a too-small or
+/// misaligned `mem`, `expected` is the size or alignment needed.
 #[unsafe(no_mangle)]
 pub extern "C" fn gk_analyzer_init(
     mem: *mut c_void,
     size: usize,
     preset: u32,
     out: *mut *mut gk_analyzer,
+    detail: *mut gk_error_detail,
 ) -> gk_status {
     let r = (|| {
         let p = object::preset(preset)?;
@@ -255,11 +258,11 @@ pub extern "C" fn gk_analyzer_init(
         }
         object::write(out, mem.cast::<gk_analyzer>())
     })();
-    object::finish(r, core::ptr::null_mut())
+    object::finish(r, detail)
 }
 
 /// Runs `f` on the analyzer behind `h` at its preset.
-fn with_analyzer<R>(
+pub(crate) fn with_analyzer<R>(
     h: *mut gk_analyzer,
     small: impl FnOnce(&mut Analyzer<Small>) -> Result<R, gk_error_detail>,
     shipped: impl FnOnce(&mut Analyzer<Shipped>) -> Result<R, gk_error_detail>,

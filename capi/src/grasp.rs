@@ -136,6 +136,8 @@ pub extern "C" fn gk_grasp_align(preset: u32) -> usize {
 /// object origin (0, 0, 0), into the caller's `mem` of `size` bytes
 /// (aligned to `gk_grasp_align`). On success `*out` is the handle (the same
 /// address as `mem`). Calling it again on the same memory empties the grasp.
+/// On error `*detail` (when non-NULL) says why: for a too-small or
+/// misaligned `mem`, `expected` is the size or alignment needed.
 #[unsafe(no_mangle)]
 pub extern "C" fn gk_grasp_init(
     mem: *mut c_void,
@@ -143,6 +145,7 @@ pub extern "C" fn gk_grasp_init(
     preset: u32,
     space: u32,
     out: *mut *mut gk_grasp,
+    detail: *mut gk_error_detail,
 ) -> gk_status {
     let r = (|| {
         let p = object::preset(preset)?;
@@ -158,7 +161,7 @@ pub extern "C" fn gk_grasp_init(
         }
         object::write(out, mem.cast::<gk_grasp>())
     })();
-    object::finish(r, core::ptr::null_mut())
+    object::finish(r, detail)
 }
 
 /// Runs `f` on the grasp behind `h` at its preset.

@@ -27,6 +27,7 @@
 #![allow(non_camel_case_types)]
 
 pub mod analysis;
+pub mod config;
 pub mod grasp;
 pub mod matrices;
 pub mod object;
@@ -36,6 +37,8 @@ pub mod status;
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_config;
 
 #[cfg(all(panic = "abort", not(test)))]
 #[panic_handler]
@@ -47,4 +50,16 @@ fn panic(_info: &core::panic::PanicInfo) -> ! {
     // library fails to link when this handler is reachable, so it is never
     // called in a program that links.
     unsafe { gk_reachable_panic() }
+}
+
+/// Not part of the API (feature `planted-panic`, never in a shipped build):
+/// a function with a reachable out-of-bounds panic, so that
+/// `scripts/capi.sh` shows that a C program calling it fails to link, i.e.
+/// that the link-level no-panic proof can fail.
+#[cfg(feature = "planted-panic")]
+#[unsafe(no_mangle)]
+#[allow(clippy::indexing_slicing)]
+pub extern "C" fn gk_planted_panic(i: usize) -> u32 {
+    let a = core::hint::black_box([1u32, 2, 3]);
+    a[i]
 }

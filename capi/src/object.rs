@@ -194,6 +194,18 @@ pub(crate) fn doubles<'a>(p: *const f64, n: usize) -> Result<&'a [f64], gk_error
     Ok(unsafe { core::slice::from_raw_parts(p, n) })
 }
 
+/// The `n` 32-bit integers at `p` (`n` = 0 accepts NULL); `n` is bounded
+/// by the caller before the call.
+pub(crate) fn u32s<'a>(p: *const u32, n: usize) -> Result<&'a [u32], gk_error_detail> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    check_ptr(p)?;
+    // SAFETY: non-null and aligned; the caller passes `n` readable u32s (any
+    // bit pattern is valid); `n` is at most 6 here.
+    Ok(unsafe { core::slice::from_raw_parts(p, n) })
+}
+
 /// The `n` doubles at `p` for writing (`n` = 0 accepts NULL).
 pub(crate) fn doubles_mut<'a>(p: *mut f64, n: usize) -> Result<&'a mut [f64], gk_error_detail> {
     if n == 0 {

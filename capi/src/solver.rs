@@ -93,12 +93,15 @@ pub extern "C" fn gk_solver_align(preset: u32) -> usize {
 
 /// Places a solver of `preset` with the default configuration, nothing
 /// loaded, into the caller's `mem` of `size` bytes; `*out` is the handle.
+/// On error `*detail` (when non-NULL) says why: for a too-small or
+/// misaligned `mem`, `expected` is the size or alignment needed.
 #[unsafe(no_mangle)]
 pub extern "C" fn gk_solver_init(
     mem: *mut c_void,
     size: usize,
     preset: u32,
     out: *mut *mut gk_solver,
+    detail: *mut gk_error_detail,
 ) -> gk_status {
     let r = (|| {
         let p = object::preset(preset)?;
@@ -117,10 +120,10 @@ pub extern "C" fn gk_solver_init(
         }
         object::write(out, mem.cast::<gk_solver>())
     })();
-    object::finish(r, core::ptr::null_mut())
+    object::finish(r, detail)
 }
 
-fn with_solver<R>(
+pub(crate) fn with_solver<R>(
     h: *mut gk_solver,
     small: impl FnOnce(&mut ContactForceSolver<Small>) -> Result<R, gk_error_detail>,
     shipped: impl FnOnce(&mut ContactForceSolver<Shipped>) -> Result<R, gk_error_detail>,

@@ -148,6 +148,9 @@ pub struct gk_error_detail {
     pub found: usize,
     /// A number the error reports (a length, |n . t|, a limit); NaN = none.
     pub value: f64,
+    /// The setting or argument at fault, as the kernel names it (e.g.
+    /// "rank_tol", "cone.generators", "budget"), NUL-terminated; empty = none.
+    pub setting: [c_char; 32],
 }
 
 impl gk_error_detail {
@@ -165,7 +168,17 @@ impl gk_error_detail {
             expected: 0,
             found: 0,
             value: f64::NAN,
+            setting: [0; 32],
         }
+    }
+
+    /// This detail with `setting` set to `name` (cut to 31 bytes).
+    pub fn named(mut self, name: &str) -> Self {
+        let room = self.setting.len() - 1;
+        for (d, &b) in self.setting.iter_mut().take(room).zip(name.as_bytes()) {
+            *d = b as c_char;
+        }
+        self
     }
 
     /// A size error: `expected` needed, `found` given.
@@ -291,8 +304,12 @@ pub fn from_error(e: &Error) -> gk_error_detail {
             d
         }
         Error::EmptyGrasp => gk_error_detail::of(S::GK_ERR_EMPTY_GRASP),
-        Error::BadSetting { .. } => at(S::GK_ERR_BAD_SETTING, Place::Setting, Field::Setting),
-        Error::BadArgument { .. } => at(S::GK_ERR_BAD_ARGUMENT, Place::Setting, Field::Setting),
+        Error::BadSetting { name } => {
+            at(S::GK_ERR_BAD_SETTING, Place::Setting, Field::Setting).named(name)
+        }
+        Error::BadArgument { name } => {
+            at(S::GK_ERR_BAD_ARGUMENT, Place::Setting, Field::Setting).named(name)
+        }
         Error::NotLoaded => gk_error_detail::of(S::GK_ERR_NOT_LOADED),
         Error::BadRow { row } => {
             let mut d = gk_error_detail::of(S::GK_ERR_BAD_ROW);

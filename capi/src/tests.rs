@@ -22,14 +22,14 @@ use crate::status::gk_status::*;
 use crate::status::*;
 
 /// 8-aligned heap memory of `bytes` bytes.
-fn memory(bytes: usize) -> Vec<u64> {
+pub(crate) fn memory(bytes: usize) -> Vec<u64> {
     vec![0u64; bytes.div_ceil(8)]
 }
 
-fn example_1(mem: &mut [u64], preset: u32) -> *mut gk_grasp {
+pub(crate) fn example_1(mem: &mut [u64], preset: u32) -> *mut gk_grasp {
     let mut g = null_mut();
     let size = mem.len() * 8;
-    let s = gk_grasp_init(mem.as_mut_ptr().cast(), size, preset, 1, &mut g);
+    let s = gk_grasp_init(mem.as_mut_ptr().cast(), size, preset, 1, &mut g, null_mut());
     assert_eq!(s, GK_OK);
     let contact = |c: f64, s: f64, model| gk_contact {
         point: [c, s, 0.0],
@@ -69,9 +69,15 @@ fn example_1(mem: &mut [u64], preset: u32) -> *mut gk_grasp {
     g
 }
 
-fn analyzer(mem: &mut [u64], preset: u32) -> *mut gk_analyzer {
+pub(crate) fn analyzer(mem: &mut [u64], preset: u32) -> *mut gk_analyzer {
     let mut a = null_mut();
-    let s = gk_analyzer_init(mem.as_mut_ptr().cast(), mem.len() * 8, preset, &mut a);
+    let s = gk_analyzer_init(
+        mem.as_mut_ptr().cast(),
+        mem.len() * 8,
+        preset,
+        &mut a,
+        null_mut(),
+    );
     assert_eq!(s, GK_OK);
     a
 }
@@ -131,20 +137,20 @@ fn bad_arguments_are_codes() {
     let mem: *mut c_void = am.as_mut_ptr().cast();
     // Too small, misaligned, NULL, unknown preset.
     assert_eq!(
-        gk_analyzer_init(mem, 64, small, &mut h),
+        gk_analyzer_init(mem, 64, small, &mut h, null_mut()),
         GK_ERR_BUFFER_TOO_SMALL
     );
     let odd = mem.cast::<u8>().wrapping_add(4).cast();
     assert_eq!(
-        gk_analyzer_init(odd, am.len() * 8 - 4, small, &mut h),
+        gk_analyzer_init(odd, am.len() * 8 - 4, small, &mut h, null_mut()),
         GK_ERR_MISALIGNED
     );
     assert_eq!(
-        gk_analyzer_init(null_mut(), 1 << 20, small, &mut h),
+        gk_analyzer_init(null_mut(), 1 << 20, small, &mut h, null_mut()),
         GK_ERR_NULL_POINTER
     );
     assert_eq!(
-        gk_analyzer_init(mem, am.len() * 8, 7, &mut h),
+        gk_analyzer_init(mem, am.len() * 8, 7, &mut h, null_mut()),
         GK_ERR_BAD_ENUM
     );
     assert_eq!((gk_analyzer_size(7), gk_analyzer_align(0)), (0, 0));
@@ -191,7 +197,13 @@ fn bad_arguments_are_codes() {
     // The solver before a load, with a short lambda buffer afterwards.
     let mut sm = memory(gk_solver_size(small));
     let mut solver = null_mut();
-    let s = gk_solver_init(sm.as_mut_ptr().cast(), sm.len() * 8, small, &mut solver);
+    let s = gk_solver_init(
+        sm.as_mut_ptr().cast(),
+        sm.len() * 8,
+        small,
+        &mut solver,
+        null_mut(),
+    );
     assert_eq!(s, GK_OK);
     let wrench = [0.0, -1.0, 0.0, 0.0, 0.0, 0.0];
     let (mut lambda, mut tau) = ([0.0; 7], [0.0; 5]);

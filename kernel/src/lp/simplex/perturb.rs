@@ -19,8 +19,11 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             if lo == hi {
                 continue;
             }
-            // Weyl sequence: spread in [0.25, 0.5).
-            let frac = libm::fmod(0.618_033_988_749_895 * (v as f64 + 1.0), 1.0);
+            // Weyl sequence: spread in [0.25, 0.5). `x - floor(x)` is exact
+            // (as `fmod(x, 1)` is) and, unlike libm's `fmod`, has no integer
+            // division that keeps a panic path linked into a C program.
+            let x = 0.618_033_988_749_895 * (v as f64 + 1.0);
+            let frac = x - libm::floor(x);
             let w = 0.25 + 0.25 * frac;
             let d = w * s.ftol(if lo.is_finite() { lo } else { hi });
             put(&mut self.shift, v, d);
