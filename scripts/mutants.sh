@@ -10,7 +10,7 @@
 #
 #   scripts/mutants.sh SLICE [BUDGET_SECONDS]
 #
-# SLICE: form | force | cone | contact_forces | validate | list
+# SLICE: form | lp1_check | verify | force | cone | contact_forces | validate | list
 # BUDGET_SECONDS (default 3600): the whole slice is stopped (SIGINT, so
 # cargo-mutants restores the source) when it runs over; the mutants not
 # reached are then simply absent from the slice's outcomes.
@@ -28,18 +28,20 @@ slice="${1:-}"
 budget="${2:-3600}"
 case "$slice" in
   form) file=kernel/src/closure/form.rs ;;
+  lp1_check) file=kernel/src/closure/lp1_check.rs ;;
+  verify) file=kernel/src/lp/verify.rs ;;
   force) file=kernel/src/closure/force.rs ;;
   cone) file=kernel/src/closure/cone.rs ;;
   contact_forces) file=kernel/src/controller.rs ;;
   validate) file=host/src/validate.rs ;;
   list)
-    for f in kernel/src/closure/{form,force,cone}.rs kernel/src/controller.rs host/src/validate.rs; do
+    for f in kernel/src/closure/{form,lp1_check,force,cone}.rs kernel/src/lp/verify.rs kernel/src/controller.rs host/src/validate.rs; do
       echo "$f: $(cargo mutants --list --file "$f" | wc -l) mutants"
     done
     exit 0
     ;;
   *)
-    echo "usage: scripts/mutants.sh form|force|cone|contact_forces|validate|list [BUDGET_SECONDS]" >&2
+    echo "usage: scripts/mutants.sh form|lp1_check|verify|force|cone|contact_forces|validate|list [BUDGET_SECONDS]" >&2
     exit 2
     ;;
 esac
@@ -49,6 +51,8 @@ esac
 # another binary, so "missed" is conservative).
 case "$slice" in
   form) tests=(--lib --test form_closure --test thresholds) ;;
+  lp1_check) tests=(--test lp1_check --test form_closure) ;;
+  verify) tests=(--test lp1_check --test force_closure --test lp2_oracle) ;;
   force) tests=(--lib --test force_closure --test lp2_oracle --test sf_cone --test thresholds) ;;
   cone) tests=(--lib --test cone --test sf_cone --test lp2_oracle --test force_closure) ;;
   contact_forces) tests=(--test force_closure --test thresholds --test front_door) ;;

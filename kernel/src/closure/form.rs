@@ -69,7 +69,6 @@ use core::fmt;
 
 use crate::config::Settings;
 use crate::error::{Error, Item};
-use crate::lp::verify::Violation;
 use crate::simplex::{Relation, SimplexResult, SimplexSettings, SimplexWorkspace, Status};
 use crate::svd::SvdWorkspace;
 use crate::system::System;
@@ -194,13 +193,13 @@ pub type Lp1Workspace = ClosureWorkspace<
 
 /// The wrench rows to test: at most 6, validated.
 #[derive(Debug, Clone, Copy)]
-struct RowSet {
+pub(super) struct RowSet {
     idx: [usize; 6],
     len: usize,
 }
 
 impl RowSet {
-    fn new(n_nu: usize, rows: Option<&[usize]>) -> Result<Self, Error> {
+    pub(super) fn new(n_nu: usize, rows: Option<&[usize]>) -> Result<Self, Error> {
         let mut s = RowSet {
             idx: [0; 6],
             len: 0,
@@ -236,14 +235,14 @@ impl RowSet {
         Ok(s)
     }
 
-    fn as_slice(&self) -> &[usize] {
+    pub(super) fn as_slice(&self) -> &[usize] {
         self.idx.get(..self.len).unwrap_or(&[])
     }
 }
 
 /// G_n entry (wrench row a, contact i): G's normal-force column of contact i.
 #[inline]
-fn gn<const C: usize, const N: usize>(sys: &System<C, N>, a: usize, i: usize) -> f64 {
+pub(super) fn gn<const C: usize, const N: usize>(sys: &System<C, N>, a: usize, i: usize) -> f64 {
     sys.blocks().get(i).map_or(0.0, |b| sys.g.get(a, b.offset))
 }
 
@@ -282,7 +281,7 @@ fn rank_of<const C: usize, const N: usize, const S: usize>(
     Ok(info.rank)
 }
 
-fn check_variant(v: Lp1Variant) -> Result<(), Error> {
+pub(super) fn check_variant(v: Lp1Variant) -> Result<(), Error> {
     if let Lp1Variant::Signed { big } = v {
         if !(big.is_finite() && big > 0.0) {
             return Err(Error::BadSetting { name: "big" });
@@ -486,7 +485,7 @@ pub(crate) fn form_closure_checked<
     out.lp = Some(r);
     if r.status == Status::Optimal {
         let violation = lp1_violation(sys, &set, variant, &ws.lp);
-        if violation > crate::lp::verify::tolerance(lp_settings) {
+        if !crate::lp::verify::accepts(violation, lp_settings) {
             out.reason = Some(NotComputed::Inaccurate { violation });
             return Ok(out);
         }
@@ -511,9 +510,8 @@ pub(crate) fn form_closure_checked<
     Ok(out)
 }
 
-/// Largest relative violation of the printed LP1 (28.37)–(28.40) (or the
-/// variant's rows) by the point in `ws`, recomputed from G_n: each row
-/// `a^T x (rel) b` contributes `violation / (1 + sum_k |a_k x_k| + |b|)`.
+/// Largest relative violation of the printed LP1 (or the variant's rows) by
+/// the point in `ws` ([`super::lp1_check::point_violation`]).
 fn lp1_violation<const C: usize, const N: usize, const T: usize, const L: usize>(
     sys: &System<C, N>,
     set: &RowSet,
@@ -529,28 +527,5 @@ fn lp1_violation<const C: usize, const N: usize, const T: usize, const L: usize>
         }
     };
     // lambda = mu + d (Standard, Signed) or lambda = x (Binary, lambda >= 1).
-    let lambda = |i: usize| ws.value(i) + shift;
-    let mut v = Violation::default();
-    for &a in set.as_slice() {
-        v.dot_row(
-            (0..n_c).map(|i| gn(sys, a, i)),
-            (0..n_c).map(lambda),
-            Relation::Eq,
-            0.0,
-        );
-    }
-    let (mut total, mut total_abs) = (0.0, 0.0);
-    for i in 0..n_c {
-        let x = lambda(i);
-        v.row(x, libm::fabs(x), Relation::Ge, d);
-        total += x;
-        total_abs += libm::fabs(x);
-    }
-    let nc = n_c as f64;
-    match variant {
-        Lp1Variant::Binary => {}
-        Lp1Variant::Standard => v.row(total, total_abs, Relation::Le, nc),
-        Lp1Variant::Signed { .. } => v.row(total, total_abs, Relation::Eq, nc),
-    }
-    v.0
+    super::lp1_check::point_violation(sys, set, variant, |i| ws.value(i) + shift, d)
 }

@@ -4,6 +4,8 @@
 pub mod cone;
 pub mod force;
 pub mod form;
+pub mod lp1_check;
 pub mod nguyen;
 
 pub use form::*;
+pub use lp1_check::lp1_violation;

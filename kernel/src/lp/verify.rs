@@ -18,6 +18,12 @@ pub fn tolerance(lp: &SimplexSettings) -> f64 {
     VERIFY_FACTOR * (lp.feasibility_abs + lp.feasibility_rel)
 }
 
+/// Whether the independent check accepts a point whose largest relative row
+/// violation is `violation`: `violation <= tolerance(lp)` (NaN is refused).
+pub fn accepts(violation: f64, lp: &SimplexSettings) -> bool {
+    violation <= tolerance(lp)
+}
+
 /// One LP's outcome: d* when optimal and verified.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LpOutcome {
@@ -43,7 +49,7 @@ impl LpOutcome {
 
     /// The outcome of `r` whose point has relative violation `violation`.
     pub(crate) fn verified(r: SimplexResult, violation: f64, lp: &SimplexSettings) -> Self {
-        let ok = r.status == Status::Optimal && violation <= tolerance(lp);
+        let ok = r.status == Status::Optimal && accepts(violation, lp);
         Self {
             d: ok.then_some(r.objective),
             result: r,
