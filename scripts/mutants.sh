@@ -52,7 +52,7 @@ esac
 case "$slice" in
   form) tests=(--lib --test form_closure --test thresholds) ;;
   lp1_check) tests=(--test lp1_check --test form_closure) ;;
-  verify) tests=(--test lp1_check --test force_closure --test lp2_oracle) ;;
+  verify) tests=(--lib --test lp1_check --test force_closure --test lp2_oracle) ;;
   force) tests=(--lib --test force_closure --test lp2_oracle --test sf_cone --test thresholds) ;;
   cone) tests=(--lib --test cone --test sf_cone --test lp2_oracle --test force_closure) ;;
   contact_forces) tests=(--test force_closure --test thresholds --test front_door) ;;

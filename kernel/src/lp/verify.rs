@@ -92,3 +92,39 @@ impl Violation {
         self.row(sum, abs, rel, b);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn result(status: Status, objective: f64) -> SimplexResult {
+        SimplexResult {
+            status,
+            objective,
+            pivots: 3,
+        }
+    }
+
+    #[test]
+    fn only_a_checked_optimum_has_a_value() {
+        let lp = SimplexSettings::DEFAULT;
+        let ok = LpOutcome::verified(result(Status::Optimal, 0.25), 0.0, &lp);
+        assert_eq!(ok.d, Some(0.25));
+        assert!(!ok.inaccurate());
+        // The simplex said optimal, the check refused the point: inaccurate.
+        let bad = LpOutcome::verified(result(Status::Optimal, 0.25), 1.0, &lp);
+        assert_eq!(bad.d, None);
+        assert!(bad.inaccurate());
+        // Another outcome has no value and is not an inaccurate optimum,
+        // however small the violation.
+        for s in [
+            Status::Infeasible,
+            Status::Unbounded,
+            Status::IterationLimit,
+        ] {
+            let o = LpOutcome::verified(result(s, f64::NEG_INFINITY), 0.0, &lp);
+            assert_eq!(o.d, None);
+            assert!(!o.inaccurate(), "{s:?}");
+        }
+    }
+}
