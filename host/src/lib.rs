@@ -16,5 +16,6 @@ pub mod report;
 mod source;
 pub mod stiffness;
 pub mod sweep;
+pub mod threshold;
 pub mod validate;
 pub mod verdicts;

@@ -205,8 +205,9 @@ fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
             if let Some(p) = &svg {
                 let set = set.join(", ");
                 let title = format!("{}: d* vs {set}", fx.name);
-                let plot =
-                    sweep::svg(&rows, &set, &title, &measures).map_err(|m| bad("--svg", m))?;
+                let marks = grasp_host::threshold::sweep_thresholds(&fx, &keys, &rows, &settings)?;
+                let plot = sweep::svg(&rows, &set, &title, &measures, &marks)
+                    .map_err(|m| bad("--svg", m))?;
                 write(p, &plot)?;
             }
             Ok(ExitCode::SUCCESS)

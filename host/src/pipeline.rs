@@ -102,6 +102,7 @@ pub fn analyze(fx: &Fixture, settings: &Settings) -> Result<Report, FixtureError
         form: analysis.form_closure,
         rows: fx.rows.as_ref().map(|r| r.iter().map(|k| k + 1).collect()),
         force: analysis.force_closure,
+        exact: analysis.exact,
         wrench: None,
         warnings: fx.warnings.clone(),
         subspaces: analysis.subspaces,

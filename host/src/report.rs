@@ -2,6 +2,7 @@
 //! as readable text. [`crate::pipeline`] computes it; this module only renders.
 
 use grasp_kernel::closure::FormClosure;
+use grasp_kernel::exact::ExactClosure;
 use grasp_kernel::force::ForceClosure;
 use grasp_kernel::subspace::Subspaces;
 use grasp_kernel::{Mat, Resist, Space, caps};
@@ -46,6 +47,8 @@ pub struct Report {
     pub rows: Option<Vec<usize>>,
     /// The Approximate Force Closure Test (section 28.5.2).
     pub force: ForceClosure,
+    /// Frictional form and force closure for the exact friction cones.
+    pub exact: Option<ExactClosure>,
     /// Contact forces for `--wrench`.
     pub wrench: Option<WrenchReport>,
     /// Grasp quality and stiffness ([`crate::measures`]).
@@ -106,6 +109,18 @@ impl Report {
         });
         if let (Some(r), Some(o)) = (f.reason, v.as_object_mut()) {
             o.insert("reason".into(), json!(r.to_string()));
+        }
+        if let (Some(e), Some(o)) = (&self.exact, v.as_object_mut()) {
+            o.insert(
+                "exact".into(),
+                json!({
+                    "verdict": e.frictional_form_closure.name(),
+                    "closed": e.force_closure.name(),
+                    "generators": e.generators,
+                    "d_inscribed": e.d_inscribed,
+                    "d_circumscribed": e.d_circumscribed,
+                }),
+            );
         }
         v
     }

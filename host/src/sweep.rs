@@ -3,6 +3,7 @@
 
 use std::fmt::Write as _;
 
+use grasp_kernel::exact::ExactVerdict;
 use grasp_kernel::{ContactModel, Settings};
 
 use crate::fixture::{Fixture, FixtureError, Source};
@@ -22,6 +23,14 @@ pub struct Row {
     pub frictional_form_closure: bool,
     /// Force closure.
     pub force_closure: bool,
+    /// Frictional form closure for the exact cones ([`grasp_kernel::exact`]).
+    pub exact: Option<ExactVerdict>,
+    /// n_g of the exact verdict's bracket.
+    pub exact_generators: Option<usize>,
+    /// LP2's d* with the inscribed cone at that n_g.
+    pub d_inscribed: Option<f64>,
+    /// LP2's d* with the circumscribed cone at that n_g.
+    pub d_circumscribed: Option<f64>,
     /// Every quality measure, in the order of [`crate::measures::NAMES`].
     pub measures: Vec<Option<f64>>,
 }
@@ -148,6 +157,25 @@ pub fn values(from: f64, to: f64, steps: usize) -> Vec<f64> {
     }
 }
 
+/// The full analysis of `fx` with every key in `keys` set to `value`.
+pub fn analyze_at(
+    fx: &Fixture,
+    keys: &[Key],
+    value: f64,
+    settings: &Settings,
+) -> Result<crate::report::Report, FixtureError> {
+    let mut f = fx.clone();
+    for &key in keys {
+        f = with_value(&f, key, value).map_err(|m| FixtureError {
+            file: fx.file.clone(),
+            key: "--set".into(),
+            line: None,
+            message: m,
+        })?;
+    }
+    crate::pipeline::analyze(&f, settings)
+}
+
 /// Runs the sweep, every key in `keys` set to each value in turn.
 pub fn run(
     fx: &Fixture,
@@ -157,16 +185,8 @@ pub fn run(
 ) -> Result<Vec<Row>, FixtureError> {
     let mut rows = Vec::with_capacity(values.len());
     for &v in values {
-        let mut f = fx.clone();
-        for &key in keys {
-            f = with_value(&f, key, v).map_err(|m| FixtureError {
-                file: fx.file.clone(),
-                key: "--set".into(),
-                line: None,
-                message: m,
-            })?;
-        }
-        let r = crate::pipeline::analyze(&f, settings)?;
+        let r = analyze_at(fx, keys, v, settings)?;
+        let e = r.exact;
         rows.push(Row {
             value: v,
             lp1_d: r.form.d,
@@ -174,6 +194,10 @@ pub fn run(
             form_closure: r.form.closed,
             frictional_form_closure: r.force.frictional_form_closure,
             force_closure: r.force.closed,
+            exact: e.map(|e| e.frictional_form_closure),
+            exact_generators: e.and_then(|e| e.generators),
+            d_inscribed: e.and_then(|e| e.d_inscribed),
+            d_circumscribed: e.and_then(|e| e.d_circumscribed),
             measures: crate::measures::NAMES.map(|n| r.measures.value(n)).to_vec(),
         });
     }
@@ -183,8 +207,10 @@ pub fn run(
 /// CSV with the columns documented in docs/fixtures.md ("Sweeps"), then one
 /// column per measure in `measures` (names of [`crate::measures::NAMES`]).
 pub fn csv(rows: &[Row], measures: &[usize]) -> String {
-    let mut out =
-        String::from("value,lp1_d,lp2_d,form_closure,frictional_form_closure,force_closure");
+    let mut out = String::from(
+        "value,lp1_d,lp2_d,form_closure,frictional_form_closure,force_closure,\
+         exact,exact_generators,d_inscribed,d_circumscribed",
+    );
     for &m in measures {
         out.push(',');
         out.push_str(crate::measures::NAMES.get(m).copied().unwrap_or(""));
@@ -194,13 +220,17 @@ pub fn csv(rows: &[Row], measures: &[usize]) -> String {
     for r in rows {
         let _ = write!(
             out,
-            "{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{}",
             r.value,
             opt(r.lp1_d),
             opt(r.lp2_d),
             r.form_closure,
             r.frictional_form_closure,
-            r.force_closure
+            r.force_closure,
+            r.exact.map_or("", |v| v.name()),
+            r.exact_generators.map_or(String::new(), |n| n.to_string()),
+            opt(r.d_inscribed),
+            opt(r.d_circumscribed),
         );
         for &m in measures {
             let _ = write!(out, ",{}", opt(r.measures.get(m).copied().flatten()));
@@ -211,8 +241,16 @@ pub fn csv(rows: &[Row], measures: &[usize]) -> String {
 }
 
 /// An SVG line plot of LP1's and LP2's d* against the swept value, and of
-/// the quality measures `measures` (indices into [`crate::measures::NAMES`]).
-pub fn svg(rows: &[Row], key: &str, title: &str, measures: &[usize]) -> Result<String, String> {
+/// the quality measures `measures` (indices into [`crate::measures::NAMES`]);
+/// each value of `marks` is drawn as a dashed vertical line (the exact-cone
+/// thresholds of [`crate::threshold::sweep_thresholds`]).
+pub fn svg(
+    rows: &[Row],
+    key: &str,
+    title: &str,
+    measures: &[usize],
+    marks: &[f64],
+) -> Result<String, String> {
     use plotters::prelude::*;
     let mut buf = String::new();
     {
@@ -280,6 +318,18 @@ pub fn svg(rows: &[Row], key: &str, title: &str, measures: &[usize]) -> Result<S
                 .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
         }
         crate::measures::plot_measures(&mut chart, rows, measures)?;
+        for (k, &x) in marks.iter().enumerate() {
+            let dashes = (0..40).map(|i| {
+                let (a, b) = (ymax * i as f64 / 40.0, ymax * (i as f64 + 0.5) / 40.0);
+                PathElement::new(vec![(x, a), (x, b)], BLACK.stroke_width(1))
+            });
+            let series = chart.draw_series(dashes).map_err(|e| e.to_string())?;
+            if k == 0 {
+                series
+                    .label("exact-cone threshold (frictional form closure)")
+                    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+            }
+        }
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.8))

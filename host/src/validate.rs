@@ -200,6 +200,16 @@ fn checks_analysis(expect: &Expect, report: &Report, out: &mut Vec<Check>, name:
             );
         }
     }
+    if let Some(e) = &report.exact {
+        // Every fixture's exact verdict must be decided (the bracket's target).
+        let n_g = e.generators.map_or("no LP".to_string(), |n| format!("n_g = {n}"));
+        push(
+            "exact".into(),
+            "decided".into(),
+            format!("{} ({n_g})", e.frictional_form_closure),
+            e.frictional_form_closure != grasp_kernel::exact::ExactVerdict::Undecided,
+        );
+    }
     if let Some(e) = expect.form_closure_d {
         let (computed, ok) = match report.form.d {
             Some(d) => (format!("{d:.12}"), (d - e).abs() <= 1e-9),

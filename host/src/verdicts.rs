@@ -10,6 +10,7 @@
 //!   N(G) ∩ N(J^T) = 0, so the joints can also control every internal force;
 //!   a grasp with no joints never has it.
 
+use grasp_kernel::exact::ExactClosure;
 use grasp_kernel::force::NotForceClosed;
 
 use crate::report::Report;
@@ -99,5 +100,26 @@ pub fn text(r: &Report) -> String {
         yn(c.internal_forces_controllable),
         why(fc_reason(r)),
     ));
+    if let Some(e) = &r.exact {
+        out.push_str(&exact_text(e));
+    }
     out
+}
+
+/// The exact-cone lines of the text report.
+fn exact_text(e: &ExactClosure) -> String {
+    let bracket = match e.generators {
+        Some(n_g) => format!(
+            "n_g = {n_g}: LP2 d* inscribed = {}, circumscribed = {}",
+            d_text(e.d_inscribed),
+            d_text(e.d_circumscribed)
+        ),
+        None => "no bracket solved: rank G < n_nu, or n_g = 8 exceeds the capacity".to_string(),
+    };
+    format!(
+        "exact cones: frictional form closure {}, force closure {} ({bracket})
+           meaning: the same tests for Coulomb's quadratic cones, proved by LP2 with the          inscribed cone (closed) or the circumscribed cone (not closed), n_g refined 8, 16, 32, 64
+",
+        e.frictional_form_closure, e.force_closure,
+    )
 }

@@ -40,6 +40,7 @@ use crate::caps::{self, Capacity};
 use crate::closure::{self, ClosureWorkspace, FormClosure, Lp1Variant};
 use crate::config::{Config, Settings};
 use crate::error::Error;
+use crate::exact::{self, ExactClosure};
 use crate::force::{self, ForceClosure, ForceWorkspace};
 use crate::frame::Space;
 use crate::grasp::Grasp;
@@ -74,6 +75,10 @@ pub struct Analysis {
     pub form_closure: FormClosure,
     /// The Approximate Force Closure Test (section 28.5.2).
     pub force_closure: ForceClosure,
+    /// Frictional form and force closure for the exact friction cones
+    /// ([`crate::exact`]); `None` when switched off with
+    /// [`Analyzer::set_exact`].
+    pub exact: Option<ExactClosure>,
 }
 
 /// The buffers of one [`Analyzer`]: the system, the subspace workspace, the
@@ -166,8 +171,14 @@ pub trait AnalysisBuffers {
     /// Copies explicit matrices into the system.
     fn load_matrices(&mut self, m: &Matrices<'_>, settings: &Settings) -> Result<(), Error>;
     /// Analyses the loaded system with a validated configuration and the
-    /// wrench rows of the Form Closure Test (`None`: all).
-    fn run(&mut self, config: &Config, rows: Option<&[usize]>) -> Result<Analysis, Error>;
+    /// wrench rows of the Form Closure Test (`None`: all), and the exact-cone
+    /// verdict when `exact`.
+    fn run(
+        &mut self,
+        config: &Config,
+        rows: Option<&[usize]>,
+        exact: bool,
+    ) -> Result<Analysis, Error>;
     /// The loaded system.
     fn system(&self) -> &Self::System;
     /// The subspace workspace, holding the bases of the last analysis.
@@ -199,12 +210,29 @@ impl<
         self.system.from_matrices(m, settings)
     }
 
-    fn run(&mut self, config: &Config, rows: Option<&[usize]>) -> Result<Analysis, Error> {
+    fn run(
+        &mut self,
+        config: &Config,
+        rows: Option<&[usize]>,
+        exact: bool,
+    ) -> Result<Analysis, Error> {
         let sys = &self.system;
         let subspaces = subspace::analyze(sys, &config.tolerances, &mut self.subspace)?;
         let form_closure =
             closure::form_closure_checked(sys, rows, Lp1Variant::Standard, config, &mut self.form)?;
         let force_closure = force::force_closure_checked(sys, &subspaces, config, &mut self.force)?;
+        let exact = if exact {
+            let known = Some(&force_closure);
+            Some(exact::exact_closure_checked(
+                sys,
+                &subspaces,
+                config,
+                known,
+                &mut self.force,
+            )?)
+        } else {
+            None
+        };
         Ok(Analysis {
             space: sys.space,
             dims: Dims {
@@ -216,6 +244,7 @@ impl<
             subspaces,
             form_closure,
             force_closure,
+            exact,
         })
     }
 
@@ -259,6 +288,7 @@ pub struct Analyzer<K: Capacity> {
     buffers: K::Analysis,
     config: Config,
     rows: FormRows,
+    exact: bool,
     last: Option<Analysis>,
 }
 
@@ -276,6 +306,7 @@ impl<K: Capacity> Analyzer<K> {
             buffers: K::ANALYSIS,
             config: Config::DEFAULT,
             rows: FormRows::ALL,
+            exact: true,
             last: None,
         }
     }
@@ -318,6 +349,13 @@ impl<K: Capacity> Analyzer<K> {
         Ok(())
     }
 
+    /// Whether [`Analysis::exact`] is computed (the default: yes). Its
+    /// bracket solves LP2 again: once more where n_g = 8 decides, up to
+    /// seven times more when it refines to n_g = 64.
+    pub fn set_exact(&mut self, on: bool) {
+        self.exact = on;
+    }
+
     /// Analyses a grasp given by its geometry.
     pub fn analyze(&mut self, grasp: &K::Grasp) -> Result<&Analysis, Error> {
         self.last = None;
@@ -333,7 +371,9 @@ impl<K: Capacity> Analyzer<K> {
     }
 
     fn finish(&mut self) -> Result<&Analysis, Error> {
-        let a = self.buffers.run(&self.config, self.rows.as_option())?;
+        let a = self
+            .buffers
+            .run(&self.config, self.rows.as_option(), self.exact)?;
         Ok(self.last.insert(a))
     }
 

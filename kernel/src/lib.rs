@@ -77,7 +77,7 @@ pub mod model;
 pub mod quality;
 pub mod subspace;
 
-pub use closure::{cone, force, nguyen};
+pub use closure::{cone, exact, force, nguyen};
 pub use linalg::{mat, svd};
 pub use lp::simplex;
 pub use model::{contact, frame, grasp, hand, system};

@@ -1,7 +1,9 @@
 //! Closure (chapter section 28.5): the Form Closure Test, friction cones,
-//! the Approximate Force Closure Test and Nguyen's planar test.
+//! the Approximate Force Closure Test, its exact-cone verdict and Nguyen's
+//! planar test.
 
 pub mod cone;
+pub mod exact;
 pub mod force;
 pub mod form;
 pub mod nguyen;

@@ -1,0 +1,94 @@
+//! Thresholds by bisection on a verdict: the value of a swept key (`--set`,
+//! [`crate::sweep::Key`]) at which a grasp's verdict flips, such as the
+//! friction coefficient at which Example 2's contact 1 stops sliding or
+//! Fig. 28.13's mu_1 where d* leaves zero, for the exact cones
+//! ([`grasp_kernel::exact`]) or the linearised ones.
+
+use grasp_kernel::Settings;
+use grasp_kernel::exact::ExactVerdict;
+
+use crate::fixture::{Fixture, FixtureError};
+use crate::report::Report;
+use crate::sweep::{Key, Row, analyze_at};
+
+/// Bisection steps at most: 2^-60 of the starting interval is below the
+/// resolution of f64 for any interval a sweep uses.
+const STEPS: usize = 60;
+
+/// A verdict read off a report: `Some(closed)`, or `None` when undecided.
+pub type Verdict = fn(&Report) -> Option<bool>;
+
+/// Frictional form closure for the exact cones (`None`: undecided).
+pub fn exact_ffc(r: &Report) -> Option<bool> {
+    verdict(r.exact.map(|e| e.frictional_form_closure))
+}
+
+/// Frictional form closure with the fixture's linearised cone (LP2, Definition 9).
+pub fn linear_ffc(r: &Report) -> Option<bool> {
+    Some(r.force.frictional_form_closure)
+}
+
+fn verdict(v: Option<ExactVerdict>) -> Option<bool> {
+    match v {
+        Some(ExactVerdict::Closed) => Some(true),
+        Some(ExactVerdict::NotClosed) => Some(false),
+        _ => None,
+    }
+}
+
+/// The value in [`lo`, `hi`] where `closed` flips, to `STEPS` halvings or
+/// the resolution of f64: `None` when it does not differ at the two ends
+/// (or is undecided there). When the verdict is undecided at a midpoint the
+/// bisection stops there, the interval returned being the one reached.
+pub fn bisect(
+    fx: &Fixture,
+    keys: &[Key],
+    (lo, hi): (f64, f64),
+    settings: &Settings,
+    closed: Verdict,
+) -> Result<Option<(f64, f64)>, FixtureError> {
+    let at = |v: f64| analyze_at(fx, keys, v, settings).map(|r| closed(&r));
+    let (Some(a), Some(b)) = (at(lo)?, at(hi)?) else {
+        return Ok(None);
+    };
+    if a == b {
+        return Ok(None);
+    }
+    let (mut lo, mut hi) = (lo, hi);
+    for _ in 0..STEPS {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        match at(mid)? {
+            Some(m) if m == a => lo = mid,
+            Some(_) => hi = mid,
+            None => break,
+        }
+    }
+    Ok(Some((lo, hi)))
+}
+
+/// The exact-cone thresholds inside a sweep: between each two consecutive
+/// rows whose exact frictional form closure verdicts are decided and differ,
+/// the flip found by [`bisect`] (midpoint of its final interval).
+pub fn sweep_thresholds(
+    fx: &Fixture,
+    keys: &[Key],
+    rows: &[Row],
+    settings: &Settings,
+) -> Result<Vec<f64>, FixtureError> {
+    let mut out = Vec::new();
+    for w in rows.windows(2) {
+        let [a, b] = w else { continue };
+        let (Some(x), Some(y)) = (verdict(a.exact), verdict(b.exact)) else {
+            continue;
+        };
+        if x != y
+            && let Some((lo, hi)) = bisect(fx, keys, (a.value, b.value), settings, exact_ffc)?
+        {
+            out.push(0.5 * (lo + hi));
+        }
+    }
+    Ok(out)
+}
