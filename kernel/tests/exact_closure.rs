@@ -1,0 +1,242 @@
+//! The exact-cone verdict of `grasp_kernel::exact` against Clarabel's
+//! second-order-cone program of `socp/mod.rs` (an independent exact
+//! solver): on seeded random sphere grasps, both with mu drawn uniformly
+//! and with mu scaled to within 10% .. 0.01% of the value where Clarabel's
+//! verdict flips, every decided verdict must agree with Clarabel's
+//! `t* > 1e-9`, and `undecided` must stay rare.
+// Tests may index, unwrap and panic: a failure is the point.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::indexing_slicing,
+    clippy::panic
+)]
+
+mod oracle;
+mod socp;
+
+use grasp_kernel::cone::ConeSettings;
+use grasp_kernel::exact::{self, ExactClosure, ExactVerdict};
+use grasp_kernel::force::CapsForceWorkspace;
+use grasp_kernel::simplex::SimplexSettings;
+use grasp_kernel::subspace::{self, CapsWorkspace};
+use grasp_kernel::{ContactModel, Settings};
+use oracle::{SphereContact, Sys, sphere_grasp};
+
+/// SplitMix64, so the grasps are the same on every run.
+struct Rng(u64);
+
+impl Rng {
+    fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.unit()
+    }
+}
+
+/// A random grasp of the unit sphere: 3 to 5 contacts, HF or SF (upsilon in
+/// [0.05, 0.5]), normals tilted up to 0.5 rad, mu uniform in [0.02, 1.5].
+fn random_contacts(rng: &mut Rng) -> Vec<SphereContact> {
+    let n = 3 + (rng.unit() * 3.0) as usize;
+    (0..n)
+        .map(|_| {
+            (
+                rng.range(0.0, core::f64::consts::TAU),
+                rng.range(-1.2, 1.2),
+                rng.range(-0.5, 0.5),
+                rng.range(0.02, 1.5),
+                rng.range(0.05, 0.5),
+                rng.unit() < 0.5,
+            )
+        })
+        .collect()
+}
+
+fn scaled(contacts: &[SphereContact], s: f64) -> Box<Sys> {
+    let c: Vec<SphereContact> = contacts
+        .iter()
+        .map(|&(a, b, t, mu, tor, sf)| (a, b, t, mu * s, tor, sf))
+        .collect();
+    sphere_grasp(&c)
+}
+
+/// The kernel's exact verdict (b = 1).
+fn kernel(sys: &Sys) -> ExactClosure {
+    let mut sub_ws = Box::new(CapsWorkspace::new());
+    let mut ws = Box::new(CapsForceWorkspace::new());
+    let s = Settings::DEFAULT;
+    let sub = subspace::analyze(sys, &s, &mut sub_ws).unwrap();
+    exact::exact_closure(
+        sys,
+        &sub,
+        &s,
+        &ConeSettings::DEFAULT,
+        &SimplexSettings::DEFAULT,
+        &mut ws,
+    )
+    .unwrap()
+}
+
+/// Agreement statistics.
+#[derive(Default, Debug)]
+struct Tally {
+    closed: usize,
+    not_closed: usize,
+    undecided: usize,
+    /// Undecided with n_g = 64 beyond the workspace's face capacity.
+    capped: usize,
+    by_generators: [usize; 4],
+}
+
+/// Checks one grasp: a decided kernel verdict must be Clarabel's.
+fn check(sys: &Sys, tally: &mut Tally, what: &str) {
+    let k = kernel(sys);
+    let c = socp::exact_margin(sys, 1.0);
+    let clarabel = if c.closed() {
+        ExactVerdict::Closed
+    } else {
+        ExactVerdict::NotClosed
+    };
+    match k.frictional_form_closure {
+        ExactVerdict::Undecided => {
+            tally.undecided += 1;
+            if k.generators < Some(64) {
+                tally.capped += 1;
+            }
+        }
+        v => {
+            assert_eq!(
+                v, clarabel,
+                "{what}: kernel {k:?}, Clarabel t* = {:e} ({:?})",
+                c.t, c.status
+            );
+            if v == ExactVerdict::Closed {
+                tally.closed += 1;
+            } else {
+                tally.not_closed += 1;
+            }
+            if let Some(n) = k.generators {
+                let i = exact::REFINEMENT.iter().position(|&g| g == n).unwrap();
+                tally.by_generators[i] += 1;
+            }
+        }
+    }
+}
+
+/// mu drawn uniformly: agreement on every decided grasp, and at most 1% of
+/// them undecided (the 10,000-grasp count is `cargo run --release
+/// --example exact_rate`, README).
+#[test]
+fn uniform_mu_agrees_with_clarabel() {
+    let mut rng = Rng(17);
+    let mut t = Tally::default();
+    let n = 400;
+    for i in 0..n {
+        let contacts = random_contacts(&mut rng);
+        check(&scaled(&contacts, 1.0), &mut t, &format!("grasp {i}"));
+    }
+    eprintln!("uniform mu, {n} grasps: {t:?}");
+    assert!(t.closed > n / 10 && t.not_closed > n / 10, "{t:?}");
+    assert!(t.undecided * 100 <= n, "{t:?}");
+}
+
+/// The scale s* of every contact's mu at which Clarabel's verdict flips,
+/// by bisection (t* grows with every mu), when it flips in (0, 16].
+fn clarabel_threshold(contacts: &[SphereContact]) -> Option<f64> {
+    let closed = |s: f64| socp::exact_margin(&scaled(contacts, s), 1.0).closed();
+    let (mut lo, mut hi) = (0.0, 16.0);
+    if !closed(hi) {
+        return None;
+    }
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if closed(mid) { hi = mid } else { lo = mid }
+    }
+    Some(0.5 * (lo + hi))
+}
+
+/// Grasps concentrated near the threshold: mu scaled to s* (1 + delta),
+/// |delta| from 1e-1 to 1e-4. Every decided verdict must agree; undecided
+/// is expected only once |delta| is below the bracket's width at n_g = 64
+/// (1 / cos(pi / 64) - 1 = 1.2e-3 of mu), or when n_g = 64 exceeds the
+/// shipped face capacity (256 faces: at most 2 SF contacts at n_g = 64).
+#[test]
+fn near_the_threshold_agrees_with_clarabel() {
+    let mut rng = Rng(2017);
+    let deltas = [1e-1, 1e-2, 1e-3, 1e-4];
+    let mut t: Vec<Tally> = deltas.iter().map(|_| Tally::default()).collect();
+    let mut grasps = 0;
+    while grasps < 60 {
+        let contacts = random_contacts(&mut rng);
+        // PwoF-free grasps of 3 or more HF / SF contacts close for a large
+        // enough mu unless G is rank deficient.
+        // A flip below s = 1e-3 is not the geometry's: such a grasp closes
+        // for every mu > 0 and t* (at most mu f_n) crosses 1e-9 only because
+        // mu itself is that small, where LP2's d* and t*, normalised
+        // differently, cross it at different mu.
+        let Some(s) = clarabel_threshold(&contacts).filter(|&s| s > 1e-3) else {
+            continue;
+        };
+        grasps += 1;
+        for (k, &d) in deltas.iter().enumerate() {
+            for side in [1.0 - d, 1.0 + d] {
+                let what = format!("grasp {grasps}, mu scale {s} x {side}");
+                check(&scaled(&contacts, s * side), &mut t[k], &what);
+            }
+        }
+    }
+    for (d, t) in deltas.iter().zip(&t) {
+        eprintln!("near the threshold, delta {d:e}: {t:?}");
+    }
+    // Beyond the bracket's width every verdict is decided, unless the
+    // capacity stopped the refinement first.
+    assert_eq!(t[0].undecided, 0, "{t:?}");
+    assert_eq!(t[1].undecided, t[1].capped, "{t:?}");
+}
+
+/// Example 1 Part 6 (SF at contact 1, HF at contact 2 with mu_2 = 2): the
+/// exact cones close iff mu_1 > 0.75, the tangent of the angle between n_1
+/// and the line c_1 c_2 (chapter-examples.md). The tangential force needed
+/// lies along t_1, a generator direction, so the inscribed cone at n_g = 8
+/// already proves 0.751 closed; proving 0.749 not closed takes the
+/// circumscribed cone at n_g = 64 (0.749 / cos(pi / 64) < 0.75 only from
+/// n_g = 61).
+#[test]
+fn example_1_part_6_threshold_is_three_quarters() {
+    use grasp_kernel::{Contact, Grasp, Space};
+    let sys_at = |mu1: f64| {
+        let mut g = Grasp::<16, 32>::new(Space::Spatial);
+        for (c, s, model, mu) in [
+            (-0.8, -0.6, ContactModel::SF, mu1),
+            (0.8, -0.6, ContactModel::HF, 2.0),
+        ] {
+            let mut k = Contact::new([c, s, 0.0], [-c, -s, 0.0], model);
+            k.tangent = Some([s, -c, 0.0]);
+            k.mu = mu;
+            k.torsion = 0.5;
+            g.push_contact(k).unwrap();
+        }
+        let mut sys = Box::new(Sys::new());
+        g.system_into(&Settings::DEFAULT, &mut sys).unwrap();
+        sys
+    };
+    for (mu1, closed) in [(0.76, true), (0.751, true), (0.749, false), (0.74, false)] {
+        let sys = sys_at(mu1);
+        let k = kernel(&sys);
+        let want = if closed {
+            ExactVerdict::Closed
+        } else {
+            ExactVerdict::NotClosed
+        };
+        assert_eq!(k.frictional_form_closure, want, "mu_1 = {mu1}: {k:?}");
+        assert_eq!(socp::exact_margin(&sys, 1.0).closed(), closed, "Clarabel, mu_1 = {mu1}");
+        if mu1 == 0.749 {
+            assert_eq!(k.generators, Some(64), "mu_1 = {mu1}: {k:?}");
+        }
+    }
+}
