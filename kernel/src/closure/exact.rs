@@ -18,10 +18,12 @@
 //! point is strictly inside every exact cone), and LP2 on the circumscribed
 //! cone with d* <= closed_tol proves it not closed (a point strictly inside
 //! every exact cone would be strictly inside every circumscribed one). n_g
-//! runs through [`REFINEMENT`] until one of the two decides; when the faces of
-//! the next n_g exceed the workspace (its face capacity is a total over
-//! contacts, so fewer contacts refine further) or n_g = 64 did not decide,
-//! the verdict is [`ExactVerdict::Undecided`] with the last bracket.
+//! runs through [`REFINEMENT`] until one of the two decides. When the faces
+//! of the next n_g exceed the workspace (its face capacity is a total over
+//! contacts, so fewer contacts refine further), the largest n_g between the
+//! last one and it that fits is the last step. When that or n_g = 64 does
+//! not decide, the verdict is [`ExactVerdict::Undecided`] with the last
+//! bracket.
 //!
 //! A verdict rests only on an LP outcome that passed the independent check
 //! of [`crate::lp::verify`] (its optimal point re-checked against the
@@ -155,7 +157,13 @@ pub(crate) fn exact_closure_checked<
         d_inscribed: None,
         d_circumscribed: None,
     };
-    for n_g in REFINEMENT {
+    let mut last = 0;
+    for step in REFINEMENT {
+        // The next n_g, or when its faces do not fit the largest between
+        // the last one and it that does (then the last step).
+        let Some(n_g) = (last + 1..=step).rev().find(|&g| fits(sys, g, config, ws)) else {
+            break;
+        };
         let bracket = |approximation| ConeSettings {
             generators: n_g,
             approximation,
@@ -165,9 +173,7 @@ pub(crate) fn exact_closure_checked<
             bracket(Approximation::Inscribed),
             bracket(Approximation::Circumscribed),
         );
-        if !fits(sys, &inner, ws) {
-            break;
-        }
+        last = n_g;
         let d_in = solve(sys, &inner, config, known, ws)?.d;
         let d_out = solve(sys, &outer, config, known, ws)?.d;
         out.generators = Some(n_g);
@@ -185,6 +191,9 @@ pub(crate) fn exact_closure_checked<
             };
             break;
         }
+        if n_g < step {
+            break;
+        }
     }
     out.force_closure = match out.frictional_form_closure {
         _ if sub.nullity.g_jt > 0 => ExactVerdict::NotClosed,
@@ -193,14 +202,22 @@ pub(crate) fn exact_closure_checked<
     Ok(out)
 }
 
-/// The faces of `cone` (both approximations count the same) fit the face
-/// table and the LP2 tableau of `ws`.
+/// The faces of the n_g-generator cones (both approximations count the
+/// same; n_g >= 3) fit the face table and the LP2 tableau of `ws`.
 fn fits<const C: usize, const N: usize, const T: usize, const L: usize, const F: usize>(
     sys: &System<C, N>,
-    cone: &ConeSettings,
+    n_g: usize,
+    config: &Config,
     _ws: &ForceWorkspace<T, L, F>,
 ) -> bool {
-    let faces = cone::friction_rows(sys, cone);
+    let cone = ConeSettings {
+        generators: n_g,
+        ..config.cone
+    };
+    if n_g < 3 {
+        return false;
+    }
+    let faces = cone::friction_rows(sys, &cone);
     let vars = sys.l() + 1;
     faces.saturating_mul(4) <= F
         && vars <= L
