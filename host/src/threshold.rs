@@ -36,10 +36,13 @@ fn verdict(v: Option<ExactVerdict>) -> Option<bool> {
     }
 }
 
-/// The value in [`lo`, `hi`] where `closed` flips, to `STEPS` halvings or
-/// the resolution of f64: `None` when it does not differ at the two ends
-/// (or is undecided there). When the verdict is undecided at a midpoint the
-/// bisection stops there, the interval returned being the one reached.
+/// Where `closed` flips in [`lo`, `hi`]: the interval between the last
+/// value with the verdict at `lo` and the first with the other one, each
+/// end found by bisection to `STEPS` halvings or the resolution of f64.
+/// Values with no verdict (undecided) lie inside it, so its width is the
+/// uncertainty left (for the exact cones, the bracket's at n_g = 64).
+/// `None` when the verdict does not differ at the two ends (or is
+/// undecided there).
 pub fn bisect(
     fx: &Fixture,
     keys: &[Key],
@@ -54,19 +57,26 @@ pub fn bisect(
     if a == b {
         return Ok(None);
     }
-    let (mut lo, mut hi) = (lo, hi);
-    for _ in 0..STEPS {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
+    // Undecided counts as the other side (`lo`'s end) or as `lo`'s verdict
+    // (`hi`'s end).
+    let edge = |undecided_is_a: bool| -> Result<(f64, f64), FixtureError> {
+        let (mut l, mut h) = (lo, hi);
+        for _ in 0..STEPS {
+            let mid = 0.5 * (l + h);
+            if mid <= l || mid >= h {
+                break;
+            }
+            if at(mid)?.map_or(undecided_is_a, |m| m == a) {
+                l = mid;
+            } else {
+                h = mid;
+            }
         }
-        match at(mid)? {
-            Some(m) if m == a => lo = mid,
-            Some(_) => hi = mid,
-            None => break,
-        }
-    }
-    Ok(Some((lo, hi)))
+        Ok((l, h))
+    };
+    let (last_a, _) = edge(false)?;
+    let (_, first_b) = edge(true)?;
+    Ok(Some((last_a, first_b)))
 }
 
 /// The exact-cone thresholds inside a sweep: between each two consecutive

@@ -287,7 +287,8 @@ fn sweep_reproduces_figure_28_13() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "value,lp1_d,lp2_d,form_closure,frictional_form_closure,force_closure"
+        "value,lp1_d,lp2_d,form_closure,frictional_form_closure,force_closure,\
+         exact,exact_generators,d_inscribed,d_circumscribed"
     );
     let rows: Vec<Vec<String>> = lines
         .map(|l| l.split(',').map(String::from).collect())

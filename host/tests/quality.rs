@@ -516,16 +516,17 @@ fn sweep_plots_any_measure() {
     let mut lines = text.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "value,lp1_d,lp2_d,form_closure,frictional_form_closure,force_closure,epsilon_l1,isotropy_G"
+        "value,lp1_d,lp2_d,form_closure,frictional_form_closure,force_closure,\
+         exact,exact_generators,d_inscribed,d_circumscribed,epsilon_l1,isotropy_G"
     );
     let row: Vec<&str> = lines.next().unwrap().split(',').collect();
     let v = json_of(&["analyze", fx.to_str().unwrap(), "--json"]);
     assert_eq!(
-        row[6].parse::<f64>().unwrap(),
+        row[10].parse::<f64>().unwrap(),
         v["quality"]["epsilon_l1"].as_f64().unwrap()
     );
     assert_eq!(
-        row[7].parse::<f64>().unwrap(),
+        row[11].parse::<f64>().unwrap(),
         v["quality"]["isotropy_G"].as_f64().unwrap()
     );
     let plot = std::fs::read_to_string(&svg).unwrap();
