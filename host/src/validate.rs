@@ -200,9 +200,14 @@ fn checks_analysis(expect: &Expect, report: &Report, out: &mut Vec<Check>, name:
             );
         }
     }
-    if let Some(e) = &report.exact {
-        // Every fixture's exact verdict must be decided (the bracket's target).
-        let n_g = e.generators.map_or("no LP".to_string(), |n| format!("n_g = {n}"));
+    let closure_expected =
+        expect.frictional_form_closure.is_some() || expect.force_closure.is_some();
+    if let Some(e) = report.exact.as_ref().filter(|_| closure_expected) {
+        // Where a closure verdict is published, the exact cones' must be
+        // decided (the bracket's target).
+        let n_g = e
+            .generators
+            .map_or("no LP".to_string(), |n| format!("n_g = {n}"));
         push(
             "exact".into(),
             "decided".into(),

@@ -64,7 +64,7 @@ fn the_complete_example_validates() {
     let out = grasp(&["validate", p.parent().unwrap().to_str().unwrap()]);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(0), "{stdout}");
-    assert!(stdout.contains("2 checks: 2 passed"), "{stdout}");
+    assert!(stdout.contains("3 checks: 3 passed"), "{stdout}");
 }
 
 #[test]

@@ -42,7 +42,11 @@ fn interval(fx: &Fixture, (lo, hi): (f64, f64), verdict: Verdict) -> (f64, f64) 
 /// The flip of a verdict that is never undecided, to 1e-12.
 fn threshold(fx: &Fixture, range: (f64, f64), verdict: Verdict) -> f64 {
     let (a, b) = interval(fx, range, verdict);
-    assert!(b - a <= 1e-12, "{}: bisection stopped at [{a}, {b}]", fx.name);
+    assert!(
+        b - a <= 1e-12,
+        "{}: bisection stopped at [{a}, {b}]",
+        fx.name
+    );
     0.5 * (a + b)
 }
 
@@ -55,8 +59,16 @@ fn check_exact(fx: &Fixture, want: f64) -> (f64, f64) {
     let (a, b) = interval(fx, (0.5, 1.0), exact_ffc);
     let oracle = threshold(fx, (0.5, 1.0), clarabel);
     let width = want * (1.0 / (core::f64::consts::PI / 64.0).cos() - 1.0);
-    assert!(a - 1e-8 <= want && want <= b + 1e-8 && b - a <= width, "{}: [{a}, {b}] vs {want}", fx.name);
-    assert!(a - 1e-6 <= oracle && oracle <= b + 1e-6, "{}: [{a}, {b}] vs Clarabel {oracle}", fx.name);
+    assert!(
+        a - 1e-8 <= want && want <= b + 1e-8 && b - a <= width,
+        "{}: [{a}, {b}] vs {want}",
+        fx.name
+    );
+    assert!(
+        a - 1e-6 <= oracle && oracle <= b + 1e-6,
+        "{}: [{a}, {b}] vs Clarabel {oracle}",
+        fx.name
+    );
     (a, b)
 }
 
@@ -88,11 +100,25 @@ fn example_2_thresholds() {
         let linear = threshold(&fx, (0.5, 1.0), linear_ffc);
         let oracle = threshold(&fx, (0.5, 1.0), clarabel);
         let ratio = sliding_ratio(&fx);
-        eprintln!("{name}: exact {exact:.9}, n_g = 8 {linear:.9}, Clarabel {oracle:.9}, |t1|/n1 {ratio:.9}");
-        assert!((exact - ratio).abs() <= 1e-8 * ratio, "{name}: {exact} vs {ratio}");
-        assert!((exact - linear).abs() <= 1e-8, "{name}: {exact} vs {linear}");
-        assert!((exact - oracle).abs() <= 1e-6, "{name}: {exact} vs Clarabel {oracle}");
-        assert!((exact - chapter).abs() < 0.005, "{name}: {exact} vs the chapter's {chapter}");
+        eprintln!(
+            "{name}: exact {exact:.9}, n_g = 8 {linear:.9}, Clarabel {oracle:.9}, |t1|/n1 {ratio:.9}"
+        );
+        assert!(
+            (exact - ratio).abs() <= 1e-8 * ratio,
+            "{name}: {exact} vs {ratio}"
+        );
+        assert!(
+            (exact - linear).abs() <= 1e-8,
+            "{name}: {exact} vs {linear}"
+        );
+        assert!(
+            (exact - oracle).abs() <= 1e-6,
+            "{name}: {exact} vs Clarabel {oracle}"
+        );
+        assert!(
+            (exact - chapter).abs() < 0.005,
+            "{name}: {exact} vs the chapter's {chapter}"
+        );
     }
 }
 
@@ -126,13 +152,19 @@ fn figure_28_13_turned_frame() {
         n[2] * t[0] - n[0] * t[2],
         n[0] * t[1] - n[1] * t[0],
     ];
-    let (cs, sn) = ((core::f64::consts::PI / 8.0).cos(), (core::f64::consts::PI / 8.0).sin());
+    let (cs, sn) = (
+        (core::f64::consts::PI / 8.0).cos(),
+        (core::f64::consts::PI / 8.0).sin(),
+    );
     c.tangent = Some([0, 1, 2].map(|k| cs * t[k] + sn * o[k]));
     let (a, b) = check_exact(&fx, 0.75);
     let linear = threshold(&fx, (0.5, 1.0), linear_ffc);
     let inscribed = 0.75 / (core::f64::consts::PI / 8.0).cos();
     eprintln!("fig-28-13 turned: exact in [{a:.9}, {b:.9}], n_g = 8 {linear:.9}");
-    assert!((linear - inscribed).abs() <= 1e-8, "{linear} vs {inscribed}");
+    assert!(
+        (linear - inscribed).abs() <= 1e-8,
+        "{linear} vs {inscribed}"
+    );
 }
 
 fn fixture_contact(fx: &mut Fixture) -> &mut grasp_kernel::Contact {
@@ -158,17 +190,32 @@ fn exact_verdict_is_reported() {
             assert!(x["d_inscribed"].as_f64().unwrap() > 1e-9, "{x}");
         }
         let text = grasp(&["analyze", p.to_str().unwrap()]);
-        assert!(String::from_utf8_lossy(&text.stdout).contains("exact cones: frictional form closure"));
+        assert!(
+            String::from_utf8_lossy(&text.stdout).contains("exact cones: frictional form closure")
+        );
     }
     let out = grasp(&["validate"]);
     let text = String::from_utf8_lossy(&out.stdout);
     assert!(text.contains("exact") && text.contains("decided"), "{text}");
     let f = fixtures_dir().join("example-1-fig-28-13.toml");
     let out = grasp(&[
-        "sweep", f.to_str().unwrap(), "--set", "contact.1.mu", "--from", "0.7", "--to", "0.8", "--steps", "3",
+        "sweep",
+        f.to_str().unwrap(),
+        "--set",
+        "contact.1.mu",
+        "--from",
+        "0.7",
+        "--to",
+        "0.8",
+        "--steps",
+        "3",
     ]);
     let csv = String::from_utf8_lossy(&out.stdout);
-    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    let rows: Vec<Vec<&str>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
     assert_eq!(rows[0][6], "not_closed", "{csv}");
     assert_eq!(rows[2][6], "closed", "{csv}");
 }

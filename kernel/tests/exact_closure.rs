@@ -127,7 +127,11 @@ fn example_1_part_6_threshold_is_three_quarters() {
             ExactVerdict::NotClosed
         };
         assert_eq!(k.frictional_form_closure, want, "mu_1 = {mu1}: {k:?}");
-        assert_eq!(socp::exact_margin(&sys, 1.0).closed(), closed, "Clarabel, mu_1 = {mu1}");
+        assert_eq!(
+            socp::exact_margin(&sys, 1.0).closed(),
+            closed,
+            "Clarabel, mu_1 = {mu1}"
+        );
         if mu1 == 0.749 {
             assert_eq!(k.generators, Some(64), "mu_1 = {mu1}: {k:?}");
         }

@@ -123,4 +123,3 @@ pub fn check(sys: &Sys, tally: &mut Tally, what: &str) {
         }
     }
 }
-

@@ -114,7 +114,10 @@ pub fn exact_margin<const C: usize, const N: usize>(sys: &System<C, N>, b: f64) 
             }
             (ContactModel::SF, Space::Spatial) => {
                 let bt = b * k.torsion;
-                assert!(mu > 0.0 && bt > 0.0, "the oracle's SF cone needs mu, b upsilon > 0");
+                assert!(
+                    mu > 0.0 && bt > 0.0,
+                    "the oracle's SF cone needs mu, b upsilon > 0"
+                );
                 let (u, w) = (aux, aux + 1);
                 aux += 2;
                 // (u, f_t, f_o) in the second-order cone: u >= |(f_t, f_o)|.
@@ -128,10 +131,7 @@ pub fn exact_margin<const C: usize, const N: usize>(sys: &System<C, N>, b: f64) 
                 let lin = vec![
                     (vec![(w, -1.0), (o + 3, 1.0)], 0.0),
                     (vec![(w, -1.0), (o + 3, -1.0)], 0.0),
-                    (
-                        vec![(o, -1.0), (u, 1.0 / mu), (w, 1.0 / bt), (t, 1.0)],
-                        0.0,
-                    ),
+                    (vec![(o, -1.0), (u, 1.0 / mu), (w, 1.0 / bt), (t, 1.0)], 0.0),
                 ];
                 p.push(NonnegativeConeT(3), lin);
             }
