@@ -277,6 +277,12 @@ pub fn case(name: &str) -> Case {
         cone: ConeSettings::DEFAULT,
         rows: None,
     };
+    if let Some((base, mu)) = name.split_once("@mu1=") {
+        let mut c = case(base);
+        c.grasp.contacts_mut()[0].mu = mu.parse().unwrap_or_else(|_| panic!("bad case {name}"));
+        c.name = name.to_string();
+        return c;
+    }
     match name {
         "box7-pwof" => return simple(box_seven()),
         "hf3" => return simple(three_hf()),

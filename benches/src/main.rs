@@ -3,6 +3,7 @@
 //! ```text
 //! grasp-bench icount STAGE CASE N     run STAGE on CASE N times (under callgrind: scripts/icount.sh)
 //! grasp-bench stages                  list the STAGE CASE pairs icount.sh counts
+//!                                     (also: full-no-exact, exact; CASE@mu1=X sets contact 1's mu)
 //! grasp-bench export OUT.json         the grasps and the kernel's answers, for benches/peers/pipeline.py
 //! grasp-bench scaling [TARGET] [OUT]  criterion's scaling medians -> OUT/scaling.csv, OUT/scaling.svg
 //! grasp-bench readme [TARGET] [OUT] [README]
@@ -20,6 +21,7 @@ use grasp_benches::{
     lp3, microlp_lp1, microlp_lp2, nalgebra_subspaces, stack,
 };
 use grasp_kernel::closure::{self, Lp1Variant};
+use grasp_kernel::exact;
 use grasp_kernel::subspace;
 use grasp_kernel::svd::SvdWorkspace;
 
@@ -109,6 +111,28 @@ fn icount(stage: &str, name: &str, n: usize) -> Result<f64, String> {
         "full" => (0..n).for_each(|_| {
             sum += full_analysis(black_box(&k), &mut ws).subspaces.rank.g as f64;
         }),
+        "full-no-exact" => {
+            ws.analyzer.set_exact(false);
+            (0..n).for_each(|_| {
+                sum += full_analysis(black_box(&k), &mut ws).subspaces.rank.g as f64;
+            });
+        }
+        "exact" => {
+            // The exact verdict alone, from the subspaces (no LP2 to reuse:
+            // every bracket LP is solved).
+            let sub = subspace::analyze(sys.as_ref(), s, &mut ws.sub).map_err(|e| e.to_string())?;
+            for _ in 0..n {
+                sum += exact::exact_closure(
+                    black_box(sys.as_ref()),
+                    &sub,
+                    s,
+                    &k.cone,
+                    &grasp_benches::LP,
+                    &mut ws.force,
+                )
+                .map_or(0.0, |e| e.generators.unwrap_or(0) as f64);
+            }
+        }
         _ => return Err(format!("unknown stage {stage}")),
     }
     Ok(sum)
