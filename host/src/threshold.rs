@@ -79,23 +79,25 @@ pub fn bisect(
     Ok(Some((last_a, first_b)))
 }
 
-/// The exact-cone thresholds inside a sweep: between each two consecutive
-/// rows whose exact frictional form closure verdicts are decided and differ,
-/// the flip found by [`bisect`] (midpoint of its final interval).
+/// The exact-cone thresholds inside a sweep: between each two rows whose
+/// exact frictional form closure verdicts are decided and differ, with only
+/// undecided rows between them, the flip found by [`bisect`] (midpoint of
+/// its final interval).
 pub fn sweep_thresholds(
     fx: &Fixture,
     keys: &[Key],
     rows: &[Row],
     settings: &Settings,
 ) -> Result<Vec<f64>, FixtureError> {
+    let decided: Vec<(f64, bool)> = rows
+        .iter()
+        .filter_map(|r| verdict(r.exact).map(|v| (r.value, v)))
+        .collect();
     let mut out = Vec::new();
-    for w in rows.windows(2) {
-        let [a, b] = w else { continue };
-        let (Some(x), Some(y)) = (verdict(a.exact), verdict(b.exact)) else {
-            continue;
-        };
+    for w in decided.windows(2) {
+        let [(a, x), (b, y)] = w else { continue };
         if x != y
-            && let Some((lo, hi)) = bisect(fx, keys, (a.value, b.value), settings, exact_ffc)?
+            && let Some((lo, hi)) = bisect(fx, keys, (*a, *b), settings, exact_ffc)?
         {
             out.push(0.5 * (lo + hi));
         }

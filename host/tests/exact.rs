@@ -58,6 +58,7 @@ fn threshold(fx: &Fixture, range: (f64, f64), verdict: Verdict) -> f64 {
 fn check_exact(fx: &Fixture, want: f64) -> (f64, f64) {
     let (a, b) = interval(fx, (0.5, 1.0), exact_ffc);
     let oracle = threshold(fx, (0.5, 1.0), clarabel);
+    eprintln!("{}: exact in [{a:.9}, {b:.9}], Clarabel {oracle:.9}", fx.name);
     let width = want * (1.0 / (core::f64::consts::PI / 64.0).cos() - 1.0);
     assert!(
         a - 1e-8 <= want && want <= b + 1e-8 && b - a <= width,
