@@ -1,8 +1,8 @@
 //! The full analysis of a grasp in one call: G and J (28.18), the subspaces,
 //! grasp classes and desirable properties (section 28.4, Tables 28.4 and
 //! 28.5), the Form Closure Test (28.32–28.40) and the Approximate Force
-//! Closure Test (LP2, LP3, Definitions 9 and 10) — what `grasp analyze`
-//! reports.
+//! Closure Test (LP2, LP3, Definitions 9 and 10) with its verdict for the
+//! exact friction cones ([`crate::exact`]) — what `grasp analyze` reports.
 //!
 //! [`Analyzer`] owns every buffer, sized by one [`Capacity`] type, and is
 //! `const`-constructible, so it can sit in a `static`:
