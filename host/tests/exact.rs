@@ -58,7 +58,10 @@ fn threshold(fx: &Fixture, range: (f64, f64), verdict: Verdict) -> f64 {
 fn check_exact(fx: &Fixture, want: f64) -> (f64, f64) {
     let (a, b) = interval(fx, (0.5, 1.0), exact_ffc);
     let oracle = threshold(fx, (0.5, 1.0), clarabel);
-    eprintln!("{}: exact in [{a:.9}, {b:.9}], Clarabel {oracle:.9}", fx.name);
+    eprintln!(
+        "{}: exact in [{a:.9}, {b:.9}], Clarabel {oracle:.9}",
+        fx.name
+    );
     let width = want * (1.0 / (core::f64::consts::PI / 64.0).cos() - 1.0);
     assert!(
         a - 1e-8 <= want && want <= b + 1e-8 && b - a <= width,
@@ -125,7 +128,7 @@ fn example_2_thresholds() {
 
 /// Fig. 28.13 (Example 1 Part 6, mu_2 = 2): the exact cones close iff
 /// mu_1 > 0.75 = tan of the angle between n_1 and the line c_1 c_2; the
-/// internal force's tangential part lies along t_1, a generator direction,
+/// internal force's tangential part lies on the t_1 axis, a generator direction for even n_g,
 /// so n_g = 8 has the same threshold; Clarabel agrees.
 #[test]
 fn figure_28_13_threshold() {

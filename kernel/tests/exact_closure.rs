@@ -95,7 +95,7 @@ fn near_the_threshold_agrees_with_clarabel() {
 /// Example 1 Part 6 (SF at contact 1, HF at contact 2 with mu_2 = 2): the
 /// exact cones close iff mu_1 > 0.75, the tangent of the angle between n_1
 /// and the line c_1 c_2 (chapter-examples.md). The tangential force needed
-/// lies along t_1, a generator direction, so the inscribed cone at n_g = 8
+/// lies on the t_1 axis, a generator direction for even n_g, so the inscribed cone at n_g = 8
 /// already proves 0.751 closed; proving 0.749 not closed takes the
 /// circumscribed cone at n_g = 64 (0.749 / cos(pi / 64) < 0.75 only from
 /// n_g = 61).
@@ -135,5 +135,68 @@ fn example_1_part_6_threshold_is_three_quarters() {
         if mu1 == 0.749 {
             assert_eq!(k.generators, Some(64), "mu_1 = {mu1}: {k:?}");
         }
+    }
+}
+
+/// Example 1 Part 6 geometry (SF at contact 1 with `mu1`, HF at contact 2
+/// with mu_2 = 1), as a grasp of `C` contacts and `Q` joints.
+fn example_1<const C: usize, const Q: usize>(mu1: f64) -> grasp_kernel::Grasp<C, Q> {
+    use grasp_kernel::{Contact, Grasp, Space};
+    let mut g = Grasp::<C, Q>::new(Space::Spatial);
+    for (c, s, model, mu) in [
+        (-0.8, -0.6, ContactModel::SF, mu1),
+        (0.8, -0.6, ContactModel::HF, 1.0),
+    ] {
+        let mut k = Contact::new([c, s, 0.0], [-c, -s, 0.0], model);
+        k.tangent = Some([s, -c, 0.0]);
+        k.mu = mu;
+        k.torsion = 0.5;
+        g.push_contact(k).unwrap();
+    }
+    g
+}
+
+/// The analyzer's exact verdict (which reuses its own LP2) is the
+/// stand-alone one, and `set_exact(false)` leaves it out.
+#[test]
+fn the_analyzer_reuses_its_lp2_and_agrees() {
+    use grasp_kernel::Analyzer;
+    use grasp_kernel::caps::Shipped;
+    for mu1 in [1.0, 0.76, 0.749, 0.7499, 0.5] {
+        let g = example_1::<16, 32>(mu1);
+        let mut a = Box::new(Analyzer::<Shipped>::new());
+        let got = a.analyze(&g).unwrap().exact.unwrap();
+        let mut sys = Box::new(Sys::new());
+        g.system_into(&Settings::DEFAULT, &mut sys).unwrap();
+        assert_eq!(got, kernel(&sys), "mu_1 = {mu1}");
+        a.set_exact(false);
+        assert_eq!(a.analyze(&g).unwrap().exact, None);
+    }
+}
+
+/// At `caps::Small` (64 faces in all) Example 1's SF + HF contacts have
+/// 3 n_g faces: n_g = 16 fits (48), 32 does not (96), so the last step is
+/// n_g = 21 (63 faces; 22 would need 66). The tangential force that closes
+/// the grasp points along -t_1, angle pi, a face's mid angle for odd n_g,
+/// where the circumscribed cone touches the exact one: mu_1 = 0.749 is
+/// proved not closed at n_g = 21 (at Shipped, n_g = 64). For even n_g angle
+/// pi is a generator, where the inscribed cone touches: mu_1 = 0.7501 is
+/// proved closed at n_g = 8.
+#[test]
+fn the_face_capacity_bounds_the_refinement() {
+    use grasp_kernel::Analyzer;
+    use grasp_kernel::caps::Small;
+    let mut a = Box::new(Analyzer::<Small>::new());
+    for (mu1, want, n_g) in [
+        (0.749, ExactVerdict::NotClosed, 21),
+        (0.7501, ExactVerdict::Closed, 8),
+    ] {
+        let g = example_1::<4, 12>(mu1);
+        let e = a.analyze(&g).unwrap().exact.unwrap();
+        assert_eq!(e.frictional_form_closure, want, "mu_1 = {mu1}: {e:?}");
+        assert_eq!(e.generators, Some(n_g), "mu_1 = {mu1}: {e:?}");
+        let mut sys = Box::new(Sys::new());
+        g.system_into(&Settings::DEFAULT, &mut sys).unwrap();
+        assert_eq!(socp::exact_margin(&sys, 1.0).closed(), mu1 > 0.75);
     }
 }
