@@ -95,27 +95,17 @@ fn near_the_threshold_agrees_with_clarabel() {
 /// Example 1 Part 6 (SF at contact 1, HF at contact 2 with mu_2 = 2): the
 /// exact cones close iff mu_1 > 0.75, the tangent of the angle between n_1
 /// and the line c_1 c_2 (chapter-examples.md). The tangential force needed
-/// lies on the t_1 axis, a generator direction for even n_g, so the inscribed cone at n_g = 8
-/// already proves 0.751 closed; proving 0.749 not closed takes the
+/// lies on the t_1 axis, a generator direction for even n_g, so the
+/// inscribed cone at n_g = 8 already proves 0.751 closed; proving 0.749 not closed takes the
 /// circumscribed cone at n_g = 64 (0.749 / cos(pi / 64) < 0.75 only from
 /// n_g = 61).
 #[test]
 fn example_1_part_6_threshold_is_three_quarters() {
-    use grasp_kernel::{Contact, Grasp, Space};
     let sys_at = |mu1: f64| {
-        let mut g = Grasp::<16, 32>::new(Space::Spatial);
-        for (c, s, model, mu) in [
-            (-0.8, -0.6, ContactModel::SF, mu1),
-            (0.8, -0.6, ContactModel::HF, 2.0),
-        ] {
-            let mut k = Contact::new([c, s, 0.0], [-c, -s, 0.0], model);
-            k.tangent = Some([s, -c, 0.0]);
-            k.mu = mu;
-            k.torsion = 0.5;
-            g.push_contact(k).unwrap();
-        }
         let mut sys = Box::new(Sys::new());
-        g.system_into(&Settings::DEFAULT, &mut sys).unwrap();
+        example_1::<16, 32>(mu1, 2.0)
+            .system_into(&Settings::DEFAULT, &mut sys)
+            .unwrap();
         sys
     };
     for (mu1, closed) in [(0.76, true), (0.751, true), (0.749, false), (0.74, false)] {
@@ -139,13 +129,13 @@ fn example_1_part_6_threshold_is_three_quarters() {
 }
 
 /// Example 1 Part 6 geometry (SF at contact 1 with `mu1`, HF at contact 2
-/// with mu_2 = 1), as a grasp of `C` contacts and `Q` joints.
-fn example_1<const C: usize, const Q: usize>(mu1: f64) -> grasp_kernel::Grasp<C, Q> {
+/// with `mu2`), as a grasp of `C` contacts and `Q` joints.
+fn example_1<const C: usize, const Q: usize>(mu1: f64, mu2: f64) -> grasp_kernel::Grasp<C, Q> {
     use grasp_kernel::{Contact, Grasp, Space};
     let mut g = Grasp::<C, Q>::new(Space::Spatial);
     for (c, s, model, mu) in [
         (-0.8, -0.6, ContactModel::SF, mu1),
-        (0.8, -0.6, ContactModel::HF, 1.0),
+        (0.8, -0.6, ContactModel::HF, mu2),
     ] {
         let mut k = Contact::new([c, s, 0.0], [-c, -s, 0.0], model);
         k.tangent = Some([s, -c, 0.0]);
@@ -163,7 +153,7 @@ fn the_analyzer_reuses_its_lp2_and_agrees() {
     use grasp_kernel::Analyzer;
     use grasp_kernel::caps::Shipped;
     for mu1 in [1.0, 0.76, 0.749, 0.7499, 0.5] {
-        let g = example_1::<16, 32>(mu1);
+        let g = example_1::<16, 32>(mu1, 1.0);
         let mut a = Box::new(Analyzer::<Shipped>::new());
         let got = a.analyze(&g).unwrap().exact.unwrap();
         let mut sys = Box::new(Sys::new());
@@ -191,7 +181,7 @@ fn the_face_capacity_bounds_the_refinement() {
         (0.749, ExactVerdict::NotClosed, 21),
         (0.7501, ExactVerdict::Closed, 8),
     ] {
-        let g = example_1::<4, 12>(mu1);
+        let g = example_1::<4, 12>(mu1, 1.0);
         let e = a.analyze(&g).unwrap().exact.unwrap();
         assert_eq!(e.frictional_form_closure, want, "mu_1 = {mu1}: {e:?}");
         assert_eq!(e.generators, Some(n_g), "mu_1 = {mu1}: {e:?}");
