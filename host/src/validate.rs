@@ -200,6 +200,21 @@ fn checks_analysis(expect: &Expect, report: &Report, out: &mut Vec<Check>, name:
             );
         }
     }
+    let closure_expected =
+        expect.frictional_form_closure.is_some() || expect.force_closure.is_some();
+    if let Some(e) = report.exact.as_ref().filter(|_| closure_expected) {
+        // Where a closure verdict is published, the exact cones' must be
+        // decided (the bracket's target).
+        let n_g = e
+            .generators
+            .map_or("no LP".to_string(), |n| format!("n_g = {n}"));
+        push(
+            "exact".into(),
+            "decided".into(),
+            format!("{} ({n_g})", e.frictional_form_closure),
+            e.frictional_form_closure != grasp_kernel::exact::ExactVerdict::Undecided,
+        );
+    }
     if let Some(e) = expect.form_closure_d {
         let (computed, ok) = match report.form.d {
             Some(d) => (format!("{d:.12}"), (d - e).abs() <= 1e-9),

@@ -1,0 +1,192 @@
+//! The exact-cone verdict of `grasp_kernel::exact` against Clarabel's
+//! second-order-cone program of `socp/mod.rs` (an independent exact
+//! solver): on seeded random sphere grasps, both with mu drawn uniformly
+//! and with mu scaled to within 10% .. 0.01% of the value where Clarabel's
+//! verdict flips, every decided verdict must agree with Clarabel's
+//! `t* > 1e-9`, and `undecided` must stay rare.
+// Tests may index, unwrap and panic: a failure is the point.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::indexing_slicing,
+    clippy::panic
+)]
+
+mod exact_common;
+mod oracle;
+mod socp;
+
+use exact_common::{Rng, Tally, check, kernel, random_contacts, scaled};
+use grasp_kernel::exact::ExactVerdict;
+use grasp_kernel::{ContactModel, Settings};
+use oracle::{SphereContact, Sys};
+
+/// mu drawn uniformly: agreement on every decided grasp, and at most 1% of
+/// them undecided (the 10,000-grasp count is `cargo run --release
+/// --example exact_rate`, README).
+#[test]
+fn uniform_mu_agrees_with_clarabel() {
+    let mut rng = Rng(17);
+    let mut t = Tally::default();
+    let n = 400;
+    for i in 0..n {
+        let contacts = random_contacts(&mut rng);
+        check(&scaled(&contacts, 1.0), &mut t, &format!("grasp {i}"));
+    }
+    eprintln!("uniform mu, {n} grasps: {t:?}");
+    assert!(t.closed > n / 10 && t.not_closed > n / 10, "{t:?}");
+    assert!(t.undecided * 100 <= n, "{t:?}");
+}
+
+/// The scale s* of every contact's mu at which Clarabel's verdict flips,
+/// by bisection (t* grows with every mu), when it flips in (0, 16].
+fn clarabel_threshold(contacts: &[SphereContact]) -> Option<f64> {
+    let closed = |s: f64| socp::exact_margin(&scaled(contacts, s), 1.0).closed();
+    let (mut lo, mut hi) = (0.0, 16.0);
+    if !closed(hi) {
+        return None;
+    }
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if closed(mid) { hi = mid } else { lo = mid }
+    }
+    Some(0.5 * (lo + hi))
+}
+
+/// Grasps concentrated near the threshold: mu scaled to s* (1 + delta),
+/// |delta| from 1e-1 to 1e-4. Every decided verdict must agree; undecided
+/// is expected only once |delta| is below the bracket's width at n_g = 64
+/// (1 / cos(pi / 64) - 1 = 1.2e-3 of mu), or when n_g = 64 exceeds the
+/// shipped face capacity (256 faces: at most 2 SF contacts at n_g = 64).
+#[test]
+fn near_the_threshold_agrees_with_clarabel() {
+    let mut rng = Rng(2017);
+    let deltas = [1e-1, 1e-2, 1e-3, 1e-4];
+    let mut t: Vec<Tally> = deltas.iter().map(|_| Tally::default()).collect();
+    let mut grasps = 0;
+    while grasps < 60 {
+        let contacts = random_contacts(&mut rng);
+        // PwoF-free grasps of 3 or more HF / SF contacts close for a large
+        // enough mu unless G is rank deficient.
+        // A flip below s = 1e-3 is not the geometry's: such a grasp closes
+        // for every mu > 0 and t* (at most mu f_n) crosses 1e-9 only because
+        // mu itself is that small, where LP2's d* and t*, normalised
+        // differently, cross it at different mu.
+        let Some(s) = clarabel_threshold(&contacts).filter(|&s| s > 1e-3) else {
+            continue;
+        };
+        grasps += 1;
+        for (k, &d) in deltas.iter().enumerate() {
+            for side in [1.0 - d, 1.0 + d] {
+                let what = format!("grasp {grasps}, mu scale {s} x {side}");
+                check(&scaled(&contacts, s * side), &mut t[k], &what);
+            }
+        }
+    }
+    for (d, t) in deltas.iter().zip(&t) {
+        eprintln!("near the threshold, delta {d:e}: {t:?}");
+    }
+    // Beyond the bracket's width every verdict is decided, unless the
+    // capacity stopped the refinement first.
+    assert_eq!(t[0].undecided, 0, "{t:?}");
+    assert_eq!(t[1].undecided, t[1].capped, "{t:?}");
+}
+
+/// Example 1 Part 6 (SF at contact 1, HF at contact 2 with mu_2 = 2): the
+/// exact cones close iff mu_1 > 0.75, the tangent of the angle between n_1
+/// and the line c_1 c_2 (chapter-examples.md). The tangential force needed
+/// lies on the t_1 axis, a generator direction for even n_g, so the
+/// inscribed cone at n_g = 8 already proves 0.751 closed; proving 0.749 not closed takes the
+/// circumscribed cone at n_g = 64 (0.749 / cos(pi / 64) < 0.75 only from
+/// n_g = 61).
+#[test]
+fn example_1_part_6_threshold_is_three_quarters() {
+    let sys_at = |mu1: f64| {
+        let mut sys = Box::new(Sys::new());
+        example_1::<16, 32>(mu1, 2.0)
+            .system_into(&Settings::DEFAULT, &mut sys)
+            .unwrap();
+        sys
+    };
+    for (mu1, closed) in [(0.76, true), (0.751, true), (0.749, false), (0.74, false)] {
+        let sys = sys_at(mu1);
+        let k = kernel(&sys);
+        let want = if closed {
+            ExactVerdict::Closed
+        } else {
+            ExactVerdict::NotClosed
+        };
+        assert_eq!(k.frictional_form_closure, want, "mu_1 = {mu1}: {k:?}");
+        assert_eq!(
+            socp::exact_margin(&sys, 1.0).closed(),
+            closed,
+            "Clarabel, mu_1 = {mu1}"
+        );
+        if mu1 == 0.749 {
+            assert_eq!(k.generators, Some(64), "mu_1 = {mu1}: {k:?}");
+        }
+    }
+}
+
+/// Example 1 Part 6 geometry (SF at contact 1 with `mu1`, HF at contact 2
+/// with `mu2`), as a grasp of `C` contacts and `Q` joints.
+fn example_1<const C: usize, const Q: usize>(mu1: f64, mu2: f64) -> grasp_kernel::Grasp<C, Q> {
+    use grasp_kernel::{Contact, Grasp, Space};
+    let mut g = Grasp::<C, Q>::new(Space::Spatial);
+    for (c, s, model, mu) in [
+        (-0.8, -0.6, ContactModel::SF, mu1),
+        (0.8, -0.6, ContactModel::HF, mu2),
+    ] {
+        let mut k = Contact::new([c, s, 0.0], [-c, -s, 0.0], model);
+        k.tangent = Some([s, -c, 0.0]);
+        k.mu = mu;
+        k.torsion = 0.5;
+        g.push_contact(k).unwrap();
+    }
+    g
+}
+
+/// The analyzer's exact verdict (which reuses its own LP2) is the
+/// stand-alone one, and `set_exact(false)` leaves it out.
+#[test]
+fn the_analyzer_reuses_its_lp2_and_agrees() {
+    use grasp_kernel::Analyzer;
+    use grasp_kernel::caps::Shipped;
+    for mu1 in [1.0, 0.76, 0.749, 0.7499, 0.5] {
+        let g = example_1::<16, 32>(mu1, 1.0);
+        let mut a = Box::new(Analyzer::<Shipped>::new());
+        let got = a.analyze(&g).unwrap().exact.unwrap();
+        let mut sys = Box::new(Sys::new());
+        g.system_into(&Settings::DEFAULT, &mut sys).unwrap();
+        assert_eq!(got, kernel(&sys), "mu_1 = {mu1}");
+        a.set_exact(false);
+        assert_eq!(a.analyze(&g).unwrap().exact, None);
+    }
+}
+
+/// At `caps::Small` (64 faces in all) Example 1's SF + HF contacts have
+/// 3 n_g faces: n_g = 16 fits (48), 32 does not (96), so the last step is
+/// n_g = 21 (63 faces; 22 would need 66). The tangential force that closes
+/// the grasp points along -t_1, angle pi, a face's mid angle for odd n_g,
+/// where the circumscribed cone touches the exact one: mu_1 = 0.749 is
+/// proved not closed at n_g = 21 (at Shipped, n_g = 64). For even n_g angle
+/// pi is a generator, where the inscribed cone touches: mu_1 = 0.7501 is
+/// proved closed at n_g = 8.
+#[test]
+fn the_face_capacity_bounds_the_refinement() {
+    use grasp_kernel::Analyzer;
+    use grasp_kernel::caps::Small;
+    let mut a = Box::new(Analyzer::<Small>::new());
+    for (mu1, want, n_g) in [
+        (0.749, ExactVerdict::NotClosed, 21),
+        (0.7501, ExactVerdict::Closed, 8),
+    ] {
+        let g = example_1::<4, 12>(mu1, 1.0);
+        let e = a.analyze(&g).unwrap().exact.unwrap();
+        assert_eq!(e.frictional_form_closure, want, "mu_1 = {mu1}: {e:?}");
+        assert_eq!(e.generators, Some(n_g), "mu_1 = {mu1}: {e:?}");
+        let mut sys = Box::new(Sys::new());
+        g.system_into(&Settings::DEFAULT, &mut sys).unwrap();
+        assert_eq!(socp::exact_margin(&sys, 1.0).closed(), mu1 > 0.75);
+    }
+}
