@@ -3,7 +3,7 @@
 //! ```text
 //! grasp-bench icount STAGE CASE N     run STAGE on CASE N times (under callgrind: scripts/icount.sh)
 //! grasp-bench stages                  list the STAGE CASE pairs icount.sh counts
-//!                                     (also: full-no-exact, exact; CASE@mu1=X sets contact 1's mu)
+//!                                     (also: full-exact, exact; CASE@mu1=X sets contact 1's mu)
 //! grasp-bench export OUT.json         the grasps and the kernel's answers, for benches/peers/pipeline.py
 //! grasp-bench scaling [TARGET] [OUT]  criterion's scaling medians -> OUT/scaling.csv, OUT/scaling.svg
 //! grasp-bench readme [TARGET] [OUT] [README]
@@ -111,8 +111,8 @@ fn icount(stage: &str, name: &str, n: usize) -> Result<f64, String> {
         "full" => (0..n).for_each(|_| {
             sum += full_analysis(black_box(&k), &mut ws).subspaces.rank.g as f64;
         }),
-        "full-no-exact" => {
-            ws.analyzer.set_exact(false);
+        "full-exact" => {
+            ws.analyzer.set_exact(true);
             (0..n).for_each(|_| {
                 sum += full_analysis(black_box(&k), &mut ws).subspaces.rank.g as f64;
             });

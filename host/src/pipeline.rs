@@ -30,6 +30,7 @@ fn run(
     let err = |e: grasp_kernel::Error| fx.kernel_error(&e);
     analyzer.set_config(config(fx, settings)).map_err(err)?;
     analyzer.set_form_rows(fx.rows.as_deref()).map_err(err)?;
+    analyzer.set_exact(true);
     match &fx.source {
         Source::Geometry(g) => analyzer.analyze(g).copied(),
         Source::Matrices { g, j, contacts } => {

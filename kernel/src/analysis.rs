@@ -76,7 +76,7 @@ pub struct Analysis {
     /// The Approximate Force Closure Test (section 28.5.2).
     pub force_closure: ForceClosure,
     /// Frictional form and force closure for the exact friction cones
-    /// ([`crate::exact`]); `None` when switched off with
+    /// ([`crate::exact`]); `None` unless switched on with
     /// [`Analyzer::set_exact`].
     pub exact: Option<ExactClosure>,
 }
@@ -306,7 +306,7 @@ impl<K: Capacity> Analyzer<K> {
             buffers: K::ANALYSIS,
             config: Config::DEFAULT,
             rows: FormRows::ALL,
-            exact: true,
+            exact: false,
             last: None,
         }
     }
@@ -349,9 +349,11 @@ impl<K: Capacity> Analyzer<K> {
         Ok(())
     }
 
-    /// Whether [`Analysis::exact`] is computed (the default: yes). Its
-    /// bracket solves LP2 again: once more where n_g = 8 decides, up to
-    /// seven times more when it refines to n_g = 64.
+    /// Whether [`Analysis::exact`] is computed (the default: no; `grasp
+    /// analyze` switches it on). Its bracket solves LP2 again: once more
+    /// where n_g = 8 decides, up to seven times more when it refines to
+    /// n_g = 64, so a controller that needs only the chapter's verdicts
+    /// does not pay for it.
     pub fn set_exact(&mut self, on: bool) {
         self.exact = on;
     }

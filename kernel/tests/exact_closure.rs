@@ -147,7 +147,8 @@ fn example_1<const C: usize, const Q: usize>(mu1: f64, mu2: f64) -> grasp_kernel
 }
 
 /// The analyzer's exact verdict (which reuses its own LP2) is the
-/// stand-alone one, and `set_exact(false)` leaves it out.
+/// stand-alone one; it is computed only when switched on (the default is
+/// off, so a controller does not pay for it).
 #[test]
 fn the_analyzer_reuses_its_lp2_and_agrees() {
     use grasp_kernel::Analyzer;
@@ -155,6 +156,8 @@ fn the_analyzer_reuses_its_lp2_and_agrees() {
     for mu1 in [1.0, 0.76, 0.749, 0.7499, 0.5] {
         let g = example_1::<16, 32>(mu1, 1.0);
         let mut a = Box::new(Analyzer::<Shipped>::new());
+        assert_eq!(a.analyze(&g).unwrap().exact, None);
+        a.set_exact(true);
         let got = a.analyze(&g).unwrap().exact.unwrap();
         let mut sys = Box::new(Sys::new());
         g.system_into(&Settings::DEFAULT, &mut sys).unwrap();
@@ -177,6 +180,7 @@ fn the_face_capacity_bounds_the_refinement() {
     use grasp_kernel::Analyzer;
     use grasp_kernel::caps::Small;
     let mut a = Box::new(Analyzer::<Small>::new());
+    a.set_exact(true);
     for (mu1, want, n_g) in [
         (0.749, ExactVerdict::NotClosed, 21),
         (0.7501, ExactVerdict::Closed, 8),
