@@ -230,6 +230,15 @@ pub enum Error {
         /// The row index (0-based; printed 1-based).
         row: usize,
     },
+    /// A force or torque limit, or a safety factor, of the contact-force
+    /// program ([`crate::controller::ForceRequest`]) that is out of range.
+    BadLimit {
+        /// The contact or joint it belongs to ([`Place::Setting`]: the
+        /// safety factor or the budget).
+        place: Place,
+        /// `"f_min"`, `"f_max"`, `"tau_max"`, `"safety"` or `"budget"`.
+        name: &'static str,
+    },
     /// A stiffness that is not positive and finite
     /// ([`crate::quality::stiffness`]).
     NotPositive {
@@ -298,6 +307,7 @@ impl fmt::Display for Error {
             Error::BadRow { row } => {
                 write!(f, "wrench row {} is out of range or repeated", row + 1)
             }
+            Error::BadLimit { place, name } => write!(f, "{place}: {name} is out of range"),
             Error::NotPositive { item, index } => write!(
                 f,
                 "{item} {}: stiffness must be positive and finite",

@@ -69,6 +69,12 @@ impl<const T: usize, const L: usize, const F: usize> ForceWorkspace<T, L, F> {
         self.angles.set(cone.generators);
         cone::face_table(sys, cone, &self.angles, &mut self.faces)
     }
+
+    /// The simplex and the face rows [`load_faces`](Self::load_faces)
+    /// built (read them with [`cone::table_rows`]), borrowed apart.
+    pub(crate) fn split(&mut self) -> (&mut SimplexWorkspace<T, L>, &Mat<F>) {
+        (&mut self.lp, &self.faces)
+    }
 }
 
 /// Faces at the shipped capacity: 16 SF contacts with n_g = 8 (2 n_g faces each).
@@ -137,7 +143,7 @@ fn add_cone_rows<const C: usize, const N: usize, const T: usize, const L: usize,
 }
 
 /// Adds `G lambda = rhs` (rhs of length n_nu).
-fn add_equilibrium<const C: usize, const N: usize, const T: usize, const L: usize>(
+pub(crate) fn add_equilibrium<const C: usize, const N: usize, const T: usize, const L: usize>(
     sys: &System<C, N>,
     rhs: &[f64],
     lp: &mut SimplexWorkspace<T, L>,
@@ -154,7 +160,7 @@ fn add_equilibrium<const C: usize, const N: usize, const T: usize, const L: usiz
 }
 
 /// Adds `e lambda <= budget` (the sum of the normal components).
-fn add_budget<const C: usize, const N: usize, const T: usize, const L: usize>(
+pub(crate) fn add_budget<const C: usize, const N: usize, const T: usize, const L: usize>(
     sys: &System<C, N>,
     budget: f64,
     lp: &mut SimplexWorkspace<T, L>,

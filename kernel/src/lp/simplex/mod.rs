@@ -141,6 +141,9 @@ mod ratio;
 mod scaling;
 mod solve;
 mod tableau;
+mod warm;
+
+pub use warm::Basis;
 
 use crate::error::Error;
 

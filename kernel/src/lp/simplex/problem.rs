@@ -7,7 +7,7 @@ use crate::error::{Error, Field, Item, Place};
 use crate::lp::{check_lp_columns, lp_rows_error, lp_rows_fit};
 use crate::mat::{at, dot, put};
 
-const EDIT_AFTER_SOLVE: Error = Error::BadSetting {
+pub(super) const EDIT_AFTER_SOLVE: Error = Error::BadSetting {
     name: "SimplexWorkspace: call begin() before editing a solved problem",
 };
 

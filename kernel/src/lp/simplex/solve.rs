@@ -68,8 +68,20 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         if self.solved {
             return Ok(self.result);
         }
-        let (n, m) = (self.prog.n, self.prog.m);
-        let nv = n + m;
+        if let Some(r) = self.prepare() {
+            return Ok(r);
+        }
+        self.start_basis();
+        // Fixed structurals never move: delete their columns.
+        self.delete_fixed_cols();
+        let pivots = self.eliminate_equalities(s);
+        Ok(self.phases(pivots, s))
+    }
+
+    /// The start of every solve: the scaling reset, the empty-bounds check
+    /// (`Some` with the infeasible result) and the equilibration.
+    pub(super) fn prepare(&mut self) -> Option<SimplexResult> {
+        let nv = self.prog.n + self.prog.m;
         for f in self.scale.unscale.iter_mut().take(nv) {
             *f = 1.0;
         }
@@ -77,14 +89,18 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         for v in 0..nv {
             let (lo, hi) = (at(&self.prog.lo, v), at(&self.prog.hi, v));
             if lo > hi || lo == f64::INFINITY || hi == f64::NEG_INFINITY {
-                return Ok(self.finish(Status::Infeasible, 0));
+                return Some(self.finish(Status::Infeasible, 0));
             }
         }
         self.equilibrate();
-        self.start_basis();
-        // Fixed structurals never move: delete their columns.
-        self.delete_fixed_cols();
-        let pivots = self.eliminate_equalities(s);
+        None
+    }
+
+    /// The Phase I/II loop from the current basis (`pivots` done so far)
+    /// to a certified outcome.
+    pub(super) fn phases(&mut self, pivots: usize, s: &SimplexSettings) -> SimplexResult {
+        let (n, m) = (self.prog.n, self.prog.m);
+        let nv = n + m;
         let cmax = (0..n).fold(0.0f64, |a, j| a.max(libm::fabs(self.cost(j))));
         let mut run = Run {
             pivots,
@@ -109,11 +125,11 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         for _ in 0..passes {
             if let Some(step) = self.iterate(&mut run, s) {
                 if let Some(status) = self.recover(step, &mut run, s) {
-                    return Ok(self.finish(status, run.pivots));
+                    return self.finish(status, run.pivots);
                 }
             }
         }
-        Ok(self.finish(Status::IterationLimit, run.pivots))
+        self.finish(Status::IterationLimit, run.pivots)
     }
 
     /// One iteration: Phase I costs, pricing, the ratio test and the pivot

@@ -1,0 +1,309 @@
+//! The buffers of a [`crate::ContactForceSolver`] and one cycle's solve on
+//! them: write the program, solve it (warm-started when asked and the last
+//! basis fits), check the point, read lambda, tau and the limits back.
+
+use crate::caps;
+use crate::config::Config;
+use crate::error::Error;
+use crate::force::ForceWorkspace;
+use crate::grasp::Grasp;
+use crate::simplex::{Basis, Status};
+use crate::system::{Matrices, System};
+
+use super::frames::KeptFrames;
+use super::outcome::{ContactForces, ContactLimits, Resist, TorqueBound};
+use super::program::{Marks, Program};
+use super::request::{ForceRequest, Objective, check_wrench};
+
+/// The buffers of one [`crate::ContactForceSolver`]: the system, the force
+/// workspace (tableau and face rows), the last optimal basis, the contact
+/// frames of the last load (and the grasp copy they are applied to), and
+/// the answer's arrays. Sized by [`capacity!`](crate::capacity); the sizes
+/// are checked at compile time.
+#[derive(Debug, Clone)]
+pub struct SolverWorkspace<
+    const C: usize,
+    const Q: usize,
+    const N: usize,
+    const T: usize,
+    const L: usize,
+    const F: usize,
+    const LAMBDA: usize,
+> {
+    system: System<C, N>,
+    force: ForceWorkspace<T, L, F>,
+    basis: Basis<L>,
+    grasp: Grasp<C, Q>,
+    frames: KeptFrames<C>,
+    lambda: [f64; LAMBDA],
+    tau: [f64; Q],
+    friction_use: [Option<f64>; C],
+    contact_limits: [ContactLimits; C],
+    joint_limits: [Option<TorqueBound>; Q],
+}
+
+impl<
+    const C: usize,
+    const Q: usize,
+    const N: usize,
+    const T: usize,
+    const L: usize,
+    const F: usize,
+    const LAMBDA: usize,
+> SolverWorkspace<C, Q, N, T, L, F, LAMBDA>
+{
+    /// Empty buffers. A size too small for `C` contacts and `Q` joints fails
+    /// to compile.
+    pub const fn new() -> Self {
+        const {
+            assert!(N >= caps::system_entries(C, Q), "system buffer too small");
+            assert!(T >= caps::force_entries(C, Q, 3) && L >= caps::force_lines(C, Q, 3));
+            assert!(F >= caps::face_entries(C, 3), "face buffer too small");
+            assert!(LAMBDA >= caps::components(C), "lambda buffer too small");
+        }
+        Self {
+            system: System::new(),
+            force: ForceWorkspace::new(),
+            basis: Basis::new(),
+            grasp: Grasp::new(crate::frame::Space::Spatial),
+            frames: KeptFrames::new(),
+            lambda: [0.0; LAMBDA],
+            tau: [0.0; Q],
+            friction_use: [None; C],
+            contact_limits: [ContactLimits::NONE; C],
+            joint_limits: [None; Q],
+        }
+    }
+}
+
+impl<
+    const C: usize,
+    const Q: usize,
+    const N: usize,
+    const T: usize,
+    const L: usize,
+    const F: usize,
+    const LAMBDA: usize,
+> Default for SolverWorkspace<C, Q, N, T, L, F, LAMBDA>
+{
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// What [`crate::ContactForceSolver`] needs of its buffers; implemented by
+/// [`SolverWorkspace`] for every size. Use it through
+/// [`crate::ContactForceSolver`].
+pub trait ForceBuffers {
+    /// The grasp type that fits.
+    type Grasp;
+    /// The system type held.
+    type System;
+    /// Selects G and J of `grasp` (28.18), with each contact given no
+    /// tangent on the last load's tangent transported onto its normal, and
+    /// builds its faces.
+    fn load_grasp(&mut self, grasp: &Self::Grasp, config: &Config) -> Result<(), Error>;
+    /// Copies explicit matrices and builds the faces.
+    fn load_matrices(&mut self, m: &Matrices<'_>, config: &Config) -> Result<(), Error>;
+    /// Copies a system of any capacity and builds the faces.
+    fn load_system<const C2: usize, const N2: usize>(
+        &mut self,
+        sys: &System<C2, N2>,
+        config: &Config,
+    ) -> Result<(), Error>;
+    /// Rebuilds the faces of the loaded system for a new configuration.
+    fn reload_faces(&mut self, config: &Config) -> Result<(), Error>;
+    /// One cycle: lambda and tau resisting `g` as `request` asks, starting
+    /// from the last optimal basis when `warm` and it fits.
+    fn forces(
+        &mut self,
+        g: &[f64],
+        request: &ForceRequest<'_>,
+        config: &Config,
+        warm: bool,
+    ) -> Result<ContactForces<'_>, Error>;
+    /// Forgets the last basis and the kept contact frames.
+    fn forget(&mut self);
+    /// The loaded system.
+    fn system(&self) -> &Self::System;
+}
+
+impl<
+    const C: usize,
+    const Q: usize,
+    const N: usize,
+    const T: usize,
+    const L: usize,
+    const F: usize,
+    const LAMBDA: usize,
+> ForceBuffers for SolverWorkspace<C, Q, N, T, L, F, LAMBDA>
+{
+    type Grasp = Grasp<C, Q>;
+    type System = System<C, N>;
+
+    fn load_grasp(&mut self, grasp: &Grasp<C, Q>, config: &Config) -> Result<(), Error> {
+        self.grasp.clone_from(grasp);
+        self.frames.transport(&mut self.grasp);
+        self.system.begin_empty();
+        if let Err(e) = self
+            .grasp
+            .system_into(&config.tolerances, &mut self.system)
+        {
+            self.system.begin_empty();
+            self.frames.clear();
+            return Err(e);
+        }
+        self.frames.record(&self.grasp);
+        self.reload_faces(config)
+    }
+
+    fn load_matrices(&mut self, m: &Matrices<'_>, config: &Config) -> Result<(), Error> {
+        self.frames.clear();
+        self.system.begin_empty();
+        self.system.from_matrices(m, &config.tolerances)?;
+        self.reload_faces(config)
+    }
+
+    fn load_system<const C2: usize, const N2: usize>(
+        &mut self,
+        sys: &System<C2, N2>,
+        config: &Config,
+    ) -> Result<(), Error> {
+        self.frames.clear();
+        self.system.begin_empty();
+        self.system.copy_from(sys)?;
+        self.reload_faces(config)
+    }
+
+    fn reload_faces(&mut self, config: &Config) -> Result<(), Error> {
+        if self.system.n_c() == 0 {
+            return Ok(());
+        }
+        let r = self.force.load_faces(&self.system, &config.cone);
+        if r.is_err() {
+            self.system.begin_empty();
+        }
+        r
+    }
+
+    fn forces(
+        &mut self,
+        g: &[f64],
+        request: &ForceRequest<'_>,
+        config: &Config,
+        warm: bool,
+    ) -> Result<ContactForces<'_>, Error> {
+        let sys = &self.system;
+        if sys.n_c() == 0 {
+            return Err(Error::NotLoaded);
+        }
+        let settings = &config.tolerances;
+        let (n_nu, n_c, n_q) = (sys.n_nu(), sys.n_c(), sys.n_q());
+        let mut minus_g = [0.0; 6];
+        check_wrench(g, n_nu, settings, &mut minus_g)?;
+        request.validate(n_c, n_q, settings)?;
+        let (lp, faces) = self.force.split();
+        let program = Program {
+            sys,
+            faces,
+            cone: &config.cone,
+            req: request,
+            rhs: minus_g.get(..n_nu).unwrap_or(&[]),
+        };
+        program.write(lp)?;
+        let (mut r, mut warmed) = if warm {
+            lp.solve_from(&self.basis, &config.lp)?
+        } else {
+            (lp.solve(&config.lp)?, false)
+        };
+        if warmed && r.status != Status::Optimal {
+            // Every outcome but an optimum is the cold solve's own.
+            program.write(lp)?;
+            r = lp.solve(&config.lp)?;
+            warmed = false;
+        }
+        if warm {
+            lp.record_basis(&mut self.basis);
+        }
+        let mut marks = Marks {
+            contacts: self.contact_limits.get_mut(..n_c).unwrap_or(&mut []),
+            joints: self.joint_limits.get_mut(..n_q).unwrap_or(&mut []),
+            blocking: Default::default(),
+        };
+        let out = program.verify(lp, &config.lp, &mut marks);
+        let blocking = marks.blocking;
+        let lambda = self.lambda.get_mut(..sys.l()).unwrap_or(&mut []);
+        for (k, x) in lambda.iter_mut().enumerate() {
+            *x = lp.value(k);
+        }
+        let tau = self.tau.get_mut(..n_q).unwrap_or(&mut []);
+        for (q, t) in tau.iter_mut().enumerate() {
+            *t = lambda
+                .iter()
+                .enumerate()
+                .map(|(k, x)| sys.j.get(k, q) * x)
+                .sum();
+        }
+        let friction_use = self.friction_use.get_mut(..n_c).unwrap_or(&mut []);
+        for (u, b) in friction_use.iter_mut().zip(sys.blocks()) {
+            let part = lambda.get(b.offset..b.offset + b.len).unwrap_or(&[]);
+            *u = friction_use_of(part, b.mu, b.model, sys.space);
+        }
+        let margin_objective = matches!(request.objective, Objective::Margin { .. });
+        let status = match (r.status, out.d) {
+            _ if out.inaccurate() => Resist::Inaccurate,
+            (Status::Optimal, Some(d)) if !margin_objective || d >= -settings.closed_tol => {
+                Resist::Resisted
+            }
+            (Status::Optimal, _) | (Status::Infeasible, _) => Resist::CannotResist,
+            (s, _) => Resist::Solver(s),
+        };
+        let grip = out
+            .d
+            .map(|_| sys.blocks().iter().map(|b| lambda.get(b.offset).copied().unwrap_or(0.0)).sum());
+        Ok(ContactForces {
+            status,
+            objective: request.objective,
+            margin: if margin_objective { out.d } else { None },
+            grip,
+            reason: (status == Resist::CannotResist).then_some(blocking),
+            lp: out,
+            warm: warmed,
+            lambda,
+            tau,
+            friction_use,
+            contact_limits: self.contact_limits.get(..n_c).unwrap_or(&[]),
+            joint_limits: self.joint_limits.get(..n_q).unwrap_or(&[]),
+        })
+    }
+
+    fn forget(&mut self) {
+        self.basis.clear();
+        self.frames.clear();
+    }
+
+    fn system(&self) -> &System<C, N> {
+        &self.system
+    }
+}
+
+/// `|lambda_t| / (mu lambda_n)` of one contact's components (n, t, o[, m_n])
+/// on the exact Coulomb cone; `None` for PwoF or when `mu lambda_n <= 0`.
+fn friction_use_of(
+    part: &[f64],
+    mu: f64,
+    model: crate::ContactModel,
+    space: crate::Space,
+) -> Option<f64> {
+    if model == crate::ContactModel::PwoF {
+        return None;
+    }
+    let n = part.first().copied().unwrap_or(0.0);
+    let t = part.get(1).copied().unwrap_or(0.0);
+    let o = match space {
+        crate::Space::Spatial => part.get(2).copied().unwrap_or(0.0),
+        crate::Space::Planar => 0.0,
+    };
+    let cap = mu * n;
+    (cap > 0.0).then(|| libm::hypot(t, o) / cap)
+}

@@ -1,0 +1,84 @@
+//! Continuity of the contact frames between loads.
+//!
+//! A contact given without a tangent gets the default tangent of
+//! [`crate::frame::default_tangent`], which depends on the normal's smallest
+//! component and so jumps between nearly equal normals ((0, -1, 0) gets a
+//! vertical tangent, (6e-17, -1, 0) a horizontal one): the t and o
+//! components of lambda would jump with it between cycles. A
+//! [`crate::ContactForceSolver`] keeps each contact's tangent from the last
+//! load and, for a contact still given without one, transports it onto the
+//! new normal (project, then normalise): a slowly moving contact gets a
+//! slowly moving frame. The first load (and any load after the contact
+//! count changed, or after explicit matrices) uses the default tangent, so
+//! one-off analyses keep the chapter's convention.
+
+use nalgebra::Vector3;
+
+use crate::frame::{Space, default_tangent};
+use crate::grasp::Grasp;
+
+/// A transported tangent shorter than this (before normalising: the normal
+/// turned by more than 60 degrees since the last load) is not used; the
+/// contact gets the default tangent.
+const MIN_PROJECTION: f64 = 0.5;
+
+/// The tangents of the last load, per contact.
+#[derive(Debug, Clone)]
+pub(crate) struct KeptFrames<const C: usize> {
+    tangents: [[f64; 3]; C],
+    /// Contacts recorded (0: none).
+    count: usize,
+}
+
+impl<const C: usize> KeptFrames<C> {
+    pub(crate) const fn new() -> Self {
+        Self {
+            tangents: [[0.0; 3]; C],
+            count: 0,
+        }
+    }
+
+    /// Forgets the frames: the next load uses default tangents.
+    pub(crate) fn clear(&mut self) {
+        self.count = 0;
+    }
+
+    /// Gives each contact of `grasp` without a tangent the last load's
+    /// tangent projected onto the plane of its new normal and normalised
+    /// (spatial grasps with the same number of contacts only).
+    pub(crate) fn transport<const Q: usize>(&self, grasp: &mut Grasp<C, Q>) {
+        if grasp.space != Space::Spatial || self.count != grasp.contacts().len() {
+            return;
+        }
+        for (c, prev) in grasp.contacts_mut().iter_mut().zip(&self.tangents) {
+            if c.tangent.is_some() {
+                continue;
+            }
+            let n = Vector3::from(c.normal);
+            let p = Vector3::from(*prev);
+            let nn = n.norm_squared();
+            if !(nn > 0.0 && nn.is_finite()) {
+                continue;
+            }
+            let t = p - n * (p.dot(&n) / nn);
+            let norm = t.norm();
+            if norm > MIN_PROJECTION {
+                c.tangent = Some((t / norm).into());
+            }
+        }
+    }
+
+    /// Records the tangent each contact of `grasp` was loaded with.
+    pub(crate) fn record<const Q: usize>(&mut self, grasp: &Grasp<C, Q>) {
+        self.count = 0;
+        if grasp.space != Space::Spatial {
+            return;
+        }
+        for (dst, c) in self.tangents.iter_mut().zip(grasp.contacts()) {
+            *dst = c
+                .tangent
+                .unwrap_or_else(|| default_tangent(&Vector3::from(c.normal)).into());
+        }
+        self.count = grasp.contacts().len().min(C);
+    }
+}

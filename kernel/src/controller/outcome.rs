@@ -1,0 +1,150 @@
+//! One cycle's answer: the status (kept apart from errors), lambda, tau,
+//! the grip, each contact's friction use on the exact Coulomb cone, the
+//! limits at their bounds and, when the wrench cannot be resisted, which
+//! family of limits the simplex's last point violates.
+
+use crate::force::LpOutcome;
+use crate::simplex::Status;
+
+use super::request::Objective;
+
+/// Whether the grasp can resist the wrench.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Resist {
+    /// lambda satisfies every row of the program (margin objective: and
+    /// d* >= -closed_tol, inside every cone).
+    Resisted,
+    /// No lambda within the cones and limits balances g.
+    CannotResist,
+    /// The simplex stopped at its pivot limit (or could not certify).
+    Solver(Status),
+    /// The simplex reported an optimum whose point fails the independent
+    /// check of [`crate::force::LpOutcome::violation`]: no verdict.
+    Inaccurate,
+}
+
+impl Resist {
+    /// "resisted", "cannot_resist", "inaccurate", or the simplex's status
+    /// name with `_` for spaces ("iteration_limit", "numerical_trouble").
+    pub fn key(self) -> &'static str {
+        match self {
+            Resist::Resisted => "resisted",
+            Resist::CannotResist => "cannot_resist",
+            Resist::Inaccurate => "inaccurate",
+            Resist::Solver(Status::Optimal) => "optimal",
+            Resist::Solver(Status::Infeasible) => "infeasible",
+            Resist::Solver(Status::Unbounded) => "unbounded",
+            Resist::Solver(Status::IterationLimit) => "iteration_limit",
+            Resist::Solver(Status::Numerical) => "numerical_trouble",
+        }
+    }
+}
+
+/// Which limits of one contact are at their bounds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct ContactLimits {
+    /// A face of its linearised cone (with mu / s) holds with equality: the
+    /// contact is at its friction limit.
+    pub friction: bool,
+    /// lambda_n = f_min.
+    pub f_min: bool,
+    /// lambda_n = f_max.
+    pub f_max: bool,
+}
+
+impl ContactLimits {
+    /// No limit active.
+    pub const NONE: ContactLimits = ContactLimits {
+        friction: false,
+        f_min: false,
+        f_max: false,
+    };
+}
+
+/// A joint load at one of its limits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TorqueBound {
+    /// (J^T lambda)_j = -tau_max_j.
+    Lower,
+    /// (J^T lambda)_j = +tau_max_j.
+    Upper,
+}
+
+/// The families of limits violated by the simplex's last point when the
+/// wrench cannot be resisted (Phase I's point of least total violation, or
+/// for the margin objective the optimum with d* < 0).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Blocking {
+    /// `G lambda = -g` itself: g is outside the range of G.
+    pub equilibrium: bool,
+    /// A cone face: friction (with mu / s) cannot hold the load.
+    pub friction: bool,
+    /// f_min or f_max.
+    pub force_limits: bool,
+    /// A joint torque limit.
+    pub torque_limits: bool,
+    /// The budget on the normal forces (margin objective, at its bound).
+    pub budget: bool,
+}
+
+/// One cycle's answer of [`crate::ContactForceSolver::forces`] (and of
+/// [`crate::ContactForceSolver::resist`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactForces<'a> {
+    /// Resisted or not.
+    pub status: Resist,
+    /// The objective solved.
+    pub objective: Objective,
+    /// Margin objective: d*, the smallest face slack (`None` when the LP had
+    /// no verified optimum, and for the grip objective).
+    pub margin: Option<f64>,
+    /// The sum of the normal components of lambda, when the LP had a
+    /// verified optimum (grip objective: the least grip).
+    pub grip: Option<f64>,
+    /// When not resisted: which limits the last point violates (`None`
+    /// for the simplex's own outcomes and when resisted).
+    pub reason: Option<Blocking>,
+    /// The LP's outcome (its `d` is the LP's optimum: d* for the margin
+    /// objective, minus the grip for the grip objective).
+    pub lp: LpOutcome,
+    /// The solve started from the last cycle's basis.
+    pub warm: bool,
+    pub(crate) lambda: &'a [f64],
+    pub(crate) tau: &'a [f64],
+    pub(crate) friction_use: &'a [Option<f64>],
+    pub(crate) contact_limits: &'a [ContactLimits],
+    pub(crate) joint_limits: &'a [Option<TorqueBound>],
+}
+
+impl ContactForces<'_> {
+    /// Wrench intensities lambda (l entries, each contact's (n, t, o[, m_n])
+    /// in its frame); when the status is not [`Resist::Resisted`], the LP's
+    /// last point (or zeros).
+    pub fn lambda(&self) -> &[f64] {
+        self.lambda
+    }
+
+    /// Joint loads tau = J^T lambda (n_q entries).
+    pub fn tau(&self) -> &[f64] {
+        self.tau
+    }
+
+    /// Per contact: its friction use `|lambda_t| / (mu_i lambda_n)` on the
+    /// exact Coulomb cone (|lambda_t| the Euclidean norm of the tangential
+    /// components, with the true mu_i, not mu_i / s): 1 on the Coulomb cone,
+    /// at most 1 / s inside the inscribed cones of the program. `None` for a
+    /// frictionless (PwoF) contact and where mu_i lambda_n is not positive.
+    pub fn friction_use(&self) -> &[Option<f64>] {
+        self.friction_use
+    }
+
+    /// Per contact: the limits at their bounds.
+    pub fn contact_limits(&self) -> &[ContactLimits] {
+        self.contact_limits
+    }
+
+    /// Per joint: the torque limit its load is at, if any.
+    pub fn joint_limits(&self) -> &[Option<TorqueBound>] {
+        self.joint_limits
+    }
+}

@@ -1,0 +1,330 @@
+//! The contact-force program of one controller cycle, written into the
+//! simplex and checked against its printed form.
+//!
+//! Variables lambda (l, free; each contact's (n, t, o[, m_n]) in its frame)
+//! and, for the margin objective, d (free). With s >= 1 the safety factor:
+//!
+//! ```text
+//! grip:    minimise  sum_i lambda_i,n
+//! margin:  maximise  d
+//! s.t.     G lambda = -g                                        (28.26)
+//!          F_i(mu_i / s, upsilon_i / s) lambda_i  (- d)  >= 0   (28.45, 28.46)
+//!          f_min_i <= lambda_i,n <= f_max_i
+//!          -tau_max_j <= (J^T lambda)_j <= tau_max_j            (28.23)
+//!          e lambda <= budget                                   (margin only)
+//! ```
+//!
+//! The cone with mu / s and b upsilon / s is the cone of SPEC.md section 5
+//! with the tangential and torsional components scaled: lambda_i lies in
+//! the linearised cone of (mu / s, upsilon / s) exactly when
+//! D_s lambda_i = (lambda_n, s lambda_t, s lambda_o, s m_n) lies in that of
+//! (mu, upsilon) (D_s maps each generator of the first, (1, (mu / s) cos,
+//! (mu / s) sin, 0) and (1, 0, 0, +-b upsilon / s), onto the matching
+//! generator of the second). So the face rows are F_i D_s: the rows already
+//! built for (mu, upsilon) at load, their entries after the first times s.
+//! With s = 1 and no limits, the margin program is, row for row and bit for
+//! bit, the one [`crate::ContactForceSolver::resist`] always solved.
+//!
+//! PwoF contacts have the face row `lambda_n >= 0`. The bounds on lambda_n
+//! are variable bounds (no rows); each torque limit is one ranged row.
+
+use crate::cone::{self, ConeSettings};
+use crate::error::Error;
+use crate::force::{self, LpOutcome};
+use crate::mat::Mat;
+use crate::linalg::mat::dot_abs;
+use crate::lp::verify::Violation;
+use crate::simplex::{Relation, SimplexSettings, SimplexWorkspace};
+use crate::system::System;
+
+use super::outcome::{Blocking, ContactLimits, TorqueBound};
+use super::request::{ForceRequest, Objective};
+
+/// The family of limits a row of the program belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Family {
+    /// `G lambda = -g`.
+    Equilibrium,
+    /// A face of contact i's cone.
+    Friction(usize),
+    /// `lambda_i,n >= f_min_i`.
+    ForceMin(usize),
+    /// `lambda_i,n <= f_max_i`.
+    ForceMax(usize),
+    /// `(J^T lambda)_j <= tau_max_j` (`true`) or `>= -tau_max_j`.
+    Torque(usize, bool),
+    /// `e lambda <= budget`.
+    Budget,
+}
+
+/// One row of the printed program at a point: `sum (rel) b`, `abs` the sum
+/// of the absolute values of its terms (face rows without the `- d`).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct RowValue {
+    pub(crate) family: Family,
+    pub(crate) sum: f64,
+    pub(crate) abs: f64,
+    pub(crate) rel: Relation,
+    pub(crate) b: f64,
+}
+
+impl RowValue {
+    /// Whether the row holds with equality, to `tol` relative to its terms.
+    pub(crate) fn at_bound(&self, tol: f64) -> bool {
+        libm::fabs(self.sum - self.b) <= tol * (1.0 + self.abs + libm::fabs(self.b))
+    }
+
+    /// Whether the row is violated by more than `tol` relative to its terms.
+    pub(crate) fn violated(&self, tol: f64) -> bool {
+        let mut v = Violation(0.0);
+        v.row(self.sum, self.abs, self.rel, self.b);
+        v.0 > tol
+    }
+}
+
+/// The data of one cycle's program: the system with its face rows, the
+/// cone they were built with, the request and -g.
+pub(crate) struct Program<'a, const C: usize, const N: usize, const F: usize> {
+    pub(crate) sys: &'a System<C, N>,
+    /// The face rows built at load ([`crate::force::ForceWorkspace`]).
+    pub(crate) faces: &'a Mat<F>,
+    pub(crate) cone: &'a ConeSettings,
+    pub(crate) req: &'a ForceRequest<'a>,
+    pub(crate) rhs: &'a [f64],
+}
+
+impl<const C: usize, const N: usize, const F: usize> Program<'_, C, N, F> {
+    /// Index of d among the variables, for the margin objective.
+    pub(crate) fn d(&self) -> Option<usize> {
+        matches!(self.req.objective, Objective::Margin { .. }).then(|| self.sys.l())
+    }
+
+    /// Variables and rows of the program.
+    pub(crate) fn shape(&self) -> (usize, usize) {
+        let sys = self.sys;
+        let margin = usize::from(self.d().is_some());
+        let torques = (0..sys.n_q())
+            .filter(|&q| self.req.torque_limit(q).is_some())
+            .count();
+        (
+            sys.l() + margin,
+            sys.n_nu() + self.faces.rows() + margin + torques,
+        )
+    }
+
+    /// Writes the program into `lp` (begun afresh).
+    pub(crate) fn write<const T: usize, const L: usize>(
+        &self,
+        lp: &mut SimplexWorkspace<T, L>,
+    ) -> Result<(), Error> {
+        let (sys, req) = (self.sys, self.req);
+        sys.require_contacts()?;
+        let (vars, rows) = self.shape();
+        crate::lp::check_lp_capacity::<T, L>(vars, rows)?;
+        lp.begin(vars)?;
+        for k in 0..sys.l() {
+            lp.set_bounds(k, f64::NEG_INFINITY, f64::INFINITY)?;
+        }
+        let d = self.d();
+        if let Some(d) = d {
+            lp.set_bounds(d, f64::NEG_INFINITY, f64::INFINITY)?;
+            lp.set_objective_coef(d, 1.0)?;
+        }
+        for (i, b) in sys.blocks().iter().enumerate() {
+            let (lo, hi) = req.normal_bounds(i);
+            if lo.is_finite() || hi.is_finite() {
+                lp.set_bounds(b.offset, lo, hi)?;
+            }
+            if d.is_none() {
+                lp.set_objective_coef(b.offset, -1.0)?;
+            }
+        }
+        force::add_equilibrium(sys, self.rhs, lp)?;
+        let s = req.safety;
+        for (offset, face) in cone::table_rows(sys, self.cone, self.faces) {
+            lp.add_row_with(Relation::Ge, 0.0, |row| {
+                if let Some(dst) = row.get_mut(offset..) {
+                    for (k, (x, &f)) in dst.iter_mut().zip(face).enumerate() {
+                        *x = if k == 0 { f } else { f * s };
+                    }
+                }
+                if let Some(x) = d.and_then(|d| row.get_mut(d)) {
+                    *x = -1.0;
+                }
+            })?;
+        }
+        if let Objective::Margin { budget } = req.objective {
+            force::add_budget(sys, budget, lp)?;
+        }
+        for q in 0..sys.n_q() {
+            if let Some(t) = req.torque_limit(q) {
+                let r = lp.add_row_with(Relation::Le, t, |row| {
+                    for (k, x) in row.iter_mut().take(sys.l()).enumerate() {
+                        *x = sys.j.get(k, q);
+                    }
+                })?;
+                lp.set_row_range(r, -t, t)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Every row of the printed program (and every finite bound on a normal
+    /// component) at the point `x` (lambda first), recomputed from G, the
+    /// face rows, J and the limits, not from the simplex's tableau.
+    pub(crate) fn rows_at<X: Fn(usize) -> f64>(&self, x: &X, mut f: impl FnMut(RowValue)) {
+        let (sys, req) = (self.sys, self.req);
+        let l = sys.l();
+        for a in 0..sys.n_nu() {
+            let (sum, abs) = dot_abs(sys.g.row(a).iter().copied(), (0..l).map(x));
+            let b = self.rhs.get(a).copied().unwrap_or(0.0);
+            f(RowValue {
+                family: Family::Equilibrium,
+                sum,
+                abs,
+                rel: Relation::Eq,
+                b,
+            });
+        }
+        let s = req.safety;
+        let mut contact = 0;
+        let mut last_offset = None;
+        for (offset, face) in cone::table_rows(sys, self.cone, self.faces) {
+            if last_offset.is_some_and(|o| o != offset) {
+                contact += 1;
+            }
+            last_offset = Some(offset);
+            let scaled = face
+                .iter()
+                .enumerate()
+                .map(|(k, &v)| if k == 0 { v } else { v * s });
+            let (sum, abs) = dot_abs(scaled, (offset..offset + face.len()).map(x));
+            f(RowValue {
+                family: Family::Friction(contact),
+                sum,
+                abs,
+                rel: Relation::Ge,
+                b: 0.0,
+            });
+        }
+        let mut normal_sum = (0.0, 0.0);
+        for (i, b) in sys.blocks().iter().enumerate() {
+            let n = x(b.offset);
+            normal_sum = (normal_sum.0 + n, normal_sum.1 + libm::fabs(n));
+            let (lo, hi) = req.normal_bounds(i);
+            for (bound, family, rel) in [
+                (lo, Family::ForceMin(i), Relation::Ge),
+                (hi, Family::ForceMax(i), Relation::Le),
+            ] {
+                if bound.is_finite() {
+                    f(RowValue {
+                        family,
+                        sum: n,
+                        abs: libm::fabs(n),
+                        rel,
+                        b: bound,
+                    });
+                }
+            }
+        }
+        if let Objective::Margin { budget } = req.objective {
+            f(RowValue {
+                family: Family::Budget,
+                sum: normal_sum.0,
+                abs: normal_sum.1,
+                rel: Relation::Le,
+                b: budget,
+            });
+        }
+        for q in 0..sys.n_q() {
+            if let Some(t) = req.torque_limit(q) {
+                let (sum, abs) = dot_abs((0..l).map(|k| sys.j.get(k, q)), (0..l).map(x));
+                for (upper, rel, b) in [(true, Relation::Le, t), (false, Relation::Ge, -t)] {
+                    f(RowValue {
+                        family: Family::Torque(q, upper),
+                        sum,
+                        abs,
+                        rel,
+                        b,
+                    });
+                }
+            }
+        }
+    }
+
+    /// The outcome of the solve in `lp`, its point checked against the
+    /// printed program ([`Self::rows_at`]; face rows with their `- d`), and
+    /// at the same point the limits at their bounds and the families
+    /// violated, into `marks`.
+    pub(crate) fn verify<const T: usize, const L: usize>(
+        &self,
+        lp: &SimplexWorkspace<T, L>,
+        lp_settings: &SimplexSettings,
+        marks: &mut Marks<'_>,
+    ) -> LpOutcome {
+        let tol = crate::lp::verify::tolerance(lp_settings);
+        let d = self.d().map_or(0.0, |d| lp.value(d));
+        let mut v = Violation(0.0);
+        marks.clear();
+        self.rows_at(&|k| lp.value(k), |r| {
+            if matches!(r.family, Family::Friction(_)) {
+                v.row(r.sum - d, r.abs + libm::fabs(d), r.rel, r.b);
+            } else {
+                v.row(r.sum, r.abs, r.rel, r.b);
+            }
+            marks.mark(&r, tol);
+        });
+        LpOutcome::verified(lp.result(), v.0, lp_settings)
+    }
+}
+
+/// The limits at their bounds and the families violated at a point.
+pub(crate) struct Marks<'a> {
+    pub(crate) contacts: &'a mut [ContactLimits],
+    pub(crate) joints: &'a mut [Option<TorqueBound>],
+    pub(crate) blocking: Blocking,
+}
+
+impl Marks<'_> {
+    fn clear(&mut self) {
+        self.contacts.iter_mut().for_each(|c| *c = ContactLimits::NONE);
+        self.joints.iter_mut().for_each(|j| *j = None);
+        self.blocking = Blocking::default();
+    }
+
+    /// Records row `r`: at its bound, violated (relative tolerance `tol`).
+    fn mark(&mut self, r: &RowValue, tol: f64) {
+        let (at, bad) = (r.at_bound(tol), r.violated(tol));
+        let b = &mut self.blocking;
+        match r.family {
+            Family::Equilibrium => b.equilibrium |= bad,
+            Family::Friction(i) => {
+                b.friction |= bad;
+                if let Some(c) = self.contacts.get_mut(i) {
+                    c.friction |= at;
+                }
+            }
+            Family::ForceMin(i) | Family::ForceMax(i) => {
+                b.force_limits |= bad;
+                if let Some(c) = self.contacts.get_mut(i) {
+                    if matches!(r.family, Family::ForceMin(_)) {
+                        c.f_min |= at;
+                    } else {
+                        c.f_max |= at;
+                    }
+                }
+            }
+            Family::Torque(q, upper) => {
+                b.torque_limits |= bad;
+                if let (true, Some(j)) = (at, self.joints.get_mut(q)) {
+                    *j = Some(if upper {
+                        TorqueBound::Upper
+                    } else {
+                        TorqueBound::Lower
+                    });
+                }
+            }
+            Family::Budget => b.budget |= at || bad,
+        }
+    }
+}

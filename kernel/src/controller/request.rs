@@ -1,0 +1,189 @@
+//! What one cycle of [`crate::ContactForceSolver::forces`] asks for: the
+//! objective (least grip, or deepest inside the cones for a budget), the
+//! safety factor on friction and the optional force and joint-torque limits,
+//! and the checks of the external wrench.
+
+use crate::config::Settings;
+use crate::error::{Error, Field, Place};
+
+/// Which contact forces among those that hold the object.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Objective {
+    /// The least grip: minimise the sum of the normal components
+    /// `sum_i lambda_i,n`.
+    Grip,
+    /// The deepest inside the cones: maximise the smallest face slack d with
+    /// the sum of the normal components at most `budget` (the LP2 program
+    /// with right-hand side -g, section 28.5.2).
+    Margin {
+        /// Bound on the sum of the normal components, in (0, max_magnitude].
+        budget: f64,
+    },
+}
+
+impl Objective {
+    /// "grip" or "margin".
+    pub fn name(self) -> &'static str {
+        match self {
+            Objective::Grip => "grip",
+            Objective::Margin { .. } => "margin",
+        }
+    }
+}
+
+/// One cycle's request: the objective, the safety factor s and the limits.
+/// Every limit slice is either empty (no limit) or has one entry per contact
+/// (`f_min`, `f_max`) or per joint (`tau_max`, the columns of J); an entry
+/// of `+inf` in `f_max` or `tau_max` is no limit for that contact or joint.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ForceRequest<'a> {
+    /// Grip (default) or margin.
+    pub objective: Objective,
+    /// s >= 1: every cone's mu_i (and, soft fingers, b upsilon_i) is divided
+    /// by s, so the forces found would still hold with friction s times
+    /// smaller. Default 1.
+    pub safety: f64,
+    /// Lower bounds on the normal components, finite, >= 0. Empty: 0 for
+    /// [`Objective::Grip`], none for [`Objective::Margin`] (its program as
+    /// printed, which lets d* go negative).
+    pub f_min: &'a [f64],
+    /// Upper bounds on the normal components (> 0, `+inf`: none). Empty: none.
+    pub f_max: &'a [f64],
+    /// Bounds on the joint loads, `|(J^T lambda)_j| <= tau_max_j` (> 0,
+    /// `+inf`: none). Empty: none.
+    pub tau_max: &'a [f64],
+}
+
+impl ForceRequest<'static> {
+    /// The least grip with s = 1 and no limits.
+    pub const GRIP: ForceRequest<'static> = ForceRequest {
+        objective: Objective::Grip,
+        safety: 1.0,
+        f_min: &[],
+        f_max: &[],
+        tau_max: &[],
+    };
+
+    /// The margin objective with `budget`, s = 1 and no limits: the program
+    /// of [`crate::ContactForceSolver::resist`].
+    pub const fn margin(budget: f64) -> Self {
+        ForceRequest {
+            objective: Objective::Margin { budget },
+            safety: 1.0,
+            f_min: &[],
+            f_max: &[],
+            tau_max: &[],
+        }
+    }
+}
+
+impl ForceRequest<'_> {
+    /// Checks the request for a system of `n_c` contacts and `n_q` joints.
+    pub(crate) fn validate(&self, n_c: usize, n_q: usize, settings: &Settings) -> Result<(), Error> {
+        let big = settings.max_magnitude;
+        let setting = |name| Error::BadLimit {
+            place: Place::Setting,
+            name,
+        };
+        if !(self.safety.is_finite() && self.safety >= 1.0 && self.safety <= big) {
+            return Err(setting("safety"));
+        }
+        if let Objective::Margin { budget } = self.objective {
+            if !(budget.is_finite() && budget > 0.0 && budget <= big) {
+                return Err(Error::BadArgument { name: "budget" });
+            }
+        }
+        let lists: [(&[f64], usize, &'static str, char); 3] = [
+            (self.f_min, n_c, "f_min", 'l'),
+            (self.f_max, n_c, "f_max", 'u'),
+            (self.tau_max, n_q, "tau_max", 't'),
+        ];
+        for (values, len, name, tag) in lists {
+            if !values.is_empty() && values.len() != len {
+                return Err(Error::Dimension {
+                    name: tag,
+                    expected: len,
+                    found: values.len(),
+                });
+            }
+            for (k, &v) in values.iter().enumerate() {
+                let ok = if name == "f_min" {
+                    v.is_finite() && v >= 0.0 && v <= big
+                } else {
+                    v > 0.0 && (v <= big || v == f64::INFINITY)
+                };
+                if !ok {
+                    let place = if name == "tau_max" {
+                        Place::Joint(k)
+                    } else {
+                        Place::Contact(k)
+                    };
+                    return Err(Error::BadLimit { place, name });
+                }
+            }
+        }
+        for (i, (&lo, &hi)) in self.f_min.iter().zip(self.f_max).enumerate() {
+            if lo > hi {
+                return Err(Error::BadLimit {
+                    place: Place::Contact(i),
+                    name: "f_min",
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The bounds of contact i's normal component.
+    pub(crate) fn normal_bounds(&self, i: usize) -> (f64, f64) {
+        let lo = match (self.f_min.get(i), self.objective) {
+            (Some(&v), _) => v,
+            (None, Objective::Grip) => 0.0,
+            (None, Objective::Margin { .. }) => f64::NEG_INFINITY,
+        };
+        (lo, self.f_max.get(i).copied().unwrap_or(f64::INFINITY))
+    }
+
+    /// Joint q's torque limit, when finite.
+    pub(crate) fn torque_limit(&self, q: usize) -> Option<f64> {
+        self.tau_max.get(q).copied().filter(|t| t.is_finite())
+    }
+}
+
+/// Checks the wrench g (n_nu entries, finite, within the magnitude limit)
+/// and writes -g into `minus_g`.
+pub(crate) fn check_wrench(
+    g: &[f64],
+    n_nu: usize,
+    settings: &Settings,
+    minus_g: &mut [f64; 6],
+) -> Result<(), Error> {
+    if g.len() != n_nu {
+        return Err(Error::Dimension {
+            name: 'g',
+            expected: n_nu,
+            found: g.len(),
+        });
+    }
+    for (row, (m, &x)) in minus_g.iter_mut().zip(g).enumerate() {
+        let place = Place::Matrix {
+            name: 'g',
+            row,
+            col: 0,
+        };
+        if !x.is_finite() {
+            return Err(Error::NonFinite {
+                place,
+                field: Field::Entry,
+            });
+        }
+        if libm::fabs(x) > settings.max_magnitude {
+            return Err(Error::TooLarge {
+                place,
+                field: Field::Entry,
+                limit: settings.max_magnitude,
+            });
+        }
+        *m = -x;
+    }
+    Ok(())
+}
