@@ -145,10 +145,7 @@ impl<
         self.grasp.clone_from(grasp);
         self.frames.transport(&mut self.grasp);
         self.system.begin_empty();
-        if let Err(e) = self
-            .grasp
-            .system_into(&config.tolerances, &mut self.system)
-        {
+        if let Err(e) = self.grasp.system_into(&config.tolerances, &mut self.system) {
             self.system.begin_empty();
             self.frames.clear();
             return Err(e);
@@ -258,9 +255,12 @@ impl<
             (Status::Optimal, _) | (Status::Infeasible, _) => Resist::CannotResist,
             (s, _) => Resist::Solver(s),
         };
-        let grip = out
-            .d
-            .map(|_| sys.blocks().iter().map(|b| lambda.get(b.offset).copied().unwrap_or(0.0)).sum());
+        let grip = out.d.map(|_| {
+            sys.blocks()
+                .iter()
+                .map(|b| lambda.get(b.offset).copied().unwrap_or(0.0))
+                .sum()
+        });
         Ok(ContactForces {
             status,
             objective: request.objective,

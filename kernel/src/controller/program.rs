@@ -31,9 +31,9 @@
 use crate::cone::{self, ConeSettings};
 use crate::error::Error;
 use crate::force::{self, LpOutcome};
-use crate::mat::Mat;
 use crate::linalg::mat::dot_abs;
 use crate::lp::verify::Violation;
+use crate::mat::Mat;
 use crate::simplex::{Relation, SimplexSettings, SimplexWorkspace};
 use crate::system::System;
 
@@ -287,7 +287,9 @@ pub(crate) struct Marks<'a> {
 
 impl Marks<'_> {
     fn clear(&mut self) {
-        self.contacts.iter_mut().for_each(|c| *c = ContactLimits::NONE);
+        self.contacts
+            .iter_mut()
+            .for_each(|c| *c = ContactLimits::NONE);
         self.joints.iter_mut().for_each(|j| *j = None);
         self.blocking = Blocking::default();
     }

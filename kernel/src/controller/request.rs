@@ -79,7 +79,12 @@ impl ForceRequest<'static> {
 
 impl ForceRequest<'_> {
     /// Checks the request for a system of `n_c` contacts and `n_q` joints.
-    pub(crate) fn validate(&self, n_c: usize, n_q: usize, settings: &Settings) -> Result<(), Error> {
+    pub(crate) fn validate(
+        &self,
+        n_c: usize,
+        n_q: usize,
+        settings: &Settings,
+    ) -> Result<(), Error> {
         let big = settings.max_magnitude;
         let setting = |name| Error::BadLimit {
             place: Place::Setting,

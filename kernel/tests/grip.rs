@@ -1,0 +1,494 @@
+//! The grip-force program of `ContactForceSolver::forces`: a worked example
+//! checked by hand, the optimum against microlp on the same program (face
+//! rows written by the oracle from SPEC.md section 5 with mu / s and
+//! upsilon / s, not by the kernel), the limits and the reasons, the warm
+//! start against cold solves, and the continuity of the contact frames.
+// Tests may index, unwrap and panic: a failure is the point.
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::indexing_slicing,
+    clippy::panic
+)]
+
+mod oracle;
+
+use grasp_kernel::caps::{self, Shipped};
+use grasp_kernel::cone::ConeSettings;
+use grasp_kernel::controller::{ForceRequest, Objective};
+use grasp_kernel::{Contact, ContactForceSolver, ContactModel, Joint, Resist, Space};
+use oracle::{Sys, contact_faces};
+
+type Solver = ContactForceSolver<Shipped>;
+
+fn solver() -> Box<Solver> {
+    Box::new(ContactForceSolver::new())
+}
+
+/// The parallel jaw of README "Holding an object" (and
+/// `fixtures/newcomer-parallel-jaw-cube.toml`): soft pads (mu = 0.5,
+/// upsilon = 0.2) at x = -1 and x = +1 with normals +-x and tangents +y,
+/// each jaw one prismatic joint along its pad's normal.
+fn parallel_jaw() -> caps::Grasp {
+    let mut g = caps::Grasp::new(Space::Spatial);
+    for x in [-1.0, 1.0] {
+        let mut c = Contact::new([x, 0.0, 0.0], [-x, 0.0, 0.0], ContactModel::SF);
+        c.tangent = Some([0.0, 1.0, 0.0]);
+        c.mu = 0.5;
+        c.torsion = 0.2;
+        g.push_contact(c).unwrap();
+    }
+    g.push_joint(Joint::prismatic([1.0, 0.0, 0.0], 0b01))
+        .unwrap();
+    g.push_joint(Joint::prismatic([-1.0, 0.0, 0.0], 0b10))
+        .unwrap();
+    g
+}
+
+/// Gravity on a 0.5 kg object, y up: (0, -0.5 * 9.81, 0, 0, 0, 0).
+const WEIGHT: f64 = 0.5 * 9.81;
+const GRAVITY: [f64; 6] = [0.0, -WEIGHT, 0.0, 0.0, 0.0, 0.0];
+
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol * (1.0 + b.abs())
+}
+
+/// By hand: each pad carries half the weight tangentially (the fy row of G
+/// gives lambda_t1 + lambda_t2 = W, the mz row lambda_t2 - lambda_t1 = 0),
+/// the fx row gives lambda_n1 = lambda_n2, and the inscribed octagon has a
+/// generator along t, so the least lambda_n with |lambda_t| <= (mu / s)
+/// lambda_n is s (W / 2) / mu = 1.5 * 2.4525 / 0.5 = 7.3575 N per pad. Grip
+/// 14.715 N; each prismatic joint carries its pad's normal force; friction
+/// use on the true cone 1 / s; both pads at their (reduced) friction limit.
+#[test]
+fn parallel_jaw_by_hand() {
+    let mut s = solver();
+    s.load(&parallel_jaw()).unwrap();
+    let req = ForceRequest {
+        safety: 1.5,
+        ..ForceRequest::GRIP
+    };
+    let f = s.forces(&GRAVITY, &req).unwrap();
+    assert_eq!(f.status, Resist::Resisted);
+    let (n, t) = (1.5 * (WEIGHT / 2.0) / 0.5, WEIGHT / 2.0);
+    assert!((n - 7.3575).abs() < 1e-12 && (t - 2.4525).abs() < 1e-12);
+    let expect = [n, t, 0.0, 0.0, n, t, 0.0, 0.0];
+    for (k, (&x, &e)) in f.lambda().iter().zip(&expect).enumerate() {
+        assert!((x - e).abs() < 1e-9, "lambda[{k}] = {x}, by hand {e}");
+    }
+    assert!(close(f.grip.unwrap(), 2.0 * n, 1e-12));
+    for &tau in f.tau() {
+        assert!(close(tau, n, 1e-12), "tau {tau}");
+    }
+    for u in f.friction_use() {
+        assert!(close(u.unwrap(), 1.0 / 1.5, 1e-9), "friction use {u:?}");
+    }
+    assert!(f.contact_limits().iter().all(|c| c.friction && !c.f_max));
+    assert!(f.joint_limits().iter().all(Option::is_none));
+    assert_eq!(f.reason, None);
+}
+
+#[test]
+fn parallel_jaw_limits() {
+    let mut s = solver();
+    s.load(&parallel_jaw()).unwrap();
+    let n = 1.5 * (WEIGHT / 2.0) / 0.5;
+    // f_min above the least grip: both pads at f_min, inside the cones.
+    let f_min = [10.0, 10.0];
+    let req = ForceRequest {
+        safety: 1.5,
+        f_min: &f_min,
+        ..ForceRequest::GRIP
+    };
+    let f = s.forces(&GRAVITY, &req).unwrap();
+    assert_eq!(f.status, Resist::Resisted);
+    assert!(close(f.grip.unwrap(), 20.0, 1e-12));
+    assert!(f.contact_limits().iter().all(|c| c.f_min && !c.friction));
+    // f_max, or a torque limit, below the least grip: cannot resist.
+    let f_max = [n * 0.9, f64::INFINITY];
+    let req = ForceRequest {
+        safety: 1.5,
+        f_max: &f_max,
+        ..ForceRequest::GRIP
+    };
+    let f = s.forces(&GRAVITY, &req).unwrap();
+    assert_eq!(f.status, Resist::CannotResist);
+    let r = f.reason.unwrap();
+    assert!(
+        !r.equilibrium && !r.torque_limits && (r.friction || r.force_limits),
+        "{r:?}"
+    );
+    let tau_max = [f64::INFINITY, n * 0.9];
+    let req = ForceRequest {
+        safety: 1.5,
+        tau_max: &tau_max,
+        ..ForceRequest::GRIP
+    };
+    let f = s.forces(&GRAVITY, &req).unwrap();
+    assert_eq!(f.status, Resist::CannotResist);
+    let r = f.reason.unwrap();
+    assert!(
+        !r.equilibrium && !r.force_limits && (r.friction || r.torque_limits),
+        "{r:?}"
+    );
+    // A torque limit just above the load: resisted, not active.
+    let tau_max = [n * 1.01, n * 1.01];
+    let req = ForceRequest {
+        safety: 1.5,
+        tau_max: &tau_max,
+        ..ForceRequest::GRIP
+    };
+    let f = s.forces(&GRAVITY, &req).unwrap();
+    assert_eq!(f.status, Resist::Resisted);
+    assert!(f.joint_limits().iter().all(Option::is_none));
+    // A torque limit of exactly the load is met at its upper bound.
+    let tau_max = [n, n];
+    let req = ForceRequest {
+        safety: 1.5,
+        tau_max: &tau_max,
+        ..ForceRequest::GRIP
+    };
+    let f = s.forces(&GRAVITY, &req).unwrap();
+    assert_eq!(f.status, Resist::Resisted);
+    assert!(f.joint_limits().iter().all(Option::is_some));
+    // Bad limits are errors naming the contact or joint.
+    let bad = [1.0, -1.0];
+    let req = ForceRequest {
+        f_max: &bad,
+        ..ForceRequest::GRIP
+    };
+    let e = s.forces(&GRAVITY, &req).unwrap_err();
+    assert_eq!(e.to_string(), "contact 2: f_max is out of range");
+    let req = ForceRequest {
+        safety: 0.5,
+        ..ForceRequest::GRIP
+    };
+    assert!(s.forces(&GRAVITY, &req).is_err());
+}
+
+/// Two frictionless contacts on the x axis: G's range is the x force only,
+/// so gravity has no balancing lambda at all.
+#[test]
+fn wrench_outside_the_range_of_g() {
+    let mut g = caps::Grasp::new(Space::Spatial);
+    for x in [-1.0, 1.0] {
+        g.push_contact(Contact::new(
+            [x, 0.0, 0.0],
+            [-x, 0.0, 0.0],
+            ContactModel::PwoF,
+        ))
+        .unwrap();
+    }
+    let mut s = solver();
+    s.load(&g).unwrap();
+    let f = s.forces(&GRAVITY, &ForceRequest::GRIP).unwrap();
+    assert_eq!(f.status, Resist::CannotResist);
+    assert!(f.reason.unwrap().equilibrium);
+}
+
+/// Example 1 (Part 5) of the chapter, as in the module docs.
+fn example_1() -> caps::Grasp {
+    let mut g = caps::Grasp::new(Space::Spatial);
+    for (c, s, t, model) in [
+        (-0.8, -0.6, [-0.6, 0.8, 0.0], ContactModel::SF),
+        (0.8, -0.6, [-0.6, -0.8, 0.0], ContactModel::HF),
+    ] {
+        let mut k = Contact::new([c, s, 0.0], [-c, -s, 0.0], model);
+        k.tangent = Some(t);
+        k.mu = 1.0;
+        k.torsion = 0.5;
+        g.push_contact(k).unwrap();
+    }
+    g.push_joint(Joint::revolute([-0.6, -1.7, 0.0], [0.0, 0.0, 1.0], 0b01))
+        .unwrap();
+    g.push_joint(Joint::revolute([0.1, -1.8, 0.0], [0.0, 0.0, 1.0], 0b01))
+        .unwrap();
+    g.push_joint(Joint::revolute([1.3, -1.6, 0.0], [0.6, 0.8, 0.0], 0b10))
+        .unwrap();
+    g
+}
+
+/// The margin objective through `forces` is `resist`, bit for bit.
+#[test]
+fn margin_objective_is_resist() {
+    let (mut a, mut b) = (solver(), solver());
+    a.load(&example_1()).unwrap();
+    b.load(&example_1()).unwrap();
+    a.set_warm_start(false);
+    for (k, budget) in [(0, 2.0), (1, 0.5), (2, 3.0)] {
+        let th = k as f64;
+        let g = [th.cos(), -1.0, th.sin(), 0.1, 0.0, -0.2];
+        let fa = a.forces(&g, &ForceRequest::margin(budget)).unwrap();
+        let (la, ta) = (fa.lambda().to_vec(), fa.tau().to_vec());
+        let fb = b.resist(&g, budget).unwrap();
+        assert_eq!(fa.status, fb.status);
+        assert_eq!(fa.margin.map(f64::to_bits), fb.margin.map(f64::to_bits));
+        assert_eq!(la, fb.lambda());
+        assert_eq!(ta, fb.tau());
+        assert_eq!(fb.objective, Objective::Margin { budget });
+    }
+}
+
+/// A small deterministic generator (xorshift64*), so the random grasps are
+/// the same on every run.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.next()
+    }
+}
+
+/// The grip program solved by microlp, with the face rows of the oracle
+/// for (mu / s, upsilon / s): `Some(least grip)`, `None` when infeasible.
+fn microlp_grip(sys: &Sys, g: &[f64], s: f64, f_max: &[f64], tau_max: &[f64]) -> Option<f64> {
+    use microlp::{ComparisonOp, OptimizationDirection, Problem};
+    let c = ConeSettings::DEFAULT;
+    let mut p = Problem::new(OptimizationDirection::Minimize);
+    let normal: Vec<usize> = sys.blocks().iter().map(|b| b.offset).collect();
+    let lam: Vec<_> = (0..sys.l())
+        .map(|k| match normal.iter().position(|&o| o == k) {
+            Some(i) => p.add_var(1.0, (0.0, f_max.get(i).copied().unwrap_or(f64::INFINITY))),
+            None => p.add_var(0.0, (f64::NEG_INFINITY, f64::INFINITY)),
+        })
+        .collect();
+    for a in 0..sys.n_nu() {
+        let terms: Vec<_> = (0..sys.l()).map(|k| (lam[k], sys.g.get(a, k))).collect();
+        p.add_constraint(&terms, ComparisonOp::Eq, -g[a]);
+    }
+    for b in sys.blocks() {
+        for f in contact_faces(b.model, sys.space, b.mu / s, b.torsion / s, &c) {
+            let terms: Vec<_> = f
+                .iter()
+                .enumerate()
+                .map(|(k, &v)| (lam[b.offset + k], v))
+                .collect();
+            p.add_constraint(&terms, ComparisonOp::Ge, 0.0);
+        }
+    }
+    for (q, &t) in tau_max.iter().enumerate() {
+        let terms: Vec<_> = (0..sys.l()).map(|k| (lam[k], sys.j.get(k, q))).collect();
+        p.add_constraint(&terms, ComparisonOp::Le, t);
+        p.add_constraint(&terms, ComparisonOp::Ge, -t);
+    }
+    let mut opts = microlp::SolveOptions::default();
+    opts.tolerances.feasibility = 1e-10;
+    match p.solve_with(opts) {
+        Ok(microlp::SolveOutcome::Solution(sol)) => {
+            // A point balancing g only to rounding of its own huge terms
+            // (|G lambda + g| not small against |g|) is no solution of the
+            // program at the wrench's scale: microlp's relative tolerance
+            // accepts such points on nearly infeasible grasps (one case
+            // here: a grip of 1.2e17 for |g| < 1).
+            let x: Vec<f64> = lam.iter().map(|&v| sol.var_value(v)).collect();
+            let g_norm = g.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let residual = (0..sys.n_nu())
+                .map(|a| ((0..sys.l()).map(|k| sys.g.get(a, k) * x[k]).sum::<f64>() + g[a]).abs())
+                .fold(0.0f64, f64::max);
+            (residual <= 1e-6 * (1.0 + g_norm)).then(|| sol.objective())
+        }
+        Err(microlp::Error::Infeasible) => None,
+        other => panic!("microlp: {other:?}"),
+    }
+}
+
+/// The agreement asked of the least grip: 1e-7 relative to 1 + grip (the
+/// two solvers' feasibility tolerances are 1e-9 and 1e-10 of the row
+/// scale; microlp has been seen to stop 3.5e-9 short of an optimum).
+const GRIP_TOL: f64 = 1e-7;
+
+/// Seeded random sphere grasps (2 to 4 contacts, HF or SF), a random
+/// wrench, safety factor, force and torque limits on a random J: the
+/// kernel's status and least grip against microlp's on the same program.
+#[test]
+fn grip_matches_microlp() {
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let (mut resisted, mut infeasible) = (0, 0);
+    for case in 0..300 {
+        let n_c = 2 + (rng.next() * 3.0) as usize;
+        let contacts: Vec<oracle::SphereContact> = (0..n_c)
+            .map(|_| {
+                (
+                    rng.range(0.0, core::f64::consts::TAU),
+                    rng.range(-1.2, 1.2),
+                    rng.range(-0.5, 0.5),
+                    rng.range(0.05, 1.5),
+                    rng.range(0.0, 0.5),
+                    rng.next() < 0.5,
+                )
+            })
+            .collect();
+        let base = oracle::sphere_grasp(&contacts);
+        // A random hand: 2 joints, J with entries in [-1, 1].
+        let n_q = 2;
+        let j: Vec<Vec<f64>> = (0..base.l())
+            .map(|_| (0..n_q).map(|_| rng.range(-1.0, 1.0)).collect())
+            .collect();
+        let g_rows: Vec<&[f64]> = (0..6).map(|a| base.g.row(a)).collect();
+        let j_rows: Vec<&[f64]> = j.iter().map(Vec::as_slice).collect();
+        let cs: Vec<_> = base
+            .blocks()
+            .iter()
+            .map(|b| (b.model, b.mu, b.torsion))
+            .collect();
+        let mut sys = Box::new(Sys::new());
+        sys.from_matrices(
+            &grasp_kernel::Matrices {
+                space: Space::Spatial,
+                g: &g_rows,
+                j: &j_rows,
+                contacts: &cs,
+            },
+            &grasp_kernel::Settings::DEFAULT,
+        )
+        .unwrap();
+        let wrench: Vec<f64> = (0..6).map(|_| rng.range(-1.0, 1.0)).collect();
+        let safety = rng.range(1.0, 2.0);
+        let f_max: Vec<f64> = if rng.next() < 0.3 {
+            (0..n_c).map(|_| rng.range(0.5, 5.0)).collect()
+        } else {
+            vec![]
+        };
+        let tau_max: Vec<f64> = if rng.next() < 0.3 {
+            (0..n_q).map(|_| rng.range(0.5, 5.0)).collect()
+        } else {
+            vec![]
+        };
+        let oracle = microlp_grip(&sys, &wrench, safety, &f_max, &tau_max);
+        let mut s = solver();
+        s.load_system(sys.as_ref()).unwrap();
+        let req = ForceRequest {
+            safety,
+            f_max: &f_max,
+            tau_max: &tau_max,
+            ..ForceRequest::GRIP
+        };
+        let f = s.forces(&wrench, &req).unwrap();
+        match oracle {
+            Some(grip) => {
+                resisted += 1;
+                assert_eq!(
+                    f.status,
+                    Resist::Resisted,
+                    "case {case}: microlp grip {grip}"
+                );
+                let k = f.grip.unwrap();
+                assert!(
+                    close(k, grip, GRIP_TOL),
+                    "case {case}: kernel grip {k}, microlp {grip}"
+                );
+            }
+            None => {
+                infeasible += 1;
+                assert_eq!(
+                    f.status,
+                    Resist::CannotResist,
+                    "case {case}: microlp infeasible"
+                );
+                assert!(f.reason.is_some());
+            }
+        }
+    }
+    // Both outcomes are exercised.
+    assert!(
+        resisted > 30 && infeasible > 30,
+        "{resisted} resisted, {infeasible} infeasible"
+    );
+}
+
+/// 1,000 cycles of a wrench rotating by 1 degree per cycle: every warm
+/// cycle has the cold solve's status and least grip, and most cycles do use
+/// the last basis.
+#[test]
+fn warm_start_matches_cold_over_1000_cycles() {
+    let (mut warm, mut cold) = (solver(), solver());
+    warm.load(&example_1()).unwrap();
+    cold.load(&example_1()).unwrap();
+    cold.set_warm_start(false);
+    let req = ForceRequest {
+        safety: 1.2,
+        ..ForceRequest::GRIP
+    };
+    let mut used = 0;
+    for k in 0..1000 {
+        let th = (k as f64).to_radians();
+        let g = [0.6 * th.cos(), -1.0, 0.6 * th.sin(), 0.0, 0.0, 0.0];
+        let c = cold.forces(&g, &req).unwrap();
+        let w = warm.forces(&g, &req).unwrap();
+        assert!(!c.warm);
+        used += usize::from(w.warm);
+        assert_eq!(w.status, c.status, "cycle {k}");
+        match (w.grip, c.grip) {
+            (Some(a), Some(b)) => assert!(close(a, b, 1e-9), "cycle {k}: warm {a}, cold {b}"),
+            (a, b) => assert_eq!(a.is_some(), b.is_some(), "cycle {k}"),
+        }
+    }
+    assert!(
+        used >= 990,
+        "the warm start was used on {used} of 1000 cycles"
+    );
+}
+
+/// A contact whose normal turns through (0, -1, 0) in steps of 1e-3 rad
+/// (exactly through it at step 0), given no tangent: with the frame
+/// transported between loads, lambda changes by at most 10 max|lambda| per
+/// radian of turn between steps; with a fresh frame per load (the default
+/// tangent jumps at (0, -1, 0)) it jumps.
+#[test]
+fn frames_move_continuously() {
+    let grasp_at = |th: f64| {
+        let mut g = caps::Grasp::new(Space::Spatial);
+        let mut top = Contact::new(
+            [0.0, 1.0, 0.0],
+            [th.sin(), -th.cos(), 0.0],
+            ContactModel::HF,
+        );
+        top.mu = 0.8;
+        g.push_contact(top).unwrap();
+        // Three frictionless supports below: only the top contact's
+        // friction can balance the horizontal force.
+        for (x, z) in [(-0.8, 0.0), (0.4, 0.69), (0.4, -0.69)] {
+            let c = Contact::new([x, -1.0, z], [0.0, 1.0, 0.0], ContactModel::PwoF);
+            g.push_contact(c).unwrap();
+        }
+        g
+    };
+    let wrench = [0.3, -1.0, 0.2, 0.0, 0.0, 0.0];
+    let h = 1e-3;
+    let run = |forget: bool| {
+        let mut s = solver();
+        let mut prev: Option<Vec<f64>> = None;
+        let mut worst = 0.0f64;
+        for k in -5i32..=5 {
+            let th = f64::from(k) * h;
+            if forget {
+                s.forget();
+            }
+            s.load(&grasp_at(th)).unwrap();
+            let f = s.forces(&wrench, &ForceRequest::GRIP).unwrap();
+            assert_eq!(f.status, Resist::Resisted);
+            let lam = f.lambda().to_vec();
+            if let Some(p) = &prev {
+                let scale = lam.iter().chain(p).fold(0.0f64, |a, x| a.max(x.abs()));
+                let step = lam
+                    .iter()
+                    .zip(p)
+                    .fold(0.0f64, |a, (x, y)| a.max((x - y).abs()));
+                worst = worst.max(step / (scale * h));
+            }
+            prev = Some(lam);
+        }
+        worst
+    };
+    let kept = run(false);
+    assert!(kept <= 10.0, "lambda moved {kept} max|lambda| per radian");
+    let fresh = run(true);
+    assert!(fresh > 100.0, "the default tangent should jump: {fresh}");
+}
