@@ -1,13 +1,14 @@
 //! # grasp-host
 //!
 //! The std harness around `grasp-kernel`: TOML fixtures, the `grasp` command
-//! line (analyze, validate, sweep), JSON reports and validation of the
+//! line (analyze, forces, validate, sweep), JSON reports and validation of the
 //! chapter's examples.
 
 pub mod builtin;
 pub mod draw;
 pub mod expect;
 pub mod fixture;
+pub mod forces;
 mod geometry;
 pub mod measures;
 pub mod pipeline;

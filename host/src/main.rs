@@ -1,4 +1,4 @@
-//! `grasp`: analyze a fixture, validate the chapter's examples, sweep a
+//! `grasp`: analyze a fixture, find the contact forces holding it, validate the chapter's examples, sweep a
 //! parameter, draw a grasp.
 
 use std::path::{Path, PathBuf};
@@ -6,6 +6,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use grasp_host::fixture::{Fixture, FixtureError};
+use grasp_host::forces::{self, ForcesArgs};
 use grasp_host::{builtin, draw, pipeline, sweep, validate};
 use grasp_kernel::Settings;
 
@@ -42,6 +43,43 @@ enum Command {
         /// (default n_c * max(1, |g|)).
         #[arg(long)]
         budget: Option<f64>,
+    },
+    /// The contact forces and joint loads holding the object against an
+    /// external wrench: the least grip (default) or the forces deepest
+    /// inside the friction cones for a budget, with a safety factor on
+    /// friction and optional force and joint-torque limits.
+    Forces {
+        /// Fixture file (TOML).
+        file: PathBuf,
+        /// External wrench g on the object, n_nu comma-separated values in the
+        /// order (fx, fy, fz, mx, my, mz) (planar: fx, fy, mz).
+        #[arg(long, allow_hyphen_values = true)]
+        wrench: String,
+        /// grip: the least sum of normal forces; margin: deepest inside the
+        /// cones with the normal forces summing to at most --budget.
+        #[arg(long, default_value = "grip", value_parser = ["grip", "margin"])]
+        objective: String,
+        /// Safety factor s >= 1: every mu (and b upsilon) is divided by s.
+        #[arg(long, default_value_t = 1.0)]
+        safety: f64,
+        /// Lower bound on every normal force (default 0 for grip).
+        #[arg(long)]
+        fmin: Option<f64>,
+        /// Upper bound on every normal force.
+        #[arg(long)]
+        fmax: Option<f64>,
+        /// Joint-load limits |(J^T lambda)_j| <= T: one value for every
+        /// joint, or n_q comma-separated values.
+        #[arg(long)]
+        tau_max: Option<String>,
+        /// Bound on the sum of the normal forces, margin objective only
+        /// (default n_c * max(1, |g|)).
+        #[arg(long)]
+        budget: Option<f64>,
+        /// Print the report as one JSON object (with the key `forces`)
+        /// instead of text.
+        #[arg(long)]
+        json: bool,
     },
     /// Re-run the analysis while one value varies (e.g. --set contact.1.mu
     /// reproduces Fig. 28.13): one CSV row per step on stdout or in --csv.
@@ -134,23 +172,14 @@ fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
             warn(&fx.warnings);
             let mut report = pipeline::analyze(&fx, &settings)?;
             if let Some(w) = wrench {
-                let usage = |m: String| FixtureError {
-                    file: file.display().to_string(),
-                    key: "--wrench".into(),
-                    line: None,
-                    message: m,
-                };
-                let g: Vec<f64> = w
-                    .split(',')
-                    .map(|x| x.trim().parse::<f64>())
-                    .collect::<Result<_, _>>()
-                    .map_err(|e| usage(format!("`{w}`: {e}")))?;
+                let name = file.display().to_string();
+                let g = forces::parse_list(&name, "--wrench", &w)?;
                 if g.len() != fx.space.n_nu() {
-                    return Err(usage(format!(
-                        "{} values given, n_nu = {}",
-                        g.len(),
-                        fx.space.n_nu()
-                    )));
+                    return Err(forces::usage(
+                        &name,
+                        "--wrench",
+                        format!("{} values given, n_nu = {}", g.len(), fx.space.n_nu()),
+                    ));
                 }
                 pipeline::resist(&mut report, &fx, &g, budget, &settings)?;
             }
@@ -158,6 +187,41 @@ fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
                 println!("{}", report.to_json(bases));
             } else {
                 print!("{}", report.to_text(bases));
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Command::Forces {
+            file,
+            wrench,
+            objective,
+            safety,
+            fmin,
+            fmax,
+            tau_max,
+            budget,
+            json,
+        } => {
+            let fx = Fixture::load(&file)?;
+            warn(&fx.warnings);
+            let name = file.display().to_string();
+            let args = ForcesArgs {
+                wrench: forces::parse_list(&name, "--wrench", &wrench)?,
+                objective,
+                safety,
+                f_min: fmin,
+                f_max: fmax,
+                tau_max: tau_max
+                    .map(|t| forces::parse_list(&name, "--tau-max", &t))
+                    .transpose()?,
+                budget,
+            };
+            let mut report = pipeline::analyze(&fx, &settings)?;
+            let f = forces::solve(&report, &fx, &args, &settings)?;
+            if json {
+                report.forces = Some(f);
+                println!("{}", report.to_json(false));
+            } else {
+                print!("{}: {}", fx.name, f.to_text());
             }
             Ok(ExitCode::SUCCESS)
         }

@@ -103,6 +103,7 @@ pub fn analyze(fx: &Fixture, settings: &Settings) -> Result<Report, FixtureError
         rows: fx.rows.as_ref().map(|r| r.iter().map(|k| k + 1).collect()),
         force: analysis.force_closure,
         wrench: None,
+        forces: None,
         warnings: fx.warnings.clone(),
         subspaces: analysis.subspaces,
         bases,

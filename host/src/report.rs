@@ -48,6 +48,8 @@ pub struct Report {
     pub force: ForceClosure,
     /// Contact forces for `--wrench`.
     pub wrench: Option<WrenchReport>,
+    /// Contact forces of `grasp forces` (the JSON object `forces`).
+    pub forces: Option<crate::forces::ForcesReport>,
     /// Grasp quality and stiffness ([`crate::measures`]).
     pub measures: crate::measures::Measures,
     /// The fixture's warnings (legal but suspicious input), each naming the
@@ -176,6 +178,9 @@ impl Report {
                         "tau": w.tau,
                     }),
                 );
+            }
+            if let Some(f) = &self.forces {
+                obj.insert("forces".into(), f.to_json());
             }
             if !self.warnings.is_empty() {
                 obj.insert("warnings".into(), json!(self.warnings));
@@ -324,6 +329,7 @@ pub fn resist_name(r: Resist) -> String {
     }
 }
 
-fn round(v: &[f64]) -> Vec<f64> {
+/// Rounded to 6 decimals for text (and -0 shown as 0).
+pub(crate) fn round(v: &[f64]) -> Vec<f64> {
     v.iter().map(|x| (x * 1e6).round() / 1e6 + 0.0).collect()
 }

@@ -115,7 +115,7 @@ fn parallel_jaw_limits() {
     assert_eq!(f.status, Resist::CannotResist);
     let r = f.reason.unwrap();
     assert!(
-        !r.equilibrium && !r.torque_limits && (r.friction || r.force_limits),
+        !r.equilibrium && !r.torque_limits && r.force_limits,
         "{r:?}"
     );
     let tau_max = [f64::INFINITY, n * 0.9];
@@ -128,7 +128,7 @@ fn parallel_jaw_limits() {
     assert_eq!(f.status, Resist::CannotResist);
     let r = f.reason.unwrap();
     assert!(
-        !r.equilibrium && !r.force_limits && (r.friction || r.torque_limits),
+        !r.equilibrium && !r.force_limits && r.torque_limits,
         "{r:?}"
     );
     // A torque limit just above the load: resisted, not active.

@@ -70,9 +70,10 @@ pub enum TorqueBound {
     Upper,
 }
 
-/// The families of limits violated by the simplex's last point when the
-/// wrench cannot be resisted (Phase I's point of least total violation, or
-/// for the margin objective the optimum with d* < 0).
+/// The families of limits that block when the wrench cannot be resisted:
+/// those with a row violated, or at its bound, at the simplex's last point
+/// (Phase I's point of least total violation, or for the margin objective
+/// the optimum with d* < 0). The equilibrium rows block when violated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Blocking {
     /// `G lambda = -g` itself: g is outside the range of G.
@@ -101,7 +102,7 @@ pub struct ContactForces<'a> {
     /// The sum of the normal components of lambda, when the LP had a
     /// verified optimum (grip objective: the least grip).
     pub grip: Option<f64>,
-    /// When not resisted: which limits the last point violates (`None`
+    /// When not resisted: which families of limits block (`None`
     /// for the simplex's own outcomes and when resisted).
     pub reason: Option<Blocking>,
     /// The LP's outcome (its `d` is the LP's optimum: d* for the margin

@@ -295,19 +295,21 @@ impl Marks<'_> {
     }
 
     /// Records row `r`: at its bound, violated (relative tolerance `tol`).
+    /// A family blocks when one of its rows is violated or at its bound at
+    /// the last point (the equilibrium rows: violated).
     fn mark(&mut self, r: &RowValue, tol: f64) {
         let (at, bad) = (r.at_bound(tol), r.violated(tol));
         let b = &mut self.blocking;
         match r.family {
             Family::Equilibrium => b.equilibrium |= bad,
             Family::Friction(i) => {
-                b.friction |= bad;
+                b.friction |= bad || at;
                 if let Some(c) = self.contacts.get_mut(i) {
                     c.friction |= at;
                 }
             }
             Family::ForceMin(i) | Family::ForceMax(i) => {
-                b.force_limits |= bad;
+                b.force_limits |= bad || at;
                 if let Some(c) = self.contacts.get_mut(i) {
                     if matches!(r.family, Family::ForceMin(_)) {
                         c.f_min |= at;
@@ -317,7 +319,7 @@ impl Marks<'_> {
                 }
             }
             Family::Torque(q, upper) => {
-                b.torque_limits |= bad;
+                b.torque_limits |= bad || at;
                 if let (true, Some(j)) = (at, self.joints.get_mut(q)) {
                     *j = Some(if upper {
                         TorqueBound::Upper
