@@ -142,7 +142,7 @@ pub fn solve(
     };
     let f = solver
         .forces(&args.wrench, &request)
-        .map_err(|e| bad("--wrench", e.to_string()))?;
+        .map_err(|e| bad(option_of(&e), e.to_string()))?;
     Ok(ForcesReport {
         objective: objective.name(),
         wrench: args.wrench.clone(),
@@ -161,6 +161,19 @@ pub fn solve(
         joint_limits: f.joint_limits().to_vec(),
         reason: f.reason,
     })
+}
+
+/// The command-line option a kernel error of the solve is about.
+fn option_of(e: &grasp_kernel::Error) -> &'static str {
+    use grasp_kernel::Error;
+    match e {
+        Error::BadLimit { name: "f_min", .. } => "--fmin",
+        Error::BadLimit { name: "f_max", .. } => "--fmax",
+        Error::BadLimit { name: "tau_max", .. } => "--tau-max",
+        Error::BadLimit { name: "safety", .. } => "--safety",
+        Error::BadArgument { name: "budget" } => "--budget",
+        _ => "--wrench",
+    }
 }
 
 impl ForcesReport {

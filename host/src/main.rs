@@ -60,21 +60,21 @@ enum Command {
         #[arg(long, default_value = "grip", value_parser = ["grip", "margin"])]
         objective: String,
         /// Safety factor s >= 1: every mu (and b upsilon) is divided by s.
-        #[arg(long, default_value_t = 1.0)]
+        #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
         safety: f64,
         /// Lower bound on every normal force (default 0 for grip).
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         fmin: Option<f64>,
         /// Upper bound on every normal force.
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         fmax: Option<f64>,
         /// Joint-load limits |(J^T lambda)_j| <= T: one value for every
         /// joint, or n_q comma-separated values.
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         tau_max: Option<String>,
         /// Bound on the sum of the normal forces, margin objective only
         /// (default n_c * max(1, |g|)).
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         budget: Option<f64>,
         /// Print the report as one JSON object (with the key `forces`)
         /// instead of text.
