@@ -2,6 +2,10 @@
 # Instruction counts per call of every benchmarked stage, under callgrind.
 #
 #   scripts/icount.sh [OUT.csv]          (default docs/bench/icount.csv)
+#   ICOUNT_ONLY='grip_cold|grip_warm' scripts/icount.sh
+#                                        only the stages matching that
+#                                        (extended) regex; the other rows of
+#                                        OUT are kept as they are
 #
 # For each (stage, case) of `grasp-bench stages` it runs
 # `grasp-bench icount STAGE CASE N` under `valgrind --tool=callgrind` with
@@ -30,9 +34,15 @@ ir() { # stage case n -> total Ir
   awk '/^(summary|totals):/ { print $2; exit }' "$TMP/cg.out"
 }
 mkdir -p "$(dirname "$OUT")"
+ONLY="${ICOUNT_ONLY:-}"
 echo "stage,case,instructions_per_call" > "$OUT.tmp"
 printf '%-20s %-24s %16s\n' stage case "instr/call"
 "$BIN" stages | while read -r stage case; do
+  if [ -n "$ONLY" ] && ! [[ "$stage" =~ ^($ONLY)$ ]]; then
+    # Not measured this run: the row already in OUT, if any.
+    [ -f "$OUT" ] && grep "^$stage,$case," "$OUT" >> "$OUT.tmp" || true
+    continue
+  fi
   a="$(ir "$stage" "$case" 1)"
   b="$(ir "$stage" "$case" $((1 + K)))"
   per=$(( (b - a) / K ))

@@ -17,7 +17,7 @@
 //! | `lp1` | `kernel`, `microlp`, `form_closure` | LP1 (28.36–28.40); form_closure adds rank(G_n) |
 //! | `lp2` | `kernel`, `microlp` | LP2 (frictional form closure) |
 //! | `lp3` | `kernel` | LP3 (internal-force control) |
-//! | `contact_forces` | `kernel` | contact forces resisting a unit weight |
+//! | `contact_forces` | `kernel`, `grip_cold`, `grip_warm` | contact forces resisting a unit weight (margin, cold); the least grip, cold and warm-started with the weight turning 1 degree per call |
 //! | `full` | `kernel` | frames, G, J, subspaces, classes, LP1, LP2, LP3 |
 //! | `scaling_contacts` | `full`, `lp1`, `lp2` | against n_c = 2..16 (HF, 2 n_c joints) |
 //! | `scaling_joints` | `full`, `subspaces` | against n_q (8 HF contacts) |
@@ -31,7 +31,9 @@ use grasp_benches::{
     nalgebra_subspaces, random_name, stack,
 };
 use grasp_benches::{S, SCALING_CONTACTS, SCALING_JOINTS, SCALING_JOINTS_CONTACTS};
-use grasp_benches::{SCALING_JOINTS_PER_CONTACT, contact_forces, load_solver, lp1, lp2, lp3};
+use grasp_benches::{
+    SCALING_JOINTS_PER_CONTACT, contact_forces, grip_cold, grip_warm, load_solver, lp1, lp2, lp3,
+};
 use grasp_kernel::closure::{self, Lp1Variant};
 use grasp_kernel::subspace;
 use grasp_kernel::svd::SvdWorkspace;
@@ -195,6 +197,16 @@ fn contact_forces_group(c: &mut Criterion) {
         load_solver(&sys, &k.cone, &mut ws.solver);
         group.bench_function(BenchmarkId::new("kernel", name), |b| {
             b.iter(|| contact_forces(black_box(&mut ws.solver)))
+        });
+        group.bench_function(BenchmarkId::new("grip_cold", name), |b| {
+            b.iter(|| grip_cold(black_box(&mut ws.solver)))
+        });
+        let mut k = 0;
+        group.bench_function(BenchmarkId::new("grip_warm", name), |b| {
+            b.iter(|| {
+                k += 1;
+                grip_warm(black_box(&mut ws.solver), k)
+            })
         });
     }
     group.finish();

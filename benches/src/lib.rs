@@ -443,6 +443,31 @@ pub fn contact_forces(solver: &mut ContactForceSolver<Shipped>) -> Option<f64> {
         .margin
 }
 
+/// One cold least-grip solve of [`WEIGHT`] (the warm start off) on the
+/// loaded system; returns the grip.
+pub fn grip_cold(solver: &mut ContactForceSolver<Shipped>) -> Option<f64> {
+    let n_nu = solver.system().n_nu();
+    solver.set_warm_start(false);
+    solver
+        .forces(&WEIGHT[..n_nu], &grasp_kernel::controller::ForceRequest::GRIP)
+        .expect("contact forces")
+        .grip
+}
+
+/// Cycle `k` of a controller holding a unit weight whose direction turns by
+/// 1 degree per cycle (about x, from -z), warm-started from cycle `k - 1`;
+/// returns the grip.
+pub fn grip_warm(solver: &mut ContactForceSolver<Shipped>, k: usize) -> Option<f64> {
+    let th = (k as f64).to_radians();
+    let g = [0.0, th.sin(), -th.cos(), 0.0, 0.0, 0.0];
+    let n_nu = solver.system().n_nu();
+    solver.set_warm_start(true);
+    solver
+        .forces(&g[..n_nu], &grasp_kernel::controller::ForceRequest::GRIP)
+        .expect("contact forces")
+        .grip
+}
+
 // ---- microlp on the same programs ------------------------------------------
 
 /// microlp at its tightest feasibility tolerance (1e-10; its default 1e-7

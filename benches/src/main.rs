@@ -16,8 +16,8 @@ use std::process::ExitCode;
 
 use grasp_benches::report;
 use grasp_benches::{
-    Workspaces, case, contact_forces, dmatrix, face_rows, full_analysis, load_solver, lp1, lp2,
-    lp3, microlp_lp1, microlp_lp2, nalgebra_subspaces, stack,
+    Workspaces, case, contact_forces, dmatrix, face_rows, full_analysis, grip_cold, grip_warm,
+    load_solver, lp1, lp2, lp3, microlp_lp1, microlp_lp2, nalgebra_subspaces, stack,
 };
 use grasp_kernel::closure::{self, Lp1Variant};
 use grasp_kernel::subspace;
@@ -104,6 +104,18 @@ fn icount(stage: &str, name: &str, n: usize) -> Result<f64, String> {
             load_solver(&sys, &k.cone, &mut ws.solver);
             for _ in 0..n {
                 sum += contact_forces(black_box(&mut ws.solver)).unwrap_or(0.0);
+            }
+        }
+        "grip_cold" => {
+            load_solver(&sys, &k.cone, &mut ws.solver);
+            for _ in 0..n {
+                sum += grip_cold(black_box(&mut ws.solver)).unwrap_or(0.0);
+            }
+        }
+        "grip_warm" => {
+            load_solver(&sys, &k.cone, &mut ws.solver);
+            for i in 0..n {
+                sum += grip_warm(black_box(&mut ws.solver), i).unwrap_or(0.0);
             }
         }
         "full" => (0..n).for_each(|_| {
