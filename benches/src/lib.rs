@@ -449,7 +449,10 @@ pub fn grip_cold(solver: &mut ContactForceSolver<Shipped>) -> Option<f64> {
     let n_nu = solver.system().n_nu();
     solver.set_warm_start(false);
     solver
-        .forces(&WEIGHT[..n_nu], &grasp_kernel::controller::ForceRequest::GRIP)
+        .forces(
+            &WEIGHT[..n_nu],
+            &grasp_kernel::controller::ForceRequest::GRIP,
+        )
         .expect("contact forces")
         .grip
 }

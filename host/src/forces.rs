@@ -95,7 +95,11 @@ pub fn solve(
     if args.wrench.len() != fx.space.n_nu() {
         return Err(bad(
             "--wrench",
-            format!("{} values given, n_nu = {}", args.wrench.len(), fx.space.n_nu()),
+            format!(
+                "{} values given, n_nu = {}",
+                args.wrench.len(),
+                fx.space.n_nu()
+            ),
         ));
     }
     let objective = match (args.objective.as_str(), args.budget) {
@@ -169,7 +173,9 @@ fn option_of(e: &grasp_kernel::Error) -> &'static str {
     match e {
         Error::BadLimit { name: "f_min", .. } => "--fmin",
         Error::BadLimit { name: "f_max", .. } => "--fmax",
-        Error::BadLimit { name: "tau_max", .. } => "--tau-max",
+        Error::BadLimit {
+            name: "tau_max", ..
+        } => "--tau-max",
         Error::BadLimit { name: "safety", .. } => "--safety",
         Error::BadArgument { name: "budget" } => "--budget",
         _ => "--wrench",
@@ -181,7 +187,11 @@ impl ForcesReport {
     fn active(&self) -> Vec<(&'static str, usize, Option<&'static str>)> {
         let mut out = Vec::new();
         for (i, c) in self.contact_limits.iter().enumerate() {
-            for (on, name) in [(c.friction, "friction"), (c.f_min, "f_min"), (c.f_max, "f_max")] {
+            for (on, name) in [
+                (c.friction, "friction"),
+                (c.f_min, "f_min"),
+                (c.f_max, "f_max"),
+            ] {
                 if on {
                     out.push((name, i + 1, None));
                 }
@@ -264,10 +274,7 @@ impl ForcesReport {
                 .map_or(String::new(), |b| format!(", normal-force budget {b}")),
             crate::report::resist_name(self.status),
         );
-        out.push_str(&format!(
-            " (grip = sum of normal forces {}",
-            num(self.grip)
-        ));
+        out.push_str(&format!(" (grip = sum of normal forces {}", num(self.grip)));
         if self.objective == "margin" {
             out.push_str(&format!(", margin d* = {}", num(self.margin)));
         }

@@ -56,7 +56,11 @@ fn check_resisted(case: &str, report: &Value, safety: f64) {
     let scale = 1.0 + lambda.iter().fold(0.0f64, |a, x| a.max(x.abs()));
     for (a, row) in gm.iter().enumerate() {
         let s: f64 = row.iter().zip(&lambda).map(|(x, y)| x * y).sum();
-        assert!((s + g[a]).abs() < 1e-8 * scale, "{case}: (G lambda + g)[{a}] = {}", s + g[a]);
+        assert!(
+            (s + g[a]).abs() < 1e-8 * scale,
+            "{case}: (G lambda + g)[{a}] = {}",
+            s + g[a]
+        );
     }
     let jm = matrix(&report["J"]);
     for (q, t) in tau.iter().enumerate() {
@@ -69,10 +73,21 @@ fn check_resisted(case: &str, report: &Value, safety: f64) {
         grip += lambda[first];
     }
     let reported = f["grip"].as_f64().unwrap();
-    assert!((grip - reported).abs() < 1e-9 * scale, "{case}: grip {reported}, sum {grip}");
+    assert!(
+        (grip - reported).abs() < 1e-9 * scale,
+        "{case}: grip {reported}, sum {grip}"
+    );
     if f["objective"] == "grip" {
-        for u in f["friction_use"].as_array().unwrap().iter().filter_map(Value::as_f64) {
-            assert!(u <= 1.0 / safety + 1e-7, "{case}: friction use {u} > 1 / {safety}");
+        for u in f["friction_use"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter_map(Value::as_f64)
+        {
+            assert!(
+                u <= 1.0 / safety + 1e-7,
+                "{case}: friction use {u} > 1 / {safety}"
+            );
         }
     }
 }
@@ -86,7 +101,11 @@ fn forces_on_every_fixture_with_gravity() {
         let text = std::fs::read_to_string(&p).unwrap();
         let planar = text.contains("space = \"planar\"");
         // Gravity on a unit mass, z up (planar: y up).
-        let w = if planar { "0,-9.81,0" } else { "0,0,-9.81,0,0,0" };
+        let w = if planar {
+            "0,-9.81,0"
+        } else {
+            "0,0,-9.81,0,0,0"
+        };
         for args in [
             vec!["--wrench", w],
             vec!["--wrench", w, "--safety", "1.5", "--tau-max", "100"],
@@ -113,7 +132,10 @@ fn forces_on_every_fixture_with_gravity() {
         }
         n += 1;
     }
-    assert!(n >= 25 && resisted >= 20, "{n} fixtures, {resisted} resisted");
+    assert!(
+        n >= 25 && resisted >= 20,
+        "{n} fixtures, {resisted} resisted"
+    );
 }
 
 /// README "Holding an object": a 0.5 kg cube in the parallel jaw at s =
@@ -132,7 +154,10 @@ fn the_readme_parallel_jaw() {
         assert!((t - 7.3575).abs() < 1e-9, "tau {t}");
     }
     let lambda = nums(&f["lambda"]);
-    for (k, e) in [7.3575, 2.4525, 0.0, 0.0, 7.3575, 2.4525, 0.0, 0.0].iter().enumerate() {
+    for (k, e) in [7.3575, 2.4525, 0.0, 0.0, 7.3575, 2.4525, 0.0, 0.0]
+        .iter()
+        .enumerate()
+    {
         assert!((lambda[k] - e).abs() < 1e-9, "lambda[{k}] = {}", lambda[k]);
     }
     // The text the README shows.
@@ -145,12 +170,23 @@ fn the_readme_parallel_jaw() {
         "1.5",
     ]);
     let text = String::from_utf8(out.stdout).unwrap();
-    let readme =
-        std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md"))
-            .unwrap();
+    let readme = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../README.md"),
+    )
+    .unwrap();
     assert!(readme.contains(&text), "README's output is stale:\n{text}");
     // A jaw limited below 7.3575 N cannot hold it.
-    let r = forces(&p, &["--wrench", "0,-4.905,0,0,0,0", "--safety", "1.5", "--tau-max", "7"]);
+    let r = forces(
+        &p,
+        &[
+            "--wrench",
+            "0,-4.905,0,0,0,0",
+            "--safety",
+            "1.5",
+            "--tau-max",
+            "7",
+        ],
+    );
     assert_eq!(r["forces"]["status"], "cannot_resist");
 }
 
@@ -160,10 +196,22 @@ fn bad_arguments_are_usage_errors() {
     let f = p.to_str().unwrap();
     for (args, needle) in [
         (vec!["--wrench", "0,1"], "n_nu = 6"),
-        (vec!["--wrench", "0,-1,0,0,0,0", "--budget", "3"], "--objective margin"),
-        (vec!["--wrench", "0,-1,0,0,0,0", "--tau-max", "1,2,3"], "n_q = 2"),
-        (vec!["--wrench", "0,-1,0,0,0,0", "--safety", "0.5"], "safety"),
-        (vec!["--wrench", "0,-1,0,0,0,0", "--fmax", "-1"], "contact 1: f_max"),
+        (
+            vec!["--wrench", "0,-1,0,0,0,0", "--budget", "3"],
+            "--objective margin",
+        ),
+        (
+            vec!["--wrench", "0,-1,0,0,0,0", "--tau-max", "1,2,3"],
+            "n_q = 2",
+        ),
+        (
+            vec!["--wrench", "0,-1,0,0,0,0", "--safety", "0.5"],
+            "safety",
+        ),
+        (
+            vec!["--wrench", "0,-1,0,0,0,0", "--fmax", "-1"],
+            "contact 1: f_max",
+        ),
     ] {
         let mut all = vec!["forces", f];
         all.extend_from_slice(&args);

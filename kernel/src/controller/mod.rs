@@ -73,7 +73,7 @@ use crate::error::Error;
 use crate::system::{Matrices, System};
 
 /// The per-cycle contact-force solve with every buffer owned (see the module
-/// docs). `K` is the capacity ([`caps::Shipped`], [`caps::Small`], or one
+/// docs). `K` is the capacity ([`crate::caps::Shipped`], [`crate::caps::Small`], or one
 /// made with [`capacity!`](crate::capacity)).
 pub struct ContactForceSolver<K: Capacity> {
     buffers: K::Forces,
