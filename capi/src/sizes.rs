@@ -19,9 +19,9 @@ pub const GK_ANALYZER_SMALL_SIZE: usize = 63624;
 /// Bytes of an analyzer at `GK_PRESET_SHIPPED`.
 pub const GK_ANALYZER_SHIPPED_SIZE: usize = 694168;
 /// Bytes of a contact-force solver at `GK_PRESET_SMALL`.
-pub const GK_SOLVER_SMALL_SIZE: usize = 39304;
+pub const GK_SOLVER_SMALL_SIZE: usize = 44144;
 /// Bytes of a contact-force solver at `GK_PRESET_SHIPPED`.
-pub const GK_SOLVER_SHIPPED_SIZE: usize = 366736;
+pub const GK_SOLVER_SHIPPED_SIZE: usize = 404208;
 /// Alignment of a grasp (both presets).
 pub const GK_GRASP_ALIGN: usize = 8;
 /// Alignment of an analyzer (both presets).

@@ -16,24 +16,9 @@ mod common;
 use common::{fixtures_dir, grasp};
 use serde_json::Value;
 
-fn validator() -> jsonschema::Validator {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/report.schema.json");
-    let schema: Value = serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap();
-    jsonschema::validator_for(&schema).expect("the schema compiles")
-}
-
 /// `grasp forces FILE --json ARGS`, parsed.
 fn forces(file: &std::path::Path, args: &[&str]) -> Value {
-    let mut all = vec!["forces", file.to_str().unwrap(), "--json"];
-    all.extend_from_slice(args);
-    let out = grasp(&all);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{all:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
+    common::json_of("forces", file, args)
 }
 
 fn nums(v: &Value) -> Vec<f64> {
@@ -94,7 +79,7 @@ fn check_resisted(case: &str, report: &Value, safety: f64) {
 
 #[test]
 fn forces_on_every_fixture_with_gravity() {
-    let v = validator();
+    let v = common::report_validator();
     let (mut n, mut resisted) = (0, 0);
     for e in std::fs::read_dir(fixtures_dir()).unwrap() {
         let p = e.unwrap().path();
@@ -113,11 +98,7 @@ fn forces_on_every_fixture_with_gravity() {
         ] {
             let case = format!("{} {args:?}", p.display());
             let r = forces(&p, &args);
-            let errors: Vec<String> = v
-                .iter_errors(&r)
-                .map(|e| format!("{} at {}", e, e.instance_path()))
-                .collect();
-            assert!(errors.is_empty(), "{case}: {errors:#?}");
+            common::assert_valid(&v, &case, &r);
             let f = &r["forces"];
             match f["status"].as_str().unwrap() {
                 "resisted" => {

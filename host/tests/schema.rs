@@ -11,35 +11,16 @@
 
 mod common;
 
-use common::{fixtures_dir, grasp, tmp};
+use common::{assert_valid, fixtures_dir, tmp};
 use serde_json::Value;
 
 fn validator() -> jsonschema::Validator {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/report.schema.json");
-    let schema: Value = serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap();
-    jsonschema::validator_for(&schema).expect("the schema compiles")
+    common::report_validator()
 }
 
 /// `grasp analyze FILE --json ARGS`, parsed.
 fn report(file: &std::path::Path, args: &[&str]) -> Value {
-    let mut all = vec!["analyze", file.to_str().unwrap(), "--json"];
-    all.extend_from_slice(args);
-    let out = grasp(&all);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
-
-fn assert_valid(v: &jsonschema::Validator, case: &str, report: &Value) {
-    let errors: Vec<String> = v
-        .iter_errors(report)
-        .map(|e| format!("{} at {}", e, e.instance_path()))
-        .collect();
-    assert!(errors.is_empty(), "{case}: {errors:#?}");
+    common::json_of("analyze", file, args)
 }
 
 #[test]

@@ -100,6 +100,27 @@ pub const fn force_lines(contacts: usize, joints: usize, generators: usize) -> u
     components(contacts) + 1 + force_rows(contacts, joints, generators)
 }
 
+/// Rows of the largest program of [`crate::ContactForceSolver`]: the
+/// contact-force LP with its budget row and a torque-limit row per joint
+/// (n_nu + faces + 1 + n_q; LP3's rows are fewer, faces >= n_c).
+pub const fn solver_rows(contacts: usize, joints: usize, generators: usize) -> usize {
+    max(
+        6 + faces(contacts, generators) + 1 + joints,
+        force_rows(contacts, joints, generators),
+    )
+}
+
+/// Tableau entries of [`crate::ContactForceSolver`]'s programs: rows x
+/// (l + 1) variables.
+pub const fn solver_entries(contacts: usize, joints: usize, generators: usize) -> usize {
+    solver_rows(contacts, joints, generators) * (components(contacts) + 1)
+}
+
+/// Lines (variables + rows) of [`crate::ContactForceSolver`]'s programs.
+pub const fn solver_lines(contacts: usize, joints: usize, generators: usize) -> usize {
+    components(contacts) + 1 + solver_rows(contacts, joints, generators)
+}
+
 /// Entries of the cached face rows: at most 4 entries per face row.
 pub const fn face_entries(contacts: usize, generators: usize) -> usize {
     4 * faces(contacts, generators)
@@ -162,8 +183,8 @@ macro_rules! capacity {
                 { $c },
                 { $q },
                 { $crate::caps::system_entries($c, $q) },
-                { $crate::caps::force_entries($c, $q, $g) },
-                { $crate::caps::force_lines($c, $q, $g) },
+                { $crate::caps::solver_entries($c, $q, $g) },
+                { $crate::caps::solver_lines($c, $q, $g) },
                 { $crate::caps::face_entries($c, $g) },
                 { $crate::caps::components($c) },
             >;

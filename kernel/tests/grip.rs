@@ -12,8 +12,10 @@
     clippy::needless_range_loop
 )]
 
+mod common;
 mod oracle;
 
+use common::Rng;
 use grasp_kernel::caps::{self, Shipped};
 use grasp_kernel::cone::ConeSettings;
 use grasp_kernel::controller::{ForceRequest, Objective};
@@ -89,77 +91,84 @@ fn parallel_jaw_by_hand() {
     assert_eq!(f.reason, None);
 }
 
-#[test]
-fn parallel_jaw_limits() {
+/// The parallel jaw's answer at s = 1.5 with limits (f_min, f_max per
+/// contact, tau_max per joint; empty: none), copied out.
+struct JawAnswer {
+    status: Resist,
+    grip: Option<f64>,
+    reason: Option<grasp_kernel::controller::Blocking>,
+    contacts: Vec<grasp_kernel::controller::ContactLimits>,
+    joints: Vec<Option<grasp_kernel::controller::TorqueBound>>,
+}
+
+fn jaw_with(f_min: &[f64], f_max: &[f64], tau_max: &[f64]) -> JawAnswer {
     let mut s = solver();
     s.load(&parallel_jaw()).unwrap();
-    let n = 1.5 * (WEIGHT / 2.0) / 0.5;
-    // f_min above the least grip: both pads at f_min, inside the cones.
-    let f_min = [10.0, 10.0];
     let req = ForceRequest {
         safety: 1.5,
-        f_min: &f_min,
+        f_min,
+        f_max,
+        tau_max,
         ..ForceRequest::GRIP
     };
     let f = s.forces(&GRAVITY, &req).unwrap();
+    JawAnswer {
+        status: f.status,
+        grip: f.grip,
+        reason: f.reason,
+        contacts: f.contact_limits().to_vec(),
+        joints: f.joint_limits().to_vec(),
+    }
+}
+
+#[test]
+fn parallel_jaw_limits() {
+    let n = 1.5 * (WEIGHT / 2.0) / 0.5;
+    let inf = f64::INFINITY;
+    // f_min above the least grip: both pads at f_min, inside the cones.
+    let f = jaw_with(&[10.0, 10.0], &[], &[]);
     assert_eq!(f.status, Resist::Resisted);
     assert!(close(f.grip.unwrap(), 20.0, 1e-12));
-    assert!(f.contact_limits().iter().all(|c| c.f_min && !c.friction));
-    // f_max, or a torque limit, below the least grip: cannot resist.
-    let f_max = [n * 0.9, f64::INFINITY];
-    let req = ForceRequest {
-        safety: 1.5,
-        f_max: &f_max,
-        ..ForceRequest::GRIP
-    };
-    let f = s.forces(&GRAVITY, &req).unwrap();
+    assert!(f.contacts.iter().all(|c| c.f_min && !c.friction));
+    // f_max, or a torque limit, below the least grip: cannot resist, and
+    // the reason names that family.
+    let f = jaw_with(&[], &[n * 0.9, inf], &[]);
     assert_eq!(f.status, Resist::CannotResist);
     let r = f.reason.unwrap();
     assert!(
         !r.equilibrium && !r.torque_limits && r.force_limits,
         "{r:?}"
     );
-    let tau_max = [f64::INFINITY, n * 0.9];
-    let req = ForceRequest {
-        safety: 1.5,
-        tau_max: &tau_max,
-        ..ForceRequest::GRIP
-    };
-    let f = s.forces(&GRAVITY, &req).unwrap();
+    let f = jaw_with(&[], &[], &[inf, n * 0.9]);
     assert_eq!(f.status, Resist::CannotResist);
     let r = f.reason.unwrap();
     assert!(
         !r.equilibrium && !r.force_limits && r.torque_limits,
         "{r:?}"
     );
-    // A torque limit just above the load: resisted, not active.
-    let tau_max = [n * 1.01, n * 1.01];
-    let req = ForceRequest {
-        safety: 1.5,
-        tau_max: &tau_max,
-        ..ForceRequest::GRIP
-    };
-    let f = s.forces(&GRAVITY, &req).unwrap();
+    // A torque limit just above the load: resisted, not active; exactly the
+    // load: met at its upper bound.
+    let f = jaw_with(&[], &[], &[n * 1.01, n * 1.01]);
     assert_eq!(f.status, Resist::Resisted);
-    assert!(f.joint_limits().iter().all(Option::is_none));
-    // A torque limit of exactly the load is met at its upper bound.
-    let tau_max = [n, n];
-    let req = ForceRequest {
-        safety: 1.5,
-        tau_max: &tau_max,
-        ..ForceRequest::GRIP
-    };
-    let f = s.forces(&GRAVITY, &req).unwrap();
+    assert!(f.joints.iter().all(Option::is_none));
+    let f = jaw_with(&[], &[], &[n, n]);
     assert_eq!(f.status, Resist::Resisted);
-    assert!(f.joint_limits().iter().all(Option::is_some));
+    assert!(f.joints.iter().all(Option::is_some));
     // Bad limits are errors naming the contact or joint.
-    let bad = [1.0, -1.0];
+    let mut s = solver();
+    s.load(&parallel_jaw()).unwrap();
     let req = ForceRequest {
-        f_max: &bad,
+        f_max: &[1.0, -1.0],
         ..ForceRequest::GRIP
     };
     let e = s.forces(&GRAVITY, &req).unwrap_err();
     assert_eq!(e.to_string(), "contact 2: f_max is out of range");
+    let req = ForceRequest {
+        tau_max: &[1.0, 0.0],
+        ..ForceRequest::GRIP
+    };
+    let e = s.forces(&GRAVITY, &req).unwrap_err();
+    assert_eq!(e.to_string(), "joint 2: tau_max is out of range");
     let req = ForceRequest {
         safety: 0.5,
         ..ForceRequest::GRIP
@@ -187,26 +196,9 @@ fn wrench_outside_the_range_of_g() {
     assert!(f.reason.unwrap().equilibrium);
 }
 
-/// Example 1 (Part 5) of the chapter, as in the module docs.
+/// Example 1 (Part 5) of the chapter: contact 1 SF, contact 2 HF, five joints.
 fn example_1() -> caps::Grasp {
-    let mut g = caps::Grasp::new(Space::Spatial);
-    for (c, s, t, model) in [
-        (-0.8, -0.6, [-0.6, 0.8, 0.0], ContactModel::SF),
-        (0.8, -0.6, [-0.6, -0.8, 0.0], ContactModel::HF),
-    ] {
-        let mut k = Contact::new([c, s, 0.0], [-c, -s, 0.0], model);
-        k.tangent = Some(t);
-        k.mu = 1.0;
-        k.torsion = 0.5;
-        g.push_contact(k).unwrap();
-    }
-    g.push_joint(Joint::revolute([-0.6, -1.7, 0.0], [0.0, 0.0, 1.0], 0b01))
-        .unwrap();
-    g.push_joint(Joint::revolute([0.1, -1.8, 0.0], [0.0, 0.0, 1.0], 0b01))
-        .unwrap();
-    g.push_joint(Joint::revolute([1.3, -1.6, 0.0], [0.6, 0.8, 0.0], 0b10))
-        .unwrap();
-    g
+    common::example_1([ContactModel::SF, ContactModel::HF])
 }
 
 /// The margin objective through `forces` is `resist`, bit for bit.
@@ -227,23 +219,6 @@ fn margin_objective_is_resist() {
         assert_eq!(la, fb.lambda());
         assert_eq!(ta, fb.tau());
         assert_eq!(fb.objective, Objective::Margin { budget });
-    }
-}
-
-/// A small deterministic generator (xorshift64*), so the random grasps are
-/// the same on every run.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn range(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
     }
 }
 
@@ -434,6 +409,39 @@ fn warm_start_matches_cold_over_1000_cycles() {
     assert!(
         used >= 990,
         "the warm start was used on {used} of 1000 cycles"
+    );
+}
+/// The geometry moving a little between cycles (contact 1 sliding along the
+/// sphere by 0.2 degree per cycle, reloaded every cycle): the warm start
+/// keeps the last basis across loads, with the cold solve's answers.
+#[test]
+fn warm_start_across_small_geometry_moves() {
+    let (mut warm, mut cold) = (solver(), solver());
+    cold.set_warm_start(false);
+    let g = [0.2, -1.0, 0.3, 0.0, 0.0, 0.0];
+    let mut used = 0;
+    for k in 0..100 {
+        let mut grasp = example_1();
+        let th = (-143.13 + 0.2 * f64::from(k)).to_radians();
+        let c = &mut grasp.contacts_mut()[0];
+        c.point = [th.cos(), th.sin(), 0.0];
+        c.normal = [-th.cos(), -th.sin(), 0.0];
+        c.tangent = Some([th.sin(), -th.cos(), 0.0]);
+        warm.load(&grasp).unwrap();
+        cold.load(&grasp).unwrap();
+        let a = cold.forces(&g, &ForceRequest::GRIP).unwrap();
+        let (status, grip) = (a.status, a.grip);
+        let w = warm.forces(&g, &ForceRequest::GRIP).unwrap();
+        used += usize::from(w.warm);
+        assert_eq!(w.status, status, "cycle {k}");
+        match (w.grip, grip) {
+            (Some(a), Some(b)) => assert!(close(a, b, 1e-9), "cycle {k}: warm {a}, cold {b}"),
+            (a, b) => assert_eq!(a.is_some(), b.is_some(), "cycle {k}"),
+        }
+    }
+    assert!(
+        used >= 95,
+        "the warm start was used on {used} of 100 cycles"
     );
 }
 

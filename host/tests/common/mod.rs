@@ -56,3 +56,34 @@ pub fn rejects_text(case: &str, text: &str, extra: &[&str], needles: &[&str]) {
         assert!(err.contains(n), "{case}: `{n}` missing in: {err}");
     }
 }
+
+/// The report's JSON Schema (docs/report.schema.json), compiled.
+pub fn report_validator() -> jsonschema::Validator {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/report.schema.json");
+    let schema: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap();
+    jsonschema::validator_for(&schema).expect("the schema compiles")
+}
+
+/// Asserts `report` validates, listing every error with its place.
+pub fn assert_valid(v: &jsonschema::Validator, case: &str, report: &serde_json::Value) {
+    let errors: Vec<String> = v
+        .iter_errors(report)
+        .map(|e| format!("{} at {}", e, e.instance_path()))
+        .collect();
+    assert!(errors.is_empty(), "{case}: {errors:#?}");
+}
+
+/// `grasp SUBCOMMAND FILE --json ARGS`, expected to succeed, parsed.
+pub fn json_of(subcommand: &str, file: &Path, args: &[&str]) -> serde_json::Value {
+    let mut all = vec![subcommand, file.to_str().unwrap(), "--json"];
+    all.extend_from_slice(args);
+    let out = grasp(&all);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{all:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}

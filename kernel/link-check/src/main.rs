@@ -536,7 +536,7 @@ fn stage_front_door(settings: &Settings, lp: &SimplexSettings, acc: &mut u64) ->
         failures += 1;
     }
     let _ = a.set_form_rows(None);
-    failures += resist_cycles(s.load(small), s, &g, acc);
+    failures += resist_cycles(s.load(small), s, &g, small.n_q(), acc);
     let (big, sys) = (ANALYZER.get(), SYS.get());
     let rows: [&[f64]; 0] = [];
     let m = grasp_kernel::Matrices {
@@ -557,15 +557,17 @@ fn stage_front_door(settings: &Settings, lp: &SimplexSettings, acc: &mut u64) ->
     if solver.set_config(config).is_err() {
         failures += 1;
     }
-    failures += resist_cycles(solver.load_system(sys), solver, &g, acc);
+    failures += resist_cycles(solver.load_system(sys), solver, &g, sys.n_q(), acc);
     failures
 }
 
-/// Ten cycles on a loaded solver (any capacity).
+/// Ten `resist` cycles and ten warm-started `forces` cycles on a loaded
+/// solver (any capacity).
 fn resist_cycles<K: Capacity>(
     loaded: Result<(), grasp_kernel::Error>,
     s: &mut ContactForceSolver<K>,
     g: &[f64; 6],
+    n_q: usize,
     acc: &mut u64,
 ) -> u32 {
     if loaded.is_err() {
@@ -578,6 +580,28 @@ fn resist_cycles<K: Capacity>(
                 let first = c.lambda().first().copied().unwrap_or(0.0);
                 let t = c.tau().first().copied().unwrap_or(0.0);
                 *acc = fold(*acc, c.margin.unwrap_or(-1.0) + first + t);
+            }
+            Err(_) => failures += 1,
+        }
+    }
+    // The least grip, warm-started cycle to cycle, with a safety factor
+    // and a torque limit on every joint.
+    let tau_max = [black_box(50.0); 32];
+    let n_q = n_q.min(tau_max.len());
+    let request = grasp_kernel::controller::ForceRequest {
+        safety: black_box(1.5),
+        tau_max: tau_max.get(..n_q).unwrap_or(&[]),
+        ..grasp_kernel::controller::ForceRequest::GRIP
+    };
+    for k in 0..10 {
+        let mut gk = *g;
+        gk[0] += black_box(0.01 * k as f64);
+        match s.forces(&gk, &request) {
+            Ok(c) => {
+                *acc = fold(
+                    *acc,
+                    c.grip.unwrap_or(-1.0) + c.tau().first().copied().unwrap_or(0.0),
+                )
             }
             Err(_) => failures += 1,
         }
@@ -681,7 +705,7 @@ pub extern "C" fn main(_argc: i32, _argv: *const *const u8) -> i32 {
         ),
         ("cones, LP2, LP3, force closure", stage_force),
         (
-            "`Analyzer::analyze`, `ContactForceSolver::load` / `resist` (both presets)",
+            "`Analyzer::analyze`, `ContactForceSolver::load` / `resist` / `forces` (both presets)",
             stage_front_door,
         ),
         ("quality indices, grasp stiffness, synergies", |s, _, a| {
