@@ -224,14 +224,21 @@ fn margin_objective_is_resist() {
 
 /// The grip program solved by microlp, with the face rows of the oracle
 /// for (mu / s, upsilon / s): `Some(least grip)`, `None` when infeasible.
-fn microlp_grip(sys: &Sys, g: &[f64], s: f64, f_max: &[f64], tau_max: &[f64]) -> Option<f64> {
+fn microlp_grip(sys: &Sys, g: &[f64], req: &ForceRequest<'_>) -> Option<f64> {
+    let (s, f_min, f_max, tau_max) = (req.safety, req.f_min, req.f_max, req.tau_max);
     use microlp::{ComparisonOp, OptimizationDirection, Problem};
     let c = ConeSettings::DEFAULT;
     let mut p = Problem::new(OptimizationDirection::Minimize);
     let normal: Vec<usize> = sys.blocks().iter().map(|b| b.offset).collect();
     let lam: Vec<_> = (0..sys.l())
         .map(|k| match normal.iter().position(|&o| o == k) {
-            Some(i) => p.add_var(1.0, (0.0, f_max.get(i).copied().unwrap_or(f64::INFINITY))),
+            Some(i) => p.add_var(
+                1.0,
+                (
+                    f_min.get(i).copied().unwrap_or(0.0),
+                    f_max.get(i).copied().unwrap_or(f64::INFINITY),
+                ),
+            ),
             None => p.add_var(0.0, (f64::NEG_INFINITY, f64::INFINITY)),
         })
         .collect();
@@ -281,7 +288,7 @@ fn microlp_grip(sys: &Sys, g: &[f64], s: f64, f_max: &[f64], tau_max: &[f64]) ->
 const GRIP_TOL: f64 = 1e-7;
 
 /// Seeded random sphere grasps (2 to 4 contacts, HF or SF), a random
-/// wrench, safety factor, force and torque limits on a random J: the
+/// wrench, safety factor, f_min, f_max and torque limits on a random J: the
 /// kernel's status and least grip against microlp's on the same program.
 #[test]
 fn grip_matches_microlp() {
@@ -327,8 +334,15 @@ fn grip_matches_microlp() {
         .unwrap();
         let wrench: Vec<f64> = (0..6).map(|_| rng.range(-1.0, 1.0)).collect();
         let safety = rng.range(1.0, 2.0);
+        let f_min: Vec<f64> = if rng.next() < 0.3 {
+            (0..n_c).map(|_| rng.range(0.0, 1.0)).collect()
+        } else {
+            vec![]
+        };
         let f_max: Vec<f64> = if rng.next() < 0.3 {
-            (0..n_c).map(|_| rng.range(0.5, 5.0)).collect()
+            (0..n_c)
+                .map(|i| f_min.get(i).copied().unwrap_or(0.0) + rng.range(0.5, 5.0))
+                .collect()
         } else {
             vec![]
         };
@@ -337,15 +351,16 @@ fn grip_matches_microlp() {
         } else {
             vec![]
         };
-        let oracle = microlp_grip(&sys, &wrench, safety, &f_max, &tau_max);
-        let mut s = solver();
-        s.load_system(sys.as_ref()).unwrap();
         let req = ForceRequest {
             safety,
+            f_min: &f_min,
             f_max: &f_max,
             tau_max: &tau_max,
             ..ForceRequest::GRIP
         };
+        let oracle = microlp_grip(&sys, &wrench, &req);
+        let mut s = solver();
+        s.load_system(sys.as_ref()).unwrap();
         let f = s.forces(&wrench, &req).unwrap();
         match oracle {
             Some(grip) => {
