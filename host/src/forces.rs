@@ -167,6 +167,29 @@ pub fn solve(
     })
 }
 
+/// `grasp forces FILE ...`: loads the fixture (its warnings on stderr),
+/// runs the analysis and the solve, and returns the text to print (the
+/// report's JSON with the key `forces` when `json`).
+pub fn run(
+    file: &std::path::Path,
+    args: &ForcesArgs,
+    json: bool,
+    settings: &Settings,
+) -> Result<String, FixtureError> {
+    let fx = Fixture::load(file)?;
+    for w in &fx.warnings {
+        eprintln!("warning: {w}");
+    }
+    let mut report = crate::pipeline::analyze(&fx, settings)?;
+    let f = solve(&report, &fx, args, settings)?;
+    Ok(if json {
+        report.forces = Some(f);
+        format!("{}\n", report.to_json(false))
+    } else {
+        format!("{}: {}", fx.name, f.to_text())
+    })
+}
+
 /// The command-line option a kernel error of the solve is about.
 fn option_of(e: &grasp_kernel::Error) -> &'static str {
     use grasp_kernel::Error;

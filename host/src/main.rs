@@ -201,8 +201,6 @@ fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
             budget,
             json,
         } => {
-            let fx = Fixture::load(&file)?;
-            warn(&fx.warnings);
             let name = file.display().to_string();
             let args = ForcesArgs {
                 wrench: forces::parse_list(&name, "--wrench", &wrench)?,
@@ -215,14 +213,7 @@ fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
                     .transpose()?,
                 budget,
             };
-            let mut report = pipeline::analyze(&fx, &settings)?;
-            let f = forces::solve(&report, &fx, &args, &settings)?;
-            if json {
-                report.forces = Some(f);
-                println!("{}", report.to_json(false));
-            } else {
-                print!("{}: {}", fx.name, f.to_text());
-            }
+            print!("{}", forces::run(&file, &args, json, &settings)?);
             Ok(ExitCode::SUCCESS)
         }
         Command::Sweep {
