@@ -394,6 +394,27 @@ fn grip_matches_microlp() {
     );
 }
 
+/// Cycle `k` on a warm-started and a cold solver: the same status and the
+/// same least grip (1e-9 relative); returns whether the warm start was used.
+fn warm_equals_cold(
+    k: usize,
+    warm: &mut Solver,
+    cold: &mut Solver,
+    g: &[f64],
+    req: &ForceRequest<'_>,
+) -> bool {
+    let c = cold.forces(g, req).unwrap();
+    assert!(!c.warm);
+    let (status, grip) = (c.status, c.grip);
+    let w = warm.forces(g, req).unwrap();
+    assert_eq!(w.status, status, "cycle {k}");
+    match (w.grip, grip) {
+        (Some(a), Some(b)) => assert!(close(a, b, 1e-9), "cycle {k}: warm {a}, cold {b}"),
+        (a, b) => assert_eq!(a.is_some(), b.is_some(), "cycle {k}"),
+    }
+    w.warm
+}
+
 /// 1,000 cycles of a wrench rotating by 1 degree per cycle: every warm
 /// cycle has the cold solve's status and least grip, and most cycles do use
 /// the last basis.
@@ -411,21 +432,14 @@ fn warm_start_matches_cold_over_1000_cycles() {
     for k in 0..1000 {
         let th = (k as f64).to_radians();
         let g = [0.6 * th.cos(), -1.0, 0.6 * th.sin(), 0.0, 0.0, 0.0];
-        let c = cold.forces(&g, &req).unwrap();
-        let w = warm.forces(&g, &req).unwrap();
-        assert!(!c.warm);
-        used += usize::from(w.warm);
-        assert_eq!(w.status, c.status, "cycle {k}");
-        match (w.grip, c.grip) {
-            (Some(a), Some(b)) => assert!(close(a, b, 1e-9), "cycle {k}: warm {a}, cold {b}"),
-            (a, b) => assert_eq!(a.is_some(), b.is_some(), "cycle {k}"),
-        }
+        used += usize::from(warm_equals_cold(k, &mut warm, &mut cold, &g, &req));
     }
     assert!(
         used >= 990,
         "the warm start was used on {used} of 1000 cycles"
     );
 }
+
 /// The geometry moving a little between cycles (contact 1 sliding along the
 /// sphere by 0.2 degree per cycle, reloaded every cycle): the warm start
 /// keeps the last basis across loads, with the cold solve's answers.
@@ -435,24 +449,22 @@ fn warm_start_across_small_geometry_moves() {
     cold.set_warm_start(false);
     let g = [0.2, -1.0, 0.3, 0.0, 0.0, 0.0];
     let mut used = 0;
-    for k in 0..100 {
+    for k in 0..100usize {
         let mut grasp = example_1();
-        let th = (-143.13 + 0.2 * f64::from(k)).to_radians();
+        let th = (-143.13 + 0.2 * k as f64).to_radians();
         let c = &mut grasp.contacts_mut()[0];
         c.point = [th.cos(), th.sin(), 0.0];
         c.normal = [-th.cos(), -th.sin(), 0.0];
         c.tangent = Some([th.sin(), -th.cos(), 0.0]);
         warm.load(&grasp).unwrap();
         cold.load(&grasp).unwrap();
-        let a = cold.forces(&g, &ForceRequest::GRIP).unwrap();
-        let (status, grip) = (a.status, a.grip);
-        let w = warm.forces(&g, &ForceRequest::GRIP).unwrap();
-        used += usize::from(w.warm);
-        assert_eq!(w.status, status, "cycle {k}");
-        match (w.grip, grip) {
-            (Some(a), Some(b)) => assert!(close(a, b, 1e-9), "cycle {k}: warm {a}, cold {b}"),
-            (a, b) => assert_eq!(a.is_some(), b.is_some(), "cycle {k}"),
-        }
+        used += usize::from(warm_equals_cold(
+            k,
+            &mut warm,
+            &mut cold,
+            &g,
+            &ForceRequest::GRIP,
+        ));
     }
     assert!(
         used >= 95,
