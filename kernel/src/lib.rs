@@ -24,8 +24,10 @@
 //!   ([`analysis`]: G and J, subspaces, classes, properties, form closure,
 //!   force closure), from geometry or from explicit matrices.
 //! - [`ContactForceSolver`]: configured once, loaded when the geometry
-//!   changes, then [`ContactForceSolver::resist`] every cycle
-//!   ([`controller`]: lambda, tau = J^T lambda, margin and status).
+//!   changes, then [`ContactForceSolver::forces`] every cycle
+//!   ([`controller`]: the least grip with a safety factor and limits, or
+//!   the margin objective of [`ContactForceSolver::resist`]; lambda, tau =
+//!   J^T lambda and a status).
 //!
 //! The stage functions they call ([`subspace::analyze`],
 //! [`closure::form_closure`], [`force::force_closure`], ...) stay public

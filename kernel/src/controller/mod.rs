@@ -26,9 +26,9 @@
 //! Configure it once, [`load`](ContactForceSolver::load) the grasp when the
 //! geometry changes (G, J and every friction face are built there), then
 //! call [`forces`](ContactForceSolver::forces) every cycle. Consecutive
-//! cycles start the simplex from the last optimal basis ([`warm`](crate::simplex::Basis)),
-//! and consecutive loads keep each contact's frame continuous
-//! ([`frames`]):
+//! cycles start the simplex from the last optimal basis
+//! ([`crate::simplex::Basis`]), and consecutive loads keep each contact's
+//! frame continuous ([`frames`]):
 //!
 //! ```
 //! use grasp_kernel::controller::{ForceRequest, Objective};
