@@ -105,6 +105,7 @@ pub fn analyze(fx: &Fixture, settings: &Settings) -> Result<Report, FixtureError
         force: analysis.force_closure,
         exact: analysis.exact,
         wrench: None,
+        forces: None,
         warnings: fx.warnings.clone(),
         subspaces: analysis.subspaces,
         bases,
