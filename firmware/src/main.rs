@@ -136,13 +136,15 @@ extern "C" fn fw_main() -> ! {
     };
     failures += cycles;
     let peak = rt::peak_stack();
-    let insns = |t: u32| u64::from(t) * rt::INSNS_PER_TICK;
+    // u32 throughout: core's u64 formatting keeps a bounds check at
+    // opt-level "s" on these 32-bit targets.
+    let insns = |t: u32| t.saturating_mul(rt::INSNS_PER_TICK);
     let _ = writeln!(
         out,
         "firmware: peak_stack={peak} bss={} analysis_insns={} cycle_insns={} failures={failures}",
         rt::bss_bytes(),
         insns(analysis_ticks),
-        insns(cycle_ticks) / checks::CYCLES as u64,
+        insns(cycle_ticks) / checks::CYCLES as u32,
     );
     let _ = writeln!(out, "firmware: {}", if failures == 0 { "PASS" } else { "FAIL" });
     drop(out);

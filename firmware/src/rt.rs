@@ -140,7 +140,7 @@ impl Drop for Out {
 const FPGAIO_COUNTER: *const u32 = 0x4002_8018 as *const u32;
 /// Instructions per counter tick under `qemu -icount shift=0` (one
 /// instruction per nanosecond of virtual time, 40 ns per 25 MHz tick).
-pub const INSNS_PER_TICK: u64 = 40;
+pub const INSNS_PER_TICK: u32 = 40;
 
 /// The counter now.
 pub fn ticks() -> u32 {

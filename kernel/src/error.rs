@@ -332,8 +332,10 @@ impl fmt::Display for Num {
             return f.write_str("0");
         }
         let mut e = libm::floor(libm::log10(a)) as i32;
-        // 100000 <= digits < 1000000 after the carry fix-up below.
-        let mut digits = libm::round(a / libm::pow(10.0, f64::from(e)) * 1e5) as u64;
+        // 100000 <= digits < 1000000 after the carry fix-up below. u32, not
+        // u64: core's u64 formatting keeps a bounds check at opt-level "s"
+        // on 32-bit targets (Cortex-M).
+        let mut digits = libm::round(a / libm::pow(10.0, f64::from(e)) * 1e5) as u32;
         if digits >= 1_000_000 {
             digits /= 10;
             e += 1;

@@ -4,7 +4,7 @@
 
 use super::{SimplexSettings, SimplexWorkspace, put_bool};
 use crate::linalg::lu;
-use crate::mat::{at, dot, dot_abs, idx, put};
+use crate::mat::{at, copy_into, dot, dot_abs, idx, put};
 
 impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     /// Checks the tableau against the original rows: its live columns,
@@ -70,7 +70,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         }
         let mn = (m * n).min(T);
         if let (Some(dst), Some(src)) = (self.tab.cells.get_mut(..mn), self.cert.orig.get(..mn)) {
-            dst.copy_from_slice(src);
+            copy_into(dst, src);
         }
         self.tab.ncols = n;
         for (k, cv) in self.tab.col_var.iter_mut().enumerate().take(n) {

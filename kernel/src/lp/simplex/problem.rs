@@ -5,7 +5,7 @@ use super::scaling::out_of_band;
 use super::{Relation, SimplexResult, SimplexWorkspace, Status};
 use crate::error::{Error, Field, Item, Place};
 use crate::lp::{check_lp_columns, lp_rows_error, lp_rows_fit};
-use crate::mat::{at, dot, put};
+use crate::mat::{at, copy_into, dot, put};
 
 const EDIT_AFTER_SOLVE: Error = Error::BadSetting {
     name: "SimplexWorkspace: call begin() before editing a solved problem",
@@ -122,7 +122,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             });
         }
         if let Some(dst) = self.prog.c.get_mut(..self.prog.n) {
-            dst.copy_from_slice(c);
+            copy_into(dst, c);
         }
         Ok(())
     }
@@ -137,7 +137,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                 found: coeffs.len(),
             });
         }
-        self.add_row_with(rel, rhs, |row| row.copy_from_slice(coeffs))
+        self.add_row_with(rel, rhs, |row| copy_into(row, coeffs))
     }
 
     /// Adds a sparse row `sum_k coef_k x_{var_k} (rel) rhs` from

@@ -2,7 +2,7 @@
 //! scaled program has the same optimum and its solution is unscaled exactly.
 
 use super::SimplexWorkspace;
-use crate::mat::{at, band_edges, pow2_into, put};
+use crate::mat::{at, band_edges, copy_into, pow2_into, put};
 
 impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     /// The objective coefficient of line `v` in the scaled problem.
@@ -53,7 +53,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         }
         let mn = (m * n).min(T);
         if let (Some(dst), Some(src)) = (self.cert.orig.get_mut(..mn), self.tab.cells.get(..mn)) {
-            dst.copy_from_slice(src);
+            copy_into(dst, src);
         }
     }
 
