@@ -14,6 +14,8 @@
 #![no_std]
 #![no_main]
 
+mod zero;
+
 use core::cell::UnsafeCell;
 use core::fmt::Write;
 use core::hint::black_box;
@@ -658,8 +660,8 @@ pub extern "C" fn main(_argc: i32, _argv: *const *const u8) -> i32 {
     let settings = black_box(Settings::DEFAULT);
     let lp = black_box(SimplexSettings::DEFAULT);
     let mut acc = 0u64;
-    let mut failures = 0u32;
     let mut out = Out;
+    let mut failures = zero::at_construction(&mut out);
     // The README's memory tables (scripts/readme-memory.sh copies them).
     let _ = writeln!(
         out,
