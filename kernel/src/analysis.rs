@@ -38,7 +38,7 @@
 
 use crate::caps::{self, Capacity};
 use crate::closure::{self, ClosureWorkspace, FormClosure, Lp1Variant};
-use crate::config::{Config, Settings};
+use crate::config::{Config, ConfigSlot, Settings};
 use crate::error::Error;
 use crate::force::{self, ForceClosure, ForceWorkspace};
 use crate::frame::Space;
@@ -252,14 +252,34 @@ impl FormRows {
     }
 }
 
+/// The last successful analysis, if any. `Option<Analysis>` would mark
+/// "none" with a niche value (non-zero); this tag is 0 for none, so an
+/// analyzer before its first analysis is all-zero bytes and a `static` one
+/// lands in `.bss`.
+#[derive(Debug, Clone, Copy)]
+#[repr(u8)]
+enum Last {
+    None = 0,
+    Some(Analysis) = 1,
+}
+
+impl Last {
+    fn get(&self) -> Option<&Analysis> {
+        match self {
+            Last::Some(a) => Some(a),
+            Last::None => None,
+        }
+    }
+}
+
 /// The full analysis of a grasp, with every buffer owned (see the module
 /// docs). `K` is the capacity ([`caps::Shipped`], [`caps::Small`], or one
 /// made with [`capacity!`](crate::capacity)).
 pub struct Analyzer<K: Capacity> {
     buffers: K::Analysis,
-    config: Config,
+    config: ConfigSlot,
     rows: FormRows,
-    last: Option<Analysis>,
+    last: Last,
 }
 
 impl<K: Capacity> Default for Analyzer<K> {
@@ -274,9 +294,9 @@ impl<K: Capacity> Analyzer<K> {
     pub const fn new() -> Self {
         Self {
             buffers: K::ANALYSIS,
-            config: Config::DEFAULT,
+            config: ConfigSlot::UNSET,
             rows: FormRows::ALL,
-            last: None,
+            last: Last::None,
         }
     }
 
@@ -284,13 +304,13 @@ impl<K: Capacity> Analyzer<K> {
     /// no call re-checks it).
     pub fn set_config(&mut self, config: Config) -> Result<(), Error> {
         config.validate()?;
-        self.config = config;
+        self.config.set(config);
         Ok(())
     }
 
     /// The configuration in use.
     pub fn config(&self) -> &Config {
-        &self.config
+        self.config.get()
     }
 
     /// Tests partial form closure on these wrench rows only (0-based, at most
@@ -320,26 +340,28 @@ impl<K: Capacity> Analyzer<K> {
 
     /// Analyses a grasp given by its geometry.
     pub fn analyze(&mut self, grasp: &K::Grasp) -> Result<&Analysis, Error> {
-        self.last = None;
-        self.buffers.load_grasp(grasp, &self.config.tolerances)?;
+        self.last = Last::None;
+        self.buffers.load_grasp(grasp, &self.config.get().tolerances)?;
         self.finish()
     }
 
     /// Analyses a grasp given by its matrices G and J.
     pub fn analyze_matrices(&mut self, m: &Matrices<'_>) -> Result<&Analysis, Error> {
-        self.last = None;
-        self.buffers.load_matrices(m, &self.config.tolerances)?;
+        self.last = Last::None;
+        self.buffers.load_matrices(m, &self.config.get().tolerances)?;
         self.finish()
     }
 
     fn finish(&mut self) -> Result<&Analysis, Error> {
-        let a = self.buffers.run(&self.config, self.rows.as_option())?;
-        Ok(self.last.insert(a))
+        let a = self.buffers.run(self.config.get(), self.rows.as_option())?;
+        self.last = Last::Some(a);
+        // Always Some: just stored.
+        self.last.get().ok_or(Error::NotLoaded)
     }
 
     /// The last successful analysis.
     pub fn analysis(&self) -> Option<&Analysis> {
-        self.last.as_ref()
+        self.last.get()
     }
 
     /// The system (G, J, contact blocks) of the last grasp loaded.

@@ -111,3 +111,57 @@ impl Config {
         Ok(())
     }
 }
+
+/// The configuration a front-door type holds: [`Config::DEFAULT`] until one
+/// is set. Unset, it is all-zero bytes (the zero configuration below is
+/// never read), so a front-door type in a `static` lands in `.bss`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ConfigSlot {
+    config: Config,
+    set: bool,
+}
+
+impl ConfigSlot {
+    /// No configuration set: reads as [`Config::DEFAULT`].
+    pub(crate) const UNSET: ConfigSlot = ConfigSlot {
+        config: Config {
+            tolerances: Settings {
+                unit_tol: 0.0,
+                orthogonality_tol: 0.0,
+                rank_tol: 0.0,
+                closed_tol: 0.0,
+                max_magnitude: 0.0,
+            },
+            cone: ConeSettings {
+                generators: 0,
+                approximation: crate::cone::Approximation::Inscribed,
+                characteristic_length: 0.0,
+            },
+            lp: SimplexSettings {
+                feasibility_abs: 0.0,
+                feasibility_rel: 0.0,
+                optimality_abs: 0.0,
+                optimality_rel: 0.0,
+                pivot_tol: 0.0,
+                bland_after: 0,
+                pivot_limit_factor: 0,
+            },
+        },
+        set: false,
+    };
+
+    /// The configuration in use.
+    pub(crate) fn get(&self) -> &Config {
+        if self.set {
+            &self.config
+        } else {
+            &Config::DEFAULT
+        }
+    }
+
+    /// Uses `config` from now on (validated by the caller).
+    pub(crate) fn set(&mut self, config: Config) {
+        self.config = config;
+        self.set = true;
+    }
+}

@@ -43,7 +43,7 @@
 //! ```
 
 use crate::caps::{self, Capacity};
-use crate::config::{Config, Settings};
+use crate::config::{Config, ConfigSlot, Settings};
 use crate::error::{Error, Field, Place};
 use crate::force::{self, ForceWorkspace, Lp2Program, LpOutcome};
 use crate::grasp::Grasp;
@@ -330,7 +330,7 @@ fn check_wrench(
 /// made with [`capacity!`](crate::capacity)).
 pub struct ContactForceSolver<K: Capacity> {
     buffers: K::Forces,
-    config: Config,
+    config: ConfigSlot,
 }
 
 impl<K: Capacity> Default for ContactForceSolver<K> {
@@ -345,7 +345,7 @@ impl<K: Capacity> ContactForceSolver<K> {
     pub const fn new() -> Self {
         Self {
             buffers: K::FORCES,
-            config: Config::DEFAULT,
+            config: ConfigSlot::UNSET,
         }
     }
 
@@ -353,24 +353,24 @@ impl<K: Capacity> ContactForceSolver<K> {
     /// cycle re-checks it); a loaded grasp's faces are rebuilt for it.
     pub fn set_config(&mut self, config: Config) -> Result<(), Error> {
         config.validate()?;
-        self.config = config;
-        self.buffers.reload_faces(&self.config)
+        self.config.set(config);
+        self.buffers.reload_faces(self.config.get())
     }
 
     /// The configuration in use.
     pub fn config(&self) -> &Config {
-        &self.config
+        self.config.get()
     }
 
     /// Loads a grasp given by its geometry: G, J (28.18) and every contact's
     /// friction faces (28.45). On error nothing stays loaded.
     pub fn load(&mut self, grasp: &K::Grasp) -> Result<(), Error> {
-        self.buffers.load_grasp(grasp, &self.config)
+        self.buffers.load_grasp(grasp, self.config.get())
     }
 
     /// Loads a grasp given by its matrices G and J.
     pub fn load_matrices(&mut self, m: &Matrices<'_>) -> Result<(), Error> {
-        self.buffers.load_matrices(m, &self.config)
+        self.buffers.load_matrices(m, self.config.get())
     }
 
     /// Loads a system built elsewhere (any capacity that fits this one).
@@ -378,7 +378,7 @@ impl<K: Capacity> ContactForceSolver<K> {
         &mut self,
         sys: &System<C2, N2>,
     ) -> Result<(), Error> {
-        self.buffers.load_system(sys, &self.config)
+        self.buffers.load_system(sys, self.config.get())
     }
 
     /// One controller cycle: the contact forces resisting the external
@@ -387,7 +387,7 @@ impl<K: Capacity> ContactForceSolver<K> {
     /// `budget` (in (0, max_magnitude]; the margin scales with it).
     /// [`Error::NotLoaded`] before a grasp is loaded.
     pub fn resist(&mut self, g: &[f64], budget: f64) -> Result<ContactForces<'_>, Error> {
-        self.buffers.resist(g, budget, &self.config)
+        self.buffers.resist(g, budget, self.config.get())
     }
 
     /// The loaded system (G, J, contact blocks).

@@ -170,7 +170,9 @@ impl FaceAngles {
     /// No angles yet (n_g = 0); [`FaceAngles::new`] fills them.
     pub const EMPTY: FaceAngles = FaceAngles {
         n_g: 0,
-        cos_half: 1.0,
+        // Set with n_g by `set` (n_g >= 3 once a cone is valid); zero here so
+        // an empty workspace is all-zero bytes.
+        cos_half: 0.0,
         dirs: [[0.0; 2]; MAX_GENERATORS],
     };
 

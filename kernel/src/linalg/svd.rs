@@ -95,6 +95,14 @@ impl Svd {
         sweeps: 0,
         converged: true,
     };
+
+    /// A workspace's summary before its first decomposition: all-zero
+    /// bytes (`converged` false: nothing was decomposed), so an empty
+    /// workspace can land in `.bss`.
+    const UNSET: Svd = Svd {
+        converged: false,
+        ..Svd::EMPTY
+    };
 }
 
 /// What a decomposition keeps, for callers inside the kernel that need less
@@ -146,7 +154,9 @@ pub struct SvdWorkspace<const N: usize> {
     /// 1 x n: the singular values, descending.
     s: Mat<N>,
     info: Svd,
-    max_sweeps: usize,
+    /// MAX_SWEEPS minus the sweep limit (0: the limit is MAX_SWEEPS), so an
+    /// empty workspace is all-zero bytes.
+    sweeps_below_max: usize,
 }
 
 impl<const N: usize> Default for SvdWorkspace<N> {
@@ -162,15 +172,15 @@ impl<const N: usize> SvdWorkspace<N> {
             ut: Mat::new(),
             vt: Mat::new(),
             s: Mat::new(),
-            info: Svd::EMPTY,
-            max_sweeps: MAX_SWEEPS,
+            info: Svd::UNSET,
+            sweeps_below_max: 0,
         }
     }
 
     /// Lowers the sweep limit (clamped to `0..=MAX_SWEEPS`), for tests of the
     /// limit and for callers that must bound time more tightly.
     pub fn set_max_sweeps(&mut self, sweeps: usize) {
-        self.max_sweeps = sweeps.min(MAX_SWEEPS);
+        self.sweeps_below_max = MAX_SWEEPS - sweeps.min(MAX_SWEEPS);
     }
 
     /// SVD of `a` (m x n). Errors: [`Error::BadSetting`] for a bad
@@ -330,7 +340,8 @@ impl<const N: usize> SvdWorkspace<N> {
         let tol2 = tol * tol;
         let mut sweeps = 0;
         let mut converged = n < 2;
-        while !converged && sweeps < self.max_sweeps {
+        let max_sweeps = MAX_SWEEPS.saturating_sub(self.sweeps_below_max);
+        while !converged && sweeps < max_sweeps {
             sweeps += 1;
             let mut rotated = false;
             for i in 0..n {

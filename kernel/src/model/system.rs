@@ -57,7 +57,8 @@ pub struct System<const C: usize, const N: usize> {
     /// The hand Jacobian J = H J~, l x n_q (28.18).
     pub j: Mat<N>,
     blocks: Vec<ContactBlock, C>,
-    /// The grasp's characteristic length (see [`System::characteristic_length`]).
+    /// The grasp's characteristic length (see [`System::characteristic_length`]);
+    /// 0 (an empty system, all-zero bytes so it can land in `.bss`) reads as 1.
     length: f64,
     /// Per column of J: the joint is prismatic (its rate is a length per time).
     prismatic: Vec<bool, N>,
@@ -77,7 +78,7 @@ impl<const C: usize, const N: usize> System<C, N> {
             g: Mat::new(),
             j: Mat::new(),
             blocks: Vec::new(),
-            length: 1.0,
+            length: 0.0,
             prismatic: Vec::new(),
         }
     }
@@ -235,7 +236,7 @@ impl<const C: usize, const N: usize> System<C, N> {
         }
         self.g.copy_from(&other.g)?;
         self.j.copy_from(&other.j)?;
-        self.set_units(other.length, other.prismatic.iter().copied())
+        self.set_units(other.characteristic_length(), other.prismatic.iter().copied())
     }
 
     /// Records the units of the geometry: the characteristic length (a
@@ -269,7 +270,7 @@ impl<const C: usize, const N: usize> System<C, N> {
     /// analysis measures lengths in this unit before it decides ranks
     /// ([`crate::subspace::analyze`], "Units").
     pub fn characteristic_length(&self) -> f64 {
-        self.length
+        if self.length > 0.0 { self.length } else { 1.0 }
     }
 
     /// The factor that measures lengths in units of the characteristic
@@ -277,8 +278,9 @@ impl<const C: usize, const N: usize> System<C, N> {
     /// ([`UNITS_BAND`]: the lengths are used as given), else the power of 2
     /// f with L f in [1/2, 1) (exact, so scaling by it loses nothing).
     pub fn length_factor(&self) -> f64 {
-        match crate::mat::pow2_into(self.length, UNITS_BAND) {
-            Some(_) => crate::mat::pow2_into(self.length, (0, 0)).unwrap_or(1.0),
+        let length = self.characteristic_length();
+        match crate::mat::pow2_into(length, UNITS_BAND) {
+            Some(_) => crate::mat::pow2_into(length, (0, 0)).unwrap_or(1.0),
             None => 1.0,
         }
     }

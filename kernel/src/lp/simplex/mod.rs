@@ -156,21 +156,25 @@ pub enum Relation {
 }
 
 /// The outcome of a solve (an outcome, not an error).
+///
+/// [`Status::IterationLimit`] (the status of a workspace before its first
+/// solve) is discriminant 0, so an empty workspace is all-zero bytes and a
+/// `static` one lands in `.bss`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Status {
     /// An optimal solution was found.
-    Optimal,
+    Optimal = 1,
     /// No point satisfies every row and bound (to within the feasibility tolerance).
-    Infeasible,
+    Infeasible = 2,
     /// The objective grows without limit on the feasible set.
-    Unbounded,
+    Unbounded = 3,
     /// The pivot limit was reached before the method finished.
-    IterationLimit,
+    IterationLimit = 0,
     /// The method could not certify its answer: after rebuilding the tableau
     /// from the original rows as often as allowed, the point still failed the
     /// residual check, or an improving column had only pivots too small to
     /// take. Reported instead of an answer that may be wrong.
-    Numerical,
+    Numerical = 4,
 }
 
 impl Status {
@@ -409,9 +413,12 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                 scratch: [0.0; L],
             },
             scale: Scaling {
-                unscale: [1.0; L],
+                // Both set before use: `unscale` to 1 by every solve,
+                // `rows_in_band` to true by `begin`; zero here, so an empty
+                // workspace is all-zero bytes.
+                unscale: [0.0; L],
                 colmax: [0.0; L],
-                rows_in_band: true,
+                rows_in_band: false,
             },
             cert: Certify {
                 orig: [0.0; T],
