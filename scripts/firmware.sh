@@ -176,6 +176,12 @@ g = lambda k: s.get(k, 0)
 text, ro, data, bss = g(".vector_table") + g(".text"), g(".rodata"), g(".data"), g(".bss")
 print(text, ro, data, bss, data + bss, text + ro + data)')
       read -r text ro data bss ram flash <<< "$sizes"
+      # Every static is all-zero at construction: nothing in .data, so
+      # flash holds code and constants only and start-up copies nothing.
+      if [ "$data" != 0 ]; then
+        echo "firmware: $label: $data bytes of .data (a const fn new() is not all-zero)" >&2
+        failed=1
+      fi
       line=$(grep '^firmware: peak_stack=' "$out")
       peak=$(sed -E 's/.*peak_stack=([0-9]+).*/\1/' <<< "$line")
       ai=$(sed -E 's/.*analysis_insns=([0-9]+).*/\1/' <<< "$line")

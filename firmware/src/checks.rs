@@ -47,7 +47,11 @@ pub fn analysis(out: &mut rt::Out, case: &Case, r: &Analysis) -> u32 {
         let q = s.properties;
         check(
             "properties",
-            [q.all_wrenches_possible, q.control_all_wrenches, q.control_internal_forces] == p,
+            [
+                q.all_wrenches_possible,
+                q.control_all_wrenches,
+                q.control_internal_forces,
+            ] == p,
         );
     }
     // Two contacts never form-close a spatial object (at least 7 are needed).

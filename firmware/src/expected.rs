@@ -88,7 +88,12 @@ pub const TABLE_28_8: [Case; 4] = [
 pub const PART_6: [Case; 3] = [
     part_6("Part 6, mu = (0.74, 0.76)", [0.74, 0.76], false, None),
     part_6("Part 6, mu = (0.76, 0.74)", [0.76, 0.74], false, None),
-    part_6("Part 6, mu = (0.76, 0.76)", [0.76, 0.76], true, Some(D_LP2_MU_076)),
+    part_6(
+        "Part 6, mu = (0.76, 0.76)",
+        [0.76, 0.76],
+        true,
+        Some(D_LP2_MU_076),
+    ),
 ];
 
 const fn part_6(name: &'static str, mu: [f64; 2], closed: bool, d: Option<f64>) -> Case {

@@ -76,7 +76,10 @@ static GRASP: Global<caps::GraspOf<K>> = Global::new(caps::GraspOf::<K>::new(Spa
 fn example_1(g: &mut caps::GraspOf<K>, models: [ContactModel; 2], mu: [f64; 2]) -> bool {
     *g = caps::GraspOf::<K>::new(Space::Spatial);
     let mut ok = true;
-    for (i, (c, s)) in black_box([(-0.8, -0.6), (0.8, -0.6)]).into_iter().enumerate() {
+    for (i, (c, s)) in black_box([(-0.8, -0.6), (0.8, -0.6)])
+        .into_iter()
+        .enumerate()
+    {
         let mut k = Contact::new([c, s, 0.0], [-c, -s, 0.0], models[i % 2]);
         k.tangent = Some([s, -c, 0.0]);
         k.mu = mu[i % 2];
@@ -146,7 +149,11 @@ extern "C" fn fw_main() -> ! {
         insns(analysis_ticks),
         insns(cycle_ticks) / checks::CYCLES as u32,
     );
-    let _ = writeln!(out, "firmware: {}", if failures == 0 { "PASS" } else { "FAIL" });
+    let _ = writeln!(
+        out,
+        "firmware: {}",
+        if failures == 0 { "PASS" } else { "FAIL" }
+    );
     drop(out);
     rt::exit(failures == 0)
 }

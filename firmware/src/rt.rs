@@ -100,7 +100,10 @@ pub struct Out {
 
 impl Out {
     pub const fn new() -> Self {
-        Self { buf: [0; 128], len: 0 }
+        Self {
+            buf: [0; 128],
+            len: 0,
+        }
     }
 
     fn flush(&mut self) {

@@ -341,14 +341,16 @@ impl<K: Capacity> Analyzer<K> {
     /// Analyses a grasp given by its geometry.
     pub fn analyze(&mut self, grasp: &K::Grasp) -> Result<&Analysis, Error> {
         self.last = Last::None;
-        self.buffers.load_grasp(grasp, &self.config.get().tolerances)?;
+        self.buffers
+            .load_grasp(grasp, &self.config.get().tolerances)?;
         self.finish()
     }
 
     /// Analyses a grasp given by its matrices G and J.
     pub fn analyze_matrices(&mut self, m: &Matrices<'_>) -> Result<&Analysis, Error> {
         self.last = Last::None;
-        self.buffers.load_matrices(m, &self.config.get().tolerances)?;
+        self.buffers
+            .load_matrices(m, &self.config.get().tolerances)?;
         self.finish()
     }
 

@@ -5,8 +5,8 @@
 use core::fmt::Write;
 
 use crate::{
-    ANALYZER, CLOSURE, FORCE, GRASP, Global, KWS, LP, MAT_A, Out, QWS, SMALL_ANALYZER,
-    SMALL_GRASP, SMALL_SOLVER, SOLVER, SUB, SVD, SYS,
+    ANALYZER, CLOSURE, FORCE, GRASP, Global, KWS, LP, MAT_A, Out, QWS, SMALL_ANALYZER, SMALL_GRASP,
+    SMALL_SOLVER, SOLVER, SUB, SVD, SYS,
 };
 
 /// 1 (and a line on `out`) when the bytes of `g` are not all zero. Run
@@ -21,7 +21,10 @@ fn not_zero<T>(name: &str, g: &Global<T>, out: &mut Out) -> u32 {
     match (0..n).find(|&k| unsafe { p.add(k).read_volatile() } != 0) {
         None => 0,
         Some(k) => {
-            let _ = writeln!(out, "not all-zero at construction: {name} (byte {k} of {n})");
+            let _ = writeln!(
+                out,
+                "not all-zero at construction: {name} (byte {k} of {n})"
+            );
             1
         }
     }
@@ -45,4 +48,3 @@ pub fn at_construction(out: &mut Out) -> u32 {
         + not_zero("quality::CapsQualityWorkspace", &QWS, out)
         + not_zero("quality::CapsStiffnessWorkspace", &KWS, out)
 }
-

@@ -236,7 +236,10 @@ impl<const C: usize, const N: usize> System<C, N> {
         }
         self.g.copy_from(&other.g)?;
         self.j.copy_from(&other.j)?;
-        self.set_units(other.characteristic_length(), other.prismatic.iter().copied())
+        self.set_units(
+            other.characteristic_length(),
+            other.prismatic.iter().copied(),
+        )
     }
 
     /// Records the units of the geometry: the characteristic length (a
