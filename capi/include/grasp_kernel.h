@@ -30,12 +30,12 @@
 /**
  * Bytes of an analyzer at `GK_PRESET_SMALL`.
  */
-#define GK_ANALYZER_SMALL_SIZE 63624
+#define GK_ANALYZER_SMALL_SIZE 63632
 
 /**
  * Bytes of an analyzer at `GK_PRESET_SHIPPED`.
  */
-#define GK_ANALYZER_SHIPPED_SIZE 694168
+#define GK_ANALYZER_SHIPPED_SIZE 694176
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SMALL`.

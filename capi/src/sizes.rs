@@ -15,9 +15,9 @@ pub const GK_GRASP_SMALL_SIZE: usize = 1240;
 /// Bytes of a grasp at `GK_PRESET_SHIPPED`.
 pub const GK_GRASP_SHIPPED_SIZE: usize = 3768;
 /// Bytes of an analyzer at `GK_PRESET_SMALL`.
-pub const GK_ANALYZER_SMALL_SIZE: usize = 63624;
+pub const GK_ANALYZER_SMALL_SIZE: usize = 63632;
 /// Bytes of an analyzer at `GK_PRESET_SHIPPED`.
-pub const GK_ANALYZER_SHIPPED_SIZE: usize = 694168;
+pub const GK_ANALYZER_SHIPPED_SIZE: usize = 694176;
 /// Bytes of a contact-force solver at `GK_PRESET_SMALL`.
 pub const GK_SOLVER_SMALL_SIZE: usize = 37056;
 /// Bytes of a contact-force solver at `GK_PRESET_SHIPPED`.

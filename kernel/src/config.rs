@@ -113,55 +113,50 @@ impl Config {
 }
 
 /// The configuration a front-door type holds: [`Config::DEFAULT`] until one
-/// is set. Unset, it is all-zero bytes (the zero configuration below is
-/// never read), so a front-door type in a `static` lands in `.bss`.
+/// is set. Unset, it is all-zero bytes, so a front-door type in a `static`
+/// lands in `.bss`: n_g = 0 marks it (a validated configuration has
+/// n_g >= 3), and the zero configuration is never read.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct ConfigSlot {
-    config: Config,
-    set: bool,
-}
+pub(crate) struct ConfigSlot(Config);
 
 impl ConfigSlot {
     /// No configuration set: reads as [`Config::DEFAULT`].
-    pub(crate) const UNSET: ConfigSlot = ConfigSlot {
-        config: Config {
-            tolerances: Settings {
-                unit_tol: 0.0,
-                orthogonality_tol: 0.0,
-                rank_tol: 0.0,
-                closed_tol: 0.0,
-                max_magnitude: 0.0,
-            },
-            cone: ConeSettings {
-                generators: 0,
-                approximation: crate::cone::Approximation::Inscribed,
-                characteristic_length: 0.0,
-            },
-            lp: SimplexSettings {
-                feasibility_abs: 0.0,
-                feasibility_rel: 0.0,
-                optimality_abs: 0.0,
-                optimality_rel: 0.0,
-                pivot_tol: 0.0,
-                bland_after: 0,
-                pivot_limit_factor: 0,
-            },
+    pub(crate) const UNSET: ConfigSlot = ConfigSlot(Config {
+        tolerances: Settings {
+            unit_tol: 0.0,
+            orthogonality_tol: 0.0,
+            rank_tol: 0.0,
+            closed_tol: 0.0,
+            max_magnitude: 0.0,
         },
-        set: false,
-    };
+        cone: ConeSettings {
+            generators: 0,
+            approximation: crate::cone::Approximation::Inscribed,
+            characteristic_length: 0.0,
+        },
+        lp: SimplexSettings {
+            feasibility_abs: 0.0,
+            feasibility_rel: 0.0,
+            optimality_abs: 0.0,
+            optimality_rel: 0.0,
+            pivot_tol: 0.0,
+            bland_after: 0,
+            pivot_limit_factor: 0,
+        },
+    });
 
     /// The configuration in use.
     pub(crate) fn get(&self) -> &Config {
-        if self.set {
-            &self.config
-        } else {
+        if self.0.cone.generators == 0 {
             &Config::DEFAULT
+        } else {
+            &self.0
         }
     }
 
-    /// Uses `config` from now on (validated by the caller).
+    /// Uses `config` from now on; it must have passed [`Config::validate`]
+    /// (so n_g >= 3).
     pub(crate) fn set(&mut self, config: Config) {
-        self.config = config;
-        self.set = true;
+        self.0 = config;
     }
 }
