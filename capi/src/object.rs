@@ -80,7 +80,7 @@ pub(crate) fn place<T>(
     if mem.is_null() {
         return Err(gk_error_detail::of(gk_status::GK_ERR_NULL_POINTER));
     }
-    if (mem as usize) % align != 0 {
+    if !(mem as usize).is_multiple_of(align) {
         return Err(gk_error_detail::sizes(
             gk_status::GK_ERR_MISALIGNED,
             align,
@@ -118,7 +118,7 @@ pub(crate) fn tag(h: *const c_void, kind: Kind) -> Result<gk_preset, gk_error_de
     if h.is_null() {
         return Err(gk_error_detail::of(gk_status::GK_ERR_NULL_POINTER));
     }
-    if (h as usize) % align_of::<Header>().max(8) != 0 {
+    if !(h as usize).is_multiple_of(align_of::<Header>().max(8)) {
         return Err(gk_error_detail::of(gk_status::GK_ERR_MISALIGNED));
     }
     // SAFETY: non-null and aligned; the caller's contract (module docs)
@@ -175,7 +175,7 @@ pub(crate) fn check_ptr<T>(p: *const T) -> Result<(), gk_error_detail> {
     if p.is_null() {
         return Err(gk_error_detail::of(gk_status::GK_ERR_NULL_POINTER));
     }
-    if (p as usize) % align_of::<T>() != 0 {
+    if !(p as usize).is_multiple_of(align_of::<T>()) {
         return Err(gk_error_detail::of(gk_status::GK_ERR_MISALIGNED));
     }
     Ok(())

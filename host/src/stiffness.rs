@@ -93,14 +93,14 @@ pub fn stiffness(
             None => (Vec::new(), 0),
         },
     };
-    if let Some(rows) = spec.and_then(|sp| sp.synergies.as_ref()) {
-        if rows.len() != n_q || rows.iter().any(|r| r.len() != n_z) {
-            return Err(Error::Dimension {
-                name: 'S',
-                expected: n_q,
-                found: rows.len(),
-            });
-        }
+    if let Some(rows) = spec.and_then(|sp| sp.synergies.as_ref())
+        && (rows.len() != n_q || rows.iter().any(|r| r.len() != n_z))
+    {
+        return Err(Error::Dimension {
+            name: 'S',
+            expected: n_q,
+            found: rows.len(),
+        });
     }
     let pick = |f: fn(&StiffnessSpec) -> &Option<Values>| spec.and_then(|sp| f(sp).as_ref());
     let contact = pick(|sp| &sp.contact).unwrap_or(&ONE);

@@ -258,6 +258,9 @@ impl FormRows {
 /// lands in `.bss`.
 #[derive(Debug, Clone, Copy)]
 #[repr(u8)]
+// The size of `Option<Analysis>` plus the tag; boxing is not an option
+// without an allocator.
+#[allow(clippy::large_enum_variant)]
 enum Last {
     None = 0,
     Some(Analysis) = 1,

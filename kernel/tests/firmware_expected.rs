@@ -11,10 +11,10 @@
     clippy::panic
 )]
 
-mod oracle;
 #[path = "../../firmware/src/expected.rs"]
 #[allow(dead_code)]
 mod expected;
+mod oracle;
 
 use grasp_kernel::cone::ConeSettings;
 use grasp_kernel::{Contact, Grasp, Settings, Space};
@@ -51,7 +51,11 @@ fn lp2_d_star_of_every_firmware_case_matches_the_oracle() {
         let f = friction_matrix(&sys, &cone);
         let (d, lambda) = microlp_lp2(&sys, &f);
         let v = lp2_violation(&sys, &f, &lambda, d);
-        assert!(v <= TOL, "{}: microlp's point violates LP2 by {v:e}", case.name);
+        assert!(
+            v <= TOL,
+            "{}: microlp's point violates LP2 by {v:e}",
+            case.name
+        );
         let upper = clarabel_lp2(&sys, &f, &cone).upper;
         let want = case.d_lp2.unwrap_or(0.0);
         assert!(

@@ -283,10 +283,10 @@ fn rank_of<const C: usize, const N: usize, const S: usize>(
 }
 
 fn check_variant(v: Lp1Variant) -> Result<(), Error> {
-    if let Lp1Variant::Signed { big } = v {
-        if !(big.is_finite() && big > 0.0) {
-            return Err(Error::BadSetting { name: "big" });
-        }
+    if let Lp1Variant::Signed { big } = v
+        && !(big.is_finite() && big > 0.0)
+    {
+        return Err(Error::BadSetting { name: "big" });
     }
     Ok(())
 }

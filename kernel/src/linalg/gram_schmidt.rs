@@ -133,11 +133,11 @@ pub(crate) fn complement_rows<const N: usize, const S: usize>(
                 *x /= norm;
             }
         }
-        if c < last {
-            if let Some((cur, res)) = two_rows(rows, c, last) {
-                for (x, &u) in res.iter_mut().zip(cur.iter()) {
-                    *x -= u * u;
-                }
+        if c < last
+            && let Some((cur, res)) = two_rows(rows, c, last)
+        {
+            for (x, &u) in res.iter_mut().zip(cur.iter()) {
+                *x -= u * u;
             }
         }
     }

@@ -61,11 +61,11 @@ pub(crate) fn factor(lu: &mut [f64], k: usize, piv: &mut [usize]) -> bool {
         for row in lower.chunks_exact_mut(k) {
             let f = at(row, c) / d;
             put(row, c, f);
-            if f != 0.0 {
-                if let Some(rest) = row.get_mut(c + 1..) {
-                    for (x, &u) in rest.iter_mut().zip(prest) {
-                        *x -= f * u;
-                    }
+            if f != 0.0
+                && let Some(rest) = row.get_mut(c + 1..)
+            {
+                for (x, &u) in rest.iter_mut().zip(prest) {
+                    *x -= f * u;
                 }
             }
         }

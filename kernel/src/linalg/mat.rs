@@ -107,10 +107,11 @@ impl<const N: usize> Mat<N> {
     /// Sets entry (i, j); ignored outside the shape.
     #[inline]
     pub fn set(&mut self, i: usize, j: usize, v: f64) {
-        if i < self.rows && j < self.cols {
-            if let Some(x) = self.data.get_mut(i * self.cols + j) {
-                *x = v;
-            }
+        if i < self.rows
+            && j < self.cols
+            && let Some(x) = self.data.get_mut(i * self.cols + j)
+        {
+            *x = v;
         }
     }
 

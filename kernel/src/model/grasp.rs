@@ -259,10 +259,10 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
         for (i, (c, f)) in self.contacts.iter().zip(frames.iter()).enumerate() {
             let g = self.partial_grasp_matrix_t(c, f);
             for (k, row) in g.iter().take(b).enumerate() {
-                if let Some(dst) = out.row_mut(b * i + k).get_mut(..b) {
-                    if let Some(src) = row.get(..b) {
-                        crate::mat::copy_into(dst, src);
-                    }
+                if let Some(dst) = out.row_mut(b * i + k).get_mut(..b)
+                    && let Some(src) = row.get(..b)
+                {
+                    crate::mat::copy_into(dst, src);
                 }
             }
         }

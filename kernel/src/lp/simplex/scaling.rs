@@ -80,15 +80,13 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         if n == 0 {
             return false;
         }
-        if !reuse {
-            if let Some(cm) = self.tab.scratch.get_mut(..n) {
-                for v in cm.iter_mut() {
-                    *v = 0.0;
-                }
-                for row in self.tab.cells.chunks_exact(n).take(m) {
-                    for (c, &a) in cm.iter_mut().zip(row) {
-                        *c = c.max(libm::fabs(a));
-                    }
+        if !reuse && let Some(cm) = self.tab.scratch.get_mut(..n) {
+            for v in cm.iter_mut() {
+                *v = 0.0;
+            }
+            for row in self.tab.cells.chunks_exact(n).take(m) {
+                for (c, &a) in cm.iter_mut().zip(row) {
+                    *c = c.max(libm::fabs(a));
                 }
             }
         }

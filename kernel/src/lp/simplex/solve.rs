@@ -107,10 +107,10 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             .saturating_add(1 + MAX_REBUILDS)
             .saturating_mul(n + 3);
         for _ in 0..passes {
-            if let Some(step) = self.iterate(&mut run, s) {
-                if let Some(status) = self.recover(step, &mut run, s) {
-                    return Ok(self.finish(status, run.pivots));
-                }
+            if let Some(step) = self.iterate(&mut run, s)
+                && let Some(status) = self.recover(step, &mut run, s)
+            {
+                return Ok(self.finish(status, run.pivots));
             }
         }
         Ok(self.finish(Status::IterationLimit, run.pivots))
