@@ -82,9 +82,14 @@ install_src() { # $1: a sysroot whose lib/rustlib/src/rust gets library/
 }
 
 rustc_bin=rustc
-if ! have_src "$sysroot"; then
+if [ -n "${FIRMWARE_SHADOW_SYSROOT:-}" ] && have_src "$cache/sysroot-$version"; then
+  rustc_bin="$cache/sysroot-$version/bin/rustc"
+elif [ -n "${FIRMWARE_SHADOW_SYSROOT:-}" ] || ! have_src "$sysroot"; then
   fetch_src
-  if mkdir -p "$sysroot/lib/rustlib/src" 2> /dev/null && [ -w "$sysroot/lib/rustlib/src" ]; then
+  # FIRMWARE_SHADOW_SYSROOT=1 takes the shadow route even when the
+  # sysroot is writable (to test it).
+  if [ -z "${FIRMWARE_SHADOW_SYSROOT:-}" ] && mkdir -p "$sysroot/lib/rustlib/src" 2> /dev/null \
+    && [ -w "$sysroot/lib/rustlib/src" ]; then
     install_src "$sysroot" "$lib"
   else
     # A shadow sysroot: rustc finds its sysroot from the location of its
