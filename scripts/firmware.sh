@@ -82,8 +82,17 @@ install_src() { # $1: a sysroot whose lib/rustlib/src/rust gets library/
 }
 
 rustc_bin=rustc
+cargo_bin=cargo
+use_shadow() { # $1: the shadow sysroot
+  # rustup's cargo proxy puts the toolchain's lib/ first on LD_LIBRARY_PATH,
+  # and rustc would load the driver (so the sysroot) from there: the
+  # toolchain's own cargo is called instead, with the shadow's lib/.
+  rustc_bin="$1/bin/rustc"
+  cargo_bin="$sysroot/bin/cargo"
+  export LD_LIBRARY_PATH="$1/lib"
+}
 if [ -n "${FIRMWARE_SHADOW_SYSROOT:-}" ] && have_src "$cache/sysroot-$version"; then
-  rustc_bin="$cache/sysroot-$version/bin/rustc"
+  use_shadow "$cache/sysroot-$version"
 elif [ -n "${FIRMWARE_SHADOW_SYSROOT:-}" ] || ! have_src "$sysroot"; then
   fetch_src
   # FIRMWARE_SHADOW_SYSROOT=1 takes the shadow route even when the
@@ -105,7 +114,7 @@ elif [ -n "${FIRMWARE_SHADOW_SYSROOT:-}" ] || ! have_src "$sysroot"; then
       rm -f "$shadow/lib/rustlib/src"
       install_src "$shadow" "$lib"
     fi
-    rustc_bin="$shadow/bin/rustc"
+    use_shadow "$shadow"
   fi
   rm -rf "$cache/unpack"
 fi
@@ -144,7 +153,7 @@ for cpu in "${cpus[@]}"; do
       mkdir -p "$dir"
       if ! CARGO_TARGET_THUMBV7EM_NONE_EABIHF_RUSTFLAGS="-C target-cpu=${cpu_flag[$cpu]}" \
         CARGO_PROFILE_RELEASE_OPT_LEVEL="$opt" \
-        cargo build --release -q --manifest-path firmware/Cargo.toml --target "$target" \
+        "$cargo_bin" build --release -q --manifest-path firmware/Cargo.toml --target "$target" \
         -Zbuild-std=core,compiler_builtins -Zbuild-std-features=compiler-builtins-mem \
         --target-dir "$dir" "${features[@]}" > "$log" 2>&1; then
         cat "$log" >&2
