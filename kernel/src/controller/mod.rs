@@ -68,7 +68,7 @@ pub use outcome::{Blocking, ContactForces, ContactLimits, Resist, TorqueBound};
 pub use request::{ForceRequest, Objective};
 
 use crate::caps::Capacity;
-use crate::config::Config;
+use crate::config::{Config, ConfigSlot};
 use crate::error::Error;
 use crate::system::{Matrices, System};
 
@@ -77,8 +77,9 @@ use crate::system::{Matrices, System};
 /// made with [`capacity!`](crate::capacity)).
 pub struct ContactForceSolver<K: Capacity> {
     buffers: K::Forces,
-    config: Config,
-    warm: bool,
+    config: ConfigSlot,
+    /// Warm start switched off (false, all-zero, is the default: on).
+    cold: bool,
 }
 
 impl<K: Capacity> Default for ContactForceSolver<K> {
@@ -93,8 +94,8 @@ impl<K: Capacity> ContactForceSolver<K> {
     pub const fn new() -> Self {
         Self {
             buffers: K::FORCES,
-            config: Config::DEFAULT,
-            warm: true,
+            config: ConfigSlot::UNSET,
+            cold: false,
         }
     }
 
@@ -102,13 +103,13 @@ impl<K: Capacity> ContactForceSolver<K> {
     /// cycle re-checks it); a loaded grasp's faces are rebuilt for it.
     pub fn set_config(&mut self, config: Config) -> Result<(), Error> {
         config.validate()?;
-        self.config = config;
-        self.buffers.reload_faces(&self.config)
+        self.config.set(config);
+        self.buffers.reload_faces(self.config.get())
     }
 
     /// The configuration in use.
     pub fn config(&self) -> &Config {
-        &self.config
+        self.config.get()
     }
 
     /// Loads a grasp given by its geometry: G, J (28.18) and every contact's
@@ -116,12 +117,12 @@ impl<K: Capacity> ContactForceSolver<K> {
     /// last load's tangent transported onto its normal ([`frames`]; the
     /// default tangent on the first load). On error nothing stays loaded.
     pub fn load(&mut self, grasp: &K::Grasp) -> Result<(), Error> {
-        self.buffers.load_grasp(grasp, &self.config)
+        self.buffers.load_grasp(grasp, self.config.get())
     }
 
     /// Loads a grasp given by its matrices G and J.
     pub fn load_matrices(&mut self, m: &Matrices<'_>) -> Result<(), Error> {
-        self.buffers.load_matrices(m, &self.config)
+        self.buffers.load_matrices(m, self.config.get())
     }
 
     /// Loads a system built elsewhere (any capacity that fits this one).
@@ -129,7 +130,7 @@ impl<K: Capacity> ContactForceSolver<K> {
         &mut self,
         sys: &System<C2, N2>,
     ) -> Result<(), Error> {
-        self.buffers.load_system(sys, &self.config)
+        self.buffers.load_system(sys, self.config.get())
     }
 
     /// One controller cycle: the contact forces holding the object against
@@ -146,7 +147,8 @@ impl<K: Capacity> ContactForceSolver<K> {
         g: &[f64],
         request: &ForceRequest<'_>,
     ) -> Result<ContactForces<'_>, Error> {
-        self.buffers.forces(g, request, &self.config, self.warm)
+        self.buffers
+            .forces(g, request, self.config.get(), !self.cold)
     }
 
     /// The margin objective with `budget` (in (0, max_magnitude]; the
@@ -154,13 +156,13 @@ impl<K: Capacity> ContactForceSolver<K> {
     /// program and answers this solver always gave.
     pub fn resist(&mut self, g: &[f64], budget: f64) -> Result<ContactForces<'_>, Error> {
         self.buffers
-            .forces(g, &ForceRequest::margin(budget), &self.config, false)
+            .forces(g, &ForceRequest::margin(budget), self.config.get(), false)
     }
 
     /// Turns the warm start of [`forces`](Self::forces) on (the default) or
     /// off (every cycle cold).
     pub fn set_warm_start(&mut self, on: bool) {
-        self.warm = on;
+        self.cold = !on;
     }
 
     /// Forgets the last optimal basis and the contact frames kept between

@@ -62,12 +62,17 @@ impl ContactLimits {
 }
 
 /// A joint load at one of its limits.
+///
+/// The discriminants start at 1 so that `None: Option<TorqueBound>` is the
+/// byte 0 and the solver's buffers stay all-zero at construction (checked by
+/// the link check's `zero` module).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
 pub enum TorqueBound {
     /// (J^T lambda)_j = -tau_max_j.
-    Lower,
+    Lower = 1,
     /// (J^T lambda)_j = +tau_max_j.
-    Upper,
+    Upper = 2,
 }
 
 /// The families of limits that block when the wrench cannot be resisted:

@@ -2,7 +2,7 @@
 //! scaled program has the same optimum and its solution is unscaled exactly.
 
 use super::SimplexWorkspace;
-use crate::mat::{at, band_edges, pow2_into, put};
+use crate::mat::{at, band_edges, copy_into, pow2_into, put};
 
 impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     /// The objective coefficient of line `v` in the scaled problem.
@@ -53,7 +53,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         }
         let mn = (m * n).min(T);
         if let (Some(dst), Some(src)) = (self.cert.orig.get_mut(..mn), self.tab.cells.get(..mn)) {
-            dst.copy_from_slice(src);
+            copy_into(dst, src);
         }
     }
 
@@ -80,15 +80,13 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         if n == 0 {
             return false;
         }
-        if !reuse {
-            if let Some(cm) = self.tab.scratch.get_mut(..n) {
-                for v in cm.iter_mut() {
-                    *v = 0.0;
-                }
-                for row in self.tab.cells.chunks_exact(n).take(m) {
-                    for (c, &a) in cm.iter_mut().zip(row) {
-                        *c = c.max(libm::fabs(a));
-                    }
+        if !reuse && let Some(cm) = self.tab.scratch.get_mut(..n) {
+            for v in cm.iter_mut() {
+                *v = 0.0;
+            }
+            for row in self.tab.cells.chunks_exact(n).take(m) {
+                for (c, &a) in cm.iter_mut().zip(row) {
+                    *c = c.max(libm::fabs(a));
                 }
             }
         }
