@@ -1,0 +1,187 @@
+//! The simplex's worst case over seeded random grasps: every LP of the full
+//! analysis (LP1, LP2, LP3) and the contact-force program, run on the
+//! grasps of [`random_grasp`] at the shipped capacity (16 SF contacts, 32
+//! joints) and at the chapter's sizes (2 to 4 HF or SF contacts, two joints
+//! per contact), with the pivot count and the outcome of each.
+//!
+//! Shared by the test `host/tests/worst_case.rs` (zero `IterationLimit`, the
+//! largest pivot count at most 3x the median) and the `worst_case` binary of
+//! the benches (the table in the README).
+
+use grasp_kernel::caps::Shipped;
+use grasp_kernel::force::LpOutcome;
+use grasp_kernel::simplex::{SimplexResult, Status};
+use grasp_kernel::{Analyzer, ContactForceSolver, ContactModel, caps};
+
+use crate::random::random_grasp;
+
+/// The LPs a grasp's analysis solves, in report order.
+pub const STAGES: [&str; 4] = ["lp1", "lp2", "lp3", "contact_forces"];
+
+/// The wrench the contact-force program resists: unit weight along -z.
+pub const WEIGHT: [f64; 6] = [0.0, 0.0, -1.0, 0.0, 0.0, 0.0];
+
+/// A family of random grasps: `n_c` contacts of `model`, `n_q` joints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shape {
+    /// Contacts.
+    pub n_c: usize,
+    /// Contact model of every contact.
+    pub model: ContactModel,
+    /// Joints.
+    pub n_q: usize,
+}
+
+/// The shipped capacity: 16 SF contacts, 32 joints.
+pub const CAPACITY: Shape = Shape {
+    n_c: caps::CONTACTS,
+    model: ContactModel::SF,
+    n_q: caps::JOINTS,
+};
+
+/// The chapter's sizes: 2, 3, 4 contacts, HF and SF, two joints per contact.
+pub const CHAPTER: [Shape; 6] = [
+    chapter(2, ContactModel::HF),
+    chapter(3, ContactModel::HF),
+    chapter(4, ContactModel::HF),
+    chapter(2, ContactModel::SF),
+    chapter(3, ContactModel::SF),
+    chapter(4, ContactModel::SF),
+];
+
+const fn chapter(n_c: usize, model: ContactModel) -> Shape {
+    Shape {
+        n_c,
+        model,
+        n_q: 2 * n_c,
+    }
+}
+
+/// The seed of grasp `k` of a shape: distinct per shape and per k.
+pub fn seed(shape: &Shape, k: usize) -> u64 {
+    let model = match shape.model {
+        ContactModel::PwoF => 1,
+        ContactModel::HF => 2,
+        ContactModel::SF => 3,
+    };
+    ((shape.n_c as u64 * 8 + model) * 1000 + shape.n_q as u64) << 32 | k as u64
+}
+
+/// One LP's outcome in a grasp's run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Solve {
+    /// Which LP ([`STAGES`]).
+    pub stage: usize,
+    /// The simplex's result.
+    pub result: SimplexResult,
+    /// d*, when optimal and verified.
+    pub d: Option<f64>,
+}
+
+/// The buffers of a run (boxed: hundreds of kilobytes).
+pub struct Runner {
+    analyzer: Box<Analyzer<Shipped>>,
+    solver: Box<ContactForceSolver<Shipped>>,
+}
+
+impl Default for Runner {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Runner {
+    /// Fresh buffers, default configuration.
+    pub fn new() -> Self {
+        Self {
+            analyzer: Box::new(Analyzer::new()),
+            solver: Box::new(ContactForceSolver::new()),
+        }
+    }
+
+    /// The full analysis and the contact-force program of `grasp`; every LP
+    /// solved, with its outcome.
+    pub fn run(&mut self, grasp: &caps::Grasp) -> Result<Vec<Solve>, String> {
+        let a = self.analyzer.analyze(grasp).map_err(|e| e.to_string())?;
+        let mut out = Vec::with_capacity(STAGES.len());
+        if let Some(r) = a.form_closure.lp {
+            out.push(Solve {
+                stage: 0,
+                result: r,
+                d: a.form_closure.d,
+            });
+        }
+        let lp = |stage, o: Option<LpOutcome>| {
+            o.map(|o| Solve {
+                stage,
+                result: o.result,
+                d: o.d,
+            })
+        };
+        out.extend(lp(1, a.force_closure.lp2));
+        out.extend(lp(2, a.force_closure.lp3));
+        self.solver.load(grasp).map_err(|e| e.to_string())?;
+        let n_nu = self.solver.system().n_nu();
+        let budget = grasp.contacts().len() as f64;
+        let f = self
+            .solver
+            .resist(&WEIGHT[..n_nu], budget)
+            .map_err(|e| e.to_string())?;
+        out.extend(lp(3, Some(f.lp)));
+        Ok(out)
+    }
+}
+
+/// The solves of grasps `0..count` of `shape`.
+pub fn solves(shape: &Shape, count: usize, runner: &mut Runner) -> Result<Vec<Solve>, String> {
+    let mut all = Vec::new();
+    for k in 0..count {
+        let g = random_grasp(shape.n_c, shape.n_q, shape.model, seed(shape, k));
+        all.extend(runner.run(&g).map_err(|e| format!("grasp {k}: {e}"))?);
+    }
+    Ok(all)
+}
+
+/// Median, 99th percentile and maximum of a sample (nearest rank; zeros
+/// for an empty one).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Spread {
+    /// Solves in the sample.
+    pub count: usize,
+    /// Median.
+    pub median: u64,
+    /// 99th percentile.
+    pub p99: u64,
+    /// Maximum.
+    pub max: u64,
+}
+
+impl Spread {
+    /// The spread of `values`.
+    pub fn of(mut values: Vec<u64>) -> Self {
+        values.sort_unstable();
+        let rank = |p: f64| {
+            let n = values.len();
+            let i = ((p * n as f64).ceil() as usize).clamp(1, n.max(1)) - 1;
+            values.get(i).copied().unwrap_or(0)
+        };
+        Self {
+            count: values.len(),
+            median: rank(0.5),
+            p99: rank(0.99),
+            max: values.last().copied().unwrap_or(0),
+        }
+    }
+}
+
+/// Per stage: the spread of the pivot counts and the number of solves that
+/// ended without an optimum, by status.
+pub fn pivot_spread(solves: &[Solve], stage: usize) -> (Spread, usize) {
+    let mine: Vec<&Solve> = solves.iter().filter(|s| s.stage == stage).collect();
+    let limit = mine
+        .iter()
+        .filter(|s| s.result.status == Status::IterationLimit)
+        .count();
+    let spread = Spread::of(mine.iter().map(|s| s.result.pivots as u64).collect());
+    (spread, limit)
+}
