@@ -783,8 +783,8 @@ pub fn readme(target: &str, out: &str, readme: &str) -> Result<(), String> {
     s.push_str(
         "\nThe full analysis is what `grasp analyze` computes: frames, G, J, the subspaces and classes, the Form \
          Closure Test and the Approximate Force Closure Test. In Example 1 the Form Closure Test stops at \
-         rank(G_n) = 2 < 6, as the chapter's does, so LP1 is not solved there (LP2 and LP3 are); the \
-         `box7-pwof` row solves all three LPs.\n",
+         rank(G_n) = 2 < 6, as the chapter's does, so LP1 is not solved there, and N(G) ∩ N(J^T) = 0 \
+         makes LP3's d* = 0 without solving it (LP2 is solved); the `box7-pwof` row solves all three LPs.\n",
     );
     s.push_str("\n| target | goal | measured | met |\n|---|---:|---:|---|\n");
     let mut missed = Vec::new();

@@ -101,6 +101,7 @@ impl Report {
             "frictional_form_closure": f.frictional_form_closure,
             "d_lp2": f.d_lp2,
             "lp3_d": f.d_lp3,
+            "lp3_skipped": f.lp3_skipped,
             "internal_forces_controllable": f.internal_forces_controllable,
             "closed": f.closed,
         });

@@ -95,7 +95,7 @@ pub fn text(r: &Report) -> String {
          \x20 meaning: frictional form closure and N(G) ∩ N(J^T) = 0, so the joints can control \
          every internal force (Definition 10, LP3); a grasp without joints never has it\n",
         yn(c.closed),
-        d_text(c.lp3.and_then(|o| o.d)),
+        d_text(c.d_lp3),
         yn(c.internal_forces_controllable),
         why(fc_reason(r)),
     ));

@@ -10,8 +10,8 @@
 
 use grasp_kernel::caps::Shipped;
 use grasp_kernel::force::LpOutcome;
-use grasp_kernel::simplex::{SimplexResult, Status};
-use grasp_kernel::{Analyzer, ContactForceSolver, ContactModel, caps};
+use grasp_kernel::simplex::{SimplexResult, SimplexSettings, Status};
+use grasp_kernel::{Analyzer, Config, ContactForceSolver, ContactModel, caps};
 
 use crate::random::random_grasp;
 
@@ -30,6 +30,23 @@ pub struct Shape {
     pub model: ContactModel,
     /// Joints.
     pub n_q: usize,
+}
+
+impl Shape {
+    /// `16sf-32q`: contacts, model, joints.
+    pub fn name(&self) -> String {
+        format!("{}{}-{}q", self.n_c, self.model.name().to_lowercase(), self.n_q)
+    }
+
+    /// Grasp `k` of the family.
+    pub fn grasp(&self, k: usize) -> Box<caps::Grasp> {
+        random_grasp(self.n_c, self.n_q, self.model, seed(self, k))
+    }
+}
+
+/// Every family: the capacity, then the chapter's sizes.
+pub fn shapes() -> impl Iterator<Item = Shape> {
+    core::iter::once(CAPACITY).chain(CHAPTER)
 }
 
 /// The shipped capacity: 16 SF contacts, 32 joints.
@@ -99,6 +116,18 @@ impl Runner {
         }
     }
 
+    /// The simplex settings of every LP (default [`SimplexSettings::DEFAULT`]).
+    pub fn set_lp(&mut self, lp: SimplexSettings) -> Result<(), String> {
+        let config = Config {
+            lp,
+            ..Config::DEFAULT
+        };
+        self.analyzer
+            .set_config(config)
+            .and_then(|()| self.solver.set_config(config))
+            .map_err(|e| e.to_string())
+    }
+
     /// The full analysis and the contact-force program of `grasp`; every LP
     /// solved, with its outcome.
     pub fn run(&mut self, grasp: &caps::Grasp) -> Result<Vec<Solve>, String> {
@@ -132,12 +161,18 @@ impl Runner {
     }
 }
 
-/// The solves of grasps `0..count` of `shape`.
-pub fn solves(shape: &Shape, count: usize, runner: &mut Runner) -> Result<Vec<Solve>, String> {
+/// The solves of grasps `0..count` of `shape`, each with its grasp's index.
+pub fn solves(
+    shape: &Shape,
+    count: usize,
+    runner: &mut Runner,
+) -> Result<Vec<(usize, Solve)>, String> {
     let mut all = Vec::new();
     for k in 0..count {
-        let g = random_grasp(shape.n_c, shape.n_q, shape.model, seed(shape, k));
-        all.extend(runner.run(&g).map_err(|e| format!("grasp {k}: {e}"))?);
+        let run = runner
+            .run(&shape.grasp(k))
+            .map_err(|e| format!("{} grasp {k}: {e}", shape.name()))?;
+        all.extend(run.into_iter().map(|s| (k, s)));
     }
     Ok(all)
 }
@@ -174,14 +209,31 @@ impl Spread {
     }
 }
 
-/// Per stage: the spread of the pivot counts and the number of solves that
-/// ended without an optimum, by status.
-pub fn pivot_spread(solves: &[Solve], stage: usize) -> (Spread, usize) {
-    let mine: Vec<&Solve> = solves.iter().filter(|s| s.stage == stage).collect();
-    let limit = mine
-        .iter()
-        .filter(|s| s.result.status == Status::IterationLimit)
-        .count();
-    let spread = Spread::of(mine.iter().map(|s| s.result.pivots as u64).collect());
-    (spread, limit)
+/// One stage's summary over a family's solves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct StageSummary {
+    /// The pivot counts.
+    pub pivots: Spread,
+    /// Solves that ended at the pivot limit.
+    pub iteration_limit: usize,
+    /// Solves that ended neither optimal nor at the pivot limit.
+    pub other: usize,
+    /// The grasp with the most pivots.
+    pub worst: usize,
+}
+
+/// The summary of `stage` over `solves` (from [`solves`]).
+pub fn summary(solves: &[(usize, Solve)], stage: usize) -> StageSummary {
+    let mine: Vec<&(usize, Solve)> = solves.iter().filter(|(_, s)| s.stage == stage).collect();
+    let status = |st: Status| mine.iter().filter(|(_, s)| s.result.status == st).count();
+    let limit = status(Status::IterationLimit);
+    StageSummary {
+        pivots: Spread::of(mine.iter().map(|(_, s)| s.result.pivots as u64).collect()),
+        iteration_limit: limit,
+        other: mine.len() - limit - status(Status::Optimal),
+        worst: mine
+            .iter()
+            .max_by_key(|(_, s)| s.result.pivots)
+            .map_or(0, |(k, _)| *k),
+    }
 }

@@ -310,13 +310,18 @@ fn full_analysis(sys: &Sys, cone: &ConeSettings, rng: &mut Rng, worst: &mut Wors
     if fcl.frictional_form_closure {
         assert!(fcl.lp2.unwrap().d.unwrap() > S.closed_tol);
         assert_eq!(sub.rank.g, n_nu);
-        let l3 = fcl.lp3.unwrap();
-        check_lp(&l3.result, (l + 1) + (n_nu + n_q + n_c + 1), worst);
-        let d3 = l3.d.unwrap();
-        assert!(d3.is_finite() && d3 >= -1e-9);
-        // LP3's lambda lies in N(G) ∩ N(J^T): with that space {0}, d* = 0.
-        if sub.nullity.g_jt == 0 {
-            assert!(d3 < 1e-6, "LP3 d* = {d3} with N(G) ∩ N(J^T) = 0");
+        // LP3's lambda lies in N(G) ∩ N(J^T): with that space {0}, d* = 0
+        // and LP3 is skipped; otherwise it is solved.
+        assert_eq!(fcl.lp3_skipped, sub.nullity.g_jt == 0);
+        if fcl.lp3_skipped {
+            assert!(fcl.lp3.is_none());
+            assert_eq!(fcl.d_lp3, Some(0.0));
+        } else {
+            let l3 = fcl.lp3.unwrap();
+            check_lp(&l3.result, (l + 1) + (n_nu + n_q + n_c + 1), worst);
+            let d3 = l3.d.unwrap();
+            assert!(d3.is_finite() && d3 >= -1e-9);
+            assert_eq!(fcl.d_lp3, Some(d3));
         }
     }
     if fcl.closed {

@@ -1,68 +1,47 @@
 //! `worst_case`: the simplex's pivot counts over seeded random grasps, per
 //! LP, at the shipped capacity and at the chapter's sizes (the README's
-//! worst-case table).
+//! worst-case table; `grasp_host::worst_case` has the families).
 //!
 //! ```text
-//! worst_case [N]                   N grasps per family (default 10000): the table
-//! worst_case one capacity|chapter K [REPEAT]
-//!                                  grasp K of the family, REPEAT times (default 1; under
-//!                                  callgrind: the instructions of the worst grasps)
+//! worst_case [N]                  N grasps per family (default 10000): the table
+//! worst_case one FAMILY K [REPEAT]
+//!                                 grasp K of FAMILY (e.g. 16sf-32q), REPEAT times (default 1);
+//!                                 under callgrind: the instructions of one grasp
 //! ```
-//!
-//! "chapter" is the six families of [`worst_case::CHAPTER`] in turn: grasp K
-//! of it is grasp K / 6 of family K mod 6.
 
 use std::process::ExitCode;
 
-use grasp_host::random::random_grasp;
-use grasp_host::worst_case::{
-    self, CAPACITY, CHAPTER, Runner, STAGES, Shape, Solve, pivot_spread,
-};
-
-/// Family `name`'s grasp k: its shape and index within it.
-fn member(name: &str, k: usize) -> Result<(Shape, usize), String> {
-    match name {
-        "capacity" => Ok((CAPACITY, k)),
-        "chapter" => Ok((CHAPTER[k % CHAPTER.len()], k / CHAPTER.len())),
-        _ => Err(format!("unknown family {name} (capacity, chapter)")),
-    }
-}
-
-/// The family's solves, each tagged with the grasp it came from.
-fn family(name: &str, n: usize, runner: &mut Runner) -> Result<Vec<(usize, Solve)>, String> {
-    let mut out = Vec::new();
-    for k in 0..n {
-        let (shape, i) = member(name, k)?;
-        let g = random_grasp(shape.n_c, shape.n_q, shape.model, worst_case::seed(&shape, i));
-        out.extend(runner.run(&g)?.into_iter().map(|s| (k, s)));
-    }
-    Ok(out)
-}
+use grasp_host::worst_case::{Runner, STAGES, shapes, solves, summary};
 
 fn table(n: usize) -> Result<(), String> {
     let mut runner = Runner::new();
-    println!("| grasps | LP | solves | median pivots | p99 | max | max / median | iteration limit | worst grasp |");
+    if let Ok(b) = std::env::var("BLAND_AFTER") {
+        let mut lp = grasp_kernel::simplex::SimplexSettings::DEFAULT;
+        lp.bland_after = b.parse().unwrap();
+        runner.set_lp(lp)?;
+    }
+    println!(
+        "| grasps | LP | solves | median pivots | p99 | max | max / median | iteration limit | worst grasp |"
+    );
     println!("|---|---|---:|---:|---:|---:|---:|---:|---|");
-    for name in ["capacity", "chapter"] {
-        let tagged = family(name, n, &mut runner)?;
-        let plain: Vec<Solve> = tagged.iter().map(|(_, s)| *s).collect();
+    for shape in shapes() {
+        let name = shape.name();
+        let all = solves(&shape, n, &mut runner)?;
         for (stage, label) in STAGES.iter().enumerate() {
-            let (sp, limit) = pivot_spread(&plain, stage);
-            if sp.count == 0 {
+            let s = summary(&all, stage);
+            let p = s.pivots;
+            if p.count == 0 {
                 continue;
             }
-            let worst = tagged
-                .iter()
-                .filter(|(_, s)| s.stage == stage)
-                .max_by_key(|(_, s)| s.result.pivots)
-                .map_or(0, |(k, _)| *k);
             println!(
-                "| {name} | {label} | {} | {} | {} | {} | {:.2} | {limit} | `one {name} {worst}` |",
-                sp.count,
-                sp.median,
-                sp.p99,
-                sp.max,
-                sp.max as f64 / sp.median.max(1) as f64,
+                "| {name} | {label} | {} | {} | {} | {} | {:.2} | {} | `one {name} {}` |",
+                p.count,
+                p.median,
+                p.p99,
+                p.max,
+                p.max as f64 / p.median.max(1) as f64,
+                s.iteration_limit,
+                s.worst,
             );
         }
     }
@@ -70,8 +49,10 @@ fn table(n: usize) -> Result<(), String> {
 }
 
 fn one(name: &str, k: usize, repeat: usize) -> Result<(), String> {
-    let (shape, i) = member(name, k)?;
-    let g = random_grasp(shape.n_c, shape.n_q, shape.model, worst_case::seed(&shape, i));
+    let shape = shapes()
+        .find(|s| s.name() == name)
+        .ok_or_else(|| format!("unknown family {name}"))?;
+    let g = shape.grasp(k);
     let mut runner = Runner::new();
     let mut last = Vec::new();
     for _ in 0..repeat {
@@ -88,11 +69,15 @@ fn one(name: &str, k: usize, repeat: usize) -> Result<(), String> {
 
 fn run(args: &[String]) -> Result<(), String> {
     let num = |s: Option<&String>, default: usize| {
-        s.map_or(Ok(default), |s| s.parse().map_err(|_| format!("bad number {s}")))
+        s.map_or(Ok(default), |s| {
+            s.parse().map_err(|_| format!("bad number {s}"))
+        })
     };
     match args.first().map(String::as_str) {
         Some("one") => {
-            let name = args.get(1).ok_or("usage: worst_case one FAMILY K [REPEAT]")?;
+            let name = args
+                .get(1)
+                .ok_or("usage: worst_case one FAMILY K [REPEAT]")?;
             one(name, num(args.get(2), 0)?, num(args.get(3), 1)?)
         }
         _ => table(num(args.first(), 10_000)?),

@@ -383,10 +383,16 @@ pub struct ForceClosure {
     pub d_lp2: Option<f64>,
     /// rank(G) = n_nu and LP2's d* > closed_tol (Definition 9).
     pub frictional_form_closure: bool,
-    /// LP3 (step 3), when frictional form closure holds.
+    /// LP3 (step 3), when frictional form closure holds and LP3 was solved
+    /// (not [`lp3_skipped`](Self::lp3_skipped)).
     pub lp3: Option<LpOutcome>,
-    /// LP3's d*, when solved and verified.
+    /// LP3's d*: when solved and verified, or 0 when skipped.
     pub d_lp3: Option<f64>,
+    /// LP3 was not solved because its d* is implied: with N(G) ∩ N(J^T) = 0
+    /// its constraints G lambda = 0, J^T lambda = 0 leave lambda = 0 alone,
+    /// so the normal components are 0 and d* = 0 exactly (`d_lp3` is
+    /// `Some(0.0)`, what the LP returns).
+    pub lp3_skipped: bool,
     /// The exact condition N(G) ∩ N(J^T) = 0.
     pub internal_forces_controllable: bool,
     /// Definition 10: frictional form closure and N(G) ∩ N(J^T) = 0.
@@ -396,7 +402,9 @@ pub struct ForceClosure {
 }
 
 /// The Approximate Force Closure Test: rank(G) (from `sub`), LP2, LP3, and
-/// the exact N(G) ∩ N(J^T) = 0 check (from `sub`). `sub` must be the
+/// the exact N(G) ∩ N(J^T) = 0 check (from `sub`). LP3 is solved only when
+/// N(G) ∩ N(J^T) != 0; otherwise its d* = 0 is implied and it is skipped
+/// ([`ForceClosure::lp3_skipped`]). `sub` must be the
 /// [`crate::subspace::analyze`] result of the same `sys`.
 pub fn force_closure<
     const C: usize,
@@ -452,6 +460,7 @@ pub(crate) fn force_closure_checked<
         frictional_form_closure: false,
         lp3: None,
         d_lp3: None,
+        lp3_skipped: false,
         internal_forces_controllable: controllable,
         closed: false,
         reason: None,
@@ -483,9 +492,15 @@ pub(crate) fn force_closure_checked<
         }
         Some(_) => out.frictional_form_closure = true,
     }
-    let r3 = lp3_checked(sys, &config.lp, &mut ws.lp)?;
-    out.lp3 = Some(r3);
-    out.d_lp3 = r3.d;
+    if controllable {
+        // N(G) ∩ N(J^T) = 0: LP3's only feasible lambda is 0, d* = 0.
+        out.lp3_skipped = true;
+        out.d_lp3 = Some(0.0);
+    } else {
+        let r3 = lp3_checked(sys, &config.lp, &mut ws.lp)?;
+        out.lp3 = Some(r3);
+        out.d_lp3 = r3.d;
+    }
     if controllable {
         out.closed = true;
     } else {

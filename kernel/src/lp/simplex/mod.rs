@@ -233,7 +233,7 @@ impl SimplexSettings {
         optimality_abs: 1e-9,
         optimality_rel: 1e-9,
         pivot_tol: 1e-9,
-        bland_after: 8,
+        bland_after: 64,
         pivot_limit_factor: 20,
     };
 

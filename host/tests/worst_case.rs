@@ -1,0 +1,50 @@
+//! The simplex's worst case is bounded: over seeded random grasps at the
+//! shipped capacity (16 SF contacts, 32 joints) and at the chapter's sizes
+//! (2 to 4 HF or SF contacts), every LP of the analysis (LP1, LP2, LP3) and
+//! the contact-force program ends optimal, none at the pivot limit, and in
+//! every family the largest pivot count of each LP is at most 3x its median.
+//!
+//! Why these must hold: every one of these programs is feasible (lambda = 0,
+//! d = 0; the contact-force program's d is free) and bounded (the budget row
+//! bounds d), so "optimal" is the only correct outcome; a pivot rule that
+//! stalls at a degenerate vertex shows up as a long tail (before the rule was
+//! fixed, 6 of 10,000 capacity grasps ran LP2 into the 6,566-pivot limit).
+//! The README's worst-case table is the same run with 10,000 grasps per
+//! family (`cargo run --release -p grasp-benches --bin worst_case`).
+
+use grasp_host::worst_case::{CAPACITY, Runner, STAGES, shapes, solves, summary};
+
+/// Grasps per family: about 10 s in release for all seven families.
+const GRASPS: usize = 2_000;
+
+#[test]
+fn no_iteration_limit_and_max_pivots_within_3x_median() {
+    let mut runner = Runner::new();
+    let mut failures = Vec::new();
+    for shape in shapes() {
+        let all = solves(&shape, GRASPS, &mut runner).expect("every grasp analyses");
+        for (stage, label) in STAGES.iter().enumerate() {
+            let s = summary(&all, stage);
+            let p = s.pivots;
+            let name = shape.name();
+            if shape == CAPACITY && (stage == 1 || stage == 3) {
+                // rank(G) = 6 with 16 SF contacts: LP2 runs on every grasp
+                // (a summary of no solves would pass vacuously).
+                assert_eq!(p.count, GRASPS, "{name} {label}");
+            }
+            if s.iteration_limit > 0 || s.other > 0 {
+                failures.push(format!(
+                    "{name} {label}: {} at the pivot limit, {} neither optimal nor at it (worst grasp {})",
+                    s.iteration_limit, s.other, s.worst
+                ));
+            }
+            if p.max > 3 * p.median {
+                failures.push(format!(
+                    "{name} {label}: max {} pivots > 3 x median {} (grasp {})",
+                    p.max, p.median, s.worst
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
