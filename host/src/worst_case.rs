@@ -216,7 +216,10 @@ pub struct StageSummary {
     pub pivots: Spread,
     /// Solves that ended at the pivot limit.
     pub iteration_limit: usize,
-    /// Solves that ended neither optimal nor at the pivot limit.
+    /// Solves that ended unbounded or in numerical trouble: never a correct
+    /// outcome here (every program is bounded by its budget row). Infeasible
+    /// is not counted: the contact-force program is infeasible when G
+    /// lambda = -g has no solution (rank(G) < n_nu), LP1–LP3 never are.
     pub other: usize,
     /// The grasp with the most pivots.
     pub worst: usize,
@@ -230,7 +233,7 @@ pub fn summary(solves: &[(usize, Solve)], stage: usize) -> StageSummary {
     StageSummary {
         pivots: Spread::of(mine.iter().map(|(_, s)| s.result.pivots as u64).collect()),
         iteration_limit: limit,
-        other: mine.len() - limit - status(Status::Optimal),
+        other: status(Status::Unbounded) + status(Status::Numerical),
         worst: mine
             .iter()
             .max_by_key(|(_, s)| s.result.pivots)

@@ -3,7 +3,9 @@
 //! worst-case table; `grasp_host::worst_case` has the families).
 //!
 //! ```text
-//! worst_case [N]                  N grasps per family (default 10000): the table
+//! worst_case [N [BLAND_AFTER]]    N grasps per family (default 10000): the table
+//!                                 (BLAND_AFTER: that `SimplexSettings::bland_after`
+//!                                 instead of the default)
 //! worst_case one FAMILY K [REPEAT]
 //!                                 grasp K of FAMILY (e.g. 16sf-32q), REPEAT times (default 1);
 //!                                 under callgrind: the instructions of one grasp
@@ -12,13 +14,15 @@
 use std::process::ExitCode;
 
 use grasp_host::worst_case::{Runner, STAGES, shapes, solves, summary};
+use grasp_kernel::simplex::SimplexSettings;
 
-fn table(n: usize) -> Result<(), String> {
+fn table(n: usize, bland_after: Option<usize>) -> Result<(), String> {
     let mut runner = Runner::new();
-    if let Ok(b) = std::env::var("BLAND_AFTER") {
-        let mut lp = grasp_kernel::simplex::SimplexSettings::DEFAULT;
-        lp.bland_after = b.parse().unwrap();
-        runner.set_lp(lp)?;
+    if let Some(b) = bland_after {
+        runner.set_lp(SimplexSettings {
+            bland_after: b,
+            ..SimplexSettings::DEFAULT
+        })?;
     }
     println!(
         "| grasps | LP | solves | median pivots | p99 | max | max / median | iteration limit | worst grasp |"
@@ -80,7 +84,10 @@ fn run(args: &[String]) -> Result<(), String> {
                 .ok_or("usage: worst_case one FAMILY K [REPEAT]")?;
             one(name, num(args.get(2), 0)?, num(args.get(3), 1)?)
         }
-        _ => table(num(args.first(), 10_000)?),
+        _ => {
+            let bland = args.get(1).map(|b| num(Some(b), 0)).transpose()?;
+            table(num(args.first(), 10_000)?, bland)
+        }
     }
 }
 

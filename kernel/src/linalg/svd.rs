@@ -239,6 +239,11 @@ impl<const N: usize> SvdWorkspace<N> {
     /// [`Factors`]: without accumulating V (then V is 0 x 0 and
     /// [`trailing_v_into`](Self::trailing_v_into) is an error), and with a
     /// floor under the sigma_max of the rank rule.
+    ///
+    /// Only the filling of the columns is generic over `fill`; the
+    /// decomposition itself ([`decompose_filled`](Self::decompose_filled))
+    /// is one non-generic function, compiled once however many callers
+    /// pass closures.
     pub(crate) fn decompose<F>(
         &mut self,
         m: usize,
@@ -253,6 +258,15 @@ impl<const N: usize> SvdWorkspace<N> {
     {
         settings.validate()?;
         self.info = Svd::EMPTY;
+        self.shape_for(m, n, factors)?;
+        for k in 0..n {
+            fill(k, self.ut.row_mut(k));
+        }
+        self.decompose_filled(m, n, name, settings, factors)
+    }
+
+    /// Shapes U^T (n x m, zeroed), sigma and V^T for an m x n decomposition.
+    fn shape_for(&mut self, m: usize, n: usize, factors: Factors) -> Result<(), Error> {
         if factors.v {
             self.vt.reshape(n, n)?;
         } else {
@@ -264,10 +278,21 @@ impl<const N: usize> SvdWorkspace<N> {
             self.vt.reshape(0, 0)?;
         }
         self.ut.reshape(n, m)?;
-        self.s.reshape(1, n)?;
-        for k in 0..n {
-            fill(k, self.ut.row_mut(k));
-        }
+        self.s.reshape(1, n)
+    }
+
+    /// The decomposition of the m x n matrix whose columns are the rows of
+    /// U^T, filled by [`decompose`](Self::decompose) (settings validated).
+    /// Never inlined: one copy per workspace size, not one per closure.
+    #[inline(never)]
+    fn decompose_filled(
+        &mut self,
+        m: usize,
+        n: usize,
+        name: char,
+        settings: &Settings,
+        factors: Factors,
+    ) -> Result<Svd, Error> {
         if let Some((k, i)) = self.ut.first_non_finite() {
             self.ut.reshape(0, 0)?;
             self.vt.reshape(0, 0)?;
