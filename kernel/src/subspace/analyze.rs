@@ -43,12 +43,13 @@ fn both_null_spaces<const W: usize>(
 ///    and N(J^T).
 /// 3. GJ or (GJ)^T, singular values only (no V): rank(GJ) with
 ///    sigma_max(GJ).
-/// 4. N(G) ∩ N(J^T) = N_G null(J^T N_G), N_G the orthonormal basis of N(G)
-///    from step 1 (k = dim N(G) columns): the n_q x k matrix J^T N_G (or its
-///    transpose, fewer columns) is decomposed, and its singular values count
-///    with **sigma_max = sigma_max(J)**, the scale of J^T of which it is the
-///    restriction to N(G) (sigma_max(J^T N_G) <= sigma_max(J) because N_G
-///    has orthonormal columns). The stacked [G; J^T] has the same null
+/// 4. N(G) ∩ N(J^T) = N_JT null(G N_JT), N_JT the orthonormal basis of
+///    N(J^T) from step 2 (k = dim N(J^T) columns): the n_nu x k matrix
+///    G N_JT (or its transpose, fewer columns: at most n_nu = 6 columns
+///    whatever the grasp's size) is decomposed, and its singular values
+///    count with **sigma_max = sigma_max(G)**, the scale of G of which it is
+///    the restriction to N(J^T) (sigma_max(G N_JT) <= sigma_max(G) because
+///    N_JT has orthonormal columns). The stacked [G; J^T] has the same null
 ///    space; its sigma_max lies between max(sigma_max(G), sigma_max(J)) and
 ///    their root sum of squares.
 ///
@@ -70,7 +71,7 @@ fn both_null_spaces<const W: usize>(
 /// nothing is scaled. A system from explicit matrices has L = 1.
 ///
 /// Nullities follow from the ranks (n_q - rank(J), n_nu - rank(G),
-/// l - rank(G), l - rank(J), k - rank(J^T N_G)), so rank + nullity always
+/// l - rank(G), l - rank(J), k - rank(G N_JT)), so rank + nullity always
 /// adds up and every basis has exactly that many columns. Errors: a bad
 /// setting, a G or J of the wrong shape or not finite, or `W` too small
 /// ([`Error::Capacity`] with `needed` = [`required_entries`]).
@@ -147,13 +148,13 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
     let sgj = rank_gj(sys, scaled, settings, &mut ws.svd, &mut ws.scratch)?;
     note(&sgj);
 
-    // 4. N(G') ∩ N(J'^T) (Definition 5) = N_G' null(J'^T N_G'), in the
+    // 4. N(G') ∩ N(J'^T) (Definition 5) = N_JT' null(G' N_JT'), in the
     // equilibrated contact components.
     let (g_jt, s4) = intersection(
         &cx,
-        sj.sigma_max,
+        sg.sigma_max,
         &mut ws.svd,
-        &ws.null_g,
+        &ws.null_jt,
         &mut ws.null_g_jt,
         &mut ws.scratch,
     )?;
@@ -304,34 +305,35 @@ fn rank_gj<const C: usize, const N: usize, const W: usize>(
     }
 }
 
-/// N(G') ∩ N(J'^T) = N_G' null(J'^T N_G') into `out` (l x k'), N_G' the
-/// basis of N(G') in `null_g` (k columns); the singular values of the
-/// restriction count against `sigma_floor` = sigma_max(J'). Returns k' and
-/// the decomposition's report.
+/// N(G') ∩ N(J'^T) = N_JT' null(G' N_JT') into `out` (l x k'), N_JT' the
+/// basis of N(J'^T) in `null_jt` (k columns): G' N_JT' is only n_nu x k.
+/// Its singular values count against `sigma_floor` = sigma_max(G'). Returns
+/// k' and the decomposition's report.
 fn intersection<const C: usize, const N: usize, const W: usize>(
     cx: &Context<'_, C, N>,
     sigma_floor: f64,
     svd: &mut SvdWorkspace<W>,
-    null_g: &Mat<W>,
+    null_jt: &Mat<W>,
     out: &mut Mat<W>,
     scratch: &mut Mat<W>,
 ) -> Result<(usize, Svd), Error> {
-    let (u, j, settings) = (cx.u, &cx.sys.j, cx.settings);
-    let (l, n_q) = (cx.sys.l(), cx.sys.n_q());
-    let k = null_g.cols();
-    let by_j = Factors {
+    let (u, g, settings) = (cx.u, &cx.sys.g, cx.settings);
+    let (l, n_nu) = (cx.sys.l(), cx.sys.n_nu());
+    let k = null_jt.cols();
+    let by_g = Factors {
         v: true,
         sigma_floor,
     };
-    if k <= n_q {
-        // J'^T N_G' (n_q x k): the trailing columns of V (k x k) give its
-        // null space y, and N_G' y the intersection.
-        // Column c of J'^T N_G' is sum_i N_G'[i, c] (row i of J').
-        let s = svd.decompose(n_q, k, 'J', settings, by_j, |c, col| {
+    // G'[a, i] N_JT'[i, c] summed over the contact components i.
+    let gi = |a: usize, i: usize| u.rg(a) * g.get(a, i) * u.dl(i);
+    if k <= n_nu {
+        // G' N_JT' (n_nu x k): the trailing columns of V (k x k) give its
+        // null space y, and N_JT' y the intersection.
+        let s = svd.decompose(n_nu, k, 'G', settings, by_g, |c, col| {
             for i in 0..l {
-                let w = null_g.get(i, c) * u.dj(i);
-                for (q, (x, &v)) in col.iter_mut().zip(j.row(i)).enumerate() {
-                    *x += w * v * u.dq(q);
+                let w = null_jt.get(i, c);
+                for (a, x) in col.iter_mut().enumerate() {
+                    *x += gi(a, i) * w;
                 }
             }
         })?;
@@ -339,26 +341,27 @@ fn intersection<const C: usize, const N: usize, const W: usize>(
         out.reshape(l, kk)?;
         let first = k - kk;
         for i in 0..l {
-            let row = null_g.row(i);
+            let row = null_jt.row(i);
             for (c, x) in out.row_mut(i).iter_mut().enumerate() {
                 *x = dot(row, svd.v_col(first + c));
             }
         }
         Ok((kk, s))
     } else {
-        // (J'^T N_G')^T = N_G'^T J' (k x n_q, fewer columns): the complement
-        // of its left singular vectors in R^k is the null space of J'^T N_G'.
+        // (G' N_JT')^T = N_JT'^T G'^T (k x n_nu, fewer columns): the
+        // complement of its left singular vectors in R^k is the null space
+        // of G' N_JT'.
         let s = svd.decompose(
             k,
-            n_q,
-            'J',
+            n_nu,
+            'G',
             settings,
-            Factors { v: false, ..by_j },
-            // Column q of N_G'^T J' is sum_i J'[i, q] (row i of N_G').
-            |q, col| {
+            Factors { v: false, ..by_g },
+            // Column a of N_JT'^T G'^T is sum_i G'[a, i] (row i of N_JT').
+            |a, col| {
                 for i in 0..l {
-                    let w = u.dj(i) * j.get(i, q) * u.dq(q);
-                    for (x, &v) in col.iter_mut().zip(null_g.row(i)) {
+                    let w = gi(a, i);
+                    for (x, &v) in col.iter_mut().zip(null_jt.row(i)) {
                         *x += w * v;
                     }
                 }
@@ -367,7 +370,7 @@ fn intersection<const C: usize, const N: usize, const W: usize>(
         let kk = svd.left_null_rows_into(scratch)?;
         out.reshape(l, kk)?;
         for i in 0..l {
-            let row = null_g.row(i);
+            let row = null_jt.row(i);
             for (c, x) in out.row_mut(i).iter_mut().enumerate() {
                 *x = dot(row, scratch.row(c));
             }
