@@ -35,7 +35,12 @@ pub struct Shape {
 impl Shape {
     /// `16sf-32q`: contacts, model, joints.
     pub fn name(&self) -> String {
-        format!("{}{}-{}q", self.n_c, self.model.name().to_lowercase(), self.n_q)
+        format!(
+            "{}{}-{}q",
+            self.n_c,
+            self.model.name().to_lowercase(),
+            self.n_q
+        )
     }
 
     /// Grasp `k` of the family.

@@ -43,15 +43,18 @@ fn both_null_spaces<const W: usize>(
 ///    and N(J^T).
 /// 3. GJ or (GJ)^T, singular values only (no V): rank(GJ) with
 ///    sigma_max(GJ).
-/// 4. N(G) ∩ N(J^T) = N_JT null(G N_JT), N_JT the orthonormal basis of
-///    N(J^T) from step 2 (k = dim N(J^T) columns): the n_nu x k matrix
-///    G N_JT (or its transpose, fewer columns: at most n_nu = 6 columns
-///    whatever the grasp's size) is decomposed, and its singular values
-///    count with **sigma_max = sigma_max(G)**, the scale of G of which it is
-///    the restriction to N(J^T) (sigma_max(G N_JT) <= sigma_max(G) because
-///    N_JT has orthonormal columns). The stacked [G; J^T] has the same null
-///    space; its sigma_max lies between max(sigma_max(G), sigma_max(J)) and
-///    their root sum of squares.
+/// 4. N(G) ∩ N(J^T), from one side's null-space basis and the other side's
+///    matrix, whichever decomposition is smaller (about cols^2 rows, the
+///    orientation with fewer columns): N_JT null(G N_JT), G N_JT an n_nu x
+///    dim N(J^T) matrix (at most n_nu = 6 columns decomposed whatever the
+///    grasp's size; the choice at capacity), or N_G null(J^T N_G), J^T N_G
+///    an n_q x dim N(G) matrix (the choice when dim N(G) or n_q is small, as
+///    in Example 1). Either way its singular values count with
+///    **sigma_max = max(sigma_max(G), sigma_max(J))**: both restrictions
+///    have orthonormal bases on the right, so their sigma_max is at most
+///    that of G or J, and the stacked [G; J^T], which has the same null
+///    space, has its sigma_max between this and sqrt(2) times it. The
+///    decision does not depend on which side is decomposed.
 ///
 /// # Units
 ///
@@ -71,7 +74,8 @@ fn both_null_spaces<const W: usize>(
 /// nothing is scaled. A system from explicit matrices has L = 1.
 ///
 /// Nullities follow from the ranks (n_q - rank(J), n_nu - rank(G),
-/// l - rank(G), l - rank(J), k - rank(G N_JT)), so rank + nullity always
+/// l - rank(G), l - rank(J), and dim N(J^T) - rank(G N_JT) or
+/// dim N(G) - rank(J^T N_G)), so rank + nullity always
 /// adds up and every basis has exactly that many columns. Errors: a bad
 /// setting, a G or J of the wrong shape or not finite, or `W` too small
 /// ([`Error::Capacity`] with `needed` = [`required_entries`]).
@@ -100,7 +104,6 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
         l,
         f,
     };
-    let cx = Context { sys, u, settings };
     let mut sweeps = 0;
     let mut converged = true;
     let mut note = |s: &Svd| {
@@ -148,16 +151,41 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
     let sgj = rank_gj(sys, scaled, settings, &mut ws.svd, &mut ws.scratch)?;
     note(&sgj);
 
-    // 4. N(G') ∩ N(J'^T) (Definition 5) = N_JT' null(G' N_JT'), in the
-    // equilibrated contact components.
-    let (g_jt, s4) = intersection(
-        &cx,
-        sg.sigma_max,
-        &mut ws.svd,
-        &ws.null_jt,
-        &mut ws.null_g_jt,
-        &mut ws.scratch,
-    )?;
+    // 4. N(G') ∩ N(J'^T) (Definition 5), in the equilibrated contact
+    // components: N_JT' null(G' N_JT') or N_G' null(J'^T N_G'), whichever
+    // decomposition is smaller.
+    let floor = sg.sigma_max.max(sj.sigma_max);
+    let on_jt = Restriction {
+        rows: n_nu,
+        entry: |a: usize, i: usize| u.rg(a) * g.get(a, i) * u.dl(i),
+        basis: &ws.null_jt,
+        name: 'G',
+    };
+    let on_g = Restriction {
+        rows: n_q,
+        entry: |q: usize, i: usize| u.dj(i) * j.get(i, q) * u.dq(q),
+        basis: &ws.null_g,
+        name: 'J',
+    };
+    let (g_jt, s4) = if on_jt.cost() <= on_g.cost() {
+        intersection(
+            on_jt,
+            settings,
+            floor,
+            &mut ws.svd,
+            &mut ws.null_g_jt,
+            &mut ws.scratch,
+        )?
+    } else {
+        intersection(
+            on_g,
+            settings,
+            floor,
+            &mut ws.svd,
+            &mut ws.null_g_jt,
+            &mut ws.scratch,
+        )?
+    };
     note(&s4);
 
     // Back to the system's coordinates: N(G) = D N(G'), N(G^T) = R N(G'^T),
@@ -219,13 +247,6 @@ impl Units<'_> {
     fn dj(&self, k: usize) -> f64 {
         self.f * at_or_1(self.sc, self.n_nu + k)
     }
-}
-
-/// The read-only inputs of the steps of [`analyze`].
-struct Context<'a, const C: usize, const N: usize> {
-    sys: &'a System<C, N>,
-    u: Units<'a>,
-    settings: &'a Settings,
 }
 
 /// A matrix A of `rows x cols` named `name`, decomposed as A^T when
@@ -305,78 +326,97 @@ fn rank_gj<const C: usize, const N: usize, const W: usize>(
     }
 }
 
-/// N(G') ∩ N(J'^T) = N_JT' null(G' N_JT') into `out` (l x k'), N_JT' the
-/// basis of N(J'^T) in `null_jt` (k columns): G' N_JT' is only n_nu x k.
-/// Its singular values count against `sigma_floor` = sigma_max(G'). Returns
-/// k' and the decomposition's report.
-fn intersection<const C: usize, const N: usize, const W: usize>(
-    cx: &Context<'_, C, N>,
+/// One side of N(G') ∩ N(J'^T): the matrix A' (`rows` x l, entry (r, i)
+/// given by `entry`) restricted to the null space of the other side's, whose
+/// basis N (l x k) is `basis`: N(G') ∩ N(J'^T) = N null(A' N). G' on
+/// N(J'^T), or J'^T on N(G').
+struct Restriction<'a, const W: usize, E> {
+    rows: usize,
+    entry: E,
+    basis: &'a Mat<W>,
+    name: char,
+}
+
+impl<const W: usize, E> Restriction<'_, W, E> {
+    /// The work of its decomposition: about cols^2 rows for the orientation
+    /// with fewer columns.
+    fn cost(&self) -> usize {
+        let (a, b) = (self.rows, self.basis.cols());
+        let (small, large) = if a < b { (a, b) } else { (b, a) };
+        small.saturating_mul(small).saturating_mul(large)
+    }
+}
+
+/// N(G') ∩ N(J'^T) = N null(A' N) into `out` (l x k'), for the
+/// [`Restriction`] `r`; the singular values of A' N (`rows` x k, or its
+/// transpose when that has fewer columns) count against `sigma_floor`.
+/// Returns k' and the decomposition's report.
+fn intersection<const W: usize, E: Fn(usize, usize) -> f64>(
+    r: Restriction<'_, W, E>,
+    settings: &Settings,
     sigma_floor: f64,
     svd: &mut SvdWorkspace<W>,
-    null_jt: &Mat<W>,
     out: &mut Mat<W>,
     scratch: &mut Mat<W>,
 ) -> Result<(usize, Svd), Error> {
-    let (u, g, settings) = (cx.u, &cx.sys.g, cx.settings);
-    let (l, n_nu) = (cx.sys.l(), cx.sys.n_nu());
-    let k = null_jt.cols();
-    let by_g = Factors {
+    let Restriction {
+        rows,
+        entry,
+        basis,
+        name,
+    } = r;
+    let (l, k) = (basis.rows(), basis.cols());
+    let floor = Factors {
         v: true,
         sigma_floor,
     };
-    // G'[a, i] N_JT'[i, c] summed over the contact components i.
-    let gi = |a: usize, i: usize| u.rg(a) * g.get(a, i) * u.dl(i);
-    if k <= n_nu {
-        // G' N_JT' (n_nu x k): the trailing columns of V (k x k) give its
-        // null space y, and N_JT' y the intersection.
-        let s = svd.decompose(n_nu, k, 'G', settings, by_g, |c, col| {
+    let res = if k <= rows {
+        // A' N (rows x k): the trailing columns of V (k x k) give its null
+        // space y, and N y the intersection.
+        let s = svd.decompose(rows, k, name, settings, floor, |c, col| {
             for i in 0..l {
-                let w = null_jt.get(i, c);
+                let w = basis.get(i, c);
                 for (a, x) in col.iter_mut().enumerate() {
-                    *x += gi(a, i) * w;
+                    *x += entry(a, i) * w;
                 }
             }
         })?;
         let kk = s.nullity();
-        out.reshape(l, kk)?;
-        let first = k - kk;
-        for i in 0..l {
-            let row = null_jt.row(i);
-            for (c, x) in out.row_mut(i).iter_mut().enumerate() {
-                *x = dot(row, svd.v_col(first + c));
-            }
+        scratch.reshape(kk, k)?;
+        for c in 0..kk {
+            crate::mat::copy_into(scratch.row_mut(c), svd.v_col(k - kk + c));
         }
-        Ok((kk, s))
+        (kk, s)
     } else {
-        // (G' N_JT')^T = N_JT'^T G'^T (k x n_nu, fewer columns): the
-        // complement of its left singular vectors in R^k is the null space
-        // of G' N_JT'.
+        // (A' N)^T = N^T A'^T (k x rows, fewer columns): the complement of
+        // its left singular vectors in R^k is the null space of A' N.
         let s = svd.decompose(
             k,
-            n_nu,
-            'G',
+            rows,
+            name,
             settings,
-            Factors { v: false, ..by_g },
-            // Column a of N_JT'^T G'^T is sum_i G'[a, i] (row i of N_JT').
+            Factors { v: false, ..floor },
             |a, col| {
+                // Column a of N^T A'^T is sum_i A'[a, i] (row i of N).
                 for i in 0..l {
-                    let w = gi(a, i);
-                    for (x, &v) in col.iter_mut().zip(null_jt.row(i)) {
+                    let w = entry(a, i);
+                    for (x, &v) in col.iter_mut().zip(basis.row(i)) {
                         *x += w * v;
                     }
                 }
             },
         )?;
-        let kk = svd.left_null_rows_into(scratch)?;
-        out.reshape(l, kk)?;
-        for i in 0..l {
-            let row = null_jt.row(i);
-            for (c, x) in out.row_mut(i).iter_mut().enumerate() {
-                *x = dot(row, scratch.row(c));
-            }
+        (svd.left_null_rows_into(scratch)?, s)
+    };
+    // The rows of `scratch` are the null vectors y: out = N [y_1 ... y_k'].
+    out.reshape(l, res.0)?;
+    for i in 0..l {
+        let row = basis.row(i);
+        for (c, x) in out.row_mut(i).iter_mut().enumerate() {
+            *x = dot(row, scratch.row(c));
         }
-        Ok((kk, s))
     }
+    Ok(res)
 }
 
 impl Subspaces {

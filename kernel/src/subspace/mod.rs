@@ -214,13 +214,13 @@ impl<const W: usize> SubspaceWorkspace<W> {
         &self.null_jt
     }
     /// Orthonormal basis of N(G) ∩ N(J^T) (l x nullity), the null space of
-    /// the stacked [G; J^T], computed as N_JT null(G N_JT): hyperstatic
-    /// forces (Definition 5).
+    /// the stacked [G; J^T], computed as N_JT null(G N_JT) or
+    /// N_G null(J^T N_G) (see [`analyze`]): hyperstatic forces (Definition 5).
     pub fn null_g_jt(&self) -> &Mat<W> {
         &self.null_g_jt
     }
-    /// The SVD buffers of the last decomposition (G N_JT or its transpose
-    /// after [`analyze`], see there; V may be absent).
+    /// The SVD buffers of the last decomposition (G N_JT, J^T N_G or a
+    /// transpose after [`analyze`], see there; V may be absent).
     pub fn svd(&self) -> &SvdWorkspace<W> {
         &self.svd
     }
