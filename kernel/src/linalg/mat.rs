@@ -82,6 +82,12 @@ impl<const N: usize> Mat<N> {
         Ok(())
     }
 
+    /// Keeps the first `rows` rows (no-op when there are not more), their
+    /// entries unchanged: the storage is row-major, so they stay in place.
+    pub(crate) fn truncate_rows(&mut self, rows: usize) {
+        self.rows = self.rows.min(rows);
+    }
+
     /// Number of rows.
     #[inline]
     pub fn rows(&self) -> usize {

@@ -1,8 +1,9 @@
 //! Dense linear algebra on fixed-capacity buffers: the matrix type, the
-//! kernel's own panic-free SVD, a dense LU and the Gram–Schmidt
-//! orthonormalisation.
+//! kernel's own panic-free SVD, a dense LU, the Gram–Schmidt
+//! orthonormalisation and orthogonal complements by Householder reflections.
 
 pub(crate) mod gram_schmidt;
+pub(crate) mod householder;
 pub(crate) mod lu;
 pub mod mat;
 pub mod svd;

@@ -38,7 +38,7 @@
 //! reconstruction exact to rounding, only the columns of `U` may be less
 //! orthogonal than the test below.
 
-use super::gram_schmidt::complement_rows;
+use super::householder::complement_rows;
 use crate::config::Settings;
 use crate::error::{Error, Field, Place};
 use crate::mat::{Mat, dot, swap_rows, two_rows};
@@ -484,12 +484,11 @@ impl<const N: usize> SvdWorkspace<N> {
 
     /// Orthonormal basis of N(A^T), the orthogonal complement of R(A) in
     /// R^m, written as the **rows** of `rows` ((m - rank) x m; use
-    /// [`Mat::transpose_into`] for the columns). It completes the left
-    /// singular vectors u_0..u_{rank-1} (orthonormal, spanning R(A)) by
-    /// Gram–Schmidt against unit vectors: each new row starts from the e_i
-    /// with the largest component outside the span so far (at least
-    /// `sqrt(remaining / m)`, so never a cancellation), and is orthogonalised
-    /// twice ("twice is enough", Giraud et al. 2005). This is how the kernel
+    /// [`Mat::transpose_into`] for the columns; `rows` needs room for m x m
+    /// entries while it works). It completes the left singular vectors
+    /// u_0..u_{rank-1} (orthonormal, spanning R(A)) by the Householder QR
+    /// factorisation of [u_0 .. u_{rank-1}]: the last m - rank columns of
+    /// its Q. This is how the kernel
     /// gets N(G^T) from the decomposition that gives N(G), and N(J^T) from
     /// the one that gives N(J), without decomposing the transpose.
     /// Returns m - rank.

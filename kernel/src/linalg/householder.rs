@@ -1,0 +1,86 @@
+//! Orthogonal complements by Householder reflections: for r orthonormal
+//! vectors u_0..u_{r-1} in R^m, the QR factorisation `H_0 .. H_{r-1} U =
+//! [R; 0]` of U = [u_0 .. u_{r-1}] (m x r) gives Q = H_0 .. H_{r-1}, whose
+//! last m - r columns are an orthonormal basis of the complement of span(U)
+//! (Golub and Van Loan, "Matrix Computations", section 5.2). It costs about
+//! 4 m r (m - r) flops, where completing the span by Gram–Schmidt against
+//! unit vectors costs about 4 m (m - r) m.
+
+use crate::error::Error;
+use crate::mat::{Mat, copy_into, dot, two_rows};
+
+/// Orthonormal rows spanning the orthogonal complement in R^m of the first
+/// `r` rows of `basis` (orthonormal, m entries each), written as the rows of
+/// `rows` ((m - r) x m): the columns r..m of the Householder Q of the
+/// columns u_0..u_{r-1}. `rows` needs room for m x m entries while it works
+/// (the reflectors are kept in its last r rows). Returns m - r.
+pub(crate) fn complement_rows<const N: usize, const S: usize>(
+    basis: &Mat<N>,
+    r: usize,
+    m: usize,
+    rows: &mut Mat<S>,
+) -> Result<usize, Error> {
+    let r = r.min(m);
+    let k = m - r;
+    rows.reshape(m, m)?;
+    // Rows k..m: the u_j, turned one by one into the unit reflectors v_j
+    // (zero before entry j), H_j = I - 2 v_j v_j^T.
+    for j in 0..r {
+        copy_into(rows.row_mut(k + j), basis.row(j));
+    }
+    for j in 0..r {
+        reflector(rows.row_mut(k + j), j);
+        for q in j + 1..r {
+            if let Some((v, a)) = two_rows(rows, k + j, k + q) {
+                reflect(a, v);
+            }
+        }
+    }
+    // Q e_c = H_0 (H_1 (.. H_{r-1} e_c)) for c = r..m, into row c - r.
+    for c in 0..k {
+        if let Some(x) = rows.row_mut(c).get_mut(r + c) {
+            *x = 1.0;
+        }
+        for j in (0..r).rev() {
+            if let Some((y, v)) = two_rows(rows, c, k + j) {
+                reflect(y, v);
+            }
+        }
+    }
+    rows.truncate_rows(k);
+    Ok(k)
+}
+
+/// Turns `x` into the unit Householder vector v that maps its entries j..
+/// onto a multiple of e_j (entries before j set to 0): v = (x - alpha e_j)
+/// / |x - alpha e_j|, alpha = -sign(x_j) |x_j..|, the sign that avoids
+/// cancellation. A zero tail gives v = 0 (H = I).
+fn reflector(x: &mut [f64], j: usize) {
+    let Some((head, tail)) = x.split_at_mut_checked(j) else {
+        return;
+    };
+    for h in head.iter_mut() {
+        *h = 0.0;
+    }
+    let norm = libm::sqrt(dot(tail, tail));
+    let Some(x0) = tail.first_mut() else {
+        return;
+    };
+    let alpha = if *x0 >= 0.0 { -norm } else { norm };
+    *x0 -= alpha;
+    let vnorm = libm::sqrt(dot(tail, tail));
+    if vnorm > 0.0 {
+        for t in tail.iter_mut() {
+            *t /= vnorm;
+        }
+    }
+}
+
+/// `y = (I - 2 v v^T) y`.
+#[inline]
+fn reflect(y: &mut [f64], v: &[f64]) {
+    let d = 2.0 * dot(v, y);
+    for (a, &b) in y.iter_mut().zip(v) {
+        *a -= d * b;
+    }
+}
