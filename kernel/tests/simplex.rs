@@ -281,7 +281,7 @@ fn beale() -> Lp {
 
 #[test]
 fn beale_cycling_example_terminates() {
-    for bland_after in [0, 1, 8, 1000] {
+    for bland_after in [0, 1, 8, SimplexSettings::DEFAULT.bland_after, 1000] {
         let s = SimplexSettings {
             bland_after,
             ..SimplexSettings::DEFAULT

@@ -212,7 +212,11 @@ pub struct SimplexSettings {
     /// Smallest tableau entry accepted as a pivot (default 1e-9).
     pub pivot_tol: f64,
     /// Consecutive degenerate pivots after which pricing switches from
-    /// Dantzig's rule to Bland's rule (0: Bland's rule throughout). Default 8.
+    /// Dantzig's rule to Bland's rule (0: Bland's rule throughout). Default
+    /// 64: Bland's rule terminates but can take thousands of degenerate
+    /// pivots on LP2's face rows (all active at lambda = 0); with 8, 6 of
+    /// 10,000 random grasps at the shipped capacity ran LP2 into the pivot
+    /// limit, with 24 or more none did (the README's "Worst case").
     pub bland_after: usize,
     /// The Phase I/II loop does at most `pivot_limit_factor * (rows +
     /// variables)` iterations (pivots or bound flips); must be >= 1, default 20.
