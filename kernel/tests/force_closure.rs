@@ -158,7 +158,24 @@ fn hyperstatic_grasp_is_not_force_closed() {
     );
     // The hyperstatic force (0, 1, 0, 2, 0, 0, 0, -1, 0) has zero normal
     // components at contacts 1 and 3, so LP3 finds no positive one: d* = 0.
+    // N(G) ∩ N(J^T) != 0, so LP3 is solved, not skipped.
+    assert!(!fc.lp3_skipped);
     assert!(fc.lp3.unwrap().d.unwrap().abs() < 1e-9);
+}
+
+/// Example 1 (mu = 0.76 on both contacts) is force closed with
+/// N(G) ∩ N(J^T) = 0 (Table 28.8): LP3 is skipped and its d* = 0 reported,
+/// which is what LP3 itself returns when solved.
+#[test]
+fn lp3_is_skipped_when_internal_forces_are_controllable() {
+    let sys = example_1_part_6(0.76, 0.76);
+    let fc = closure(&sys, &ConeSettings::DEFAULT);
+    assert!(fc.closed && fc.internal_forces_controllable);
+    assert!(fc.lp3_skipped && fc.lp3.is_none());
+    assert_eq!(fc.d_lp3, Some(0.0));
+    let mut fws = Box::new(CapsForceWorkspace::new());
+    let solved = force::lp3(&*sys, &LP, &mut fws).unwrap().d.unwrap();
+    assert!(solved.abs() < 1e-12, "LP3 solved: d* = {solved}");
 }
 
 #[test]

@@ -316,6 +316,11 @@ fn full_analysis(sys: &Sys, cone: &ConeSettings, rng: &mut Rng, worst: &mut Wors
         if fcl.lp3_skipped {
             assert!(fcl.lp3.is_none());
             assert_eq!(fcl.d_lp3, Some(0.0));
+            // The skip prints what the LP gives: solved anyway, d* = 0.
+            let l3 = force::lp3(sys, &LP, &mut fws).unwrap();
+            check_lp(&l3.result, (l + 1) + (n_nu + n_q + n_c + 1), worst);
+            let d3 = l3.d.unwrap();
+            assert!(d3.abs() < 1e-6, "LP3 d* = {d3} with N(G) ∩ N(J^T) = 0");
         } else {
             let l3 = fcl.lp3.unwrap();
             check_lp(&l3.result, (l + 1) + (n_nu + n_q + n_c + 1), worst);
