@@ -239,11 +239,8 @@ impl<const N: usize> SvdWorkspace<N> {
     /// [`Factors`]: without accumulating V (then V is 0 x 0 and
     /// [`trailing_v_into`](Self::trailing_v_into) is an error), and with a
     /// floor under the sigma_max of the rank rule.
-    ///
-    /// Only the filling of the columns is generic over `fill`; the
-    /// decomposition itself ([`decompose_filled`](Self::decompose_filled))
-    /// is one non-generic function, compiled once however many callers
-    /// pass closures.
+    /// Only the column fill is generic over `fill`: the decomposition
+    /// ([`decompose_filled`](Self::decompose_filled)) is compiled once.
     pub(crate) fn decompose<F>(
         &mut self,
         m: usize,
@@ -282,8 +279,8 @@ impl<const N: usize> SvdWorkspace<N> {
     }
 
     /// The decomposition of the m x n matrix whose columns are the rows of
-    /// U^T, filled by [`decompose`](Self::decompose) (settings validated).
-    /// Never inlined: one copy per workspace size, not one per closure.
+    /// U^T, filled by [`decompose`](Self::decompose) (settings validated);
+    /// never inlined: one copy per workspace size, not one per closure.
     #[inline(never)]
     fn decompose_filled(
         &mut self,

@@ -152,40 +152,16 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
     note(&sgj);
 
     // 4. N(G') ∩ N(J'^T) (Definition 5), in the equilibrated contact
-    // components: N_JT' null(G' N_JT') or N_G' null(J'^T N_G'), whichever
-    // decomposition is smaller.
+    // components.
     let floor = sg.sigma_max.max(sj.sigma_max);
-    let on_jt = Restriction {
-        rows: n_nu,
-        entry: |a: usize, i: usize| u.rg(a) * g.get(a, i) * u.dl(i),
-        basis: &ws.null_jt,
-        name: 'G',
+    let bufs = Buffers {
+        null_g: &ws.null_g,
+        null_jt: &ws.null_jt,
+        svd: &mut ws.svd,
+        out: &mut ws.null_g_jt,
+        scratch: &mut ws.scratch,
     };
-    let on_g = Restriction {
-        rows: n_q,
-        entry: |q: usize, i: usize| u.dj(i) * j.get(i, q) * u.dq(q),
-        basis: &ws.null_g,
-        name: 'J',
-    };
-    let (g_jt, s4) = if on_jt.cost() <= on_g.cost() {
-        intersection(
-            on_jt,
-            settings,
-            floor,
-            &mut ws.svd,
-            &mut ws.null_g_jt,
-            &mut ws.scratch,
-        )?
-    } else {
-        intersection(
-            on_g,
-            settings,
-            floor,
-            &mut ws.svd,
-            &mut ws.null_g_jt,
-            &mut ws.scratch,
-        )?
-    };
+    let (g_jt, s4) = hyperstatic(sys, u, settings, floor, bufs)?;
     note(&s4);
 
     // Back to the system's coordinates: N(G) = D N(G'), N(G^T) = R N(G'^T),
@@ -323,6 +299,49 @@ fn rank_gj<const C: usize, const N: usize, const W: usize>(
         svd.decompose(n_q, n_nu, 'G', settings, Factors::WITHOUT_V, |a, c| {
             fill_row(gj, a, c)
         })
+    }
+}
+
+/// The workspace parts [`hyperstatic`] reads (the bases of N(G') and
+/// N(J'^T)) and writes (the SVD, the intersection's basis, scratch).
+struct Buffers<'a, const W: usize> {
+    null_g: &'a Mat<W>,
+    null_jt: &'a Mat<W>,
+    svd: &'a mut SvdWorkspace<W>,
+    out: &'a mut Mat<W>,
+    scratch: &'a mut Mat<W>,
+}
+
+/// N(G') ∩ N(J'^T) into `b.out`, from the bases of N(G') and N(J'^T) in
+/// `b`: N_JT' null(G' N_JT') or N_G' null(J'^T N_G'),
+/// whichever decomposition is smaller, its rank counted against
+/// `floor` = max(sigma_max(G'), sigma_max(J')). Returns its dimension and
+/// the decomposition's report.
+fn hyperstatic<const C: usize, const N: usize, const W: usize>(
+    sys: &System<C, N>,
+    u: Units<'_>,
+    settings: &Settings,
+    floor: f64,
+    b: Buffers<'_, W>,
+) -> Result<(usize, Svd), Error> {
+    let (g, j) = (&sys.g, &sys.j);
+    let on_jt = Restriction {
+        rows: sys.n_nu(),
+        entry: |a: usize, i: usize| u.rg(a) * g.get(a, i) * u.dl(i),
+        basis: b.null_jt,
+        name: 'G',
+    };
+    let on_g = Restriction {
+        rows: sys.n_q(),
+        entry: |q: usize, i: usize| u.dj(i) * j.get(i, q) * u.dq(q),
+        basis: b.null_g,
+        name: 'J',
+    };
+    let (svd, out, scratch) = (b.svd, b.out, b.scratch);
+    if on_jt.cost() <= on_g.cost() {
+        intersection(on_jt, settings, floor, svd, out, scratch)
+    } else {
+        intersection(on_g, settings, floor, svd, out, scratch)
     }
 }
 
