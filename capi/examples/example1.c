@@ -84,6 +84,7 @@ static void print(const gk_analysis *a) {
     } else {
         printf("force_closure.lp3_d null\n");
     }
+    printf("force_closure.lp3_skipped %s\n", yes(a->lp3_skipped));
     printf("force_closure.closed %s\n", yes(a->force_closure));
 }
 

@@ -728,9 +728,14 @@ typedef struct {
    */
   double d_lp3;
   /**
-   * LP3's outcome.
+   * LP3's outcome (`GK_LP_NOT_SOLVED` when skipped).
    */
   gk_lp lp3;
+  /**
+   * LP3 was not solved because N(G) ∩ N(J^T) = 0 implies its d* = 0
+   * (`d_lp3` is then 0, what the LP returns).
+   */
+  bool lp3_skipped;
   /**
    * Force closed (Definition 10).
    */

@@ -114,8 +114,11 @@ pub struct gk_analysis {
     pub has_d_lp3: bool,
     /// LP3's d*; NaN when not computed.
     pub d_lp3: f64,
-    /// LP3's outcome.
+    /// LP3's outcome (`GK_LP_NOT_SOLVED` when skipped).
     pub lp3: gk_lp,
+    /// LP3 was not solved because N(G) ∩ N(J^T) = 0 implies its d* = 0
+    /// (`d_lp3` is then 0, what the LP returns).
+    pub lp3_skipped: bool,
     /// Force closed (Definition 10).
     pub force_closure: bool,
 }
@@ -207,6 +210,7 @@ fn to_c(a: &Analysis) -> gk_analysis {
         has_d_lp3,
         d_lp3,
         lp3: outcome_lp(f.lp3.as_ref()),
+        lp3_skipped: f.lp3_skipped,
         force_closure: f.closed,
     }
 }

@@ -38,7 +38,7 @@
 //! reconstruction exact to rounding, only the columns of `U` may be less
 //! orthogonal than the test below.
 
-use super::gram_schmidt::complement_rows;
+use super::householder::complement_rows;
 use crate::config::Settings;
 use crate::error::{Error, Field, Place};
 use crate::mat::{Mat, dot, swap_rows, two_rows};
@@ -249,6 +249,8 @@ impl<const N: usize> SvdWorkspace<N> {
     /// [`Factors`]: without accumulating V (then V is 0 x 0 and
     /// [`trailing_v_into`](Self::trailing_v_into) is an error), and with a
     /// floor under the sigma_max of the rank rule.
+    /// Only the column fill is generic over `fill`: the decomposition
+    /// ([`decompose_filled`](Self::decompose_filled)) is compiled once.
     pub(crate) fn decompose<F>(
         &mut self,
         m: usize,
@@ -263,6 +265,15 @@ impl<const N: usize> SvdWorkspace<N> {
     {
         settings.validate()?;
         self.info = Svd::EMPTY;
+        self.shape_for(m, n, factors)?;
+        for k in 0..n {
+            fill(k, self.ut.row_mut(k));
+        }
+        self.decompose_filled(m, n, name, settings, factors)
+    }
+
+    /// Shapes U^T (n x m, zeroed), sigma and V^T for an m x n decomposition.
+    fn shape_for(&mut self, m: usize, n: usize, factors: Factors) -> Result<(), Error> {
         if factors.v {
             self.vt.reshape(n, n)?;
         } else {
@@ -274,10 +285,21 @@ impl<const N: usize> SvdWorkspace<N> {
             self.vt.reshape(0, 0)?;
         }
         self.ut.reshape(n, m)?;
-        self.s.reshape(1, n)?;
-        for k in 0..n {
-            fill(k, self.ut.row_mut(k));
-        }
+        self.s.reshape(1, n)
+    }
+
+    /// The decomposition of the m x n matrix whose columns are the rows of
+    /// U^T, filled by [`decompose`](Self::decompose) (settings validated);
+    /// never inlined: one copy per workspace size, not one per closure.
+    #[inline(never)]
+    fn decompose_filled(
+        &mut self,
+        m: usize,
+        n: usize,
+        name: char,
+        settings: &Settings,
+        factors: Factors,
+    ) -> Result<Svd, Error> {
         if let Some((k, i)) = self.ut.first_non_finite() {
             self.ut.reshape(0, 0)?;
             self.vt.reshape(0, 0)?;
@@ -470,12 +492,11 @@ impl<const N: usize> SvdWorkspace<N> {
 
     /// Orthonormal basis of N(A^T), the orthogonal complement of R(A) in
     /// R^m, written as the **rows** of `rows` ((m - rank) x m; use
-    /// [`Mat::transpose_into`] for the columns). It completes the left
-    /// singular vectors u_0..u_{rank-1} (orthonormal, spanning R(A)) by
-    /// Gram–Schmidt against unit vectors: each new row starts from the e_i
-    /// with the largest component outside the span so far (at least
-    /// `sqrt(remaining / m)`, so never a cancellation), and is orthogonalised
-    /// twice ("twice is enough", Giraud et al. 2005). This is how the kernel
+    /// [`Mat::transpose_into`] for the columns; `rows` needs room for m x m
+    /// entries while it works). It completes the left singular vectors
+    /// u_0..u_{rank-1} (orthonormal, spanning R(A)) by the Householder QR
+    /// factorisation of [u_0 .. u_{rank-1}]: the last m - rank columns of
+    /// its Q. This is how the kernel
     /// gets N(G^T) from the decomposition that gives N(G), and N(J^T) from
     /// the one that gives N(J), without decomposing the transpose.
     /// Returns m - rank.

@@ -43,14 +43,18 @@ fn both_null_spaces<const W: usize>(
 ///    and N(J^T).
 /// 3. GJ or (GJ)^T, singular values only (no V): rank(GJ) with
 ///    sigma_max(GJ).
-/// 4. N(G) ∩ N(J^T) = N_G null(J^T N_G), N_G the orthonormal basis of N(G)
-///    from step 1 (k = dim N(G) columns): the n_q x k matrix J^T N_G (or its
-///    transpose, fewer columns) is decomposed, and its singular values count
-///    with **sigma_max = sigma_max(J)**, the scale of J^T of which it is the
-///    restriction to N(G) (sigma_max(J^T N_G) <= sigma_max(J) because N_G
-///    has orthonormal columns). The stacked [G; J^T] has the same null
-///    space; its sigma_max lies between max(sigma_max(G), sigma_max(J)) and
-///    their root sum of squares.
+/// 4. N(G) ∩ N(J^T), from one side's null-space basis and the other side's
+///    matrix, whichever decomposition is smaller (about cols^2 rows, the
+///    orientation with fewer columns): N_JT null(G N_JT), G N_JT an n_nu x
+///    dim N(J^T) matrix (at most n_nu = 6 columns decomposed whatever the
+///    grasp's size; the choice at capacity), or N_G null(J^T N_G), J^T N_G
+///    an n_q x dim N(G) matrix (the choice when dim N(G) or n_q is small, as
+///    in Example 1). Either way its singular values count with
+///    **sigma_max = max(sigma_max(G), sigma_max(J))**: both restrictions
+///    have orthonormal bases on the right, so their sigma_max is at most
+///    that of G or J, and the stacked [G; J^T], which has the same null
+///    space, has its sigma_max between this and sqrt(2) times it. The
+///    decision does not depend on which side is decomposed.
 ///
 /// # Units
 ///
@@ -70,7 +74,8 @@ fn both_null_spaces<const W: usize>(
 /// nothing is scaled. A system from explicit matrices has L = 1.
 ///
 /// Nullities follow from the ranks (n_q - rank(J), n_nu - rank(G),
-/// l - rank(G), l - rank(J), k - rank(J^T N_G)), so rank + nullity always
+/// l - rank(G), l - rank(J), and dim N(J^T) - rank(G N_JT) or
+/// dim N(G) - rank(J^T N_G)), so rank + nullity always
 /// adds up and every basis has exactly that many columns. Errors: a bad
 /// setting, a G or J of the wrong shape or not finite, or `W` too small
 /// ([`Error::Capacity`] with `needed` = [`required_entries`]).
@@ -99,7 +104,6 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
         l,
         f,
     };
-    let cx = Context { sys, u, settings };
     let mut sweeps = 0;
     let mut converged = true;
     let mut note = |s: &Svd| {
@@ -147,16 +151,17 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
     let sgj = rank_gj(sys, scaled, settings, &mut ws.svd, &mut ws.scratch)?;
     note(&sgj);
 
-    // 4. N(G') ∩ N(J'^T) (Definition 5) = N_G' null(J'^T N_G'), in the
-    // equilibrated contact components.
-    let (g_jt, s4) = intersection(
-        &cx,
-        sj.sigma_max,
-        &mut ws.svd,
-        &ws.null_g,
-        &mut ws.null_g_jt,
-        &mut ws.scratch,
-    )?;
+    // 4. N(G') ∩ N(J'^T) (Definition 5), in the equilibrated contact
+    // components.
+    let floor = sg.sigma_max.max(sj.sigma_max);
+    let bufs = Buffers {
+        null_g: &ws.null_g,
+        null_jt: &ws.null_jt,
+        svd: &mut ws.svd,
+        out: &mut ws.null_g_jt,
+        scratch: &mut ws.scratch,
+    };
+    let (g_jt, s4) = hyperstatic(sys, u, settings, floor, bufs)?;
     note(&s4);
 
     // Back to the system's coordinates: N(G) = D N(G'), N(G^T) = R N(G'^T),
@@ -218,13 +223,6 @@ impl Units<'_> {
     fn dj(&self, k: usize) -> f64 {
         self.f * at_or_1(self.sc, self.n_nu + k)
     }
-}
-
-/// The read-only inputs of the steps of [`analyze`].
-struct Context<'a, const C: usize, const N: usize> {
-    sys: &'a System<C, N>,
-    u: Units<'a>,
-    settings: &'a Settings,
 }
 
 /// A matrix A of `rows x cols` named `name`, decomposed as A^T when
@@ -304,76 +302,140 @@ fn rank_gj<const C: usize, const N: usize, const W: usize>(
     }
 }
 
-/// N(G') ∩ N(J'^T) = N_G' null(J'^T N_G') into `out` (l x k'), N_G' the
-/// basis of N(G') in `null_g` (k columns); the singular values of the
-/// restriction count against `sigma_floor` = sigma_max(J'). Returns k' and
+/// The workspace parts [`hyperstatic`] reads (the bases of N(G') and
+/// N(J'^T)) and writes (the SVD, the intersection's basis, scratch).
+struct Buffers<'a, const W: usize> {
+    null_g: &'a Mat<W>,
+    null_jt: &'a Mat<W>,
+    svd: &'a mut SvdWorkspace<W>,
+    out: &'a mut Mat<W>,
+    scratch: &'a mut Mat<W>,
+}
+
+/// N(G') ∩ N(J'^T) into `b.out`, from the bases of N(G') and N(J'^T) in
+/// `b`: N_JT' null(G' N_JT') or N_G' null(J'^T N_G'),
+/// whichever decomposition is smaller, its rank counted against
+/// `floor` = max(sigma_max(G'), sigma_max(J')). Returns its dimension and
 /// the decomposition's report.
-fn intersection<const C: usize, const N: usize, const W: usize>(
-    cx: &Context<'_, C, N>,
+fn hyperstatic<const C: usize, const N: usize, const W: usize>(
+    sys: &System<C, N>,
+    u: Units<'_>,
+    settings: &Settings,
+    floor: f64,
+    b: Buffers<'_, W>,
+) -> Result<(usize, Svd), Error> {
+    let (g, j) = (&sys.g, &sys.j);
+    let on_jt = Restriction {
+        rows: sys.n_nu(),
+        entry: |a: usize, i: usize| u.rg(a) * g.get(a, i) * u.dl(i),
+        basis: b.null_jt,
+        name: 'G',
+    };
+    let on_g = Restriction {
+        rows: sys.n_q(),
+        entry: |q: usize, i: usize| u.dj(i) * j.get(i, q) * u.dq(q),
+        basis: b.null_g,
+        name: 'J',
+    };
+    let (svd, out, scratch) = (b.svd, b.out, b.scratch);
+    if on_jt.cost() <= on_g.cost() {
+        intersection(on_jt, settings, floor, svd, out, scratch)
+    } else {
+        intersection(on_g, settings, floor, svd, out, scratch)
+    }
+}
+
+/// One side of N(G') ∩ N(J'^T): the matrix A' (`rows` x l, entry (r, i)
+/// given by `entry`) restricted to the null space of the other side's, whose
+/// basis N (l x k) is `basis`: N(G') ∩ N(J'^T) = N null(A' N). G' on
+/// N(J'^T), or J'^T on N(G').
+struct Restriction<'a, const W: usize, E> {
+    rows: usize,
+    entry: E,
+    basis: &'a Mat<W>,
+    name: char,
+}
+
+impl<const W: usize, E> Restriction<'_, W, E> {
+    /// The work of its decomposition: about cols^2 rows for the orientation
+    /// with fewer columns.
+    fn cost(&self) -> usize {
+        let (a, b) = (self.rows, self.basis.cols());
+        let (small, large) = if a < b { (a, b) } else { (b, a) };
+        small.saturating_mul(small).saturating_mul(large)
+    }
+}
+
+/// N(G') ∩ N(J'^T) = N null(A' N) into `out` (l x k'), for the
+/// [`Restriction`] `r`; the singular values of A' N (`rows` x k, or its
+/// transpose when that has fewer columns) count against `sigma_floor`.
+/// Returns k' and the decomposition's report.
+fn intersection<const W: usize, E: Fn(usize, usize) -> f64>(
+    r: Restriction<'_, W, E>,
+    settings: &Settings,
     sigma_floor: f64,
     svd: &mut SvdWorkspace<W>,
-    null_g: &Mat<W>,
     out: &mut Mat<W>,
     scratch: &mut Mat<W>,
 ) -> Result<(usize, Svd), Error> {
-    let (u, j, settings) = (cx.u, &cx.sys.j, cx.settings);
-    let (l, n_q) = (cx.sys.l(), cx.sys.n_q());
-    let k = null_g.cols();
-    let by_j = Factors {
+    let Restriction {
+        rows,
+        entry,
+        basis,
+        name,
+    } = r;
+    let (l, k) = (basis.rows(), basis.cols());
+    let floor = Factors {
         v: true,
         sigma_floor,
     };
-    if k <= n_q {
-        // J'^T N_G' (n_q x k): the trailing columns of V (k x k) give its
-        // null space y, and N_G' y the intersection.
-        // Column c of J'^T N_G' is sum_i N_G'[i, c] (row i of J').
-        let s = svd.decompose(n_q, k, 'J', settings, by_j, |c, col| {
+    let res = if k <= rows {
+        // A' N (rows x k): the trailing columns of V (k x k) give its null
+        // space y, and N y the intersection.
+        let s = svd.decompose(rows, k, name, settings, floor, |c, col| {
             for i in 0..l {
-                let w = null_g.get(i, c) * u.dj(i);
-                for (q, (x, &v)) in col.iter_mut().zip(j.row(i)).enumerate() {
-                    *x += w * v * u.dq(q);
+                let w = basis.get(i, c);
+                for (a, x) in col.iter_mut().enumerate() {
+                    *x += entry(a, i) * w;
                 }
             }
         })?;
         let kk = s.nullity();
-        out.reshape(l, kk)?;
-        let first = k - kk;
-        for i in 0..l {
-            let row = null_g.row(i);
-            for (c, x) in out.row_mut(i).iter_mut().enumerate() {
-                *x = dot(row, svd.v_col(first + c));
-            }
+        scratch.reshape(kk, k)?;
+        for c in 0..kk {
+            crate::mat::copy_into(scratch.row_mut(c), svd.v_col(k - kk + c));
         }
-        Ok((kk, s))
+        (kk, s)
     } else {
-        // (J'^T N_G')^T = N_G'^T J' (k x n_q, fewer columns): the complement
-        // of its left singular vectors in R^k is the null space of J'^T N_G'.
+        // (A' N)^T = N^T A'^T (k x rows, fewer columns): the complement of
+        // its left singular vectors in R^k is the null space of A' N.
         let s = svd.decompose(
             k,
-            n_q,
-            'J',
+            rows,
+            name,
             settings,
-            Factors { v: false, ..by_j },
-            // Column q of N_G'^T J' is sum_i J'[i, q] (row i of N_G').
-            |q, col| {
+            Factors { v: false, ..floor },
+            |a, col| {
+                // Column a of N^T A'^T is sum_i A'[a, i] (row i of N).
                 for i in 0..l {
-                    let w = u.dj(i) * j.get(i, q) * u.dq(q);
-                    for (x, &v) in col.iter_mut().zip(null_g.row(i)) {
+                    let w = entry(a, i);
+                    for (x, &v) in col.iter_mut().zip(basis.row(i)) {
                         *x += w * v;
                     }
                 }
             },
         )?;
-        let kk = svd.left_null_rows_into(scratch)?;
-        out.reshape(l, kk)?;
-        for i in 0..l {
-            let row = null_g.row(i);
-            for (c, x) in out.row_mut(i).iter_mut().enumerate() {
-                *x = dot(row, scratch.row(c));
-            }
+        (svd.left_null_rows_into(scratch)?, s)
+    };
+    // The rows of `scratch` are the null vectors y: out = N [y_1 ... y_k'].
+    out.reshape(l, res.0)?;
+    for i in 0..l {
+        let row = basis.row(i);
+        for (c, x) in out.row_mut(i).iter_mut().enumerate() {
+            *x = dot(row, scratch.row(c));
         }
-        Ok((kk, s))
     }
+    Ok(res)
 }
 
 impl Subspaces {
