@@ -254,10 +254,10 @@ pub extern "C" fn gk_analyzer_init(
         object::check_ptr(out)?;
         match p {
             gk_preset::GK_PRESET_SMALL => {
-                object::place(mem, size, Kind::Analyzer, p, Analyzer::<Small>::new)?
+                object::place_zeroed::<Analyzer<Small>>(mem, size, Kind::Analyzer, p)?
             }
             gk_preset::GK_PRESET_SHIPPED => {
-                object::place(mem, size, Kind::Analyzer, p, Analyzer::<Shipped>::new)?
+                object::place_zeroed::<Analyzer<Shipped>>(mem, size, Kind::Analyzer, p)?
             }
         }
         object::write(out, mem.cast::<gk_analyzer>())

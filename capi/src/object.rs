@@ -68,14 +68,9 @@ pub(crate) const fn layout<T>() -> (usize, usize) {
     (size_of::<Tagged<T>>(), align_of::<Tagged<T>>())
 }
 
-/// Places `make()` into caller memory `mem` of `size` bytes, tagged.
-pub(crate) fn place<T>(
-    mem: *mut c_void,
-    size: usize,
-    kind: Kind,
-    preset: gk_preset,
-    make: impl FnOnce() -> T,
-) -> Result<(), gk_error_detail> {
+/// Checks `mem` can hold a `Tagged<T>`: non-null, aligned, `size` large
+/// enough (the detail gives the size or alignment needed).
+fn check_mem<T>(mem: *mut c_void, size: usize) -> Result<*mut Tagged<T>, gk_error_detail> {
     let (need, align) = layout::<T>();
     if mem.is_null() {
         return Err(gk_error_detail::of(gk_status::GK_ERR_NULL_POINTER));
@@ -94,20 +89,66 @@ pub(crate) fn place<T>(
             size,
         ));
     }
-    let p = mem.cast::<Tagged<T>>();
+    Ok(mem.cast::<Tagged<T>>())
+}
+
+fn header(kind: Kind, preset: gk_preset) -> Header {
+    Header {
+        magic: MAGIC,
+        kind: kind as u16,
+        preset: preset as u16,
+    }
+}
+
+/// Places `make()` into caller memory `mem` of `size` bytes, tagged. For
+/// small objects: the value may pass through the stack.
+pub(crate) fn place<T>(
+    mem: *mut c_void,
+    size: usize,
+    kind: Kind,
+    preset: gk_preset,
+    make: impl FnOnce() -> T,
+) -> Result<(), gk_error_detail> {
+    let p = check_mem::<T>(mem, size)?;
     // SAFETY: `p` is non-null, aligned for `Tagged<T>` and the caller
     // promises `size` writable bytes, at least size_of::<Tagged<T>>(); the
     // write does not read or drop the old contents (the kernel types own no
     // resources).
     unsafe {
         p.write(Tagged {
-            header: Header {
-                magic: MAGIC,
-                kind: kind as u16,
-                preset: preset as u16,
-            },
+            header: header(kind, preset),
             value: make(),
         });
+    }
+    Ok(())
+}
+
+/// A kernel type whose `const fn new()` is all-zero bytes (checked for
+/// every implementor by `tests_config::new_is_all_zero_bytes` and, in the kernel,
+/// by the link check), so it can be placed by zeroing memory in place,
+/// never passing through the stack (an analyzer at the shipped capacity is
+/// 694 KB).
+pub(crate) unsafe trait ZeroNew {}
+
+// SAFETY (all four): their `new()` is all-zero bytes (`new_is_all_zero_bytes`).
+unsafe impl ZeroNew for grasp_kernel::Analyzer<grasp_kernel::caps::Small> {}
+unsafe impl ZeroNew for grasp_kernel::Analyzer<grasp_kernel::caps::Shipped> {}
+unsafe impl ZeroNew for grasp_kernel::ContactForceSolver<grasp_kernel::caps::Small> {}
+unsafe impl ZeroNew for grasp_kernel::ContactForceSolver<grasp_kernel::caps::Shipped> {}
+
+/// Places `T::new()` into caller memory by zeroing it in place, tagged.
+pub(crate) fn place_zeroed<T: ZeroNew>(
+    mem: *mut c_void,
+    size: usize,
+    kind: Kind,
+    preset: gk_preset,
+) -> Result<(), gk_error_detail> {
+    let p = check_mem::<T>(mem, size)?;
+    // SAFETY: as in `place` for the memory; all-zero bytes are `T::new()`
+    // (`ZeroNew`), a valid `T`; the header is then written in place.
+    unsafe {
+        p.cast::<u8>().write_bytes(0, size_of::<Tagged<T>>());
+        core::ptr::addr_of_mut!((*p).header).write(header(kind, preset));
     }
     Ok(())
 }

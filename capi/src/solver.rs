@@ -108,15 +108,11 @@ pub extern "C" fn gk_solver_init(
         object::check_ptr(out)?;
         match p {
             gk_preset::GK_PRESET_SMALL => {
-                object::place(mem, size, Kind::Solver, p, ContactForceSolver::<Small>::new)?
+                object::place_zeroed::<ContactForceSolver<Small>>(mem, size, Kind::Solver, p)?
             }
-            gk_preset::GK_PRESET_SHIPPED => object::place(
-                mem,
-                size,
-                Kind::Solver,
-                p,
-                ContactForceSolver::<Shipped>::new,
-            )?,
+            gk_preset::GK_PRESET_SHIPPED => {
+                object::place_zeroed::<ContactForceSolver<Shipped>>(mem, size, Kind::Solver, p)?
+            }
         }
         object::write(out, mem.cast::<gk_solver>())
     })();

@@ -198,3 +198,31 @@ fn init_says_what_memory_it_needs() {
         (GK_ERR_MISALIGNED, gk_analyzer_align(small))
     );
 }
+
+/// `object::ZeroNew`'s promise: the analyzer's and the solver's `new()` at
+/// both presets is all-zero bytes, so `gk_*_init` may zero memory in place.
+/// Read from statics, as `const fn new()` built them (a value moved through
+/// the stack may carry stack bytes in its padding; the kernel's link check
+/// reads its statics the same way).
+#[test]
+fn new_is_all_zero_bytes() {
+    use grasp_kernel::ContactForceSolver;
+    use grasp_kernel::caps::Shipped;
+    struct Static<T>(T);
+    // SAFETY: only read, by this test.
+    unsafe impl<T> Sync for Static<T> {}
+    static A1: Static<Analyzer<Small>> = Static(Analyzer::new());
+    static A2: Static<Analyzer<Shipped>> = Static(Analyzer::new());
+    static S1: Static<ContactForceSolver<Small>> = Static(ContactForceSolver::new());
+    static S2: Static<ContactForceSolver<Shipped>> = Static(ContactForceSolver::new());
+    fn first_non_zero<T>(v: &Static<T>) -> Option<usize> {
+        let n = core::mem::size_of::<T>();
+        let p = core::ptr::from_ref(&v.0).cast::<u8>();
+        // SAFETY: n bytes of a static, never written.
+        (0..n).find(|&k| unsafe { p.add(k).read_volatile() } != 0)
+    }
+    assert_eq!(first_non_zero(&A1), None, "Analyzer<Small>");
+    assert_eq!(first_non_zero(&A2), None, "Analyzer<Shipped>");
+    assert_eq!(first_non_zero(&S1), None, "ContactForceSolver<Small>");
+    assert_eq!(first_non_zero(&S2), None, "ContactForceSolver<Shipped>");
+}

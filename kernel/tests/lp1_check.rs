@@ -115,3 +115,43 @@ fn the_check_accepts_up_to_its_tolerance() {
     assert!(!accepts(t * (1.0 + f64::EPSILON), &lp));
     assert!(!accepts(f64::NAN, &lp) && !accepts(f64::INFINITY, &lp));
 }
+
+/// LP1's own point, read back with `lp1_lambda`, passes the check for each
+/// variant: n_c intensities, lambda >= 1 for the binary variant (its
+/// variables are lambda itself) and lambda = mu + d otherwise.
+#[test]
+fn each_variants_point_is_read_back_and_passes() {
+    use grasp_kernel::closure::{lp1, lp1_lambda};
+    use grasp_kernel::simplex::{SimplexWorkspace, Status};
+    let sys = square();
+    let lp = SimplexSettings::DEFAULT;
+    let mut ws = Box::new(SimplexWorkspace::<256, 32>::new());
+    for (variant, d_of) in [
+        (Lp1Variant::Binary, None),
+        (Lp1Variant::Standard, Some(1.0)),
+        (Lp1Variant::Signed { big: 10.0 }, Some(1.0)),
+    ] {
+        let r = lp1(&sys, None, variant, &lp, &mut ws).unwrap();
+        assert_eq!(r.status, Status::Optimal, "{variant:?}");
+        let mut lambda = [f64::NAN; 4];
+        assert_eq!(
+            lp1_lambda(&ws, variant, &mut lambda).unwrap(),
+            4,
+            "{variant:?}"
+        );
+        // d* = 1 for the square (lambda = 1 balances it and 1^T lambda <= 4).
+        if let Some(d) = d_of {
+            close(r.objective, d);
+        }
+        let d = d_of.unwrap_or(0.0);
+        let v = lp1_violation(&sys, None, variant, &lambda, d).unwrap();
+        assert!(accepts(v, &lp), "{variant:?}: {v}");
+        assert!(
+            lambda.iter().all(|&x| x >= d - 1e-12),
+            "{variant:?}: {lambda:?}"
+        );
+        if variant == Lp1Variant::Binary {
+            assert!(lambda.iter().all(|&x| x >= 1.0 - 1e-9), "{lambda:?}");
+        }
+    }
+}
