@@ -128,6 +128,10 @@ pub(crate) fn place<T>(
 /// by the link check), so it can be placed by zeroing memory in place,
 /// never passing through the stack (an analyzer at the shipped capacity is
 /// 694 KB).
+///
+/// # Safety
+/// Implement it only for a type whose `new()` is all-zero bytes: zeroed
+/// memory must be a valid value, the one `new()` builds.
 pub(crate) unsafe trait ZeroNew {}
 
 // SAFETY (all four): their `new()` is all-zero bytes (`new_is_all_zero_bytes`).

@@ -93,10 +93,10 @@ impl ForceRequest<'_> {
         if !(self.safety.is_finite() && self.safety >= 1.0 && self.safety <= big) {
             return Err(setting("safety"));
         }
-        if let Objective::Margin { budget } = self.objective {
-            if !(budget.is_finite() && budget > 0.0 && budget <= big) {
-                return Err(Error::BadArgument { name: "budget" });
-            }
+        if let Objective::Margin { budget } = self.objective
+            && !(budget.is_finite() && budget > 0.0 && budget <= big)
+        {
+            return Err(Error::BadArgument { name: "budget" });
         }
         let lists: [(&[f64], usize, &'static str, char); 3] = [
             (self.f_min, n_c, "f_min", 'l'),
