@@ -32,10 +32,10 @@ case "$slice" in
   verify) file=kernel/src/lp/verify.rs ;;
   force) file=kernel/src/closure/force.rs ;;
   cone) file=kernel/src/closure/cone.rs ;;
-  contact_forces) file=kernel/src/controller.rs ;;
+  contact_forces) file="kernel/src/controller/*.rs" ;;
   validate) file=host/src/validate.rs ;;
   list)
-    for f in kernel/src/closure/{form,lp1_check,force,cone}.rs kernel/src/lp/verify.rs kernel/src/controller.rs host/src/validate.rs; do
+    for f in kernel/src/closure/{form,lp1_check,force,cone}.rs kernel/src/lp/verify.rs "kernel/src/controller/*.rs" host/src/validate.rs; do
       echo "$f: $(cargo mutants --list --file "$f" | wc -l) mutants"
     done
     exit 0
@@ -55,7 +55,7 @@ case "$slice" in
   verify) tests=(--lib --test lp1_check --test force_closure --test lp2_oracle) ;;
   force) tests=(--lib --test force_closure --test lp2_oracle --test sf_cone --test thresholds) ;;
   cone) tests=(--lib --test cone --test sf_cone --test lp2_oracle --test force_closure) ;;
-  contact_forces) tests=(--test force_closure --test thresholds --test front_door) ;;
+  contact_forces) tests=(--test force_closure --test thresholds --test front_door --test grip) ;;
   validate) tests=(--test validate_checks --test cli) ;;
 esac
 
