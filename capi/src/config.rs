@@ -140,6 +140,21 @@ pub extern "C" fn gk_config_default(out: *mut gk_config) -> gk_status {
     )
 }
 
+/// Reads and converts `*config`, then hands it to `set` (the kernel's
+/// `set_config`, which validates it) through a `with_*` dispatch.
+fn set_from(
+    config: *const gk_config,
+    detail: *mut gk_error_detail,
+    apply: impl FnOnce(Config) -> Result<(), gk_error_detail>,
+) -> gk_status {
+    let r = object::read(config).and_then(|c| apply(c.to_config()?));
+    object::finish(r, detail)
+}
+
+fn kernel(r: Result<(), grasp_kernel::Error>) -> Result<(), gk_error_detail> {
+    r.map_err(|e| from_error(&e))
+}
+
 /// Checks `*config` and makes it the analyzer's configuration for the
 /// following analyses. A refused configuration changes nothing.
 #[unsafe(no_mangle)]
@@ -148,12 +163,13 @@ pub extern "C" fn gk_analyzer_set_config(
     config: *const gk_config,
     detail: *mut gk_error_detail,
 ) -> gk_status {
-    let r = object::read(config).and_then(|c| {
-        let c = c.to_config()?;
-        let set = |r: Result<(), grasp_kernel::Error>| r.map_err(|e| from_error(&e));
-        with_analyzer(analyzer, |a| set(a.set_config(c)), |a| set(a.set_config(c)))
-    });
-    object::finish(r, detail)
+    set_from(config, detail, |c| {
+        with_analyzer(
+            analyzer,
+            |a| kernel(a.set_config(c)),
+            |a| kernel(a.set_config(c)),
+        )
+    })
 }
 
 /// Checks `*config` and makes it the solver's configuration; it takes
@@ -165,12 +181,13 @@ pub extern "C" fn gk_solver_set_config(
     config: *const gk_config,
     detail: *mut gk_error_detail,
 ) -> gk_status {
-    let r = object::read(config).and_then(|c| {
-        let c = c.to_config()?;
-        let set = |r: Result<(), grasp_kernel::Error>| r.map_err(|e| from_error(&e));
-        with_solver(solver, |s| set(s.set_config(c)), |s| set(s.set_config(c)))
-    });
-    object::finish(r, detail)
+    set_from(config, detail, |c| {
+        with_solver(
+            solver,
+            |s| kernel(s.set_config(c)),
+            |s| kernel(s.set_config(c)),
+        )
+    })
 }
 
 /// Tests partial form closure on the wrench rows `rows[0..n]` (1-based, at
@@ -202,11 +219,10 @@ pub extern "C" fn gk_analyzer_set_form_rows(
             *z = usize::try_from(row - 1).unwrap_or(usize::MAX);
         }
         let pick = if n == 0 { None } else { zero_based.get(..n) };
-        let set = |r: Result<(), grasp_kernel::Error>| r.map_err(|e| from_error(&e));
         with_analyzer(
             analyzer,
-            |a| set(a.set_form_rows(pick)),
-            |a| set(a.set_form_rows(pick)),
+            |a| kernel(a.set_form_rows(pick)),
+            |a| kernel(a.set_form_rows(pick)),
         )
     })();
     object::finish(r, detail)

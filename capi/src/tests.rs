@@ -26,6 +26,24 @@ pub(crate) fn memory(bytes: usize) -> Vec<u64> {
     vec![0u64; bytes.div_ceil(8)]
 }
 
+/// Example 1's joints (chapter-examples.md): origin, axis, moved contacts
+/// (bit 0 = contact 1).
+pub(crate) fn example_1_joints() -> [([f64; 3], [f64; 3], u64); 5] {
+    let z = [0.0, 0.0, 1.0];
+    let r = std::f64::consts::FRAC_1_SQRT_2;
+    [
+        ([-0.6, -1.7, 0.0], z, 1),
+        ([0.1, -1.8, 0.0], z, 1),
+        ([1.3, -1.6, 0.0], [0.6, 0.8, 0.0], 2),
+        (
+            [1.3, -1.6, 0.0],
+            [0.6 * r + 0.8 * r, 0.8 * r - 0.6 * r, 0.0],
+            2,
+        ),
+        ([1.44, -1.08, 0.0], z, 2),
+    ]
+}
+
 pub(crate) fn example_1(mem: &mut [u64], preset: u32) -> *mut gk_grasp {
     let mut g = null_mut();
     let size = mem.len() * 8;
@@ -43,19 +61,7 @@ pub(crate) fn example_1(mem: &mut [u64], preset: u32) -> *mut gk_grasp {
     for c in [contact(-0.8, -0.6, 3), contact(0.8, -0.6, 2)] {
         assert_eq!(gk_grasp_add_contact(g, &c, null_mut()), GK_OK);
     }
-    let z = [0.0, 0.0, 1.0];
-    let r = std::f64::consts::FRAC_1_SQRT_2;
-    let joints = [
-        ([-0.6, -1.7, 0.0], z, 1),
-        ([0.1, -1.8, 0.0], z, 1),
-        ([1.3, -1.6, 0.0], [0.6, 0.8, 0.0], 2),
-        (
-            [1.3, -1.6, 0.0],
-            [0.6 * r + 0.8 * r, 0.8 * r - 0.6 * r, 0.0],
-            2,
-        ),
-        ([1.44, -1.08, 0.0], z, 2),
-    ];
+    let joints = example_1_joints();
     for (origin, axis, contacts) in joints {
         let j = gk_joint {
             kind: 1,

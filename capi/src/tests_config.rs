@@ -58,19 +58,7 @@ fn example_grasp() -> grasp_kernel::caps::GraspOf<Small> {
         (k.mu, k.torsion) = (1.0, 0.5);
         g.push_contact(k).unwrap();
     }
-    let z = [0.0, 0.0, 1.0];
-    let r = core::f64::consts::FRAC_1_SQRT_2;
-    let joints = [
-        ([-0.6, -1.7, 0.0], z, 1),
-        ([0.1, -1.8, 0.0], z, 1),
-        ([1.3, -1.6, 0.0], [0.6, 0.8, 0.0], 2),
-        (
-            [1.3, -1.6, 0.0],
-            [0.6 * r + 0.8 * r, 0.8 * r - 0.6 * r, 0.0],
-            2,
-        ),
-        ([1.44, -1.08, 0.0], z, 2),
-    ];
+    let joints = crate::tests::example_1_joints();
     for (origin, axis, contacts) in joints {
         g.push_joint(Joint::revolute(origin, axis, contacts))
             .unwrap();
