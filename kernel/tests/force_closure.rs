@@ -319,3 +319,42 @@ proptest! {
         }
     }
 }
+
+/// Step 1 of the Approximate Force Closure Test: two frictionless contacts
+/// give G two columns, rank(G) = 2 < n_nu = 6, so LP2 is never solved and
+/// the reason says so.
+#[test]
+fn a_rank_deficient_grasp_stops_before_lp2() {
+    let g = example_1([ContactModel::PwoF, ContactModel::PwoF]);
+    let mut sys = Box::new(Sys::new());
+    g.system_into(&S, &mut sys).unwrap();
+    let r = closure(&sys, &ConeSettings::DEFAULT);
+    assert_eq!(r.rank_g, 2);
+    assert_eq!(r.reason, Some(NotForceClosed::RankDeficient { rank: 2, n_nu: 6 }));
+    assert!(r.lp2.is_none() && r.d_lp2.is_none() && !r.closed && !r.frictional_form_closure);
+}
+
+/// The subspace result must be of the same system: one with other
+/// contacts (l differs, n_nu and n_q agree) or without the joints (n_q
+/// differs, n_nu and l agree) is a dimension error, not a verdict.
+#[test]
+fn subspaces_of_another_system_are_refused() {
+    let mut sws = Box::new(CapsWorkspace::new());
+    let mut fws = Box::new(CapsForceWorkspace::new());
+    let sys = example_1_part_6(1.0, 1.0);
+    let sub = subspace::analyze(&*sys, &S, &mut sws).unwrap();
+    let pwof = example_1([ContactModel::PwoF, ContactModel::PwoF]);
+    let mut bare = example_1([ContactModel::SF, ContactModel::HF]);
+    let contacts: Vec<_> = bare.contacts().to_vec();
+    bare = grasp_kernel::Grasp::new(Space::Spatial);
+    for c in contacts {
+        bare.push_contact(c).unwrap();
+    }
+    for other in [pwof, bare] {
+        let mut o = Box::new(Sys::new());
+        other.system_into(&S, &mut o).unwrap();
+        assert!(o.l() != sys.l() || o.n_q() != sys.n_q());
+        let e = force::force_closure(&*o, &sub, &S, &ConeSettings::DEFAULT, &LP, &mut fws);
+        assert!(matches!(e, Err(grasp_kernel::Error::Dimension { .. })), "{e:?}");
+    }
+}
