@@ -330,7 +330,10 @@ fn a_rank_deficient_grasp_stops_before_lp2() {
     g.system_into(&S, &mut sys).unwrap();
     let r = closure(&sys, &ConeSettings::DEFAULT);
     assert_eq!(r.rank_g, 2);
-    assert_eq!(r.reason, Some(NotForceClosed::RankDeficient { rank: 2, n_nu: 6 }));
+    assert_eq!(
+        r.reason,
+        Some(NotForceClosed::RankDeficient { rank: 2, n_nu: 6 })
+    );
     assert!(r.lp2.is_none() && r.d_lp2.is_none() && !r.closed && !r.frictional_form_closure);
 }
 
@@ -355,6 +358,9 @@ fn subspaces_of_another_system_are_refused() {
         other.system_into(&S, &mut o).unwrap();
         assert!(o.l() != sys.l() || o.n_q() != sys.n_q());
         let e = force::force_closure(&*o, &sub, &S, &ConeSettings::DEFAULT, &LP, &mut fws);
-        assert!(matches!(e, Err(grasp_kernel::Error::Dimension { .. })), "{e:?}");
+        assert!(
+            matches!(e, Err(grasp_kernel::Error::Dimension { .. })),
+            "{e:?}"
+        );
     }
 }
