@@ -249,19 +249,13 @@ pub extern "C" fn gk_analyzer_init(
     out: *mut *mut gk_analyzer,
     detail: *mut gk_error_detail,
 ) -> gk_status {
-    let r = (|| {
-        let p = object::preset(preset)?;
-        object::check_ptr(out)?;
-        match p {
-            gk_preset::GK_PRESET_SMALL => {
-                object::place_zeroed::<Analyzer<Small>>(mem, size, Kind::Analyzer, p)?
-            }
-            gk_preset::GK_PRESET_SHIPPED => {
-                object::place_zeroed::<Analyzer<Shipped>>(mem, size, Kind::Analyzer, p)?
-            }
-        }
-        object::write(out, mem.cast::<gk_analyzer>())
-    })();
+    let r = object::init_zeroed::<Analyzer<Small>, Analyzer<Shipped>, _>(
+        mem,
+        size,
+        preset,
+        Kind::Analyzer,
+        out,
+    );
     object::finish(r, detail)
 }
 

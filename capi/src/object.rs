@@ -157,6 +157,25 @@ pub(crate) fn place_zeroed<T: ZeroNew>(
     Ok(())
 }
 
+/// The body of a `gk_*_init` of a zero-constructed object: `S` at the
+/// small preset, `B` at the shipped one, placed in `mem`; `*out` becomes
+/// the handle (the address of `mem`).
+pub(crate) fn init_zeroed<S: ZeroNew, B: ZeroNew, H>(
+    mem: *mut c_void,
+    size: usize,
+    preset_value: u32,
+    kind: Kind,
+    out: *mut *mut H,
+) -> Result<(), gk_error_detail> {
+    let p = preset(preset_value)?;
+    check_ptr(out)?;
+    match p {
+        gk_preset::GK_PRESET_SMALL => place_zeroed::<S>(mem, size, kind, p)?,
+        gk_preset::GK_PRESET_SHIPPED => place_zeroed::<B>(mem, size, kind, p)?,
+    }
+    write(out, mem.cast::<H>())
+}
+
 /// Checks a handle is non-null, 8-byte aligned and an initialised object
 /// of `kind`; returns its preset.
 pub(crate) fn tag(h: *const c_void, kind: Kind) -> Result<gk_preset, gk_error_detail> {

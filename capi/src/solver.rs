@@ -103,19 +103,13 @@ pub extern "C" fn gk_solver_init(
     out: *mut *mut gk_solver,
     detail: *mut gk_error_detail,
 ) -> gk_status {
-    let r = (|| {
-        let p = object::preset(preset)?;
-        object::check_ptr(out)?;
-        match p {
-            gk_preset::GK_PRESET_SMALL => {
-                object::place_zeroed::<ContactForceSolver<Small>>(mem, size, Kind::Solver, p)?
-            }
-            gk_preset::GK_PRESET_SHIPPED => {
-                object::place_zeroed::<ContactForceSolver<Shipped>>(mem, size, Kind::Solver, p)?
-            }
-        }
-        object::write(out, mem.cast::<gk_solver>())
-    })();
+    let r = object::init_zeroed::<ContactForceSolver<Small>, ContactForceSolver<Shipped>, _>(
+        mem,
+        size,
+        preset,
+        Kind::Solver,
+        out,
+    );
     object::finish(r, detail)
 }
 
