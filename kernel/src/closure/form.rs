@@ -311,6 +311,15 @@ pub fn lp1<const C: usize, const N: usize, const T: usize, const L: usize>(
     solve_lp1(sys, &set, variant, lp_settings, ws)
 }
 
+/// Variables and rows of LP1 as solved: n_c + 1 and k + 1 (the margin d
+/// and the sum row), n_c and k for the binary variant.
+fn lp1_shape(variant: Lp1Variant, n_c: usize, k: usize) -> (usize, usize) {
+    match variant {
+        Lp1Variant::Binary => (n_c, k),
+        _ => (n_c + 1, k + 1),
+    }
+}
+
 fn solve_lp1<const C: usize, const N: usize, const T: usize, const L: usize>(
     sys: &System<C, N>,
     set: &RowSet,
@@ -319,11 +328,7 @@ fn solve_lp1<const C: usize, const N: usize, const T: usize, const L: usize>(
     ws: &mut SimplexWorkspace<T, L>,
 ) -> Result<SimplexResult, Error> {
     let n_c = sys.n_c();
-    let k = set.len;
-    let (vars, lp_rows) = match variant {
-        Lp1Variant::Binary => (n_c, k),
-        _ => (n_c + 1, k + 1),
-    };
+    let (vars, lp_rows) = lp1_shape(variant, n_c, set.len);
     crate::lp::check_lp_capacity::<T, L>(vars, lp_rows)?;
     ws.begin(vars)?;
     match variant {
@@ -457,10 +462,8 @@ pub(crate) fn form_closure_checked<
     let set = RowSet::new(sys.n_nu(), rows)?;
     let n_c = sys.n_c();
     let k = set.len;
-    match variant {
-        Lp1Variant::Binary => crate::lp::check_lp_capacity::<T, L>(n_c, k)?,
-        _ => crate::lp::check_lp_capacity::<T, L>(n_c + 1, k + 1)?,
-    }
+    let (vars, lp_rows) = lp1_shape(variant, n_c, k);
+    crate::lp::check_lp_capacity::<T, L>(vars, lp_rows)?;
     if n_c.saturating_mul(k) > S || k * k > S {
         return Err(Error::Capacity {
             item: Item::MatrixEntries,
