@@ -140,6 +140,21 @@ if [ "${FIRMWARE_QUICK:-}" = 1 ]; then opts=(s); fi
 declare -A cpu_flag=([m4]=cortex-m4 [m7]=cortex-m7)
 declare -A machine=([m4]=mps2-an386 [m7]=mps2-an500)
 declare -A name=([m4]=M4F [m7]=M7)
+# Clippy on the firmware program (both presets), as the workspace gets in
+# .ci/run: it is outside the workspace and builds only for the Cortex-M
+# target, so it is linted here, where that target's core can be built.
+# clippy-driver finds the library sources through SYSROOT (the shadow
+# sysroot when one is in use).
+for features in "" small; do
+  if ! SYSROOT="$("$RUSTC" --print sysroot)" "$cargo_bin" clippy -q --manifest-path firmware/Cargo.toml \
+    --target "$target" -Zbuild-std=core,compiler_builtins -Zbuild-std-features=compiler-builtins-mem \
+    --target-dir "$root/target/firmware/clippy" ${features:+--features "$features"} -- -D warnings; then
+    echo "firmware: clippy found warnings in firmware/${features:+ (--features $features)}" >&2
+    exit 1
+  fi
+done
+echo "firmware: clippy -D warnings clean (both presets)"
+
 rows=()
 failed=0
 for cpu in "${cpus[@]}"; do

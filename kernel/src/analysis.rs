@@ -171,14 +171,11 @@ pub trait AnalysisBuffers {
     /// Copies explicit matrices into the system.
     fn load_matrices(&mut self, m: &Matrices<'_>, settings: &Settings) -> Result<(), Error>;
     /// Analyses the loaded system with a validated configuration and the
-    /// wrench rows of the Form Closure Test (`None`: all), and the exact-cone
-    /// verdict when `exact`.
-    fn run(
-        &mut self,
-        config: &Config,
-        rows: Option<&[usize]>,
-        exact: bool,
-    ) -> Result<Analysis, Error>;
+    /// wrench rows of the Form Closure Test (`None`: all); `exact` is `None`.
+    fn run(&mut self, config: &Config, rows: Option<&[usize]>) -> Result<Analysis, Error>;
+    /// The exact-cone verdict of the analysis `run` just made of the loaded
+    /// system, reusing its LP2 outcome.
+    fn exact(&mut self, config: &Config, analysis: &Analysis) -> Result<ExactClosure, Error>;
     /// The loaded system.
     fn system(&self) -> &Self::System;
     /// The subspace workspace, holding the bases of the last analysis.
@@ -210,29 +207,12 @@ impl<
         self.system.from_matrices(m, settings)
     }
 
-    fn run(
-        &mut self,
-        config: &Config,
-        rows: Option<&[usize]>,
-        exact: bool,
-    ) -> Result<Analysis, Error> {
+    fn run(&mut self, config: &Config, rows: Option<&[usize]>) -> Result<Analysis, Error> {
         let sys = &self.system;
         let subspaces = subspace::analyze(sys, &config.tolerances, &mut self.subspace)?;
         let form_closure =
             closure::form_closure_checked(sys, rows, Lp1Variant::Standard, config, &mut self.form)?;
         let force_closure = force::force_closure_checked(sys, &subspaces, config, &mut self.force)?;
-        let exact = if exact {
-            let known = Some(&force_closure);
-            Some(exact::exact_closure_checked(
-                sys,
-                &subspaces,
-                config,
-                known,
-                &mut self.force,
-            )?)
-        } else {
-            None
-        };
         Ok(Analysis {
             space: sys.space,
             dims: Dims {
@@ -244,8 +224,18 @@ impl<
             subspaces,
             form_closure,
             force_closure,
-            exact,
+            exact: None,
         })
+    }
+
+    fn exact(&mut self, config: &Config, analysis: &Analysis) -> Result<ExactClosure, Error> {
+        exact::exact_closure_checked(
+            &self.system,
+            &analysis.subspaces,
+            config,
+            Some(&analysis.force_closure),
+            &mut self.force,
+        )
     }
 
     fn system(&self) -> &System<C, N> {
@@ -304,6 +294,9 @@ impl Last {
     }
 }
 
+/// The exact-cone step of an [`Analyzer`] ([`AnalysisBuffers::exact`]).
+type ExactStep<B> = fn(&mut B, &Config, &Analysis) -> Result<ExactClosure, Error>;
+
 /// The full analysis of a grasp, with every buffer owned (see the module
 /// docs). `K` is the capacity ([`caps::Shipped`], [`caps::Small`], or one
 /// made with [`capacity!`](crate::capacity)).
@@ -311,7 +304,11 @@ pub struct Analyzer<K: Capacity> {
     buffers: K::Analysis,
     config: ConfigSlot,
     rows: FormRows,
-    exact: bool,
+    /// The exact-cone step when switched on. A function pointer taken only
+    /// by [`Analyzer::set_exact`], so a program that never switches it on
+    /// does not link the bracket's code (flash on a microcontroller); `None`
+    /// is all-zero bytes.
+    exact: Option<ExactStep<K::Analysis>>,
     last: Last,
 }
 
@@ -329,7 +326,7 @@ impl<K: Capacity> Analyzer<K> {
             buffers: K::ANALYSIS,
             config: ConfigSlot::UNSET,
             rows: FormRows::ALL,
-            exact: false,
+            exact: None,
             last: Last::None,
         }
     }
@@ -376,9 +373,19 @@ impl<K: Capacity> Analyzer<K> {
     /// analyze` switches it on). Its bracket solves LP2 again: once more
     /// where n_g = 8 decides, up to seven times more when it refines to
     /// n_g = 64, so a controller that needs only the chapter's verdicts
-    /// does not pay for it.
+    /// does not pay for it, and a program that never switches it on does
+    /// not link its code.
     pub fn set_exact(&mut self, on: bool) {
-        self.exact = on;
+        self.exact = if on {
+            Some(<K::Analysis as AnalysisBuffers>::exact)
+        } else {
+            None
+        };
+    }
+
+    /// Whether [`Analysis::exact`] is computed ([`Analyzer::set_exact`]).
+    pub fn exact(&self) -> bool {
+        self.exact.is_some()
     }
 
     /// Analyses a grasp given by its geometry.
@@ -398,9 +405,11 @@ impl<K: Capacity> Analyzer<K> {
     }
 
     fn finish(&mut self) -> Result<&Analysis, Error> {
-        let a = self
-            .buffers
-            .run(self.config.get(), self.rows.as_option(), self.exact)?;
+        let config = self.config.get();
+        let mut a = self.buffers.run(config, self.rows.as_option())?;
+        if let Some(step) = self.exact {
+            a.exact = Some(step(&mut self.buffers, config, &a)?);
+        }
         self.last = Last::Some(a);
         // Always Some: just stored.
         self.last.get().ok_or(Error::NotLoaded)
