@@ -27,8 +27,8 @@ use core::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use grasp_benches::{
-    Case, Workspaces, case, dmatrix, face_rows, full_analysis, microlp_lp1, microlp_lp2,
-    nalgebra_subspaces, random_name, stack,
+    Case, Workspaces, case, clarabel_lp2, dmatrix, face_rows, full_analysis, microlp_lp1,
+    microlp_lp2, nalgebra_subspaces, random_name, stack,
 };
 use grasp_benches::{S, SCALING_CONTACTS, SCALING_JOINTS, SCALING_JOINTS_CONTACTS};
 use grasp_benches::{
@@ -171,6 +171,9 @@ fn lp2_group(c: &mut Criterion) {
         let f = face_rows(&sys, &k.cone);
         group.bench_function(BenchmarkId::new("microlp", name), |b| {
             b.iter(|| microlp_lp2(black_box(&sys), black_box(&f)))
+        });
+        group.bench_function(BenchmarkId::new("clarabel", name), |b| {
+            b.iter(|| clarabel_lp2(black_box(&sys), black_box(&f)))
         });
     }
     group.finish();

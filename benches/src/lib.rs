@@ -21,7 +21,10 @@ use grasp_kernel::{
     Analyzer, Config, Contact, ContactForceSolver, ContactModel, Joint, Mat, Settings, Space, caps,
 };
 
+mod clarabel_peer;
 pub mod report;
+
+pub use clarabel_peer::clarabel_lp2;
 
 /// The kernel's geometric and rank settings used by every bench.
 pub const S: Settings = Settings::DEFAULT;

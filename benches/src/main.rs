@@ -17,8 +17,8 @@ use std::process::ExitCode;
 
 use grasp_benches::report;
 use grasp_benches::{
-    Workspaces, case, contact_forces, dmatrix, face_rows, full_analysis, grip_cold, grip_warm,
-    load_solver, lp1, lp2, lp3, microlp_lp1, microlp_lp2, nalgebra_subspaces, stack,
+    Workspaces, case, clarabel_lp2, contact_forces, dmatrix, face_rows, full_analysis, grip_cold,
+    grip_warm, load_solver, lp1, lp2, lp3, microlp_lp1, microlp_lp2, nalgebra_subspaces, stack,
 };
 use grasp_kernel::closure::{self, Lp1Variant};
 use grasp_kernel::exact;
@@ -100,6 +100,10 @@ fn icount(stage: &str, name: &str, n: usize) -> Result<f64, String> {
         "microlp-lp2" => {
             let f = face_rows(&sys, &k.cone);
             (0..n).for_each(|_| sum += microlp_lp2(black_box(&sys), &f));
+        }
+        "clarabel-lp2" => {
+            let f = face_rows(&sys, &k.cone);
+            (0..n).for_each(|_| sum += clarabel_lp2(black_box(&sys), &f));
         }
         "lp3" => (0..n).for_each(|_| sum += lp3(black_box(&sys), &mut ws.force).unwrap_or(0.0)),
         "contact_forces" => {
