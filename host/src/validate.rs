@@ -38,21 +38,57 @@ fn shape(m: &[Vec<f64>]) -> String {
     format!("{} x {}", m.len(), m.first().map_or(0, |r| r.len()))
 }
 
+/// The checks of one fixture, as they are made.
+struct Sink {
+    fixture: String,
+    out: Vec<Check>,
+}
+
+impl Sink {
+    fn push(&mut self, quantity: impl Into<String>, published: String, computed: String, ok: bool) {
+        self.out.push(Check {
+            fixture: self.fixture.clone(),
+            quantity: quantity.into(),
+            published,
+            computed,
+            ok,
+        });
+    }
+
+    /// One check per published `prefix.KEY`: the computed value `lookup(KEY)`
+    /// (an unknown key fails).
+    fn keyed<T: PartialEq + Copy + std::fmt::Display>(
+        &mut self,
+        prefix: &str,
+        published: &std::collections::BTreeMap<String, T>,
+        lookup: impl Fn(&str) -> Option<T>,
+    ) {
+        for (k, &v) in published {
+            let (computed, ok) =
+                lookup(k).map_or(("unknown key".into(), false), |c| (c.to_string(), c == v));
+            self.push(format!("{prefix}.{k}"), v.to_string(), computed, ok);
+        }
+    }
+}
+
 /// Runs every check of one fixture's `[expect]` against its report.
 pub fn checks(fx: &Fixture, report: &Report) -> Vec<Check> {
     let Some(expect) = &fx.expect else {
         return Vec::new();
     };
-    let mut out = Vec::new();
-    let mut push = |quantity: &str, published: String, computed: String, ok: bool| {
-        out.push(Check {
-            fixture: fx.name.clone(),
-            quantity: quantity.to_string(),
-            published,
-            computed,
-            ok,
-        })
+    let mut sink = Sink {
+        fixture: fx.name.clone(),
+        out: Vec::new(),
     };
+    checks_matrices(expect, report, &mut sink);
+    checks_subspaces(expect, report, &mut sink);
+    checks_closure(expect, report, &mut sink);
+    checks_bases(expect, report, &mut sink);
+    sink.out
+}
+
+/// Dimensions and the matrices G, J, G~^T, J~ (and transposes).
+fn checks_matrices(expect: &Expect, report: &Report, sink: &mut Sink) {
     let s = &report.system;
     if let Some(d) = expect.dims {
         for (k, e, c) in [
@@ -62,7 +98,7 @@ pub fn checks(fx: &Fixture, report: &Report) -> Vec<Check> {
             ("dims.n_q", d.n_q, s.n_q()),
         ] {
             if let Some(e) = e {
-                push(k, e.to_string(), c.to_string(), e == c);
+                sink.push(k, e.to_string(), c.to_string(), e == c);
             }
         }
     }
@@ -90,67 +126,46 @@ pub fn checks(fx: &Fixture, report: &Report) -> Vec<Check> {
     for (name, published, computed) in matrices {
         let Some(p) = published else { continue };
         match computed {
-            None => push(
+            None => sink.push(
                 name,
                 shape(p),
                 "not available (explicit matrices)".into(),
                 false,
             ),
             Some(c) => match max_diff(p, &c) {
-                Some(d) => push(
+                Some(d) => sink.push(
                     name,
                     format!("{} printed", shape(p)),
                     format!("max |diff| = {d:.1e}"),
                     d <= tol,
                 ),
-                None => push(name, shape(p), shape(&c), false),
+                None => sink.push(name, shape(p), shape(&c), false),
             },
         }
     }
-    checks_analysis(expect, report, &mut out, &fx.name);
-    out
 }
 
-/// Checks of quantities that come from the analysis stages.
-fn checks_analysis(expect: &Expect, report: &Report, out: &mut Vec<Check>, name: &str) {
-    let mut push = |quantity: String, published: String, computed: String, ok: bool| {
-        out.push(Check {
-            fixture: name.to_string(),
-            quantity,
-            published,
-            computed,
-            ok,
-        })
-    };
+/// Ranks, nullities, classes and properties (section 28.4).
+fn checks_subspaces(expect: &Expect, report: &Report, sink: &mut Sink) {
     let sub = &report.subspaces;
     if let Some(r) = &expect.rank {
-        for (k, &v) in r {
-            let c = match k.as_str() {
-                "G" => Some(sub.rank.g),
-                "J" => Some(sub.rank.j),
-                "GJ" => Some(sub.rank.gj),
-                _ => None,
-            };
-            let (computed, ok) =
-                c.map_or(("unknown key".into(), false), |c| (c.to_string(), c == v));
-            push(format!("rank.{k}"), v.to_string(), computed, ok);
-        }
+        sink.keyed("rank", r, |k| match k {
+            "G" => Some(sub.rank.g),
+            "J" => Some(sub.rank.j),
+            "GJ" => Some(sub.rank.gj),
+            _ => None,
+        });
     }
     if let Some(r) = &expect.nullity {
-        for (k, &v) in r {
-            let n = sub.nullity;
-            let c = match k.as_str() {
-                "J" => Some(n.j),
-                "GT" => Some(n.gt),
-                "G" => Some(n.g),
-                "JT" => Some(n.jt),
-                "G_JT" => Some(n.g_jt),
-                _ => None,
-            };
-            let (computed, ok) =
-                c.map_or(("unknown key".into(), false), |c| (c.to_string(), c == v));
-            push(format!("nullity.{k}"), v.to_string(), computed, ok);
-        }
+        let n = sub.nullity;
+        sink.keyed("nullity", r, |k| match k {
+            "J" => Some(n.j),
+            "GT" => Some(n.gt),
+            "G" => Some(n.g),
+            "JT" => Some(n.jt),
+            "G_JT" => Some(n.g_jt),
+            _ => None,
+        });
     }
     if let Some(cl) = &expect.classes {
         let mut published: Vec<String> = cl.clone();
@@ -166,22 +181,21 @@ fn checks_analysis(expect: &Expect, report: &Report, out: &mut Vec<Check>, name:
                 v.join(", ")
             }
         };
-        push("classes".into(), show(&published), show(&computed), ok);
+        sink.push("classes", show(&published), show(&computed), ok);
     }
     if let Some(p) = &expect.properties {
         let q = sub.properties;
-        for (k, &v) in p {
-            let c = match k.as_str() {
-                "all_wrenches_possible" => Some(q.all_wrenches_possible),
-                "control_all_wrenches" => Some(q.control_all_wrenches),
-                "control_internal_forces" => Some(q.control_internal_forces),
-                _ => None,
-            };
-            let (computed, ok) =
-                c.map_or(("unknown key".into(), false), |c| (c.to_string(), c == v));
-            push(format!("properties.{k}"), v.to_string(), computed, ok);
-        }
+        sink.keyed("properties", p, |k| match k {
+            "all_wrenches_possible" => Some(q.all_wrenches_possible),
+            "control_all_wrenches" => Some(q.control_all_wrenches),
+            "control_internal_forces" => Some(q.control_internal_forces),
+            _ => None,
+        });
     }
+}
+
+/// The closure verdicts, the exact cones' decision and LP1's d*.
+fn checks_closure(expect: &Expect, report: &Report, sink: &mut Sink) {
     for (k, published, computed) in [
         ("form_closure", expect.form_closure, report.form.closed),
         (
@@ -192,12 +206,7 @@ fn checks_analysis(expect: &Expect, report: &Report, out: &mut Vec<Check>, name:
         ("force_closure", expect.force_closure, report.force.closed),
     ] {
         if let Some(p) = published {
-            push(
-                k.to_string(),
-                p.to_string(),
-                computed.to_string(),
-                p == computed,
-            );
+            sink.push(k, p.to_string(), computed.to_string(), p == computed);
         }
     }
     let closure_expected =
@@ -208,8 +217,8 @@ fn checks_analysis(expect: &Expect, report: &Report, out: &mut Vec<Check>, name:
         let n_g = e
             .generators
             .map_or("no LP".to_string(), |n| format!("n_g = {n}"));
-        push(
-            "exact".into(),
+        sink.push(
+            "exact",
             "decided".into(),
             format!("{} ({n_g})", e.frictional_form_closure),
             e.frictional_form_closure != grasp_kernel::exact::ExactVerdict::Undecided,
@@ -220,36 +229,39 @@ fn checks_analysis(expect: &Expect, report: &Report, out: &mut Vec<Check>, name:
             Some(d) => (format!("{d:.12}"), (d - e).abs() <= 1e-9),
             None => ("not computed".to_string(), false),
         };
-        push("form_closure.d".into(), format!("{e}"), computed, ok);
+        sink.push("form_closure.d", format!("{e}"), computed, ok);
     }
-    if let Some(b) = &expect.basis {
-        for (k, basis) in b {
-            let computed = report.bases.iter().find(|(n, _)| n == k).map(|(_, v)| v);
-            let Some(computed) = computed else {
-                push(
-                    format!("N({k})"),
-                    "basis".into(),
-                    "unknown key".into(),
-                    false,
-                );
-                continue;
-            };
-            let tol = basis.tol.unwrap_or(0.01);
-            match basis_distance(&basis.vectors, computed) {
-                Ok(d) => {
-                    // Each published entry is within `tol` of the exact one, so the
-                    // published vectors are within tol * sqrt(len) of the subspace.
-                    let len = basis.vectors.first().map_or(0, |v| v.len()) as f64;
-                    let bound = tol * len.sqrt();
-                    push(
-                        format!("N({k}) subspace"),
-                        format!("{} vector(s) ±{tol:e}", basis.vectors.len()),
-                        format!("distance {d:.1e} (bound {bound:.1e})"),
-                        d <= bound,
-                    )
-                }
-                Err(e) => push(format!("N({k}) subspace"), "basis".into(), e, false),
+}
+
+/// The published null-space bases, compared as subspaces.
+fn checks_bases(expect: &Expect, report: &Report, sink: &mut Sink) {
+    let Some(b) = &expect.basis else { return };
+    for (k, basis) in b {
+        let computed = report.bases.iter().find(|(n, _)| n == k).map(|(_, v)| v);
+        let Some(computed) = computed else {
+            sink.push(
+                format!("N({k})"),
+                "basis".into(),
+                "unknown key".into(),
+                false,
+            );
+            continue;
+        };
+        let tol = basis.tol.unwrap_or(0.01);
+        match basis_distance(&basis.vectors, computed) {
+            Ok(d) => {
+                // Each published entry is within `tol` of the exact one, so the
+                // published vectors are within tol * sqrt(len) of the subspace.
+                let len = basis.vectors.first().map_or(0, |v| v.len()) as f64;
+                let bound = tol * len.sqrt();
+                sink.push(
+                    format!("N({k}) subspace"),
+                    format!("{} vector(s) ±{tol:e}", basis.vectors.len()),
+                    format!("distance {d:.1e} (bound {bound:.1e})"),
+                    d <= bound,
+                )
             }
+            Err(e) => sink.push(format!("N({k}) subspace"), "basis".into(), e, false),
         }
     }
 }
