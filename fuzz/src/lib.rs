@@ -230,86 +230,13 @@ pub fn analysis(data: &[u8]) {
         let _ = e.to_string();
         return;
     }
-    let (n_nu, l, n_q) = (sys.n_nu(), sys.l(), sys.n_q());
     assert!(
         sys.g.is_finite() && sys.j.is_finite(),
         "validated input gave a non-finite G or J"
     );
-
-    let mut sws = Box::new(CapsWorkspace::new());
-    let sub = subspace::analyze(&*sys, &s, &mut sws).expect("valid system");
-    assert_eq!(sub.rank.g + sub.nullity.g, l);
-    assert_eq!(sub.rank.g + sub.nullity.gt, n_nu);
-    assert_eq!(sub.rank.j + sub.nullity.j, n_q);
-    assert_eq!(sub.rank.j + sub.nullity.jt, l);
-    assert!(sub.nullity.g_jt <= sub.nullity.g.min(sub.nullity.jt));
-    assert!(finite(sws.null_g().as_slice()) && finite(sws.null_g_jt().as_slice()));
-
-    // The least-norm solves are checked within the documented magnitude
-    // limit (Settings::max_magnitude); beyond it their residual overflows
-    // (a finding in subspace.rs, see kernel/tests/robustness.rs).
-    let in_range = |v: &[f64]| v.iter().all(|x| x.abs() <= s.max_magnitude);
-    let rhs: Vec<f64> = (0..l)
-        .map(|k| wrench.get(k % wrench.len().max(1)).copied().unwrap_or(0.0))
-        .collect();
-    let mut q_dot = vec![0.0; n_q];
-    if let Ok(r) = subspace::joint_velocity(&*sys, &s, &rhs, &mut q_dot, &mut sws) {
-        assert!(
-            !in_range(&rhs) || finite(&q_dot) && r.residual.is_finite(),
-            "{r:?}"
-        );
-    }
-    let mut lambda = vec![0.0; l];
-    if let Ok(r) = subspace::contact_force_for_wrench(&*sys, &s, &wrench, &mut lambda, &mut sws) {
-        assert!(
-            !in_range(&wrench) || finite(&lambda) && r.residual.is_finite(),
-            "{r:?}"
-        );
-    }
-
-    let mut cws = Box::new(Lp1Workspace::new());
-    for v in [
-        Lp1Variant::Standard,
-        Lp1Variant::Binary,
-        Lp1Variant::Signed { big: 1e3 },
-    ] {
-        if let Ok(f) = closure::form_closure(&*sys, rows.as_deref(), v, &s, &lp, &mut cws) {
-            if let Some(d) = f.d {
-                assert!(d.is_finite(), "{v:?}: d* = {d}");
-                if v == Lp1Variant::Standard {
-                    assert!(d >= -1e-9 && d <= 1.0 + 1e-9, "LP1 d* = {d}");
-                }
-            }
-            if f.closed && v != Lp1Variant::Binary {
-                assert!(f.d.is_some_and(|d| d > s.closed_tol), "{f:?}");
-            }
-            if f.closed {
-                assert_eq!(f.rank_gn, f.rows);
-            }
-        }
-    }
-
-    let mut fws = Box::new(CapsForceWorkspace::new());
-    if let Ok(o) = force::lp2(&*sys, &cone, &lp, &mut fws) {
-        // An optimum whose point fails the independent check has no d
-        // (`LpOutcome::inaccurate`): reported, never a verdict.
-        if o.result.status == Status::Optimal && !o.inaccurate() {
-            let d = o.d.expect("verified optimum has d");
-            assert!(d.is_finite() && d >= -1e-9, "LP2 d* = {d}");
-        }
-    }
-    if let Ok(o) = force::lp3(&*sys, &lp, &mut fws) {
-        if let Some(d) = o.d {
-            assert!(d.is_finite() && d >= -1e-9, "LP3 d* = {d}");
-        }
-    }
-    let stage_fc = force::force_closure(&*sys, &sub, &s, &cone, &lp, &mut fws);
-    if let Ok(fc) = stage_fc {
-        if fc.closed {
-            assert!(fc.frictional_form_closure && sub.nullity.g_jt == 0 && sub.rank.g == n_nu);
-            assert!(fc.lp2.and_then(|o| o.d).is_some_and(|d| d > s.closed_tol));
-        }
-    }
+    let sub = check_subspaces(&sys, &s, &wrench);
+    check_form_closure(&sys, rows.as_deref(), &s, &lp);
+    let stage_fc = check_force_closure(&sys, &sub, &s, &cone, &lp);
     // The front door runs the same pipeline: its analysis must be the one
     // the stages gave above, and its contact forces must stay in the cones.
     let config = Config {
@@ -329,16 +256,127 @@ pub fn analysis(data: &[u8]) {
             }
         }
     }
+    check_contact_forces(&sys, &config, &wrench);
+    check_cones_and_nguyen(&g, &sys, &s, &cone);
+}
+
+/// The subspaces: rank + nullity = columns, finite bases, and finite
+/// least-norm solves within the magnitude limit.
+fn check_subspaces(sys: &caps::System, s: &Settings, wrench: &[f64]) -> subspace::Subspaces {
+    let (n_nu, l, n_q) = (sys.n_nu(), sys.l(), sys.n_q());
+    let mut sws = Box::new(CapsWorkspace::new());
+    let sub = subspace::analyze(sys, s, &mut sws).expect("valid system");
+    assert_eq!(sub.rank.g + sub.nullity.g, l);
+    assert_eq!(sub.rank.g + sub.nullity.gt, n_nu);
+    assert_eq!(sub.rank.j + sub.nullity.j, n_q);
+    assert_eq!(sub.rank.j + sub.nullity.jt, l);
+    assert!(sub.nullity.g_jt <= sub.nullity.g.min(sub.nullity.jt));
+    assert!(finite(sws.null_g().as_slice()) && finite(sws.null_g_jt().as_slice()));
+
+    // The least-norm solves are checked within the documented magnitude
+    // limit (Settings::max_magnitude); beyond it their residual overflows
+    // (a finding in subspace.rs, see kernel/tests/robustness.rs).
+    let in_range = |v: &[f64]| v.iter().all(|x| x.abs() <= s.max_magnitude);
+    let rhs: Vec<f64> = (0..l)
+        .map(|k| wrench.get(k % wrench.len().max(1)).copied().unwrap_or(0.0))
+        .collect();
+    let mut q_dot = vec![0.0; n_q];
+    if let Ok(r) = subspace::joint_velocity(sys, s, &rhs, &mut q_dot, &mut sws) {
+        assert!(
+            !in_range(&rhs) || finite(&q_dot) && r.residual.is_finite(),
+            "{r:?}"
+        );
+    }
+    let mut lambda = vec![0.0; l];
+    if let Ok(r) = subspace::contact_force_for_wrench(sys, s, wrench, &mut lambda, &mut sws) {
+        assert!(
+            !in_range(wrench) || finite(&lambda) && r.residual.is_finite(),
+            "{r:?}"
+        );
+    }
+    sub
+}
+
+/// LP1 in its three variants: finite d*, in [0, 1] for the standard one,
+/// and closed only with d* > closed_tol and full rank(G_n).
+fn check_form_closure(
+    sys: &caps::System,
+    rows: Option<&[usize]>,
+    s: &Settings,
+    lp: &SimplexSettings,
+) {
+    let mut cws = Box::new(Lp1Workspace::new());
+    for v in [
+        Lp1Variant::Standard,
+        Lp1Variant::Binary,
+        Lp1Variant::Signed { big: 1e3 },
+    ] {
+        if let Ok(f) = closure::form_closure(sys, rows, v, s, lp, &mut cws) {
+            if let Some(d) = f.d {
+                assert!(d.is_finite(), "{v:?}: d* = {d}");
+                if v == Lp1Variant::Standard {
+                    assert!(d >= -1e-9 && d <= 1.0 + 1e-9, "LP1 d* = {d}");
+                }
+            }
+            if f.closed && v != Lp1Variant::Binary {
+                assert!(f.d.is_some_and(|d| d > s.closed_tol), "{f:?}");
+            }
+            if f.closed {
+                assert_eq!(f.rank_gn, f.rows);
+            }
+        }
+    }
+}
+
+/// LP2, LP3 and the force-closure verdict: finite d* >= 0 where verified,
+/// and closed only with every condition of Definition 10.
+fn check_force_closure(
+    sys: &caps::System,
+    sub: &subspace::Subspaces,
+    s: &Settings,
+    cone: &ConeSettings,
+    lp: &SimplexSettings,
+) -> Result<force::ForceClosure, grasp_kernel::Error> {
+    let n_nu = sys.n_nu();
+    let mut fws = Box::new(CapsForceWorkspace::new());
+    if let Ok(o) = force::lp2(sys, cone, lp, &mut fws) {
+        // An optimum whose point fails the independent check has no d
+        // (`LpOutcome::inaccurate`): reported, never a verdict.
+        if o.result.status == Status::Optimal && !o.inaccurate() {
+            let d = o.d.expect("verified optimum has d");
+            assert!(d.is_finite() && d >= -1e-9, "LP2 d* = {d}");
+        }
+    }
+    if let Ok(o) = force::lp3(sys, lp, &mut fws) {
+        if let Some(d) = o.d {
+            assert!(d.is_finite() && d >= -1e-9, "LP3 d* = {d}");
+        }
+    }
+    let stage_fc = force::force_closure(sys, sub, s, cone, lp, &mut fws);
+    if let Ok(fc) = stage_fc {
+        if fc.closed {
+            assert!(fc.frictional_form_closure && sub.nullity.g_jt == 0 && sub.rank.g == n_nu);
+            assert!(fc.lp2.and_then(|o| o.d).is_some_and(|d| d > s.closed_tol));
+        }
+    }
+    stage_fc
+}
+
+/// The contact forces of the front door: a resisted wrench's forces are
+/// finite and inside every cone face.
+fn check_contact_forces(sys: &caps::System, config: &Config, wrench: &[f64]) {
+    let (l, n_q) = (sys.l(), sys.n_q());
+    let cone = config.cone;
     let budget = 1.0 + sys.n_c() as f64;
     let mut solver: Box<ContactForceSolver<Shipped>> = Box::default();
-    let loaded = solver.set_config(config).is_ok() && solver.load_system(&*sys).is_ok();
-    if let (true, Ok(c)) = (loaded, solver.resist(&wrench, budget)) {
+    let loaded = solver.set_config(*config).is_ok() && solver.load_system(sys).is_ok();
+    if let (true, Ok(c)) = (loaded, solver.resist(wrench, budget)) {
         let (lam, tau) = (c.lambda(), c.tau());
         assert_eq!((lam.len(), tau.len()), (l, n_q));
         if c.status == Resist::Resisted {
             assert!(finite(lam) && finite(tau) && c.margin.is_some_and(f64::is_finite));
             let mut f = Box::new(Mat::<{ 64 * 2 * 64 * 4 }>::new());
-            if cone::friction_constraints(&*sys, &cone, &mut f).is_ok() {
+            if cone::friction_constraints(sys, &cone, &mut f).is_ok() {
                 let scale = lam.iter().fold(1.0f64, |a, x| a.max(x.abs()));
                 for r in 0..f.rows() {
                     let v: f64 = f.row(r).iter().zip(lam).map(|(a, b)| a * b).sum();
@@ -350,9 +388,19 @@ pub fn analysis(data: &[u8]) {
             }
         }
     }
+}
+
+/// Every contact's faces finite, its generators computed, and Nguyen's
+/// tests on the first contacts never NaN.
+fn check_cones_and_nguyen(
+    g: &grasp_kernel::caps::Grasp,
+    sys: &caps::System,
+    s: &Settings,
+    cone: &ConeSettings,
+) {
     let mut fm = Box::new(Mat::<{ 4 * 66 }>::new());
     for (i, b) in sys.blocks().iter().enumerate() {
-        if cone::faces(i, b.model, sys.space, b.mu, b.torsion, &cone, &mut fm).is_ok() {
+        if cone::faces(i, b.model, sys.space, b.mu, b.torsion, cone, &mut fm).is_ok() {
             assert!(
                 fm.is_finite(),
                 "contact {i}: non-finite face for mu {} torsion {}",
@@ -360,13 +408,13 @@ pub fn analysis(data: &[u8]) {
                 b.torsion
             );
         }
-        let _ = cone::generators(i, b.model, sys.space, b.mu, b.torsion, &cone, &mut fm);
+        let _ = cone::generators(i, b.model, sys.space, b.mu, b.torsion, cone, &mut fm);
     }
     if g.contacts().len() >= 4 {
         let c = g.contacts();
         let p = [0, 1, 2, 3].map(|k| [c[k].point[0], c[k].point[1]]);
         let n = [0, 1, 2, 3].map(|k| [c[k].normal[0], c[k].normal[1]]);
-        if let Ok(r) = nguyen::nguyen_four(&p, &n, &s, &NguyenSettings::DEFAULT) {
+        if let Ok(r) = nguyen::nguyen_four(&p, &n, s, &NguyenSettings::DEFAULT) {
             assert!(!r.margin.is_nan());
         }
         let mu = [c[0].mu, c[1].mu];
@@ -374,7 +422,7 @@ pub fn analysis(data: &[u8]) {
             &[p[0], p[1]],
             &[n[0], n[1]],
             &mu,
-            &s,
+            s,
             &NguyenSettings::DEFAULT,
         );
     }
