@@ -2,6 +2,7 @@
 //! independent check of its answers ([`verify`]), and the capacity check of
 //! an LP's size against a [`simplex::SimplexWorkspace`].
 
+pub mod revised;
 pub mod simplex;
 pub mod verify;
 

@@ -1,0 +1,208 @@
+//! The explicit inverse `M^-1` of the active-constraint matrix: its rebuild
+//! from a fresh LU of the working basis `A[R, S]`, the rank-1 update of a
+//! pivot (one row of `M` replaced), and the point recomputed from it.
+
+use super::{RevisedWorkspace, ui};
+use crate::linalg::lu;
+use crate::mat::{at, put};
+
+/// A pivot whose recomputed value differs from the ratio test's rate by
+/// more than this (relative) means `M^-1` drifted: rebuild instead.
+const PIVOT_AGREEMENT: f64 = 1e-7;
+
+impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
+    /// Row j of `M^-1`.
+    #[inline]
+    pub(super) fn inv_row(&self, j: usize) -> &[f64] {
+        let n = self.n;
+        self.inv.get(j * n..j * n + n).unwrap_or(&[])
+    }
+
+    /// Rebuilds `M^-1` from the stored rows: a dense LU with partial
+    /// pivoting of the working basis `B = A[R, S]` (rows whose logical is
+    /// active, basic structurals), then, with `M` ordered (S, N),
+    /// `M^-1 = [[B^-1, -B^-1 A[R, N]], [0, I]]`. False when `B` is singular
+    /// to working precision or the basis bookkeeping is inconsistent.
+    pub(super) fn refactor(&mut self) -> bool {
+        let n = self.n;
+        self.updates = 0;
+        let mut k = 0usize;
+        for j in 0..n {
+            let basic = ui(&self.pos, j) == 0;
+            if let Some(s) = self.map.get_mut(j) {
+                *s = if basic { k } else { usize::MAX };
+            }
+            k += usize::from(basic);
+        }
+        let active_rows = (0..n).filter(|&p| ui(&self.line_at, p) >= n).count();
+        if active_rows != k || k * k > Q {
+            return false;
+        }
+        for v in self.work.iter_mut().take(k * k) {
+            *v = 0.0;
+        }
+        let mut rho = 0usize;
+        for p in 0..n {
+            let line = ui(&self.line_at, p);
+            if line < n {
+                continue;
+            }
+            let (a0, a1) = (self.row_start(line - n), ui(&self.end, line - n));
+            for e in a0..a1 {
+                let (j, a) = (ui(&self.col, e), at(&self.val, e));
+                let s = self.map.get(j).copied().unwrap_or(usize::MAX);
+                if s < k
+                    && let Some(w) = self.work.get_mut(rho * k + s)
+                {
+                    *w = a;
+                }
+            }
+            rho += 1;
+        }
+        if !lu::factor(&mut self.work, k, &mut self.piv) {
+            return false;
+        }
+        for v in self.inv.iter_mut().take(n * n) {
+            *v = 0.0;
+        }
+        // Non-basic structurals: their unit rows.
+        for j in 0..n {
+            let p = ui(&self.pos, j);
+            if p > 0 {
+                put(&mut self.inv, j * n + p - 1, 1.0);
+            }
+        }
+        // Columns of active rows: B^-1 e_rho on the basic structurals.
+        let mut rho = 0usize;
+        for p in 0..n {
+            if ui(&self.line_at, p) < n {
+                continue;
+            }
+            for (t, v) in self.z.iter_mut().take(k).enumerate() {
+                *v = if t == rho { 1.0 } else { 0.0 };
+            }
+            lu::solve(&self.work, k, &self.piv, &mut self.z);
+            for j in 0..n {
+                let s = self.map.get(j).copied().unwrap_or(usize::MAX);
+                if s < k {
+                    let v = at(&self.z, s);
+                    put(&mut self.inv, j * n + p, v);
+                }
+            }
+            rho += 1;
+        }
+        // Columns of unit rows: -B^-1 A[R, N].
+        for p in 0..n {
+            let line = ui(&self.line_at, p);
+            if line < n {
+                continue;
+            }
+            let (a0, a1) = (self.row_start(line - n), ui(&self.end, line - n));
+            for e in a0..a1 {
+                let i = ui(&self.col, e);
+                let a = at(&self.val, e);
+                let pi = ui(&self.pos, i);
+                if pi == 0 || a == 0.0 {
+                    continue;
+                }
+                for j in 0..n {
+                    if self.map.get(j).copied().unwrap_or(usize::MAX) < k {
+                        let v = at(&self.inv, j * n + pi - 1) - a * at(&self.inv, j * n + p);
+                        put(&mut self.inv, j * n + pi - 1, v);
+                    }
+                }
+            }
+        }
+        self.inv.iter().take(n * n).all(|v| v.is_finite())
+    }
+
+    /// Replaces the row of `M` at position q by line `w`'s (`e_w` or
+    /// `a_{w-n}`): the product-form update of `M^-1`, with `z = row^T M^-1`
+    /// and pivot `z_q`, which must agree with `expected` (the ratio test's
+    /// rate over the entering direction). False (nothing changed) when the
+    /// pivot is zero or disagrees.
+    pub(super) fn replace_row(&mut self, q: usize, w: usize, expected: f64) -> bool {
+        let n = self.n;
+        for v in self.z.iter_mut().take(n) {
+            *v = 0.0;
+        }
+        if w < n {
+            let row = self.inv.get(w * n..w * n + n).unwrap_or(&[]);
+            for (d, &s) in self.z.iter_mut().zip(row) {
+                *d = s;
+            }
+        } else {
+            let (a0, a1) = (self.row_start(w - n), ui(&self.end, w - n));
+            for e in a0..a1 {
+                let j = ui(&self.col, e);
+                let a = at(&self.val, e);
+                let row = self.inv.get(j * n..j * n + n).unwrap_or(&[]);
+                for (d, &s) in self.z.iter_mut().zip(row) {
+                    *d += a * s;
+                }
+            }
+        }
+        let pv = at(&self.z, q);
+        let agree = libm::fabs(pv - expected) <= PIVOT_AGREEMENT * (libm::fabs(pv) + 1e-300);
+        if pv == 0.0 || !pv.is_finite() || !agree {
+            return false;
+        }
+        let inv_pv = 1.0 / pv;
+        let z = self.z.get(..n).unwrap_or(&[]);
+        for row in self.inv.chunks_exact_mut(n.max(1)).take(n) {
+            let f = at(row, q) * inv_pv;
+            if f != 0.0 {
+                for (r, &zk) in row.iter_mut().zip(z) {
+                    *r -= f * zk;
+                }
+            }
+            put(row, q, f);
+        }
+        self.updates += 1;
+        true
+    }
+
+    /// Recomputes the point from the active lines' values: `x = M^-1 b`,
+    /// one step of iterative refinement on the active rows' residuals, then
+    /// every basic logical as its row's activity.
+    pub(super) fn recompute_point(&mut self) {
+        let n = self.n;
+        for p in 0..n {
+            let v = at(&self.x, ui(&self.line_at, p));
+            put(&mut self.y, p, v);
+        }
+        for pass in 0..2 {
+            if pass == 1 {
+                // Residuals b_p - m_p . x of the active rows (unit rows: 0).
+                for p in 0..n {
+                    let line = ui(&self.line_at, p);
+                    let r = if line < n {
+                        0.0
+                    } else {
+                        at(&self.x, line) - self.row_dot(line - n, &self.x)
+                    };
+                    put(&mut self.y, p, r);
+                }
+            }
+            for j in 0..n {
+                if ui(&self.pos, j) != 0 {
+                    continue;
+                }
+                let d: f64 = self
+                    .inv_row(j)
+                    .iter()
+                    .zip(&self.y)
+                    .map(|(a, b)| a * b)
+                    .sum();
+                let x = if pass == 0 { d } else { at(&self.x, j) + d };
+                put(&mut self.x, j, x);
+            }
+        }
+        for i in 0..self.m {
+            if ui(&self.pos, n + i) == 0 {
+                let a = self.row_dot(i, &self.x);
+                put(&mut self.x, n + i, a);
+            }
+        }
+    }
+}

@@ -1,0 +1,105 @@
+//! Scaling by powers of 2, on the sparse rows (the dense simplex's rule, see
+//! "Scaling" in [`crate::simplex`]): exact, so the scaled program has the
+//! same optimum and its solution is unscaled exactly.
+
+use super::RevisedWorkspace;
+use crate::mat::{at, pow2_into, put};
+
+/// Row and column maxima with a binary exponent in this band (magnitudes in
+/// [2^-10, 2^16)) are left as given; others are scaled to its nearest edge
+/// (as the dense simplex).
+const SCALE_BAND: (i32, i32) = (-9, 16);
+
+/// Columns whose largest entry lies outside this band (about 1e-12 to
+/// 1e12) are scaled before the rows (as the dense simplex).
+const EXTREME_BAND: (i32, i32) = (-40, 40);
+
+/// `v * f` stays finite (or `v` was infinite already).
+#[inline]
+fn finite_after(v: f64, f: f64) -> bool {
+    !v.is_finite() || (v * f).is_finite()
+}
+
+impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
+    /// Equilibrates the stored rows: extreme columns, then rows, then
+    /// columns outside [`SCALE_BAND`]; a factor that would overflow a bound,
+    /// a right-hand side or a cost is skipped. Sets `unscale` and the scaled
+    /// costs `cs`.
+    pub(super) fn equilibrate(&mut self) {
+        let (n, m) = (self.n, self.m);
+        for f in self.unscale.iter_mut().take(n + m) {
+            *f = 1.0;
+        }
+        self.scale_columns(EXTREME_BAND);
+        for i in 0..m {
+            let (a, b) = (self.row_start(i), super::ui(&self.end, i));
+            let vals = self.val.get_mut(a..b).unwrap_or(&mut []);
+            let amax = vals.iter().fold(0.0f64, |t, &v| t.max(libm::fabs(v)));
+            let Some(r) = pow2_into(amax, SCALE_BAND) else {
+                continue;
+            };
+            let v = n + i;
+            let (lo, hi) = (at(&self.lo, v), at(&self.hi, v));
+            if !(finite_after(lo, r) && finite_after(hi, r)) {
+                continue;
+            }
+            for a in vals.iter_mut() {
+                *a *= r;
+            }
+            put(&mut self.lo, v, lo * r);
+            put(&mut self.hi, v, hi * r);
+            put(&mut self.unscale, v, 1.0 / r);
+        }
+        self.scale_columns(SCALE_BAND);
+        for j in 0..n {
+            let c = at(&self.c, j) * at(&self.unscale, j);
+            put(&mut self.cs, j, c);
+        }
+    }
+
+    /// Scales each column whose largest |entry| lies outside `band` to the
+    /// band's nearest edge (factors computed into `dx`, then one pass over
+    /// the entries).
+    fn scale_columns(&mut self, band: (i32, i32)) {
+        let n = self.n;
+        let nnz = self.row_start(self.m).min(E);
+        for v in self.dx.iter_mut().take(n) {
+            *v = 0.0;
+        }
+        for (&j, &a) in self.col.iter().zip(&self.val).take(nnz) {
+            if let Some(c) = self.dx.get_mut(j as usize) {
+                *c = c.max(libm::fabs(a));
+            }
+        }
+        let mut any = false;
+        for j in 0..n {
+            let f = match pow2_into(at(&self.dx, j), band) {
+                Some(f) => {
+                    // Column j times f: x_j = f x'_j, bounds / f, cost * f.
+                    let (lo, hi) = (at(&self.lo, j), at(&self.hi, j));
+                    let u = at(&self.unscale, j) * f;
+                    let g = 1.0 / f;
+                    if finite_after(lo, g)
+                        && finite_after(hi, g)
+                        && (at(&self.c, j) * u).is_finite()
+                    {
+                        put(&mut self.lo, j, lo * g);
+                        put(&mut self.hi, j, hi * g);
+                        put(&mut self.unscale, j, u);
+                        any = true;
+                        f
+                    } else {
+                        1.0
+                    }
+                }
+                None => 1.0,
+            };
+            put(&mut self.dx, j, f);
+        }
+        if any {
+            for (&j, a) in self.col.iter().zip(self.val.iter_mut()).take(nnz) {
+                *a *= at(&self.dx, j as usize);
+            }
+        }
+    }
+}
