@@ -27,7 +27,7 @@ const INF: f64 = f64::INFINITY;
 const OBJ_TOL: f64 = 1e-9;
 const ROW_TOL: f64 = 1e-7;
 
-type Ws = RevisedWorkspace<4096, 512, 1024>;
+type Ws = RevisedWorkspace<8192, 512>;
 
 #[derive(Debug, Clone)]
 struct Lp {
@@ -351,7 +351,9 @@ fn iteration_limit_is_a_status() {
 
 #[test]
 fn malformed_input_is_an_error() {
-    let mut ws = RevisedWorkspace::<8, 8, 9>::new();
+    // 26 entries: 2 x 3^2 = 18 for three variables' inverse and LU, 8
+    // non-zeros; four variables need 32.
+    let mut ws = RevisedWorkspace::<26, 8>::new();
     assert!(matches!(ws.begin(4), Err(Error::Capacity { .. })));
     ws.begin(3).unwrap();
     assert!(matches!(

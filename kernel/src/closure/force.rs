@@ -22,22 +22,24 @@ use crate::cone::{self, ConeSettings};
 use crate::config::Settings;
 use crate::error::Error;
 use crate::linalg::mat::dot_abs;
+use crate::lp::revised::RevisedWorkspace;
 use crate::lp::verify::Violation;
 pub use crate::lp::verify::{LpOutcome, VERIFY_FACTOR};
 use crate::mat::Mat;
-use crate::simplex::{Relation, SimplexSettings, SimplexWorkspace, Status};
+use crate::simplex::{Relation, SimplexSettings, Status};
 use crate::subspace::Subspaces;
 use crate::system::System;
 
-/// Buffers of LP2, LP3 and the contact-force programs: the simplex tableau
-/// (`T` entries, `L` lines) and every contact's face rows at once (`F`
+/// Buffers of LP2, LP3 and the contact-force programs: the revised simplex
+/// ([`RevisedWorkspace`]: `T` entries for its inverse, LU and sparse rows,
+/// `L` lines) and every contact's face rows at once (`F`
 /// entries, at most 4 per face row), built once per program (or once per
 /// [`crate::ContactForceSolver::load`]). `const fn new`, so it can be a
 /// `static`.
 #[derive(Debug, Clone)]
 pub struct ForceWorkspace<const T: usize, const L: usize, const F: usize> {
     /// The simplex; after a solve it holds the solution (lambda first, then d).
-    pub lp: SimplexWorkspace<T, L>,
+    pub lp: RevisedWorkspace<T, L>,
     /// Face rows of every contact in order, each row's first l_i entries used.
     faces: Mat<F>,
     angles: cone::FaceAngles,
@@ -53,7 +55,7 @@ impl<const T: usize, const L: usize, const F: usize> ForceWorkspace<T, L, F> {
     /// Empty buffers.
     pub const fn new() -> Self {
         Self {
-            lp: SimplexWorkspace::new(),
+            lp: RevisedWorkspace::new(),
             faces: Mat::new(),
             angles: cone::FaceAngles::EMPTY,
         }
@@ -72,7 +74,7 @@ impl<const T: usize, const L: usize, const F: usize> ForceWorkspace<T, L, F> {
 
     /// The simplex and the face rows [`load_faces`](Self::load_faces)
     /// built (read them with [`cone::table_rows`]), borrowed apart.
-    pub(crate) fn split(&mut self) -> (&mut SimplexWorkspace<T, L>, &Mat<F>) {
+    pub(crate) fn split(&mut self) -> (&mut RevisedWorkspace<T, L>, &Mat<F>) {
         (&mut self.lp, &self.faces)
     }
 }
@@ -105,7 +107,7 @@ fn verify_common<const C: usize, const N: usize, const T: usize, const L: usize>
     sys: &System<C, N>,
     rhs: &[f64],
     budget: f64,
-    lp: &SimplexWorkspace<T, L>,
+    lp: &RevisedWorkspace<T, L>,
     v: &mut Violation,
 ) {
     let l = sys.l();
@@ -146,7 +148,7 @@ fn add_cone_rows<const C: usize, const N: usize, const T: usize, const L: usize,
 pub(crate) fn add_equilibrium<const C: usize, const N: usize, const T: usize, const L: usize>(
     sys: &System<C, N>,
     rhs: &[f64],
-    lp: &mut SimplexWorkspace<T, L>,
+    lp: &mut RevisedWorkspace<T, L>,
 ) -> Result<(), Error> {
     for a in 0..sys.n_nu() {
         let b = rhs.get(a).copied().unwrap_or(0.0);
@@ -163,7 +165,7 @@ pub(crate) fn add_equilibrium<const C: usize, const N: usize, const T: usize, co
 pub(crate) fn add_budget<const C: usize, const N: usize, const T: usize, const L: usize>(
     sys: &System<C, N>,
     budget: f64,
-    lp: &mut SimplexWorkspace<T, L>,
+    lp: &mut RevisedWorkspace<T, L>,
 ) -> Result<(), Error> {
     lp.add_row_with(Relation::Le, budget, |row| {
         for b in sys.blocks() {
@@ -180,11 +182,11 @@ fn begin<const C: usize, const N: usize, const T: usize, const L: usize>(
     sys: &System<C, N>,
     rows: usize,
     d_lower: f64,
-    lp: &mut SimplexWorkspace<T, L>,
+    lp: &mut RevisedWorkspace<T, L>,
 ) -> Result<usize, Error> {
     sys.require_contacts()?;
     let l = sys.l();
-    crate::lp::check_lp_capacity::<T, L>(l + 1, rows)?;
+    crate::lp::check_revised_capacity::<T, L>(l + 1, rows)?;
     lp.begin(l + 1)?;
     for k in 0..l {
         lp.set_bounds(k, f64::NEG_INFINITY, f64::INFINITY)?;
@@ -284,7 +286,7 @@ pub fn lp3<const C: usize, const N: usize, const T: usize, const L: usize, const
 fn lp3_checked<const C: usize, const N: usize, const T: usize, const L: usize>(
     sys: &System<C, N>,
     lp_settings: &SimplexSettings,
-    lp: &mut SimplexWorkspace<T, L>,
+    lp: &mut RevisedWorkspace<T, L>,
 ) -> Result<LpOutcome, Error> {
     let (n_nu, n_q, n_c) = (sys.n_nu(), sys.n_q(), sys.n_c());
     let d = begin(sys, n_nu + n_q + n_c + 1, 0.0, lp)?;

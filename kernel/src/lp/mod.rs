@@ -61,6 +61,49 @@ pub(crate) fn lp_rows_error<const T: usize, const L: usize>(vars: usize, rows: u
     }
 }
 
+/// `vars` variables fit a [`revised::RevisedWorkspace<T, L>`]: at most `L`
+/// lines, their inverse and LU (`2 vars^2` entries) in `T`, columns
+/// numbered in 16 bits; else [`Item::LpColumns`], the capacity the largest
+/// count that fits.
+pub(crate) fn check_revised_columns<const T: usize, const L: usize>(
+    vars: usize,
+) -> Result<(), Error> {
+    let fits = |v: usize| v <= L && v <= u16::MAX as usize && 2 * v * v <= T;
+    if fits(vars) {
+        return Ok(());
+    }
+    // The largest count that fits: at most L <= u16::MAX candidates.
+    let capacity = (0..=L.min(u16::MAX as usize))
+        .rev()
+        .find(|&v| fits(v))
+        .unwrap_or(0);
+    Err(Error::Capacity {
+        item: Item::LpColumns,
+        needed: vars,
+        capacity,
+    })
+}
+
+/// An LP of `vars` variables and `rows` rows fits a
+/// [`revised::RevisedWorkspace<T, L>`] as far as can be told before its
+/// rows are written: the columns ([`check_revised_columns`]) and the lines
+/// (`vars + rows <= L`, else [`Item::LpRows`]); the rows' non-zeros are
+/// checked as each row is added.
+pub(crate) fn check_revised_capacity<const T: usize, const L: usize>(
+    vars: usize,
+    rows: usize,
+) -> Result<(), Error> {
+    check_revised_columns::<T, L>(vars)?;
+    if vars.saturating_add(rows) > L {
+        return Err(Error::Capacity {
+            item: Item::LpRows,
+            needed: rows,
+            capacity: L.saturating_sub(vars),
+        });
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

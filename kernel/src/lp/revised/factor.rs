@@ -2,7 +2,7 @@
 //! from a fresh LU of the working basis `A[R, S]`, the rank-1 update of a
 //! pivot (one row of `M` replaced), and the point recomputed from it.
 
-use super::{RevisedWorkspace, ui};
+use super::{RevisedWorkspace, cu, ui};
 use crate::linalg::lu;
 use crate::mat::{at, put};
 
@@ -10,12 +10,12 @@ use crate::mat::{at, put};
 /// more than this (relative) means `M^-1` drifted: rebuild instead.
 const PIVOT_AGREEMENT: f64 = 1e-7;
 
-impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
+impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     /// Row j of `M^-1`.
     #[inline]
     pub(super) fn inv_row(&self, j: usize) -> &[f64] {
         let n = self.n;
-        self.inv.get(j * n..j * n + n).unwrap_or(&[])
+        self.pool.get(j * n..j * n + n).unwrap_or(&[])
     }
 
     /// Rebuilds `M^-1` from the stored rows: a dense LU with partial
@@ -35,10 +35,11 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
             k += usize::from(basic);
         }
         let active_rows = (0..n).filter(|&p| ui(&self.line_at, p) >= n).count();
-        if active_rows != k || k * k > Q {
+        let nn = n * n;
+        if active_rows != k || nn + k * k > T {
             return false;
         }
-        for v in self.work.iter_mut().take(k * k) {
+        for v in self.pool.iter_mut().skip(nn).take(k * k) {
             *v = 0.0;
         }
         let mut rho = 0usize;
@@ -49,27 +50,31 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
             }
             let (a0, a1) = (self.row_start(line - n), ui(&self.end, line - n));
             for e in a0..a1 {
-                let (j, a) = (ui(&self.col, e), at(&self.val, e));
+                let (j, a) = (cu(&self.col, e), at(&self.pool, e));
                 let s = self.map.get(j).copied().unwrap_or(usize::MAX);
                 if s < k
-                    && let Some(w) = self.work.get_mut(rho * k + s)
+                    && let Some(w) = self.pool.get_mut(nn + rho * k + s)
                 {
                     *w = a;
                 }
             }
             rho += 1;
         }
-        if !lu::factor(&mut self.work, k, &mut self.piv) {
+        let lu_ok = match self.pool.get_mut(nn..) {
+            Some(work) => lu::factor(work, k, &mut self.piv),
+            None => false,
+        };
+        if !lu_ok {
             return false;
         }
-        for v in self.inv.iter_mut().take(n * n) {
+        for v in self.pool.iter_mut().take(n * n) {
             *v = 0.0;
         }
         // Non-basic structurals: their unit rows.
         for j in 0..n {
             let p = ui(&self.pos, j);
             if p > 0 {
-                put(&mut self.inv, j * n + p - 1, 1.0);
+                put(&mut self.pool, j * n + p - 1, 1.0);
             }
         }
         // Columns of active rows: B^-1 e_rho on the basic structurals.
@@ -81,12 +86,17 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
             for (t, v) in self.z.iter_mut().take(k).enumerate() {
                 *v = if t == rho { 1.0 } else { 0.0 };
             }
-            lu::solve(&self.work, k, &self.piv, &mut self.z);
+            lu::solve(
+                self.pool.get(nn..).unwrap_or(&[]),
+                k,
+                &self.piv,
+                &mut self.z,
+            );
             for j in 0..n {
                 let s = self.map.get(j).copied().unwrap_or(usize::MAX);
                 if s < k {
                     let v = at(&self.z, s);
-                    put(&mut self.inv, j * n + p, v);
+                    put(&mut self.pool, j * n + p, v);
                 }
             }
             rho += 1;
@@ -99,21 +109,21 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
             }
             let (a0, a1) = (self.row_start(line - n), ui(&self.end, line - n));
             for e in a0..a1 {
-                let i = ui(&self.col, e);
-                let a = at(&self.val, e);
+                let i = cu(&self.col, e);
+                let a = at(&self.pool, e);
                 let pi = ui(&self.pos, i);
                 if pi == 0 || a == 0.0 {
                     continue;
                 }
                 for j in 0..n {
                     if self.map.get(j).copied().unwrap_or(usize::MAX) < k {
-                        let v = at(&self.inv, j * n + pi - 1) - a * at(&self.inv, j * n + p);
-                        put(&mut self.inv, j * n + pi - 1, v);
+                        let v = at(&self.pool, j * n + pi - 1) - a * at(&self.pool, j * n + p);
+                        put(&mut self.pool, j * n + pi - 1, v);
                     }
                 }
             }
         }
-        self.inv.iter().take(n * n).all(|v| v.is_finite())
+        self.pool.iter().take(n * n).all(|v| v.is_finite())
     }
 
     /// Replaces the row of `M` at position q by line `w`'s (`e_w` or
@@ -127,16 +137,16 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
             *v = 0.0;
         }
         if w < n {
-            let row = self.inv.get(w * n..w * n + n).unwrap_or(&[]);
+            let row = self.pool.get(w * n..w * n + n).unwrap_or(&[]);
             for (d, &s) in self.z.iter_mut().zip(row) {
                 *d = s;
             }
         } else {
             let (a0, a1) = (self.row_start(w - n), ui(&self.end, w - n));
             for e in a0..a1 {
-                let j = ui(&self.col, e);
-                let a = at(&self.val, e);
-                let row = self.inv.get(j * n..j * n + n).unwrap_or(&[]);
+                let j = cu(&self.col, e);
+                let a = at(&self.pool, e);
+                let row = self.pool.get(j * n..j * n + n).unwrap_or(&[]);
                 for (d, &s) in self.z.iter_mut().zip(row) {
                     *d += a * s;
                 }
@@ -149,7 +159,7 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
         }
         let inv_pv = 1.0 / pv;
         let z = self.z.get(..n).unwrap_or(&[]);
-        for row in self.inv.chunks_exact_mut(n.max(1)).take(n) {
+        for row in self.pool.chunks_exact_mut(n.max(1)).take(n) {
             let f = at(row, q) * inv_pv;
             if f != 0.0 {
                 for (r, &zk) in row.iter_mut().zip(z) {

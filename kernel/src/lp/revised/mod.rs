@@ -21,7 +21,7 @@
 //! use grasp_kernel::lp::revised::RevisedWorkspace;
 //! use grasp_kernel::simplex::{Relation, SimplexSettings, Status};
 //! // maximise x + y  s.t.  x + 2y <= 4,  3x + y <= 6,  x, y >= 0
-//! let mut ws = RevisedWorkspace::<16, 8, 4>::new();
+//! let mut ws = RevisedWorkspace::<16, 8>::new();
 //! ws.begin(2).unwrap();
 //! ws.set_objective(&[1.0, 1.0]).unwrap();
 //! ws.add_row(&[1.0, 2.0], Relation::Le, 4.0).unwrap();
@@ -115,6 +115,9 @@ mod price;
 mod problem;
 mod scaling;
 mod solve;
+mod warm;
+
+pub use warm::Basis;
 
 use crate::simplex::{SimplexResult, SimplexSettings, Status};
 
@@ -126,17 +129,18 @@ pub const REFACTOR_EVERY: usize = 48;
 /// allowed per solve before the outcome is [`Status::Numerical`].
 pub const MAX_REBUILDS: usize = 6;
 
-/// The caller-owned buffers of one LP: the rows stored sparsely (`E`
-/// non-zeros in all), `L` lines (variables + rows), and `Q >= n^2` entries
-/// for the explicit inverse `M^-1` and as many for the working basis' LU.
-/// `16 Q + 12 E + 150 L` bytes and a few words; `const fn new()` is all
-/// zero bytes, so a `static` lands in `.bss`.
+/// The caller-owned buffers of one LP: a pool of `T` entries holding the
+/// explicit inverse `M^-1` (`n^2`), the working basis' LU (`n^2`) and the
+/// rows' non-zeros (value and 16-bit column each), and `L` lines
+/// (variables + rows): `10 T + 133 L` bytes and a few words. A program of
+/// n variables fits when `2 n^2 + nnz <= T` and `n + m <= L`.
+/// `const fn new()` is all zero bytes, so a `static` lands in `.bss`.
 ///
 /// Life cycle: [`begin`](Self::begin), then bounds, objective and rows in
 /// any order, then [`solve`](Self::solve); `begin` again for another
 /// problem.
 #[derive(Debug, Clone)]
-pub struct RevisedWorkspace<const E: usize, const L: usize, const Q: usize> {
+pub struct RevisedWorkspace<const T: usize, const L: usize> {
     /// Variables n and rows m.
     n: usize,
     m: usize,
@@ -149,18 +153,20 @@ pub struct RevisedWorkspace<const E: usize, const L: usize, const Q: usize> {
     /// Per variable: the objective as given, and scaled.
     c: [f64; L],
     cs: [f64; L],
-    /// Row i's non-zeros are `col/val[end[i-1]..end[i]]`.
+    /// Row i's non-zeros are `col/pool[end[i-1]..end[i]]` (row 0 from
+    /// `base`).
     end: [u32; L],
-    col: [u32; E],
-    val: [f64; E],
+    /// `M^-1` (row-major n x n: row j a structural, column p a position) in
+    /// `[0, n^2)`, the working basis' LU during a rebuild in `[n^2, 2 n^2)`,
+    /// then the rows' values from `base = 2 n^2`.
+    pool: [f64; T],
+    /// Per stored entry (from `base`): its column.
+    col: [u16; T],
+    base: usize,
     /// Per line: 0 when basic, p + 1 when active at position p.
     pos: [u32; L],
     /// Per position p < n: the active line.
     line_at: [u32; L],
-    /// `M^-1`, row-major n x n: row j a structural, column p a position.
-    inv: [f64; Q],
-    /// The working basis' LU during a rebuild.
-    work: [f64; Q],
     piv: [usize; L],
     /// Per structural: its index in S (`usize::MAX` when non-basic).
     map: [usize; L],
@@ -182,13 +188,13 @@ pub struct RevisedWorkspace<const E: usize, const L: usize, const Q: usize> {
     result: SimplexResult,
 }
 
-impl<const E: usize, const L: usize, const Q: usize> Default for RevisedWorkspace<E, L, Q> {
+impl<const T: usize, const L: usize> Default for RevisedWorkspace<T, L> {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
+impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     /// An empty workspace (all zero bytes); `const`, so it can be a `static`.
     pub const fn new() -> Self {
         Self {
@@ -201,12 +207,11 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
             c: [0.0; L],
             cs: [0.0; L],
             end: [0; L],
-            col: [0; E],
-            val: [0.0; E],
+            pool: [0.0; T],
+            col: [0; T],
+            base: 0,
             pos: [0; L],
             line_at: [0; L],
-            inv: [0.0; Q],
-            work: [0.0; Q],
             piv: [0; L],
             map: [0; L],
             dx: [0.0; L],
@@ -223,12 +228,11 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
         }
     }
 
-    /// Capacity in non-zero row entries.
-    pub const ENTRY_CAPACITY: usize = E;
+    /// Capacity in entries: `2 n^2` for the inverse and the LU, plus the
+    /// rows' non-zeros.
+    pub const ENTRY_CAPACITY: usize = T;
     /// Capacity in lines (variables + rows).
     pub const LINE_CAPACITY: usize = L;
-    /// Capacity of the inverse in entries (variables squared must fit).
-    pub const INVERSE_CAPACITY: usize = Q;
 }
 
 const EMPTY: SimplexResult = SimplexResult {
@@ -242,6 +246,12 @@ const EMPTY: SimplexResult = SimplexResult {
 #[inline]
 fn ftol(s: &SimplexSettings, b: f64) -> f64 {
     s.feasibility_abs + s.feasibility_rel * libm::fabs(b)
+}
+
+/// Entry i of a `u16` column array as `usize` (0 outside it).
+#[inline]
+fn cu(s: &[u16], i: usize) -> usize {
+    usize::from(s.get(i).copied().unwrap_or(0))
 }
 
 /// Entry i of a `u32` index array as `usize` (0 outside it).

@@ -2,7 +2,7 @@
 //! duals `y = w^T M^-1`, and the ratio test (Harris' two passes, the
 //! textbook test under Bland's rule) over the sparse rows.
 
-use super::{RevisedWorkspace, ftol, ui};
+use super::{RevisedWorkspace, cu, ftol, ui};
 use crate::mat::{at, put};
 use crate::simplex::SimplexSettings;
 
@@ -23,7 +23,7 @@ pub(super) struct Entering {
     pub mag: f64,
 }
 
-impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
+impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     /// -1, 0, +1: line v below its lower bound (+1: wants to increase),
     /// feasible, above its upper bound.
     #[inline]
@@ -62,8 +62,8 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
             } else {
                 let (a0, a1) = (self.row_start(v - n), ui(&self.end, v - n));
                 for e in a0..a1 {
-                    let j = ui(&self.col, e);
-                    let t = at(&self.g, j) + w * at(&self.val, e);
+                    let j = cu(&self.col, e);
+                    let t = at(&self.g, j) + w * at(&self.pool, e);
                     put(&mut self.g, j, t);
                 }
             }
@@ -87,7 +87,7 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
             if w == 0.0 {
                 continue;
             }
-            let row = self.inv.get(j * n..j * n + n).unwrap_or(&[]);
+            let row = self.pool.get(j * n..j * n + n).unwrap_or(&[]);
             for (y, &a) in self.y.iter_mut().zip(row) {
                 *y += w * a;
             }
@@ -144,7 +144,7 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
     pub(super) fn direction(&mut self, e: &Entering) {
         let n = self.n;
         for j in 0..n {
-            let v = e.dir * at(&self.inv, j * n + e.pos);
+            let v = e.dir * at(&self.pool, j * n + e.pos);
             put(&mut self.dx, j, v);
         }
         for v in 0..n + self.m {

@@ -10,19 +10,14 @@ const EDIT_AFTER_SOLVE: Error = Error::BadSetting {
     name: "RevisedWorkspace: call begin() before editing a solved problem",
 };
 
-impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
+impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     /// Starts a problem of `n_vars` variables, each `0 <= x_j < +inf` with
     /// objective coefficient 0, and no rows. More variables than `L` lines,
-    /// or `n_vars^2 > Q`, is [`Error::Capacity`] ([`Item::LpColumns`]).
+    /// or `2 n_vars^2 > T`, is [`Error::Capacity`] ([`Item::LpColumns`]).
     pub fn begin(&mut self, n_vars: usize) -> Result<(), Error> {
-        if n_vars > L || n_vars.saturating_mul(n_vars) > Q || n_vars > u32::MAX as usize {
-            return Err(Error::Capacity {
-                item: Item::LpColumns,
-                needed: n_vars,
-                capacity: L.min(libm::sqrt(Q as f64) as usize),
-            });
-        }
+        crate::lp::check_revised_columns::<T, L>(n_vars)?;
         self.n = n_vars;
+        self.base = 2 * n_vars * n_vars;
         self.m = 0;
         self.solved = false;
         self.result = EMPTY;
@@ -180,14 +175,16 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
             return Err(non_finite('A', i, j));
         }
         let nnz = row.iter().filter(|&&a| a != 0.0).count();
-        if start + nnz > E {
+        if start + nnz > T {
             return Err(full);
         }
         let mut k = start;
         for (j, &a) in row.iter().enumerate() {
             if a != 0.0 {
-                put_u(&mut self.col, k, j);
-                put(&mut self.val, k, a);
+                if let Some(c) = self.col.get_mut(k) {
+                    *c = u16::try_from(j).unwrap_or(u16::MAX);
+                }
+                put(&mut self.pool, k, a);
                 k += 1;
             }
         }
@@ -227,16 +224,20 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
     /// The first stored entry of row i.
     #[inline]
     pub(super) fn row_start(&self, i: usize) -> usize {
-        if i == 0 { 0 } else { ui(&self.end, i - 1) }
+        if i == 0 {
+            self.base
+        } else {
+            ui(&self.end, i - 1)
+        }
     }
 
     /// Row i's column indices and values.
     #[inline]
-    pub(super) fn row(&self, i: usize) -> (&[u32], &[f64]) {
+    pub(super) fn row(&self, i: usize) -> (&[u16], &[f64]) {
         let (a, b) = (self.row_start(i), ui(&self.end, i));
         (
             self.col.get(a..b).unwrap_or(&[]),
-            self.val.get(a..b).unwrap_or(&[]),
+            self.pool.get(a..b).unwrap_or(&[]),
         )
     }
 

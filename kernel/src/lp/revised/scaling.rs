@@ -20,7 +20,7 @@ fn finite_after(v: f64, f: f64) -> bool {
     !v.is_finite() || (v * f).is_finite()
 }
 
-impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
+impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     /// Equilibrates the stored rows: extreme columns, then rows, then
     /// columns outside [`SCALE_BAND`]; a factor that would overflow a bound,
     /// a right-hand side or a cost is skipped. Sets `unscale` and the scaled
@@ -33,7 +33,7 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
         self.scale_columns(EXTREME_BAND);
         for i in 0..m {
             let (a, b) = (self.row_start(i), super::ui(&self.end, i));
-            let vals = self.val.get_mut(a..b).unwrap_or(&mut []);
+            let vals = self.pool.get_mut(a..b).unwrap_or(&mut []);
             let amax = vals.iter().fold(0.0f64, |t, &v| t.max(libm::fabs(v)));
             let Some(r) = pow2_into(amax, SCALE_BAND) else {
                 continue;
@@ -62,12 +62,14 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
     /// the entries).
     fn scale_columns(&mut self, band: (i32, i32)) {
         let n = self.n;
-        let nnz = self.row_start(self.m).min(E);
+        let (b0, b1) = (self.base, self.row_start(self.m).min(T));
         for v in self.dx.iter_mut().take(n) {
             *v = 0.0;
         }
-        for (&j, &a) in self.col.iter().zip(&self.val).take(nnz) {
-            if let Some(c) = self.dx.get_mut(j as usize) {
+        let cols = self.col.get(b0..b1).unwrap_or(&[]);
+        let vals = self.pool.get(b0..b1).unwrap_or(&[]);
+        for (&j, &a) in cols.iter().zip(vals) {
+            if let Some(c) = self.dx.get_mut(usize::from(j)) {
                 *c = c.max(libm::fabs(a));
             }
         }
@@ -97,8 +99,10 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
             put(&mut self.dx, j, f);
         }
         if any {
-            for (&j, a) in self.col.iter().zip(self.val.iter_mut()).take(nnz) {
-                *a *= at(&self.dx, j as usize);
+            let cols = self.col.get(b0..b1).unwrap_or(&[]);
+            let vals = self.pool.get_mut(b0..b1).unwrap_or(&mut []);
+            for (&j, a) in cols.iter().zip(vals.iter_mut()) {
+                *a *= at(&self.dx, usize::from(j));
             }
         }
     }

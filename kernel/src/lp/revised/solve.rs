@@ -2,7 +2,7 @@
 //! active, then the Phase I/II loop with its certification.
 
 use super::price::{DEGENERATE_GAIN, Entering};
-use super::{MAX_REBUILDS, REFACTOR_EVERY, RevisedWorkspace, put_u, ui};
+use super::{MAX_REBUILDS, REFACTOR_EVERY, RevisedWorkspace, cu, put_u, ui};
 use crate::error::Error;
 use crate::mat::{at, put};
 use crate::simplex::{SimplexResult, SimplexSettings, Status};
@@ -28,7 +28,7 @@ struct Run {
     otol: f64,
 }
 
-impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
+impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     /// Solves the problem (maximises `c^T x`). Bad settings are
     /// [`Error::BadSetting`]; every other outcome is a [`Status`]. A second
     /// call without `begin` returns the first result.
@@ -47,7 +47,7 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
 
     /// The empty-bounds check (`Some` with the infeasible result) and the
     /// scaling.
-    fn prepare(&mut self) -> Option<SimplexResult> {
+    pub(super) fn prepare(&mut self) -> Option<SimplexResult> {
         let lines = self.n + self.m;
         for f in self.unscale.iter_mut().take(lines) {
             *f = 1.0;
@@ -64,7 +64,7 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
 
     /// Every variable active at a finite bound (0 when free), `M = I`,
     /// every logical basic at its row's activity.
-    fn cold_basis(&mut self) {
+    pub(super) fn cold_basis(&mut self) {
         let n = self.n;
         for j in 0..n {
             let (lo, hi) = (at(&self.lo, j), at(&self.hi, j));
@@ -79,11 +79,11 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
             put_u(&mut self.pos, j, j + 1);
             put_u(&mut self.line_at, j, j);
         }
-        for v in self.inv.iter_mut().take(n * n) {
+        for v in self.pool.iter_mut().take(n * n) {
             *v = 0.0;
         }
         for j in 0..n {
-            put(&mut self.inv, j * n + j, 1.0);
+            put(&mut self.pool, j * n + j, 1.0);
         }
         self.updates = 0;
         for i in 0..self.m {
@@ -96,7 +96,7 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
     /// Makes each equality row active: it replaces the active line (not
     /// fixed) whose release moves it fastest (partial pivoting), the point
     /// moving onto the equality. Returns the pivots done.
-    fn activate_equalities(&mut self, s: &SimplexSettings) -> usize {
+    pub(super) fn activate_equalities(&mut self, s: &SimplexSettings) -> usize {
         let n = self.n;
         let mut pivots = 0usize;
         for i in 0..self.m {
@@ -111,9 +111,9 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
             }
             let (a0, a1) = (self.row_start(i), ui(&self.end, i));
             for e in a0..a1 {
-                let j = ui(&self.col, e);
-                let a = at(&self.val, e);
-                let row = self.inv.get(j * n..j * n + n).unwrap_or(&[]);
+                let j = cu(&self.col, e);
+                let a = at(&self.pool, e);
+                let row = self.pool.get(j * n..j * n + n).unwrap_or(&[]);
                 for (d, &r) in self.z.iter_mut().zip(row) {
                     *d += a * r;
                 }
@@ -156,7 +156,7 @@ impl<const E: usize, const L: usize, const Q: usize> RevisedWorkspace<E, L, Q> {
     }
 
     /// The Phase I/II loop from the current basis to a certified outcome.
-    fn phases(&mut self, pivots: usize, s: &SimplexSettings) -> SimplexResult {
+    pub(super) fn phases(&mut self, pivots: usize, s: &SimplexSettings) -> SimplexResult {
         let (n, m) = (self.n, self.m);
         let cmax = (0..n).fold(0.0f64, |a, j| a.max(libm::fabs(at(&self.cs, j))));
         let mut run = Run {
