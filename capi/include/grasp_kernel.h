@@ -30,22 +30,22 @@
 /**
  * Bytes of an analyzer at `GK_PRESET_SMALL`.
  */
-#define GK_ANALYZER_SMALL_SIZE 63696
+#define GK_ANALYZER_SMALL_SIZE 55328
 
 /**
  * Bytes of an analyzer at `GK_PRESET_SHIPPED`.
  */
-#define GK_ANALYZER_SHIPPED_SIZE 694240
+#define GK_ANALYZER_SHIPPED_SIZE 533624
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SMALL`.
  */
-#define GK_SOLVER_SMALL_SIZE 44144
+#define GK_SOLVER_SMALL_SIZE 34160
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SHIPPED`.
  */
-#define GK_SOLVER_SHIPPED_SIZE 404208
+#define GK_SOLVER_SHIPPED_SIZE 221704
 
 /**
  * Alignment of a grasp (both presets).
