@@ -1,9 +1,8 @@
 //! The explicit inverse `M^-1` of the active-constraint matrix: its rebuild
-//! from a fresh LU of the working basis `A[R, S]`, the rank-1 update of a
+//! from a fresh inverse of the working basis `A[R, S]`, the rank-1 update of a
 //! pivot (one row of `M` replaced), and the point recomputed from it.
 
 use super::{RevisedWorkspace, cu, ui};
-use crate::linalg::lu;
 use crate::mat::{at, put};
 
 /// A pivot whose recomputed value differs from the ratio test's rate by
@@ -18,9 +17,10 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
         self.pool.get(j * n..j * n + n).unwrap_or(&[])
     }
 
-    /// Rebuilds `M^-1` from the stored rows: a dense LU with partial
-    /// pivoting of the working basis `B = A[R, S]` (rows whose logical is
-    /// active, basic structurals), then, with `M` ordered (S, N),
+    /// Rebuilds `M^-1` from the stored rows: the inverse of the working
+    /// basis `B = A[R, S]` (rows whose logical is active, basic
+    /// structurals) by Gauss-Jordan elimination with partial pivoting, then,
+    /// with `M` ordered (S, N),
     /// `M^-1 = [[B^-1, -B^-1 A[R, N]], [0, I]]`. False when `B` is singular
     /// to working precision or the basis bookkeeping is inconsistent.
     pub(super) fn refactor(&mut self) -> bool {
@@ -60,14 +60,15 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
             }
             rho += 1;
         }
-        let lu_ok = match self.pool.get_mut(nn..) {
-            Some(work) => lu::factor(work, k, &mut self.piv),
+        // B^-1 in place (Gauss-Jordan), then scattered into M^-1.
+        let inverted = match self.pool.get_mut(nn..nn + k * k) {
+            Some(work) => invert_in_place(work, k, &mut self.piv, &mut self.z),
             None => false,
         };
-        if !lu_ok {
+        if !inverted {
             return false;
         }
-        for v in self.pool.iter_mut().take(n * n) {
+        for v in self.pool.iter_mut().take(nn) {
             *v = 0.0;
         }
         // Non-basic structurals: their unit rows.
@@ -83,19 +84,10 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
             if ui(&self.line_at, p) < n {
                 continue;
             }
-            for (t, v) in self.z.iter_mut().take(k).enumerate() {
-                *v = if t == rho { 1.0 } else { 0.0 };
-            }
-            lu::solve(
-                self.pool.get(nn..).unwrap_or(&[]),
-                k,
-                &self.piv,
-                &mut self.z,
-            );
             for j in 0..n {
                 let s = self.map.get(j).copied().unwrap_or(usize::MAX);
                 if s < k {
-                    let v = at(&self.z, s);
+                    let v = at(&self.pool, nn + s * k + rho);
                     put(&mut self.pool, j * n + p, v);
                 }
             }
@@ -215,4 +207,87 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
             }
         }
     }
+}
+
+/// Relative pivot floor of [`invert_in_place`]: a column whose largest
+/// candidate pivot is at most this fraction of the largest |entry| is
+/// singular to working precision (the rule of [`crate::linalg::lu`]).
+const SINGULAR: f64 = 1e-14;
+
+/// Inverts the row-major `k x k` matrix `a[..k * k]` in place by
+/// Gauss-Jordan elimination with partial (row) pivoting, the interchanges
+/// in `perm` and a pivot row in `scratch` (each at least k long). False
+/// when a pivot is at most [`SINGULAR`] times the largest |entry|, an entry
+/// is not finite, or a slice is too short.
+fn invert_in_place(a: &mut [f64], k: usize, perm: &mut [usize], scratch: &mut [f64]) -> bool {
+    let (Some(a), Some(perm), Some(prow)) =
+        (a.get_mut(..k * k), perm.get_mut(..k), scratch.get_mut(..k))
+    else {
+        return false;
+    };
+    if k == 0 {
+        return true;
+    }
+    let amax = a.iter().fold(0.0f64, |t, &v| t.max(libm::fabs(v)));
+    if !amax.is_finite() {
+        return false;
+    }
+    let tiny = amax * SINGULAR;
+    for c in 0..k {
+        let mut p = c;
+        let mut best = 0.0f64;
+        for (r, row) in a.chunks_exact(k).enumerate().skip(c) {
+            let v = libm::fabs(at(row, c));
+            if v > best {
+                best = v;
+                p = r;
+            }
+        }
+        if best <= tiny {
+            return false;
+        }
+        if let Some(x) = perm.get_mut(c) {
+            *x = p;
+        }
+        if p != c {
+            for t in 0..k {
+                let (u, v) = (at(a, c * k + t), at(a, p * k + t));
+                put(a, c * k + t, v);
+                put(a, p * k + t, u);
+            }
+        }
+        // Row c scaled by 1 / pivot, its pivot entry replaced by 1 / pivot.
+        let inv_d = 1.0 / at(a, c * k + c);
+        for (d, &v) in prow.iter_mut().zip(a.get(c * k..c * k + k).unwrap_or(&[])) {
+            *d = v * inv_d;
+        }
+        put(prow, c, inv_d);
+        for (r, row) in a.chunks_exact_mut(k).enumerate() {
+            if r == c {
+                for (x, &v) in row.iter_mut().zip(prow.iter()) {
+                    *x = v;
+                }
+                continue;
+            }
+            let f = at(row, c);
+            if f != 0.0 {
+                put(row, c, 0.0);
+                for (x, &v) in row.iter_mut().zip(prow.iter()) {
+                    *x -= f * v;
+                }
+            }
+        }
+    }
+    // Undo the interchanges on the columns, last first.
+    for c in (0..k).rev() {
+        let p = perm.get(c).copied().unwrap_or(c);
+        if p != c && p < k {
+            for row in a.chunks_exact_mut(k) {
+                let (u, v) = (at(row, c), at(row, p));
+                put(row, c, v);
+                put(row, p, u);
+            }
+        }
+    }
+    a.iter().all(|v| v.is_finite())
 }

@@ -58,9 +58,9 @@
 //!
 //! The *working basis* `A[R, S]` (R: rows whose logical is active, S: basic
 //! structurals, k = |R| = |S| <= n) is what gets factored: `M^-1` is rebuilt
-//! from a dense LU with partial pivoting of that k x k block
-//! ([`crate::linalg::lu`]) every [`REFACTOR_EVERY`] updates, and before an
-//! outcome is claimed. Why the n x n inverse rather than a k x k one with
+//! from a fresh inverse of that k x k block (Gauss-Jordan elimination with
+//! partial pivoting, the singularity rule of [`crate::linalg::lu`]) every
+//! [`REFACTOR_EVERY`] updates, and before an outcome is claimed. Why the n x n inverse rather than a k x k one with
 //! bordered updates: a pivot is then always one row replacement (the four
 //! cases "k grows, shrinks, swaps a row or a column" are one formula), and
 //! the blocks the k x k form saves are identity or zero for the unit rows.
@@ -82,7 +82,7 @@
 //!
 //! *Certification.* No outcome is claimed from updated numbers. When
 //! pricing finds no improving line, or an improving line no blocking one,
-//! `M^-1` is rebuilt from the stored (scaled) rows with a fresh LU, the
+//! `M^-1` is rebuilt from the stored (scaled) rows (a fresh inverse), the
 //! point is recomputed from the active lines' values (`x = M^-1 b`, then one
 //! step of iterative refinement `x += M^-1 (b - M x)`), every basic
 //! logical is recomputed as its row's activity, the bounds of every basic
@@ -101,8 +101,8 @@
 //! `n x` (non-zero costs). The Phase I/II loop does at most
 //! `pivot_limit_factor * (m + n)` pivots and bound flips, and fewer than
 //! `n + 3` passes without one after each pivot or rebuild; reaching that is
-//! [`Status::IterationLimit`]. A rebuild is one `k x k` LU (`k <= n`) and
-//! `k` triangular solves.
+//! [`Status::IterationLimit`]. A rebuild is one `k x k` Gauss-Jordan
+//! inversion (`k <= n`, `k^3` multiply-adds) and `n x nnz(R)` more.
 //!
 //! # Errors and outcomes
 //!
@@ -121,8 +121,8 @@ pub use warm::Basis;
 
 use crate::simplex::{SimplexResult, SimplexSettings, Status};
 
-/// Rank-1 updates of `M^-1` after which it is rebuilt from a fresh LU of
-/// the working basis (and the point recomputed from it).
+/// Rank-1 updates of `M^-1` after which it is rebuilt from a fresh inverse
+/// of the working basis (and the point recomputed from it).
 pub const REFACTOR_EVERY: usize = 48;
 
 /// Fresh rebuilds (for certification, a rejected pivot or a failed update)
@@ -130,7 +130,7 @@ pub const REFACTOR_EVERY: usize = 48;
 pub const MAX_REBUILDS: usize = 6;
 
 /// The caller-owned buffers of one LP: a pool of `T` entries holding the
-/// explicit inverse `M^-1` (`n^2`), the working basis' LU (`n^2`) and the
+/// explicit inverse `M^-1` (`n^2`), the working basis' inverse during a rebuild (`n^2`) and the
 /// rows' non-zeros (value and 16-bit column each), and `L` lines
 /// (variables + rows): `10 T + 133 L` bytes and a few words. A program of
 /// n variables fits when `2 n^2 + nnz <= T` and `n + m <= L`.
@@ -157,7 +157,7 @@ pub struct RevisedWorkspace<const T: usize, const L: usize> {
     /// `base`).
     end: [u32; L],
     /// `M^-1` (row-major n x n: row j a structural, column p a position) in
-    /// `[0, n^2)`, the working basis' LU during a rebuild in `[n^2, 2 n^2)`,
+    /// `[0, n^2)`, the working basis' inverse during a rebuild in `[n^2, 2 n^2)`,
     /// then the rows' values from `base = 2 n^2`.
     pool: [f64; T],
     /// Per stored entry (from `base`): its column.
@@ -228,7 +228,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
         }
     }
 
-    /// Capacity in entries: `2 n^2` for the inverse and the LU, plus the
+    /// Capacity in entries: `2 n^2` for the inverse and the working basis' inverse, plus the
     /// rows' non-zeros.
     pub const ENTRY_CAPACITY: usize = T;
     /// Capacity in lines (variables + rows).

@@ -142,20 +142,44 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     /// `M^-1`) and every basic line's rate along it into `rate` (a basic
     /// structural's entry, a basic logical's sparse row dot).
     pub(super) fn direction(&mut self, e: &Entering) {
-        let n = self.n;
-        for j in 0..n {
-            let v = e.dir * at(&self.pool, j * n + e.pos);
-            put(&mut self.dx, j, v);
+        let (n, m) = (self.n, self.m);
+        if let (Some(dx), Some(inv)) = (self.dx.get_mut(..n), self.pool.get(..n * n)) {
+            for (d, row) in dx.iter_mut().zip(inv.chunks_exact(n.max(1))) {
+                *d = e.dir * at(row, e.pos);
+            }
         }
-        for v in 0..n + self.m {
-            let r = if ui(&self.pos, v) != 0 {
-                0.0
-            } else if v < n {
-                at(&self.dx, v)
+        // Basic structurals: their entry; active lines: 0.
+        for j in 0..n {
+            let r = if ui(&self.pos, j) == 0 {
+                at(&self.dx, j)
             } else {
-                self.row_dot(v - n, &self.dx)
+                0.0
             };
-            put(&mut self.rate, v, r);
+            put(&mut self.rate, j, r);
+        }
+        // Logicals: one pass over the stored rows (CSR), no per-row lookups.
+        let (Some(ends), Some(pos), Some(rate)) = (
+            self.end.get(..m),
+            self.pos.get(n..n + m),
+            self.rate.get_mut(n..n + m),
+        ) else {
+            return;
+        };
+        let dx = self.dx.get(..n).unwrap_or(&[]);
+        let mut start = self.base;
+        for ((&end, &p), r) in ends.iter().zip(pos).zip(rate.iter_mut()) {
+            let end = end as usize;
+            *r = if p != 0 {
+                0.0
+            } else {
+                let cols = self.col.get(start..end).unwrap_or(&[]);
+                let vals = self.pool.get(start..end).unwrap_or(&[]);
+                cols.iter()
+                    .zip(vals)
+                    .map(|(&j, &a)| a * dx.get(usize::from(j)).copied().unwrap_or(0.0))
+                    .sum()
+            };
+            start = end;
         }
     }
 

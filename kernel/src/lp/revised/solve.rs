@@ -133,16 +133,19 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
                 continue;
             };
             let w = ui(&self.line_at, q);
-            let e = Entering {
-                pos: q,
-                line: w,
-                dir: 1.0,
-                mag: 0.0,
-            };
             let zq = at(&self.z, q);
             let sv = self.row_dot(i, &self.x);
-            self.direction(&e);
-            self.step(&e, (target - sv) / zq);
+            // Along column q of M^-1 (w, a structural, moves by 1): the
+            // structurals only; the basic logicals are recomputed once below.
+            let t = (target - sv) / zq;
+            for j in 0..n {
+                let v = at(&self.x, j) + t * at(&self.pool, j * n + q);
+                put(&mut self.x, j, v);
+            }
+            if w >= n {
+                let v = at(&self.x, w) + t;
+                put(&mut self.x, w, v);
+            }
             if !self.replace_row(q, v, zq) {
                 continue;
             }
@@ -151,6 +154,14 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
             put_u(&mut self.pos, v, q + 1);
             put_u(&mut self.line_at, q, v);
             pivots += 1;
+        }
+        if pivots > 0 {
+            for i in 0..self.m {
+                if ui(&self.pos, n + i) == 0 {
+                    let a = self.row_dot(i, &self.x);
+                    put(&mut self.x, n + i, a);
+                }
+            }
         }
         pivots
     }
@@ -184,7 +195,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
         self.finish(Status::IterationLimit, run.pivots)
     }
 
-    /// Rebuilds `M^-1` from a fresh LU and recomputes the point from it
+    /// Rebuilds `M^-1` from a fresh inverse and recomputes the point from it
     /// (the true bounds restored first); `Some(Numerical)` when the rebuilds
     /// are used up or the working basis is singular.
     fn rebuild(&mut self, run: &mut Run) -> Option<Status> {

@@ -3,7 +3,7 @@
 //! sides) starts from the active set the last optimal solve ended with.
 //!
 //! [`RevisedWorkspace::solve_from`] installs the recorded active lines
-//! (each on the bound it sat on), rebuilds `M^-1` from a fresh LU of the
+//! (each on the bound it sat on), rebuilds `M^-1` from a fresh inverse of the
 //! working basis of the new rows, recomputes the point and runs Phase I/II
 //! from there; the outcome is certified exactly as a cold solve's. A basis
 //! that does not fit (another shape, lines that are not distinct) or whose
