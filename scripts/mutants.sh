@@ -10,7 +10,7 @@
 #
 #   scripts/mutants.sh SLICE [BUDGET_SECONDS]
 #
-# SLICE: form | lp1_check | verify | force | cone | contact_forces | validate | list
+# SLICE: form | lp1_check | verify | force | force_check | cone | contact_forces | validate | list
 # BUDGET_SECONDS (default 3600): the whole slice is stopped (SIGINT, so
 # cargo-mutants restores the source) when it runs over; the mutants not
 # reached are then simply absent from the slice's outcomes.
@@ -31,17 +31,18 @@ case "$slice" in
   lp1_check) file=kernel/src/closure/lp1_check.rs ;;
   verify) file=kernel/src/lp/verify.rs ;;
   force) file=kernel/src/closure/force.rs ;;
+  force_check) file=kernel/src/closure/force_check.rs ;;
   cone) file=kernel/src/closure/cone.rs ;;
   contact_forces) file="kernel/src/controller/*.rs" ;;
   validate) file=host/src/validate.rs ;;
   list)
-    for f in kernel/src/closure/{form,lp1_check,force,cone}.rs kernel/src/lp/verify.rs "kernel/src/controller/*.rs" host/src/validate.rs; do
+    for f in kernel/src/closure/{form,lp1_check,force,force_check,cone}.rs kernel/src/lp/verify.rs "kernel/src/controller/*.rs" host/src/validate.rs; do
       echo "$f: $(cargo mutants --list --file "$f" | wc -l) mutants"
     done
     exit 0
     ;;
   *)
-    echo "usage: scripts/mutants.sh form|lp1_check|verify|force|cone|contact_forces|validate|list [BUDGET_SECONDS]" >&2
+    echo "usage: scripts/mutants.sh form|lp1_check|verify|force|force_check|cone|contact_forces|validate|list [BUDGET_SECONDS]" >&2
     exit 2
     ;;
 esac
@@ -50,10 +51,11 @@ esac
 # mutant's rebuild short; a mutant missed here could still be caught by
 # another binary, so "missed" is conservative).
 case "$slice" in
-  form) tests=(--lib --test form_closure --test thresholds) ;;
+  form) tests=(--lib --test form_closure --test thresholds --test lp_capacity) ;;
   lp1_check) tests=(--test lp1_check --test form_closure) ;;
   verify) tests=(--lib --test lp1_check --test force_closure --test lp2_oracle) ;;
-  force) tests=(--lib --test force_closure --test lp2_oracle --test sf_cone --test thresholds) ;;
+  force) tests=(--lib --test force_closure --test lp2_oracle --test sf_cone --test thresholds --test force_check --test lp_capacity) ;;
+  force_check) tests=(--test force_check --test force_closure) ;;
   cone) tests=(--lib --test cone --test sf_cone --test lp2_oracle --test force_closure) ;;
   contact_forces) tests=(--test force_closure --test thresholds --test front_door --test grip) ;;
   validate) tests=(--test validate_checks --test cli) ;;

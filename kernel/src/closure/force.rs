@@ -21,8 +21,6 @@
 use crate::cone::{self, ConeSettings};
 use crate::config::Settings;
 use crate::error::Error;
-use crate::linalg::mat::dot_abs;
-use crate::lp::verify::Violation;
 pub use crate::lp::verify::{LpOutcome, VERIFY_FACTOR};
 use crate::mat::Mat;
 use crate::simplex::{Relation, SimplexSettings, SimplexWorkspace, Status};
@@ -97,28 +95,6 @@ pub(crate) struct Lp2Program<'a> {
     pub(crate) rhs: &'a [f64],
     pub(crate) budget: f64,
     pub(crate) d_lower: f64,
-}
-
-/// Relative violation of `G lambda = rhs` and `e lambda <= budget` by the
-/// point in `lp` (lambda first, then d).
-fn verify_common<const C: usize, const N: usize, const T: usize, const L: usize>(
-    sys: &System<C, N>,
-    rhs: &[f64],
-    budget: f64,
-    lp: &SimplexWorkspace<T, L>,
-    v: &mut Violation,
-) {
-    let l = sys.l();
-    let x = |k: usize| lp.value(k);
-    for a in 0..sys.n_nu() {
-        let b = rhs.get(a).copied().unwrap_or(0.0);
-        v.dot_row(sys.g.row(a).iter().copied(), (0..l).map(x), Relation::Eq, b);
-    }
-    let (sum, abs) = sys.blocks().iter().fold((0.0, 0.0), |(s, t), b| {
-        let n = x(b.offset);
-        (s + n, t + libm::fabs(n))
-    });
-    v.row(sum, abs, Relation::Le, budget);
 }
 
 /// Adds the rows `F_i lambda_i - d >= 0` of every contact (28.45, 28.46)
@@ -250,23 +226,15 @@ pub(crate) fn solve_lp2<
     add_budget(sys, budget, &mut ws.lp)?;
     let r = ws.lp.solve(lp_settings)?;
     // Independent check of the point against the printed program.
-    let mut v = Violation(0.0);
-    verify_common(sys, rhs, budget, &ws.lp, &mut v);
-    let dv = ws.lp.value(d);
-    v.row(
-        dv,
-        libm::fabs(dv),
-        Relation::Ge,
-        if d_lower.is_finite() { d_lower } else { dv },
+    let x = ws.lp.solution();
+    let violation = super::force_check::lp2_point(
+        sys,
+        program,
+        cone::table_rows(sys, cone_settings, &ws.faces),
+        x.get(..d).unwrap_or(x),
+        ws.lp.value(d),
     );
-    for (offset, face) in cone::table_rows(sys, cone_settings, &ws.faces) {
-        let (sum, abs) = dot_abs(
-            face.iter().copied(),
-            (offset..offset + face.len()).map(|k| ws.lp.value(k)),
-        );
-        v.row(sum - dv, abs + libm::fabs(dv), Relation::Ge, 0.0);
-    }
-    Ok(LpOutcome::verified(r, v.0, lp_settings))
+    Ok(LpOutcome::verified(r, violation, lp_settings))
 }
 
 /// LP3: d* > 0 when an internal force with positive normal components
@@ -309,19 +277,9 @@ fn lp3_checked<const C: usize, const N: usize, const T: usize, const L: usize>(
     add_budget(sys, n_c as f64, lp)?;
     let r = lp.solve(lp_settings)?;
     // Independent check of the point against the printed program.
-    let mut v = Violation(0.0);
-    verify_common(sys, &[], n_c as f64, lp, &mut v);
-    let dv = lp.value(d);
-    v.row(dv, libm::fabs(dv), Relation::Ge, 0.0);
-    for q in 0..n_q {
-        let (sum, abs) = dot_abs((0..d).map(|k| sys.j.get(k, q)), (0..d).map(|k| lp.value(k)));
-        v.row(sum, abs, Relation::Eq, 0.0);
-    }
-    for b in sys.blocks() {
-        let n = lp.value(b.offset);
-        v.row(n - dv, libm::fabs(n) + libm::fabs(dv), Relation::Ge, 0.0);
-    }
-    Ok(LpOutcome::verified(r, v.0, lp_settings))
+    let x = lp.solution();
+    let violation = super::force_check::lp3_point(sys, x.get(..d).unwrap_or(x), lp.value(d));
+    Ok(LpOutcome::verified(r, violation, lp_settings))
 }
 
 /// Why a grasp is not force closed.

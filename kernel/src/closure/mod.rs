@@ -5,9 +5,11 @@
 pub mod cone;
 pub mod exact;
 pub mod force;
+pub mod force_check;
 pub mod form;
 pub mod lp1_check;
 pub mod nguyen;
 
+pub use force_check::{lp2_violation, lp3_violation};
 pub use form::*;
 pub use lp1_check::lp1_violation;

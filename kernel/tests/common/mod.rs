@@ -152,3 +152,52 @@ impl Rng {
         a + (b - a) * self.next()
     }
 }
+
+/// A planar system given by its matrices (G: 3 rows of l entries, J: l rows
+/// of n_q entries or empty), at the capacity of 4 contacts.
+pub fn planar_matrices(
+    g: &[&[f64]],
+    j: &[&[f64]],
+    contacts: &[(ContactModel, f64, f64)],
+) -> grasp_kernel::System<4, 64> {
+    let mut sys = grasp_kernel::System::new();
+    sys.from_matrices(
+        &grasp_kernel::Matrices {
+            space: Space::Planar,
+            g,
+            j,
+            contacts,
+        },
+        &grasp_kernel::Settings::DEFAULT,
+    )
+    .unwrap();
+    sys
+}
+
+/// The diagonal squeeze of `force_check.rs`: two planar HF contacts at
+/// (1, 1) and (-1, -1), normals -x and +x, tangents -y and +y, friction
+/// mu1 and mu2; columns (n1, t1, n2, t2), N(G) = span (1, 1, 1, 1).
+pub fn diagonal_squeeze(mu1: f64, mu2: f64) -> grasp_kernel::System<4, 64> {
+    let hf = ContactModel::HF;
+    planar_matrices(
+        &[
+            &[-1.0, 0.0, 1.0, 0.0],
+            &[0.0, -1.0, 0.0, 1.0],
+            &[1.0, -1.0, 1.0, -1.0],
+        ],
+        &[],
+        &[(hf, mu1, 0.0), (hf, mu2, 0.0)],
+    )
+}
+
+/// Two planar frictionless contacts pushing against each other along x
+/// (G's rows (-1, 1), (0, 0), (0, 0)) and one joint whose column of J is
+/// `j` (l = 2 rows, n_q = 1), or no joint.
+pub fn pwof_squeeze(j: Option<[f64; 2]>) -> grasp_kernel::System<4, 64> {
+    let p = (ContactModel::PwoF, 0.0, 0.0);
+    let g: [&[f64]; 3] = [&[-1.0, 1.0], &[0.0, 0.0], &[0.0, 0.0]];
+    match j {
+        Some([a, b]) => planar_matrices(&g, &[&[a], &[b]], &[p, p]),
+        None => planar_matrices(&g, &[], &[p, p]),
+    }
+}
