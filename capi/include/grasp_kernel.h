@@ -30,12 +30,12 @@
 /**
  * Bytes of an analyzer at `GK_PRESET_SMALL`.
  */
-#define GK_ANALYZER_SMALL_SIZE 63696
+#define GK_ANALYZER_SMALL_SIZE 52552
 
 /**
  * Bytes of an analyzer at `GK_PRESET_SHIPPED`.
  */
-#define GK_ANALYZER_SHIPPED_SIZE 694240
+#define GK_ANALYZER_SHIPPED_SIZE 529912
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SMALL`.

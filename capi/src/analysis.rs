@@ -9,7 +9,7 @@ use core::ffi::c_void;
 use grasp_kernel::caps::{Capacity, Shipped, Small};
 use grasp_kernel::force::LpOutcome;
 use grasp_kernel::simplex::{SimplexResult, Status};
-use grasp_kernel::subspace::SubspaceWorkspace;
+use grasp_kernel::subspace::SubspaceBases;
 use grasp_kernel::{Analysis, Analyzer, Mat};
 
 use crate::grasp::{GraspRef, gk_grasp, grasp_ref};
@@ -343,17 +343,6 @@ pub struct gk_basis_shape {
     pub cols: usize,
 }
 
-fn pick<const W: usize>(s: &SubspaceWorkspace<W>, which: u32) -> Result<&Mat<W>, gk_error_detail> {
-    match which {
-        1 => Ok(s.null_j()),
-        2 => Ok(s.null_gt()),
-        3 => Ok(s.null_g()),
-        4 => Ok(s.null_jt()),
-        5 => Ok(s.null_g_jt()),
-        _ => Err(gk_error_detail::of(gk_status::GK_ERR_BAD_ENUM)),
-    }
-}
-
 /// Copies basis `m` row-major into `len` doubles at `buf`.
 fn copy_basis<const W: usize>(
     m: &Mat<W>,
@@ -378,15 +367,22 @@ fn copy_basis<const W: usize>(
     Ok(gk_basis_shape { rows, cols })
 }
 
-fn basis<K: Capacity, const W: usize>(
+fn basis<K: Capacity, const L2: usize, const Q2: usize>(
     a: &Analyzer<K>,
-    bases: &SubspaceWorkspace<W>,
+    s: &SubspaceBases<L2, Q2>,
     (which, buf, len): (u32, *mut f64, usize),
 ) -> Result<gk_basis_shape, gk_error_detail> {
     if a.analysis().is_none() {
         return Err(gk_error_detail::of(gk_status::GK_ERR_NO_ANALYSIS));
     }
-    copy_basis(pick(bases, which)?, buf, len)
+    match which {
+        1 => copy_basis(s.null_j(), buf, len),
+        2 => copy_basis(s.null_gt(), buf, len),
+        3 => copy_basis(s.null_g(), buf, len),
+        4 => copy_basis(s.null_jt(), buf, len),
+        5 => copy_basis(s.null_g_jt(), buf, len),
+        _ => Err(gk_error_detail::of(gk_status::GK_ERR_BAD_ENUM)),
+    }
 }
 
 /// Copies an orthonormal null-space basis of the last successful analysis

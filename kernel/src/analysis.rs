@@ -37,14 +37,15 @@
 //! ```
 
 use crate::caps::{self, Capacity};
-use crate::closure::{self, ClosureWorkspace, FormClosure, Lp1Variant};
+use crate::closure::{self, FormClosure, Lp1Variant};
 use crate::config::{Config, ConfigSlot, Settings};
 use crate::error::Error;
 use crate::exact::{self, ExactClosure};
 use crate::force::{self, ForceClosure, ForceWorkspace};
 use crate::frame::Space;
 use crate::grasp::Grasp;
-use crate::subspace::{self, SubspaceWorkspace, Subspaces};
+use crate::simplex::SimplexWorkspace;
+use crate::subspace::{self, SubspaceBases, SubspaceScratch, Subspaces};
 use crate::system::{Matrices, System};
 
 /// The dimensions of the analysed system.
@@ -81,25 +82,33 @@ pub struct Analysis {
     pub exact: Option<ExactClosure>,
 }
 
-/// The buffers of one [`Analyzer`]: the system, the subspace workspace, the
-/// form-closure workspace and the force-closure workspace. Sized by
-/// [`capacity!`](crate::capacity); the sizes are checked at compile time.
+/// The buffers of one [`Analyzer`]: the system, the null-space bases, the
+/// working buffers of the subspace analysis (whose SVD also decomposes G_n
+/// for the Form Closure Test, which runs after it), LP1's simplex and the
+/// force-closure workspace. Sized by [`capacity!`](crate::capacity) (the
+/// subspace buffers by [`caps::analysis_subspace`]); the sizes are checked
+/// at compile time.
 #[derive(Debug, Clone)]
 pub struct AnalysisWorkspace<
     const C: usize,
     const Q: usize,
     const N: usize,
-    const W: usize,
+    const B: usize,
+    const BQ: usize,
+    const X: usize,
+    const U: usize,
+    const V: usize,
+    const K: usize,
     const T1: usize,
     const L1: usize,
-    const S1: usize,
     const T: usize,
     const L: usize,
     const F: usize,
 > {
     system: System<C, N>,
-    subspace: SubspaceWorkspace<W>,
-    form: ClosureWorkspace<T1, L1, S1>,
+    bases: SubspaceBases<B, BQ>,
+    work: SubspaceScratch<X, U, V, K>,
+    form: SimplexWorkspace<T1, L1>,
     force: ForceWorkspace<T, L, F>,
 }
 
@@ -107,33 +116,37 @@ impl<
     const C: usize,
     const Q: usize,
     const N: usize,
-    const W: usize,
+    const B: usize,
+    const BQ: usize,
+    const X: usize,
+    const U: usize,
+    const V: usize,
+    const K: usize,
     const T1: usize,
     const L1: usize,
-    const S1: usize,
     const T: usize,
     const L: usize,
     const F: usize,
-> AnalysisWorkspace<C, Q, N, W, T1, L1, S1, T, L, F>
+> AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T1, L1, T, L, F>
 {
     /// Empty buffers. A size too small for `C` contacts and `Q` joints fails
     /// to compile.
     pub const fn new() -> Self {
         const {
             assert!(N >= caps::system_entries(C, Q), "system buffer too small");
-            assert!(
-                W >= caps::subspace_entries(C, Q),
-                "subspace buffer too small"
-            );
+            let s = caps::analysis_subspace(C, Q);
+            assert!(B >= s.bases_l && BQ >= s.bases_q, "basis buffer too small");
+            assert!(X >= s.scratch && K >= s.small, "subspace buffer too small");
+            assert!(U >= s.svd_u && V >= s.svd_v, "SVD buffer too small");
             assert!(T1 >= caps::lp1_entries(C) && L1 >= caps::lp1_lines(C));
-            assert!(S1 >= caps::lp1_svd_entries(C), "G_n SVD buffer too small");
             assert!(T >= caps::force_entries(C, Q, 3) && L >= caps::force_lines(C, Q, 3));
             assert!(F >= caps::face_entries(C, 3), "face buffer too small");
         }
         Self {
             system: System::new(),
-            subspace: SubspaceWorkspace::new(),
-            form: ClosureWorkspace::new(),
+            bases: SubspaceBases::new(),
+            work: SubspaceScratch::new(),
+            form: SimplexWorkspace::new(),
             force: ForceWorkspace::new(),
         }
     }
@@ -143,14 +156,18 @@ impl<
     const C: usize,
     const Q: usize,
     const N: usize,
-    const W: usize,
+    const B: usize,
+    const BQ: usize,
+    const X: usize,
+    const U: usize,
+    const V: usize,
+    const K: usize,
     const T1: usize,
     const L1: usize,
-    const S1: usize,
     const T: usize,
     const L: usize,
     const F: usize,
-> Default for AnalysisWorkspace<C, Q, N, W, T1, L1, S1, T, L, F>
+> Default for AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T1, L1, T, L, F>
 {
     fn default() -> Self {
         Self::new()
@@ -164,7 +181,7 @@ pub trait AnalysisBuffers {
     type Grasp;
     /// The system type held.
     type System;
-    /// The subspace workspace type held (it keeps the null-space bases).
+    /// The null-space bases type held.
     type Subspace;
     /// Selects G and J of `grasp` into the system (28.18).
     fn load_grasp(&mut self, grasp: &Self::Grasp, settings: &Settings) -> Result<(), Error>;
@@ -181,7 +198,7 @@ pub trait AnalysisBuffers {
     ) -> Result<Analysis, Error>;
     /// The loaded system.
     fn system(&self) -> &Self::System;
-    /// The subspace workspace, holding the bases of the last analysis.
+    /// The null-space bases of the last analysis.
     fn subspace(&self) -> &Self::Subspace;
 }
 
@@ -189,18 +206,22 @@ impl<
     const C: usize,
     const Q: usize,
     const N: usize,
-    const W: usize,
+    const B: usize,
+    const BQ: usize,
+    const X: usize,
+    const U: usize,
+    const V: usize,
+    const K: usize,
     const T1: usize,
     const L1: usize,
-    const S1: usize,
     const T: usize,
     const L: usize,
     const F: usize,
-> AnalysisBuffers for AnalysisWorkspace<C, Q, N, W, T1, L1, S1, T, L, F>
+> AnalysisBuffers for AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T1, L1, T, L, F>
 {
     type Grasp = Grasp<C, Q>;
     type System = System<C, N>;
-    type Subspace = SubspaceWorkspace<W>;
+    type Subspace = SubspaceBases<B, BQ>;
 
     fn load_grasp(&mut self, grasp: &Grasp<C, Q>, settings: &Settings) -> Result<(), Error> {
         grasp.system_into(settings, &mut self.system)
@@ -217,9 +238,16 @@ impl<
         exact: bool,
     ) -> Result<Analysis, Error> {
         let sys = &self.system;
-        let subspaces = subspace::analyze(sys, &config.tolerances, &mut self.subspace)?;
-        let form_closure =
-            closure::form_closure_checked(sys, rows, Lp1Variant::Standard, config, &mut self.form)?;
+        let subspaces =
+            subspace::analyze_into(sys, &config.tolerances, &mut self.bases, &mut self.work)?;
+        let form_closure = closure::form_closure_checked(
+            sys,
+            rows,
+            Lp1Variant::Standard,
+            config,
+            &mut self.form,
+            &mut self.work.svd,
+        )?;
         let force_closure = force::force_closure_checked(sys, &subspaces, config, &mut self.force)?;
         let exact = if exact {
             let known = Some(&force_closure);
@@ -252,8 +280,8 @@ impl<
         &self.system
     }
 
-    fn subspace(&self) -> &SubspaceWorkspace<W> {
-        &self.subspace
+    fn subspace(&self) -> &SubspaceBases<B, BQ> {
+        &self.bases
     }
 }
 
@@ -417,7 +445,7 @@ impl<K: Capacity> Analyzer<K> {
     }
 
     /// The null-space bases of the last analysis
-    /// ([`SubspaceWorkspace::null_j`] and the others).
+    /// ([`SubspaceBases::null_j`] and the others).
     pub fn bases(&self) -> &<K::Analysis as AnalysisBuffers>::Subspace {
         self.buffers.subspace()
     }

@@ -54,10 +54,21 @@ pub const fn system_entries(contacts: usize, joints: usize) -> usize {
     max(6 * l, max(l * joints, joints))
 }
 
-/// Entries of a [`crate::subspace::SubspaceWorkspace`]
-/// ([`crate::subspace::required_entries`] of the largest system).
-pub const fn subspace_entries(contacts: usize, joints: usize) -> usize {
-    crate::subspace::required_entries(6, components(contacts), joints)
+/// Entries of each subspace buffer of [`crate::Analyzer`]: the bases, and
+/// the working buffers it shares with the Form Closure Test, so
+/// [`crate::subspace::Sizes::analysis`] of the largest system (n_nu = 6,
+/// every contact soft-finger) joined with the SVD of G_n^T for rank(G_n)
+/// (U: 6 x n_c, V: 6 x 6, 6 singular values; see [`lp1_svd_entries`]).
+pub const fn analysis_subspace(contacts: usize, joints: usize) -> crate::subspace::Sizes {
+    let gn = crate::subspace::Sizes {
+        bases_l: 0,
+        bases_q: 0,
+        scratch: 0,
+        svd_u: 6 * contacts,
+        svd_v: 36,
+        small: 6,
+    };
+    crate::subspace::Sizes::analysis(6, components(contacts), joints).join(gn)
 }
 
 /// Tableau entries of LP1 (28.36–28.40): (n_nu + 1) rows x (n_c + 1) variables.
@@ -171,10 +182,14 @@ macro_rules! capacity {
                 { $c },
                 { $q },
                 { $crate::caps::system_entries($c, $q) },
-                { $crate::caps::subspace_entries($c, $q) },
+                { $crate::caps::analysis_subspace($c, $q).bases_l },
+                { $crate::caps::analysis_subspace($c, $q).bases_q },
+                { $crate::caps::analysis_subspace($c, $q).scratch },
+                { $crate::caps::analysis_subspace($c, $q).svd_u },
+                { $crate::caps::analysis_subspace($c, $q).svd_v },
+                { $crate::caps::analysis_subspace($c, $q).small },
                 { $crate::caps::lp1_entries($c) },
                 { $crate::caps::lp1_lines($c) },
-                { $crate::caps::lp1_svd_entries($c) },
                 { $crate::caps::force_entries($c, $q, $g) },
                 { $crate::caps::force_lines($c, $q, $g) },
                 { $crate::caps::face_entries($c, $g) },

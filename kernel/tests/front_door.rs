@@ -90,7 +90,11 @@ fn at_capacity<K: Capacity<Grasp = Grasp<C, Q>>, const C: usize, const Q: usize>
     // The same system through the stage functions at the shipped capacity.
     let mut sys = Box::new(caps::System::new());
     g.system_into(&Settings::DEFAULT, &mut sys).unwrap();
-    let mut sws = Box::new(grasp_kernel::subspace::CapsWorkspace::new());
+    // Every buffer alike at the shipped l^2 (CapsWorkspace is sized for at
+    // most 32 joints; ManyJoints has 40, and n_q^2 = 1600 <= 64^2).
+    let mut sws = Box::new(grasp_kernel::subspace::SubspaceWorkspace::<
+        { grasp_kernel::subspace::CAPS_ENTRIES },
+    >::new());
     let sub = grasp_kernel::subspace::analyze(&*sys, &Settings::DEFAULT, &mut sws).unwrap();
     assert_eq!(sub, s);
     let mut fws = Box::new(grasp_kernel::force::CapsForceWorkspace::new());

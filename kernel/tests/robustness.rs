@@ -1852,9 +1852,9 @@ fn least_norm_residual_is_finite_for_huge_rhs() {
 /// and prismatic components are off by the factor 2^20).
 #[test]
 fn bases_in_any_units_are_orthonormal_null_spaces() {
-    fn check(
+    fn check<const B: usize>(
         name: &str,
-        basis: &Mat<{ subspace::CAPS_ENTRIES }>,
+        basis: &Mat<B>,
         dim: usize,
         rows: usize,
         a: impl Fn(usize, usize) -> f64,
@@ -2006,14 +2006,14 @@ fn units_near_the_exponent_limits_stay_finite() {
                 (a.rank, a.nullity),
                 "grasp {k}, scale {s:e}"
             );
-            for m in [
-                ws.null_g(),
-                ws.null_gt(),
-                ws.null_j(),
-                ws.null_jt(),
-                ws.null_g_jt(),
+            for finite in [
+                ws.null_g().is_finite(),
+                ws.null_gt().is_finite(),
+                ws.null_j().is_finite(),
+                ws.null_jt().is_finite(),
+                ws.null_g_jt().is_finite(),
             ] {
-                assert!(m.is_finite(), "grasp {k}, scale {s:e}");
+                assert!(finite, "grasp {k}, scale {s:e}");
             }
         }
     }

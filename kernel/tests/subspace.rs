@@ -18,7 +18,7 @@
 )]
 
 use grasp_kernel::subspace::{
-    self, CapsWorkspace, Classes, Nullities, SubspaceWorkspace, Subspaces, analyze,
+    self, CapsWorkspace, Classes, Nullities, SubspaceBases, SubspaceWorkspace, Subspaces, analyze,
     subspace_distance,
 };
 use grasp_kernel::svd::SvdWorkspace;
@@ -66,20 +66,20 @@ fn rounding_tol(published: &Mat<W>) -> f64 {
 
 /// Asserts span(computed) = span(published) to within the rounding of a
 /// two-decimal published basis.
-fn assert_rounded_span(computed: &Mat<W>, published: &Mat<W>, what: &str) {
+fn assert_rounded_span<const M: usize>(computed: &Mat<M>, published: &Mat<W>, what: &str) {
     let d = dist(computed, published);
     let tol = rounding_tol(published);
     assert!(d <= tol, "{what}: distance {d} > rounding tolerance {tol}");
 }
 
 /// Asserts span(computed) = span(exact) to rounding error.
-fn assert_exact_span(computed: &Mat<W>, exact: &Mat<W>, what: &str) {
+fn assert_exact_span<const M: usize>(computed: &Mat<M>, exact: &Mat<W>, what: &str) {
     let d = dist(computed, exact);
     assert!(d <= 1e-12, "{what}: distance {d}");
 }
 
 /// || v - N N^T v || for an orthonormal basis N: 0 when v is in span(N).
-fn out_of_span(n: &Mat<W>, v: &[f64]) -> f64 {
+fn out_of_span<const M: usize>(n: &Mat<M>, v: &[f64]) -> f64 {
     let mut r = v.to_vec();
     for c in 0..n.cols() {
         let d: f64 = (0..n.rows()).map(|i| n.get(i, c) * v[i]).sum();
@@ -96,27 +96,20 @@ fn frob<const N: usize>(a: &Mat<N>) -> f64 {
 
 /// Every basis in the workspace is orthonormal, has the reported number of
 /// columns, and is annihilated by its matrix.
-fn check_bases<const C: usize, const N: usize, const WW: usize>(
+fn check_bases<const C: usize, const N: usize, const WW: usize, const Q2: usize>(
     sys: &System<C, N>,
     s: &Subspaces,
-    ws: &SubspaceWorkspace<WW>,
+    ws: &SubspaceBases<WW, Q2>,
 ) {
     let mut gt = Mat::<WW>::new();
     let mut jt = Mat::<WW>::new();
     sys.g.transpose_into(&mut gt).unwrap();
     sys.j.transpose_into(&mut jt).unwrap();
     let scale = 1e-12 * (1.0 + frob(&sys.g) + frob(&sys.j));
-    let cases: [(&str, &Mat<WW>, usize, usize); 5] = [
-        ("N(J)", ws.null_j(), s.n_q, s.nullity.j),
-        ("N(G^T)", ws.null_gt(), s.n_nu, s.nullity.gt),
-        ("N(G)", ws.null_g(), s.l, s.nullity.g),
-        ("N(J^T)", ws.null_jt(), s.l, s.nullity.jt),
-        ("N(G)∩N(J^T)", ws.null_g_jt(), s.l, s.nullity.g_jt),
-    ];
-    for (name, b, rows, k) in cases {
+    fn orthonormal<const M: usize>(name: &str, b: &Mat<M>, rows: usize, k: usize) {
         assert_eq!((b.rows(), b.cols()), (rows, k), "{name} shape");
-        let mut btb = Mat::<WW>::new();
-        let mut bt = Mat::<WW>::new();
+        let mut btb = Mat::<M>::new();
+        let mut bt = Mat::<M>::new();
         b.transpose_into(&mut bt).unwrap();
         bt.mul_into(b, &mut btb).unwrap();
         for p in 0..k {
@@ -126,11 +119,17 @@ fn check_bases<const C: usize, const N: usize, const WW: usize>(
             }
         }
     }
+    orthonormal("N(J)", ws.null_j(), s.n_q, s.nullity.j);
+    orthonormal("N(G^T)", ws.null_gt(), s.n_nu, s.nullity.gt);
+    orthonormal("N(G)", ws.null_g(), s.l, s.nullity.g);
+    orthonormal("N(J^T)", ws.null_jt(), s.l, s.nullity.jt);
+    orthonormal("N(G)∩N(J^T)", ws.null_g_jt(), s.l, s.nullity.g_jt);
     let mut prod = Mat::<WW>::new();
     sys.j.mul_into(ws.null_j(), &mut prod).unwrap();
     assert!(frob(&prod) < scale, "J N(J) = {}", frob(&prod));
-    let annihilate: [(&str, &Mat<WW>, &Mat<WW>); 3] = [
-        ("G^T N(G^T)", &gt, ws.null_gt()),
+    gt.mul_into(ws.null_gt(), &mut prod).unwrap();
+    assert!(frob(&prod) < scale, "G^T N(G^T) = {}", frob(&prod));
+    let annihilate: [(&str, &Mat<WW>, &Mat<WW>); 2] = [
         ("J^T N(J^T)", &jt, ws.null_jt()),
         ("J^T N(G)∩N(J^T)", &jt, ws.null_g_jt()),
     ];
@@ -303,7 +302,7 @@ fn example_1_table_28_8() {
         let s = analyze(&sys, &S, &mut w).unwrap();
         assert_eq!(s.nullity, nullity, "{m1:?}, {m2:?}");
         assert_eq!(s.classes, classes(cls), "{m1:?}, {m2:?}");
-        check_bases(&sys, &s, &w);
+        check_bases(&sys, &s, w.bases());
     }
 }
 
@@ -485,7 +484,7 @@ fn example_2_redundant_and_not_defective() {
     assert_eq!((sys.j.rows(), sys.j.cols()), (4, 7));
     let mut w = ws();
     let s = analyze(&sys, &S, &mut w).unwrap();
-    check_bases(&sys, &s, &w);
+    check_bases(&sys, &s, w.bases());
     assert_eq!((s.rank.j, s.nullity.j, s.nullity.jt), (4, 3, 0));
     assert!(s.classes.redundant && !s.classes.defective);
     // The parallelogram (0, 0, 0, -1, 1, -1, 1) is in N(J).
@@ -506,7 +505,7 @@ fn example_2_pwof_indeterminate() {
     let sys = ex2(1.0, &[0, 2], &ALL_JOINTS, &[PwoF, PwoF]);
     let mut w = ws();
     let s = analyze(&sys, &S, &mut w).unwrap();
-    check_bases(&sys, &s, &w);
+    check_bases(&sys, &s, w.bases());
     assert_eq!(s.nullity.gt, 1);
     assert!(s.classes.indeterminate);
     assert_rounded_span(
@@ -530,7 +529,7 @@ fn example_2_graspable() {
     let sys = ex2(0.975, &[0, 1, 2, 3], &ALL_JOINTS, &[HF, HF]);
     let mut w = ws();
     let s = analyze(&sys, &S, &mut w).unwrap();
-    check_bases(&sys, &s, &w);
+    check_bases(&sys, &s, w.bases());
     assert_eq!((s.rank.g, s.nullity.g), (3, 1));
     assert!(s.classes.graspable);
     assert_rounded_span(w.null_g(), &published, "N(G) (28.76), l6 = 0.975");
@@ -558,7 +557,7 @@ fn example_2_defective_when_joints_4_to_7_locked() {
     assert_eq!((sys.j.rows(), sys.j.cols()), (4, 3));
     let mut w = ws();
     let s = analyze(&sys, &S, &mut w).unwrap();
-    check_bases(&sys, &s, &w);
+    check_bases(&sys, &s, w.bases());
     assert_eq!(s.nullity.jt, 1);
     assert!(s.classes.defective);
     assert_exact_span(
@@ -569,7 +568,7 @@ fn example_2_defective_when_joints_4_to_7_locked() {
     // Contact 2 PwoF: its t2 row goes, and the grasp is no longer defective.
     let sys = ex2(1.0, &[0, 1, 2], &[0, 1, 2], &[HF, PwoF]);
     let s = analyze(&sys, &S, &mut w).unwrap();
-    check_bases(&sys, &s, &w);
+    check_bases(&sys, &s, w.bases());
     assert_eq!(s.nullity.jt, 0);
     assert!(!s.classes.defective);
 }
@@ -615,7 +614,7 @@ fn example_3_table_28_9_hyperstatic() {
         ex3_grasp(l).system_into(&S, &mut sys).unwrap();
         let mut w = ws();
         let s = analyze(&sys, &S, &mut w).unwrap();
-        check_bases(&sys, &s, &w);
+        check_bases(&sys, &s, w.bases());
         assert_eq!(
             s.nullity,
             Nullities {
@@ -679,7 +678,7 @@ fn full_rank_grasps() {
         (0, 9, 3, 0)
     );
     assert!(!s.properties.control_all_wrenches);
-    check_bases(&sys, &s, &w);
+    check_bases(&sys, &s, w.bases());
 
     let mut g = Grasp::<2, 1>::new(Space::Spatial);
     for (p, n) in [
@@ -816,7 +815,7 @@ fn shipped_capacity_16_soft_fingers_32_joints() {
     assert_eq!((sys.l(), sys.n_q()), (64, 32));
     let mut w = Box::new(CapsWorkspace::new());
     let s = analyze(&*sys, &S, &mut w).unwrap();
-    check_bases(&*sys, &s, &*w);
+    check_bases(&*sys, &s, w.bases());
     assert_eq!(s.rank.g, 6);
     assert_eq!(s.rank.j, 32);
     assert_eq!(s.nullity.g_jt, 64 - 38);
@@ -987,7 +986,7 @@ proptest! {
     fn random_systems_against_nalgebra((sys, rg, rj) in random_system()) {
         let mut w = ws();
         let s = analyze(&sys, &S, &mut w).unwrap();
-        check_bases(&sys, &s, &w);
+        check_bases(&sys, &s, w.bases());
         let (n_nu, l, n_q) = (s.n_nu, s.l, s.n_q);
         let (g, j) = (&sys.g, &sys.j);
         prop_assert_eq!(s.rank.g, rg);

@@ -248,23 +248,30 @@ pub(super) fn gn<const C: usize, const N: usize>(sys: &System<C, N>, a: usize, i
 
 /// rank(G_n) restricted to `rows` (`None`: all n_nu rows), with the kernel's
 /// rank rule: singular values above `rank_tol * max(1, sigma_max)` count
-/// (SVD of [`crate::svd`]). Needs `S >= rows * n_c` and `S >= rows^2`.
-pub fn normal_rank<const C: usize, const N: usize, const S: usize>(
+/// (SVD of [`crate::svd`]). Needs `U >= rows * n_c`, `V >= rows^2` and
+/// `K >= rows`.
+pub fn normal_rank<
+    const C: usize,
+    const N: usize,
+    const U: usize,
+    const V: usize,
+    const K: usize,
+>(
     sys: &System<C, N>,
     rows: Option<&[usize]>,
     settings: &Settings,
-    svd: &mut SvdWorkspace<S>,
+    svd: &mut SvdWorkspace<U, V, K>,
 ) -> Result<usize, Error> {
     sys.require_contacts()?;
     let set = RowSet::new(sys.n_nu(), rows)?;
     rank_of(sys, &set, settings, svd)
 }
 
-fn rank_of<const C: usize, const N: usize, const S: usize>(
+fn rank_of<const C: usize, const N: usize, const U: usize, const V: usize, const K: usize>(
     sys: &System<C, N>,
     set: &RowSet,
     settings: &Settings,
-    svd: &mut SvdWorkspace<S>,
+    svd: &mut SvdWorkspace<U, V, K>,
 ) -> Result<usize, Error> {
     let r = set.as_slice();
     // Moment rows in units of the grasp's characteristic length, as in the
@@ -439,22 +446,27 @@ pub fn form_closure<
         lp: *lp_settings,
         ..crate::Config::DEFAULT
     };
-    form_closure_checked(sys, rows, variant, &config, ws)
+    form_closure_checked(sys, rows, variant, &config, &mut ws.lp, &mut ws.svd)
 }
 
-/// [`form_closure`] with a validated configuration (its cone is not used).
+/// [`form_closure`] with a validated configuration (its cone is not used),
+/// the simplex workspace `lp` and the SVD workspace `svd` for rank(G_n)
+/// (the analyzer passes the subspace analysis's, free by then).
 pub(crate) fn form_closure_checked<
     const C: usize,
     const N: usize,
     const T: usize,
     const L: usize,
-    const S: usize,
+    const U: usize,
+    const V: usize,
+    const K: usize,
 >(
     sys: &System<C, N>,
     rows: Option<&[usize]>,
     variant: Lp1Variant,
     config: &crate::Config,
-    ws: &mut ClosureWorkspace<T, L, S>,
+    lp: &mut SimplexWorkspace<T, L>,
+    svd: &mut SvdWorkspace<U, V, K>,
 ) -> Result<FormClosure, Error> {
     let (settings, lp_settings) = (&config.tolerances, &config.lp);
     sys.require_contacts()?;
@@ -464,14 +476,20 @@ pub(crate) fn form_closure_checked<
     let k = set.len;
     let (vars, lp_rows) = lp1_shape(variant, n_c, k);
     crate::lp::check_lp_capacity::<T, L>(vars, lp_rows)?;
-    if n_c.saturating_mul(k) > S || k * k > S {
+    // The SVD of G_n^T (n_c x k): U k x n_c, V k x k, k singular values;
+    // the largest need that does not fit is reported.
+    let over = [(n_c.saturating_mul(k), U), (k * k, V), (k, K)]
+        .into_iter()
+        .filter(|&(needed, capacity)| needed > capacity)
+        .max_by_key(|&(needed, _)| needed);
+    if let Some((needed, capacity)) = over {
         return Err(Error::Capacity {
             item: Item::MatrixEntries,
-            needed: n_c.saturating_mul(k).max(k * k),
-            capacity: S,
+            needed,
+            capacity,
         });
     }
-    let rank = rank_of(sys, &set, settings, &mut ws.svd)?;
+    let rank = rank_of(sys, &set, settings, svd)?;
     let mut out = FormClosure {
         closed: false,
         d: None,
@@ -484,10 +502,10 @@ pub(crate) fn form_closure_checked<
         out.reason = Some(NotComputed::RankDeficient { rank, n_nu: k });
         return Ok(out);
     }
-    let r = solve_lp1(sys, &set, variant, lp_settings, &mut ws.lp)?;
+    let r = solve_lp1(sys, &set, variant, lp_settings, lp)?;
     out.lp = Some(r);
     if r.status == Status::Optimal {
-        let violation = lp1_violation(sys, &set, variant, &ws.lp);
+        let violation = lp1_violation(sys, &set, variant, lp);
         if !crate::lp::verify::accepts(violation, lp_settings) {
             out.reason = Some(NotComputed::Inaccurate { violation });
             return Ok(out);

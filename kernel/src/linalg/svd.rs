@@ -134,10 +134,12 @@ impl Factors {
     };
 }
 
-/// Caller-owned buffers of the SVD `A = U S V^T` of an m x n matrix A, with
-/// capacity `N` entries per factor.
+/// Caller-owned buffers of the SVD `A = U S V^T` of an m x n matrix A:
+/// `N` entries for U (thin, n x m), `V` for V (n x n) and `S` for the n
+/// singular values; `SvdWorkspace<N>` gives every factor `N`.
 ///
-/// Needs `n * m <= N` and `n * n <= N`. After [`SvdWorkspace::compute`]:
+/// Needs `n * m <= N`, `n * n <= V` (checked even when V is not kept) and
+/// `n <= S`. After [`SvdWorkspace::compute`]:
 /// - `U` is m x n (thin): column k is `A v_k / sigma_k` when `sigma_k > 0`,
 ///   and zero when `sigma_k == 0`. Columns `k < rank` are orthonormal.
 ///   (For m < n, at most m of the n singular values are non-zero.)
@@ -147,26 +149,26 @@ impl Factors {
 ///
 /// `const fn new`, so a controller can keep one in a `static`.
 #[derive(Debug, Clone)]
-pub struct SvdWorkspace<const N: usize> {
+pub struct SvdWorkspace<const N: usize, const V: usize = N, const S: usize = N> {
     /// U^T, n x m: row k is the left singular vector u_k.
     ut: Mat<N>,
     /// V^T, n x n: row k is the right singular vector v_k.
-    vt: Mat<N>,
+    vt: Mat<V>,
     /// 1 x n: the singular values, descending.
-    s: Mat<N>,
+    s: Mat<S>,
     info: Svd,
     /// MAX_SWEEPS minus the sweep limit (0: the limit is MAX_SWEEPS), so an
     /// empty workspace is all-zero bytes.
     sweeps_below_max: usize,
 }
 
-impl<const N: usize> Default for SvdWorkspace<N> {
+impl<const N: usize, const V: usize, const S: usize> Default for SvdWorkspace<N, V, S> {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<const N: usize> SvdWorkspace<N> {
+impl<const N: usize, const V: usize, const S: usize> SvdWorkspace<N, V, S> {
     /// Empty buffers; the sweep limit is [`MAX_SWEEPS`].
     pub const fn new() -> Self {
         Self {
@@ -185,7 +187,8 @@ impl<const N: usize> SvdWorkspace<N> {
     }
 
     /// SVD of `a` (m x n). Errors: [`Error::BadSetting`] for a bad
-    /// `rank_tol`, [`Error::Capacity`] when `n * m` or `n * n` exceeds `N`,
+    /// `rank_tol`, [`Error::Capacity`] when `n * m` exceeds `N`, `n * n`
+    /// exceeds `V` or `n` exceeds `S`,
     /// [`Error::NonFinite`] (at `Place::Matrix { name: 'A', .. }`) for a NaN
     /// or infinite entry.
     pub fn compute<const M: usize>(
@@ -278,9 +281,9 @@ impl<const N: usize> SvdWorkspace<N> {
         if factors.v {
             self.vt.reshape(n, n)?;
         } else {
-            // Checked as if V were kept, so the capacity contract (n * n <= N)
+            // Checked as if V were kept, so the capacity contract (n * n <= V)
             // does not depend on the choice.
-            if n.saturating_mul(n) > N {
+            if n.saturating_mul(n) > V {
                 self.vt.reshape(n, n)?;
             }
             self.vt.reshape(0, 0)?;

@@ -2,12 +2,13 @@
 //! (section 28.4, Definitions 1–5, Tables 28.4 and 28.5).
 
 use super::units::{at_or_1, equilibrate, equilibrate_rows_then_cols, unscale_basis};
+use super::workspace::{Sizes, SubspaceBases, SubspaceScratch, capacity};
 use super::{
     Classes, Nullities, Properties, Ranks, SubspaceWorkspace, Subspaces, check_shapes, fill_col,
-    fill_row, required_entries,
+    fill_row,
 };
 use crate::config::Settings;
-use crate::error::{Error, Item};
+use crate::error::Error;
 use crate::mat::{Mat, dot};
 use crate::svd::{Factors, Svd, SvdWorkspace};
 use crate::system::System;
@@ -16,11 +17,18 @@ use crate::system::System;
 /// bases of N(A) (n x (n - rank), the trailing columns of V) into `null_a`
 /// and of N(A^T) (m x (m - rank), the complement of the left singular
 /// vectors) into `null_at`, using `scratch` for the rows of the latter.
-fn both_null_spaces<const W: usize>(
-    svd: &SvdWorkspace<W>,
-    null_a: &mut Mat<W>,
-    null_at: &mut Mat<W>,
-    scratch: &mut Mat<W>,
+fn both_null_spaces<
+    const U: usize,
+    const V: usize,
+    const K: usize,
+    const A: usize,
+    const B: usize,
+    const X: usize,
+>(
+    svd: &SvdWorkspace<U, V, K>,
+    null_a: &mut Mat<A>,
+    null_at: &mut Mat<B>,
+    scratch: &mut Mat<X>,
 ) -> Result<(), Error> {
     svd.null_space_into(null_a)?;
     svd.left_null_rows_into(scratch)?;
@@ -77,29 +85,54 @@ fn both_null_spaces<const W: usize>(
 /// l - rank(G), l - rank(J), and dim N(J^T) - rank(G N_JT) or
 /// dim N(G) - rank(J^T N_G)), so rank + nullity always
 /// adds up and every basis has exactly that many columns. Errors: a bad
-/// setting, a G or J of the wrong shape or not finite, or `W` too small
-/// ([`Error::Capacity`] with `needed` = [`required_entries`]).
-pub fn analyze<const C: usize, const N: usize, const W: usize>(
+/// setting, a G or J of the wrong shape or not finite, or a buffer of `ws`
+/// too small ([`Error::Capacity`] with the first buffer of
+/// [`Sizes::analysis`] that does not fit, before any work).
+pub fn analyze<
+    const C: usize,
+    const N: usize,
+    const W: usize,
+    const Q2: usize,
+    const X: usize,
+    const U: usize,
+    const V: usize,
+    const K: usize,
+>(
     sys: &System<C, N>,
     settings: &Settings,
-    ws: &mut SubspaceWorkspace<W>,
+    ws: &mut SubspaceWorkspace<W, Q2, X, U, V, K>,
+) -> Result<Subspaces, Error> {
+    analyze_into(sys, settings, &mut ws.bases, &mut ws.work)
+}
+
+/// [`analyze`] with the bases and the working buffers apart, so that the
+/// front door can share the latter with other stages.
+pub(crate) fn analyze_into<
+    const C: usize,
+    const N: usize,
+    const L2: usize,
+    const Q2: usize,
+    const X: usize,
+    const U: usize,
+    const V: usize,
+    const K: usize,
+>(
+    sys: &System<C, N>,
+    settings: &Settings,
+    bases: &mut SubspaceBases<L2, Q2>,
+    work: &mut SubspaceScratch<X, U, V, K>,
 ) -> Result<Subspaces, Error> {
     settings.validate()?;
     check_shapes(sys)?;
     let (n_nu, l, n_q) = (sys.n_nu(), sys.l(), sys.n_q());
-    let needed = required_entries(n_nu, l, n_q);
-    if needed > W {
-        return Err(Error::Capacity {
-            item: Item::MatrixEntries,
-            needed,
-            capacity: W,
-        });
-    }
+    Sizes::analysis(n_nu, l, n_q).fits(&capacity(bases, work))?;
+    let ws = bases;
+    let (svd, scratch) = (&mut work.svd, &mut work.scratch);
     let (g, j) = (&sys.g, &sys.j);
-    let f = equilibrate(sys, &mut ws.scale)?;
+    let f = equilibrate(sys, &mut work.scale)?;
     let scaled = f != 1.0;
     let u = Units {
-        sc: ws.scale.row(0),
+        sc: work.scale.row(0),
         n_nu,
         l,
         f,
@@ -120,12 +153,12 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
         transpose: n_nu <= l,
     };
     let sg = null_spaces(
-        &mut ws.svd,
+        svd,
         shape_g,
         settings,
         |a, k| u.rg(a) * g.get(a, k) * u.dl(k),
         (&mut ws.null_g, &mut ws.null_gt),
-        &mut ws.scratch,
+        scratch,
     )?;
     note(&sg);
 
@@ -138,17 +171,17 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
         transpose: n_q > l,
     };
     let sj = null_spaces(
-        &mut ws.svd,
+        svd,
         shape_j,
         settings,
         |i, q| u.dj(i) * j.get(i, q) * u.dq(q),
         (&mut ws.null_j, &mut ws.null_jt),
-        &mut ws.scratch,
+        scratch,
     )?;
     note(&sj);
 
     // 3. GJ: rank(GJ) (Table 28.5), singular values only.
-    let sgj = rank_gj(sys, scaled, settings, &mut ws.svd, &mut ws.scratch)?;
+    let sgj = rank_gj(sys, scaled, settings, svd, scratch)?;
     note(&sgj);
 
     // 4. N(G') ∩ N(J'^T) (Definition 5), in the equilibrated contact
@@ -157,9 +190,9 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
     let bufs = Buffers {
         null_g: &ws.null_g,
         null_jt: &ws.null_jt,
-        svd: &mut ws.svd,
+        svd,
         out: &mut ws.null_g_jt,
-        scratch: &mut ws.scratch,
+        scratch,
     };
     let (g_jt, s4) = hyperstatic(sys, u, settings, floor, bufs)?;
     note(&s4);
@@ -169,11 +202,11 @@ pub fn analyze<const C: usize, const N: usize, const W: usize>(
     // the equilibrated one.
     if scaled {
         let (rg, dl, dq) = (|a| u.rg(a), |k| u.dl(k), |q| u.dq(q));
-        unscale_basis(&mut ws.null_g, dl, &mut ws.scratch)?;
-        unscale_basis(&mut ws.null_jt, dl, &mut ws.scratch)?;
-        unscale_basis(&mut ws.null_g_jt, dl, &mut ws.scratch)?;
-        unscale_basis(&mut ws.null_gt, rg, &mut ws.scratch)?;
-        unscale_basis(&mut ws.null_j, dq, &mut ws.scratch)?;
+        unscale_basis(&mut ws.null_g, dl, scratch)?;
+        unscale_basis(&mut ws.null_jt, dl, scratch)?;
+        unscale_basis(&mut ws.null_g_jt, dl, scratch)?;
+        unscale_basis(&mut ws.null_gt, rg, scratch)?;
+        unscale_basis(&mut ws.null_j, dq, scratch)?;
     }
     let rank = Ranks {
         g: sg.rank,
@@ -238,13 +271,20 @@ struct Shape {
 /// Decomposes the matrix A of `shape` whose entry (r, c) is `entry(r, c)`
 /// and writes orthonormal bases of N(A) and N(A^T) into `bases` (in that
 /// order), both from the one decomposition.
-fn null_spaces<const W: usize>(
-    svd: &mut SvdWorkspace<W>,
+fn null_spaces<
+    const U: usize,
+    const V: usize,
+    const K: usize,
+    const A: usize,
+    const B: usize,
+    const X: usize,
+>(
+    svd: &mut SvdWorkspace<U, V, K>,
     shape: Shape,
     settings: &Settings,
     entry: impl Fn(usize, usize) -> f64,
-    bases: (&mut Mat<W>, &mut Mat<W>),
-    scratch: &mut Mat<W>,
+    bases: (&mut Mat<A>, &mut Mat<B>),
+    scratch: &mut Mat<X>,
 ) -> Result<Svd, Error> {
     let Shape {
         rows,
@@ -278,12 +318,19 @@ fn null_spaces<const W: usize>(
 /// order 1 with terms of order L^2), so when lengths are rescaled its rows
 /// and then its columns are equilibrated by powers of 2 instead
 /// (rank-preserving, and finite for any L).
-fn rank_gj<const C: usize, const N: usize, const W: usize>(
+fn rank_gj<
+    const C: usize,
+    const N: usize,
+    const U: usize,
+    const V: usize,
+    const K: usize,
+    const X: usize,
+>(
     sys: &System<C, N>,
     scaled: bool,
     settings: &Settings,
-    svd: &mut SvdWorkspace<W>,
-    scratch: &mut Mat<W>,
+    svd: &mut SvdWorkspace<U, V, K>,
+    scratch: &mut Mat<X>,
 ) -> Result<Svd, Error> {
     let (n_nu, n_q) = (sys.n_nu(), sys.n_q());
     sys.g.mul_into(&sys.j, scratch)?;
@@ -304,12 +351,13 @@ fn rank_gj<const C: usize, const N: usize, const W: usize>(
 
 /// The workspace parts [`hyperstatic`] reads (the bases of N(G') and
 /// N(J'^T)) and writes (the SVD, the intersection's basis, scratch).
-struct Buffers<'a, const W: usize> {
-    null_g: &'a Mat<W>,
-    null_jt: &'a Mat<W>,
-    svd: &'a mut SvdWorkspace<W>,
-    out: &'a mut Mat<W>,
-    scratch: &'a mut Mat<W>,
+struct Buffers<'a, const L2: usize, const U: usize, const V: usize, const K: usize, const X: usize>
+{
+    null_g: &'a Mat<L2>,
+    null_jt: &'a Mat<L2>,
+    svd: &'a mut SvdWorkspace<U, V, K>,
+    out: &'a mut Mat<L2>,
+    scratch: &'a mut Mat<X>,
 }
 
 /// N(G') ∩ N(J'^T) into `b.out`, from the bases of N(G') and N(J'^T) in
@@ -317,12 +365,20 @@ struct Buffers<'a, const W: usize> {
 /// whichever decomposition is smaller, its rank counted against
 /// `floor` = max(sigma_max(G'), sigma_max(J')). Returns its dimension and
 /// the decomposition's report.
-fn hyperstatic<const C: usize, const N: usize, const W: usize>(
+fn hyperstatic<
+    const C: usize,
+    const N: usize,
+    const L2: usize,
+    const U: usize,
+    const V: usize,
+    const K: usize,
+    const X: usize,
+>(
     sys: &System<C, N>,
     u: Units<'_>,
     settings: &Settings,
     floor: f64,
-    b: Buffers<'_, W>,
+    b: Buffers<'_, L2, U, V, K, X>,
 ) -> Result<(usize, Svd), Error> {
     let (g, j) = (&sys.g, &sys.j);
     let on_jt = Restriction {
@@ -370,13 +426,20 @@ impl<const W: usize, E> Restriction<'_, W, E> {
 /// [`Restriction`] `r`; the singular values of A' N (`rows` x k, or its
 /// transpose when that has fewer columns) count against `sigma_floor`.
 /// Returns k' and the decomposition's report.
-fn intersection<const W: usize, E: Fn(usize, usize) -> f64>(
-    r: Restriction<'_, W, E>,
+fn intersection<
+    const L2: usize,
+    const U: usize,
+    const V: usize,
+    const K: usize,
+    const X: usize,
+    E: Fn(usize, usize) -> f64,
+>(
+    r: Restriction<'_, L2, E>,
     settings: &Settings,
     sigma_floor: f64,
-    svd: &mut SvdWorkspace<W>,
-    out: &mut Mat<W>,
-    scratch: &mut Mat<W>,
+    svd: &mut SvdWorkspace<U, V, K>,
+    out: &mut Mat<L2>,
+    scratch: &mut Mat<X>,
 ) -> Result<(usize, Svd), Error> {
     let Restriction {
         rows,

@@ -77,9 +77,9 @@ struct Operator {
 /// What every least-norm solve shares: checks `b` (m entries) and `x` (n),
 /// decomposes A (column k written by `fill`), leaves N(A) in `null` and the
 /// least-norm solution `A^+ b` in `x`.
-fn decompose_and_solve<const W: usize>(
-    svd: &mut SvdWorkspace<W>,
-    null: &mut Mat<W>,
+fn decompose_and_solve<const U: usize, const V: usize, const K: usize, const B: usize>(
+    svd: &mut SvdWorkspace<U, V, K>,
+    null: &mut Mat<B>,
     a: Operator,
     settings: &Settings,
     fill: impl FnMut(usize, &mut [f64]),
@@ -108,12 +108,21 @@ impl LeastNorm {
 /// Least-norm joint velocities (28.24): `q' = J^+ nu_cc`; every solution is
 /// `q' + N(J) alpha`, with N(J) left in [`SubspaceWorkspace::null_j`].
 /// `nu_cc` has l entries, `q_dot` n_q.
-pub fn joint_velocity<const C: usize, const N: usize, const W: usize>(
+pub fn joint_velocity<
+    const C: usize,
+    const N: usize,
+    const W: usize,
+    const Q2: usize,
+    const X: usize,
+    const U: usize,
+    const V: usize,
+    const K: usize,
+>(
     sys: &System<C, N>,
     settings: &Settings,
     nu_cc: &[f64],
     q_dot: &mut [f64],
-    ws: &mut SubspaceWorkspace<W>,
+    ws: &mut SubspaceWorkspace<W, Q2, X, U, V, K>,
 ) -> Result<LeastNorm, Error> {
     settings.validate()?;
     check_shapes(sys)?;
@@ -126,8 +135,8 @@ pub fn joint_velocity<const C: usize, const N: usize, const W: usize>(
     };
     let fill = |k, c: &mut [f64]| fill_col(j, k, c);
     let s = decompose_and_solve(
-        &mut ws.svd,
-        &mut ws.null_j,
+        &mut ws.work.svd,
+        &mut ws.bases.null_j,
         a,
         settings,
         fill,
@@ -140,12 +149,21 @@ pub fn joint_velocity<const C: usize, const N: usize, const W: usize>(
 /// Least-norm object twist (28.25): `nu = (G^T)^+ nu_cc`; every solution is
 /// `nu + N(G^T) beta`, with N(G^T) left in [`SubspaceWorkspace::null_gt`].
 /// `nu_cc` has l entries, `nu` n_nu.
-pub fn object_twist<const C: usize, const N: usize, const W: usize>(
+pub fn object_twist<
+    const C: usize,
+    const N: usize,
+    const W: usize,
+    const Q2: usize,
+    const X: usize,
+    const U: usize,
+    const V: usize,
+    const K: usize,
+>(
     sys: &System<C, N>,
     settings: &Settings,
     nu_cc: &[f64],
     nu: &mut [f64],
-    ws: &mut SubspaceWorkspace<W>,
+    ws: &mut SubspaceWorkspace<W, Q2, X, U, V, K>,
 ) -> Result<LeastNorm, Error> {
     settings.validate()?;
     check_shapes(sys)?;
@@ -157,7 +175,14 @@ pub fn object_twist<const C: usize, const N: usize, const W: usize>(
         rhs: 'b',
     };
     let fill = |k, c: &mut [f64]| fill_row(g, k, c);
-    let s = decompose_and_solve(&mut ws.svd, &mut ws.null_gt, a, settings, fill, (nu_cc, nu))?;
+    let s = decompose_and_solve(
+        &mut ws.work.svd,
+        &mut ws.bases.null_gt,
+        a,
+        settings,
+        fill,
+        (nu_cc, nu),
+    )?;
     let gt_nu = |i: usize| -> f64 { nu.iter().enumerate().map(|(a, &v)| g.get(a, i) * v).sum() };
     Ok(LeastNorm::from_svd(&s, residual(nu_cc, gt_nu)))
 }
@@ -166,12 +191,21 @@ pub fn object_twist<const C: usize, const N: usize, const W: usize>(
 /// `lambda = -G^+ g`; every solution is `lambda + N(G) gamma`, with N(G)
 /// (the internal forces) left in [`SubspaceWorkspace::null_g`]. `wrench` (g)
 /// has n_nu entries, `lambda` l. The residual is ||G lambda + g||.
-pub fn contact_force_for_wrench<const C: usize, const N: usize, const W: usize>(
+pub fn contact_force_for_wrench<
+    const C: usize,
+    const N: usize,
+    const W: usize,
+    const Q2: usize,
+    const X: usize,
+    const U: usize,
+    const V: usize,
+    const K: usize,
+>(
     sys: &System<C, N>,
     settings: &Settings,
     wrench: &[f64],
     lambda: &mut [f64],
-    ws: &mut SubspaceWorkspace<W>,
+    ws: &mut SubspaceWorkspace<W, Q2, X, U, V, K>,
 ) -> Result<LeastNorm, Error> {
     settings.validate()?;
     check_shapes(sys)?;
@@ -184,8 +218,8 @@ pub fn contact_force_for_wrench<const C: usize, const N: usize, const W: usize>(
     };
     let fill = |k, c: &mut [f64]| fill_col(g, k, c);
     let s = decompose_and_solve(
-        &mut ws.svd,
-        &mut ws.null_g,
+        &mut ws.work.svd,
+        &mut ws.bases.null_g,
         a,
         settings,
         fill,
@@ -212,12 +246,21 @@ pub fn contact_force_for_wrench<const C: usize, const N: usize, const W: usize>(
 /// `lambda = (J^T)^+ tau`; every solution is `lambda + N(J^T) eta`, with
 /// N(J^T) left in [`SubspaceWorkspace::null_jt`]. `tau` has n_q entries,
 /// `lambda` l. The residual is ||J^T lambda - tau||.
-pub fn contact_force_for_torque<const C: usize, const N: usize, const W: usize>(
+pub fn contact_force_for_torque<
+    const C: usize,
+    const N: usize,
+    const W: usize,
+    const Q2: usize,
+    const X: usize,
+    const U: usize,
+    const V: usize,
+    const K: usize,
+>(
     sys: &System<C, N>,
     settings: &Settings,
     tau: &[f64],
     lambda: &mut [f64],
-    ws: &mut SubspaceWorkspace<W>,
+    ws: &mut SubspaceWorkspace<W, Q2, X, U, V, K>,
 ) -> Result<LeastNorm, Error> {
     settings.validate()?;
     check_shapes(sys)?;
@@ -230,8 +273,8 @@ pub fn contact_force_for_torque<const C: usize, const N: usize, const W: usize>(
     };
     let fill = |k, c: &mut [f64]| fill_row(j, k, c);
     let s = decompose_and_solve(
-        &mut ws.svd,
-        &mut ws.null_jt,
+        &mut ws.work.svd,
+        &mut ws.bases.null_jt,
         a,
         settings,
         fill,

@@ -13,53 +13,50 @@ mod analyze;
 mod distance;
 mod least_norm;
 mod units;
+mod workspace;
 
 pub use analyze::analyze;
+pub(crate) use analyze::analyze_into;
 pub use distance::{same_subspace, subspace_distance};
 pub use least_norm::{
     contact_force_for_torque, contact_force_for_wrench, joint_velocity, object_twist,
 };
+pub use workspace::{GT_ENTRIES, Sizes, SubspaceBases, SubspaceScratch, SubspaceWorkspace};
 
 #[cfg(test)]
 use crate::config::Settings;
 use crate::error::{Error, Field, Place};
 use crate::mat::Mat;
-use crate::svd::SvdWorkspace;
 use crate::system::System;
 
-/// Entries a [`SubspaceWorkspace`] needs for a system with `n_nu`, `l`, `n_q`:
-/// the largest of l^2 (V of G and of J^T in the least-norm solves, the
-/// complement bases of [`analyze`]), n_q^2, n_nu^2, l n_q (the working
-/// copies) and (n_nu + n_q) l. The last term is the stacked [G; J^T] that
-/// [`analyze`] no longer decomposes; it is kept so that this bound, which
-/// callers size their `static`s by, does not change (it never exceeds l^2
-/// for a spatial grasp with n_q <= l - 6).
+/// Entries a [`SubspaceWorkspace<W>`] with every buffer alike needs for a
+/// system with `n_nu`, `l`, `n_q`, [`analyze`] and the least-norm solves:
+/// the largest of [`Sizes::solves`], max(l, n_q, n_nu)^2 (an l x l basis of
+/// N(G), the n_q x n_q basis of N(J), the l x l factor V of G in
+/// [`contact_force_for_wrench`], the m x m complement of a decomposition's
+/// left singular vectors).
 pub const fn required_entries(n_nu: usize, l: usize, n_q: usize) -> usize {
-    const fn max(a: usize, b: usize) -> usize {
-        if a > b { a } else { b }
-    }
-    let square = max(
-        l.saturating_mul(l),
-        max(n_q.saturating_mul(n_q), n_nu.saturating_mul(n_nu)),
-    );
-    let copies = max(
-        l.saturating_mul(n_q),
-        n_nu.saturating_add(n_q).saturating_mul(l),
-    );
-    // The scale factors of the units equilibration (one per row and column
-    // of [G; J^T]); never the largest term for l >= 2.
-    max(
-        max(square, copies),
-        n_nu.saturating_add(l).saturating_add(n_q),
-    )
+    Sizes::solves(n_nu, l, n_q).largest()
 }
 
-/// Workspace entries for the shipped capacities ([`crate::caps`]): l <= 64,
-/// n_q <= 32, so l^2 = 4096 dominates.
+/// Entries of a workspace with every buffer alike for the shipped
+/// capacities ([`crate::caps`]): l <= 64, n_q <= 32, so l^2 = 4096.
 pub const CAPS_ENTRIES: usize = required_entries(6, crate::caps::L, crate::caps::JOINTS);
 
-/// The workspace type for [`crate::caps::System`].
-pub type CapsWorkspace = SubspaceWorkspace<CAPS_ENTRIES>;
+/// The buffer sizes of [`CapsWorkspace`]: [`Sizes::solves`] of the shipped
+/// capacity.
+pub const CAPS_SIZES: Sizes = Sizes::solves(6, crate::caps::L, crate::caps::JOINTS);
+
+/// The workspace type for [`crate::caps::System`], each buffer sized by
+/// [`CAPS_SIZES`].
+pub type CapsWorkspace = SubspaceWorkspace<
+    { CAPS_SIZES.bases_l },
+    { CAPS_SIZES.bases_q },
+    { CAPS_SIZES.scratch },
+    { CAPS_SIZES.svd_u },
+    { CAPS_SIZES.svd_v },
+    { CAPS_SIZES.small },
+>;
 
 /// Ranks of G, J and GJ.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -113,7 +110,8 @@ pub struct Properties {
     pub control_internal_forces: bool,
 }
 
-/// Result of [`analyze`]; the bases stay in the [`SubspaceWorkspace`].
+/// Result of [`analyze`]; the bases stay in the [`SubspaceWorkspace`]
+/// ([`SubspaceBases`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Subspaces {
     /// n_nu (6 spatial, 3 planar).
@@ -151,79 +149,6 @@ pub struct LeastNorm {
     pub residual: f64,
     /// The decomposition converged.
     pub converged: bool,
-}
-
-/// Caller-owned buffers for [`analyze`] and the least-norm solves, `W`
-/// entries per matrix (see [`required_entries`]; [`CapsWorkspace`] fits the
-/// shipped capacities). About `9 * W * 8` bytes: keep it in a `static` or a
-/// box, not on a small stack.
-#[derive(Debug, Clone)]
-pub struct SubspaceWorkspace<const W: usize> {
-    svd: SvdWorkspace<W>,
-    null_j: Mat<W>,
-    null_gt: Mat<W>,
-    null_g: Mat<W>,
-    null_jt: Mat<W>,
-    null_g_jt: Mat<W>,
-    /// Rows of a complement basis before they are transposed.
-    scratch: Mat<W>,
-    /// The units equilibration of [`analyze`]: one row, the factors of the
-    /// n_nu wrench rows, then the l contact components, then the n_q joints.
-    scale: Mat<W>,
-}
-
-impl<const W: usize> Default for SubspaceWorkspace<W> {
-    fn default() -> Self {
-        Self::new()
-    }
-}
-
-impl<const W: usize> SubspaceWorkspace<W> {
-    /// Empty buffers; `const`, so it can initialise a `static`.
-    pub const fn new() -> Self {
-        Self {
-            svd: SvdWorkspace::new(),
-            null_j: Mat::new(),
-            null_gt: Mat::new(),
-            null_g: Mat::new(),
-            null_jt: Mat::new(),
-            null_g_jt: Mat::new(),
-            scratch: Mat::new(),
-            scale: Mat::new(),
-        }
-    }
-
-    /// Orthonormal basis of N(J) (n_q x nullity): internal hand velocities,
-    /// the alpha term of (28.24).
-    pub fn null_j(&self) -> &Mat<W> {
-        &self.null_j
-    }
-    /// Orthonormal basis of N(G^T) (n_nu x nullity): internal object twists,
-    /// the beta term of (28.25).
-    pub fn null_gt(&self) -> &Mat<W> {
-        &self.null_gt
-    }
-    /// Orthonormal basis of N(G) (l x nullity): internal object forces, the
-    /// gamma term of (28.26).
-    pub fn null_g(&self) -> &Mat<W> {
-        &self.null_g
-    }
-    /// Orthonormal basis of N(J^T) (l x nullity): internal hand forces, the
-    /// eta term of (28.27).
-    pub fn null_jt(&self) -> &Mat<W> {
-        &self.null_jt
-    }
-    /// Orthonormal basis of N(G) ∩ N(J^T) (l x nullity), the null space of
-    /// the stacked [G; J^T], computed as N_JT null(G N_JT) or
-    /// N_G null(J^T N_G) (see [`analyze`]): hyperstatic forces (Definition 5).
-    pub fn null_g_jt(&self) -> &Mat<W> {
-        &self.null_g_jt
-    }
-    /// The SVD buffers of the last decomposition (G N_JT, J^T N_G or a
-    /// transpose after [`analyze`], see there; V may be absent).
-    pub fn svd(&self) -> &SvdWorkspace<W> {
-        &self.svd
-    }
 }
 
 /// Checks G is n_nu x l, J is l x n_q, and both are finite.
@@ -309,6 +234,17 @@ mod tests {
     fn required_entries_for_caps() {
         assert_eq!(CAPS_ENTRIES, 64 * 64);
         assert_eq!(required_entries(3, 4, 7), 7 * 7);
-        assert_eq!(required_entries(6, 5, 4), 10 * 5);
+        // n_nu > l: G (6 x 5) is decomposed as it is, and N(G^T) is the
+        // complement of its left singular vectors in R^6 (6 x 6 scratch).
+        assert_eq!(required_entries(6, 5, 4), 6 * 6);
+        let s = CAPS_SIZES;
+        assert_eq!(
+            (s.bases_l, s.bases_q, s.scratch),
+            (64 * 64, 32 * 32, 64 * 64)
+        );
+        // U of J (64 x 32, thin: 32 x 64); V of G in the least-norm solve.
+        assert_eq!((s.svd_u, s.svd_v, s.small), (32 * 64, 64 * 64, 6 + 64 + 32));
+        // The analysis alone: V of J (32 x 32) is the largest right factor.
+        assert_eq!(Sizes::analysis(6, 64, 32).svd_v, 32 * 32);
     }
 }

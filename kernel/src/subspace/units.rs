@@ -12,9 +12,9 @@ use crate::system::System;
 /// factors). With f = 2^k, L f in [1/2, 1): moment rows of G times f,
 /// torsion components times 1 / f, prismatic joints times 1 / f. Returns
 /// f ([`System::length_factor`]; 1: nothing is scaled).
-pub(super) fn equilibrate<const C: usize, const N: usize, const W: usize>(
+pub(super) fn equilibrate<const C: usize, const N: usize, const K: usize>(
     sys: &System<C, N>,
-    scale: &mut Mat<W>,
+    scale: &mut Mat<K>,
 ) -> Result<f64, Error> {
     let (n_nu, l, n_q) = (sys.n_nu(), sys.l(), sys.n_q());
     scale.reshape(1, n_nu + l + n_q)?;
@@ -83,10 +83,10 @@ pub(super) fn equilibrate_rows_then_cols<const W: usize>(m: &mut Mat<W>) {
 /// largest entry, so factors up to 2^1000 cannot overflow the norms). The
 /// map is diagonal and invertible, so the columns stay independent and span
 /// exactly the mapped subspace. Uses `scratch` for the transposed basis.
-pub(super) fn unscale_basis<const W: usize>(
-    basis: &mut Mat<W>,
+pub(super) fn unscale_basis<const B: usize, const X: usize>(
+    basis: &mut Mat<B>,
     factor: impl Fn(usize) -> f64,
-    scratch: &mut Mat<W>,
+    scratch: &mut Mat<X>,
 ) -> Result<(), Error> {
     basis.transpose_into(scratch)?;
     let k = scratch.rows();

@@ -8,7 +8,7 @@ use crate::error::{Error, Field, Place};
 use crate::linalg::householder::complement_rows;
 use crate::mat::{Mat, dot};
 
-impl<const N: usize> SvdWorkspace<N> {
+impl<const N: usize, const V: usize, const S: usize> SvdWorkspace<N, V, S> {
     /// The summary of the last decomposition.
     pub fn info(&self) -> Svd {
         self.info
@@ -35,7 +35,7 @@ impl<const N: usize> SvdWorkspace<N> {
     }
 
     /// V^T (n x n): row k is v_k.
-    pub fn vt(&self) -> &Mat<N> {
+    pub fn vt(&self) -> &Mat<V> {
         &self.vt
     }
 
@@ -92,9 +92,9 @@ impl<const N: usize> SvdWorkspace<N> {
     /// gets N(G^T) from the decomposition that gives N(G), and N(J^T) from
     /// the one that gives N(J), without decomposing the transpose.
     /// Returns m - rank.
-    pub(crate) fn left_null_rows_into<const S: usize>(
+    pub(crate) fn left_null_rows_into<const R: usize>(
         &self,
-        rows: &mut Mat<S>,
+        rows: &mut Mat<R>,
     ) -> Result<usize, Error> {
         complement_rows(&self.ut, self.info.rank, self.info.rows, rows)
     }
