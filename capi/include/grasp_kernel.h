@@ -30,12 +30,12 @@
 /**
  * Bytes of an analyzer at `GK_PRESET_SMALL`.
  */
-#define GK_ANALYZER_SMALL_SIZE 52552
+#define GK_ANALYZER_SMALL_SIZE 50456
 
 /**
  * Bytes of an analyzer at `GK_PRESET_SHIPPED`.
  */
-#define GK_ANALYZER_SHIPPED_SIZE 529912
+#define GK_ANALYZER_SHIPPED_SIZE 525016
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SMALL`.

@@ -188,8 +188,6 @@ macro_rules! capacity {
                 { $crate::caps::analysis_subspace($c, $q).svd_u },
                 { $crate::caps::analysis_subspace($c, $q).svd_v },
                 { $crate::caps::analysis_subspace($c, $q).small },
-                { $crate::caps::lp1_entries($c) },
-                { $crate::caps::lp1_lines($c) },
                 { $crate::caps::force_entries($c, $q, $g) },
                 { $crate::caps::force_lines($c, $q, $g) },
                 { $crate::caps::face_entries($c, $g) },

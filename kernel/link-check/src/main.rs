@@ -61,6 +61,12 @@ impl<T> Global<T> {
 }
 
 type BigMat = Mat<{ caps::MAT }>;
+/// The subspace buffers of `Analyzer<Shipped>`.
+const AS: subspace::Sizes = caps::analysis_subspace(caps::CONTACTS, caps::JOINTS);
+type AnalyzerBases = subspace::SubspaceBases<{ AS.bases_l }, { AS.bases_q }>;
+type AnalyzerScratch =
+    subspace::SubspaceScratch<{ AS.scratch }, { AS.svd_u }, { AS.svd_v }, { AS.small }>;
+type AnalyzerSvd = SvdWorkspace<{ AS.svd_u }, { AS.svd_v }, { AS.small }>;
 /// The composite F at the shipped capacity: 256 face rows x 64 columns.
 type FaceMat = Mat<{ force::CAPS_FACES * caps::L }>;
 
@@ -723,7 +729,7 @@ pub extern "C" fn main(_argc: i32, _argv: *const *const u8) -> i32 {
     let _ = writeln!(out);
     let _ = writeln!(out, "| type | size_of (bytes) |");
     let _ = writeln!(out, "|---|---:|");
-    let sizes: [(&str, usize); 16] = [
+    let sizes: [(&str, usize); 19] = [
         ("`Analyzer<caps::Shipped>`", size_of::<Analyzer<Shipped>>()),
         (
             "`ContactForceSolver<caps::Shipped>`",
@@ -741,6 +747,18 @@ pub extern "C" fn main(_argc: i32, _argv: *const *const u8) -> i32 {
         ),
         ("`Mat<{caps::MAT}>` (3072 entries)", size_of::<BigMat>()),
         ("`subspace::CapsWorkspace`", size_of::<CapsWorkspace>()),
+        (
+            "`subspace::SubspaceBases` of `Analyzer<Shipped>`",
+            size_of::<AnalyzerBases>(),
+        ),
+        (
+            "`subspace::SubspaceScratch` of `Analyzer<Shipped>` (also LP1's)",
+            size_of::<AnalyzerScratch>(),
+        ),
+        (
+            "`svd::SvdWorkspace` of `Analyzer<Shipped>` (in the above)",
+            size_of::<AnalyzerSvd>(),
+        ),
         (
             "`svd::SvdWorkspace<CAPS_ENTRIES>`",
             size_of::<SvdWorkspace<{ subspace::CAPS_ENTRIES }>>(),
