@@ -30,12 +30,12 @@
 /**
  * Bytes of an analyzer at `GK_PRESET_SMALL`.
  */
-#define GK_ANALYZER_SMALL_SIZE 55328
+#define GK_ANALYZER_SMALL_SIZE 44184
 
 /**
  * Bytes of an analyzer at `GK_PRESET_SHIPPED`.
  */
-#define GK_ANALYZER_SHIPPED_SIZE 533624
+#define GK_ANALYZER_SHIPPED_SIZE 369296
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SMALL`.

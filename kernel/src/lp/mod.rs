@@ -1,6 +1,7 @@
-//! Linear programming: the kernel's bounded, certified simplex, the
-//! independent check of its answers ([`verify`]), and the capacity check of
-//! an LP's size against a [`simplex::SimplexWorkspace`].
+//! Linear programming: the kernel's bounded, certified simplex methods (the
+//! revised simplex of LP2, LP3 and the contact-force programs, [`revised`],
+//! and the dense tableau of LP1, [`simplex`]), the independent check of
+//! their answers ([`verify`]), and the capacity checks of an LP's size.
 
 pub mod revised;
 pub mod simplex;
@@ -102,6 +103,24 @@ pub(crate) fn check_revised_capacity<const T: usize, const L: usize>(
         });
     }
     Ok(())
+}
+
+/// An LP of `vars` variables, `rows` rows and `nonzeros` row non-zeros fits
+/// a [`revised::RevisedWorkspace<T, L>`]: the columns
+/// ([`check_revised_columns`]), `vars + rows <= L` lines and
+/// `2 vars^2 + nonzeros <= T` entries.
+pub(crate) fn revised_fits<const T: usize, const L: usize>(
+    vars: usize,
+    rows: usize,
+    nonzeros: usize,
+) -> bool {
+    check_revised_columns::<T, L>(vars).is_ok()
+        && vars.saturating_add(rows) <= L
+        && vars
+            .saturating_mul(vars)
+            .saturating_mul(2)
+            .saturating_add(nonzeros)
+            <= T
 }
 
 #[cfg(test)]

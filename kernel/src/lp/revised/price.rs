@@ -144,8 +144,11 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     pub(super) fn direction(&mut self, e: &Entering) {
         let (n, m) = (self.n, self.m);
         if let (Some(dx), Some(inv)) = (self.dx.get_mut(..n), self.pool.get(..n * n)) {
-            for (d, row) in dx.iter_mut().zip(inv.chunks_exact(n.max(1))) {
-                *d = e.dir * at(row, e.pos);
+            // Row i of M^-1 starts at i n (indexed, not zipped with
+            // chunks_exact: an outlined zip keeps a division by the chunk
+            // size, a reachable panic at opt-level z).
+            for (i, d) in dx.iter_mut().enumerate() {
+                *d = e.dir * at(inv, i * n + e.pos);
             }
         }
         // Basic structurals: their entry; active lines: 0.
