@@ -30,22 +30,22 @@
 /**
  * Bytes of an analyzer at `GK_PRESET_SMALL`.
  */
-#define GK_ANALYZER_SMALL_SIZE 44184
+#define GK_ANALYZER_SMALL_SIZE 50456
 
 /**
  * Bytes of an analyzer at `GK_PRESET_SHIPPED`.
  */
-#define GK_ANALYZER_SHIPPED_SIZE 369296
+#define GK_ANALYZER_SHIPPED_SIZE 525016
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SMALL`.
  */
-#define GK_SOLVER_SMALL_SIZE 34160
+#define GK_SOLVER_SMALL_SIZE 44144
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SHIPPED`.
  */
-#define GK_SOLVER_SHIPPED_SIZE 221704
+#define GK_SOLVER_SHIPPED_SIZE 404208
 
 /**
  * Alignment of a grasp (both presets).

@@ -44,7 +44,6 @@ use crate::exact::{self, ExactClosure};
 use crate::force::{self, ForceClosure, ForceWorkspace};
 use crate::frame::Space;
 use crate::grasp::Grasp;
-use crate::simplex::SimplexWorkspace;
 use crate::subspace::{self, SubspaceBases, SubspaceScratch, Subspaces};
 use crate::system::{Matrices, System};
 
@@ -84,8 +83,8 @@ pub struct Analysis {
 
 /// The buffers of one [`Analyzer`]: the system, the null-space bases, the
 /// working buffers of the subspace analysis (whose SVD also decomposes G_n
-/// for the Form Closure Test, which runs after it), LP1's simplex and the
-/// force-closure workspace. Sized by [`capacity!`](crate::capacity) (the
+/// for the Form Closure Test, which runs after it) and the force-closure
+/// workspace (whose simplex also solves LP1, before LP2 and LP3 need it). Sized by [`capacity!`](crate::capacity) (the
 /// subspace buffers by [`caps::analysis_subspace`]); the sizes are checked
 /// at compile time.
 #[derive(Debug, Clone)]
@@ -99,8 +98,6 @@ pub struct AnalysisWorkspace<
     const U: usize,
     const V: usize,
     const K: usize,
-    const T1: usize,
-    const L1: usize,
     const T: usize,
     const L: usize,
     const F: usize,
@@ -108,7 +105,6 @@ pub struct AnalysisWorkspace<
     system: System<C, N>,
     bases: SubspaceBases<B, BQ>,
     work: SubspaceScratch<X, U, V, K>,
-    form: SimplexWorkspace<T1, L1>,
     force: ForceWorkspace<T, L, F>,
 }
 
@@ -122,12 +118,10 @@ impl<
     const U: usize,
     const V: usize,
     const K: usize,
-    const T1: usize,
-    const L1: usize,
     const T: usize,
     const L: usize,
     const F: usize,
-> AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T1, L1, T, L, F>
+> AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T, L, F>
 {
     /// Empty buffers. A size too small for `C` contacts and `Q` joints fails
     /// to compile.
@@ -138,15 +132,15 @@ impl<
             assert!(B >= s.bases_l && BQ >= s.bases_q, "basis buffer too small");
             assert!(X >= s.scratch && K >= s.small, "subspace buffer too small");
             assert!(U >= s.svd_u && V >= s.svd_v, "SVD buffer too small");
-            assert!(T1 >= caps::lp1_entries(C) && L1 >= caps::lp1_lines(C));
             assert!(T >= caps::force_entries(C, Q, 3) && L >= caps::force_lines(C, Q, 3));
+            // LP1 is solved in the force programs' simplex (it runs first).
+            assert!(T >= caps::lp1_entries(C) && L >= caps::lp1_lines(C));
             assert!(F >= caps::face_entries(C, 3), "face buffer too small");
         }
         Self {
             system: System::new(),
             bases: SubspaceBases::new(),
             work: SubspaceScratch::new(),
-            form: SimplexWorkspace::new(),
             force: ForceWorkspace::new(),
         }
     }
@@ -162,12 +156,10 @@ impl<
     const U: usize,
     const V: usize,
     const K: usize,
-    const T1: usize,
-    const L1: usize,
     const T: usize,
     const L: usize,
     const F: usize,
-> Default for AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T1, L1, T, L, F>
+> Default for AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T, L, F>
 {
     fn default() -> Self {
         Self::new()
@@ -209,12 +201,10 @@ impl<
     const U: usize,
     const V: usize,
     const K: usize,
-    const T1: usize,
-    const L1: usize,
     const T: usize,
     const L: usize,
     const F: usize,
-> AnalysisBuffers for AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T1, L1, T, L, F>
+> AnalysisBuffers for AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T, L, F>
 {
     type Grasp = Grasp<C, Q>;
     type System = System<C, N>;
@@ -237,7 +227,7 @@ impl<
             rows,
             Lp1Variant::Standard,
             config,
-            &mut self.form,
+            &mut self.force.lp,
             &mut self.work.svd,
         )?;
         let force_closure = force::force_closure_checked(sys, &subspaces, config, &mut self.force)?;

@@ -101,37 +101,9 @@ pub const fn force_rows(contacts: usize, joints: usize, generators: usize) -> us
     )
 }
 
-/// Entries the revised simplex ([`crate::lp::revised::RevisedWorkspace`])
-/// needs for `vars` variables and `nnz` row non-zeros: `2 vars^2` for its
-/// inverse and LU, plus the non-zeros.
-pub const fn revised_entries(vars: usize, nnz: usize) -> usize {
-    2 * vars * vars + nnz
-}
-
-/// Row non-zeros of LP2 and the contact-force LP: G (n_nu rows of at most
-/// l), the face rows (at most 4 + 1 each, 28.46) and the budget row (n_c).
-pub const fn lp2_nonzeros(contacts: usize, generators: usize) -> usize {
-    let l = components(contacts);
-    6 * l + 5 * faces(contacts, generators) + contacts
-}
-
-/// Row non-zeros of LP3: G, J^T (n_q rows of at most l), the cone rows
-/// (2 each) and the budget row.
-pub const fn lp3_nonzeros(contacts: usize, joints: usize) -> usize {
-    let l = components(contacts);
-    6 * l + joints * l + 3 * contacts
-}
-
-/// Entries of the force programs' revised simplex (LP2, LP3): l + 1
-/// variables and the larger program's non-zeros.
+/// Tableau entries of the force programs: rows x (l + 1) variables.
 pub const fn force_entries(contacts: usize, joints: usize, generators: usize) -> usize {
-    revised_entries(
-        components(contacts) + 1,
-        max(
-            lp2_nonzeros(contacts, generators),
-            lp3_nonzeros(contacts, joints),
-        ),
-    )
+    force_rows(contacts, joints, generators) * (components(contacts) + 1)
 }
 
 /// Lines (variables + rows) of the force programs.
@@ -149,18 +121,10 @@ pub const fn solver_rows(contacts: usize, joints: usize, generators: usize) -> u
     )
 }
 
-/// Entries of [`crate::ContactForceSolver`]'s revised simplex: l + 1
-/// variables, the contact-force LP's non-zeros with a torque-limit row
-/// (at most l) per joint, or LP3's.
+/// Tableau entries of [`crate::ContactForceSolver`]'s programs: rows x
+/// (l + 1) variables.
 pub const fn solver_entries(contacts: usize, joints: usize, generators: usize) -> usize {
-    let l = components(contacts);
-    revised_entries(
-        l + 1,
-        max(
-            lp2_nonzeros(contacts, generators) + joints * l,
-            lp3_nonzeros(contacts, joints),
-        ),
-    )
+    solver_rows(contacts, joints, generators) * (components(contacts) + 1)
 }
 
 /// Lines (variables + rows) of [`crate::ContactForceSolver`]'s programs.
@@ -224,8 +188,6 @@ macro_rules! capacity {
                 { $crate::caps::analysis_subspace($c, $q).svd_u },
                 { $crate::caps::analysis_subspace($c, $q).svd_v },
                 { $crate::caps::analysis_subspace($c, $q).small },
-                { $crate::caps::lp1_entries($c) },
-                { $crate::caps::lp1_lines($c) },
                 { $crate::caps::force_entries($c, $q, $g) },
                 { $crate::caps::force_lines($c, $q, $g) },
                 { $crate::caps::face_entries($c, $g) },

@@ -1,19 +1,11 @@
 //! The LP capacity checks of LP1, LP2 and LP3 (row 7 of the robustness
 //! table, on small grasps so the form and force mutation slices can run it):
 //! a workspace exactly big enough solves; one too small gives
-//! `Error::Capacity` naming the item, and what fits.
-//!
-//! LP1 runs on the dense simplex: an LP of n variables and m rows needs
-//! `n + m` lines and `n m` entries of a `SimplexWorkspace<T, L>`, checked
-//! before anything is written, so the error gives the LP's *whole* size and
-//! `min(L - n, T / n)` rows as the capacity.
-//!
-//! LP2 and LP3 run on the revised simplex: n variables need `n` lines and
-//! `2 n^2` entries (the basis inverse and its LU) of a
-//! `RevisedWorkspace<T, L>`, and each row its line and its non-zeros. The
-//! columns and lines are checked before anything is written (the whole
-//! size again); the non-zeros as each row is added, so a row that does not
-//! fit is reported as row i + 1 needed with i rows stored.
+//! `Error::Capacity` naming the item, the LP's *whole* size (the early check,
+//! before anything is written; the simplex itself would stop at the first
+//! row that does not fit) and what fits. An LP of n variables and m rows
+//! needs `n + m` lines and `n m` entries of a `SimplexWorkspace<T, L>`;
+//! with fewer the capacity reported is `min(L - n, T / n)` rows.
 //!
 //! And the rank of G_n at lengths far from 1, where the moment rows are
 //! measured in units of the characteristic length.
@@ -144,21 +136,15 @@ fn lp2<const T: usize, const L: usize>() -> Result<Option<f64>, Error> {
 
 #[test]
 fn lp2_needs_l_plus_1_variables_and_n_nu_plus_faces_plus_1_rows() {
-    // l + 1 = 5 variables: 2 * 25 = 50 entries. Rows in the order added:
-    // G lambda = 0 (3 rows, 2 + 2 + 4 = 8 non-zeros), the 4 face rows
-    // (n, t and d: 3 each, 12), the budget n1 + n2 <= 2 (2): 8 rows,
-    // 13 lines, 50 + 22 = 72 entries.
-    assert!(near(lp2::<72, 13>().unwrap(), 0.2));
-    // 12 lines: 12 - 5 = 7 of the 8 rows fit (checked up front).
-    assert_eq!(lp2::<1000, 12>(), Err(cap(Item::LpRows, 8, 7)));
-    // 71 entries: the budget row (row 8) is the one that does not fit.
-    assert_eq!(lp2::<71, 1000>(), Err(cap(Item::LpRows, 8, 7)));
-    // 69 entries: 50 + 8 + 3 * 3 = 67 stored, the fourth face row (row 7)
-    // needs 70.
-    assert_eq!(lp2::<69, 1000>(), Err(cap(Item::LpRows, 7, 6)));
-    // 49 entries: 2 v^2 <= 49 for v <= 4.
-    assert_eq!(lp2::<49, 1000>(), Err(cap(Item::LpColumns, 5, 4)));
+    // l + 1 = 5 variables; n_nu + faces + 1 = 3 + 4 + 1 = 8 rows: 13 lines,
+    // 40 entries.
+    assert!(near(lp2::<40, 13>().unwrap(), 0.2));
+    // 10 lines: 10 - 5 = 5 rows fit.
+    assert_eq!(lp2::<1000, 10>(), Err(cap(Item::LpRows, 8, 5)));
+    // 30 entries: 30 / 5 = 6 rows fit.
+    assert_eq!(lp2::<30, 1000>(), Err(cap(Item::LpRows, 8, 6)));
     assert_eq!(lp2::<1000, 4>(), Err(cap(Item::LpColumns, 5, 4)));
+    assert_eq!(lp2::<4, 1000>(), Err(cap(Item::LpColumns, 5, 4)));
 }
 
 /// Two planar frictionless contacts squeezing along x and one joint with
@@ -171,19 +157,12 @@ fn lp3<const T: usize, const L: usize>() -> Result<Option<f64>, Error> {
 
 #[test]
 fn lp3_needs_l_plus_1_variables_and_n_nu_plus_n_q_plus_n_c_plus_1_rows() {
-    // l + 1 = 3 variables: 2 * 9 = 18 entries. Rows in the order added:
-    // G lambda = 0 (3 rows; only the first, (-1, 1), has non-zeros: 2),
-    // J^T lambda = 0 (1 row, 2), n_i - d >= 0 (2 rows, 2 each), the budget
-    // (2): 7 rows, 10 lines, 18 + 10 = 28 entries.
-    assert!(near(lp3::<28, 10>().unwrap(), 1.0));
-    // 9 lines: 6 of the 7 rows fit.
-    assert_eq!(lp3::<1000, 9>(), Err(cap(Item::LpRows, 7, 6)));
-    // 27 entries: the budget row (row 7) does not fit.
-    assert_eq!(lp3::<27, 1000>(), Err(cap(Item::LpRows, 7, 6)));
-    // 23 entries: 18 + 4 stored, the first contact row (row 5) needs 24.
-    assert_eq!(lp3::<23, 1000>(), Err(cap(Item::LpRows, 5, 4)));
-    // 17 entries: 2 v^2 <= 17 for v <= 2.
-    assert_eq!(lp3::<17, 1000>(), Err(cap(Item::LpColumns, 3, 2)));
+    // l + 1 = 3 variables; n_nu + n_q + n_c + 1 = 3 + 1 + 2 + 1 = 7 rows:
+    // 10 lines, 21 entries.
+    assert!(near(lp3::<21, 10>().unwrap(), 1.0));
+    // 7 lines: 4 rows fit; 15 entries: 5 rows fit.
+    assert_eq!(lp3::<1000, 7>(), Err(cap(Item::LpRows, 7, 4)));
+    assert_eq!(lp3::<15, 1000>(), Err(cap(Item::LpRows, 7, 5)));
     assert_eq!(lp3::<1000, 2>(), Err(cap(Item::LpColumns, 3, 2)));
 }
 

@@ -203,10 +203,7 @@ pub(crate) fn exact_closure_checked<
 }
 
 /// The faces of the n_g-generator cones (both approximations count the
-/// same; n_g >= 3) fit the face table and LP2's revised simplex in `ws`:
-/// l + 1 variables, n_nu + faces + 1 rows, and at most n_nu l + 5 faces +
-/// n_c non-zeros (G, the face rows with d, the budget; as
-/// [`crate::caps::lp2_nonzeros`]).
+/// same; n_g >= 3) fit the face table and the LP2 tableau of `ws`.
 fn fits<const C: usize, const N: usize, const T: usize, const L: usize, const F: usize>(
     sys: &System<C, N>,
     n_g: usize,
@@ -221,10 +218,10 @@ fn fits<const C: usize, const N: usize, const T: usize, const L: usize, const F:
         return false;
     }
     let faces = cone::friction_rows(sys, &cone);
-    let (l, n_nu) = (sys.l(), sys.n_nu());
-    let nonzeros = n_nu * l + faces.saturating_mul(5) + sys.n_c();
+    let vars = sys.l() + 1;
     faces.saturating_mul(4) <= F
-        && crate::lp::revised_fits::<T, L>(l + 1, n_nu + faces + 1, nonzeros)
+        && vars <= L
+        && crate::lp::lp_rows_fit::<T, L>(vars, sys.n_nu() + faces + 1)
 }
 
 /// LP2 on `cone`: the outcome `known` already holds when it was solved with

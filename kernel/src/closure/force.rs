@@ -21,23 +21,21 @@
 use crate::cone::{self, ConeSettings};
 use crate::config::Settings;
 use crate::error::Error;
-use crate::lp::revised::RevisedWorkspace;
 pub use crate::lp::verify::{LpOutcome, VERIFY_FACTOR};
 use crate::mat::Mat;
-use crate::simplex::{Relation, SimplexSettings, Status};
+use crate::simplex::{Relation, SimplexSettings, SimplexWorkspace, Status};
 use crate::subspace::Subspaces;
 use crate::system::System;
 
-/// Buffers of LP2, LP3 and the contact-force programs: the revised simplex
-/// ([`RevisedWorkspace`]: `T` entries for its inverse, LU and sparse rows,
-/// `L` lines) and every contact's face rows at once (`F`
+/// Buffers of LP2, LP3 and the contact-force programs: the simplex tableau
+/// (`T` entries, `L` lines) and every contact's face rows at once (`F`
 /// entries, at most 4 per face row), built once per program (or once per
 /// [`crate::ContactForceSolver::load`]). `const fn new`, so it can be a
 /// `static`.
 #[derive(Debug, Clone)]
 pub struct ForceWorkspace<const T: usize, const L: usize, const F: usize> {
     /// The simplex; after a solve it holds the solution (lambda first, then d).
-    pub lp: RevisedWorkspace<T, L>,
+    pub lp: SimplexWorkspace<T, L>,
     /// Face rows of every contact in order, each row's first l_i entries used.
     faces: Mat<F>,
     angles: cone::FaceAngles,
@@ -53,7 +51,7 @@ impl<const T: usize, const L: usize, const F: usize> ForceWorkspace<T, L, F> {
     /// Empty buffers.
     pub const fn new() -> Self {
         Self {
-            lp: RevisedWorkspace::new(),
+            lp: SimplexWorkspace::new(),
             faces: Mat::new(),
             angles: cone::FaceAngles::EMPTY,
         }
@@ -72,7 +70,7 @@ impl<const T: usize, const L: usize, const F: usize> ForceWorkspace<T, L, F> {
 
     /// The simplex and the face rows [`load_faces`](Self::load_faces)
     /// built (read them with [`cone::table_rows`]), borrowed apart.
-    pub(crate) fn split(&mut self) -> (&mut RevisedWorkspace<T, L>, &Mat<F>) {
+    pub(crate) fn split(&mut self) -> (&mut SimplexWorkspace<T, L>, &Mat<F>) {
         (&mut self.lp, &self.faces)
     }
 }
@@ -124,7 +122,7 @@ fn add_cone_rows<const C: usize, const N: usize, const T: usize, const L: usize,
 pub(crate) fn add_equilibrium<const C: usize, const N: usize, const T: usize, const L: usize>(
     sys: &System<C, N>,
     rhs: &[f64],
-    lp: &mut RevisedWorkspace<T, L>,
+    lp: &mut SimplexWorkspace<T, L>,
 ) -> Result<(), Error> {
     for a in 0..sys.n_nu() {
         let b = rhs.get(a).copied().unwrap_or(0.0);
@@ -141,7 +139,7 @@ pub(crate) fn add_equilibrium<const C: usize, const N: usize, const T: usize, co
 pub(crate) fn add_budget<const C: usize, const N: usize, const T: usize, const L: usize>(
     sys: &System<C, N>,
     budget: f64,
-    lp: &mut RevisedWorkspace<T, L>,
+    lp: &mut SimplexWorkspace<T, L>,
 ) -> Result<(), Error> {
     lp.add_row_with(Relation::Le, budget, |row| {
         for b in sys.blocks() {
@@ -158,11 +156,11 @@ fn begin<const C: usize, const N: usize, const T: usize, const L: usize>(
     sys: &System<C, N>,
     rows: usize,
     d_lower: f64,
-    lp: &mut RevisedWorkspace<T, L>,
+    lp: &mut SimplexWorkspace<T, L>,
 ) -> Result<usize, Error> {
     sys.require_contacts()?;
     let l = sys.l();
-    crate::lp::check_revised_capacity::<T, L>(l + 1, rows)?;
+    crate::lp::check_lp_capacity::<T, L>(l + 1, rows)?;
     lp.begin(l + 1)?;
     for k in 0..l {
         lp.set_bounds(k, f64::NEG_INFINITY, f64::INFINITY)?;
@@ -254,7 +252,7 @@ pub fn lp3<const C: usize, const N: usize, const T: usize, const L: usize, const
 fn lp3_checked<const C: usize, const N: usize, const T: usize, const L: usize>(
     sys: &System<C, N>,
     lp_settings: &SimplexSettings,
-    lp: &mut RevisedWorkspace<T, L>,
+    lp: &mut SimplexWorkspace<T, L>,
 ) -> Result<LpOutcome, Error> {
     let (n_nu, n_q, n_c) = (sys.n_nu(), sys.n_q(), sys.n_c());
     let d = begin(sys, n_nu + n_q + n_c + 1, 0.0, lp)?;

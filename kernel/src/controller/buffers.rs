@@ -7,8 +7,7 @@ use crate::config::Config;
 use crate::error::Error;
 use crate::force::ForceWorkspace;
 use crate::grasp::Grasp;
-use crate::lp::revised::Basis;
-use crate::simplex::Status;
+use crate::simplex::{Basis, Status};
 use crate::system::{Matrices, System};
 
 use super::frames::KeptFrames;

@@ -32,10 +32,9 @@ use crate::cone::{self, ConeSettings};
 use crate::error::Error;
 use crate::force::{self, LpOutcome};
 use crate::linalg::mat::dot_abs;
-use crate::lp::revised::RevisedWorkspace;
 use crate::lp::verify::Violation;
 use crate::mat::Mat;
-use crate::simplex::{Relation, SimplexSettings};
+use crate::simplex::{Relation, SimplexSettings, SimplexWorkspace};
 use crate::system::System;
 
 use super::outcome::{Blocking, ContactLimits, TorqueBound};
@@ -116,12 +115,12 @@ impl<const C: usize, const N: usize, const F: usize> Program<'_, C, N, F> {
     /// Writes the program into `lp` (begun afresh).
     pub(crate) fn write<const T: usize, const L: usize>(
         &self,
-        lp: &mut RevisedWorkspace<T, L>,
+        lp: &mut SimplexWorkspace<T, L>,
     ) -> Result<(), Error> {
         let (sys, req) = (self.sys, self.req);
         sys.require_contacts()?;
         let (vars, rows) = self.shape();
-        crate::lp::check_revised_capacity::<T, L>(vars, rows)?;
+        crate::lp::check_lp_capacity::<T, L>(vars, rows)?;
         lp.begin(vars)?;
         for k in 0..sys.l() {
             lp.set_bounds(k, f64::NEG_INFINITY, f64::INFINITY)?;
@@ -259,7 +258,7 @@ impl<const C: usize, const N: usize, const F: usize> Program<'_, C, N, F> {
     /// violated, into `marks`.
     pub(crate) fn verify<const T: usize, const L: usize>(
         &self,
-        lp: &RevisedWorkspace<T, L>,
+        lp: &SimplexWorkspace<T, L>,
         lp_settings: &SimplexSettings,
         marks: &mut Marks<'_>,
     ) -> LpOutcome {

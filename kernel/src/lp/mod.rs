@@ -1,7 +1,8 @@
-//! Linear programming: the kernel's bounded, certified simplex methods (the
-//! revised simplex of LP2, LP3 and the contact-force programs, [`revised`],
-//! and the dense tableau of LP1, [`simplex`]), the independent check of
-//! their answers ([`verify`]), and the capacity checks of an LP's size.
+//! Linear programming: the kernel's bounded, certified simplex (the dense
+//! tableau, [`simplex`], every analysis program runs on), a revised simplex
+//! not yet used by them ([`revised`]: less memory, more instructions at
+//! every size measured), the independent check of their answers
+//! ([`verify`]), and the capacity checks of an LP's size.
 
 pub mod revised;
 pub mod simplex;
@@ -83,44 +84,6 @@ pub(crate) fn check_revised_columns<const T: usize, const L: usize>(
         needed: vars,
         capacity,
     })
-}
-
-/// An LP of `vars` variables and `rows` rows fits a
-/// [`revised::RevisedWorkspace<T, L>`] as far as can be told before its
-/// rows are written: the columns ([`check_revised_columns`]) and the lines
-/// (`vars + rows <= L`, else [`Item::LpRows`]); the rows' non-zeros are
-/// checked as each row is added.
-pub(crate) fn check_revised_capacity<const T: usize, const L: usize>(
-    vars: usize,
-    rows: usize,
-) -> Result<(), Error> {
-    check_revised_columns::<T, L>(vars)?;
-    if vars.saturating_add(rows) > L {
-        return Err(Error::Capacity {
-            item: Item::LpRows,
-            needed: rows,
-            capacity: L.saturating_sub(vars),
-        });
-    }
-    Ok(())
-}
-
-/// An LP of `vars` variables, `rows` rows and `nonzeros` row non-zeros fits
-/// a [`revised::RevisedWorkspace<T, L>`]: the columns
-/// ([`check_revised_columns`]), `vars + rows <= L` lines and
-/// `2 vars^2 + nonzeros <= T` entries.
-pub(crate) fn revised_fits<const T: usize, const L: usize>(
-    vars: usize,
-    rows: usize,
-    nonzeros: usize,
-) -> bool {
-    check_revised_columns::<T, L>(vars).is_ok()
-        && vars.saturating_add(rows) <= L
-        && vars
-            .saturating_mul(vars)
-            .saturating_mul(2)
-            .saturating_add(nonzeros)
-            <= T
 }
 
 #[cfg(test)]
