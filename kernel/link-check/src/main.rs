@@ -25,7 +25,6 @@ use grasp_kernel::caps::{Capacity, Shipped, Small};
 use grasp_kernel::closure::{self, Lp1Variant, Lp1Workspace};
 use grasp_kernel::cone::{self, ConeSettings};
 use grasp_kernel::force::{self, CapsForceWorkspace};
-use grasp_kernel::lp::revised::RevisedWorkspace;
 use grasp_kernel::nguyen::{self, NguyenSettings};
 use grasp_kernel::simplex::{Relation, SimplexSettings, SimplexWorkspace};
 use grasp_kernel::subspace::{self, CapsWorkspace};
@@ -82,7 +81,6 @@ static MAT_B: Global<BigMat> = Global::new(Mat::new());
 static FACES: Global<FaceMat> = Global::new(Mat::new());
 static SCRATCH: Global<Mat<{ 2 * subspace::CAPS_ENTRIES }>> = Global::new(Mat::new());
 static LP: Global<SimplexWorkspace<256, 32>> = Global::new(SimplexWorkspace::new());
-static RLP: Global<RevisedWorkspace<512, 32>> = Global::new(RevisedWorkspace::new());
 static ANALYZER: Global<Analyzer<Shipped>> = Global::new(Analyzer::new());
 static SOLVER: Global<ContactForceSolver<Shipped>> = Global::new(ContactForceSolver::new());
 static SMALL_ANALYZER: Global<Analyzer<Small>> = Global::new(Analyzer::new());
@@ -401,33 +399,6 @@ fn stage_subspaces(settings: &Settings, acc: &mut u64) -> u32 {
     failures
 }
 
-/// Builds and solves one small program on a simplex workspace (the dense
-/// and the revised one share this API) and folds what it reads back;
-/// evaluates to the number of failures (0 or 1).
-macro_rules! simplex_directly {
-    ($w:expr, $lp:expr, $acc:expr) => {{
-        let w = $w;
-        let ok = w.begin(2).is_ok()
-            && w.set_objective(&[1.0, 1.0]).is_ok()
-            && w.set_objective_coef(0, 1.0).is_ok()
-            && w.set_bounds(1, 0.0, 10.0).is_ok()
-            && w.add_row(&[1.0, 2.0], Relation::Le, 4.0).is_ok()
-            && w.add_sparse_row(&[(0, 3.0), (1, 1.0)], Relation::Le, 6.0)
-                .is_ok()
-            && w.add_row_with(Relation::Ge, 0.0, |r| r.fill(1.0)).is_ok();
-        match (ok, w.solve($lp)) {
-            (true, Ok(r)) => {
-                let x1 = w.solution().get(1).copied().unwrap_or(0.0);
-                let a0 = w.activities().first().copied().unwrap_or(0.0);
-                *$acc = fold(*$acc, r.objective + w.value(0) + x1 + a0);
-                *$acc = fold(*$acc, (w.n_vars() + w.n_rows() + w.result().pivots) as f64);
-                0
-            }
-            _ => 1,
-        }
-    }};
-}
-
 /// Stage 3: form closure, all three variants, partial rows, the pieces.
 #[inline(never)]
 fn stage_form_closure(settings: &Settings, lp: &SimplexSettings, acc: &mut u64) -> u32 {
@@ -478,9 +449,25 @@ fn stage_form_closure(settings: &Settings, lp: &SimplexSettings, acc: &mut u64) 
         Ok(n) => *acc = fold(*acc, n.margin),
         Err(_) => failures += 1,
     }
-    // Both simplex methods directly, on the same program.
-    failures += simplex_directly!(LP.get(), lp, acc);
-    failures += simplex_directly!(RLP.get(), lp, acc);
+    // The simplex directly.
+    let w = LP.get();
+    let ok = w.begin(2).is_ok()
+        && w.set_objective(&[1.0, 1.0]).is_ok()
+        && w.set_objective_coef(0, 1.0).is_ok()
+        && w.set_bounds(1, 0.0, 10.0).is_ok()
+        && w.add_row(&[1.0, 2.0], Relation::Le, 4.0).is_ok()
+        && w.add_sparse_row(&[(0, 3.0), (1, 1.0)], Relation::Le, 6.0)
+            .is_ok()
+        && w.add_row_with(Relation::Ge, 0.0, |r| r.fill(1.0)).is_ok();
+    match (ok, w.solve(lp)) {
+        (true, Ok(r)) => {
+            let x1 = w.solution().get(1).copied().unwrap_or(0.0);
+            let a0 = w.activities().first().copied().unwrap_or(0.0);
+            *acc = fold(*acc, r.objective + w.value(0) + x1 + a0);
+            *acc = fold(*acc, (w.n_vars() + w.n_rows() + w.result().pivots) as f64);
+        }
+        _ => failures += 1,
+    }
     failures
 }
 

@@ -5,8 +5,8 @@
 use core::fmt::Write;
 
 use crate::{
-    ANALYZER, CLOSURE, FORCE, GRASP, Global, KWS, LP, MAT_A, Out, QWS, RLP, SMALL_ANALYZER,
-    SMALL_GRASP, SMALL_SOLVER, SOLVER, SUB, SVD, SYS,
+    ANALYZER, CLOSURE, FORCE, GRASP, Global, KWS, LP, MAT_A, Out, QWS, SMALL_ANALYZER, SMALL_GRASP,
+    SMALL_SOLVER, SOLVER, SUB, SVD, SYS,
 };
 
 /// 1 (and a line on `out`) when the bytes of `g` are not all zero. Run
@@ -40,7 +40,6 @@ pub fn at_construction(out: &mut Out) -> u32 {
         + not_zero("SvdWorkspace", &SVD, out)
         + not_zero("Mat", &MAT_A, out)
         + not_zero("SimplexWorkspace", &LP, out)
-        + not_zero("RevisedWorkspace", &RLP, out)
         + not_zero("Analyzer<Shipped>", &ANALYZER, out)
         + not_zero("ContactForceSolver<Shipped>", &SOLVER, out)
         + not_zero("Analyzer<Small>", &SMALL_ANALYZER, out)

@@ -1,10 +1,7 @@
-//! Linear programming: the kernel's bounded, certified simplex (the dense
-//! tableau, [`simplex`], every analysis program runs on), a revised simplex
-//! not yet used by them ([`revised`]: less memory, more instructions at
-//! every size measured), the independent check of their answers
-//! ([`verify`]), and the capacity checks of an LP's size.
+//! Linear programming: the kernel's bounded, certified simplex, the
+//! independent check of its answers ([`verify`]), and the capacity check of
+//! an LP's size against a [`simplex::SimplexWorkspace`].
 
-pub mod revised;
 pub mod simplex;
 pub mod verify;
 
@@ -61,29 +58,6 @@ pub(crate) fn lp_rows_error<const T: usize, const L: usize>(vars: usize, rows: u
             .saturating_sub(vars)
             .min(T.checked_div(vars).unwrap_or(usize::MAX)),
     }
-}
-
-/// `vars` variables fit a [`revised::RevisedWorkspace<T, L>`]: at most `L`
-/// lines, their inverse and LU (`2 vars^2` entries) in `T`, columns
-/// numbered in 16 bits; else [`Item::LpColumns`], the capacity the largest
-/// count that fits.
-pub(crate) fn check_revised_columns<const T: usize, const L: usize>(
-    vars: usize,
-) -> Result<(), Error> {
-    let fits = |v: usize| v <= L && v <= u16::MAX as usize && 2 * v * v <= T;
-    if fits(vars) {
-        return Ok(());
-    }
-    // The largest count that fits: at most L <= u16::MAX candidates.
-    let capacity = (0..=L.min(u16::MAX as usize))
-        .rev()
-        .find(|&v| fits(v))
-        .unwrap_or(0);
-    Err(Error::Capacity {
-        item: Item::LpColumns,
-        needed: vars,
-        capacity,
-    })
 }
 
 #[cfg(test)]
