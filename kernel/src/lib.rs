@@ -93,6 +93,7 @@ pub use error::Error;
 pub use frame::Space;
 pub use grasp::Grasp;
 pub use hand::{Joint, JointKind};
+pub use linalg::real::Real;
 pub use mat::Mat;
 pub use simplex::{Relation, SimplexSettings, SimplexWorkspace, Status};
 pub use system::{Matrices, System};

@@ -6,6 +6,7 @@
 //! 4 m r (m - r) flops, where completing the span by Gram–Schmidt against
 //! unit vectors costs about 4 m (m - r) m.
 
+use super::real::Real;
 use crate::error::Error;
 use crate::mat::{Mat, copy_into, dot, two_rows};
 
@@ -14,11 +15,11 @@ use crate::mat::{Mat, copy_into, dot, two_rows};
 /// `rows` ((m - r) x m): the columns r..m of the Householder Q of the
 /// columns u_0..u_{r-1}. `rows` needs room for m x m entries while it works
 /// (the reflectors are kept in its last r rows). Returns m - r.
-pub(crate) fn complement_rows<const N: usize, const S: usize>(
-    basis: &Mat<N>,
+pub(crate) fn complement_rows<const N: usize, const S: usize, R: Real>(
+    basis: &Mat<N, R>,
     r: usize,
     m: usize,
-    rows: &mut Mat<S>,
+    rows: &mut Mat<S, R>,
 ) -> Result<usize, Error> {
     let r = r.min(m);
     let k = m - r;
@@ -39,7 +40,7 @@ pub(crate) fn complement_rows<const N: usize, const S: usize>(
     // Q e_c = H_0 (H_1 (.. H_{r-1} e_c)) for c = r..m, into row c - r.
     for c in 0..k {
         if let Some(x) = rows.row_mut(c).get_mut(r + c) {
-            *x = 1.0;
+            *x = R::ONE;
         }
         for j in (0..r).rev() {
             if let Some((y, v)) = two_rows(rows, c, k + j) {
@@ -55,21 +56,21 @@ pub(crate) fn complement_rows<const N: usize, const S: usize>(
 /// onto a multiple of e_j (entries before j set to 0): v = (x - alpha e_j)
 /// / |x - alpha e_j|, alpha = -sign(x_j) |x_j..|, the sign that avoids
 /// cancellation. A zero tail gives v = 0 (H = I).
-fn reflector(x: &mut [f64], j: usize) {
+fn reflector<R: Real>(x: &mut [R], j: usize) {
     let Some((head, tail)) = x.split_at_mut_checked(j) else {
         return;
     };
     for h in head.iter_mut() {
-        *h = 0.0;
+        *h = R::ZERO;
     }
-    let norm = libm::sqrt(dot(tail, tail));
+    let norm = dot(tail, tail).sqrt();
     let Some(x0) = tail.first_mut() else {
         return;
     };
-    let alpha = if *x0 >= 0.0 { -norm } else { norm };
+    let alpha = if *x0 >= R::ZERO { -norm } else { norm };
     *x0 -= alpha;
-    let vnorm = libm::sqrt(dot(tail, tail));
-    if vnorm > 0.0 {
+    let vnorm = dot(tail, tail).sqrt();
+    if vnorm > R::ZERO {
         for t in tail.iter_mut() {
             *t /= vnorm;
         }
@@ -78,8 +79,8 @@ fn reflector(x: &mut [f64], j: usize) {
 
 /// `y = (I - 2 v v^T) y`.
 #[inline]
-fn reflect(y: &mut [f64], v: &[f64]) {
-    let d = 2.0 * dot(v, y);
+fn reflect<R: Real>(y: &mut [R], v: &[R]) {
+    let d = (R::ONE + R::ONE) * dot(v, y);
     for (a, &b) in y.iter_mut().zip(v) {
         *a -= d * b;
     }

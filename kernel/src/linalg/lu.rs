@@ -4,33 +4,43 @@
 //! refinement follows in the caller).
 
 use super::mat::{at, idx, put};
+use super::real::Real;
 
-/// Relative pivot floor: a column whose largest candidate pivot is at most
-/// this fraction of the largest |entry| of the matrix is singular to working
-/// precision.
-const SINGULAR: f64 = 1e-14;
+/// Relative pivot floor, in units of the scalar's epsilon: a column whose
+/// largest candidate pivot is at most `SINGULAR_EPS * EPSILON` times the
+/// largest |entry| of the matrix is singular to working precision. The
+/// value is `1e-14 / f64::EPSILON` (about 45.04), so in `f64` the floor is
+/// exactly the 1e-14 it always was (epsilon is a power of two: dividing and
+/// multiplying by it is exact); in `f32` it is about 5.4e-6.
+const SINGULAR_EPS: f64 = 1e-14 / f64::EPSILON;
+
+/// The relative pivot floor `SINGULAR_EPS * EPSILON` in the scalar `R`.
+#[inline]
+fn singular<R: Real>() -> R {
+    R::from_f64(SINGULAR_EPS) * R::EPSILON
+}
 
 /// Factors the row-major `k x k` matrix in `lu[..k * k]` in place, `P A = L U`
 /// (L unit lower triangular below the diagonal, U on and above it), the row
 /// interchange of step `c` in `piv[c]`. False when an entry is infinite,
-/// when a column's largest candidate pivot is at most [`SINGULAR`] times the
+/// when a column's largest candidate pivot is at most [`singular`] times the
 /// largest |entry| (singular to working precision), or when `lu` is shorter
 /// than `k * k`. A NaN entry is not detected here: it reaches the solution,
 /// which the caller checks.
-pub(crate) fn factor(lu: &mut [f64], k: usize, piv: &mut [usize]) -> bool {
+pub(crate) fn factor<R: Real>(lu: &mut [R], k: usize, piv: &mut [usize]) -> bool {
     let Some(lu) = lu.get_mut(..k * k) else {
         return false;
     };
-    let amax = lu.iter().fold(0.0f64, |a, &v| a.max(libm::fabs(v)));
+    let amax = lu.iter().fold(R::ZERO, |a, &v| a.max(v.abs()));
     if !amax.is_finite() {
         return false;
     }
-    let tiny = amax * SINGULAR;
+    let tiny = amax * singular::<R>();
     for c in 0..k {
         let mut p = c;
-        let mut best = 0.0f64;
+        let mut best = R::ZERO;
         for (r, row) in lu.chunks_exact(k).enumerate().skip(c) {
-            let a = libm::fabs(at(row, c));
+            let a = at(row, c).abs();
             if a > best {
                 best = a;
                 p = r;
@@ -61,7 +71,7 @@ pub(crate) fn factor(lu: &mut [f64], k: usize, piv: &mut [usize]) -> bool {
         for row in lower.chunks_exact_mut(k) {
             let f = at(row, c) / d;
             put(row, c, f);
-            if f != 0.0
+            if f != R::ZERO
                 && let Some(rest) = row.get_mut(c + 1..)
             {
                 for (x, &u) in rest.iter_mut().zip(prest) {
@@ -75,7 +85,7 @@ pub(crate) fn factor(lu: &mut [f64], k: usize, piv: &mut [usize]) -> bool {
 
 /// Solves `A x = b` in place on `b[..k]` with the factors [`factor`] left in
 /// `lu` and `piv` (nothing when a slice is too short).
-pub(crate) fn solve(lu: &[f64], k: usize, piv: &[usize], b: &mut [f64]) {
+pub(crate) fn solve<R: Real>(lu: &[R], k: usize, piv: &[usize], b: &mut [R]) {
     if k == 0 {
         return;
     }
@@ -92,14 +102,14 @@ pub(crate) fn solve(lu: &[f64], k: usize, piv: &[usize], b: &mut [f64]) {
     for (c, row) in lu.chunks_exact(k).enumerate() {
         // Row c of L (below the diagonal) times the solved part.
         let lower = row.get(..c).unwrap_or(&[]);
-        let sum: f64 = lower.iter().zip(b.iter()).map(|(l, y)| l * y).sum();
+        let sum: R = lower.iter().zip(b.iter()).map(|(&l, &y)| l * y).sum();
         let v = at(b, c) - sum;
         put(b, c, v);
     }
     for (c, row) in lu.chunks_exact(k).enumerate().rev() {
         let upper = row.get(c + 1..).unwrap_or(&[]);
         let done = b.get(c + 1..).unwrap_or(&[]);
-        let sum: f64 = upper.iter().zip(done).map(|(u, x)| u * x).sum();
+        let sum: R = upper.iter().zip(done).map(|(&u, &x)| u * x).sum();
         let v = (at(b, c) - sum) / at(row, c);
         put(b, c, v);
     }
@@ -107,7 +117,7 @@ pub(crate) fn solve(lu: &[f64], k: usize, piv: &[usize], b: &mut [f64]) {
 
 /// Swaps entries i and j (nothing when either is outside the slice).
 #[inline]
-fn swap_at(s: &mut [f64], i: usize, j: usize) {
+fn swap_at<R: Real>(s: &mut [R], i: usize, j: usize) {
     let (a, b) = (at(s, i), at(s, j));
     if i < s.len() && j < s.len() {
         put(s, i, b);
@@ -138,6 +148,7 @@ mod tests {
         // Rank 1: the second column has no pivot left.
         let mut lu = [1.0, 2.0, 2.0, 4.0];
         assert!(!factor(&mut lu, 2, &mut [0; 2]));
+        assert_eq!(singular::<f64>(), 1e-14);
         assert!(!factor(&mut [1.0, f64::INFINITY, 0.0, 1.0], 2, &mut [0; 2]));
         assert!(!factor(&mut [1.0; 3], 2, &mut [0; 2]));
     }

@@ -7,27 +7,29 @@
 //! access can panic; every routine that builds a matrix validates the shape it
 //! needs first and returns [`Error::Capacity`] when it does not fit.
 
+use super::real::Real;
 use crate::error::{Error, Item};
 
-/// A dense `rows x cols` matrix stored row-major in a buffer of `N` entries.
+/// A dense `rows x cols` matrix stored row-major in a buffer of `N` entries
+/// of the scalar `R` (`f64` unless chosen: `Mat<N, f32>`).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Mat<const N: usize> {
-    data: [f64; N],
+pub struct Mat<const N: usize, R: Real = f64> {
+    data: [R; N],
     rows: usize,
     cols: usize,
 }
 
-impl<const N: usize> Default for Mat<N> {
+impl<const N: usize, R: Real> Default for Mat<N, R> {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<const N: usize> Mat<N> {
+impl<const N: usize, R: Real> Mat<N, R> {
     /// An empty (0 x 0) matrix; `const`, so it can initialise a `static`.
     pub const fn new() -> Self {
         Self {
-            data: [0.0; N],
+            data: [R::ZERO; N],
             rows: 0,
             cols: 0,
         }
@@ -44,7 +46,7 @@ impl<const N: usize> Mat<N> {
     }
 
     /// Builds a matrix from row slices (every row must have `cols` entries).
-    pub fn from_rows(rows: &[&[f64]]) -> Result<Self, Error> {
+    pub fn from_rows(rows: &[&[R]]) -> Result<Self, Error> {
         let cols = rows.first().map_or(0, |r| r.len());
         let mut m = Self::zeros(rows.len(), cols)?;
         for (i, r) in rows.iter().enumerate() {
@@ -77,7 +79,7 @@ impl<const N: usize> Mat<N> {
         self.rows = rows;
         self.cols = cols;
         for x in self.data.iter_mut().take(needed) {
-            *x = 0.0;
+            *x = R::ZERO;
         }
         Ok(())
     }
@@ -102,17 +104,17 @@ impl<const N: usize> Mat<N> {
 
     /// Entry (i, j); 0.0 outside the shape.
     #[inline]
-    pub fn get(&self, i: usize, j: usize) -> f64 {
+    pub fn get(&self, i: usize, j: usize) -> R {
         if i < self.rows && j < self.cols {
-            self.data.get(i * self.cols + j).copied().unwrap_or(0.0)
+            self.data.get(i * self.cols + j).copied().unwrap_or(R::ZERO)
         } else {
-            0.0
+            R::ZERO
         }
     }
 
     /// Sets entry (i, j); ignored outside the shape.
     #[inline]
-    pub fn set(&mut self, i: usize, j: usize, v: f64) {
+    pub fn set(&mut self, i: usize, j: usize, v: R) {
         if i < self.rows
             && j < self.cols
             && let Some(x) = self.data.get_mut(i * self.cols + j)
@@ -123,7 +125,7 @@ impl<const N: usize> Mat<N> {
 
     /// Row i as a slice (empty outside the shape).
     #[inline]
-    pub fn row(&self, i: usize) -> &[f64] {
+    pub fn row(&self, i: usize) -> &[R] {
         if i >= self.rows {
             return &[];
         }
@@ -133,7 +135,7 @@ impl<const N: usize> Mat<N> {
 
     /// Row i as a mutable slice (empty outside the shape).
     #[inline]
-    pub fn row_mut(&mut self, i: usize) -> &mut [f64] {
+    pub fn row_mut(&mut self, i: usize) -> &mut [R] {
         if i >= self.rows {
             return &mut [];
         }
@@ -144,26 +146,26 @@ impl<const N: usize> Mat<N> {
 
     /// All entries in row-major order.
     #[inline]
-    pub fn as_slice(&self) -> &[f64] {
+    pub fn as_slice(&self) -> &[R] {
         self.data.get(..self.rows * self.cols).unwrap_or(&[])
     }
 
     /// All entries in row-major order, mutable.
     #[inline]
-    pub fn as_mut_slice(&mut self) -> &mut [f64] {
+    pub fn as_mut_slice(&mut self) -> &mut [R] {
         let n = self.rows * self.cols;
         self.data.get_mut(..n).unwrap_or(&mut [])
     }
 
     /// Copies `other` (any capacity) into `self`.
-    pub fn copy_from<const M: usize>(&mut self, other: &Mat<M>) -> Result<(), Error> {
+    pub fn copy_from<const M: usize>(&mut self, other: &Mat<M, R>) -> Result<(), Error> {
         self.reshape(other.rows(), other.cols())?;
         copy_into(self.as_mut_slice(), other.as_slice());
         Ok(())
     }
 
     /// Writes the transpose of `self` into `out`.
-    pub fn transpose_into<const M: usize>(&self, out: &mut Mat<M>) -> Result<(), Error> {
+    pub fn transpose_into<const M: usize>(&self, out: &mut Mat<M, R>) -> Result<(), Error> {
         out.reshape(self.cols, self.rows)?;
         for i in 0..self.rows {
             for (j, &v) in self.row(i).iter().enumerate() {
@@ -176,8 +178,8 @@ impl<const N: usize> Mat<N> {
     /// `out = self * b`.
     pub fn mul_into<const B: usize, const M: usize>(
         &self,
-        b: &Mat<B>,
-        out: &mut Mat<M>,
+        b: &Mat<B, R>,
+        out: &mut Mat<M, R>,
     ) -> Result<(), Error> {
         if self.cols != b.rows() {
             return Err(Error::Dimension {
@@ -190,7 +192,7 @@ impl<const N: usize> Mat<N> {
         for i in 0..self.rows {
             let orow = out.row_mut(i);
             for (k, &a) in self.row(i).iter().enumerate() {
-                if a == 0.0 {
+                if a == R::ZERO {
                     continue;
                 }
                 for (o, &bv) in orow.iter_mut().zip(b.row(k)) {
@@ -202,7 +204,7 @@ impl<const N: usize> Mat<N> {
     }
 
     /// `y = self * x` for a slice `x` of length `cols`; `y` gets `rows` entries.
-    pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) -> Result<(), Error> {
+    pub fn mul_vec(&self, x: &[R], y: &mut [R]) -> Result<(), Error> {
         if x.len() != self.cols || y.len() != self.rows {
             return Err(Error::Dimension {
                 name: 'x',
@@ -217,10 +219,8 @@ impl<const N: usize> Mat<N> {
     }
 
     /// Largest absolute entry (0 for an empty matrix).
-    pub fn max_abs(&self) -> f64 {
-        self.as_slice()
-            .iter()
-            .fold(0.0, |m, &x| m.max(libm::fabs(x)))
+    pub fn max_abs(&self) -> R {
+        self.as_slice().iter().fold(R::ZERO, |m, &x| m.max(x.abs()))
     }
 
     /// True when every entry is finite.
@@ -242,7 +242,7 @@ impl<const N: usize> Mat<N> {
 /// `copy_from_slice` it has no length-mismatch panic for the optimiser to
 /// keep.
 #[inline]
-pub fn copy_into(dst: &mut [f64], src: &[f64]) {
+pub fn copy_into<T: Copy>(dst: &mut [T], src: &[T]) {
     for (d, &s) in dst.iter_mut().zip(src) {
         *d = s;
     }
@@ -250,32 +250,34 @@ pub fn copy_into(dst: &mut [f64], src: &[f64]) {
 
 /// Dot product of two slices over their common length.
 #[inline]
-pub fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+pub fn dot<R: Real>(a: &[R], b: &[R]) -> R {
+    a.iter().zip(b).map(|(&x, &y)| x * y).sum()
 }
 
 /// `(sum, sum of |terms|)` of the dot product `a . x` over the common
 /// length: the sum and the scale a residual of it is measured against.
 #[inline]
-pub(crate) fn dot_abs(
-    a: impl IntoIterator<Item = f64>,
-    x: impl IntoIterator<Item = f64>,
-) -> (f64, f64) {
-    a.into_iter().zip(x).fold((0.0, 0.0), |(s, t), (a, x)| {
-        let p = a * x;
-        (s + p, t + libm::fabs(p))
-    })
+pub(crate) fn dot_abs<R: Real>(
+    a: impl IntoIterator<Item = R>,
+    x: impl IntoIterator<Item = R>,
+) -> (R, R) {
+    a.into_iter()
+        .zip(x)
+        .fold((R::ZERO, R::ZERO), |(s, t), (a, x)| {
+            let p = a * x;
+            (s + p, t + p.abs())
+        })
 }
 
 /// Entry i of `s`, 0 outside it.
 #[inline]
-pub(crate) fn at(s: &[f64], i: usize) -> f64 {
-    s.get(i).copied().unwrap_or(0.0)
+pub(crate) fn at<R: Real>(s: &[R], i: usize) -> R {
+    s.get(i).copied().unwrap_or(R::ZERO)
 }
 
 /// Sets entry i of `s` (nothing outside it).
 #[inline]
-pub(crate) fn put(s: &mut [f64], i: usize, v: f64) {
+pub(crate) fn put<T>(s: &mut [T], i: usize, v: T) {
     if let Some(x) = s.get_mut(i) {
         *x = v;
     }
@@ -288,11 +290,11 @@ pub(crate) fn idx(s: &[usize], i: usize) -> usize {
 }
 
 /// Rows i < j of `m`, both mutable. `None` when i >= j or out of shape.
-pub(crate) fn two_rows<const N: usize>(
-    m: &mut Mat<N>,
+pub(crate) fn two_rows<const N: usize, R: Real>(
+    m: &mut Mat<N, R>,
     i: usize,
     j: usize,
-) -> Option<(&mut [f64], &mut [f64])> {
+) -> Option<(&mut [R], &mut [R])> {
     if i >= j || j >= m.rows() {
         return None;
     }
@@ -304,7 +306,7 @@ pub(crate) fn two_rows<const N: usize>(
 }
 
 /// Swaps rows i and j of `m` (no-op when equal or out of shape).
-pub(crate) fn swap_rows<const N: usize>(m: &mut Mat<N>, i: usize, j: usize) {
+pub(crate) fn swap_rows<const N: usize, R: Real>(m: &mut Mat<N, R>, i: usize, j: usize) {
     let (lo, hi) = if i < j { (i, j) } else { (j, i) };
     if let Some((a, b)) = two_rows(m, lo, hi) {
         for (x, y) in a.iter_mut().zip(b.iter_mut()) {

@@ -25,7 +25,14 @@
 //! Before the sweeps, `A` is scaled by the power of two nearest its largest
 //! entry (exact in floating point, so it costs no accuracy) and the singular
 //! values are scaled back afterwards; input between 1e-300 and 1e300 neither
-//! overflows nor underflows.
+//! overflows nor underflows (in `f64`; in `f32`, between 1e-30 and 1e30).
+//!
+//! # Scalar
+//!
+//! The workspace is generic over the scalar [`Real`] (`f64` by default):
+//! both tolerances below are multiples of `R::EPSILON`, so the `f64`
+//! decomposition is bit-for-bit the one before the kernel was generic and
+//! the `f32` one meets the same relative tests in single precision.
 //!
 //! # Bounded time
 //!
@@ -38,6 +45,7 @@
 //! reconstruction exact to rounding, only the columns of `U` may be less
 //! orthogonal than the test below.
 
+use super::real::Real;
 use crate::config::Settings;
 use crate::error::{Error, Field, Place};
 use crate::mat::{Mat, dot, swap_rows, two_rows};
@@ -52,7 +60,8 @@ pub const MAX_SWEEPS: usize = 60;
 /// `|a_i . a_j| <= ORTHOGONALITY_EPS * m * ||a_i|| ||a_j||`, m the number of
 /// rows. `m * eps` is the rounding error of an m-term dot product, so a
 /// smaller threshold could never be met; a larger one would cost accuracy in
-/// the left singular vectors.
+/// the left singular vectors. This is the `f64` value; a workspace over the
+/// scalar `R` uses `R::EPSILON` (one epsilon of its own precision).
 pub const ORTHOGONALITY_EPS: f64 = f64::EPSILON;
 
 /// Columns whose norm is at most `NEGLIGIBLE_COLUMN * ||A||_F` are treated as
@@ -60,12 +69,20 @@ pub const ORTHOGONALITY_EPS: f64 = f64::EPSILON;
 /// at least n - m of them). Their singular values are at most
 /// `eps * sqrt(rank) * sigma_max`, far below any rank threshold the kernel
 /// uses (the default `rank_tol` is 1e-9); their `u_k` are unit vectors but
-/// need not be orthogonal to the others.
+/// need not be orthogonal to the others. This is the `f64` value; a
+/// workspace over the scalar `R` uses `R::EPSILON`.
 pub const NEGLIGIBLE_COLUMN: f64 = f64::EPSILON;
+
+/// [`ORTHOGONALITY_EPS`] and [`NEGLIGIBLE_COLUMN`] in the scalar `R`: one
+/// epsilon of it (`f64::EPSILON` exactly for `f64`).
+#[inline]
+fn eps<R: Real>() -> R {
+    R::EPSILON
+}
 
 /// Summary of one decomposition (the factors stay in the [`SvdWorkspace`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Svd {
+pub struct Svd<R: Real = f64> {
     /// m, rows of A.
     pub rows: usize,
     /// n, columns of A (and the number of singular values reported).
@@ -73,7 +90,7 @@ pub struct Svd {
     /// Numerical rank: singular values above `rank_tol * max(1, sigma_max)`.
     pub rank: usize,
     /// Largest singular value (0 for an empty or zero matrix).
-    pub sigma_max: f64,
+    pub sigma_max: R,
     /// Sweeps performed, the last one being the sweep that found every pair
     /// orthogonal when `converged`.
     pub sweeps: usize,
@@ -82,17 +99,17 @@ pub struct Svd {
     pub converged: bool,
 }
 
-impl Svd {
+impl<R: Real> Svd<R> {
     /// Nullity n - rank: the dimension of N(A).
     pub fn nullity(&self) -> usize {
         self.cols.saturating_sub(self.rank)
     }
 
-    const EMPTY: Svd = Svd {
+    const EMPTY: Svd<R> = Svd {
         rows: 0,
         cols: 0,
         rank: 0,
-        sigma_max: 0.0,
+        sigma_max: R::ZERO,
         sweeps: 0,
         converged: true,
     };
@@ -100,7 +117,7 @@ impl Svd {
     /// A workspace's summary before its first decomposition: all-zero
     /// bytes (`converged` false: nothing was decomposed), so an empty
     /// workspace can land in `.bss`.
-    const UNSET: Svd = Svd {
+    const UNSET: Svd<R> = Svd {
         converged: false,
         ..Svd::EMPTY
     };
@@ -147,28 +164,29 @@ impl Factors {
 /// - `V` is the full n x n orthogonal matrix; columns `rank..n` are an
 ///   orthonormal basis of N(A).
 ///
-/// `const fn new`, so a controller can keep one in a `static`.
+/// `const fn new`, so a controller can keep one in a `static`. The scalar is
+/// `R` (`f64` unless chosen: `SvdWorkspace<N, N, N, f32>`).
 #[derive(Debug, Clone)]
-pub struct SvdWorkspace<const N: usize, const V: usize = N, const S: usize = N> {
+pub struct SvdWorkspace<const N: usize, const V: usize = N, const S: usize = N, R: Real = f64> {
     /// U^T, n x m: row k is the left singular vector u_k.
-    ut: Mat<N>,
+    ut: Mat<N, R>,
     /// V^T, n x n: row k is the right singular vector v_k.
-    vt: Mat<V>,
+    vt: Mat<V, R>,
     /// 1 x n: the singular values, descending.
-    s: Mat<S>,
-    info: Svd,
+    s: Mat<S, R>,
+    info: Svd<R>,
     /// MAX_SWEEPS minus the sweep limit (0: the limit is MAX_SWEEPS), so an
     /// empty workspace is all-zero bytes.
     sweeps_below_max: usize,
 }
 
-impl<const N: usize, const V: usize, const S: usize> Default for SvdWorkspace<N, V, S> {
+impl<const N: usize, const V: usize, const S: usize, R: Real> Default for SvdWorkspace<N, V, S, R> {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<const N: usize, const V: usize, const S: usize> SvdWorkspace<N, V, S> {
+impl<const N: usize, const V: usize, const S: usize, R: Real> SvdWorkspace<N, V, S, R> {
     /// Empty buffers; the sweep limit is [`MAX_SWEEPS`].
     pub const fn new() -> Self {
         Self {
@@ -193,9 +211,9 @@ impl<const N: usize, const V: usize, const S: usize> SvdWorkspace<N, V, S> {
     /// or infinite entry.
     pub fn compute<const M: usize>(
         &mut self,
-        a: &Mat<M>,
+        a: &Mat<M, R>,
         settings: &Settings,
-    ) -> Result<Svd, Error> {
+    ) -> Result<Svd<R>, Error> {
         self.compute_columns(a.rows(), a.cols(), 'A', settings, |k, col| {
             for (i, x) in col.iter_mut().enumerate() {
                 *x = a.get(i, k);
@@ -207,9 +225,9 @@ impl<const N: usize, const V: usize, const S: usize> SvdWorkspace<N, V, S> {
     /// Non-finite entries are reported at their place in `a`.
     pub fn compute_transpose<const M: usize>(
         &mut self,
-        a: &Mat<M>,
+        a: &Mat<M, R>,
         settings: &Settings,
-    ) -> Result<Svd, Error> {
+    ) -> Result<Svd<R>, Error> {
         let r = self.compute_columns(a.cols(), a.rows(), 'A', settings, |k, col| {
             for (x, &v) in col.iter_mut().zip(a.row(k)) {
                 *x = v;
@@ -242,9 +260,9 @@ impl<const N: usize, const V: usize, const S: usize> SvdWorkspace<N, V, S> {
         name: char,
         settings: &Settings,
         fill: F,
-    ) -> Result<Svd, Error>
+    ) -> Result<Svd<R>, Error>
     where
-        F: FnMut(usize, &mut [f64]),
+        F: FnMut(usize, &mut [R]),
     {
         self.decompose(m, n, name, settings, Factors::WITH_V, fill)
     }
@@ -263,9 +281,9 @@ impl<const N: usize, const V: usize, const S: usize> SvdWorkspace<N, V, S> {
         settings: &Settings,
         factors: Factors,
         mut fill: F,
-    ) -> Result<Svd, Error>
+    ) -> Result<Svd<R>, Error>
     where
-        F: FnMut(usize, &mut [f64]),
+        F: FnMut(usize, &mut [R]),
     {
         settings.validate()?;
         self.info = Svd::EMPTY;
@@ -303,7 +321,7 @@ impl<const N: usize, const V: usize, const S: usize> SvdWorkspace<N, V, S> {
         name: char,
         settings: &Settings,
         factors: Factors,
-    ) -> Result<Svd, Error> {
+    ) -> Result<Svd<R>, Error> {
         if let Some((k, i)) = self.ut.first_non_finite() {
             self.ut.reshape(0, 0)?;
             self.vt.reshape(0, 0)?;
@@ -320,17 +338,17 @@ impl<const N: usize, const V: usize, const S: usize> SvdWorkspace<N, V, S> {
 
         // Exact power-of-two scaling: largest entry in [0.5, 1).
         let amax = self.ut.max_abs();
-        let exp = if amax > 0.0 { libm::frexp(amax).1 } else { 0 };
+        let exp = if amax > R::ZERO { amax.frexp().1 } else { 0 };
         if exp != 0 {
             // Per entry, not by a factor 2^-exp: for a subnormal amax that
             // factor would overflow to inf (and 0 * inf is NaN).
             for x in self.ut.as_mut_slice() {
-                *x = libm::ldexp(*x, -exp);
+                *x = x.ldexp(-exp);
             }
         }
         if factors.v {
             for k in 0..n {
-                self.vt.set(k, k, 1.0);
+                self.vt.set(k, k, R::ONE);
             }
         }
 
@@ -338,12 +356,13 @@ impl<const N: usize, const V: usize, const S: usize> SvdWorkspace<N, V, S> {
         self.sort_and_normalise(n);
         if exp != 0 {
             for s in self.s.as_mut_slice() {
-                *s = libm::ldexp(*s, exp);
+                *s = s.ldexp(exp);
             }
         }
 
         let sigma_max = self.s.get(0, 0);
-        let threshold = settings.rank_tol * sigma_max.max(factors.sigma_floor).max(1.0);
+        let threshold = R::from_f64(settings.rank_tol)
+            * sigma_max.max(R::from_f64(factors.sigma_floor)).max(R::ONE);
         let rank = self.sigma().iter().filter(|&&s| s > threshold).count();
         self.info = Svd {
             rows: m,
@@ -361,8 +380,8 @@ impl<const N: usize, const V: usize, const S: usize> SvdWorkspace<N, V, S> {
     /// converged)`.
     fn sweep(&mut self, m: usize, n: usize) -> (usize, bool) {
         let frob2 = dot(self.ut.as_slice(), self.ut.as_slice());
-        let floor = NEGLIGIBLE_COLUMN * NEGLIGIBLE_COLUMN * frob2;
-        let tol = ORTHOGONALITY_EPS * (m.max(1) as f64);
+        let floor = eps::<R>() * eps::<R>() * frob2;
+        let tol = eps::<R>() * R::from_f64(m.max(1) as f64);
         let tol2 = tol * tol;
         let mut sweeps = 0;
         let mut converged = n < 2;
@@ -391,7 +410,7 @@ impl<const N: usize, const V: usize, const S: usize> SvdWorkspace<N, V, S> {
     fn sort_and_normalise(&mut self, n: usize) {
         for (k, s) in self.s.as_mut_slice().iter_mut().enumerate() {
             let r = self.ut.row(k);
-            *s = libm::sqrt(dot(r, r));
+            *s = dot(r, r).sqrt();
         }
         for k in 0..n {
             let mut best = k;
@@ -413,7 +432,7 @@ impl<const N: usize, const V: usize, const S: usize> SvdWorkspace<N, V, S> {
         }
         for k in 0..n {
             let s = self.s.get(0, k);
-            if s > 0.0 {
+            if s > R::ZERO {
                 for x in self.ut.row_mut(k) {
                     *x /= s;
                 }
@@ -430,16 +449,16 @@ impl<const N: usize, const V: usize, const S: usize> SvdWorkspace<N, V, S> {
 /// square roots (no overflow or underflow: the entries are scaled into
 /// [0.5, 1) and both norms exceed the negligible-column floor).
 #[inline]
-fn orthogonalise_pair<const N: usize>(
-    ut: &mut Mat<N>,
+fn orthogonalise_pair<const N: usize, R: Real>(
+    ut: &mut Mat<N, R>,
     i: usize,
     j: usize,
-    tol2: f64,
-    floor: f64,
-) -> Option<(f64, f64)> {
+    tol2: R,
+    floor: R,
+) -> Option<(R, R)> {
     let (a, b) = two_rows(ut, i, j)?;
     // alpha = a.a, beta = b.b, gamma = a.b in one pass over the two columns.
-    let (mut alpha, mut beta, mut gamma) = (0.0, 0.0, 0.0);
+    let (mut alpha, mut beta, mut gamma) = (R::ZERO, R::ZERO, R::ZERO);
     for (&x, &y) in a.iter().zip(b.iter()) {
         alpha += x * x;
         beta += y * y;
@@ -454,18 +473,20 @@ fn orthogonalise_pair<const N: usize>(
     // Zero the off-diagonal of [[alpha, gamma], [gamma, beta]]: t is the
     // smaller root of t^2 + 2 zeta t - 1 = 0 (|t| <= 1, an inner rotation).
     // |zeta| < sqrt(max(alpha, beta) / min(alpha, beta)) / (2 tol) <=
-    // 1 / (2 tol eps) ~ 1e31 (both norms above the floor, the test above),
-    // far below the overflow of zeta^2; the guard is kept for safety.
-    let zeta = (beta - alpha) / (2.0 * gamma);
-    let sign = if zeta >= 0.0 { 1.0 } else { -1.0 };
-    let az = libm::fabs(zeta);
-    let root = if az < 1e150 {
-        libm::sqrt(1.0 + zeta * zeta)
+    // 1 / (2 tol eps) ~ 1e31 in f64, 1e13 in f32 (both norms above the
+    // floor, the test above), far below the overflow of zeta^2; the guard
+    // ([`Real::SQUARE_SAFE`]) is kept for safety.
+    let one = R::ONE;
+    let zeta = (beta - alpha) / ((one + one) * gamma);
+    let sign = if zeta >= R::ZERO { one } else { -one };
+    let az = zeta.abs();
+    let root = if az < R::SQUARE_SAFE {
+        (one + zeta * zeta).sqrt()
     } else {
         az
     };
     let t = sign / (az + root);
-    let c = 1.0 / libm::sqrt(1.0 + t * t);
+    let c = one / (one + t * t).sqrt();
     let s = c * t;
     rotate(a, b, c, s);
     Some((c, s))
@@ -473,7 +494,7 @@ fn orthogonalise_pair<const N: usize>(
 
 /// `(x, y) <- (c x - s y, s x + c y)`.
 #[inline]
-fn rotate(x: &mut [f64], y: &mut [f64], c: f64, s: f64) {
+fn rotate<R: Real>(x: &mut [R], y: &mut [R], c: R, s: R) {
     for (p, q) in x.iter_mut().zip(y.iter_mut()) {
         let (a, b) = (*p, *q);
         *p = c * a - s * b;

@@ -6,46 +6,47 @@ use super::Svd;
 use super::SvdWorkspace;
 use crate::error::{Error, Field, Place};
 use crate::linalg::householder::complement_rows;
+use crate::linalg::real::Real;
 use crate::mat::{Mat, dot};
 
-impl<const N: usize, const V: usize, const S: usize> SvdWorkspace<N, V, S> {
+impl<const N: usize, const V: usize, const S: usize, R: Real> SvdWorkspace<N, V, S, R> {
     /// The summary of the last decomposition.
-    pub fn info(&self) -> Svd {
+    pub fn info(&self) -> Svd<R> {
         self.info
     }
 
     /// The n singular values, descending.
-    pub fn sigma(&self) -> &[f64] {
+    pub fn sigma(&self) -> &[R] {
         self.s.row(0)
     }
 
     /// Column k of U (m entries; empty for k >= n).
-    pub fn u_col(&self, k: usize) -> &[f64] {
+    pub fn u_col(&self, k: usize) -> &[R] {
         self.ut.row(k)
     }
 
     /// Column k of V (n entries; empty for k >= n).
-    pub fn v_col(&self, k: usize) -> &[f64] {
+    pub fn v_col(&self, k: usize) -> &[R] {
         self.vt.row(k)
     }
 
     /// U^T (n x m): row k is u_k.
-    pub fn ut(&self) -> &Mat<N> {
+    pub fn ut(&self) -> &Mat<N, R> {
         &self.ut
     }
 
     /// V^T (n x n): row k is v_k.
-    pub fn vt(&self) -> &Mat<V> {
+    pub fn vt(&self) -> &Mat<V, R> {
         &self.vt
     }
 
     /// Writes U (m x n) into `out`.
-    pub fn u_into<const M: usize>(&self, out: &mut Mat<M>) -> Result<(), Error> {
+    pub fn u_into<const M: usize>(&self, out: &mut Mat<M, R>) -> Result<(), Error> {
         self.ut.transpose_into(out)
     }
 
     /// Writes V (n x n) into `out`.
-    pub fn v_into<const M: usize>(&self, out: &mut Mat<M>) -> Result<(), Error> {
+    pub fn v_into<const M: usize>(&self, out: &mut Mat<M, R>) -> Result<(), Error> {
         self.vt.transpose_into(out)
     }
 
@@ -55,7 +56,7 @@ impl<const N: usize, const V: usize, const S: usize> SvdWorkspace<N, V, S> {
     pub fn trailing_v_into<const M: usize>(
         &self,
         count: usize,
-        out: &mut Mat<M>,
+        out: &mut Mat<M, R>,
     ) -> Result<(), Error> {
         let n = self.info.cols;
         if count > n || self.vt.rows() != n {
@@ -76,7 +77,7 @@ impl<const N: usize, const V: usize, const S: usize> SvdWorkspace<N, V, S> {
     }
 
     /// Orthonormal basis of N(A) (n x nullity), the columns `rank..n` of V.
-    pub fn null_space_into<const M: usize>(&self, out: &mut Mat<M>) -> Result<usize, Error> {
+    pub fn null_space_into<const M: usize>(&self, out: &mut Mat<M, R>) -> Result<usize, Error> {
         let k = self.info.nullity();
         self.trailing_v_into(k, out)?;
         Ok(k)
@@ -92,9 +93,9 @@ impl<const N: usize, const V: usize, const S: usize> SvdWorkspace<N, V, S> {
     /// gets N(G^T) from the decomposition that gives N(G), and N(J^T) from
     /// the one that gives N(J), without decomposing the transpose.
     /// Returns m - rank.
-    pub(crate) fn left_null_rows_into<const R: usize>(
+    pub(crate) fn left_null_rows_into<const L: usize>(
         &self,
-        rows: &mut Mat<R>,
+        rows: &mut Mat<L, R>,
     ) -> Result<usize, Error> {
         complement_rows(&self.ut, self.info.rank, self.info.rows, rows)
     }
@@ -102,7 +103,7 @@ impl<const N: usize, const V: usize, const S: usize> SvdWorkspace<N, V, S> {
     /// Least-norm least-squares solution `x = A^+ b = V S^+ U^T b`, summing
     /// over the `rank` singular values that count (the pseudoinverse of
     /// (28.24)–(28.27)). `b` has m entries, `x` n.
-    pub fn solve(&self, b: &[f64], x: &mut [f64]) -> Result<(), Error> {
+    pub fn solve(&self, b: &[R], x: &mut [R]) -> Result<(), Error> {
         let (m, n) = (self.info.rows, self.info.cols);
         if b.len() != m {
             return Err(Error::Dimension {
@@ -129,7 +130,7 @@ impl<const N: usize, const V: usize, const S: usize> SvdWorkspace<N, V, S> {
             });
         }
         for v in x.iter_mut() {
-            *v = 0.0;
+            *v = R::ZERO;
         }
         for (k, &s) in self.sigma().iter().enumerate().take(self.info.rank) {
             let c = dot(self.ut.row(k), b) / s;

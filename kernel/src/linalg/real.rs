@@ -1,0 +1,254 @@
+//! The kernel's scalar: [`Real`], implemented for `f64` (the default of every
+//! generic type) and `f32` (for controllers whose FPU has single precision
+//! only, such as the Cortex-M4F).
+//!
+//! It implements no equation of the chapter: it is the scalar every one of
+//! them is computed in. It carries exactly the operations the kernel uses:
+//! the arithmetic of `core::ops`, comparison, the few functions of `libm`
+//! the kernel calls (each in the precision of the scalar: `libm::sqrt` for
+//! `f64`, `libm::sqrtf` for `f32`, and so on), the constants that tolerances
+//! are stated against ([`Real::EPSILON`]) and the conversions to and from
+//! `f64`.
+//!
+//! The `f64` implementation calls exactly the functions the kernel called
+//! before it was generic, so every `f64` answer is bit-for-bit what it was.
+//!
+//! The trait is sealed: the kernel's tolerances and bounds are stated for
+//! binary IEEE 754 formats with round-to-nearest, and `f32` and `f64` are
+//! the two it has been checked in.
+
+use core::fmt::Debug;
+use core::iter::Sum;
+use core::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+
+mod sealed {
+    /// Only `f32` and `f64` implement [`Real`](super::Real).
+    pub trait Sealed {}
+    impl Sealed for f32 {}
+    impl Sealed for f64 {}
+}
+
+/// A binary IEEE 754 floating-point scalar: `f64` or `f32`.
+///
+/// Tolerances of the kernel are written as multiples of [`Real::EPSILON`]
+/// (times the scale of the data), so they follow the precision.
+pub trait Real:
+    sealed::Sealed
+    + Copy
+    + Default
+    + Debug
+    + PartialEq
+    + PartialOrd
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+    + AddAssign
+    + SubAssign
+    + MulAssign
+    + DivAssign
+    + Sum
+    + 'static
+{
+    /// 0.
+    const ZERO: Self;
+    /// 1.
+    const ONE: Self;
+    /// Machine epsilon: the distance from 1 to the next larger number
+    /// (2^-52 for `f64`, 2^-23 for `f32`).
+    const EPSILON: Self;
+    /// The largest finite value.
+    const MAX: Self;
+    /// The smallest positive normal value.
+    const MIN_POSITIVE: Self;
+    /// A magnitude whose square plus one is still finite, with a wide
+    /// margin: a guard against overflow when a value is squared (1e150 for
+    /// `f64`, whose square root of `MAX` is 1.3e154; 1e18 for `f32`, whose
+    /// square root of `MAX` is 1.8e19).
+    const SQUARE_SAFE: Self;
+    /// Bits in the significand, the implicit one included (53, 24).
+    const MANTISSA_DIGITS: u32;
+
+    /// |x|.
+    fn abs(self) -> Self;
+    /// The correctly rounded square root (NaN below 0).
+    fn sqrt(self) -> Self;
+    /// sqrt(x^2 + y^2) without undue overflow or underflow.
+    fn hypot(self, y: Self) -> Self;
+    /// sin(x), x in radians.
+    fn sin(self) -> Self;
+    /// cos(x), x in radians.
+    fn cos(self) -> Self;
+    /// The largest integer value not above x.
+    fn floor(self) -> Self;
+    /// (m, e) with x = m 2^e and |m| in [0.5, 1) (m = x for 0, inf, NaN).
+    fn frexp(self) -> (Self, i32);
+    /// x 2^e, exact unless it under- or overflows.
+    fn ldexp(self, e: i32) -> Self;
+    /// The larger of the two; the other one when one is NaN.
+    fn max(self, other: Self) -> Self;
+    /// The smaller of the two; the other one when one is NaN.
+    fn min(self, other: Self) -> Self;
+    /// Neither infinite nor NaN.
+    fn is_finite(self) -> bool;
+    /// The nearest value to `x` (exact for `f64`; rounded to nearest for
+    /// `f32`, infinite beyond its range).
+    fn from_f64(x: f64) -> Self;
+    /// The value as `f64`: exact for both.
+    fn to_f64(self) -> f64;
+}
+
+impl Real for f64 {
+    const ZERO: Self = 0.0;
+    const ONE: Self = 1.0;
+    const EPSILON: Self = f64::EPSILON;
+    const MAX: Self = f64::MAX;
+    const MIN_POSITIVE: Self = f64::MIN_POSITIVE;
+    const SQUARE_SAFE: Self = 1e150;
+    const MANTISSA_DIGITS: u32 = f64::MANTISSA_DIGITS;
+
+    #[inline]
+    fn abs(self) -> Self {
+        libm::fabs(self)
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        libm::sqrt(self)
+    }
+    #[inline]
+    fn hypot(self, y: Self) -> Self {
+        libm::hypot(self, y)
+    }
+    #[inline]
+    fn sin(self) -> Self {
+        libm::sin(self)
+    }
+    #[inline]
+    fn cos(self) -> Self {
+        libm::cos(self)
+    }
+    #[inline]
+    fn floor(self) -> Self {
+        libm::floor(self)
+    }
+    #[inline]
+    fn frexp(self) -> (Self, i32) {
+        libm::frexp(self)
+    }
+    #[inline]
+    fn ldexp(self, e: i32) -> Self {
+        libm::ldexp(self, e)
+    }
+    #[inline]
+    fn max(self, other: Self) -> Self {
+        f64::max(self, other)
+    }
+    #[inline]
+    fn min(self, other: Self) -> Self {
+        f64::min(self, other)
+    }
+    #[inline]
+    fn is_finite(self) -> bool {
+        f64::is_finite(self)
+    }
+    #[inline]
+    fn from_f64(x: f64) -> Self {
+        x
+    }
+    #[inline]
+    fn to_f64(self) -> f64 {
+        self
+    }
+}
+
+impl Real for f32 {
+    const ZERO: Self = 0.0;
+    const ONE: Self = 1.0;
+    const EPSILON: Self = f32::EPSILON;
+    const MAX: Self = f32::MAX;
+    const MIN_POSITIVE: Self = f32::MIN_POSITIVE;
+    const SQUARE_SAFE: Self = 1e18;
+    const MANTISSA_DIGITS: u32 = f32::MANTISSA_DIGITS;
+
+    #[inline]
+    fn abs(self) -> Self {
+        libm::fabsf(self)
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        libm::sqrtf(self)
+    }
+    #[inline]
+    fn hypot(self, y: Self) -> Self {
+        libm::hypotf(self, y)
+    }
+    #[inline]
+    fn sin(self) -> Self {
+        libm::sinf(self)
+    }
+    #[inline]
+    fn cos(self) -> Self {
+        libm::cosf(self)
+    }
+    #[inline]
+    fn floor(self) -> Self {
+        libm::floorf(self)
+    }
+    #[inline]
+    fn frexp(self) -> (Self, i32) {
+        libm::frexpf(self)
+    }
+    #[inline]
+    fn ldexp(self, e: i32) -> Self {
+        libm::ldexpf(self, e)
+    }
+    #[inline]
+    fn max(self, other: Self) -> Self {
+        f32::max(self, other)
+    }
+    #[inline]
+    fn min(self, other: Self) -> Self {
+        f32::min(self, other)
+    }
+    #[inline]
+    fn is_finite(self) -> bool {
+        f32::is_finite(self)
+    }
+    #[inline]
+    fn from_f64(x: f64) -> Self {
+        x as f32
+    }
+    #[inline]
+    fn to_f64(self) -> f64 {
+        f64::from(self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Real;
+
+    #[test]
+    fn constants_are_the_formats() {
+        assert_eq!(<f64 as Real>::EPSILON, 2f64.powi(-52));
+        assert_eq!(<f32 as Real>::EPSILON, 2f32.powi(-23));
+        let big = <f32 as Real>::SQUARE_SAFE;
+        assert!((big * big + 1.0).is_finite());
+        let big = <f64 as Real>::SQUARE_SAFE;
+        assert!((big * big + 1.0).is_finite());
+    }
+
+    #[test]
+    fn conversions_round_to_nearest() {
+        // 1 + 2^-24 is halfway between two f32 values: ties to even gives 1.
+        assert_eq!(<f32 as Real>::from_f64(1.0 + 2f64.powi(-24)), 1.0);
+        assert_eq!(
+            <f32 as Real>::from_f64(1.0 + 2f64.powi(-23)),
+            1.0 + f32::EPSILON
+        );
+        assert_eq!(<f32 as Real>::to_f64(0.1f32), f64::from(0.1f32));
+        assert_eq!(<f32 as Real>::frexp(12.0), (0.75, 4));
+        assert_eq!(<f32 as Real>::ldexp(0.75, 4), 12.0);
+    }
+}
