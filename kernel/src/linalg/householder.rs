@@ -85,3 +85,41 @@ fn reflect<R: Real>(y: &mut [R], v: &[R]) {
         *a -= d * b;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::linalg::gram_schmidt::orthonormalise_block;
+
+    /// In f32: the complement of three orthonormalised rows in R^6, with
+    /// them, is an orthogonal 6 x 6 matrix to 2 m r eps_f32 (the computed Q
+    /// of r Householder reflectors is orthogonal to O(m r eps), Higham,
+    /// "Accuracy and Stability of Numerical Algorithms", section 19.3; the
+    /// Gram–Schmidt basis itself is orthonormal to O(m eps), within it).
+    #[test]
+    fn f32_complement_is_orthonormal() {
+        let (m, r) = (6, 3);
+        let mut basis = Mat::<36, f32>::from_rows(&[
+            &[0.3, -1.2, 0.7, 2.0, 0.1, -0.4],
+            &[1.1, 0.2, -0.9, 0.5, -1.7, 0.6],
+            &[-0.8, 0.4, 0.3, -0.2, 0.9, 1.5],
+        ])
+        .unwrap();
+        assert_eq!(orthonormalise_block(&mut basis, 0, r, 1e-4), r);
+        let mut rows = Mat::<36, f32>::new();
+        assert_eq!(complement_rows(&basis, r, m, &mut rows).unwrap(), m - r);
+        let all = |k: usize| if k < r { basis.row(k) } else { rows.row(k - r) };
+        let bound = 2.0 * (m * r) as f64 * f64::from(f32::EPSILON);
+        for i in 0..m {
+            for j in 0..m {
+                let d: f64 = all(i)
+                    .iter()
+                    .zip(all(j))
+                    .map(|(&x, &y)| f64::from(x) * f64::from(y))
+                    .sum();
+                let e = d - if i == j { 1.0 } else { 0.0 };
+                assert!(e.abs() <= bound, "{i},{j}: {e}");
+            }
+        }
+    }
+}

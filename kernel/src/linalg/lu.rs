@@ -152,4 +152,55 @@ mod tests {
         assert!(!factor(&mut [1.0, f64::INFINITY, 0.0, 1.0], 2, &mut [0; 2]));
         assert!(!factor(&mut [1.0; 3], 2, &mut [0; 2]));
     }
+    /// The pivot floor follows the scalar: a pivot of 2.5e-6 relative to
+    /// the largest entry is below f32's floor (45 eps_f32 = 5.4e-6) and
+    /// far above f64's (1e-14).
+    #[test]
+    fn pivot_floor_is_relative_to_the_scalar() {
+        let near = |d: f64| [1.0, 2.0, 2.0, 4.0 + d];
+        // The rows are interchanged (|2| > |1|) and the second pivot is
+        // 2 - (4 + d) / 2 = -d / 2: 5e-6 for d = 1e-5, against a floor of
+        // 5.4e-6 * 4 in f32 and 4e-14 in f64.
+        let mut a64 = near(1e-5);
+        assert!(factor(&mut a64, 2, &mut [0; 2]));
+        let mut a32 = near(1e-5).map(|x| x as f32);
+        assert!(!factor(&mut a32, 2, &mut [0; 2]));
+        // d = 1e-3: a pivot of 5e-4, well above the f32 floor.
+        let mut a32 = near(1e-3).map(|x| x as f32);
+        assert!(factor(&mut a32, 2, &mut [0; 2]));
+        assert!((singular::<f32>() - 45.035_996 * f32::EPSILON).abs() < 1e-12);
+    }
+
+    /// An f32 solve of a diagonally dominant system (kappa below 3) against
+    /// the exact x: the error is at most kappa * n * eps_f32 * |x| per
+    /// entry for a backward-stable LU, with a factor 4 for the f32 rounding
+    /// of b.
+    #[test]
+    fn f32_solve_is_backward_stable() {
+        let n = 5;
+        let mut a = [0f32; 25];
+        for (k, x) in a.iter_mut().enumerate() {
+            let (i, j) = (k / n, k % n);
+            *x = if i == j {
+                8.0
+            } else {
+                ((i * 7 + j * 3) % 5) as f32 * 0.25 - 0.5
+            };
+        }
+        let xs = [1.0f32, -2.0, 0.5, 3.0, -1.25];
+        let mut b = [0f32; 5];
+        for (i, bi) in b.iter_mut().enumerate() {
+            let s: f64 = (0..n)
+                .map(|j| f64::from(at(&a, i * n + j)) * f64::from(at(&xs, j)))
+                .sum();
+            *bi = s as f32;
+        }
+        let mut piv = [0usize; 5];
+        assert!(factor(&mut a, n, &mut piv));
+        solve(&a, n, &piv, &mut b);
+        for (x, e) in b.iter().zip(xs) {
+            let tol = 4.0 * 3.0 * n as f32 * f32::EPSILON * 3.0;
+            assert!((x - e).abs() <= tol, "{b:?}");
+        }
+    }
 }
