@@ -16,7 +16,7 @@ const SINGULAR_EPS: f64 = 1e-14 / f64::EPSILON;
 
 /// The relative pivot floor `SINGULAR_EPS * EPSILON` in the scalar `R`.
 #[inline]
-fn singular<R: Real>() -> R {
+pub(crate) fn singular<R: Real>() -> R {
     R::from_f64(SINGULAR_EPS) * R::EPSILON
 }
 

@@ -315,30 +315,31 @@ pub(crate) fn swap_rows<const N: usize, R: Real>(m: &mut Mat<N, R>, i: usize, j:
     }
 }
 
-/// The band's edges as magnitudes: [2^(lo-1), 2^hi) (normal exponents, from
-/// their bits).
+/// The band's edges as magnitudes: [2^(lo-1), 2^hi) (exponents clamped to
+/// the normal range of `R`; exact powers of two, as `f64` they are the
+/// values the kernel built from their bits before it was generic).
 #[inline]
-pub(crate) fn band_edges(band: (i32, i32)) -> (f64, f64) {
-    let pow2 = |e: i32| f64::from_bits(((e + 1023).clamp(1, 2046) as u64) << 52);
+pub(crate) fn band_edges<R: Real>(band: (i32, i32)) -> (R, R) {
+    let pow2 = |e: i32| R::ONE.ldexp(e.clamp(R::MIN_EXP - 1, R::MAX_EXP - 1));
     (pow2(band.0 - 1), pow2(band.1))
 }
 
 /// A power of 2 moving `amax` in [2^(e-1), 2^e) into [2^(lo-1), 2^hi);
 /// `None` when it is already there (or 0, or not finite).
 #[inline]
-pub(crate) fn pow2_into(amax: f64, band: (i32, i32)) -> Option<f64> {
-    if !(amax > 0.0 && amax.is_finite()) {
+pub(crate) fn pow2_into<R: Real>(amax: R, band: (i32, i32)) -> Option<R> {
+    if !(amax > R::ZERO && amax.is_finite()) {
         return None;
     }
     // The common case, inside the band, without frexp.
-    let (lo_edge, hi_edge) = band_edges(band);
+    let (lo_edge, hi_edge) = band_edges::<R>(band);
     if amax >= lo_edge && amax < hi_edge {
         return None;
     }
-    let (_, e) = libm::frexp(amax);
+    let (_, e) = amax.frexp();
     let e = e.clamp(-1000, 1000);
     let shift = e.clamp(band.0, band.1) - e;
-    (shift != 0).then(|| libm::ldexp(1.0, shift))
+    (shift != 0).then(|| R::ONE.ldexp(shift))
 }
 
 #[cfg(test)]

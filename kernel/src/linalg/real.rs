@@ -69,6 +69,16 @@ pub trait Real:
     const SQUARE_SAFE: Self;
     /// Bits in the significand, the implicit one included (53, 24).
     const MANTISSA_DIGITS: u32;
+    /// +infinity.
+    const INFINITY: Self;
+    /// -infinity.
+    const NEG_INFINITY: Self;
+    /// One more than the smallest normal binary exponent: the smallest
+    /// normal value is 2^(MIN_EXP - 1) (-1021, -125), as `f64::MIN_EXP`.
+    const MIN_EXP: i32;
+    /// One more than the largest binary exponent: `MAX` is below 2^MAX_EXP
+    /// (1024, 128), as `f64::MAX_EXP`.
+    const MAX_EXP: i32;
 
     /// |x|.
     fn abs(self) -> Self;
@@ -92,6 +102,8 @@ pub trait Real:
     fn min(self, other: Self) -> Self;
     /// Neither infinite nor NaN.
     fn is_finite(self) -> bool;
+    /// NaN.
+    fn is_nan(self) -> bool;
     /// The nearest value to `x` (exact for `f64`; rounded to nearest for
     /// `f32`, infinite beyond its range).
     fn from_f64(x: f64) -> Self;
@@ -107,6 +119,10 @@ impl Real for f64 {
     const MIN_POSITIVE: Self = f64::MIN_POSITIVE;
     const SQUARE_SAFE: Self = 1e150;
     const MANTISSA_DIGITS: u32 = f64::MANTISSA_DIGITS;
+    const INFINITY: Self = f64::INFINITY;
+    const NEG_INFINITY: Self = f64::NEG_INFINITY;
+    const MIN_EXP: i32 = f64::MIN_EXP;
+    const MAX_EXP: i32 = f64::MAX_EXP;
 
     #[inline]
     fn abs(self) -> Self {
@@ -153,6 +169,10 @@ impl Real for f64 {
         f64::is_finite(self)
     }
     #[inline]
+    fn is_nan(self) -> bool {
+        f64::is_nan(self)
+    }
+    #[inline]
     fn from_f64(x: f64) -> Self {
         x
     }
@@ -170,6 +190,10 @@ impl Real for f32 {
     const MIN_POSITIVE: Self = f32::MIN_POSITIVE;
     const SQUARE_SAFE: Self = 1e18;
     const MANTISSA_DIGITS: u32 = f32::MANTISSA_DIGITS;
+    const INFINITY: Self = f32::INFINITY;
+    const NEG_INFINITY: Self = f32::NEG_INFINITY;
+    const MIN_EXP: i32 = f32::MIN_EXP;
+    const MAX_EXP: i32 = f32::MAX_EXP;
 
     #[inline]
     fn abs(self) -> Self {
@@ -214,6 +238,10 @@ impl Real for f32 {
     #[inline]
     fn is_finite(self) -> bool {
         f32::is_finite(self)
+    }
+    #[inline]
+    fn is_nan(self) -> bool {
+        f32::is_nan(self)
     }
     #[inline]
     fn from_f64(x: f64) -> Self {

@@ -3,16 +3,28 @@
 //! pivot (one row of `M` replaced), and the point recomputed from it.
 
 use super::{RevisedWorkspace, cu, ui};
+use crate::linalg::lu::singular;
+use crate::linalg::real::Real;
 use crate::mat::{at, put};
 
 /// A pivot whose recomputed value differs from the ratio test's rate by
-/// more than this (relative) means `M^-1` drifted: rebuild instead.
-const PIVOT_AGREEMENT: f64 = 1e-7;
+/// more than `PIVOT_AGREEMENT_SQRT_EPS * sqrt(EPSILON)` (relative) means
+/// `M^-1` drifted: rebuild instead. The value is `1e-7 / sqrt(f64::EPSILON)`
+/// (about 6.7), so in `f64` the agreement is exactly the 1e-7 it always was
+/// (`sqrt(f64::EPSILON)` is 2^-26: dividing and multiplying by it is exact);
+/// in `f32` it is about 2.3e-3.
+const PIVOT_AGREEMENT_SQRT_EPS: f64 = 1e-7 / 1.490_116_119_384_765_6e-8;
 
-impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
+/// `PIVOT_AGREEMENT_SQRT_EPS * sqrt(EPSILON)` in the scalar `R`.
+#[inline]
+fn pivot_agreement<R: Real>() -> R {
+    R::from_f64(PIVOT_AGREEMENT_SQRT_EPS) * R::EPSILON.sqrt()
+}
+
+impl<const T: usize, const L: usize, R: Real> RevisedWorkspace<T, L, R> {
     /// Row j of `M^-1`.
     #[inline]
-    pub(super) fn inv_row(&self, j: usize) -> &[f64] {
+    pub(super) fn inv_row(&self, j: usize) -> &[R] {
         let n = self.n;
         self.pool.get(j * n..j * n + n).unwrap_or(&[])
     }
@@ -40,7 +52,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
             return false;
         }
         for v in self.pool.iter_mut().skip(nn).take(k * k) {
-            *v = 0.0;
+            *v = R::ZERO;
         }
         let mut rho = 0usize;
         for p in 0..n {
@@ -69,13 +81,13 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
             return false;
         }
         for v in self.pool.iter_mut().take(nn) {
-            *v = 0.0;
+            *v = R::ZERO;
         }
         // Non-basic structurals: their unit rows.
         for j in 0..n {
             let p = ui(&self.pos, j);
             if p > 0 {
-                put(&mut self.pool, j * n + p - 1, 1.0);
+                put(&mut self.pool, j * n + p - 1, R::ONE);
             }
         }
         // Columns of active rows: B^-1 e_rho on the basic structurals.
@@ -104,7 +116,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
                 let i = cu(&self.col, e);
                 let a = at(&self.pool, e);
                 let pi = ui(&self.pos, i);
-                if pi == 0 || a == 0.0 {
+                if pi == 0 || a == R::ZERO {
                     continue;
                 }
                 for j in 0..n {
@@ -123,10 +135,10 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     /// and pivot `z_q`, which must agree with `expected` (the ratio test's
     /// rate over the entering direction). False (nothing changed) when the
     /// pivot is zero or disagrees.
-    pub(super) fn replace_row(&mut self, q: usize, w: usize, expected: f64) -> bool {
+    pub(super) fn replace_row(&mut self, q: usize, w: usize, expected: R) -> bool {
         let n = self.n;
         for v in self.z.iter_mut().take(n) {
-            *v = 0.0;
+            *v = R::ZERO;
         }
         if w < n {
             let row = self.pool.get(w * n..w * n + n).unwrap_or(&[]);
@@ -145,15 +157,18 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
             }
         }
         let pv = at(&self.z, q);
-        let agree = libm::fabs(pv - expected) <= PIVOT_AGREEMENT * (libm::fabs(pv) + 1e-300);
-        if pv == 0.0 || !pv.is_finite() || !agree {
+        // 1e-300 keeps a zero pivot from agreeing with a zero rate; it is 0 in
+        // f32, where `pv == 0` is refused by the next test anyway.
+        let agree =
+            (pv - expected).abs() <= pivot_agreement::<R>() * (pv.abs() + R::from_f64(1e-300));
+        if pv == R::ZERO || !pv.is_finite() || !agree {
             return false;
         }
-        let inv_pv = 1.0 / pv;
+        let inv_pv = R::ONE / pv;
         let z = self.z.get(..n).unwrap_or(&[]);
         for row in self.pool.chunks_exact_mut(n.max(1)).take(n) {
             let f = at(row, q) * inv_pv;
-            if f != 0.0 {
+            if f != R::ZERO {
                 for (r, &zk) in row.iter_mut().zip(z) {
                     *r -= f * zk;
                 }
@@ -179,7 +194,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
                 for p in 0..n {
                     let line = ui(&self.line_at, p);
                     let r = if line < n {
-                        0.0
+                        R::ZERO
                     } else {
                         at(&self.x, line) - self.row_dot(line - n, &self.x)
                     };
@@ -190,11 +205,11 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
                 if ui(&self.pos, j) != 0 {
                     continue;
                 }
-                let d: f64 = self
+                let d: R = self
                     .inv_row(j)
                     .iter()
                     .zip(&self.y)
-                    .map(|(a, b)| a * b)
+                    .map(|(&a, &b)| a * b)
                     .sum();
                 let x = if pass == 0 { d } else { at(&self.x, j) + d };
                 put(&mut self.x, j, x);
@@ -209,17 +224,19 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     }
 }
 
-/// Relative pivot floor of [`invert_in_place`]: a column whose largest
-/// candidate pivot is at most this fraction of the largest |entry| is
-/// singular to working precision (the rule of [`crate::linalg::lu`]).
-const SINGULAR: f64 = 1e-14;
 
 /// Inverts the row-major `k x k` matrix `a[..k * k]` in place by
 /// Gauss-Jordan elimination with partial (row) pivoting, the interchanges
 /// in `perm` and a pivot row in `scratch` (each at least k long). False
-/// when a pivot is at most [`SINGULAR`] times the largest |entry|, an entry
+/// when a pivot is at most [`singular`] times the largest |entry| (the
+/// relative pivot floor of [`crate::linalg::lu`], 1e-14 in `f64`), an entry
 /// is not finite, or a slice is too short.
-fn invert_in_place(a: &mut [f64], k: usize, perm: &mut [usize], scratch: &mut [f64]) -> bool {
+fn invert_in_place<R: Real>(
+    a: &mut [R],
+    k: usize,
+    perm: &mut [usize],
+    scratch: &mut [R],
+) -> bool {
     let (Some(a), Some(perm), Some(prow)) =
         (a.get_mut(..k * k), perm.get_mut(..k), scratch.get_mut(..k))
     else {
@@ -228,16 +245,16 @@ fn invert_in_place(a: &mut [f64], k: usize, perm: &mut [usize], scratch: &mut [f
     if k == 0 {
         return true;
     }
-    let amax = a.iter().fold(0.0f64, |t, &v| t.max(libm::fabs(v)));
+    let amax = a.iter().fold(R::ZERO, |t, &v| t.max(v.abs()));
     if !amax.is_finite() {
         return false;
     }
-    let tiny = amax * SINGULAR;
+    let tiny = amax * singular::<R>();
     for c in 0..k {
         let mut p = c;
-        let mut best = 0.0f64;
+        let mut best = R::ZERO;
         for (r, row) in a.chunks_exact(k).enumerate().skip(c) {
-            let v = libm::fabs(at(row, c));
+            let v = (at(row, c)).abs();
             if v > best {
                 best = v;
                 p = r;
@@ -257,7 +274,7 @@ fn invert_in_place(a: &mut [f64], k: usize, perm: &mut [usize], scratch: &mut [f
             }
         }
         // Row c scaled by 1 / pivot, its pivot entry replaced by 1 / pivot.
-        let inv_d = 1.0 / at(a, c * k + c);
+        let inv_d = R::ONE / at(a, c * k + c);
         for (d, &v) in prow.iter_mut().zip(a.get(c * k..c * k + k).unwrap_or(&[])) {
             *d = v * inv_d;
         }
@@ -270,8 +287,8 @@ fn invert_in_place(a: &mut [f64], k: usize, perm: &mut [usize], scratch: &mut [f
                 continue;
             }
             let f = at(row, c);
-            if f != 0.0 {
-                put(row, c, 0.0);
+            if f != R::ZERO {
+                put(row, c, R::ZERO);
                 for (x, &v) in row.iter_mut().zip(prow.iter()) {
                     *x -= f * v;
                 }

@@ -119,6 +119,7 @@ mod warm;
 
 pub use warm::Basis;
 
+use crate::linalg::real::Real;
 use crate::simplex::{SimplexResult, SimplexSettings, Status};
 
 /// Rank-1 updates of `M^-1` after which it is rebuilt from a fresh inverse
@@ -139,27 +140,31 @@ pub const MAX_REBUILDS: usize = 6;
 /// Life cycle: [`begin`](Self::begin), then bounds, objective and rows in
 /// any order, then [`solve`](Self::solve); `begin` again for another
 /// problem.
+///
+/// The scalar is `R` (`f64` unless chosen: `RevisedWorkspace<T, L, f32>`);
+/// the tolerances of [`SimplexSettings`] are converted to it, and the
+/// objective of [`SimplexResult`] is reported as `f64` (exact).
 #[derive(Debug, Clone)]
-pub struct RevisedWorkspace<const T: usize, const L: usize> {
+pub struct RevisedWorkspace<const T: usize, const L: usize, R: Real = f64> {
     /// Variables n and rows m.
     n: usize,
     m: usize,
     /// Per line (variables, then logicals): bounds, value, and
     /// original = scaled * `unscale`.
-    lo: [f64; L],
-    hi: [f64; L],
-    x: [f64; L],
-    unscale: [f64; L],
+    lo: [R; L],
+    hi: [R; L],
+    x: [R; L],
+    unscale: [R; L],
     /// Per variable: the objective as given, and scaled.
-    c: [f64; L],
-    cs: [f64; L],
+    c: [R; L],
+    cs: [R; L],
     /// Row i's non-zeros are `col/pool[end[i-1]..end[i]]` (row 0 from
     /// `base`).
     end: [u32; L],
     /// `M^-1` (row-major n x n: row j a structural, column p a position) in
     /// `[0, n^2)`, the working basis' inverse during a rebuild in `[n^2, 2 n^2)`,
     /// then the rows' values from `base = 2 n^2`.
-    pool: [f64; T],
+    pool: [R; T],
     /// Per stored entry (from `base`): its column.
     col: [u16; T],
     base: usize,
@@ -172,56 +177,56 @@ pub struct RevisedWorkspace<const T: usize, const L: usize> {
     map: [usize; L],
     /// Direction (n), rates per line, duals per position, a scratch row
     /// (n), the Phase I gradient (n), exact ratios per line.
-    dx: [f64; L],
-    rate: [f64; L],
-    y: [f64; L],
-    z: [f64; L],
-    g: [f64; L],
-    ratio: [f64; L],
+    dx: [R; L],
+    rate: [R; L],
+    y: [R; L],
+    z: [R; L],
+    g: [R; L],
+    ratio: [R; L],
     /// Per position: rejected for its pivots until the next move.
     rejected: [bool; L],
     /// Per line: how far its bounds are widened (perturbation).
-    shift: [f64; L],
+    shift: [R; L],
     /// Updates since the last rebuild of `M^-1`.
     updates: usize,
     solved: bool,
     result: SimplexResult,
 }
 
-impl<const T: usize, const L: usize> Default for RevisedWorkspace<T, L> {
+impl<const T: usize, const L: usize, R: Real> Default for RevisedWorkspace<T, L, R> {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
+impl<const T: usize, const L: usize, R: Real> RevisedWorkspace<T, L, R> {
     /// An empty workspace (all zero bytes); `const`, so it can be a `static`.
     pub const fn new() -> Self {
         Self {
             n: 0,
             m: 0,
-            lo: [0.0; L],
-            hi: [0.0; L],
-            x: [0.0; L],
-            unscale: [0.0; L],
-            c: [0.0; L],
-            cs: [0.0; L],
+            lo: [R::ZERO; L],
+            hi: [R::ZERO; L],
+            x: [R::ZERO; L],
+            unscale: [R::ZERO; L],
+            c: [R::ZERO; L],
+            cs: [R::ZERO; L],
             end: [0; L],
-            pool: [0.0; T],
+            pool: [R::ZERO; T],
             col: [0; T],
             base: 0,
             pos: [0; L],
             line_at: [0; L],
             piv: [0; L],
             map: [0; L],
-            dx: [0.0; L],
-            rate: [0.0; L],
-            y: [0.0; L],
-            z: [0.0; L],
-            g: [0.0; L],
-            ratio: [0.0; L],
+            dx: [R::ZERO; L],
+            rate: [R::ZERO; L],
+            y: [R::ZERO; L],
+            z: [R::ZERO; L],
+            g: [R::ZERO; L],
+            ratio: [R::ZERO; L],
             rejected: [false; L],
-            shift: [0.0; L],
+            shift: [R::ZERO; L],
             updates: 0,
             solved: false,
             result: EMPTY,
@@ -244,8 +249,8 @@ const EMPTY: SimplexResult = SimplexResult {
 /// The feasibility tolerance at bound `b` (see
 /// [`SimplexSettings::feasibility_abs`]).
 #[inline]
-fn ftol(s: &SimplexSettings, b: f64) -> f64 {
-    s.feasibility_abs + s.feasibility_rel * libm::fabs(b)
+fn ftol<R: Real>(s: &SimplexSettings, b: R) -> R {
+    R::from_f64(s.feasibility_abs) + R::from_f64(s.feasibility_rel) * b.abs()
 }
 
 /// Entry i of a `u16` column array as `usize` (0 outside it).

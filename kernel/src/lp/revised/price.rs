@@ -3,6 +3,7 @@
 //! textbook test under Bland's rule) over the sparse rows.
 
 use super::{RevisedWorkspace, cu, ftol, ui};
+use crate::linalg::real::Real;
 use crate::mat::{at, put};
 use crate::simplex::SimplexSettings;
 
@@ -12,29 +13,29 @@ pub(super) const DEGENERATE_GAIN: f64 = 1e-3;
 
 /// The active line pricing chose to release.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Entering {
+pub(super) struct Entering<R: Real = f64> {
     /// Its position in `M`.
     pub pos: usize,
     /// Its line.
     pub line: usize,
     /// +1: its value increases; -1: it decreases.
-    pub dir: f64,
+    pub dir: R,
     /// |reduced cost|.
-    pub mag: f64,
+    pub mag: R,
 }
 
-impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
+impl<const T: usize, const L: usize, R: Real> RevisedWorkspace<T, L, R> {
     /// -1, 0, +1: line v below its lower bound (+1: wants to increase),
     /// feasible, above its upper bound.
     #[inline]
-    pub(super) fn infeasibility(&self, v: usize, s: &SimplexSettings) -> f64 {
+    pub(super) fn infeasibility(&self, v: usize, s: &SimplexSettings) -> R {
         let (x, lo, hi) = (at(&self.x, v), at(&self.lo, v), at(&self.hi, v));
         if x < lo - ftol(s, lo) {
-            1.0
+            R::ONE
         } else if x > hi + ftol(s, hi) {
-            -1.0
+            -R::ONE
         } else {
-            0.0
+            R::ZERO
         }
     }
 
@@ -44,7 +45,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     pub(super) fn phase1_gradient(&mut self, s: &SimplexSettings) -> bool {
         let n = self.n;
         for v in self.g.iter_mut().take(n) {
-            *v = 0.0;
+            *v = R::ZERO;
         }
         let mut any = false;
         for v in 0..n + self.m {
@@ -52,7 +53,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
                 continue;
             }
             let w = self.infeasibility(v, s);
-            if w == 0.0 {
+            if w == R::ZERO {
                 continue;
             }
             any = true;
@@ -76,7 +77,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     pub(super) fn duals(&mut self, phase1: bool) {
         let n = self.n;
         for v in self.y.iter_mut().take(n) {
-            *v = 0.0;
+            *v = R::ZERO;
         }
         for j in 0..n {
             let w = if phase1 {
@@ -84,7 +85,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
             } else {
                 at(&self.cs, j)
             };
-            if w == 0.0 {
+            if w == R::ZERO {
                 continue;
             }
             let row = self.pool.get(j * n..j * n + n).unwrap_or(&[]);
@@ -97,17 +98,17 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     /// Pricing: the active line to release (Dantzig's largest |y_p|, or
     /// Bland's smallest line index), and whether an eligible one was
     /// skipped as rejected.
-    pub(super) fn price(&self, otol: f64, bland: bool) -> (Option<Entering>, bool) {
-        let mut enter: Option<Entering> = None;
+    pub(super) fn price(&self, otol: R, bland: bool) -> (Option<Entering<R>>, bool) {
+        let mut enter: Option<Entering<R>> = None;
         let mut skipped = false;
         for p in 0..self.n {
             let v = ui(&self.line_at, p);
             let r = at(&self.y, p);
             let xv = at(&self.x, v);
             let dir = if r > otol && xv < at(&self.hi, v) {
-                1.0
+                R::ONE
             } else if r < -otol && xv > at(&self.lo, v) {
-                -1.0
+                -R::ONE
             } else {
                 continue;
             };
@@ -115,7 +116,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
                 skipped = true;
                 continue;
             }
-            let mag = libm::fabs(r);
+            let mag = r.abs();
             let better = match enter {
                 None => true,
                 Some(b) => {
@@ -141,7 +142,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     /// The direction of releasing `e` into `dx` (`dir` times column p of
     /// `M^-1`) and every basic line's rate along it into `rate` (a basic
     /// structural's entry, a basic logical's sparse row dot).
-    pub(super) fn direction(&mut self, e: &Entering) {
+    pub(super) fn direction(&mut self, e: &Entering<R>) {
         let (n, m) = (self.n, self.m);
         if let (Some(dx), Some(inv)) = (self.dx.get_mut(..n), self.pool.get(..n * n)) {
             // Row i of M^-1 starts at i n (indexed, not zipped with
@@ -156,7 +157,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
             let r = if ui(&self.pos, j) == 0 {
                 at(&self.dx, j)
             } else {
-                0.0
+                R::ZERO
             };
             put(&mut self.rate, j, r);
         }
@@ -173,13 +174,13 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
         for ((&end, &p), r) in ends.iter().zip(pos).zip(rate.iter_mut()) {
             let end = end as usize;
             *r = if p != 0 {
-                0.0
+                R::ZERO
             } else {
                 let cols = self.col.get(start..end).unwrap_or(&[]);
                 let vals = self.pool.get(start..end).unwrap_or(&[]);
                 cols.iter()
                     .zip(vals)
-                    .map(|(&j, &a)| a * dx.get(usize::from(j)).copied().unwrap_or(0.0))
+                    .map(|(&j, &a)| a * dx.get(usize::from(j)).copied().unwrap_or(R::ZERO))
                     .sum()
             };
             start = end;
@@ -193,18 +194,18 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     /// whether a line too small to block moves.
     pub(super) fn ratio_pass1(
         &mut self,
-        e: &Entering,
+        e: &Entering<R>,
         phase1: bool,
         bland: bool,
         s: &SimplexSettings,
-    ) -> (f64, f64, bool) {
+    ) -> (R, R, bool) {
         let xq = at(&self.x, e.line);
-        let span = if e.dir > 0.0 {
+        let span = if e.dir > R::ZERO {
             at(&self.hi, e.line) - xq
         } else {
             xq - at(&self.lo, e.line)
         }
-        .max(0.0);
+        .max(R::ZERO);
         let mut theta_max = span;
         let mut theta_min = span;
         let mut unblocked_move = false;
@@ -213,14 +214,14 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
                 continue;
             }
             let a = at(&self.rate, v);
-            unblocked_move |= a != 0.0 && libm::fabs(a) <= s.pivot_tol;
+            unblocked_move |= a != R::ZERO && a.abs() <= R::from_f64(s.pivot_tol);
             let exact = match self.line_ratio(v, a, phase1, s) {
                 Some((exact, relaxed)) => {
                     theta_max = theta_max.min(relaxed);
                     theta_min = theta_min.min(exact);
                     exact
                 }
-                None => f64::INFINITY,
+                None => R::INFINITY,
             };
             put(&mut self.ratio, v, exact);
         }
@@ -233,15 +234,15 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     /// Ratio test, pass 2: among basics whose exact ratio is within
     /// `theta_max`, the largest |rate| (Bland: the smallest line index).
     /// Returns the leaving line and its ratio.
-    pub(super) fn ratio_pass2(&self, theta_max: f64, bland: bool) -> Option<(usize, f64)> {
-        let mut leave: Option<(usize, f64, f64)> = None; // (line, theta, |rate|)
+    pub(super) fn ratio_pass2(&self, theta_max: R, bland: bool) -> Option<(usize, R)> {
+        let mut leave: Option<(usize, R, R)> = None; // (line, theta, |rate|)
         for v in 0..self.n + self.m {
             if ui(&self.pos, v) != 0 {
                 continue;
             }
             let exact = at(&self.ratio, v);
             if exact <= theta_max {
-                let mag = libm::fabs(at(&self.rate, v));
+                let mag = (at(&self.rate, v)).abs();
                 let better = match leave {
                     None => true,
                     Some((bv, _, bm)) => {
@@ -267,43 +268,43 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     fn line_ratio(
         &self,
         v: usize,
-        rate: f64,
+        rate: R,
         phase1: bool,
         s: &SimplexSettings,
-    ) -> Option<(f64, f64)> {
-        if libm::fabs(rate) <= s.pivot_tol {
+    ) -> Option<(R, R)> {
+        if rate.abs() <= R::from_f64(s.pivot_tol) {
             return None;
         }
         let (x, lo, hi) = (at(&self.x, v), at(&self.lo, v), at(&self.hi, v));
         let w = if phase1 {
             self.infeasibility(v, s)
         } else {
-            0.0
+            R::ZERO
         };
-        if w > 0.0 {
-            return (rate > 0.0).then(|| {
+        if w > R::ZERO {
+            return (rate > R::ZERO).then(|| {
                 let t = (lo - x) / rate;
                 (t, t)
             });
         }
-        if w < 0.0 {
-            return (rate < 0.0).then(|| {
+        if w < R::ZERO {
+            return (rate < R::ZERO).then(|| {
                 let t = (x - hi) / -rate;
                 (t, t)
             });
         }
-        if rate > 0.0 {
+        if rate > R::ZERO {
             hi.is_finite().then(|| {
-                let inv = 1.0 / rate;
-                let t = ((hi - x) * inv).max(0.0);
-                let r = ((hi + ftol(s, hi) - x) * inv).max(0.0);
+                let inv = R::ONE / rate;
+                let t = ((hi - x) * inv).max(R::ZERO);
+                let r = ((hi + ftol(s, hi) - x) * inv).max(R::ZERO);
                 (t, r)
             })
         } else {
             lo.is_finite().then(|| {
-                let inv = -1.0 / rate;
-                let t = ((x - lo) * inv).max(0.0);
-                let r = ((x - lo + ftol(s, lo)) * inv).max(0.0);
+                let inv = -R::ONE / rate;
+                let t = ((x - lo) * inv).max(R::ZERO);
+                let r = ((x - lo + ftol(s, lo)) * inv).max(R::ZERO);
                 (t, r)
             })
         }
@@ -312,17 +313,17 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     /// The bound basic line v lands on when it leaves at `rate`: the bound
     /// it moves towards if feasible, the bound it violated (and now meets)
     /// if infeasible.
-    pub(super) fn leaving_target(&self, v: usize, rate: f64, s: &SimplexSettings) -> Option<f64> {
+    pub(super) fn leaving_target(&self, v: usize, rate: R, s: &SimplexSettings) -> Option<R> {
         let w = self.infeasibility(v, s);
         let (lo, hi) = (at(&self.lo, v), at(&self.hi, v));
-        let to_lo = w > 0.0 || (w == 0.0 && rate <= 0.0);
+        let to_lo = w > R::ZERO || (w == R::ZERO && rate <= R::ZERO);
         let b = if to_lo { lo } else { hi };
         b.is_finite().then_some(b)
     }
 
     /// Moves the point by `theta` along the direction of `e`.
-    pub(super) fn step(&mut self, e: &Entering, theta: f64) {
-        if theta == 0.0 {
+    pub(super) fn step(&mut self, e: &Entering<R>, theta: R) {
+        if theta == R::ZERO {
             return;
         }
         let n = self.n;
@@ -346,14 +347,14 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     /// but above `1e-3 pivot_tol`) has a finite bound ahead: then "no
     /// blocking line" is not a proof of unboundedness.
     pub(super) fn weakly_blocked(&self, s: &SimplexSettings) -> bool {
-        let noise = 1e-3 * s.pivot_tol;
+        let noise = R::from_f64(1e-3 * s.pivot_tol);
         (0..self.n + self.m).any(|v| {
             if ui(&self.pos, v) != 0 {
                 return false;
             }
             let a = at(&self.rate, v);
-            let a = if libm::fabs(a) > noise { a } else { 0.0 };
-            (a > 0.0 && at(&self.hi, v).is_finite()) || (a < 0.0 && at(&self.lo, v).is_finite())
+            let a = if a.abs() > noise { a } else { R::ZERO };
+            (a > R::ZERO && at(&self.hi, v).is_finite()) || (a < R::ZERO && at(&self.lo, v).is_finite())
         })
     }
 
@@ -369,13 +370,14 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     /// dense simplex's perturbation).
     pub(super) fn perturb(&mut self, s: &SimplexSettings) {
         for v in 0..self.n + self.m {
-            put(&mut self.shift, v, 0.0);
+            put(&mut self.shift, v, R::ZERO);
             let (lo, hi) = (at(&self.lo, v), at(&self.hi, v));
             if ui(&self.pos, v) != 0 || lo == hi {
                 continue;
             }
-            let t = 0.618_033_988_749_895 * (v as f64 + 1.0);
-            let w = 0.25 + 0.25 * (t - libm::floor(t));
+            let t = R::from_f64(0.618_033_988_749_895) * (R::from_f64(v as f64) + R::ONE);
+            let quarter = R::from_f64(0.25);
+            let w = quarter + quarter * (t - t.floor());
             let d = w * ftol(s, if lo.is_finite() { lo } else { hi });
             put(&mut self.shift, v, d);
             put(&mut self.lo, v, lo - d);
@@ -389,11 +391,11 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     pub(super) fn unperturb(&mut self) {
         for v in 0..self.n + self.m {
             let d = at(&self.shift, v);
-            if d != 0.0 {
+            if d != R::ZERO {
                 let (lo, hi) = (at(&self.lo, v) + d, at(&self.hi, v) - d);
                 put(&mut self.lo, v, lo);
                 put(&mut self.hi, v, hi);
-                put(&mut self.shift, v, 0.0);
+                put(&mut self.shift, v, R::ZERO);
             }
             if ui(&self.pos, v) != 0 {
                 let (x, lo, hi) = (at(&self.x, v), at(&self.lo, v), at(&self.hi, v));

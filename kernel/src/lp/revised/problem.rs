@@ -3,6 +3,7 @@
 
 use super::{EMPTY, RevisedWorkspace, put_u, ui};
 use crate::error::{Error, Field, Item, Place};
+use crate::linalg::real::Real;
 use crate::mat::{at, put};
 use crate::simplex::{Relation, SimplexResult, Status};
 
@@ -10,7 +11,7 @@ const EDIT_AFTER_SOLVE: Error = Error::BadSetting {
     name: "RevisedWorkspace: call begin() before editing a solved problem",
 };
 
-impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
+impl<const T: usize, const L: usize, R: Real> RevisedWorkspace<T, L, R> {
     /// Starts a problem of `n_vars` variables, each `0 <= x_j < +inf` with
     /// objective coefficient 0, and no rows. More variables than `L` lines,
     /// or `2 n_vars^2 > T`, is [`Error::Capacity`] ([`Item::LpColumns`]).
@@ -22,9 +23,9 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
         self.solved = false;
         self.result = EMPTY;
         for j in 0..n_vars {
-            put(&mut self.lo, j, 0.0);
-            put(&mut self.hi, j, f64::INFINITY);
-            put(&mut self.c, j, 0.0);
+            put(&mut self.lo, j, R::ZERO);
+            put(&mut self.hi, j, R::INFINITY);
+            put(&mut self.c, j, R::ZERO);
         }
         Ok(())
     }
@@ -55,7 +56,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
 
     /// Sets `lo <= x_var <= hi`; `lo` may be `-inf`, `hi` may be `+inf`.
     /// NaN is [`Error::NonFinite`]; `lo > hi` makes the problem infeasible.
-    pub fn set_bounds(&mut self, var: usize, lo: f64, hi: f64) -> Result<(), Error> {
+    pub fn set_bounds(&mut self, var: usize, lo: R, hi: R) -> Result<(), Error> {
         self.check_var(var)?;
         if lo.is_nan() || hi.is_nan() {
             return Err(non_finite('x', var, 0));
@@ -66,7 +67,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     }
 
     /// Sets the objective coefficient of one variable (maximised).
-    pub fn set_objective_coef(&mut self, var: usize, c: f64) -> Result<(), Error> {
+    pub fn set_objective_coef(&mut self, var: usize, c: R) -> Result<(), Error> {
         self.check_var(var)?;
         if !c.is_finite() {
             return Err(non_finite('c', 0, var));
@@ -76,7 +77,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     }
 
     /// Sets the whole objective `c` (length n_vars); `c^T x` is maximised.
-    pub fn set_objective(&mut self, c: &[f64]) -> Result<(), Error> {
+    pub fn set_objective(&mut self, c: &[R]) -> Result<(), Error> {
         if self.solved {
             return Err(EDIT_AFTER_SOLVE);
         }
@@ -98,7 +99,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
 
     /// Adds the row `coeffs^T x (rel) rhs` (dense, length n_vars) and
     /// returns its index.
-    pub fn add_row(&mut self, coeffs: &[f64], rel: Relation, rhs: f64) -> Result<usize, Error> {
+    pub fn add_row(&mut self, coeffs: &[R], rel: Relation, rhs: R) -> Result<usize, Error> {
         if coeffs.len() != self.n {
             return Err(Error::Dimension {
                 name: 'A',
@@ -117,9 +118,9 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     /// `(var, coef)` terms (a repeated variable adds up).
     pub fn add_sparse_row(
         &mut self,
-        terms: &[(usize, f64)],
+        terms: &[(usize, R)],
         rel: Relation,
-        rhs: f64,
+        rhs: R,
     ) -> Result<usize, Error> {
         if let Some(&(v, _)) = terms.iter().find(|t| t.0 >= self.n) {
             return Err(Error::Dimension {
@@ -142,10 +143,10 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     /// by its non-zeros. Returns its index. A non-finite coefficient is
     /// [`Error::NonFinite`] and the row is not added; a row whose line or
     /// non-zeros do not fit is [`Error::Capacity`] ([`Item::LpRows`]).
-    pub fn add_row_with<F: FnOnce(&mut [f64])>(
+    pub fn add_row_with<F: FnOnce(&mut [R])>(
         &mut self,
         rel: Relation,
-        rhs: f64,
+        rhs: R,
         fill: F,
     ) -> Result<usize, Error> {
         if self.solved {
@@ -168,19 +169,19 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
             return Err(full);
         };
         for v in row.iter_mut() {
-            *v = 0.0;
+            *v = R::ZERO;
         }
         fill(row);
         if let Some(j) = row.iter().position(|v| !v.is_finite()) {
             return Err(non_finite('A', i, j));
         }
-        let nnz = row.iter().filter(|&&a| a != 0.0).count();
+        let nnz = row.iter().filter(|&&a| a != R::ZERO).count();
         if start + nnz > T {
             return Err(full);
         }
         let mut k = start;
         for (j, &a) in row.iter().enumerate() {
-            if a != 0.0 {
+            if a != R::ZERO {
                 if let Some(c) = self.col.get_mut(k) {
                     *c = u16::try_from(j).unwrap_or(u16::MAX);
                 }
@@ -190,8 +191,8 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
         }
         put_u(&mut self.end, i, k);
         let (lo, hi) = match rel {
-            Relation::Le => (f64::NEG_INFINITY, rhs),
-            Relation::Ge => (rhs, f64::INFINITY),
+            Relation::Le => (R::NEG_INFINITY, rhs),
+            Relation::Ge => (rhs, R::INFINITY),
             Relation::Eq => (rhs, rhs),
         };
         put(&mut self.lo, n + i, lo);
@@ -202,7 +203,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
 
     /// Gives row `row` the range `lo <= a^T x <= hi` (`lo` may be `-inf`,
     /// `hi` `+inf`; NaN is [`Error::NonFinite`], `lo > hi` infeasible).
-    pub fn set_row_range(&mut self, row: usize, lo: f64, hi: f64) -> Result<(), Error> {
+    pub fn set_row_range(&mut self, row: usize, lo: R, hi: R) -> Result<(), Error> {
         if row >= self.m {
             return Err(Error::Dimension {
                 name: 'b',
@@ -233,7 +234,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
 
     /// Row i's column indices and values.
     #[inline]
-    pub(super) fn row(&self, i: usize) -> (&[u16], &[f64]) {
+    pub(super) fn row(&self, i: usize) -> (&[u16], &[R]) {
         let (a, b) = (self.row_start(i), ui(&self.end, i));
         (
             self.col.get(a..b).unwrap_or(&[]),
@@ -243,24 +244,24 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
 
     /// `a_i . v` (v indexed by variable).
     #[inline]
-    pub(super) fn row_dot(&self, i: usize, v: &[f64]) -> f64 {
+    pub(super) fn row_dot(&self, i: usize, v: &[R]) -> R {
         let (c, a) = self.row(i);
         c.iter().zip(a).map(|(&j, &a)| a * at(v, j as usize)).sum()
     }
 
     /// The values of the n variables after a solve (the optimum when
     /// [`Status::Optimal`], the last point otherwise).
-    pub fn solution(&self) -> &[f64] {
+    pub fn solution(&self) -> &[R] {
         self.x.get(..self.n).unwrap_or(&[])
     }
 
     /// The value of variable `var` after a solve (0 outside the problem).
-    pub fn value(&self, var: usize) -> f64 {
-        if var < self.n { at(&self.x, var) } else { 0.0 }
+    pub fn value(&self, var: usize) -> R {
+        if var < self.n { at(&self.x, var) } else { R::ZERO }
     }
 
     /// The row activities `a_i^T x` after a solve, one per row.
-    pub fn activities(&self) -> &[f64] {
+    pub fn activities(&self) -> &[R] {
         self.x.get(self.n..self.n + self.m).unwrap_or(&[])
     }
 
@@ -277,20 +278,20 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
             *x *= f;
         }
         let objective = match status {
-            Status::Infeasible => f64::NEG_INFINITY,
-            Status::Unbounded => f64::INFINITY,
+            Status::Infeasible => R::NEG_INFINITY,
+            Status::Unbounded => R::INFINITY,
             Status::Optimal | Status::IterationLimit | Status::Numerical => self
                 .c
                 .iter()
                 .zip(&self.x)
                 .take(self.n)
-                .map(|(c, x)| c * x)
-                .sum(),
+                .map(|(&c, &x)| c * x)
+                .sum::<R>(),
         };
         self.solved = true;
         self.result = SimplexResult {
             status,
-            objective,
+            objective: objective.to_f64(),
             pivots,
         };
         self.result

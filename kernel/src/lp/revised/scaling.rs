@@ -3,6 +3,7 @@
 //! same optimum and its solution is unscaled exactly.
 
 use super::RevisedWorkspace;
+use crate::linalg::real::Real;
 use crate::mat::{at, pow2_into, put};
 
 /// Row and column maxima with a binary exponent in this band (magnitudes in
@@ -16,11 +17,11 @@ const EXTREME_BAND: (i32, i32) = (-40, 40);
 
 /// `v * f` stays finite (or `v` was infinite already).
 #[inline]
-fn finite_after(v: f64, f: f64) -> bool {
+fn finite_after<R: Real>(v: R, f: R) -> bool {
     !v.is_finite() || (v * f).is_finite()
 }
 
-impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
+impl<const T: usize, const L: usize, R: Real> RevisedWorkspace<T, L, R> {
     /// Equilibrates the stored rows: extreme columns, then rows, then
     /// columns outside [`SCALE_BAND`]; a factor that would overflow a bound,
     /// a right-hand side or a cost is skipped. Sets `unscale` and the scaled
@@ -28,13 +29,13 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     pub(super) fn equilibrate(&mut self) {
         let (n, m) = (self.n, self.m);
         for f in self.unscale.iter_mut().take(n + m) {
-            *f = 1.0;
+            *f = R::ONE;
         }
         self.scale_columns(EXTREME_BAND);
         for i in 0..m {
             let (a, b) = (self.row_start(i), super::ui(&self.end, i));
             let vals = self.pool.get_mut(a..b).unwrap_or(&mut []);
-            let amax = vals.iter().fold(0.0f64, |t, &v| t.max(libm::fabs(v)));
+            let amax = vals.iter().fold(R::ZERO, |t, &v| t.max(v.abs()));
             let Some(r) = pow2_into(amax, SCALE_BAND) else {
                 continue;
             };
@@ -48,7 +49,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
             }
             put(&mut self.lo, v, lo * r);
             put(&mut self.hi, v, hi * r);
-            put(&mut self.unscale, v, 1.0 / r);
+            put(&mut self.unscale, v, R::ONE / r);
         }
         self.scale_columns(SCALE_BAND);
         for j in 0..n {
@@ -64,13 +65,13 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
         let n = self.n;
         let (b0, b1) = (self.base, self.row_start(self.m).min(T));
         for v in self.dx.iter_mut().take(n) {
-            *v = 0.0;
+            *v = R::ZERO;
         }
         let cols = self.col.get(b0..b1).unwrap_or(&[]);
         let vals = self.pool.get(b0..b1).unwrap_or(&[]);
         for (&j, &a) in cols.iter().zip(vals) {
             if let Some(c) = self.dx.get_mut(usize::from(j)) {
-                *c = c.max(libm::fabs(a));
+                *c = c.max(a.abs());
             }
         }
         let mut any = false;
@@ -80,7 +81,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
                     // Column j times f: x_j = f x'_j, bounds / f, cost * f.
                     let (lo, hi) = (at(&self.lo, j), at(&self.hi, j));
                     let u = at(&self.unscale, j) * f;
-                    let g = 1.0 / f;
+                    let g = R::ONE / f;
                     if finite_after(lo, g)
                         && finite_after(hi, g)
                         && (at(&self.c, j) * u).is_finite()
@@ -91,10 +92,10 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
                         any = true;
                         f
                     } else {
-                        1.0
+                        R::ONE
                     }
                 }
-                None => 1.0,
+                None => R::ONE,
             };
             put(&mut self.dx, j, f);
         }

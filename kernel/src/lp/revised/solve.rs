@@ -4,6 +4,7 @@
 use super::price::{DEGENERATE_GAIN, Entering};
 use super::{MAX_REBUILDS, REFACTOR_EVERY, RevisedWorkspace, cu, put_u, ui};
 use crate::error::Error;
+use crate::linalg::real::Real;
 use crate::mat::{at, put};
 use crate::simplex::{SimplexResult, SimplexSettings, Status};
 
@@ -24,11 +25,11 @@ struct Run {
     perturb_used: bool,
     /// Every basic is within its bounds.
     feasible: bool,
-    /// Phase II's optimality tolerance.
+    /// Phase II's optimality tolerance (as `f64`, converted where used).
     otol: f64,
 }
 
-impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
+impl<const T: usize, const L: usize, R: Real> RevisedWorkspace<T, L, R> {
     /// Solves the problem (maximises `c^T x`). Bad settings are
     /// [`Error::BadSetting`]; every other outcome is a [`Status`]. A second
     /// call without `begin` returns the first result.
@@ -50,11 +51,11 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     pub(super) fn prepare(&mut self) -> Option<SimplexResult> {
         let lines = self.n + self.m;
         for f in self.unscale.iter_mut().take(lines) {
-            *f = 1.0;
+            *f = R::ONE;
         }
         for v in 0..lines {
             let (lo, hi) = (at(&self.lo, v), at(&self.hi, v));
-            if lo > hi || lo == f64::INFINITY || hi == f64::NEG_INFINITY {
+            if lo > hi || lo == R::INFINITY || hi == R::NEG_INFINITY {
                 return Some(self.finish(Status::Infeasible, 0));
             }
         }
@@ -73,17 +74,17 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
             } else if hi.is_finite() {
                 hi
             } else {
-                0.0
+                R::ZERO
             };
             put(&mut self.x, j, v);
             put_u(&mut self.pos, j, j + 1);
             put_u(&mut self.line_at, j, j);
         }
         for v in self.pool.iter_mut().take(n * n) {
-            *v = 0.0;
+            *v = R::ZERO;
         }
         for j in 0..n {
-            put(&mut self.pool, j * n + j, 1.0);
+            put(&mut self.pool, j * n + j, R::ONE);
         }
         self.updates = 0;
         for i in 0..self.m {
@@ -107,7 +108,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
             }
             // The row's rate along each position's release: a_i^T M^-1.
             for t in self.z.iter_mut().take(n) {
-                *t = 0.0;
+                *t = R::ZERO;
             }
             let (a0, a1) = (self.row_start(i), ui(&self.end, i));
             for e in a0..a1 {
@@ -118,14 +119,14 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
                     *d += a * r;
                 }
             }
-            let mut best: Option<(usize, f64)> = None;
+            let mut best: Option<(usize, R)> = None;
             for p in 0..n {
                 let w = ui(&self.line_at, p);
                 if at(&self.lo, w) == at(&self.hi, w) {
                     continue;
                 }
-                let mag = libm::fabs(at(&self.z, p));
-                if mag > s.pivot_tol && best.is_none_or(|(_, b)| mag > b) {
+                let mag = (at(&self.z, p)).abs();
+                if mag > R::from_f64(s.pivot_tol) && best.is_none_or(|(_, b)| mag > b) {
                     best = Some((p, mag));
                 }
             }
@@ -169,7 +170,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     /// The Phase I/II loop from the current basis to a certified outcome.
     pub(super) fn phases(&mut self, pivots: usize, s: &SimplexSettings) -> SimplexResult {
         let (n, m) = (self.n, self.m);
-        let cmax = (0..n).fold(0.0f64, |a, j| a.max(libm::fabs(at(&self.cs, j))));
+        let cmax = (0..n).fold(R::ZERO, |a, j| a.max((at(&self.cs, j)).abs()));
         let mut run = Run {
             pivots,
             done: 0,
@@ -180,7 +181,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
             perturbed: false,
             perturb_used: false,
             feasible: false,
-            otol: s.optimality_abs + s.optimality_rel * cmax,
+            otol: s.optimality_abs + s.optimality_rel * cmax.to_f64(),
         };
         self.clear_rejected();
         let passes = run
@@ -249,7 +250,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
         }
         self.duals(phase1);
         let otol = if phase1 { s.optimality_abs } else { run.otol };
-        let (enter, skipped) = self.price(otol, bland);
+        let (enter, skipped) = self.price(R::from_f64(otol), bland);
         let Some(e) = enter else {
             if skipped || !run.fresh || run.perturbed {
                 return self.rebuild(run);
@@ -262,7 +263,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
         };
         self.direction(&e);
         let (span, theta_max, unblocked) = self.ratio_pass1(&e, phase1, bland, s);
-        if theta_max == f64::INFINITY {
+        if theta_max == R::INFINITY {
             if phase1 {
                 // Cannot happen in exact arithmetic: skip this line.
                 put_bool(&mut self.rejected, e.pos);
@@ -288,7 +289,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
         }
         if span <= theta_max {
             // Bound flip: the released line crosses to its other bound.
-            let b = if e.dir > 0.0 {
+            let b = if e.dir > R::ZERO {
                 at(&self.hi, e.line)
             } else {
                 at(&self.lo, e.line)
@@ -306,7 +307,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
         if !self.exchange(w, &e, theta, s) {
             return self.rebuild(run);
         }
-        if theta * e.mag > DEGENERATE_GAIN * (s.feasibility_abs + s.feasibility_rel) {
+        if theta * e.mag > R::from_f64(DEGENERATE_GAIN * (s.feasibility_abs + s.feasibility_rel)) {
             run.degenerate = 0;
         } else {
             run.degenerate = run.degenerate.saturating_add(1);
@@ -322,7 +323,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
     /// position (landing on the bound it reached), `e`'s line basic. False
     /// when the update's pivot disagrees with the ratio test (the point has
     /// moved; the caller rebuilds).
-    fn exchange(&mut self, w: usize, e: &Entering, theta: f64, s: &SimplexSettings) -> bool {
+    fn exchange(&mut self, w: usize, e: &Entering<R>, theta: R, s: &SimplexSettings) -> bool {
         let rate = at(&self.rate, w);
         let target = self.leaving_target(w, rate, s);
         self.step(e, theta);

@@ -12,6 +12,7 @@
 
 use super::{RevisedWorkspace, put_u, ui};
 use crate::error::Error;
+use crate::linalg::real::Real;
 use crate::mat::{at, put};
 use crate::simplex::{SimplexResult, SimplexSettings, Status};
 
@@ -61,7 +62,7 @@ impl<const L: usize> Basis<L> {
     }
 }
 
-impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
+impl<const T: usize, const L: usize, R: Real> RevisedWorkspace<T, L, R> {
     /// Records the active set of the last solve into `basis` when it ended
     /// [`Status::Optimal`]; otherwise clears it.
     pub fn record_basis(&self, basis: &mut Basis<L>) {
@@ -76,7 +77,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
             // x is back in the program's units, the bounds still scaled.
             let f = at(&self.unscale, v);
             let (x, lo, hi) = (at(&self.x, v), at(&self.lo, v) * f, at(&self.hi, v) * f);
-            let up = hi.is_finite() && (!lo.is_finite() || libm::fabs(x - hi) < libm::fabs(x - lo));
+            let up = hi.is_finite() && (!lo.is_finite() || (x - hi).abs() < (x - lo).abs());
             if let Some(u) = basis.upper.get_mut(v) {
                 *u = up;
             }
@@ -144,7 +145,7 @@ impl<const T: usize, const L: usize> RevisedWorkspace<T, L> {
             } else if hi.is_finite() {
                 hi
             } else {
-                0.0
+                R::ZERO
             };
             put(&mut self.x, v, x);
         }
