@@ -224,19 +224,13 @@ impl<const T: usize, const L: usize, R: Real> RevisedWorkspace<T, L, R> {
     }
 }
 
-
 /// Inverts the row-major `k x k` matrix `a[..k * k]` in place by
 /// Gauss-Jordan elimination with partial (row) pivoting, the interchanges
 /// in `perm` and a pivot row in `scratch` (each at least k long). False
 /// when a pivot is at most [`singular`] times the largest |entry| (the
 /// relative pivot floor of [`crate::linalg::lu`], 1e-14 in `f64`), an entry
 /// is not finite, or a slice is too short.
-fn invert_in_place<R: Real>(
-    a: &mut [R],
-    k: usize,
-    perm: &mut [usize],
-    scratch: &mut [R],
-) -> bool {
+fn invert_in_place<R: Real>(a: &mut [R], k: usize, perm: &mut [usize], scratch: &mut [R]) -> bool {
     let (Some(a), Some(perm), Some(prow)) =
         (a.get_mut(..k * k), perm.get_mut(..k), scratch.get_mut(..k))
     else {

@@ -265,13 +265,7 @@ impl<const T: usize, const L: usize, R: Real> RevisedWorkspace<T, L, R> {
     /// unit step, blocks; `None` when it does not (too small a rate, or no
     /// bound ahead).
     #[inline]
-    fn line_ratio(
-        &self,
-        v: usize,
-        rate: R,
-        phase1: bool,
-        s: &SimplexSettings,
-    ) -> Option<(R, R)> {
+    fn line_ratio(&self, v: usize, rate: R, phase1: bool, s: &SimplexSettings) -> Option<(R, R)> {
         if rate.abs() <= R::from_f64(s.pivot_tol) {
             return None;
         }
@@ -354,7 +348,8 @@ impl<const T: usize, const L: usize, R: Real> RevisedWorkspace<T, L, R> {
             }
             let a = at(&self.rate, v);
             let a = if a.abs() > noise { a } else { R::ZERO };
-            (a > R::ZERO && at(&self.hi, v).is_finite()) || (a < R::ZERO && at(&self.lo, v).is_finite())
+            (a > R::ZERO && at(&self.hi, v).is_finite())
+                || (a < R::ZERO && at(&self.lo, v).is_finite())
         })
     }
 

@@ -257,7 +257,11 @@ impl<const T: usize, const L: usize, R: Real> RevisedWorkspace<T, L, R> {
 
     /// The value of variable `var` after a solve (0 outside the problem).
     pub fn value(&self, var: usize) -> R {
-        if var < self.n { at(&self.x, var) } else { R::ZERO }
+        if var < self.n {
+            at(&self.x, var)
+        } else {
+            R::ZERO
+        }
     }
 
     /// The row activities `a_i^T x` after a solve, one per row.
