@@ -59,7 +59,7 @@
 //! The *working basis* `A[R, S]` (R: rows whose logical is active, S: basic
 //! structurals, k = |R| = |S| <= n) is what gets factored: `M^-1` is rebuilt
 //! from a fresh inverse of that k x k block (Gauss-Jordan elimination with
-//! partial pivoting, the singularity rule of [`crate::linalg::lu`]) every
+//! partial pivoting, the singularity rule of the kernel's LU, `linalg::lu`) every
 //! [`REFACTOR_EVERY`] updates, and before an outcome is claimed. Why the n x n inverse rather than a k x k one with
 //! bordered updates: a pivot is then always one row replacement (the four
 //! cases "k grows, shrinks, swaps a row or a column" are one formula), and
