@@ -14,6 +14,7 @@
 #![no_std]
 #![no_main]
 
+mod single;
 mod zero;
 
 use core::cell::UnsafeCell;
@@ -777,6 +778,8 @@ pub extern "C" fn main(_argc: i32, _argv: *const *const u8) -> i32 {
     for (name, n) in sizes {
         let _ = writeln!(out, "| {name} | {n} |");
     }
+    // The f32 paths, after the tables (which stay f64 only).
+    failures += single::stage(&settings);
     let _ = writeln!(out);
     black_box(acc);
     let _ = writeln!(out, "link check: {failures} failures, checksum {acc:016x}");

@@ -6,7 +6,7 @@ use core::fmt::Write;
 
 use crate::{
     ANALYZER, CLOSURE, FORCE, GRASP, Global, KWS, LP, MAT_A, Out, QWS, SMALL_ANALYZER, SMALL_GRASP,
-    SMALL_SOLVER, SOLVER, SUB, SVD, SYS,
+    SMALL_SOLVER, SOLVER, SUB, SVD, SYS, single,
 };
 
 /// 1 (and a line on `out`) when the bytes of `g` are not all zero. Run
@@ -47,4 +47,7 @@ pub fn at_construction(out: &mut Out) -> u32 {
         + not_zero("Grasp<Small>", &SMALL_GRASP, out)
         + not_zero("quality::CapsQualityWorkspace", &QWS, out)
         + not_zero("quality::CapsStiffnessWorkspace", &KWS, out)
+        + not_zero("SvdWorkspace<f32>", &single::SVD32, out)
+        + not_zero("Mat<f32>", &single::MAT32, out)
+        + not_zero("RevisedWorkspace<f32>", &single::LP32, out)
 }

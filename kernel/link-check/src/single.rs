@@ -1,0 +1,74 @@
+//! The single-precision paths (`Mat<N, f32>`, `SvdWorkspace<.., f32>`,
+//! `RevisedWorkspace<.., f32>`) linked into the check, so a panic reachable
+//! only in f32 fails to link as well. Their results are kept from the
+//! optimiser with `black_box`, not folded into the checksum, so the f64
+//! output of the check is unchanged.
+
+use core::hint::black_box;
+
+use grasp_kernel::lp::revised::RevisedWorkspace;
+use grasp_kernel::simplex::{Relation, SimplexSettings, Status};
+use grasp_kernel::svd::SvdWorkspace;
+use grasp_kernel::{Mat, Settings};
+
+use crate::Global;
+
+/// f32 buffers for a 6 x 12 decomposition (the grasp matrix's shape at four
+/// contacts).
+pub static SVD32: Global<SvdWorkspace<72, 144, 12, f32>> = Global::new(SvdWorkspace::new());
+/// An f32 matrix for it and for the null space.
+pub static MAT32: Global<Mat<144, f32>> = Global::new(Mat::new());
+/// An f32 revised simplex.
+pub static LP32: Global<RevisedWorkspace<512, 64, f32>> = Global::new(RevisedWorkspace::new());
+
+/// The f32 SVD (with its null space and least-norm solve) and an f32 LP:
+/// the number of calls that failed.
+pub fn stage(settings: &Settings) -> u32 {
+    let mut failures = 0;
+    let (ws, a) = (SVD32.get(), MAT32.get());
+    if a.reshape(6, 12).is_err() {
+        failures += 1;
+    }
+    for (k, x) in a.as_mut_slice().iter_mut().enumerate() {
+        *x = black_box(((k * 7 + 3) % 11) as f32 * 0.25 - 1.0);
+    }
+    match ws.compute(a, settings) {
+        Ok(r) => {
+            black_box(r.rank);
+            let mut x = [0f32; 12];
+            let b = black_box([0.5f32; 6]);
+            if ws.solve(&b, &mut x).is_err() {
+                failures += 1;
+            }
+            black_box(x);
+            if ws.null_space_into(a).is_err() {
+                failures += 1;
+            }
+        }
+        Err(_) => failures += 1,
+    }
+    let lp = LP32.get();
+    let s = black_box(SimplexSettings {
+        feasibility_abs: 1e-5,
+        feasibility_rel: 1e-5,
+        optimality_abs: 1e-5,
+        optimality_rel: 1e-5,
+        pivot_tol: 1e-5,
+        ..SimplexSettings::DEFAULT
+    });
+    let built = lp.begin(2).is_ok()
+        && lp.set_objective(&black_box([1.0f32, 1.0])).is_ok()
+        && lp
+            .add_row(&black_box([1.0f32, 2.0]), Relation::Le, 4.0)
+            .is_ok()
+        && lp
+            .add_row(&black_box([3.0f32, 1.0]), Relation::Le, 6.0)
+            .is_ok();
+    match lp.solve(&s) {
+        Ok(r) if built && r.status == Status::Optimal => {
+            black_box(lp.solution());
+        }
+        _ => failures += 1,
+    }
+    failures
+}
