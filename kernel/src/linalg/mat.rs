@@ -315,13 +315,11 @@ pub(crate) fn swap_rows<const N: usize, R: Real>(m: &mut Mat<N, R>, i: usize, j:
     }
 }
 
-/// The band's edges as magnitudes: [2^(lo-1), 2^hi) (exponents clamped to
-/// the normal range of `R`; exact powers of two, as `f64` they are the
-/// values the kernel built from their bits before it was generic).
+/// The band's edges as magnitudes: [2^(lo-1), 2^hi) (normal exponents, from
+/// their bits).
 #[inline]
 pub(crate) fn band_edges<R: Real>(band: (i32, i32)) -> (R, R) {
-    let pow2 = |e: i32| R::ONE.ldexp(e.clamp(R::MIN_EXP - 1, R::MAX_EXP - 1));
-    (pow2(band.0 - 1), pow2(band.1))
+    (R::pow2(band.0 - 1), R::pow2(band.1))
 }
 
 /// A power of 2 moving `amax` in [2^(e-1), 2^e) into [2^(lo-1), 2^hi);

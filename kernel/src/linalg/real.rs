@@ -16,6 +16,29 @@
 //! The trait is sealed: the kernel's tolerances and bounds are stated for
 //! binary IEEE 754 formats with round-to-nearest, and `f32` and `f64` are
 //! the two it has been checked in.
+//!
+//! # The tolerances of the generic code, per scalar
+//!
+//! Each is stated against `R::EPSILON` (or its square root) and the scale
+//! of the data, with a constant chosen so that the `f64` value is exactly
+//! the one the kernel used before it was generic (epsilon and its square
+//! root are powers of two in `f64`, so the constants divide out exactly).
+//!
+//! | tolerance | where | stated as | `f64` | `f32` |
+//! |---|---|---|---:|---:|
+//! | pivot floor (singular to working precision) | `linalg::lu`, the revised simplex's Gauss-Jordan | `45.04 eps max\|a\|` | `1e-14 max\|a\|` | `5.37e-6 max\|a\|` |
+//! | Jacobi orthogonality of a column pair | [`crate::svd`] | `m eps \|a_i\| \|a_j\|` | `m 2.22e-16` | `m 1.19e-7` |
+//! | negligible column | [`crate::svd`] | `eps \|A\|_F` | `2.22e-16 \|A\|_F` | `1.19e-7 \|A\|_F` |
+//! | overflow guard of the Jacobi angle | [`crate::svd`] | [`Real::SQUARE_SAFE`] | `1e150` | `1e18` |
+//! | pivot agreement of a product-form update | the revised simplex | `6.71 sqrt(eps)` relative | `1e-7` | `2.32e-3` |
+//!
+//! The caller's tolerances, [`crate::Settings::rank_tol`] and the
+//! [`crate::simplex::SimplexSettings`], are `f64` settings converted to the
+//! scalar where they are used, and their defaults (1e-9) are chosen for
+//! `f64`: below the rounding noise of `f32` (an `f32` SVD's noise singular
+//! values reach `sweeps n eps_f32 sigma_max`, about 2e-5 at n = 15). The
+//! `f32` tests use `rank_tol = 1e-4` and simplex tolerances of 1e-5; `f32`
+//! defaults of their own are not chosen yet.
 
 use core::fmt::Debug;
 use core::iter::Sum;
@@ -96,6 +119,9 @@ pub trait Real:
     fn frexp(self) -> (Self, i32);
     /// x 2^e, exact unless it under- or overflows.
     fn ldexp(self, e: i32) -> Self;
+    /// 2^e built from its bits, e clamped to the normal exponents
+    /// `MIN_EXP - 1 ..= MAX_EXP - 1` (no call, unlike `ldexp`).
+    fn pow2(e: i32) -> Self;
     /// The larger of the two; the other one when one is NaN.
     fn max(self, other: Self) -> Self;
     /// The smaller of the two; the other one when one is NaN.
@@ -155,6 +181,10 @@ impl Real for f64 {
     #[inline]
     fn ldexp(self, e: i32) -> Self {
         libm::ldexp(self, e)
+    }
+    #[inline]
+    fn pow2(e: i32) -> Self {
+        f64::from_bits(((e + 1023).clamp(1, 2046) as u64) << 52)
     }
     #[inline]
     fn max(self, other: Self) -> Self {
@@ -228,6 +258,10 @@ impl Real for f32 {
         libm::ldexpf(self, e)
     }
     #[inline]
+    fn pow2(e: i32) -> Self {
+        f32::from_bits(((e + 127).clamp(1, 254) as u32) << 23)
+    }
+    #[inline]
     fn max(self, other: Self) -> Self {
         f32::max(self, other)
     }
@@ -278,5 +312,11 @@ mod tests {
         assert_eq!(<f32 as Real>::to_f64(0.1f32), f64::from(0.1f32));
         assert_eq!(<f32 as Real>::frexp(12.0), (0.75, 4));
         assert_eq!(<f32 as Real>::ldexp(0.75, 4), 12.0);
+        for e in [-200, -149, -126, -1, 0, 1, 127, 128, 300] {
+            let c = e.clamp(f32::MIN_EXP - 1, f32::MAX_EXP - 1);
+            assert_eq!(<f32 as Real>::pow2(e), libm::ldexpf(1.0, c), "{e}");
+            let c = e.clamp(f64::MIN_EXP - 1, f64::MAX_EXP - 1);
+            assert_eq!(<f64 as Real>::pow2(e), libm::ldexp(1.0, c), "{e}");
+        }
     }
 }

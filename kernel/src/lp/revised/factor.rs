@@ -302,3 +302,18 @@ fn invert_in_place<R: Real>(a: &mut [R], k: usize, perm: &mut [usize], scratch: 
     }
     a.iter().all(|v| v.is_finite())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// In f64 the epsilon-relative constants are exactly the ones of the
+    /// kernel before it was generic.
+    #[test]
+    fn f64_constants_are_unchanged() {
+        assert_eq!(pivot_agreement::<f64>(), 1e-7);
+        assert_eq!(singular::<f64>(), 1e-14);
+        let f32_agreement = f64::from(pivot_agreement::<f32>());
+        assert!((f32_agreement - 2.317e-3).abs() < 1e-6, "{f32_agreement}");
+    }
+}
