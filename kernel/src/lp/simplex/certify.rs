@@ -4,35 +4,37 @@
 
 use super::{SimplexSettings, SimplexWorkspace, put_bool};
 use crate::linalg::lu;
+use crate::linalg::real::Real;
 use crate::mat::{at, copy_into, dot, dot_abs, idx, put};
 
-impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
+impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// Checks the tableau against the original rows: its live columns,
     /// summed (a checksum), must be a direction along which `A x - s` stays
     /// 0, to a tolerance relative to the terms. A tableau that drifted fails.
     pub(super) fn consistent(&mut self, s: &SimplexSettings) -> bool {
         let (n, m, nc) = (self.prog.n, self.prog.m, self.tab.ncols);
-        let ttol = (s.feasibility_abs + s.feasibility_rel).max(1e-12);
+        let ttol = R::from_f64((s.feasibility_abs + s.feasibility_rel).max(1e-12));
         let rows = self.cert.orig.get(..m * n).unwrap_or(&[]);
         // Tableau checksum: every live non-basic moves by 1, the basics by
         // the row sums of the tableau.
         let lines = n + m;
         if let Some(dx) = self.tab.scratch.get_mut(..lines) {
             for v in dx.iter_mut() {
-                *v = 0.0;
+                *v = R::ZERO;
             }
         }
         for k in 0..nc {
             let v = idx(&self.tab.col_var, k);
-            put(&mut self.tab.scratch, v, 1.0);
+            put(&mut self.tab.scratch, v, R::ONE);
         }
         for i in 0..m {
-            let u: f64 = self
+            let u: R = self
                 .tab
                 .cells
                 .get(i * n..i * n + nc)
                 .unwrap_or(&[])
                 .iter()
+                .copied()
                 .sum();
             let v = idx(&self.tab.row_var, i);
             put(&mut self.tab.scratch, v, u);
@@ -42,9 +44,9 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             for (i, row) in rows.chunks_exact(n).enumerate() {
                 let (sum, abs) = dot_abs(row.iter().copied(), dx.iter().copied());
                 let ds = at(&self.tab.scratch, n + i);
-                let r = libm::fabs(sum - ds);
+                let r = (sum - ds).abs();
                 // A NaN fails too.
-                if r.is_nan() || r > ttol * (1.0 + abs + libm::fabs(ds)) {
+                if r.is_nan() || r > ttol * (R::ONE + abs + ds.abs()) {
                     return false;
                 }
             }
@@ -79,18 +81,18 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         for (i, rv) in self.tab.row_var.iter_mut().enumerate().take(m) {
             *rv = n + i;
         }
-        let floor = 1e-3 * s.pivot_tol;
+        let floor = R::from_f64(1e-3 * s.pivot_tol);
         for j in 0..n {
             if !self.cert.mark.get(j).copied().unwrap_or(false) {
                 continue;
             }
-            let mut best: Option<(usize, f64)> = None;
+            let mut best: Option<(usize, R)> = None;
             for i in 0..m {
                 let v = idx(&self.tab.row_var, i);
                 if v < n || self.cert.mark.get(v).copied().unwrap_or(true) {
                     continue;
                 }
-                let a = libm::fabs(self.t(i, j));
+                let a = (self.t(i, j)).abs();
                 if a > floor && best.is_none_or(|(_, b)| a > b) {
                     best = Some((i, a));
                 }
@@ -103,7 +105,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         // exchange of it.
         for i in 0..m {
             let row = self.tab.cells.get(i * n..i * n + n).unwrap_or(&[]);
-            let mut sum = 0.0;
+            let mut sum = R::ZERO;
             for (k, &a) in row.iter().enumerate() {
                 sum += a * at(&self.prog.x, idx(&self.tab.col_var, k));
             }
@@ -155,8 +157,8 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                 self.prog.x.get(..n).unwrap_or(&[]).iter().copied(),
             );
             let sv = at(&self.prog.x, n + i);
-            let r = libm::fabs(sv - sum);
-            if r.is_nan() || r > REFINE_TOL * (1.0 + abs + libm::fabs(sv)) {
+            let r = (sv - sum).abs();
+            if r.is_nan() || r > refine_tol::<R>() * (R::ONE + abs + sv.abs()) {
                 exact = false;
                 break;
             }
@@ -252,11 +254,19 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     pub(super) fn basics_feasible(&self, s: &SimplexSettings) -> bool {
         (0..self.prog.m).all(|i| {
             let v = idx(&self.tab.row_var, i);
-            self.infeasibility(i, s) == 0.0 && !at(&self.prog.x, v).is_nan()
+            self.infeasibility(i, s) == R::ZERO && !at(&self.prog.x, v).is_nan()
         })
     }
 }
 
-/// A row residual below this (relative to the row's terms) needs no
-/// re-solve of the basic values.
-const REFINE_TOL: f64 = 1e-13;
+/// A row residual below `REFINE_TOL_EPS * EPSILON` (relative to the row's
+/// terms) needs no re-solve of the basic values. The value is
+/// `1e-13 / f64::EPSILON` (about 450), so the `f64` threshold is exactly the
+/// 1e-13 it always was; in `f32` it is about 5.4e-5.
+const REFINE_TOL_EPS: f64 = 1e-13 / f64::EPSILON;
+
+/// `REFINE_TOL_EPS * EPSILON` in the scalar `R`.
+#[inline]
+fn refine_tol<R: Real>() -> R {
+    R::from_f64(REFINE_TOL_EPS) * R::EPSILON
+}

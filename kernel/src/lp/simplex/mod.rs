@@ -146,6 +146,7 @@ mod warm;
 pub use warm::Basis;
 
 use crate::error::Error;
+use crate::linalg::real::Real;
 
 /// The relation of a row `a^T x (rel) b`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -276,8 +277,8 @@ impl SimplexSettings {
     }
 
     #[inline]
-    fn ftol(&self, bound: f64) -> f64 {
-        self.feasibility_abs + self.feasibility_rel * libm::fabs(bound)
+    fn ftol<R: Real>(&self, bound: R) -> R {
+        R::from_f64(self.feasibility_abs) + R::from_f64(self.feasibility_rel) * bound.abs()
     }
 }
 
@@ -317,15 +318,19 @@ impl SimplexResult {
 /// place: to solve another problem, call `begin` again. Reading the solution
 /// ([`solution`](Self::solution), [`value`](Self::value),
 /// [`activities`](Self::activities)) is valid after a solve.
+///
+/// The scalar is `R` (`f64` unless chosen: `SimplexWorkspace<T, L, f32>`);
+/// the tolerances of [`SimplexSettings`] are converted to it, and the
+/// objective of [`SimplexResult`] is reported as `f64` (exact).
 #[derive(Debug, Clone)]
-pub struct SimplexWorkspace<const T: usize, const L: usize> {
-    prog: Program<L>,
-    tab: Tableau<T, L>,
-    scale: Scaling<L>,
-    cert: Certify<T, L>,
-    price: Pricing<L>,
+pub struct SimplexWorkspace<const T: usize, const L: usize, R: Real = f64> {
+    prog: Program<L, R>,
+    tab: Tableau<T, L, R>,
+    scale: Scaling<L, R>,
+    cert: Certify<T, L, R>,
+    price: Pricing<L, R>,
     /// Per line: how far its bounds are widened (see "Perturbation").
-    shift: [f64; L],
+    shift: [R; L],
     solved: bool,
     result: SimplexResult,
 }
@@ -334,46 +339,46 @@ pub struct SimplexWorkspace<const T: usize, const L: usize> {
 /// the current point, one entry per line (the n variables, then the m
 /// logicals of the rows).
 #[derive(Debug, Clone)]
-struct Program<const L: usize> {
+struct Program<const L: usize, R: Real> {
     n: usize,
     m: usize,
-    lo: [f64; L],
-    hi: [f64; L],
-    c: [f64; L],
-    x: [f64; L],
+    lo: [R; L],
+    hi: [R; L],
+    c: [R; L],
+    x: [R; L],
 }
 
 /// The condensed tableau `x_B = x_B0 + T (x_N - x_N0)`: `m` rows of `n`
 /// entries of which the first `ncols` are live, which variable is basic in
 /// each row and non-basic in each column, and the reduced costs.
 #[derive(Debug, Clone)]
-struct Tableau<const T: usize, const L: usize> {
-    cells: [f64; T],
+struct Tableau<const T: usize, const L: usize, R: Real> {
+    cells: [R; T],
     ncols: usize,
     row_var: [usize; L],
     col_var: [usize; L],
-    dj: [f64; L],
+    dj: [R; L],
     /// A pivot row, a checksum direction or a right-hand side.
-    scratch: [f64; L],
+    scratch: [R; L],
 }
 
 /// The power-of-2 scaling (see "Scaling").
 #[derive(Debug, Clone)]
-struct Scaling<const L: usize> {
+struct Scaling<const L: usize, R: Real> {
     /// Per line: original value = scaled value * `unscale` (a power of 2).
-    unscale: [f64; L],
+    unscale: [R; L],
     /// Per variable: the largest |entry| of its column in the rows added.
-    colmax: [f64; L],
+    colmax: [R; L],
     /// Every row added so far has its largest entry in the scaling band.
     rows_in_band: bool,
 }
 
 /// What the certification keeps (see "Certification").
 #[derive(Debug, Clone)]
-struct Certify<const T: usize, const L: usize> {
+struct Certify<const T: usize, const L: usize, R: Real> {
     /// The rows as given, scaled (see "Scaling"): `m x n` entries, kept to
     /// re-check and rebuild the tableau from the original data.
-    orig: [f64; T],
+    orig: [R; T],
     /// Per line: basic in the basis being rebuilt or refined.
     mark: [bool; L],
     /// Per structural: its column in the refinement system (`usize::MAX`: none).
@@ -384,61 +389,61 @@ struct Certify<const T: usize, const L: usize> {
 
 /// Pricing and the ratio test.
 #[derive(Debug, Clone)]
-struct Pricing<const L: usize> {
+struct Pricing<const L: usize, R: Real> {
     /// Per live column: its Phase I reduced cost.
-    cost1: [f64; L],
+    cost1: [R; L],
     /// Per live column: rejected for its pivots until the next pivot.
     rejected: [bool; L],
     /// Per row: its exact ratio in the current ratio test (+inf: no block).
-    ratio: [f64; L],
+    ratio: [R; L],
 }
 
-impl<const T: usize, const L: usize> Default for SimplexWorkspace<T, L> {
+impl<const T: usize, const L: usize, R: Real> Default for SimplexWorkspace<T, L, R> {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
+impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// An empty workspace; `const`, so it can initialise a `static`.
     pub const fn new() -> Self {
         Self {
             prog: Program {
                 n: 0,
                 m: 0,
-                lo: [0.0; L],
-                hi: [0.0; L],
-                c: [0.0; L],
-                x: [0.0; L],
+                lo: [R::ZERO; L],
+                hi: [R::ZERO; L],
+                c: [R::ZERO; L],
+                x: [R::ZERO; L],
             },
             tab: Tableau {
-                cells: [0.0; T],
+                cells: [R::ZERO; T],
                 ncols: 0,
                 row_var: [0; L],
                 col_var: [0; L],
-                dj: [0.0; L],
-                scratch: [0.0; L],
+                dj: [R::ZERO; L],
+                scratch: [R::ZERO; L],
             },
             scale: Scaling {
                 // Both set before use: `unscale` to 1 by every solve,
                 // `rows_in_band` to true by `begin`; zero here, so an empty
                 // workspace is all-zero bytes.
-                unscale: [0.0; L],
-                colmax: [0.0; L],
+                unscale: [R::ZERO; L],
+                colmax: [R::ZERO; L],
                 rows_in_band: false,
             },
             cert: Certify {
-                orig: [0.0; T],
+                orig: [R::ZERO; T],
                 mark: [false; L],
                 pos: [0; L],
                 piv: [0; L],
             },
             price: Pricing {
-                cost1: [0.0; L],
+                cost1: [R::ZERO; L],
                 rejected: [false; L],
-                ratio: [0.0; L],
+                ratio: [R::ZERO; L],
             },
-            shift: [0.0; L],
+            shift: [R::ZERO; L],
             solved: false,
             result: SimplexResult::EMPTY,
         }

@@ -4,6 +4,7 @@
 use super::scaling::out_of_band;
 use super::{Relation, SimplexResult, SimplexWorkspace, Status};
 use crate::error::{Error, Field, Item, Place};
+use crate::linalg::real::Real;
 use crate::lp::{check_lp_columns, lp_rows_error, lp_rows_fit};
 use crate::mat::{at, copy_into, dot, put};
 
@@ -11,7 +12,7 @@ pub(super) const EDIT_AFTER_SOLVE: Error = Error::BadSetting {
     name: "SimplexWorkspace: call begin() before editing a solved problem",
 };
 
-impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
+impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// Starts a problem of `n_vars` variables, each `0 <= x_j < +inf` with
     /// objective coefficient 0, and no rows. `n_vars > L` is
     /// [`Error::Capacity`] ([`Item::LpColumns`]).
@@ -23,16 +24,16 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         self.solved = false;
         self.result = SimplexResult::EMPTY;
         for v in self.prog.lo.iter_mut().take(n_vars) {
-            *v = 0.0;
+            *v = R::ZERO;
         }
         for v in self.prog.hi.iter_mut().take(n_vars) {
-            *v = f64::INFINITY;
+            *v = R::INFINITY;
         }
         for v in self.prog.c.iter_mut().take(n_vars) {
-            *v = 0.0;
+            *v = R::ZERO;
         }
         for v in self.scale.colmax.iter_mut().take(n_vars) {
-            *v = 0.0;
+            *v = R::ZERO;
         }
         self.scale.rows_in_band = true;
         Ok(())
@@ -65,7 +66,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     /// Sets `lo <= x_var <= hi`; `lo` may be `-inf`, `hi` may be `+inf`.
     /// NaN is [`Error::NonFinite`]; `lo > hi` is allowed and makes the problem
     /// infeasible.
-    pub fn set_bounds(&mut self, var: usize, lo: f64, hi: f64) -> Result<(), Error> {
+    pub fn set_bounds(&mut self, var: usize, lo: R, hi: R) -> Result<(), Error> {
         self.check_var(var)?;
         if lo.is_nan() || hi.is_nan() {
             return Err(Error::NonFinite {
@@ -83,7 +84,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     }
 
     /// Sets the objective coefficient of one variable (maximised).
-    pub fn set_objective_coef(&mut self, var: usize, c: f64) -> Result<(), Error> {
+    pub fn set_objective_coef(&mut self, var: usize, c: R) -> Result<(), Error> {
         self.check_var(var)?;
         if !c.is_finite() {
             return Err(Error::NonFinite {
@@ -100,7 +101,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     }
 
     /// Sets the whole objective `c` (length n_vars); `c^T x` is maximised.
-    pub fn set_objective(&mut self, c: &[f64]) -> Result<(), Error> {
+    pub fn set_objective(&mut self, c: &[R]) -> Result<(), Error> {
         if self.solved {
             return Err(EDIT_AFTER_SOLVE);
         }
@@ -129,7 +130,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
 
     /// Adds the row `coeffs^T x (rel) rhs` (dense, length n_vars) and returns
     /// its index.
-    pub fn add_row(&mut self, coeffs: &[f64], rel: Relation, rhs: f64) -> Result<usize, Error> {
+    pub fn add_row(&mut self, coeffs: &[R], rel: Relation, rhs: R) -> Result<usize, Error> {
         if coeffs.len() != self.prog.n {
             return Err(Error::Dimension {
                 name: 'A',
@@ -144,9 +145,9 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     /// `(var, coef)` terms (a repeated variable adds up) and returns its index.
     pub fn add_sparse_row(
         &mut self,
-        terms: &[(usize, f64)],
+        terms: &[(usize, R)],
         rel: Relation,
-        rhs: f64,
+        rhs: R,
     ) -> Result<usize, Error> {
         if let Some(&(v, _)) = terms.iter().find(|t| t.0 >= self.prog.n) {
             return Err(Error::Dimension {
@@ -169,10 +170,10 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     /// Lets a caller write G, F or J^T rows straight into the tableau with no
     /// buffer of its own. Returns the row's index. A non-finite coefficient is
     /// [`Error::NonFinite`] and the row is not added.
-    pub fn add_row_with<F: FnOnce(&mut [f64])>(
+    pub fn add_row_with<F: FnOnce(&mut [R])>(
         &mut self,
         rel: Relation,
-        rhs: f64,
+        rhs: R,
         fill: F,
     ) -> Result<usize, Error> {
         if self.solved {
@@ -199,12 +200,12 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             return Err(lp_rows_error::<T, L>(n, i + 1));
         };
         for v in row.iter_mut() {
-            *v = 0.0;
+            *v = R::ZERO;
         }
         fill(row);
         // One pass: finiteness, and the row and column maxima the solve's
         // scaling starts from (see `in_band`). NaN fails `a < inf` too.
-        let mut rmax = 0.0f64;
+        let mut rmax = R::ZERO;
         let mut finite = true;
         let Some(cm) = self.scale.colmax.get_mut(..n) else {
             return Err(Error::Capacity {
@@ -214,8 +215,8 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             });
         };
         for (c, &v) in cm.iter_mut().zip(row.iter()) {
-            let a = libm::fabs(v);
-            finite &= a < f64::INFINITY;
+            let a = v.abs();
+            finite &= a < R::INFINITY;
             if a > *c {
                 *c = a;
             }
@@ -239,35 +240,35 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         }
         self.scale.rows_in_band &= !out_of_band(rmax);
         let (lo, hi) = match rel {
-            Relation::Le => (f64::NEG_INFINITY, rhs),
-            Relation::Ge => (rhs, f64::INFINITY),
+            Relation::Le => (R::NEG_INFINITY, rhs),
+            Relation::Ge => (rhs, R::INFINITY),
             Relation::Eq => (rhs, rhs),
         };
         put(&mut self.prog.lo, n + i, lo);
         put(&mut self.prog.hi, n + i, hi);
-        put(&mut self.prog.c, n + i, 0.0);
+        put(&mut self.prog.c, n + i, R::ZERO);
         self.prog.m = i + 1;
         Ok(i)
     }
 
     /// The values of the n variables after a solve (at the optimum when the
     /// status is [`Status::Optimal`]; the last point otherwise).
-    pub fn solution(&self) -> &[f64] {
+    pub fn solution(&self) -> &[R] {
         self.prog.x.get(..self.prog.n).unwrap_or(&[])
     }
 
     /// The value of variable `var` after a solve (0 outside the problem).
-    pub fn value(&self, var: usize) -> f64 {
+    pub fn value(&self, var: usize) -> R {
         if var < self.prog.n {
             at(&self.prog.x, var)
         } else {
-            0.0
+            R::ZERO
         }
     }
 
     /// The row activities `a_i^T x` after a solve, one per row (after an
     /// optimal or infeasible outcome, recomputed from the original rows).
-    pub fn activities(&self) -> &[f64] {
+    pub fn activities(&self) -> &[R] {
         self.prog
             .x
             .get(self.prog.n..self.prog.n + self.prog.m)
@@ -286,8 +287,8 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             *x *= f;
         }
         let objective = match status {
-            Status::Infeasible => f64::NEG_INFINITY,
-            Status::Unbounded => f64::INFINITY,
+            Status::Infeasible => R::NEG_INFINITY,
+            Status::Unbounded => R::INFINITY,
             Status::Optimal | Status::IterationLimit | Status::Numerical => {
                 let n = self.prog.n;
                 dot(
@@ -299,7 +300,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         self.solved = true;
         self.result = SimplexResult {
             status,
-            objective,
+            objective: objective.to_f64(),
             pivots,
         };
         self.result

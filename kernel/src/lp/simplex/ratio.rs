@@ -2,6 +2,7 @@
 //! ratio test (Harris' two passes, the textbook test under Bland's rule).
 
 use super::{SimplexSettings, SimplexWorkspace};
+use crate::linalg::real::Real;
 use crate::mat::{at, idx, put};
 
 /// A pivot whose objective gain is at most this fraction of the feasibility
@@ -10,18 +11,18 @@ pub(super) const DEGENERATE_GAIN: f64 = 1e-3;
 
 /// The entering column pricing chose.
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Entering {
+pub(super) struct Entering<R: Real = f64> {
     /// Its live column.
     pub col: usize,
     /// +1: the variable increases; -1: it decreases.
-    pub dir: f64,
+    pub dir: R,
     /// |reduced cost|.
-    pub mag: f64,
+    pub mag: R,
     /// Its variable.
     pub var: usize,
 }
 
-impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
+impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// Phase I costs into `cost1`: the sum of the tableau rows of the
     /// infeasible basics, signed. Returns whether any basic is infeasible.
     #[inline(always)]
@@ -30,12 +31,12 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         let mut phase1 = false;
         if let Some(c1) = self.price.cost1.get_mut(..nc) {
             for v in c1.iter_mut() {
-                *v = 0.0;
+                *v = R::ZERO;
             }
         }
         for i in 0..self.prog.m {
             let w = self.infeasibility(i, s);
-            if w != 0.0 {
+            if w != R::ZERO {
                 phase1 = true;
                 let row = self.tab.cells.get(i * n..i * n + nc).unwrap_or(&[]);
                 if let Some(c1) = self.price.cost1.get_mut(..nc) {
@@ -55,24 +56,24 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     pub(super) fn price_in(
         &self,
         phase1: bool,
-        otol: f64,
+        otol: R,
         bland: bool,
-    ) -> (Option<Entering>, bool) {
+    ) -> (Option<Entering<R>>, bool) {
         let costs = if phase1 {
             &self.price.cost1
         } else {
             &self.tab.dj
         };
-        let mut enter: Option<Entering> = None;
+        let mut enter: Option<Entering<R>> = None;
         let mut skipped = false;
         for k in 0..self.tab.ncols {
             let v = idx(&self.tab.col_var, k);
             let r = at(costs, k);
             let xv = at(&self.prog.x, v);
             let dir = if r > otol && xv < at(&self.prog.hi, v) {
-                1.0
+                R::ONE
             } else if r < -otol && xv > at(&self.prog.lo, v) {
-                -1.0
+                -R::ONE
             } else {
                 continue;
             };
@@ -80,7 +81,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                 skipped = true;
                 continue;
             }
-            let mag = libm::fabs(r);
+            let mag = r.abs();
             if preferred(bland, mag, v, enter.map(|e| (e.mag, e.var))) {
                 enter = Some(Entering {
                     col: k,
@@ -101,11 +102,11 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     #[inline(always)]
     pub(super) fn ratio_pass1(
         &mut self,
-        e: &Entering,
+        e: &Entering<R>,
         phase1: bool,
         bland: bool,
         s: &SimplexSettings,
-    ) -> (f64, f64, bool) {
+    ) -> (R, R, bool) {
         let (q, dir) = (e.col, e.dir);
         // How far the entering variable can move before its own bound
         // ahead (+inf when it has none). A non-basic sits on a bound
@@ -113,12 +114,12 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         // one a rebuild left between its bounds: measured from x, not
         // as hi - lo, so it never steps past that bound.
         let xq = at(&self.prog.x, e.var);
-        let span = if dir > 0.0 {
+        let span = if dir > R::ZERO {
             at(&self.prog.hi, e.var) - xq
         } else {
             xq - at(&self.prog.lo, e.var)
         }
-        .max(0.0);
+        .max(R::ZERO);
         let mut theta_max = span; // +inf unless both bounds are finite
         let mut theta_min = span; // the textbook (exact) ratio
         // A row whose entry is too small to pivot on does not block, but
@@ -126,14 +127,14 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         let mut unblocked_move = false;
         for i in 0..self.prog.m {
             let a = self.t(i, q);
-            unblocked_move |= a != 0.0 && libm::fabs(a) <= s.pivot_tol;
+            unblocked_move |= a != R::ZERO && a.abs() <= R::from_f64(s.pivot_tol);
             let exact = match self.row_ratio(i, a, dir, phase1, s) {
                 Some((exact, relaxed)) => {
                     theta_max = theta_max.min(relaxed);
                     theta_min = theta_min.min(exact);
                     exact
                 }
-                None => f64::INFINITY,
+                None => R::INFINITY,
             };
             // Kept for pass 2 (+inf: the row does not block).
             put(&mut self.price.ratio, i, exact);
@@ -151,17 +152,12 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     /// largest pivot in column q (Bland: the smallest basic index). Returns
     /// the leaving row and its ratio.
     #[inline(always)]
-    pub(super) fn ratio_pass2(
-        &self,
-        q: usize,
-        theta_max: f64,
-        bland: bool,
-    ) -> Option<(usize, f64)> {
-        let mut leave: Option<(usize, f64, f64, usize)> = None; // (row, theta, |rate|, var)
+    pub(super) fn ratio_pass2(&self, q: usize, theta_max: R, bland: bool) -> Option<(usize, R)> {
+        let mut leave: Option<(usize, R, R, usize)> = None; // (row, theta, |rate|, var)
         for i in 0..self.prog.m {
             let exact = at(&self.price.ratio, i);
             if exact <= theta_max {
-                let mag = libm::fabs(self.t(i, q));
+                let mag = (self.t(i, q)).abs();
                 let v = idx(&self.tab.row_var, i);
                 if preferred(bland, mag, v, leave.map(|(_, _, bm, bv)| (bm, bv))) {
                     leave = Some((i, exact, mag, v));
@@ -174,7 +170,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     /// -1, 0, +1: basic variable of row i below its lower bound (+1: wants to
     /// increase), feasible (0), above its upper bound (-1).
     #[inline]
-    pub(super) fn infeasibility(&self, i: usize, s: &SimplexSettings) -> f64 {
+    pub(super) fn infeasibility(&self, i: usize, s: &SimplexSettings) -> R {
         let v = idx(&self.tab.row_var, i);
         let (x, lo, hi) = (
             at(&self.prog.x, v),
@@ -182,11 +178,11 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             at(&self.prog.hi, v),
         );
         if x < lo - s.ftol(lo) {
-            1.0
+            R::ONE
         } else if x > hi + s.ftol(hi) {
-            -1.0
+            -R::ONE
         } else {
-            0.0
+            R::ZERO
         }
     }
 
@@ -199,12 +195,12 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     /// The bound row p's basic variable lands on when column q moves it at
     /// `rate` per unit step: the bound it moves towards if it is feasible, the
     /// bound it violates (and now meets) if it is infeasible.
-    pub(super) fn leaving_target(&self, p: usize, rate: f64, s: &SimplexSettings) -> Option<f64> {
+    pub(super) fn leaving_target(&self, p: usize, rate: R, s: &SimplexSettings) -> Option<R> {
         let v = idx(&self.tab.row_var, p);
         let w = self.infeasibility(p, s);
         let (lo, hi) = (at(&self.prog.lo, v), at(&self.prog.hi, v));
         // Below lo (w > 0): lo. Above hi: hi. Feasible: the bound ahead.
-        let to_lo = w > 0.0 || (w == 0.0 && rate <= 0.0);
+        let to_lo = w > R::ZERO || (w == R::ZERO && rate <= R::ZERO);
         let b = if to_lo { lo } else { hi };
         b.is_finite().then_some(b)
     }
@@ -217,12 +213,12 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     pub(super) fn row_ratio(
         &self,
         i: usize,
-        a: f64,
-        dir: f64,
+        a: R,
+        dir: R,
         phase1: bool,
         s: &SimplexSettings,
-    ) -> Option<(f64, f64)> {
-        if libm::fabs(a) <= s.pivot_tol {
+    ) -> Option<(R, R)> {
+        if a.abs() <= R::from_f64(s.pivot_tol) {
             return None;
         }
         let rate = a * dir;
@@ -235,34 +231,34 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         let w = if phase1 {
             self.infeasibility(i, s)
         } else {
-            0.0
+            R::ZERO
         };
-        if w > 0.0 {
+        if w > R::ZERO {
             // Below lo: blocks when it becomes feasible.
-            return (rate > 0.0).then(|| {
+            return (rate > R::ZERO).then(|| {
                 let t = (lo - x) / rate;
                 (t, t)
             });
         }
-        if w < 0.0 {
-            return (rate < 0.0).then(|| {
+        if w < R::ZERO {
+            return (rate < R::ZERO).then(|| {
                 let t = (x - hi) / -rate;
                 (t, t)
             });
         }
         // One division per blocking row: both ratios share 1 / |rate|.
-        if rate > 0.0 {
+        if rate > R::ZERO {
             hi.is_finite().then(|| {
-                let inv = 1.0 / rate;
-                let t = ((hi - x) * inv).max(0.0);
-                let r = ((hi + s.ftol(hi) - x) * inv).max(0.0);
+                let inv = R::ONE / rate;
+                let t = ((hi - x) * inv).max(R::ZERO);
+                let r = ((hi + s.ftol(hi) - x) * inv).max(R::ZERO);
                 (t, r)
             })
         } else {
             lo.is_finite().then(|| {
-                let inv = -1.0 / rate;
-                let t = ((x - lo) * inv).max(0.0);
-                let r = ((x - lo + s.ftol(lo)) * inv).max(0.0);
+                let inv = -R::ONE / rate;
+                let t = ((x - lo) * inv).max(R::ZERO);
+                let r = ((x - lo + s.ftol(lo)) * inv).max(R::ZERO);
                 (t, r)
             })
         }
@@ -272,14 +268,14 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     /// but above `1e-3 pivot_tol`, more than rounding noise) has a finite
     /// bound ahead of column q moving in `dir`: then "no blocking row" is not
     /// a proof of unboundedness.
-    pub(super) fn weakly_blocked(&self, q: usize, dir: f64, s: &SimplexSettings) -> bool {
-        let noise = 1e-3 * s.pivot_tol;
+    pub(super) fn weakly_blocked(&self, q: usize, dir: R, s: &SimplexSettings) -> bool {
+        let noise = R::from_f64(1e-3 * s.pivot_tol);
         (0..self.prog.m).any(|i| {
             let a = self.t(i, q) * dir;
-            let a = if libm::fabs(a) > noise { a } else { 0.0 };
+            let a = if a.abs() > noise { a } else { R::ZERO };
             let v = idx(&self.tab.row_var, i);
-            (a > 0.0 && at(&self.prog.hi, v).is_finite())
-                || (a < 0.0 && at(&self.prog.lo, v).is_finite())
+            (a > R::ZERO && at(&self.prog.hi, v).is_finite())
+                || (a < R::ZERO && at(&self.prog.lo, v).is_finite())
         })
     }
 }
@@ -289,7 +285,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
 /// when there is none, or, under Bland's rule, when its variable's index is
 /// smaller, otherwise when its magnitude is larger.
 #[inline]
-fn preferred(bland: bool, mag: f64, var: usize, best: Option<(f64, usize)>) -> bool {
+fn preferred<R: Real>(bland: bool, mag: R, var: usize, best: Option<(R, usize)>) -> bool {
     match best {
         None => true,
         Some((bm, bv)) => {

@@ -2,16 +2,17 @@
 //! scaled program has the same optimum and its solution is unscaled exactly.
 
 use super::SimplexWorkspace;
+use crate::linalg::real::Real;
 use crate::mat::{at, band_edges, copy_into, pow2_into, put};
 
-impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
+impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// The objective coefficient of line `v` in the scaled problem.
     #[inline]
-    pub(super) fn cost(&self, v: usize) -> f64 {
+    pub(super) fn cost(&self, v: usize) -> R {
         if v < self.prog.n {
             at(&self.prog.c, v) * at(&self.scale.unscale, v)
         } else {
-            0.0
+            R::ZERO
         }
     }
 
@@ -26,13 +27,13 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     pub(super) fn equilibrate(&mut self) {
         let (n, m) = (self.prog.n, self.prog.m);
         for f in self.scale.unscale.iter_mut().take(n + m) {
-            *f = 1.0;
+            *f = R::ONE;
         }
         if n > 0 && !self.in_band() {
             let mut changed = self.col_maxima_scale(EXTREME_BAND, false);
-            let finite_after = |v: f64, f: f64| !v.is_finite() || (v * f).is_finite();
+            let finite_after = |v: R, f: R| !v.is_finite() || (v * f).is_finite();
             for (i, row) in self.tab.cells.chunks_exact_mut(n).take(m).enumerate() {
-                let amax = row.iter().fold(0.0f64, |a, &x| a.max(libm::fabs(x)));
+                let amax = row.iter().fold(R::ZERO, |a, &x| a.max(x.abs()));
                 let Some(r) = pow2_into(amax, SCALE_BAND) else {
                     continue;
                 };
@@ -46,7 +47,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                 }
                 put(&mut self.prog.lo, v, lo * r);
                 put(&mut self.prog.hi, v, hi * r);
-                put(&mut self.scale.unscale, v, 1.0 / r);
+                put(&mut self.scale.unscale, v, R::ONE / r);
                 changed = true;
             }
             self.col_maxima_scale(SCALE_BAND, !changed);
@@ -82,15 +83,15 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         }
         if !reuse && let Some(cm) = self.tab.scratch.get_mut(..n) {
             for v in cm.iter_mut() {
-                *v = 0.0;
+                *v = R::ZERO;
             }
             for row in self.tab.cells.chunks_exact(n).take(m) {
                 for (c, &a) in cm.iter_mut().zip(row) {
-                    *c = c.max(libm::fabs(a));
+                    *c = c.max(a.abs());
                 }
             }
         }
-        let finite_after = |v: f64, f: f64| !v.is_finite() || (v * f).is_finite();
+        let finite_after = |v: R, f: R| !v.is_finite() || (v * f).is_finite();
         let mut any = false;
         for j in 0..n {
             let Some(f) = pow2_into(at(&self.tab.scratch, j), band) else {
@@ -100,7 +101,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             // and its cost c f.
             let (lo, hi) = (at(&self.prog.lo, j), at(&self.prog.hi, j));
             let u = at(&self.scale.unscale, j) * f;
-            let g = 1.0 / f;
+            let g = R::ONE / f;
             if !(finite_after(lo, g)
                 && finite_after(hi, g)
                 && (at(&self.prog.c, j) * u).is_finite())
@@ -126,9 +127,9 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
 /// leaves it). The band test of `pow2_into` without its other cases: this
 /// runs once per added row.
 #[inline]
-pub(super) fn out_of_band(amax: f64) -> bool {
-    let (lo_edge, hi_edge) = band_edges(SCALE_BAND);
-    amax >= hi_edge || (amax > 0.0 && amax < lo_edge)
+pub(super) fn out_of_band<R: Real>(amax: R) -> bool {
+    let (lo_edge, hi_edge) = band_edges::<R>(SCALE_BAND);
+    amax >= hi_edge || (amax > R::ZERO && amax < lo_edge)
 }
 
 /// Row and column maxima with a binary exponent in this band (magnitudes in

@@ -9,6 +9,7 @@
 use super::ratio::{DEGENERATE_GAIN, Entering};
 use super::{SimplexResult, SimplexSettings, SimplexWorkspace, Status, put_bool};
 use crate::error::Error;
+use crate::linalg::real::Real;
 use crate::mat::{at, put};
 
 /// Rebuilds of the tableau from the original rows allowed per solve.
@@ -55,11 +56,11 @@ struct Run {
     perturb_used: bool,
     /// Every basic is within its bounds (see Phase I).
     feasible: bool,
-    /// Phase II's optimality tolerance.
+    /// Phase II's optimality tolerance (as `f64`, converted where used).
     otol: f64,
 }
 
-impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
+impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// Solves the problem (maximises `c^T x`). Bad settings are
     /// [`Error::BadSetting`], checked first; every other outcome is a
     /// [`Status`]. A second call without `begin` returns the first result.
@@ -83,12 +84,12 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     pub(super) fn prepare(&mut self) -> Option<SimplexResult> {
         let nv = self.prog.n + self.prog.m;
         for f in self.scale.unscale.iter_mut().take(nv) {
-            *f = 1.0;
+            *f = R::ONE;
         }
         // Empty bounds: the feasible set is empty.
         for v in 0..nv {
             let (lo, hi) = (at(&self.prog.lo, v), at(&self.prog.hi, v));
-            if lo > hi || lo == f64::INFINITY || hi == f64::NEG_INFINITY {
+            if lo > hi || lo == R::INFINITY || hi == R::NEG_INFINITY {
                 return Some(self.finish(Status::Infeasible, 0));
             }
         }
@@ -101,7 +102,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     pub(super) fn phases(&mut self, pivots: usize, s: &SimplexSettings) -> SimplexResult {
         let (n, m) = (self.prog.n, self.prog.m);
         let nv = n + m;
-        let cmax = (0..n).fold(0.0f64, |a, j| a.max(libm::fabs(self.cost(j))));
+        let cmax = (0..n).fold(R::ZERO, |a, j| a.max((self.cost(j)).abs()));
         let mut run = Run {
             pivots,
             done: 0,
@@ -112,7 +113,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             perturbed: false,
             perturb_used: false,
             feasible: false,
-            otol: s.optimality_abs + s.optimality_rel * cmax,
+            otol: s.optimality_abs + s.optimality_rel * cmax.to_f64(),
         };
         self.clear_rejected();
         // The loop also prices without pivoting (a certification, rejected
@@ -153,12 +154,12 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             return Some(Recovery::Perturb);
         }
         let otol = if phase1 { s.optimality_abs } else { run.otol };
-        let (enter, skipped) = self.price_in(phase1, otol, bland);
+        let (enter, skipped) = self.price_in(phase1, R::from_f64(otol), bland);
         let Some(e) = enter else {
             return Some(self.no_entering(run, skipped, phase1, s));
         };
         let (span, theta_max, unblocked_move) = self.ratio_pass1(&e, phase1, bland, s);
-        if theta_max == f64::INFINITY {
+        if theta_max == R::INFINITY {
             return Some(self.no_blocking_row(run, &e, phase1, s));
         }
         if run.done >= run.limit {
@@ -172,7 +173,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         }
         if span <= theta_max {
             // Bound flip: the entering variable crosses to its other bound.
-            let b = if e.dir > 0.0 {
+            let b = if e.dir > R::ZERO {
                 at(&self.prog.hi, e.var)
             } else {
                 at(&self.prog.lo, e.var)
@@ -192,7 +193,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         // Progress: the (Phase I or II) objective gained more than
         // rounding; a rounding-sized step counts as degenerate, or
         // Dantzig's rule could cycle on it without Bland taking over.
-        if theta * e.mag > DEGENERATE_GAIN * (s.feasibility_abs + s.feasibility_rel) {
+        if theta * e.mag > R::from_f64(DEGENERATE_GAIN * (s.feasibility_abs + s.feasibility_rel)) {
             run.degenerate = 0;
         } else {
             run.degenerate = run.degenerate.saturating_add(1);
@@ -238,7 +239,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     fn no_blocking_row(
         &mut self,
         run: &Run,
-        e: &Entering,
+        e: &Entering<R>,
         phase1: bool,
         s: &SimplexSettings,
     ) -> Recovery {

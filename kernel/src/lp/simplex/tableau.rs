@@ -3,9 +3,10 @@
 
 use super::ratio::Entering;
 use super::{SimplexSettings, SimplexWorkspace};
+use crate::linalg::real::Real;
 use crate::mat::{at, dot, idx, put};
 
-impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
+impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// The start basis: structurals non-basic at a finite bound (0 when
     /// free), logicals basic at `s_i = a_i^T x`.
     pub(super) fn start_basis(&mut self) {
@@ -17,7 +18,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             } else if hi.is_finite() {
                 hi
             } else {
-                0.0
+                R::ZERO
             };
             put(&mut self.prog.x, j, v);
             if let Some(cv) = self.tab.col_var.get_mut(j) {
@@ -29,7 +30,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         self.tab.ncols = n;
         for i in 0..m {
             let a = if n == 0 {
-                0.0
+                R::ZERO
             } else {
                 dot(
                     self.tab.cells.get(i * n..i * n + n).unwrap_or(&[]),
@@ -61,10 +62,10 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                 .get(i * n..i * n + self.tab.ncols)
                 .unwrap_or(&[])
                 .iter();
-            let mut best: Option<(usize, f64)> = None;
+            let mut best: Option<(usize, R)> = None;
             for (k, &a) in row.enumerate() {
-                let mag = libm::fabs(a);
-                if mag > s.pivot_tol && best.is_none_or(|(_, b)| mag > b) {
+                let mag = a.abs();
+                if mag > R::from_f64(s.pivot_tol) && best.is_none_or(|(_, b)| mag > b) {
                     best = Some((k, mag));
                 }
             }
@@ -88,7 +89,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     /// basic, which lands on the bound it moves towards (or, infeasible, on
     /// the bound it violated); a fixed leaving variable's column is deleted.
     #[inline(always)]
-    pub(super) fn exchange(&mut self, p: usize, e: &Entering, theta: f64, s: &SimplexSettings) {
+    pub(super) fn exchange(&mut self, p: usize, e: &Entering<R>, theta: R, s: &SimplexSettings) {
         let q = e.col;
         let pv = idx(&self.tab.row_var, p);
         let rate = self.t(p, q) * e.dir;
@@ -142,7 +143,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             return;
         };
         let piv = at(prow, q);
-        let inv = 1.0 / piv;
+        let inv = R::ONE / piv;
         let Some(scr) = self.tab.scratch.get_mut(..nc) else {
             return;
         };
@@ -166,7 +167,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             }
             if let Some(row) = row.get_mut(..nc) {
                 let f = at(row, q);
-                if f != 0.0 {
+                if f != R::ZERO {
                     for (t, &s) in row.iter_mut().zip(scr) {
                         *t += f * s;
                     }
@@ -176,7 +177,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         }
         if let Some(dj) = self.tab.dj.get_mut(..nc) {
             let f = at(dj, q);
-            if f != 0.0 {
+            if f != R::ZERO {
                 for (t, &s) in dj.iter_mut().zip(scr) {
                     *t += f * s;
                 }
@@ -194,9 +195,9 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     }
 
     /// Moves the non-basic variable of column q by `delta`, updating every basic value.
-    pub(super) fn step(&mut self, q: usize, delta: f64) {
+    pub(super) fn step(&mut self, q: usize, delta: R) {
         let n = self.prog.n;
-        if n == 0 || delta == 0.0 {
+        if n == 0 || delta == R::ZERO {
             return;
         }
         for (i, row) in self.tab.cells.chunks_exact(n).take(self.prog.m).enumerate() {
@@ -213,7 +214,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
 
     /// Column q's entry in row i.
     #[inline]
-    pub(super) fn t(&self, i: usize, q: usize) -> f64 {
+    pub(super) fn t(&self, i: usize, q: usize) -> R {
         at(&self.tab.cells, i * self.prog.n + q)
     }
 
@@ -243,7 +244,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
         }
         for i in 0..self.prog.m {
             let cb = self.cost(idx(&self.tab.row_var, i));
-            if cb == 0.0 {
+            if cb == R::ZERO {
                 continue;
             }
             let row = self.tab.cells.get(i * n..i * n + nc).unwrap_or(&[]);

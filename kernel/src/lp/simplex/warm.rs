@@ -19,6 +19,7 @@
 
 use super::{SimplexResult, SimplexSettings, SimplexWorkspace, put_bool};
 use crate::error::{Error, Field, Place};
+use crate::linalg::real::Real;
 use crate::mat::{at, idx, put};
 
 /// A basis recorded by [`SimplexWorkspace::record_basis`]: which line is
@@ -68,7 +69,7 @@ impl<const L: usize> Basis<L> {
     }
 }
 
-impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
+impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// Records the basis of the last solve into `basis` when it ended
     /// [`Status::Optimal`](super::Status::Optimal); otherwise clears it.
     pub fn record_basis(&self, basis: &mut Basis<L>) {
@@ -88,7 +89,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
                 at(&self.prog.lo, v) * f,
                 at(&self.prog.hi, v) * f,
             );
-            let up = hi.is_finite() && (!lo.is_finite() || libm::fabs(x - hi) < libm::fabs(x - lo));
+            let up = hi.is_finite() && (!lo.is_finite() || (x - hi).abs() < (x - lo).abs());
             put_bool(&mut basis.upper, v, up);
         }
         basis.n = n;
@@ -155,7 +156,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
             } else if hi.is_finite() {
                 hi
             } else {
-                0.0
+                R::ZERO
             };
             put(&mut self.prog.x, v, x);
         }
@@ -164,7 +165,7 @@ impl<const T: usize, const L: usize> SimplexWorkspace<T, L> {
     /// Gives row `row` the range `lo <= a^T x <= hi` (a ranged row, one
     /// logical for both sides); `lo` may be `-inf`, `hi` `+inf`. NaN is
     /// [`Error::NonFinite`]; `lo > hi` makes the problem infeasible.
-    pub fn set_row_range(&mut self, row: usize, lo: f64, hi: f64) -> Result<(), Error> {
+    pub fn set_row_range(&mut self, row: usize, lo: R, hi: R) -> Result<(), Error> {
         let n = self.prog.n;
         if row >= self.prog.m {
             return Err(Error::Dimension {

@@ -1,6 +1,7 @@
-//! The revised simplex in single precision (`RevisedWorkspace<T, L, f32>`)
-//! against the same solver in `f64` on the same (f32-representable) programs,
-//! and against optima that can be stated by hand.
+//! The two simplex solvers in single precision (`RevisedWorkspace<T, L, f32>`
+//! and the dense `SimplexWorkspace<T, L, f32>`) against the same solvers in
+//! `f64` on the same (f32-representable) programs, and against optima that
+//! can be stated by hand.
 //!
 //! Settings: the f64 defaults (1e-9) are below f32's resolution (eps_f32 =
 //! 1.19e-7), so the f32 runs use [`SETTINGS32`], every tolerance 1e-5 (84
@@ -28,11 +29,65 @@
     missing_docs
 )]
 
+use grasp_kernel::Error;
+use grasp_kernel::Real;
 use grasp_kernel::lp::revised::RevisedWorkspace;
-use grasp_kernel::simplex::{Relation, SimplexSettings, Status};
+use grasp_kernel::simplex::{Relation, SimplexResult, SimplexSettings, SimplexWorkspace, Status};
 
-type Ws32 = RevisedWorkspace<2048, 128, f32>;
-type Ws64 = RevisedWorkspace<2048, 128>;
+/// The building and solving API the two solvers share.
+trait Lp<R> {
+    fn begin(&mut self, n: usize) -> Result<(), Error>;
+    fn set_bounds(&mut self, j: usize, lo: R, hi: R) -> Result<(), Error>;
+    fn set_objective(&mut self, c: &[R]) -> Result<(), Error>;
+    fn add_row(&mut self, a: &[R], rel: Relation, b: R) -> Result<usize, Error>;
+    fn solve(&mut self, s: &SimplexSettings) -> Result<SimplexResult, Error>;
+    fn solution(&self) -> &[R];
+}
+
+macro_rules! impl_lp {
+    ($ws:ident) => {
+        impl<const T: usize, const L: usize, R: Real> Lp<R> for $ws<T, L, R> {
+            fn begin(&mut self, n: usize) -> Result<(), Error> {
+                $ws::begin(self, n)
+            }
+            fn set_bounds(&mut self, j: usize, lo: R, hi: R) -> Result<(), Error> {
+                $ws::set_bounds(self, j, lo, hi)
+            }
+            fn set_objective(&mut self, c: &[R]) -> Result<(), Error> {
+                $ws::set_objective(self, c)
+            }
+            fn add_row(&mut self, a: &[R], rel: Relation, b: R) -> Result<usize, Error> {
+                $ws::add_row(self, a, rel, b)
+            }
+            fn solve(&mut self, s: &SimplexSettings) -> Result<SimplexResult, Error> {
+                $ws::solve(self, s)
+            }
+            fn solution(&self) -> &[R] {
+                $ws::solution(self)
+            }
+        }
+    };
+}
+impl_lp!(RevisedWorkspace);
+impl_lp!(SimplexWorkspace);
+
+/// Both solvers in f32 (boxed: the dense tableau is large).
+fn solvers32() -> [Box<dyn Lp<f32>>; 2] {
+    [
+        Box::new(RevisedWorkspace::<2048, 128, f32>::new()),
+        Box::new(SimplexWorkspace::<8192, 128, f32>::new()),
+    ]
+}
+
+/// Both solvers in f64.
+fn solvers64() -> [Box<dyn Lp<f64>>; 2] {
+    [
+        Box::new(RevisedWorkspace::<2048, 128>::new()),
+        Box::new(SimplexWorkspace::<8192, 128>::new()),
+    ]
+}
+
+const NAMES: [&str; 2] = ["revised", "dense"];
 
 const EPS: f64 = f32::EPSILON as f64;
 
@@ -51,18 +106,27 @@ const SETTINGS32: SimplexSettings = SimplexSettings {
 /// backward-stable solve errs by at most a few kappa eps |x|: 4 kappa eps 2.
 #[test]
 fn the_doc_example_in_f32() {
-    let mut ws = Box::new(Ws32::new());
+    for (mut ws, name) in solvers32().into_iter().zip(NAMES) {
+        doc_example(ws.as_mut(), name);
+    }
+}
+
+fn doc_example(ws: &mut dyn Lp<f32>, name: &str) {
     ws.begin(2).unwrap();
     ws.set_objective(&[1.0, 1.0]).unwrap();
     ws.add_row(&[1.0, 2.0], Relation::Le, 4.0).unwrap();
     ws.add_row(&[3.0, 1.0], Relation::Le, 6.0).unwrap();
     let r = ws.solve(&SETTINGS32).unwrap();
-    assert_eq!(r.status, Status::Optimal);
+    assert_eq!(r.status, Status::Optimal, "{name}");
     let tol = 4.0 * 2.618 * EPS * 2.0;
     let x = ws.solution();
-    assert!((f64::from(x[0]) - 1.6).abs() <= tol, "{x:?}");
-    assert!((f64::from(x[1]) - 1.2).abs() <= tol, "{x:?}");
-    assert!((r.objective - 2.8).abs() <= 2.0 * tol, "{}", r.objective);
+    assert!((f64::from(x[0]) - 1.6).abs() <= tol, "{name}: {x:?}");
+    assert!((f64::from(x[1]) - 1.2).abs() <= tol, "{name}: {x:?}");
+    assert!(
+        (r.objective - 2.8).abs() <= 2.0 * tol,
+        "{name}: {}",
+        r.objective
+    );
 }
 
 /// splitmix64: uniform numbers in [-1, 1).
@@ -112,16 +176,14 @@ fn program(n: usize, m: usize, seed: u64) -> Program {
     Program { n, a, b, c }
 }
 
-fn load<const T: usize, const L: usize, R: grasp_kernel::Real>(
-    ws: &mut RevisedWorkspace<T, L, R>,
-    p: &Program,
-) {
+fn load<R: Real>(ws: &mut dyn Lp<R>, p: &Program) {
     let r = |x: f32| R::from_f64(f64::from(x));
     ws.begin(p.n).unwrap();
     for j in 0..p.n {
         ws.set_bounds(j, r(-10.0), r(10.0)).unwrap();
-        ws.set_objective_coef(j, r(p.c[j])).unwrap();
     }
+    let c: Vec<R> = p.c.iter().map(|&x| r(x)).collect();
+    ws.set_objective(&c).unwrap();
     for (row, &b) in p.a.iter().zip(&p.b) {
         let row: Vec<R> = row.iter().map(|&x| r(x)).collect();
         ws.add_row(&row, Relation::Le, r(b)).unwrap();
@@ -130,21 +192,32 @@ fn load<const T: usize, const L: usize, R: grasp_kernel::Real>(
 
 #[test]
 fn random_programs_f32_against_f64() {
+    for k in 0..2 {
+        random_programs(k);
+    }
+}
+
+fn random_programs(k: usize) {
+    let name = NAMES[k];
     let mut optimal = 0;
     let mut total = 0;
     let mut worst: f64 = 0.0;
     for (n, m) in [(4, 12), (4, 24), (8, 24), (8, 48)] {
         for seed in 0..25 {
             let p = program(n, m, 100 * n as u64 + m as u64 * 7 + seed);
-            let mut w64 = Box::new(Ws64::new());
-            load(&mut w64, &p);
+            let mut w64 = solvers64().into_iter().nth(k).unwrap();
+            load(w64.as_mut(), &p);
             let r64 = w64.solve(&SimplexSettings::DEFAULT).unwrap();
-            assert_eq!(r64.status, Status::Optimal, "f64 {n}x{m} seed {seed}");
-            let mut w32 = Box::new(Ws32::new());
-            load(&mut w32, &p);
+            assert_eq!(
+                r64.status,
+                Status::Optimal,
+                "{name} f64 {n}x{m} seed {seed}"
+            );
+            let mut w32 = solvers32().into_iter().nth(k).unwrap();
+            load(w32.as_mut(), &p);
             let r32 = w32.solve(&SETTINGS32).unwrap();
             total += 1;
-            let tag = format!("{n} vars, {m} rows, seed {seed}");
+            let tag = format!("{name}: {n} vars, {m} rows, seed {seed}");
             match r32.status {
                 Status::Numerical => continue,
                 Status::Optimal => optimal += 1,
@@ -166,27 +239,34 @@ fn random_programs_f32_against_f64() {
             assert!(gap <= 1e-3, "{tag}: {} vs {}", r32.objective, r64.objective);
         }
     }
-    println!("f32 optimal {optimal} of {total}; worst relative objective gap {worst:.2e}");
+    println!("{name}: f32 optimal {optimal} of {total}; worst relative objective gap {worst:.2e}");
     // Numerical is allowed, but on these well-posed programs it is the rare
     // exception: at least 9 in 10 must be certified.
     assert!(
         10 * optimal >= 9 * total,
-        "only {optimal} of {total} optimal"
+        "{name}: only {optimal} of {total} optimal"
     );
 }
 
 #[test]
 fn infeasible_and_unbounded_in_f32() {
-    let mut ws = Box::new(Ws32::new());
+    for (mut ws, name) in solvers32().into_iter().zip(NAMES) {
+        infeasible_and_unbounded(ws.as_mut(), name);
+    }
+}
+
+fn infeasible_and_unbounded(ws: &mut dyn Lp<f32>, name: &str) {
     // x >= 1 and x <= 0 (a row), margin 1 against tolerances of 1e-5.
     ws.begin(1).unwrap();
     ws.set_objective(&[1.0]).unwrap();
     ws.set_bounds(0, 1.0, f32::INFINITY).unwrap();
     ws.add_row(&[1.0], Relation::Le, 0.0).unwrap();
-    assert_eq!(ws.solve(&SETTINGS32).unwrap().status, Status::Infeasible);
+    let r = ws.solve(&SETTINGS32).unwrap();
+    assert_eq!(r.status, Status::Infeasible, "{name}");
     // maximise x  s.t.  x - y <= 1,  x, y >= 0: the ray (1, 1) is unblocked.
     ws.begin(2).unwrap();
     ws.set_objective(&[1.0, 0.0]).unwrap();
     ws.add_row(&[1.0, -1.0], Relation::Le, 1.0).unwrap();
-    assert_eq!(ws.solve(&SETTINGS32).unwrap().status, Status::Unbounded);
+    let r = ws.solve(&SETTINGS32).unwrap();
+    assert_eq!(r.status, Status::Unbounded, "{name}");
 }
