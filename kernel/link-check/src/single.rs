@@ -1,5 +1,5 @@
 //! The single-precision paths (`Mat<N, f32>`, `SvdWorkspace<.., f32>`,
-//! `RevisedWorkspace<.., f32>`) linked into the check, so a panic reachable
+//! `RevisedWorkspace<.., f32>`, `SimplexWorkspace<.., f32>`) linked into the check, so a panic reachable
 //! only in f32 fails to link as well. Their results are kept from the
 //! optimiser with `black_box`, not folded into the checksum, so the f64
 //! output of the check is unchanged.
@@ -7,7 +7,7 @@
 use core::hint::black_box;
 
 use grasp_kernel::lp::revised::RevisedWorkspace;
-use grasp_kernel::simplex::{Relation, SimplexSettings, Status};
+use grasp_kernel::simplex::{Relation, SimplexSettings, SimplexWorkspace, Status};
 use grasp_kernel::svd::SvdWorkspace;
 use grasp_kernel::{Mat, Settings};
 
@@ -20,6 +20,8 @@ pub static SVD32: Global<SvdWorkspace<72, 144, 12, f32>> = Global::new(SvdWorksp
 pub static MAT32: Global<Mat<144, f32>> = Global::new(Mat::new());
 /// An f32 revised simplex.
 pub static LP32: Global<RevisedWorkspace<512, 64, f32>> = Global::new(RevisedWorkspace::new());
+/// An f32 dense simplex.
+pub static DENSE32: Global<SimplexWorkspace<256, 32, f32>> = Global::new(SimplexWorkspace::new());
 
 /// The f32 SVD (with its null space and least-norm solve) and an f32 LP:
 /// the number of calls that failed.
@@ -47,7 +49,6 @@ pub fn stage(settings: &Settings) -> u32 {
         }
         Err(_) => failures += 1,
     }
-    let lp = LP32.get();
     let s = black_box(SimplexSettings {
         feasibility_abs: 1e-5,
         feasibility_rel: 1e-5,
@@ -56,6 +57,22 @@ pub fn stage(settings: &Settings) -> u32 {
         pivot_tol: 1e-5,
         ..SimplexSettings::DEFAULT
     });
+    let lp = LP32.get();
+    let built = lp.begin(2).is_ok()
+        && lp.set_objective(&black_box([1.0f32, 1.0])).is_ok()
+        && lp
+            .add_row(&black_box([1.0f32, 2.0]), Relation::Le, 4.0)
+            .is_ok()
+        && lp
+            .add_row(&black_box([3.0f32, 1.0]), Relation::Le, 6.0)
+            .is_ok();
+    match lp.solve(&s) {
+        Ok(r) if built && r.status == Status::Optimal => {
+            black_box(lp.solution());
+        }
+        _ => failures += 1,
+    }
+    let lp = DENSE32.get();
     let built = lp.begin(2).is_ok()
         && lp.set_objective(&black_box([1.0f32, 1.0])).is_ok()
         && lp

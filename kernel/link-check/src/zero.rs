@@ -50,4 +50,5 @@ pub fn at_construction(out: &mut Out) -> u32 {
         + not_zero("SvdWorkspace<f32>", &single::SVD32, out)
         + not_zero("Mat<f32>", &single::MAT32, out)
         + not_zero("RevisedWorkspace<f32>", &single::LP32, out)
+        + not_zero("SimplexWorkspace<f32>", &single::DENSE32, out)
 }

@@ -31,6 +31,7 @@
 //! | negligible column | [`crate::svd`] | `eps \|A\|_F` | `2.22e-16 \|A\|_F` | `1.19e-7 \|A\|_F` |
 //! | overflow guard of the Jacobi angle | [`crate::svd`] | [`Real::SQUARE_SAFE`] | `1e150` | `1e18` |
 //! | pivot agreement of a product-form update | the revised simplex | `6.71 sqrt(eps)` relative | `1e-7` | `2.32e-3` |
+//! | residual needing no refinement | the dense simplex's certification | `450.4 eps` relative | `1e-13` | `5.37e-5` |
 //!
 //! The caller's tolerances, [`crate::Settings::rank_tol`] and the
 //! [`crate::simplex::SimplexSettings`], are `f64` settings converted to the
