@@ -439,23 +439,11 @@ pub(crate) fn force_closure_checked<
     let r2 = lp2_checked(sys, &config.cone, &config.lp, ws)?;
     out.lp2 = Some(r2);
     out.d_lp2 = r2.d;
-    match r2.d {
-        None if r2.inaccurate() => {
-            out.reason = Some(NotForceClosed::Inaccurate {
-                violation: r2.violation,
-            });
-            return Ok(out);
-        }
-        None => {
-            out.reason = Some(NotForceClosed::Solver(r2.result.status));
-            return Ok(out);
-        }
-        Some(d) if d <= config.tolerances.closed_tol => {
-            out.reason = Some(NotForceClosed::NoFrictionalFormClosure);
-            return Ok(out);
-        }
-        Some(_) => out.frictional_form_closure = true,
+    if let Err(reason) = lp2_verdict(&r2, config.tolerances.closed_tol) {
+        out.reason = Some(reason);
+        return Ok(out);
     }
+    out.frictional_form_closure = true;
     if controllable {
         // N(G) ∩ N(J^T) = 0: LP3's only feasible lambda is 0, d* = 0.
         out.lp3_skipped = true;
@@ -473,4 +461,93 @@ pub(crate) fn force_closure_checked<
         });
     }
     Ok(out)
+}
+
+/// Step 2 of the test on LP2's checked outcome: frictional form closure when
+/// d* > `closed_tol`; otherwise why not (an optimum that failed the
+/// independent check is `Inaccurate`, an LP without optimum the simplex's
+/// outcome, d* <= `closed_tol` no frictional form closure).
+fn lp2_verdict(r2: &LpOutcome, closed_tol: f64) -> Result<(), NotForceClosed> {
+    match r2.d {
+        None if r2.inaccurate() => Err(NotForceClosed::Inaccurate {
+            violation: r2.violation,
+        }),
+        None => Err(NotForceClosed::Solver(r2.result.status)),
+        Some(d) if d <= closed_tol => Err(NotForceClosed::NoFrictionalFormClosure),
+        Some(_) => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use super::*;
+    use crate::simplex::{SimplexResult, SimplexSettings};
+    use std::format;
+
+    /// LP2's outcome with status `status`, objective `d` and the point's
+    /// relative violation `violation`, checked as the force program checks
+    /// it (`LpOutcome::verified`, tolerance 2e-8 with the default settings).
+    fn outcome(status: Status, d: f64, violation: f64) -> LpOutcome {
+        let r = SimplexResult {
+            status,
+            objective: d,
+            pivots: 3,
+        };
+        LpOutcome::verified(r, violation, &SimplexSettings::DEFAULT)
+    }
+
+    /// The optimum that fails the independent check (violation 1e-3, far
+    /// above the 2e-8 the check accepts) is no verdict, and says by how much
+    /// it failed; the simplex's outcome, not "optimal", is kept for the
+    /// other failures. Mutating either guard changes the reason.
+    #[test]
+    fn lp2_outcomes_map_to_their_reasons() {
+        let tol = 1e-9;
+        assert_eq!(
+            lp2_verdict(&outcome(Status::Optimal, 0.5, 1e-3), tol),
+            Err(NotForceClosed::Inaccurate { violation: 1e-3 })
+        );
+        assert_eq!(
+            lp2_verdict(&outcome(Status::IterationLimit, 0.5, 0.0), tol),
+            Err(NotForceClosed::Solver(Status::IterationLimit))
+        );
+        assert_eq!(
+            lp2_verdict(&outcome(Status::Optimal, 1e-9, 0.0), tol),
+            Err(NotForceClosed::NoFrictionalFormClosure)
+        );
+        assert_eq!(
+            lp2_verdict(&outcome(Status::Optimal, 2e-9, 0.0), tol),
+            Ok(())
+        );
+    }
+
+    /// Each reason prints its own text (the report and the CLI show it).
+    #[test]
+    fn reasons_print_what_failed() {
+        let cases = [
+            (
+                NotForceClosed::RankDeficient { rank: 5, n_nu: 6 },
+                "rank(G) = 5 < n_nu = 6",
+            ),
+            (
+                NotForceClosed::NoFrictionalFormClosure,
+                "LP2: d* = 0, no frictional form closure",
+            ),
+            (
+                NotForceClosed::UncontrollableInternalForces { dim: 2 },
+                "dim N(G) ∩ N(J^T) = 2 > 0: internal forces not controllable",
+            ),
+            (
+                NotForceClosed::Inaccurate { violation: 1e-3 },
+                "the LP's optimal point fails the independent check (relative violation 1.00000e-3)",
+            ),
+        ];
+        for (reason, text) in cases {
+            assert_eq!(format!("{reason}"), text);
+        }
+        let stop = format!("{}", NotForceClosed::Solver(Status::IterationLimit));
+        assert!(stop.starts_with("LP solver stopped: "), "{stop}");
+        assert!(stop.len() > "LP solver stopped: ".len(), "{stop}");
+    }
 }

@@ -208,15 +208,16 @@ impl<
             rhs: minus_g.get(..n_nu).unwrap_or(&[]),
         };
         program.write(lp)?;
-        let (mut r, mut warmed) = if warm {
+        let (r, mut warmed) = if warm {
             lp.solve_from(&self.basis, &config.lp)?
         } else {
             (lp.solve(&config.lp)?, false)
         };
         if warmed && r.status != Status::Optimal {
-            // Every outcome but an optimum is the cold solve's own.
+            // Every outcome but an optimum is the cold solve's own (kept in
+            // `lp.result()`, which the check below reads).
             program.write(lp)?;
-            r = lp.solve(&config.lp)?;
+            lp.solve(&config.lp)?;
             warmed = false;
         }
         if warm {
@@ -247,14 +248,7 @@ impl<
             *u = friction_use_of(part, b.mu, b.model, sys.space);
         }
         let margin_objective = matches!(request.objective, Objective::Margin { .. });
-        let status = match (r.status, out.d) {
-            _ if out.inaccurate() => Resist::Inaccurate,
-            (Status::Optimal, Some(d)) if !margin_objective || d >= -settings.closed_tol => {
-                Resist::Resisted
-            }
-            (Status::Optimal, _) | (Status::Infeasible, _) => Resist::CannotResist,
-            (s, _) => Resist::Solver(s),
-        };
+        let status = Resist::of(&out, margin_objective, settings.closed_tol);
         let grip = out.d.map(|_| {
             sys.blocks()
                 .iter()

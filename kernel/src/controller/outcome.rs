@@ -24,6 +24,21 @@ pub enum Resist {
 }
 
 impl Resist {
+    /// The status of a solve whose checked LP outcome is `out`: `Inaccurate`
+    /// when the simplex's optimum failed the independent check; `Resisted`
+    /// at a checked optimum (for the margin objective only when d* >=
+    /// -closed_tol: inside every cone); `CannotResist` at any other optimum
+    /// or when Phase I proved the program infeasible; otherwise the
+    /// simplex's own outcome.
+    pub(crate) fn of(out: &LpOutcome, margin_objective: bool, closed_tol: f64) -> Resist {
+        match (out.result.status, out.d) {
+            _ if out.inaccurate() => Resist::Inaccurate,
+            (Status::Optimal, Some(d)) if !margin_objective || d >= -closed_tol => Resist::Resisted,
+            (Status::Optimal, _) | (Status::Infeasible, _) => Resist::CannotResist,
+            (s, _) => Resist::Solver(s),
+        }
+    }
+
     /// "resisted", "cannot_resist", "inaccurate", or the simplex's status
     /// name with `_` for spaces ("iteration_limit", "numerical_trouble").
     pub fn key(self) -> &'static str {
@@ -152,5 +167,47 @@ impl ContactForces<'_> {
     /// Per joint: the torque limit its load is at, if any.
     pub fn joint_limits(&self) -> &[Option<TorqueBound>] {
         self.joint_limits
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::simplex::{SimplexResult, SimplexSettings};
+
+    /// The program's outcome with status `status`, objective `d` and the
+    /// point's relative violation `violation`, checked as the solver checks
+    /// it (tolerance 2e-8 with the default settings).
+    fn outcome(status: Status, d: f64, violation: f64) -> LpOutcome {
+        let r = SimplexResult {
+            status,
+            objective: d,
+            pivots: 2,
+        };
+        LpOutcome::verified(r, violation, &SimplexSettings::DEFAULT)
+    }
+
+    /// An optimum whose point fails the independent check (violation 1e-3)
+    /// is `Inaccurate` for both objectives, never resisted or not; a checked
+    /// optimum is resisted for the grip objective whatever its value, and
+    /// for the margin objective only at d* >= -closed_tol.
+    #[test]
+    fn each_outcome_has_its_status() {
+        let tol = 1e-9;
+        let bad = outcome(Status::Optimal, 0.5, 1e-3);
+        assert_eq!(Resist::of(&bad, false, tol), Resist::Inaccurate);
+        assert_eq!(Resist::of(&bad, true, tol), Resist::Inaccurate);
+        let low = outcome(Status::Optimal, -2e-9, 0.0);
+        assert_eq!(Resist::of(&low, false, tol), Resist::Resisted);
+        assert_eq!(Resist::of(&low, true, tol), Resist::CannotResist);
+        let edge = outcome(Status::Optimal, -1e-9, 0.0);
+        assert_eq!(Resist::of(&edge, true, tol), Resist::Resisted);
+        let none = outcome(Status::Infeasible, f64::NEG_INFINITY, 0.0);
+        assert_eq!(Resist::of(&none, false, tol), Resist::CannotResist);
+        let stop = outcome(Status::IterationLimit, 0.0, 0.0);
+        assert_eq!(
+            Resist::of(&stop, true, tol),
+            Resist::Solver(Status::IterationLimit)
+        );
     }
 }
