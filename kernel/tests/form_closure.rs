@@ -337,6 +337,29 @@ fn det6(mut a: [[f64; 6]; 6]) -> f64 {
     det
 }
 
+/// The box grasp at 2^-17 m (7.6 um: a micro-gripper) and at 2^17 m: the
+/// positions scale exactly (powers of 2), so G_n's moment rows scale by the
+/// same factor, N(G_n) and rank(G_n) = 6 are those of the metre-sized grasp
+/// and LP1's d* is 0.875 again. Unscaled, the moment rows would be 2^17
+/// times smaller (or larger) than the force rows, beyond the rank
+/// tolerance's 1e-9 of sigma_max: the rank test must use the grasp's
+/// characteristic length, as the subspace analysis does.
+#[test]
+fn box_grasp_at_micro_and_mega_scale_is_form_closed() {
+    let (p, n) = box_seven();
+    for s in [2f64.powi(-17), 2f64.powi(17)] {
+        let q: Vec<[f64; 3]> = p.iter().map(|c| [c[0] * s, c[1] * s, c[2] * s]).collect();
+        let r = test(&spatial(&q, &n), None, Lp1Variant::Standard);
+        assert_eq!(r.rank_gn, 6, "scale {s:e}");
+        assert!(r.closed, "scale {s:e}");
+        assert!(
+            (r.d.unwrap() - 0.875).abs() < 1e-12,
+            "scale {s:e}: {:?}",
+            r.d
+        );
+    }
+}
+
 #[test]
 fn spatial_seven_contact_box_grasp_is_form_closed() {
     let (p, n) = box_seven();
