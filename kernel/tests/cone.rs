@@ -97,3 +97,49 @@ fn zero_torsion_soft_finger_forces_zero_moment() {
     assert_eq!(f.row(8), &[0.0, 0.0, 0.0, 1.0]);
     assert_eq!(f.row(9), &[0.0, 0.0, 0.0, -1.0]);
 }
+
+/// `ConeSettings::validate` at the edges of what it accepts: n_g from 3 to
+/// `MAX_GENERATORS` (fewer is a bad setting naming `cone.generators`, more a
+/// capacity error naming the limit), b finite and positive (0, negative, NaN
+/// and infinite are bad settings naming `cone.characteristic_length`; the
+/// smallest positive normal number is accepted).
+#[test]
+fn cone_settings_are_checked_at_their_edges() {
+    use grasp_kernel::Error;
+    use grasp_kernel::cone::MAX_GENERATORS;
+    let with = |n_g: usize, b: f64| ConeSettings {
+        generators: n_g,
+        characteristic_length: b,
+        ..ConeSettings::DEFAULT
+    };
+    for n_g in [3, 4, MAX_GENERATORS] {
+        assert_eq!(with(n_g, 1.0).validate(), Ok(()), "n_g = {n_g}");
+    }
+    for n_g in [0, 2] {
+        assert_eq!(
+            with(n_g, 1.0).validate(),
+            Err(Error::BadSetting {
+                name: "cone.generators"
+            }),
+            "n_g = {n_g}"
+        );
+    }
+    match with(MAX_GENERATORS + 1, 1.0).validate() {
+        Err(Error::Capacity {
+            needed, capacity, ..
+        }) => assert_eq!((needed, capacity), (MAX_GENERATORS + 1, MAX_GENERATORS)),
+        other => panic!("n_g = MAX_GENERATORS + 1: {other:?}"),
+    }
+    for b in [f64::MIN_POSITIVE, 1e-3, 1.0, 1e300] {
+        assert_eq!(with(8, b).validate(), Ok(()), "b = {b:e}");
+    }
+    for b in [0.0, -0.0, -1.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        assert_eq!(
+            with(8, b).validate(),
+            Err(Error::BadSetting {
+                name: "cone.characteristic_length"
+            }),
+            "b = {b:e}"
+        );
+    }
+}
