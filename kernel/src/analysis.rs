@@ -44,6 +44,7 @@ use crate::exact::{self, ExactClosure};
 use crate::force::{self, ForceClosure, ForceWorkspace};
 use crate::frame::Space;
 use crate::grasp::Grasp;
+use crate::linalg::real::Real;
 use crate::subspace::{self, SubspaceBases, SubspaceScratch, Subspaces};
 use crate::system::{Matrices, System};
 
@@ -101,11 +102,12 @@ pub struct AnalysisWorkspace<
     const T: usize,
     const L: usize,
     const F: usize,
+    R: Real = f64,
 > {
-    system: System<C, N>,
-    bases: SubspaceBases<B, BQ>,
-    work: SubspaceScratch<X, U, V, K>,
-    force: ForceWorkspace<T, L, F>,
+    system: System<C, N, R>,
+    bases: SubspaceBases<B, BQ, R>,
+    work: SubspaceScratch<X, U, V, K, R>,
+    force: ForceWorkspace<T, L, F, R>,
 }
 
 impl<
@@ -121,7 +123,8 @@ impl<
     const T: usize,
     const L: usize,
     const F: usize,
-> AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T, L, F>
+    R: Real,
+> AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T, L, F, R>
 {
     /// Empty buffers. A size too small for `C` contacts and `Q` joints fails
     /// to compile.
@@ -159,7 +162,8 @@ impl<
     const T: usize,
     const L: usize,
     const F: usize,
-> Default for AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T, L, F>
+    R: Real,
+> Default for AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T, L, F, R>
 {
     fn default() -> Self {
         Self::new()
@@ -167,8 +171,13 @@ impl<
 }
 
 /// What [`Analyzer`] needs of its buffers; implemented by
-/// [`AnalysisWorkspace`] for every size. Use it through [`Analyzer`].
-pub trait AnalysisBuffers {
+/// [`AnalysisWorkspace`] for every size and scalar. Use it through
+/// [`Analyzer`].
+pub trait AnalysisBuffers: Sized {
+    /// The scalar the buffers compute in.
+    type Scalar: Real;
+    /// Empty buffers (all zero), for `const` construction.
+    const EMPTY: Self;
     /// The grasp type that fits.
     type Grasp;
     /// The system type held.
@@ -178,7 +187,11 @@ pub trait AnalysisBuffers {
     /// Selects G and J of `grasp` into the system (28.18).
     fn load_grasp(&mut self, grasp: &Self::Grasp, settings: &Settings) -> Result<(), Error>;
     /// Copies explicit matrices into the system.
-    fn load_matrices(&mut self, m: &Matrices<'_>, settings: &Settings) -> Result<(), Error>;
+    fn load_matrices(
+        &mut self,
+        m: &Matrices<'_, Self::Scalar>,
+        settings: &Settings,
+    ) -> Result<(), Error>;
     /// Analyses the loaded system with a validated configuration and the
     /// wrench rows of the Form Closure Test (`None`: all); `exact` is `None`.
     fn run(&mut self, config: &Config, rows: Option<&[usize]>) -> Result<Analysis, Error>;
@@ -204,17 +217,20 @@ impl<
     const T: usize,
     const L: usize,
     const F: usize,
-> AnalysisBuffers for AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T, L, F>
+    R: Real,
+> AnalysisBuffers for AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T, L, F, R>
 {
-    type Grasp = Grasp<C, Q>;
-    type System = System<C, N>;
-    type Subspace = SubspaceBases<B, BQ>;
+    type Scalar = R;
+    const EMPTY: Self = Self::new();
+    type Grasp = Grasp<C, Q, R>;
+    type System = System<C, N, R>;
+    type Subspace = SubspaceBases<B, BQ, R>;
 
-    fn load_grasp(&mut self, grasp: &Grasp<C, Q>, settings: &Settings) -> Result<(), Error> {
+    fn load_grasp(&mut self, grasp: &Grasp<C, Q, R>, settings: &Settings) -> Result<(), Error> {
         grasp.system_into(settings, &mut self.system)
     }
 
-    fn load_matrices(&mut self, m: &Matrices<'_>, settings: &Settings) -> Result<(), Error> {
+    fn load_matrices(&mut self, m: &Matrices<'_, R>, settings: &Settings) -> Result<(), Error> {
         self.system.from_matrices(m, settings)
     }
 
@@ -256,11 +272,11 @@ impl<
         )
     }
 
-    fn system(&self) -> &System<C, N> {
+    fn system(&self) -> &System<C, N, R> {
         &self.system
     }
 
-    fn subspace(&self) -> &SubspaceBases<B, BQ> {
+    fn subspace(&self) -> &SubspaceBases<B, BQ, R> {
         &self.bases
     }
 }
@@ -317,31 +333,34 @@ type ExactStep<B> = fn(&mut B, &Config, &Analysis) -> Result<ExactClosure, Error
 
 /// The full analysis of a grasp, with every buffer owned (see the module
 /// docs). `K` is the capacity ([`caps::Shipped`], [`caps::Small`], or one
-/// made with [`capacity!`](crate::capacity)).
-pub struct Analyzer<K: Capacity> {
-    buffers: K::Analysis,
+/// made with [`capacity!`](crate::capacity)); `R` the scalar (`f64` unless
+/// chosen: `Analyzer<K, f32>` computes in single precision, with the `f32`
+/// defaults of [`Real::CONFIG`]).
+pub struct Analyzer<K: Capacity, R: Real = f64> {
+    buffers: K::Analysis<R>,
     config: ConfigSlot,
     rows: FormRows,
     /// The exact-cone step when switched on. A function pointer taken only
     /// by [`Analyzer::set_exact`], so a program that never switches it on
     /// does not link the bracket's code (flash on a microcontroller); `None`
     /// is all-zero bytes.
-    exact: Option<ExactStep<K::Analysis>>,
+    exact: Option<ExactStep<K::Analysis<R>>>,
     last: Last,
 }
 
-impl<K: Capacity> Default for Analyzer<K> {
+impl<K: Capacity, R: Real> Default for Analyzer<K, R> {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<K: Capacity> Analyzer<K> {
-    /// An analyzer with [`Config::DEFAULT`] and empty buffers; `const`, so it
+impl<K: Capacity, R: Real> Analyzer<K, R> {
+    /// An analyzer with the defaults of its scalar ([`Real::CONFIG`]:
+    /// [`Config::DEFAULT`] for `f64`) and empty buffers; `const`, so it
     /// can initialise a `static`.
     pub const fn new() -> Self {
         Self {
-            buffers: K::ANALYSIS,
+            buffers: <K::Analysis<R> as AnalysisBuffers>::EMPTY,
             config: ConfigSlot::UNSET,
             rows: FormRows::ALL,
             exact: None,
@@ -359,7 +378,7 @@ impl<K: Capacity> Analyzer<K> {
 
     /// The configuration in use.
     pub fn config(&self) -> &Config {
-        self.config.get()
+        self.config.get::<R>()
     }
 
     /// Tests partial form closure on these wrench rows only (0-based, at most
@@ -395,7 +414,7 @@ impl<K: Capacity> Analyzer<K> {
     /// not link its code.
     pub fn set_exact(&mut self, on: bool) {
         self.exact = if on {
-            Some(<K::Analysis as AnalysisBuffers>::exact)
+            Some(<K::Analysis<R> as AnalysisBuffers>::exact)
         } else {
             None
         };
@@ -407,23 +426,23 @@ impl<K: Capacity> Analyzer<K> {
     }
 
     /// Analyses a grasp given by its geometry.
-    pub fn analyze(&mut self, grasp: &K::Grasp) -> Result<&Analysis, Error> {
+    pub fn analyze(&mut self, grasp: &K::Grasp<R>) -> Result<&Analysis, Error> {
         self.last = Last::None;
         self.buffers
-            .load_grasp(grasp, &self.config.get().tolerances)?;
+            .load_grasp(grasp, &self.config.get::<R>().tolerances)?;
         self.finish()
     }
 
     /// Analyses a grasp given by its matrices G and J.
-    pub fn analyze_matrices(&mut self, m: &Matrices<'_>) -> Result<&Analysis, Error> {
+    pub fn analyze_matrices(&mut self, m: &Matrices<'_, R>) -> Result<&Analysis, Error> {
         self.last = Last::None;
         self.buffers
-            .load_matrices(m, &self.config.get().tolerances)?;
+            .load_matrices(m, &self.config.get::<R>().tolerances)?;
         self.finish()
     }
 
     fn finish(&mut self) -> Result<&Analysis, Error> {
-        let config = self.config.get();
+        let config = self.config.get::<R>();
         let mut a = self.buffers.run(config, self.rows.as_option())?;
         if let Some(step) = self.exact {
             a.exact = Some(step(&mut self.buffers, config, &a)?);
@@ -439,13 +458,13 @@ impl<K: Capacity> Analyzer<K> {
     }
 
     /// The system (G, J, contact blocks) of the last grasp loaded.
-    pub fn system(&self) -> &<K::Analysis as AnalysisBuffers>::System {
+    pub fn system(&self) -> &<K::Analysis<R> as AnalysisBuffers>::System {
         self.buffers.system()
     }
 
     /// The null-space bases of the last analysis
     /// ([`SubspaceBases::null_j`] and the others).
-    pub fn bases(&self) -> &<K::Analysis as AnalysisBuffers>::Subspace {
+    pub fn bases(&self) -> &<K::Analysis<R> as AnalysisBuffers>::Subspace {
         self.buffers.subspace()
     }
 }

@@ -147,20 +147,17 @@ pub trait Capacity: 'static {
     const JOINTS: usize;
     /// Cone generators n_g at which every contact, all soft fingers, fits.
     const GENERATORS: usize;
-    /// The grasp type of this capacity.
-    type Grasp;
-    /// The buffers of [`crate::Analyzer`].
-    type Analysis: crate::analysis::AnalysisBuffers<Grasp = Self::Grasp>;
-    /// The buffers of [`crate::ContactForceSolver`].
-    type Forces: crate::controller::ForceBuffers<Grasp = Self::Grasp>;
-    /// Empty analysis buffers (all zero), for `const` construction.
-    const ANALYSIS: Self::Analysis;
-    /// Empty solver buffers (all zero), for `const` construction.
-    const FORCES: Self::Forces;
+    /// The grasp type of this capacity in the scalar `R`.
+    type Grasp<R: crate::Real>;
+    /// The buffers of [`crate::Analyzer`] in the scalar `R`.
+    type Analysis<R: crate::Real>: crate::analysis::AnalysisBuffers<Scalar = R, Grasp = Self::Grasp<R>>;
+    /// The buffers of [`crate::ContactForceSolver`] in the scalar `R`.
+    type Forces<R: crate::Real>: crate::controller::ForceBuffers<Scalar = R, Grasp = Self::Grasp<R>>;
 }
 
-/// The grasp type of capacity `K`: `caps::GraspOf::<caps::Small>::new(space)`.
-pub type GraspOf<K> = <K as Capacity>::Grasp;
+/// The grasp type of capacity `K` in the scalar `R` (`f64` unless chosen):
+/// `caps::GraspOf::<caps::Small>::new(space)`.
+pub type GraspOf<K, R = f64> = <K as Capacity>::Grasp<R>;
 
 /// Defines a capacity type (see [`Capacity`]):
 /// `capacity!(pub Name { contacts: C, joints: Q, generators: G });`.
@@ -177,8 +174,8 @@ macro_rules! capacity {
             const CONTACTS: usize = $c;
             const JOINTS: usize = $q;
             const GENERATORS: usize = $g;
-            type Grasp = $crate::Grasp<{ $c }, { $q }>;
-            type Analysis = $crate::analysis::AnalysisWorkspace<
+            type Grasp<R: $crate::Real> = $crate::Grasp<{ $c }, { $q }, R>;
+            type Analysis<R: $crate::Real> = $crate::analysis::AnalysisWorkspace<
                 { $c },
                 { $q },
                 { $crate::caps::system_entries($c, $q) },
@@ -191,8 +188,9 @@ macro_rules! capacity {
                 { $crate::caps::force_entries($c, $q, $g) },
                 { $crate::caps::force_lines($c, $q, $g) },
                 { $crate::caps::face_entries($c, $g) },
+                R,
             >;
-            type Forces = $crate::controller::SolverWorkspace<
+            type Forces<R: $crate::Real> = $crate::controller::SolverWorkspace<
                 { $c },
                 { $q },
                 { $crate::caps::system_entries($c, $q) },
@@ -200,9 +198,8 @@ macro_rules! capacity {
                 { $crate::caps::solver_lines($c, $q, $g) },
                 { $crate::caps::face_entries($c, $g) },
                 { $crate::caps::components($c) },
+                R,
             >;
-            const ANALYSIS: Self::Analysis = $crate::analysis::AnalysisWorkspace::new();
-            const FORCES: Self::Forces = $crate::controller::SolverWorkspace::new();
         }
     };
 }

@@ -5,7 +5,15 @@
 
 use crate::cone::ConeSettings;
 use crate::error::Error;
+use crate::linalg::real::Real;
 use crate::simplex::SimplexSettings;
+
+/// `f32` unit and orthogonality tolerance: 2^6 `f32::EPSILON`.
+const F32_UNIT_TOL: f64 = 64.0 * f32::EPSILON as f64;
+/// `f32` rank tolerance: 2^10 `f32::EPSILON`.
+const F32_RANK_TOL: f64 = 1024.0 * f32::EPSILON as f64;
+/// `f32` closed-ness tolerance of d*: 2^10 `f32::EPSILON`.
+const F32_CLOSED_TOL: f64 = 1024.0 * f32::EPSILON as f64;
 
 /// Tolerances of the geometric and rank tests (SPEC.md section 5).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,6 +52,23 @@ impl Settings {
         rank_tol: 1e-9,
         closed_tol: 1e-9,
         max_magnitude: 1e50,
+    };
+
+    /// The defaults of a front-door type computing in `f32`, each stated
+    /// against `f32::EPSILON` (2^-23 = 1.19e-7) and the data's scale; why
+    /// each is safe is the table of [`crate::linalg::real`].
+    pub const F32: Settings = Settings {
+        // 2^6 eps = 7.63e-6: a unit vector rounded to f32 and its norm
+        // formed in f32 are off by at most about 4 eps.
+        unit_tol: F32_UNIT_TOL,
+        orthogonality_tol: F32_UNIT_TOL,
+        // 2^10 eps = 1.22e-4 relative to max(1, sigma_max).
+        rank_tol: F32_RANK_TOL,
+        // 2^10 eps = 1.22e-4: d* is normalised (sum of normal forces <= n_c).
+        closed_tol: F32_CLOSED_TOL,
+        // 1e6: its sixth power (the deepest product the analysis forms)
+        // stays below f32::MAX = 3.4e38, as 1e50 does for f64.
+        max_magnitude: 1e6,
     };
 
     /// Checks every tolerance is finite and in [0, 1), and `max_magnitude`
@@ -102,6 +127,19 @@ impl Config {
         lp: SimplexSettings::DEFAULT,
     };
 
+    /// The defaults of a front-door type computing in `f32`
+    /// ([`Settings::F32`], [`ConeSettings::DEFAULT`], [`SimplexSettings::F32`]).
+    pub const F32: Config = Config {
+        tolerances: Settings::F32,
+        cone: ConeSettings::DEFAULT,
+        lp: SimplexSettings::F32,
+    };
+
+    /// The defaults of a front-door type computing in `R` ([`Real::CONFIG`]).
+    pub const fn default_for<R: Real>() -> Config {
+        R::CONFIG
+    }
+
     /// Checks every part ([`Settings::validate`], [`ConeSettings::validate`],
     /// [`SimplexSettings::validate`]).
     pub fn validate(&self) -> Result<(), Error> {
@@ -112,15 +150,15 @@ impl Config {
     }
 }
 
-/// The configuration a front-door type holds: [`Config::DEFAULT`] until one
-/// is set. Unset, it is all-zero bytes, so a front-door type in a `static`
+/// The configuration a front-door type holds: the defaults of its scalar
+/// ([`Real::CONFIG`]; [`Config::DEFAULT`] for `f64`) until one is set. Unset, it is all-zero bytes, so a front-door type in a `static`
 /// lands in `.bss`: n_g = 0 marks it (a validated configuration has
 /// n_g >= 3), and the zero configuration is never read.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct ConfigSlot(Config);
 
 impl ConfigSlot {
-    /// No configuration set: reads as [`Config::DEFAULT`].
+    /// No configuration set: reads as [`Real::CONFIG`].
     pub(crate) const UNSET: ConfigSlot = ConfigSlot(Config {
         tolerances: Settings {
             unit_tol: 0.0,
@@ -145,10 +183,10 @@ impl ConfigSlot {
         },
     });
 
-    /// The configuration in use.
-    pub(crate) fn get(&self) -> &Config {
+    /// The configuration in use by a front-door type of scalar `R`.
+    pub(crate) fn get<R: Real>(&self) -> &Config {
         if self.0.cone.generators == 0 {
-            &Config::DEFAULT
+            &R::CONFIG
         } else {
             &self.0
         }

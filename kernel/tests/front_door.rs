@@ -70,7 +70,7 @@ fn full<const C: usize, const Q: usize>() -> Grasp<C, Q> {
 /// Analysis and contact forces at capacity `K`, with the grasp filled to
 /// `C` contacts and `Q` joints: no capacity error anywhere, and the verdicts
 /// of the stage functions run on the same system.
-fn at_capacity<K: Capacity<Grasp = Grasp<C, Q>>, const C: usize, const Q: usize>() {
+fn at_capacity<K: Capacity<Grasp<f64> = Grasp<C, Q>>, const C: usize, const Q: usize>() {
     assert_eq!((K::CONTACTS, K::JOINTS), (C, Q));
     let g = full::<C, Q>();
     let mut config = Config::DEFAULT;
@@ -230,7 +230,7 @@ fn solver_states_and_arguments() {
     let mut s: Box<ContactForceSolver<Small>> = Box::default();
     assert_eq!(s.resist(&[0.0; 6], 1.0).unwrap_err(), Error::NotLoaded);
     let g = common::example_1([ContactModel::SF, ContactModel::HF]);
-    let mut small = <Small as Capacity>::Grasp::new(Space::Spatial);
+    let mut small = <Small as Capacity>::Grasp::<f64>::new(Space::Spatial);
     for c in g.contacts() {
         small.push_contact(*c).unwrap();
     }

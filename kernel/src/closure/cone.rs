@@ -23,6 +23,7 @@
 use crate::contact::{ContactModel, check_coefficients};
 use crate::error::{Error, Item};
 use crate::frame::Space;
+use crate::linalg::real::Real;
 use crate::mat::Mat;
 use crate::system::System;
 
@@ -88,15 +89,31 @@ impl ConeSettings {
     }
 
     /// The tangential radius used for the generators: mu, or mu / cos(pi / n_g).
-    fn radius(&self, mu: f64) -> f64 {
+    fn radius<R: Real>(&self, mu: R) -> R {
         match self.approximation {
             Approximation::Inscribed => mu,
-            // Clamped: mu near f64::MAX would overflow to an infinite radius.
+            // Clamped: mu near R::MAX would overflow to an infinite radius.
             Approximation::Circumscribed => {
-                (mu / libm::cos(core::f64::consts::PI / self.generators as f64)).min(f64::MAX)
+                let half = pi::<R>() / R::from_f64(self.generators as f64);
+                (mu / half.cos()).min(R::MAX)
             }
         }
     }
+
+    /// b in the scalar `R`.
+    fn b<R: Real>(&self) -> R {
+        R::from_f64(self.characteristic_length)
+    }
+}
+
+/// pi in the scalar `R` (rounded to nearest).
+fn pi<R: Real>() -> R {
+    R::from_f64(core::f64::consts::PI)
+}
+
+/// A count as a value of the scalar `R`.
+fn count<R: Real>(n: usize) -> R {
+    R::from_f64(n as f64)
 }
 
 /// Number of generators of contact i's linearised cone.
@@ -111,11 +128,11 @@ pub fn generator_count(model: ContactModel, space: Space, cone: &ConeSettings) -
 
 /// Number of face rows of contact i's F_i: 1 (PwoF), 2 (planar), n_g (HF),
 /// 2 n_g (SF with mu > 0 and upsilon > 0), n_g + 2 (SF otherwise).
-pub fn face_count(
+pub fn face_count<R: Real>(
     model: ContactModel,
     space: Space,
-    mu: f64,
-    torsion: f64,
+    mu: R,
+    torsion: R,
     cone: &ConeSettings,
 ) -> usize {
     match (model, space) {
@@ -135,23 +152,28 @@ pub fn face_count(
 /// force, or 0 when its reciprocal overflows (a denormal torsion, which is
 /// zero for every purpose of the cone and would make the facet rows
 /// infinite).
-fn torsion_width(cone: &ConeSettings, torsion: f64) -> f64 {
-    let bt = cone.characteristic_length * torsion;
-    if (1.0 / bt).is_finite() { bt } else { 0.0 }
+fn torsion_width<R: Real>(cone: &ConeSettings, torsion: R) -> R {
+    let bt = cone.b::<R>() * torsion;
+    if (R::ONE / bt).is_finite() {
+        bt
+    } else {
+        R::ZERO
+    }
 }
 
 /// The SF cone is the 2 n_g-facet bipyramid when both the friction polygon
 /// (radius r) and the torsion interval (half-width bt) have width. The one
 /// predicate [`face_count`] and the face writer share, so the rows counted
 /// are the rows written.
-fn bipyramid(r: f64, bt: f64) -> bool {
-    r > 0.0 && bt > 0.0
+fn bipyramid<R: Real>(r: R, bt: R) -> bool {
+    r > R::ZERO && bt > R::ZERO
 }
 
 /// HF generator k (0-based, angle 2 pi (k + 1) / n_g) with tangential radius `r`.
-fn hf_generator(k: usize, r: f64, n_g: usize) -> [f64; 3] {
-    let a = 2.0 * core::f64::consts::PI * (k.checked_rem(n_g).unwrap_or(0) + 1) as f64 / n_g as f64;
-    [1.0, r * libm::cos(a), r * libm::sin(a)]
+fn hf_generator<R: Real>(k: usize, r: R, n_g: usize) -> [R; 3] {
+    let a = R::from_f64(2.0) * pi::<R>() * count::<R>(k.checked_rem(n_g).unwrap_or(0) + 1)
+        / count::<R>(n_g);
+    [R::ONE, r * a.cos(), r * a.sin()]
 }
 
 /// The directions of the HF faces of an n_g-generator cone, shared by every
@@ -160,20 +182,20 @@ fn hf_generator(k: usize, r: f64, n_g: usize) -> [f64; 3] {
 /// once per program instead of once per face row keeps the trigonometry out
 /// of the LP set-up (LP2 writes every face twice: as a row and to verify).
 #[derive(Debug, Clone, Copy)]
-pub struct FaceAngles {
+pub struct FaceAngles<R: Real = f64> {
     n_g: usize,
-    cos_half: f64,
-    dirs: [[f64; 2]; MAX_GENERATORS],
+    cos_half: R,
+    dirs: [[R; 2]; MAX_GENERATORS],
 }
 
-impl FaceAngles {
+impl<R: Real> FaceAngles<R> {
     /// No angles yet (n_g = 0); [`FaceAngles::new`] fills them.
-    pub const EMPTY: FaceAngles = FaceAngles {
+    pub const EMPTY: FaceAngles<R> = FaceAngles {
         n_g: 0,
         // Set with n_g by `set` (n_g >= 3 once a cone is valid); zero here so
         // an empty workspace is all-zero bytes.
-        cos_half: 0.0,
-        dirs: [[0.0; 2]; MAX_GENERATORS],
+        cos_half: R::ZERO,
+        dirs: [[R::ZERO; 2]; MAX_GENERATORS],
     };
 
     /// The angles of n_g faces (n_g above [`MAX_GENERATORS`] is clamped;
@@ -190,12 +212,12 @@ impl FaceAngles {
         if self.n_g == n_g {
             return;
         }
-        let half = core::f64::consts::PI / n_g as f64;
+        let half = pi::<R>() / count::<R>(n_g);
         self.n_g = n_g;
-        self.cos_half = libm::cos(half);
+        self.cos_half = half.cos();
         for (k, d) in self.dirs.iter_mut().take(n_g).enumerate() {
-            let theta = 2.0 * half * (k + 1) as f64 + half;
-            *d = [libm::cos(theta), libm::sin(theta)];
+            let theta = R::from_f64(2.0) * half * count::<R>(k + 1) + half;
+            *d = [theta.cos(), theta.sin()];
         }
     }
 
@@ -213,11 +235,11 @@ impl FaceAngles {
 /// r = 0 (mu = 0), where the cross product vanishes: the rows
 /// (0, -cos, -sin) then force the tangential force to zero. All faces have
 /// the same norm, computed once.
-fn hf_faces(r: f64, angles: &FaceAngles) -> impl Iterator<Item = [f64; 3]> + '_ {
+fn hf_faces<R: Real>(r: R, angles: &FaceAngles<R>) -> impl Iterator<Item = [R; 3]> + '_ {
     let c0 = r * angles.cos_half;
     // hypot, not sqrt(c0^2 + 1): c0^2 overflows for mu above ~1e154, which
     // would turn every face into zeros (and the cone into a lie).
-    let n = libm::hypot(c0, 1.0);
+    let n = c0.hypot(R::ONE);
     angles
         .dirs
         .iter()
@@ -227,14 +249,14 @@ fn hf_faces(r: f64, angles: &FaceAngles) -> impl Iterator<Item = [f64; 3]> + '_ 
 
 /// The generator matrix S_i (l_i x n_gen, one generator per column) of a
 /// contact (28.43, 28.44; PwoF: \[1\]; planar HF: (1, +-mu)).
-pub fn generators<const N: usize>(
+pub fn generators<const N: usize, R: Real>(
     index: usize,
     model: ContactModel,
     space: Space,
-    mu: f64,
-    torsion: f64,
+    mu: R,
+    torsion: R,
     cone: &ConeSettings,
-    out: &mut Mat<N>,
+    out: &mut Mat<N, R>,
 ) -> Result<(), Error> {
     cone.validate()?;
     check_coefficients(index, mu, torsion)?;
@@ -242,10 +264,10 @@ pub fn generators<const N: usize>(
     let n = generator_count(model, space, cone);
     out.reshape(l, n)?;
     match (model, space) {
-        (ContactModel::PwoF, _) => out.set(0, 0, 1.0),
+        (ContactModel::PwoF, _) => out.set(0, 0, R::ONE),
         (_, Space::Planar) => {
-            for (k, s) in [1.0, -1.0].into_iter().enumerate() {
-                out.set(0, k, 1.0);
+            for (k, s) in [R::ONE, -R::ONE].into_iter().enumerate() {
+                out.set(0, k, R::ONE);
                 out.set(1, k, s * mu);
             }
         }
@@ -257,9 +279,9 @@ pub fn generators<const N: usize>(
                 }
             }
             if model == ContactModel::SF {
-                let bt = cone.characteristic_length * torsion;
-                for (k, s) in [1.0, -1.0].into_iter().enumerate() {
-                    out.set(0, cone.generators + k, 1.0);
+                let bt = cone.b::<R>() * torsion;
+                for (k, s) in [R::ONE, -R::ONE].into_iter().enumerate() {
+                    out.set(0, cone.generators + k, R::ONE);
                     out.set(3, cone.generators + k, s * bt);
                 }
             }
@@ -270,20 +292,20 @@ pub fn generators<const N: usize>(
 
 /// What one contact's linearised cone depends on.
 #[derive(Debug, Clone, Copy)]
-struct ContactCone {
+struct ContactCone<R: Real> {
     model: ContactModel,
     space: Space,
-    mu: f64,
-    torsion: f64,
+    mu: R,
+    torsion: R,
 }
 
 /// Writes the face rows F_i of one contact into `out` at (`row0`, `col0`);
 /// returns the number of rows written. `out` must already have the shape.
-fn write_faces<const N: usize>(
-    c: &ContactCone,
+fn write_faces<const N: usize, R: Real>(
+    c: &ContactCone<R>,
     cone: &ConeSettings,
-    angles: &FaceAngles,
-    out: &mut Mat<N>,
+    angles: &FaceAngles<R>,
+    out: &mut Mat<N, R>,
     (row0, col0): (usize, usize),
 ) -> usize {
     let ContactCone {
@@ -294,13 +316,13 @@ fn write_faces<const N: usize>(
     } = *c;
     match (model, space) {
         (ContactModel::PwoF, _) => {
-            out.set(row0, col0, 1.0);
+            out.set(row0, col0, R::ONE);
             1
         }
         (_, Space::Planar) => {
             // hypot: 1 + mu^2 overflows for mu above ~1e154.
-            let s = 1.0 / libm::hypot(1.0, mu);
-            for (k, sign) in [1.0, -1.0].into_iter().enumerate() {
+            let s = R::ONE / R::ONE.hypot(mu);
+            for (k, sign) in [R::ONE, -R::ONE].into_iter().enumerate() {
                 out.set(row0 + k, col0, s * mu);
                 out.set(row0 + k, col0 + 1, sign * s);
             }
@@ -335,9 +357,9 @@ fn write_faces<const N: usize>(
             // Degenerate SF cones: the n_g rows above bound the tangential
             // force; two more rows bound the torsion, |m_n| <= bt f_n
             // (bt = 0: m_n = 0).
-            for (k, sign) in [1.0, -1.0].into_iter().enumerate() {
-                if bt > 0.0 {
-                    out.set(row0 + n_g + k, col0, 1.0);
+            for (k, sign) in [R::ONE, -R::ONE].into_iter().enumerate() {
+                if bt > R::ZERO {
+                    out.set(row0 + n_g + k, col0, R::ONE);
                     out.set(row0 + n_g + k, col0 + 3, -sign / bt);
                 } else {
                     out.set(row0 + n_g + k, col0 + 3, sign);
@@ -349,14 +371,14 @@ fn write_faces<const N: usize>(
 }
 
 /// The face-normal matrix F_i (n_faces x l_i) of one contact (28.45, 28.47).
-pub fn faces<const N: usize>(
+pub fn faces<const N: usize, R: Real>(
     index: usize,
     model: ContactModel,
     space: Space,
-    mu: f64,
-    torsion: f64,
+    mu: R,
+    torsion: R,
     cone: &ConeSettings,
-    out: &mut Mat<N>,
+    out: &mut Mat<N, R>,
 ) -> Result<(), Error> {
     cone.validate()?;
     check_coefficients(index, mu, torsion)?;
@@ -379,11 +401,11 @@ pub fn faces<const N: usize>(
 /// with its first l_i entries used, `out` reshaped to (faces x 4); `cone`
 /// must be valid and `angles` computed for its n_g. Read back with
 /// [`table_rows`].
-pub(crate) fn face_table<const C: usize, const N: usize, const M: usize>(
-    sys: &System<C, N>,
+pub(crate) fn face_table<const C: usize, const N: usize, const M: usize, R: Real>(
+    sys: &System<C, N, R>,
     cone: &ConeSettings,
-    angles: &FaceAngles,
-    out: &mut Mat<M>,
+    angles: &FaceAngles<R>,
+    out: &mut Mat<M, R>,
 ) -> Result<(), Error> {
     for (i, b) in sys.blocks().iter().enumerate() {
         check_coefficients(i, b.mu, b.torsion)?;
@@ -412,11 +434,11 @@ pub(crate) fn face_table<const C: usize, const N: usize, const M: usize>(
 
 /// The rows of a [`face_table`] of the same `sys` and `cone`: (the contact's
 /// first column in lambda, the face row's l_i entries).
-pub(crate) fn table_rows<'a, const C: usize, const N: usize, const M: usize>(
-    sys: &'a System<C, N>,
+pub(crate) fn table_rows<'a, const C: usize, const N: usize, const M: usize, R: Real>(
+    sys: &'a System<C, N, R>,
     cone: &'a ConeSettings,
-    table: &'a Mat<M>,
-) -> impl Iterator<Item = (usize, &'a [f64])> + 'a {
+    table: &'a Mat<M, R>,
+) -> impl Iterator<Item = (usize, &'a [R])> + 'a {
     let mut first = 0;
     sys.blocks().iter().flat_map(move |b| {
         let n = face_count(b.model, sys.space, b.mu, b.torsion, cone);
@@ -427,8 +449,8 @@ pub(crate) fn table_rows<'a, const C: usize, const N: usize, const M: usize>(
 }
 
 /// Rows of the composite F = Blockdiag(F_1, ..., F_nc) (28.46) for `sys`.
-pub fn friction_rows<const C: usize, const N: usize>(
-    sys: &System<C, N>,
+pub fn friction_rows<const C: usize, const N: usize, R: Real>(
+    sys: &System<C, N, R>,
     cone: &ConeSettings,
 ) -> usize {
     sys.blocks()
@@ -438,10 +460,10 @@ pub fn friction_rows<const C: usize, const N: usize>(
 }
 
 /// The composite F = Blockdiag(F_1, ..., F_nc) (28.46), m x l.
-pub fn friction_constraints<const C: usize, const N: usize, const M: usize>(
-    sys: &System<C, N>,
+pub fn friction_constraints<const C: usize, const N: usize, const M: usize, R: Real>(
+    sys: &System<C, N, R>,
     cone: &ConeSettings,
-    out: &mut Mat<M>,
+    out: &mut Mat<M, R>,
 ) -> Result<(), Error> {
     cone.validate()?;
     for (i, b) in sys.blocks().iter().enumerate() {
@@ -464,9 +486,9 @@ pub fn friction_constraints<const C: usize, const N: usize, const M: usize>(
 
 /// e = [e_1, ..., e_nc] in R^l: e_i is the first row of H_i, so e lambda is
 /// the sum of the normal force components (LP2, LP3). Written into `out[..l]`.
-pub fn normal_selector<const C: usize, const N: usize>(
-    sys: &System<C, N>,
-    out: &mut [f64],
+pub fn normal_selector<const C: usize, const N: usize, R: Real>(
+    sys: &System<C, N, R>,
+    out: &mut [R],
 ) -> Result<(), Error> {
     if out.len() < sys.l() {
         return Err(Error::Dimension {
@@ -475,10 +497,10 @@ pub fn normal_selector<const C: usize, const N: usize>(
             found: out.len(),
         });
     }
-    out.iter_mut().for_each(|x| *x = 0.0);
+    out.iter_mut().for_each(|x| *x = R::ZERO);
     for b in sys.blocks() {
         if let Some(x) = out.get_mut(b.offset) {
-            *x = 1.0;
+            *x = R::ONE;
         }
     }
     Ok(())

@@ -33,6 +33,7 @@ use crate::cone::{self, Approximation, ConeSettings};
 use crate::config::{Config, Settings};
 use crate::error::Error;
 use crate::force::{self, ForceClosure, ForceWorkspace, LpOutcome};
+use crate::linalg::real::Real;
 use crate::simplex::SimplexSettings;
 use crate::subspace::Subspaces;
 use crate::system::System;
@@ -106,13 +107,14 @@ pub fn exact_closure<
     const T: usize,
     const L: usize,
     const F: usize,
+    R: Real,
 >(
-    sys: &System<C, N>,
+    sys: &System<C, N, R>,
     sub: &Subspaces,
     settings: &Settings,
     cone_settings: &ConeSettings,
     lp_settings: &SimplexSettings,
-    ws: &mut ForceWorkspace<T, L, F>,
+    ws: &mut ForceWorkspace<T, L, F, R>,
 ) -> Result<ExactClosure, Error> {
     let config = Config {
         tolerances: *settings,
@@ -132,12 +134,13 @@ pub(crate) fn exact_closure_checked<
     const T: usize,
     const L: usize,
     const F: usize,
+    R: Real,
 >(
-    sys: &System<C, N>,
+    sys: &System<C, N, R>,
     sub: &Subspaces,
     config: &Config,
     known: Option<&ForceClosure>,
-    ws: &mut ForceWorkspace<T, L, F>,
+    ws: &mut ForceWorkspace<T, L, F, R>,
 ) -> Result<ExactClosure, Error> {
     if sub.n_nu != sys.n_nu() || sub.l != sys.l() {
         return Err(Error::Dimension {
@@ -204,11 +207,11 @@ pub(crate) fn exact_closure_checked<
 
 /// The faces of the n_g-generator cones (both approximations count the
 /// same; n_g >= 3) fit the face table and the LP2 tableau of `ws`.
-fn fits<const C: usize, const N: usize, const T: usize, const L: usize, const F: usize>(
-    sys: &System<C, N>,
+fn fits<const C: usize, const N: usize, const T: usize, const L: usize, const F: usize, R: Real>(
+    sys: &System<C, N, R>,
     n_g: usize,
     config: &Config,
-    _ws: &ForceWorkspace<T, L, F>,
+    _ws: &ForceWorkspace<T, L, F, R>,
 ) -> bool {
     let cone = ConeSettings {
         generators: n_g,
@@ -226,12 +229,19 @@ fn fits<const C: usize, const N: usize, const T: usize, const L: usize, const F:
 
 /// LP2 on `cone`: the outcome `known` already holds when it was solved with
 /// the same cone, else a fresh solve.
-fn solve<const C: usize, const N: usize, const T: usize, const L: usize, const F: usize>(
-    sys: &System<C, N>,
+fn solve<
+    const C: usize,
+    const N: usize,
+    const T: usize,
+    const L: usize,
+    const F: usize,
+    R: Real,
+>(
+    sys: &System<C, N, R>,
     cone: &ConeSettings,
     config: &Config,
     known: Option<&ForceClosure>,
-    ws: &mut ForceWorkspace<T, L, F>,
+    ws: &mut ForceWorkspace<T, L, F, R>,
 ) -> Result<LpOutcome, Error> {
     if let Some(r) = known.and_then(|k| k.lp2).filter(|_| config.cone == *cone) {
         return Ok(r);

@@ -21,6 +21,7 @@
 use crate::cone::{self, ConeSettings};
 use crate::config::Settings;
 use crate::error::Error;
+use crate::linalg::real::Real;
 pub use crate::lp::verify::{LpOutcome, VERIFY_FACTOR};
 use crate::mat::Mat;
 use crate::simplex::{Relation, SimplexSettings, SimplexWorkspace, Status};
@@ -33,21 +34,23 @@ use crate::system::System;
 /// [`crate::ContactForceSolver::load`]). `const fn new`, so it can be a
 /// `static`.
 #[derive(Debug, Clone)]
-pub struct ForceWorkspace<const T: usize, const L: usize, const F: usize> {
+pub struct ForceWorkspace<const T: usize, const L: usize, const F: usize, R: Real = f64> {
     /// The simplex; after a solve it holds the solution (lambda first, then d).
-    pub lp: SimplexWorkspace<T, L>,
+    pub lp: SimplexWorkspace<T, L, R>,
     /// Face rows of every contact in order, each row's first l_i entries used.
-    faces: Mat<F>,
-    angles: cone::FaceAngles,
+    faces: Mat<F, R>,
+    angles: cone::FaceAngles<R>,
 }
 
-impl<const T: usize, const L: usize, const F: usize> Default for ForceWorkspace<T, L, F> {
+impl<const T: usize, const L: usize, const F: usize, R: Real> Default
+    for ForceWorkspace<T, L, F, R>
+{
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<const T: usize, const L: usize, const F: usize> ForceWorkspace<T, L, F> {
+impl<const T: usize, const L: usize, const F: usize, R: Real> ForceWorkspace<T, L, F, R> {
     /// Empty buffers.
     pub const fn new() -> Self {
         Self {
@@ -61,7 +64,7 @@ impl<const T: usize, const L: usize, const F: usize> ForceWorkspace<T, L, F> {
     /// into the workspace; `cone` must be valid.
     pub(crate) fn load_faces<const C: usize, const N: usize>(
         &mut self,
-        sys: &System<C, N>,
+        sys: &System<C, N, R>,
         cone: &ConeSettings,
     ) -> Result<(), Error> {
         self.angles.set(cone.generators);
@@ -70,7 +73,7 @@ impl<const T: usize, const L: usize, const F: usize> ForceWorkspace<T, L, F> {
 
     /// The simplex and the face rows [`load_faces`](Self::load_faces)
     /// built (read them with [`cone::table_rows`]), borrowed apart.
-    pub(crate) fn split(&mut self) -> (&mut SimplexWorkspace<T, L>, &Mat<F>) {
+    pub(crate) fn split(&mut self) -> (&mut SimplexWorkspace<T, L, R>, &Mat<F, R>) {
         (&mut self.lp, &self.faces)
     }
 }
@@ -91,27 +94,34 @@ pub type CapsForceWorkspace = ForceWorkspace<
 /// LP2 is `rhs = 0, budget = n_c, d_lower = 0`; the contact-force solve of
 /// [`crate::ContactForceSolver`] is `rhs = -g`, d free.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Lp2Program<'a> {
-    pub(crate) rhs: &'a [f64],
-    pub(crate) budget: f64,
-    pub(crate) d_lower: f64,
+pub(crate) struct Lp2Program<'a, R: Real> {
+    pub(crate) rhs: &'a [R],
+    pub(crate) budget: R,
+    pub(crate) d_lower: R,
 }
 
 /// Adds the rows `F_i lambda_i - d >= 0` of every contact (28.45, 28.46)
 /// from the face rows in the workspace.
-fn add_cone_rows<const C: usize, const N: usize, const T: usize, const L: usize, const F: usize>(
-    sys: &System<C, N>,
+fn add_cone_rows<
+    const C: usize,
+    const N: usize,
+    const T: usize,
+    const L: usize,
+    const F: usize,
+    R: Real,
+>(
+    sys: &System<C, N, R>,
     cone_settings: &ConeSettings,
     d: usize,
-    ws: &mut ForceWorkspace<T, L, F>,
+    ws: &mut ForceWorkspace<T, L, F, R>,
 ) -> Result<(), Error> {
     for (offset, face) in cone::table_rows(sys, cone_settings, &ws.faces) {
-        ws.lp.add_row_with(Relation::Ge, 0.0, |row| {
+        ws.lp.add_row_with(Relation::Ge, R::ZERO, |row| {
             if let Some(dst) = row.get_mut(offset..) {
                 crate::mat::copy_into(dst, face);
             }
             if let Some(x) = row.get_mut(d) {
-                *x = -1.0;
+                *x = -R::ONE;
             }
         })?;
     }
@@ -119,13 +129,19 @@ fn add_cone_rows<const C: usize, const N: usize, const T: usize, const L: usize,
 }
 
 /// Adds `G lambda = rhs` (rhs of length n_nu).
-pub(crate) fn add_equilibrium<const C: usize, const N: usize, const T: usize, const L: usize>(
-    sys: &System<C, N>,
-    rhs: &[f64],
-    lp: &mut SimplexWorkspace<T, L>,
+pub(crate) fn add_equilibrium<
+    const C: usize,
+    const N: usize,
+    const T: usize,
+    const L: usize,
+    R: Real,
+>(
+    sys: &System<C, N, R>,
+    rhs: &[R],
+    lp: &mut SimplexWorkspace<T, L, R>,
 ) -> Result<(), Error> {
     for a in 0..sys.n_nu() {
-        let b = rhs.get(a).copied().unwrap_or(0.0);
+        let b = rhs.get(a).copied().unwrap_or(R::ZERO);
         lp.add_row_with(Relation::Eq, b, |row| {
             for (x, &g) in row.iter_mut().zip(sys.g.row(a)) {
                 *x = g;
@@ -136,15 +152,21 @@ pub(crate) fn add_equilibrium<const C: usize, const N: usize, const T: usize, co
 }
 
 /// Adds `e lambda <= budget` (the sum of the normal components).
-pub(crate) fn add_budget<const C: usize, const N: usize, const T: usize, const L: usize>(
-    sys: &System<C, N>,
-    budget: f64,
-    lp: &mut SimplexWorkspace<T, L>,
+pub(crate) fn add_budget<
+    const C: usize,
+    const N: usize,
+    const T: usize,
+    const L: usize,
+    R: Real,
+>(
+    sys: &System<C, N, R>,
+    budget: R,
+    lp: &mut SimplexWorkspace<T, L, R>,
 ) -> Result<(), Error> {
     lp.add_row_with(Relation::Le, budget, |row| {
         for b in sys.blocks() {
             if let Some(x) = row.get_mut(b.offset) {
-                *x = 1.0;
+                *x = R::ONE;
             }
         }
     })?;
@@ -152,30 +174,37 @@ pub(crate) fn add_budget<const C: usize, const N: usize, const T: usize, const L
 }
 
 /// Starts an LP in lambda (l free variables) and d (index l, objective 1).
-fn begin<const C: usize, const N: usize, const T: usize, const L: usize>(
-    sys: &System<C, N>,
+fn begin<const C: usize, const N: usize, const T: usize, const L: usize, R: Real>(
+    sys: &System<C, N, R>,
     rows: usize,
-    d_lower: f64,
-    lp: &mut SimplexWorkspace<T, L>,
+    d_lower: R,
+    lp: &mut SimplexWorkspace<T, L, R>,
 ) -> Result<usize, Error> {
     sys.require_contacts()?;
     let l = sys.l();
     crate::lp::check_lp_capacity::<T, L>(l + 1, rows)?;
     lp.begin(l + 1)?;
     for k in 0..l {
-        lp.set_bounds(k, f64::NEG_INFINITY, f64::INFINITY)?;
+        lp.set_bounds(k, R::NEG_INFINITY, R::INFINITY)?;
     }
-    lp.set_bounds(l, d_lower, f64::INFINITY)?;
-    lp.set_objective_coef(l, 1.0)?;
+    lp.set_bounds(l, d_lower, R::INFINITY)?;
+    lp.set_objective_coef(l, R::ONE)?;
     Ok(l)
 }
 
 /// LP2: the frictional form closure metric d* (Definition 9).
-pub fn lp2<const C: usize, const N: usize, const T: usize, const L: usize, const F: usize>(
-    sys: &System<C, N>,
+pub fn lp2<
+    const C: usize,
+    const N: usize,
+    const T: usize,
+    const L: usize,
+    const F: usize,
+    R: Real,
+>(
+    sys: &System<C, N, R>,
     cone_settings: &ConeSettings,
     lp_settings: &SimplexSettings,
-    ws: &mut ForceWorkspace<T, L, F>,
+    ws: &mut ForceWorkspace<T, L, F, R>,
 ) -> Result<LpOutcome, Error> {
     cone_settings.validate()?;
     lp_settings.validate()?;
@@ -183,17 +212,24 @@ pub fn lp2<const C: usize, const N: usize, const T: usize, const L: usize, const
 }
 
 /// [`lp2`] with settings already validated.
-fn lp2_checked<const C: usize, const N: usize, const T: usize, const L: usize, const F: usize>(
-    sys: &System<C, N>,
+fn lp2_checked<
+    const C: usize,
+    const N: usize,
+    const T: usize,
+    const L: usize,
+    const F: usize,
+    R: Real,
+>(
+    sys: &System<C, N, R>,
     cone_settings: &ConeSettings,
     lp_settings: &SimplexSettings,
-    ws: &mut ForceWorkspace<T, L, F>,
+    ws: &mut ForceWorkspace<T, L, F, R>,
 ) -> Result<LpOutcome, Error> {
     ws.load_faces(sys, cone_settings)?;
     let program = Lp2Program {
         rhs: &[],
-        budget: sys.n_c() as f64,
-        d_lower: 0.0,
+        budget: R::from_f64(sys.n_c() as f64),
+        d_lower: R::ZERO,
     };
     solve_lp2(sys, &program, cone_settings, lp_settings, ws)
 }
@@ -207,12 +243,13 @@ pub(crate) fn solve_lp2<
     const T: usize,
     const L: usize,
     const F: usize,
+    R: Real,
 >(
-    sys: &System<C, N>,
-    program: &Lp2Program<'_>,
+    sys: &System<C, N, R>,
+    program: &Lp2Program<'_, R>,
     cone_settings: &ConeSettings,
     lp_settings: &SimplexSettings,
-    ws: &mut ForceWorkspace<T, L, F>,
+    ws: &mut ForceWorkspace<T, L, F, R>,
 ) -> Result<LpOutcome, Error> {
     let faces = ws.faces.rows();
     let Lp2Program {
@@ -239,42 +276,49 @@ pub(crate) fn solve_lp2<
 
 /// LP3: d* > 0 when an internal force with positive normal components
 /// lies in N(G) ∩ N(J^T), that is, cannot be controlled by the joints.
-pub fn lp3<const C: usize, const N: usize, const T: usize, const L: usize, const F: usize>(
-    sys: &System<C, N>,
+pub fn lp3<
+    const C: usize,
+    const N: usize,
+    const T: usize,
+    const L: usize,
+    const F: usize,
+    R: Real,
+>(
+    sys: &System<C, N, R>,
     lp_settings: &SimplexSettings,
-    ws: &mut ForceWorkspace<T, L, F>,
+    ws: &mut ForceWorkspace<T, L, F, R>,
 ) -> Result<LpOutcome, Error> {
     lp_settings.validate()?;
     lp3_checked(sys, lp_settings, &mut ws.lp)
 }
 
 /// [`lp3`] with settings already validated.
-fn lp3_checked<const C: usize, const N: usize, const T: usize, const L: usize>(
-    sys: &System<C, N>,
+fn lp3_checked<const C: usize, const N: usize, const T: usize, const L: usize, R: Real>(
+    sys: &System<C, N, R>,
     lp_settings: &SimplexSettings,
-    lp: &mut SimplexWorkspace<T, L>,
+    lp: &mut SimplexWorkspace<T, L, R>,
 ) -> Result<LpOutcome, Error> {
     let (n_nu, n_q, n_c) = (sys.n_nu(), sys.n_q(), sys.n_c());
-    let d = begin(sys, n_nu + n_q + n_c + 1, 0.0, lp)?;
+    let d = begin(sys, n_nu + n_q + n_c + 1, R::ZERO, lp)?;
     add_equilibrium(sys, &[], lp)?;
     for q in 0..n_q {
-        lp.add_row_with(Relation::Eq, 0.0, |row| {
+        lp.add_row_with(Relation::Eq, R::ZERO, |row| {
             for (k, x) in row.iter_mut().take(d).enumerate() {
                 *x = sys.j.get(k, q);
             }
         })?;
     }
     for b in sys.blocks() {
-        lp.add_row_with(Relation::Ge, 0.0, |row| {
+        lp.add_row_with(Relation::Ge, R::ZERO, |row| {
             if let Some(x) = row.get_mut(b.offset) {
-                *x = 1.0;
+                *x = R::ONE;
             }
             if let Some(x) = row.get_mut(d) {
-                *x = -1.0;
+                *x = -R::ONE;
             }
         })?;
     }
-    add_budget(sys, n_c as f64, lp)?;
+    add_budget(sys, R::from_f64(n_c as f64), lp)?;
     let r = lp.solve(lp_settings)?;
     // Independent check of the point against the printed program.
     let x = lp.solution();
@@ -376,13 +420,14 @@ pub fn force_closure<
     const T: usize,
     const L: usize,
     const F: usize,
+    R: Real,
 >(
-    sys: &System<C, N>,
+    sys: &System<C, N, R>,
     sub: &Subspaces,
     settings: &Settings,
     cone_settings: &ConeSettings,
     lp_settings: &SimplexSettings,
-    ws: &mut ForceWorkspace<T, L, F>,
+    ws: &mut ForceWorkspace<T, L, F, R>,
 ) -> Result<ForceClosure, Error> {
     settings.validate()?;
     cone_settings.validate()?;
@@ -402,11 +447,12 @@ pub(crate) fn force_closure_checked<
     const T: usize,
     const L: usize,
     const F: usize,
+    R: Real,
 >(
-    sys: &System<C, N>,
+    sys: &System<C, N, R>,
     sub: &Subspaces,
     config: &crate::Config,
-    ws: &mut ForceWorkspace<T, L, F>,
+    ws: &mut ForceWorkspace<T, L, F, R>,
 ) -> Result<ForceClosure, Error> {
     if sub.n_nu != sys.n_nu() || sub.l != sys.l() || sub.n_q != sys.n_q() {
         return Err(Error::Dimension {

@@ -21,6 +21,7 @@
 use super::force::Lp2Program;
 use crate::error::Error;
 use crate::linalg::mat::dot_abs;
+use crate::linalg::real::Real;
 use crate::lp::verify::Violation;
 use crate::mat::at;
 use crate::simplex::Relation;
@@ -31,11 +32,11 @@ use crate::system::System;
 /// (28.46), row-major, each row of l entries (one row of F per face of a
 /// contact's cone, whatever the cone's construction); `lambda` must have l
 /// entries and `faces` a multiple of l ([`Error::Dimension`] otherwise).
-pub fn lp2_violation<const C: usize, const N: usize>(
-    sys: &System<C, N>,
-    faces: &[f64],
-    lambda: &[f64],
-    d: f64,
+pub fn lp2_violation<const C: usize, const N: usize, R: Real>(
+    sys: &System<C, N, R>,
+    faces: &[R],
+    lambda: &[R],
+    d: R,
 ) -> Result<f64, Error> {
     check_point(sys, lambda)?;
     let l = sys.l();
@@ -48,8 +49,8 @@ pub fn lp2_violation<const C: usize, const N: usize>(
     }
     let program = Lp2Program {
         rhs: &[],
-        budget: sys.n_c() as f64,
-        d_lower: 0.0,
+        budget: R::from_f64(sys.n_c() as f64),
+        d_lower: R::ZERO,
     };
     let rows = faces.chunks_exact(l).map(|row| (0, row));
     Ok(lp2_point(sys, &program, rows, lambda, d))
@@ -58,18 +59,18 @@ pub fn lp2_violation<const C: usize, const N: usize>(
 /// The largest relative violation of the printed LP3 by `(lambda, d)`
 /// (J from `sys`); `lambda` must have l entries ([`Error::Dimension`]
 /// otherwise).
-pub fn lp3_violation<const C: usize, const N: usize>(
-    sys: &System<C, N>,
-    lambda: &[f64],
-    d: f64,
+pub fn lp3_violation<const C: usize, const N: usize, R: Real>(
+    sys: &System<C, N, R>,
+    lambda: &[R],
+    d: R,
 ) -> Result<f64, Error> {
     check_point(sys, lambda)?;
     Ok(lp3_point(sys, lambda, d))
 }
 
-fn check_point<const C: usize, const N: usize>(
-    sys: &System<C, N>,
-    lambda: &[f64],
+fn check_point<const C: usize, const N: usize, R: Real>(
+    sys: &System<C, N, R>,
+    lambda: &[R],
 ) -> Result<(), Error> {
     sys.require_contacts()?;
     if lambda.len() != sys.l() {
@@ -84,63 +85,63 @@ fn check_point<const C: usize, const N: usize>(
 
 /// The LP2 check on validated input: the rows of `program` and the face
 /// rows `faces`, each `(first column in lambda, entries)`.
-pub(crate) fn lp2_point<'f, const C: usize, const N: usize>(
-    sys: &System<C, N>,
-    program: &Lp2Program<'_>,
-    faces: impl IntoIterator<Item = (usize, &'f [f64])>,
-    lambda: &[f64],
-    d: f64,
+pub(crate) fn lp2_point<'f, const C: usize, const N: usize, R: Real>(
+    sys: &System<C, N, R>,
+    program: &Lp2Program<'_, R>,
+    faces: impl IntoIterator<Item = (usize, &'f [R])>,
+    lambda: &[R],
+    d: R,
 ) -> f64 {
-    let mut v = Violation(0.0);
+    let mut v = Violation(R::ZERO);
     common_rows(sys, program.rhs, program.budget, lambda, &mut v);
     let lower = if program.d_lower.is_finite() {
         program.d_lower
     } else {
         d
     };
-    v.row(d, libm::fabs(d), Relation::Ge, lower);
+    v.row(d, d.abs(), Relation::Ge, lower);
     for (offset, face) in faces {
         let (sum, abs) = dot_abs(face.iter().copied(), lambda.iter().skip(offset).copied());
-        v.row(sum - d, abs + libm::fabs(d), Relation::Ge, 0.0);
+        v.row(sum - d, abs + d.abs(), Relation::Ge, R::ZERO);
     }
-    v.0
+    v.0.to_f64()
 }
 
 /// The LP3 check on validated input.
-pub(crate) fn lp3_point<const C: usize, const N: usize>(
-    sys: &System<C, N>,
-    lambda: &[f64],
-    d: f64,
+pub(crate) fn lp3_point<const C: usize, const N: usize, R: Real>(
+    sys: &System<C, N, R>,
+    lambda: &[R],
+    d: R,
 ) -> f64 {
-    let mut v = Violation(0.0);
-    common_rows(sys, &[], sys.n_c() as f64, lambda, &mut v);
-    v.row(d, libm::fabs(d), Relation::Ge, 0.0);
+    let mut v = Violation(R::ZERO);
+    common_rows(sys, &[], R::from_f64(sys.n_c() as f64), lambda, &mut v);
+    v.row(d, d.abs(), Relation::Ge, R::ZERO);
     let l = sys.l();
     for q in 0..sys.n_q() {
         v.dot_row(
             (0..l).map(|k| sys.j.get(k, q)),
             lambda.iter().copied(),
             Relation::Eq,
-            0.0,
+            R::ZERO,
         );
     }
     for b in sys.blocks() {
         let n = at(lambda, b.offset);
-        v.row(n - d, libm::fabs(n) + libm::fabs(d), Relation::Ge, 0.0);
+        v.row(n - d, n.abs() + d.abs(), Relation::Ge, R::ZERO);
     }
-    v.0
+    v.0.to_f64()
 }
 
 /// `G lambda = rhs` (missing entries are 0) and `e lambda <= budget`.
-fn common_rows<const C: usize, const N: usize>(
-    sys: &System<C, N>,
-    rhs: &[f64],
-    budget: f64,
-    lambda: &[f64],
-    v: &mut Violation,
+fn common_rows<const C: usize, const N: usize, R: Real>(
+    sys: &System<C, N, R>,
+    rhs: &[R],
+    budget: R,
+    lambda: &[R],
+    v: &mut Violation<R>,
 ) {
     for a in 0..sys.n_nu() {
-        let b = rhs.get(a).copied().unwrap_or(0.0);
+        let b = rhs.get(a).copied().unwrap_or(R::ZERO);
         v.dot_row(
             sys.g.row(a).iter().copied(),
             lambda.iter().copied(),
@@ -148,9 +149,9 @@ fn common_rows<const C: usize, const N: usize>(
             b,
         );
     }
-    let (sum, abs) = sys.blocks().iter().fold((0.0, 0.0), |(s, t), b| {
+    let (sum, abs) = sys.blocks().iter().fold((R::ZERO, R::ZERO), |(s, t), b| {
         let n = at(lambda, b.offset);
-        (s + n, t + libm::fabs(n))
+        (s + n, t + n.abs())
     });
     v.row(sum, abs, Relation::Le, budget);
 }

@@ -69,6 +69,7 @@ use core::fmt;
 
 use crate::config::Settings;
 use crate::error::{Error, Item};
+use crate::linalg::real::Real;
 use crate::simplex::{Relation, SimplexResult, SimplexSettings, SimplexWorkspace, Status};
 use crate::svd::SvdWorkspace;
 use crate::system::System;
@@ -158,21 +159,23 @@ pub struct FormClosure {
 /// Buffers of the Form Closure Test: the LP tableau and the SVD of G_n.
 /// `const fn new`, so it can be a `static`.
 #[derive(Debug, Clone)]
-pub struct ClosureWorkspace<const T: usize, const L: usize, const S: usize> {
+pub struct ClosureWorkspace<const T: usize, const L: usize, const S: usize, R: Real = f64> {
     /// The simplex workspace; after a test it holds LP1's solution
     /// (see [`lp1_lambda`]).
-    pub lp: SimplexWorkspace<T, L>,
+    pub lp: SimplexWorkspace<T, L, R>,
     /// The SVD workspace used for rank(G_n).
-    pub svd: SvdWorkspace<S>,
+    pub svd: SvdWorkspace<S, S, S, R>,
 }
 
-impl<const T: usize, const L: usize, const S: usize> Default for ClosureWorkspace<T, L, S> {
+impl<const T: usize, const L: usize, const S: usize, R: Real> Default
+    for ClosureWorkspace<T, L, S, R>
+{
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<const T: usize, const L: usize, const S: usize> ClosureWorkspace<T, L, S> {
+impl<const T: usize, const L: usize, const S: usize, R: Real> ClosureWorkspace<T, L, S, R> {
     /// Empty buffers.
     pub const fn new() -> Self {
         Self {
@@ -242,8 +245,14 @@ impl RowSet {
 
 /// G_n entry (wrench row a, contact i): G's normal-force column of contact i.
 #[inline]
-pub(super) fn gn<const C: usize, const N: usize>(sys: &System<C, N>, a: usize, i: usize) -> f64 {
-    sys.blocks().get(i).map_or(0.0, |b| sys.g.get(a, b.offset))
+pub(super) fn gn<const C: usize, const N: usize, R: Real>(
+    sys: &System<C, N, R>,
+    a: usize,
+    i: usize,
+) -> R {
+    sys.blocks()
+        .get(i)
+        .map_or(R::ZERO, |b| sys.g.get(a, b.offset))
 }
 
 /// rank(G_n) restricted to `rows` (`None`: all n_nu rows), with the kernel's
@@ -256,22 +265,30 @@ pub fn normal_rank<
     const U: usize,
     const V: usize,
     const K: usize,
+    R: Real,
 >(
-    sys: &System<C, N>,
+    sys: &System<C, N, R>,
     rows: Option<&[usize]>,
     settings: &Settings,
-    svd: &mut SvdWorkspace<U, V, K>,
+    svd: &mut SvdWorkspace<U, V, K, R>,
 ) -> Result<usize, Error> {
     sys.require_contacts()?;
     let set = RowSet::new(sys.n_nu(), rows)?;
     rank_of(sys, &set, settings, svd)
 }
 
-fn rank_of<const C: usize, const N: usize, const U: usize, const V: usize, const K: usize>(
-    sys: &System<C, N>,
+fn rank_of<
+    const C: usize,
+    const N: usize,
+    const U: usize,
+    const V: usize,
+    const K: usize,
+    R: Real,
+>(
+    sys: &System<C, N, R>,
     set: &RowSet,
     settings: &Settings,
-    svd: &mut SvdWorkspace<U, V, K>,
+    svd: &mut SvdWorkspace<U, V, K, R>,
 ) -> Result<usize, Error> {
     let r = set.as_slice();
     // Moment rows in units of the grasp's characteristic length, as in the
@@ -280,7 +297,7 @@ fn rank_of<const C: usize, const N: usize, const U: usize, const V: usize, const
     // The SVD of G_n^T (n_c x k): its column k is wrench row r[k] of G_n.
     let info = svd.compute_columns(sys.n_c(), set.len, 'G', settings, |k, col| {
         let a = r.get(k).copied().unwrap_or(usize::MAX);
-        let w = if sys.is_moment_row(a) { f } else { 1.0 };
+        let w = if sys.is_moment_row(a) { f } else { R::ONE };
         for (i, x) in col.iter_mut().enumerate() {
             *x = gn(sys, a, i) * w;
         }
@@ -304,12 +321,12 @@ pub(super) fn check_variant(v: Lp1Variant) -> Result<(), Error> {
 /// full rank) and `Status::Infeasible` not. The variables in the workspace
 /// are `(mu_1..mu_nc, d)` with `lambda = mu + 1 d` (Standard, Signed) or
 /// `lambda` (Binary); [`lp1_lambda`] returns lambda.
-pub fn lp1<const C: usize, const N: usize, const T: usize, const L: usize>(
-    sys: &System<C, N>,
+pub fn lp1<const C: usize, const N: usize, const T: usize, const L: usize, R: Real>(
+    sys: &System<C, N, R>,
     rows: Option<&[usize]>,
     variant: Lp1Variant,
     lp_settings: &SimplexSettings,
-    ws: &mut SimplexWorkspace<T, L>,
+    ws: &mut SimplexWorkspace<T, L, R>,
 ) -> Result<SimplexResult, Error> {
     sys.require_contacts()?;
     check_variant(variant)?;
@@ -327,12 +344,12 @@ fn lp1_shape(variant: Lp1Variant, n_c: usize, k: usize) -> (usize, usize) {
     }
 }
 
-fn solve_lp1<const C: usize, const N: usize, const T: usize, const L: usize>(
-    sys: &System<C, N>,
+fn solve_lp1<const C: usize, const N: usize, const T: usize, const L: usize, R: Real>(
+    sys: &System<C, N, R>,
     set: &RowSet,
     variant: Lp1Variant,
     lp_settings: &SimplexSettings,
-    ws: &mut SimplexWorkspace<T, L>,
+    ws: &mut SimplexWorkspace<T, L, R>,
 ) -> Result<SimplexResult, Error> {
     let n_c = sys.n_c();
     let (vars, lp_rows) = lp1_shape(variant, n_c, set.len);
@@ -341,10 +358,10 @@ fn solve_lp1<const C: usize, const N: usize, const T: usize, const L: usize>(
     match variant {
         Lp1Variant::Binary => {
             for i in 0..n_c {
-                ws.set_bounds(i, 1.0, f64::INFINITY)?;
+                ws.set_bounds(i, R::ONE, R::INFINITY)?;
             }
             for &a in set.as_slice() {
-                ws.add_row_with(Relation::Eq, 0.0, |row| {
+                ws.add_row_with(Relation::Eq, R::ZERO, |row| {
                     for (i, x) in row.iter_mut().enumerate() {
                         *x = gn(sys, a, i);
                     }
@@ -353,14 +370,14 @@ fn solve_lp1<const C: usize, const N: usize, const T: usize, const L: usize>(
         }
         Lp1Variant::Standard | Lp1Variant::Signed { .. } => {
             let d = n_c;
-            ws.set_objective_coef(d, 1.0)?;
+            ws.set_objective_coef(d, R::ONE)?;
             if let Lp1Variant::Signed { big } = variant {
-                ws.set_bounds(d, -big, f64::INFINITY)?;
+                ws.set_bounds(d, -R::from_f64(big), R::INFINITY)?;
             }
             // (28.37) in mu, d: G_n mu + (G_n 1) d = 0.
             for &a in set.as_slice() {
-                ws.add_row_with(Relation::Eq, 0.0, |row| {
-                    let mut sum = 0.0;
+                ws.add_row_with(Relation::Eq, R::ZERO, |row| {
+                    let mut sum = R::ZERO;
                     for (i, x) in row.iter_mut().take(n_c).enumerate() {
                         let g = gn(sys, a, i);
                         *x = g;
@@ -376,10 +393,10 @@ fn solve_lp1<const C: usize, const N: usize, const T: usize, const L: usize>(
                 Lp1Variant::Signed { .. } => Relation::Eq,
                 _ => Relation::Le,
             };
-            let nc = n_c as f64;
+            let nc = R::from_f64(n_c as f64);
             ws.add_row_with(rel, nc, |row| {
                 for x in row.iter_mut().take(n_c) {
-                    *x = 1.0;
+                    *x = R::ONE;
                 }
                 if let Some(x) = row.get_mut(d) {
                     *x = nc;
@@ -393,13 +410,13 @@ fn solve_lp1<const C: usize, const N: usize, const T: usize, const L: usize>(
 /// Writes LP1's contact intensities lambda (n_c entries) from a workspace in
 /// which [`lp1`] or [`form_closure`] solved `variant`, and returns n_c.
 /// `out` must hold n_c entries ([`Error::Dimension`] otherwise).
-pub fn lp1_lambda<const T: usize, const L: usize>(
-    ws: &SimplexWorkspace<T, L>,
+pub fn lp1_lambda<const T: usize, const L: usize, R: Real>(
+    ws: &SimplexWorkspace<T, L, R>,
     variant: Lp1Variant,
-    out: &mut [f64],
+    out: &mut [R],
 ) -> Result<usize, Error> {
     let (n_c, d) = match variant {
-        Lp1Variant::Binary => (ws.n_vars(), 0.0),
+        Lp1Variant::Binary => (ws.n_vars(), R::ZERO),
         _ => {
             let n_c = ws.n_vars().saturating_sub(1);
             (n_c, ws.value(n_c))
@@ -431,13 +448,14 @@ pub fn form_closure<
     const T: usize,
     const L: usize,
     const S: usize,
+    R: Real,
 >(
-    sys: &System<C, N>,
+    sys: &System<C, N, R>,
     rows: Option<&[usize]>,
     variant: Lp1Variant,
     settings: &Settings,
     lp_settings: &SimplexSettings,
-    ws: &mut ClosureWorkspace<T, L, S>,
+    ws: &mut ClosureWorkspace<T, L, S, R>,
 ) -> Result<FormClosure, Error> {
     settings.validate()?;
     lp_settings.validate()?;
@@ -460,13 +478,14 @@ pub(crate) fn form_closure_checked<
     const U: usize,
     const V: usize,
     const K: usize,
+    R: Real,
 >(
-    sys: &System<C, N>,
+    sys: &System<C, N, R>,
     rows: Option<&[usize]>,
     variant: Lp1Variant,
     config: &crate::Config,
-    lp: &mut SimplexWorkspace<T, L>,
-    svd: &mut SvdWorkspace<U, V, K>,
+    lp: &mut SimplexWorkspace<T, L, R>,
+    svd: &mut SvdWorkspace<U, V, K, R>,
 ) -> Result<FormClosure, Error> {
     let (settings, lp_settings) = (&config.tolerances, &config.lp);
     sys.require_contacts()?;
@@ -533,20 +552,20 @@ pub(crate) fn form_closure_checked<
 
 /// Largest relative violation of the printed LP1 (or the variant's rows) by
 /// the point in `ws` ([`super::lp1_check::point_violation`]).
-fn lp1_violation<const C: usize, const N: usize, const T: usize, const L: usize>(
-    sys: &System<C, N>,
+fn lp1_violation<const C: usize, const N: usize, const T: usize, const L: usize, R: Real>(
+    sys: &System<C, N, R>,
     set: &RowSet,
     variant: Lp1Variant,
-    ws: &SimplexWorkspace<T, L>,
+    ws: &SimplexWorkspace<T, L, R>,
 ) -> f64 {
     let n_c = sys.n_c();
     let (d, shift) = match variant {
-        Lp1Variant::Binary => (1.0, 0.0),
+        Lp1Variant::Binary => (R::ONE, R::ZERO),
         _ => {
             let d = ws.value(n_c);
             (d, d)
         }
     };
     // lambda = mu + d (Standard, Signed) or lambda = x (Binary, lambda >= 1).
-    super::lp1_check::point_violation(sys, set, variant, |i| ws.value(i) + shift, d)
+    super::lp1_check::point_violation(sys, set, variant, |i| ws.value(i) + shift, d).to_f64()
 }

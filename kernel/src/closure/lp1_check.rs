@@ -18,6 +18,7 @@
 
 use super::form::{Lp1Variant, RowSet, check_variant, gn};
 use crate::error::Error;
+use crate::linalg::real::Real;
 use crate::lp::verify::Violation;
 use crate::mat::at;
 use crate::simplex::Relation;
@@ -27,12 +28,12 @@ use crate::system::System;
 /// `(lambda, d)`, over the wrench rows `rows` (`None`: all n_nu; 0-based, as
 /// in [`super::form_closure`]). `lambda` must have n_c entries
 /// ([`Error::Dimension`] otherwise).
-pub fn lp1_violation<const C: usize, const N: usize>(
-    sys: &System<C, N>,
+pub fn lp1_violation<const C: usize, const N: usize, R: Real>(
+    sys: &System<C, N, R>,
     rows: Option<&[usize]>,
     variant: Lp1Variant,
-    lambda: &[f64],
-    d: f64,
+    lambda: &[R],
+    d: R,
 ) -> Result<f64, Error> {
     sys.require_contacts()?;
     check_variant(variant)?;
@@ -46,39 +47,39 @@ pub fn lp1_violation<const C: usize, const N: usize>(
         });
     }
     let d = match variant {
-        Lp1Variant::Binary => 1.0,
+        Lp1Variant::Binary => R::ONE,
         _ => d,
     };
-    Ok(point_violation(sys, &set, variant, |i| at(lambda, i), d))
+    Ok(point_violation(sys, &set, variant, |i| at(lambda, i), d).to_f64())
 }
 
 /// The check on validated input: `lambda(i)` for i < n_c, and the bound d
 /// of the rows (28.38) (1 for the binary variant).
-pub(super) fn point_violation<const C: usize, const N: usize>(
-    sys: &System<C, N>,
+pub(super) fn point_violation<const C: usize, const N: usize, R: Real>(
+    sys: &System<C, N, R>,
     set: &RowSet,
     variant: Lp1Variant,
-    lambda: impl Fn(usize) -> f64,
-    d: f64,
-) -> f64 {
+    lambda: impl Fn(usize) -> R,
+    d: R,
+) -> R {
     let n_c = sys.n_c();
-    let mut v = Violation::default();
+    let mut v = Violation::<R>::default();
     for &a in set.as_slice() {
         v.dot_row(
             (0..n_c).map(|i| gn(sys, a, i)),
             (0..n_c).map(&lambda),
             Relation::Eq,
-            0.0,
+            R::ZERO,
         );
     }
-    let (mut total, mut total_abs) = (0.0, 0.0);
+    let (mut total, mut total_abs) = (R::ZERO, R::ZERO);
     for i in 0..n_c {
         let x = lambda(i);
-        v.row(x, libm::fabs(x), Relation::Ge, d);
+        v.row(x, x.abs(), Relation::Ge, d);
         total += x;
-        total_abs += libm::fabs(x);
+        total_abs += x.abs();
     }
-    let nc = n_c as f64;
+    let nc = R::from_f64(n_c as f64);
     match variant {
         Lp1Variant::Binary => {}
         Lp1Variant::Standard => v.row(total, total_abs, Relation::Le, nc),

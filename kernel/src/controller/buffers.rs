@@ -7,6 +7,7 @@ use crate::config::Config;
 use crate::error::Error;
 use crate::force::ForceWorkspace;
 use crate::grasp::Grasp;
+use crate::linalg::real::Real;
 use crate::simplex::{Basis, Status};
 use crate::system::{Matrices, System};
 
@@ -29,15 +30,16 @@ pub struct SolverWorkspace<
     const L: usize,
     const F: usize,
     const LAMBDA: usize,
+    R: Real = f64,
 > {
-    system: System<C, N>,
-    force: ForceWorkspace<T, L, F>,
+    system: System<C, N, R>,
+    force: ForceWorkspace<T, L, F, R>,
     basis: Basis<L>,
-    grasp: Grasp<C, Q>,
-    frames: KeptFrames<C>,
-    lambda: [f64; LAMBDA],
-    tau: [f64; Q],
-    friction_use: [Option<f64>; C],
+    grasp: Grasp<C, Q, R>,
+    frames: KeptFrames<C, R>,
+    lambda: [R; LAMBDA],
+    tau: [R; Q],
+    friction_use: [Option<R>; C],
     contact_limits: [ContactLimits; C],
     joint_limits: [Option<TorqueBound>; Q],
 }
@@ -50,7 +52,8 @@ impl<
     const L: usize,
     const F: usize,
     const LAMBDA: usize,
-> SolverWorkspace<C, Q, N, T, L, F, LAMBDA>
+    R: Real,
+> SolverWorkspace<C, Q, N, T, L, F, LAMBDA, R>
 {
     /// Empty buffers. A size too small for `C` contacts and `Q` joints fails
     /// to compile.
@@ -67,8 +70,8 @@ impl<
             basis: Basis::new(),
             grasp: Grasp::new(crate::frame::Space::Spatial),
             frames: KeptFrames::new(),
-            lambda: [0.0; LAMBDA],
-            tau: [0.0; Q],
+            lambda: [R::ZERO; LAMBDA],
+            tau: [R::ZERO; Q],
             friction_use: [None; C],
             contact_limits: [ContactLimits::NONE; C],
             joint_limits: [None; Q],
@@ -84,7 +87,8 @@ impl<
     const L: usize,
     const F: usize,
     const LAMBDA: usize,
-> Default for SolverWorkspace<C, Q, N, T, L, F, LAMBDA>
+    R: Real,
+> Default for SolverWorkspace<C, Q, N, T, L, F, LAMBDA, R>
 {
     fn default() -> Self {
         Self::new()
@@ -94,7 +98,11 @@ impl<
 /// What [`crate::ContactForceSolver`] needs of its buffers; implemented by
 /// [`SolverWorkspace`] for every size. Use it through
 /// [`crate::ContactForceSolver`].
-pub trait ForceBuffers {
+pub trait ForceBuffers: Sized {
+    /// The scalar the buffers compute in.
+    type Scalar: Real;
+    /// Empty buffers (all zero), for `const` construction.
+    const EMPTY: Self;
     /// The grasp type that fits.
     type Grasp;
     /// The system type held.
@@ -104,11 +112,15 @@ pub trait ForceBuffers {
     /// builds its faces.
     fn load_grasp(&mut self, grasp: &Self::Grasp, config: &Config) -> Result<(), Error>;
     /// Copies explicit matrices and builds the faces.
-    fn load_matrices(&mut self, m: &Matrices<'_>, config: &Config) -> Result<(), Error>;
+    fn load_matrices(
+        &mut self,
+        m: &Matrices<'_, Self::Scalar>,
+        config: &Config,
+    ) -> Result<(), Error>;
     /// Copies a system of any capacity and builds the faces.
     fn load_system<const C2: usize, const N2: usize>(
         &mut self,
-        sys: &System<C2, N2>,
+        sys: &System<C2, N2, Self::Scalar>,
         config: &Config,
     ) -> Result<(), Error>;
     /// Rebuilds the faces of the loaded system for a new configuration.
@@ -117,11 +129,11 @@ pub trait ForceBuffers {
     /// from the last optimal basis when `warm` and it fits.
     fn forces(
         &mut self,
-        g: &[f64],
+        g: &[Self::Scalar],
         request: &ForceRequest<'_>,
         config: &Config,
         warm: bool,
-    ) -> Result<ContactForces<'_>, Error>;
+    ) -> Result<ContactForces<'_, Self::Scalar>, Error>;
     /// Forgets the last basis and the kept contact frames.
     fn forget(&mut self);
     /// The loaded system.
@@ -136,12 +148,15 @@ impl<
     const L: usize,
     const F: usize,
     const LAMBDA: usize,
-> ForceBuffers for SolverWorkspace<C, Q, N, T, L, F, LAMBDA>
+    R: Real,
+> ForceBuffers for SolverWorkspace<C, Q, N, T, L, F, LAMBDA, R>
 {
-    type Grasp = Grasp<C, Q>;
-    type System = System<C, N>;
+    type Scalar = R;
+    const EMPTY: Self = Self::new();
+    type Grasp = Grasp<C, Q, R>;
+    type System = System<C, N, R>;
 
-    fn load_grasp(&mut self, grasp: &Grasp<C, Q>, config: &Config) -> Result<(), Error> {
+    fn load_grasp(&mut self, grasp: &Grasp<C, Q, R>, config: &Config) -> Result<(), Error> {
         self.grasp.clone_from(grasp);
         self.frames.transport(&mut self.grasp);
         self.system.begin_empty();
@@ -154,7 +169,7 @@ impl<
         self.reload_faces(config)
     }
 
-    fn load_matrices(&mut self, m: &Matrices<'_>, config: &Config) -> Result<(), Error> {
+    fn load_matrices(&mut self, m: &Matrices<'_, R>, config: &Config) -> Result<(), Error> {
         self.frames.clear();
         self.system.begin_empty();
         self.system.from_matrices(m, &config.tolerances)?;
@@ -163,7 +178,7 @@ impl<
 
     fn load_system<const C2: usize, const N2: usize>(
         &mut self,
-        sys: &System<C2, N2>,
+        sys: &System<C2, N2, R>,
         config: &Config,
     ) -> Result<(), Error> {
         self.frames.clear();
@@ -185,18 +200,18 @@ impl<
 
     fn forces(
         &mut self,
-        g: &[f64],
+        g: &[R],
         request: &ForceRequest<'_>,
         config: &Config,
         warm: bool,
-    ) -> Result<ContactForces<'_>, Error> {
+    ) -> Result<ContactForces<'_, R>, Error> {
         let sys = &self.system;
         if sys.n_c() == 0 {
             return Err(Error::NotLoaded);
         }
         let settings = &config.tolerances;
         let (n_nu, n_c, n_q) = (sys.n_nu(), sys.n_c(), sys.n_q());
-        let mut minus_g = [0.0; 6];
+        let mut minus_g = [R::ZERO; 6];
         check_wrench(g, n_nu, settings, &mut minus_g)?;
         request.validate(n_c, n_q, settings)?;
         let (lp, faces) = self.force.split();
@@ -238,7 +253,7 @@ impl<
             *t = lambda
                 .iter()
                 .enumerate()
-                .map(|(k, x)| sys.j.get(k, q) * x)
+                .map(|(k, x)| sys.j.get(k, q) * *x)
                 .sum();
         }
         let friction_use = self.friction_use.get_mut(..n_c).unwrap_or(&mut []);
@@ -258,8 +273,9 @@ impl<
         let grip = out.d.map(|_| {
             sys.blocks()
                 .iter()
-                .map(|b| lambda.get(b.offset).copied().unwrap_or(0.0))
-                .sum()
+                .map(|b| lambda.get(b.offset).copied().unwrap_or(R::ZERO))
+                .sum::<R>()
+                .to_f64()
         });
         Ok(ContactForces {
             status,
@@ -282,28 +298,28 @@ impl<
         self.frames.clear();
     }
 
-    fn system(&self) -> &System<C, N> {
+    fn system(&self) -> &System<C, N, R> {
         &self.system
     }
 }
 
 /// `|lambda_t| / (mu lambda_n)` of one contact's components (n, t, o[, m_n])
 /// on the exact Coulomb cone; `None` for PwoF or when `mu lambda_n <= 0`.
-fn friction_use_of(
-    part: &[f64],
-    mu: f64,
+fn friction_use_of<R: Real>(
+    part: &[R],
+    mu: R,
     model: crate::ContactModel,
     space: crate::Space,
-) -> Option<f64> {
+) -> Option<R> {
     if model == crate::ContactModel::PwoF {
         return None;
     }
-    let n = part.first().copied().unwrap_or(0.0);
-    let t = part.get(1).copied().unwrap_or(0.0);
+    let n = part.first().copied().unwrap_or(R::ZERO);
+    let t = part.get(1).copied().unwrap_or(R::ZERO);
     let o = match space {
-        crate::Space::Spatial => part.get(2).copied().unwrap_or(0.0),
-        crate::Space::Planar => 0.0,
+        crate::Space::Spatial => part.get(2).copied().unwrap_or(R::ZERO),
+        crate::Space::Planar => R::ZERO,
     };
     let cap = mu * n;
-    (cap > 0.0).then(|| libm::hypot(t, o) / cap)
+    (cap > R::ZERO).then(|| t.hypot(o) / cap)
 }

@@ -16,6 +16,7 @@ use nalgebra::Vector3;
 
 use crate::frame::{Space, default_tangent};
 use crate::grasp::Grasp;
+use crate::linalg::real::Real;
 
 /// A transported tangent shorter than this (before normalising: the normal
 /// turned by more than 60 degrees since the last load) is not used; the
@@ -24,16 +25,16 @@ const MIN_PROJECTION: f64 = 0.5;
 
 /// The tangents of the last load, per contact.
 #[derive(Debug, Clone)]
-pub(crate) struct KeptFrames<const C: usize> {
-    tangents: [[f64; 3]; C],
+pub(crate) struct KeptFrames<const C: usize, R: Real = f64> {
+    tangents: [[R; 3]; C],
     /// Contacts recorded (0: none).
     count: usize,
 }
 
-impl<const C: usize> KeptFrames<C> {
+impl<const C: usize, R: Real> KeptFrames<C, R> {
     pub(crate) const fn new() -> Self {
         Self {
-            tangents: [[0.0; 3]; C],
+            tangents: [[R::ZERO; 3]; C],
             count: 0,
         }
     }
@@ -46,7 +47,7 @@ impl<const C: usize> KeptFrames<C> {
     /// Gives each contact of `grasp` without a tangent the last load's
     /// tangent projected onto the plane of its new normal and normalised
     /// (spatial grasps with the same number of contacts only).
-    pub(crate) fn transport<const Q: usize>(&self, grasp: &mut Grasp<C, Q>) {
+    pub(crate) fn transport<const Q: usize>(&self, grasp: &mut Grasp<C, Q, R>) {
         if grasp.space != Space::Spatial || self.count != grasp.contacts().len() {
             return;
         }
@@ -56,20 +57,21 @@ impl<const C: usize> KeptFrames<C> {
             }
             let n = Vector3::from(c.normal);
             let p = Vector3::from(*prev);
-            let nn = n.norm_squared();
-            if !(nn > 0.0 && nn.is_finite()) {
+            // n . n: nalgebra's norm_squared, the same sum.
+            let nn = n.dot(&n);
+            if !(nn > R::ZERO && nn.is_finite()) {
                 continue;
             }
             let t = p - n * (p.dot(&n) / nn);
-            let norm = t.norm();
-            if norm > MIN_PROJECTION {
+            let norm = crate::frame::norm(&t);
+            if norm > R::from_f64(MIN_PROJECTION) {
                 c.tangent = Some((t / norm).into());
             }
         }
     }
 
     /// Records the tangent each contact of `grasp` was loaded with.
-    pub(crate) fn record<const Q: usize>(&mut self, grasp: &Grasp<C, Q>) {
+    pub(crate) fn record<const Q: usize>(&mut self, grasp: &Grasp<C, Q, R>) {
         self.count = 0;
         if grasp.space != Space::Spatial {
             return;

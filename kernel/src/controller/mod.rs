@@ -70,30 +70,34 @@ pub use request::{ForceRequest, Objective};
 use crate::caps::Capacity;
 use crate::config::{Config, ConfigSlot};
 use crate::error::Error;
+use crate::linalg::real::Real;
 use crate::system::{Matrices, System};
 
 /// The per-cycle contact-force solve with every buffer owned (see the module
 /// docs). `K` is the capacity ([`crate::caps::Shipped`], [`crate::caps::Small`], or one
-/// made with [`capacity!`](crate::capacity)).
-pub struct ContactForceSolver<K: Capacity> {
-    buffers: K::Forces,
+/// made with [`capacity!`](crate::capacity)); `R` the scalar (`f64` unless
+/// chosen: `ContactForceSolver<K, f32>` computes in single precision, with
+/// the `f32` defaults of [`Real::CONFIG`]).
+pub struct ContactForceSolver<K: Capacity, R: Real = f64> {
+    buffers: K::Forces<R>,
     config: ConfigSlot,
     /// Warm start switched off (false, all-zero, is the default: on).
     cold: bool,
 }
 
-impl<K: Capacity> Default for ContactForceSolver<K> {
+impl<K: Capacity, R: Real> Default for ContactForceSolver<K, R> {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<K: Capacity> ContactForceSolver<K> {
-    /// A solver with [`Config::DEFAULT`], nothing loaded; `const`, so it can
+impl<K: Capacity, R: Real> ContactForceSolver<K, R> {
+    /// A solver with the defaults of its scalar ([`Real::CONFIG`]:
+    /// [`Config::DEFAULT`] for `f64`), nothing loaded; `const`, so it can
     /// initialise a `static`.
     pub const fn new() -> Self {
         Self {
-            buffers: K::FORCES,
+            buffers: <K::Forces<R> as ForceBuffers>::EMPTY,
             config: ConfigSlot::UNSET,
             cold: false,
         }
@@ -104,33 +108,33 @@ impl<K: Capacity> ContactForceSolver<K> {
     pub fn set_config(&mut self, config: Config) -> Result<(), Error> {
         config.validate()?;
         self.config.set(config);
-        self.buffers.reload_faces(self.config.get())
+        self.buffers.reload_faces(self.config.get::<R>())
     }
 
     /// The configuration in use.
     pub fn config(&self) -> &Config {
-        self.config.get()
+        self.config.get::<R>()
     }
 
     /// Loads a grasp given by its geometry: G, J (28.18) and every contact's
     /// friction faces (28.45). A contact given without a tangent gets the
     /// last load's tangent transported onto its normal ([`frames`]; the
     /// default tangent on the first load). On error nothing stays loaded.
-    pub fn load(&mut self, grasp: &K::Grasp) -> Result<(), Error> {
-        self.buffers.load_grasp(grasp, self.config.get())
+    pub fn load(&mut self, grasp: &K::Grasp<R>) -> Result<(), Error> {
+        self.buffers.load_grasp(grasp, self.config.get::<R>())
     }
 
     /// Loads a grasp given by its matrices G and J.
-    pub fn load_matrices(&mut self, m: &Matrices<'_>) -> Result<(), Error> {
-        self.buffers.load_matrices(m, self.config.get())
+    pub fn load_matrices(&mut self, m: &Matrices<'_, R>) -> Result<(), Error> {
+        self.buffers.load_matrices(m, self.config.get::<R>())
     }
 
     /// Loads a system built elsewhere (any capacity that fits this one).
     pub fn load_system<const C2: usize, const N2: usize>(
         &mut self,
-        sys: &System<C2, N2>,
+        sys: &System<C2, N2, R>,
     ) -> Result<(), Error> {
-        self.buffers.load_system(sys, self.config.get())
+        self.buffers.load_system(sys, self.config.get::<R>())
     }
 
     /// One controller cycle: the contact forces holding the object against
@@ -144,19 +148,23 @@ impl<K: Capacity> ContactForceSolver<K> {
     /// is loaded.
     pub fn forces(
         &mut self,
-        g: &[f64],
+        g: &[R],
         request: &ForceRequest<'_>,
-    ) -> Result<ContactForces<'_>, Error> {
+    ) -> Result<ContactForces<'_, R>, Error> {
         self.buffers
-            .forces(g, request, self.config.get(), !self.cold)
+            .forces(g, request, self.config.get::<R>(), !self.cold)
     }
 
     /// The margin objective with `budget` (in (0, max_magnitude]; the
     /// margin scales with it), s = 1 and no limits, solved cold: the
     /// program and answers this solver always gave.
-    pub fn resist(&mut self, g: &[f64], budget: f64) -> Result<ContactForces<'_>, Error> {
-        self.buffers
-            .forces(g, &ForceRequest::margin(budget), self.config.get(), false)
+    pub fn resist(&mut self, g: &[R], budget: f64) -> Result<ContactForces<'_, R>, Error> {
+        self.buffers.forces(
+            g,
+            &ForceRequest::margin(budget),
+            self.config.get::<R>(),
+            false,
+        )
     }
 
     /// Turns the warm start of [`forces`](Self::forces) on (the default) or
@@ -173,7 +181,7 @@ impl<K: Capacity> ContactForceSolver<K> {
     }
 
     /// The loaded system (G, J, contact blocks).
-    pub fn system(&self) -> &<K::Forces as ForceBuffers>::System {
+    pub fn system(&self) -> &<K::Forces<R> as ForceBuffers>::System {
         self.buffers.system()
     }
 }

@@ -4,6 +4,7 @@
 //! family of limits the simplex's last point violates.
 
 use crate::force::LpOutcome;
+use crate::linalg::real::Real;
 use crate::simplex::Status;
 
 use super::request::Objective;
@@ -96,7 +97,7 @@ pub struct Blocking {
 /// One cycle's answer of [`crate::ContactForceSolver::forces`] (and of
 /// [`crate::ContactForceSolver::resist`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ContactForces<'a> {
+pub struct ContactForces<'a, R: Real = f64> {
     /// Resisted or not.
     pub status: Resist,
     /// The objective solved.
@@ -115,23 +116,23 @@ pub struct ContactForces<'a> {
     pub lp: LpOutcome,
     /// The solve started from the last cycle's basis.
     pub warm: bool,
-    pub(crate) lambda: &'a [f64],
-    pub(crate) tau: &'a [f64],
-    pub(crate) friction_use: &'a [Option<f64>],
+    pub(crate) lambda: &'a [R],
+    pub(crate) tau: &'a [R],
+    pub(crate) friction_use: &'a [Option<R>],
     pub(crate) contact_limits: &'a [ContactLimits],
     pub(crate) joint_limits: &'a [Option<TorqueBound>],
 }
 
-impl ContactForces<'_> {
+impl<R: Real> ContactForces<'_, R> {
     /// Wrench intensities lambda (l entries, each contact's (n, t, o[, m_n])
     /// in its frame); when the status is not [`Resist::Resisted`], the LP's
     /// last point (or zeros).
-    pub fn lambda(&self) -> &[f64] {
+    pub fn lambda(&self) -> &[R] {
         self.lambda
     }
 
     /// Joint loads tau = J^T lambda (n_q entries).
-    pub fn tau(&self) -> &[f64] {
+    pub fn tau(&self) -> &[R] {
         self.tau
     }
 
@@ -140,7 +141,7 @@ impl ContactForces<'_> {
     /// components, with the true mu_i, not mu_i / s): 1 on the Coulomb cone,
     /// at most 1 / s inside the inscribed cones of the program. `None` for a
     /// frictionless (PwoF) contact and where mu_i lambda_n is not positive.
-    pub fn friction_use(&self) -> &[Option<f64>] {
+    pub fn friction_use(&self) -> &[Option<R>] {
         self.friction_use
     }
 

@@ -32,6 +32,7 @@ use crate::cone::{self, ConeSettings};
 use crate::error::Error;
 use crate::force::{self, LpOutcome};
 use crate::linalg::mat::dot_abs;
+use crate::linalg::real::Real;
 use crate::lp::verify::Violation;
 use crate::mat::Mat;
 use crate::simplex::{Relation, SimplexSettings, SimplexWorkspace};
@@ -60,40 +61,41 @@ pub(crate) enum Family {
 /// One row of the printed program at a point: `sum (rel) b`, `abs` the sum
 /// of the absolute values of its terms (face rows without the `- d`).
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct RowValue {
+pub(crate) struct RowValue<R: Real> {
     pub(crate) family: Family,
-    pub(crate) sum: f64,
-    pub(crate) abs: f64,
+    pub(crate) sum: R,
+    pub(crate) abs: R,
     pub(crate) rel: Relation,
-    pub(crate) b: f64,
+    pub(crate) b: R,
 }
 
-impl RowValue {
+impl<R: Real> RowValue<R> {
     /// Whether the row holds with equality, to `tol` relative to its terms.
     pub(crate) fn at_bound(&self, tol: f64) -> bool {
-        libm::fabs(self.sum - self.b) <= tol * (1.0 + self.abs + libm::fabs(self.b))
+        let tol = R::from_f64(tol);
+        (self.sum - self.b).abs() <= tol * (R::ONE + self.abs + self.b.abs())
     }
 
     /// Whether the row is violated by more than `tol` relative to its terms.
     pub(crate) fn violated(&self, tol: f64) -> bool {
-        let mut v = Violation(0.0);
+        let mut v = Violation(R::ZERO);
         v.row(self.sum, self.abs, self.rel, self.b);
-        v.0 > tol
+        v.0 > R::from_f64(tol)
     }
 }
 
 /// The data of one cycle's program: the system with its face rows, the
 /// cone they were built with, the request and -g.
-pub(crate) struct Program<'a, const C: usize, const N: usize, const F: usize> {
-    pub(crate) sys: &'a System<C, N>,
+pub(crate) struct Program<'a, const C: usize, const N: usize, const F: usize, R: Real> {
+    pub(crate) sys: &'a System<C, N, R>,
     /// The face rows built at load ([`crate::force::ForceWorkspace`]).
-    pub(crate) faces: &'a Mat<F>,
+    pub(crate) faces: &'a Mat<F, R>,
     pub(crate) cone: &'a ConeSettings,
     pub(crate) req: &'a ForceRequest<'a>,
-    pub(crate) rhs: &'a [f64],
+    pub(crate) rhs: &'a [R],
 }
 
-impl<const C: usize, const N: usize, const F: usize> Program<'_, C, N, F> {
+impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, F, R> {
     /// Index of d among the variables, for the margin objective.
     pub(crate) fn d(&self) -> Option<usize> {
         matches!(self.req.objective, Objective::Margin { .. }).then(|| self.sys.l())
@@ -104,7 +106,7 @@ impl<const C: usize, const N: usize, const F: usize> Program<'_, C, N, F> {
         let sys = self.sys;
         let margin = usize::from(self.d().is_some());
         let torques = (0..sys.n_q())
-            .filter(|&q| self.req.torque_limit(q).is_some())
+            .filter(|&q| self.req.torque_limit::<R>(q).is_some())
             .count();
         (
             sys.l() + margin,
@@ -115,7 +117,7 @@ impl<const C: usize, const N: usize, const F: usize> Program<'_, C, N, F> {
     /// Writes the program into `lp` (begun afresh).
     pub(crate) fn write<const T: usize, const L: usize>(
         &self,
-        lp: &mut SimplexWorkspace<T, L>,
+        lp: &mut SimplexWorkspace<T, L, R>,
     ) -> Result<(), Error> {
         let (sys, req) = (self.sys, self.req);
         sys.require_contacts()?;
@@ -123,37 +125,37 @@ impl<const C: usize, const N: usize, const F: usize> Program<'_, C, N, F> {
         crate::lp::check_lp_capacity::<T, L>(vars, rows)?;
         lp.begin(vars)?;
         for k in 0..sys.l() {
-            lp.set_bounds(k, f64::NEG_INFINITY, f64::INFINITY)?;
+            lp.set_bounds(k, R::NEG_INFINITY, R::INFINITY)?;
         }
         let d = self.d();
         if let Some(d) = d {
-            lp.set_bounds(d, f64::NEG_INFINITY, f64::INFINITY)?;
-            lp.set_objective_coef(d, 1.0)?;
+            lp.set_bounds(d, R::NEG_INFINITY, R::INFINITY)?;
+            lp.set_objective_coef(d, R::ONE)?;
         }
         for (i, b) in sys.blocks().iter().enumerate() {
-            let (lo, hi) = req.normal_bounds(i);
+            let (lo, hi) = req.normal_bounds::<R>(i);
             if lo.is_finite() || hi.is_finite() {
                 lp.set_bounds(b.offset, lo, hi)?;
             }
             if d.is_none() {
-                lp.set_objective_coef(b.offset, -1.0)?;
+                lp.set_objective_coef(b.offset, -R::ONE)?;
             }
         }
         force::add_equilibrium(sys, self.rhs, lp)?;
-        let s = req.safety;
+        let s = req.safety::<R>();
         for (offset, face) in cone::table_rows(sys, self.cone, self.faces) {
-            lp.add_row_with(Relation::Ge, 0.0, |row| {
+            lp.add_row_with(Relation::Ge, R::ZERO, |row| {
                 if let Some(dst) = row.get_mut(offset..) {
                     for (k, (x, &f)) in dst.iter_mut().zip(face).enumerate() {
                         *x = if k == 0 { f } else { f * s };
                     }
                 }
                 if let Some(x) = d.and_then(|d| row.get_mut(d)) {
-                    *x = -1.0;
+                    *x = -R::ONE;
                 }
             })?;
         }
-        if let Objective::Margin { budget } = req.objective {
+        if let Some(budget) = req.budget() {
             force::add_budget(sys, budget, lp)?;
         }
         for q in 0..sys.n_q() {
@@ -172,12 +174,12 @@ impl<const C: usize, const N: usize, const F: usize> Program<'_, C, N, F> {
     /// Every row of the printed program (and every finite bound on a normal
     /// component) at the point `x` (lambda first), recomputed from G, the
     /// face rows, J and the limits, not from the simplex's tableau.
-    pub(crate) fn rows_at<X: Fn(usize) -> f64>(&self, x: &X, mut f: impl FnMut(RowValue)) {
+    pub(crate) fn rows_at<X: Fn(usize) -> R>(&self, x: &X, mut f: impl FnMut(RowValue<R>)) {
         let (sys, req) = (self.sys, self.req);
         let l = sys.l();
         for a in 0..sys.n_nu() {
             let (sum, abs) = dot_abs(sys.g.row(a).iter().copied(), (0..l).map(x));
-            let b = self.rhs.get(a).copied().unwrap_or(0.0);
+            let b = self.rhs.get(a).copied().unwrap_or(R::ZERO);
             f(RowValue {
                 family: Family::Equilibrium,
                 sum,
@@ -186,7 +188,7 @@ impl<const C: usize, const N: usize, const F: usize> Program<'_, C, N, F> {
                 b,
             });
         }
-        let s = req.safety;
+        let s = req.safety::<R>();
         let mut contact = 0;
         let mut last_offset = None;
         for (offset, face) in cone::table_rows(sys, self.cone, self.faces) {
@@ -204,14 +206,14 @@ impl<const C: usize, const N: usize, const F: usize> Program<'_, C, N, F> {
                 sum,
                 abs,
                 rel: Relation::Ge,
-                b: 0.0,
+                b: R::ZERO,
             });
         }
-        let mut normal_sum = (0.0, 0.0);
+        let mut normal_sum = (R::ZERO, R::ZERO);
         for (i, b) in sys.blocks().iter().enumerate() {
             let n = x(b.offset);
-            normal_sum = (normal_sum.0 + n, normal_sum.1 + libm::fabs(n));
-            let (lo, hi) = req.normal_bounds(i);
+            normal_sum = (normal_sum.0 + n, normal_sum.1 + n.abs());
+            let (lo, hi) = req.normal_bounds::<R>(i);
             for (bound, family, rel) in [
                 (lo, Family::ForceMin(i), Relation::Ge),
                 (hi, Family::ForceMax(i), Relation::Le),
@@ -220,14 +222,14 @@ impl<const C: usize, const N: usize, const F: usize> Program<'_, C, N, F> {
                     f(RowValue {
                         family,
                         sum: n,
-                        abs: libm::fabs(n),
+                        abs: n.abs(),
                         rel,
                         b: bound,
                     });
                 }
             }
         }
-        if let Objective::Margin { budget } = req.objective {
+        if let Some(budget) = req.budget() {
             f(RowValue {
                 family: Family::Budget,
                 sum: normal_sum.0,
@@ -237,7 +239,7 @@ impl<const C: usize, const N: usize, const F: usize> Program<'_, C, N, F> {
             });
         }
         for q in 0..sys.n_q() {
-            if let Some(t) = req.torque_limit(q) {
+            if let Some(t) = req.torque_limit::<R>(q) {
                 let (sum, abs) = dot_abs((0..l).map(|k| sys.j.get(k, q)), (0..l).map(x));
                 for (upper, rel, b) in [(true, Relation::Le, t), (false, Relation::Ge, -t)] {
                     f(RowValue {
@@ -258,23 +260,23 @@ impl<const C: usize, const N: usize, const F: usize> Program<'_, C, N, F> {
     /// violated, into `marks`.
     pub(crate) fn verify<const T: usize, const L: usize>(
         &self,
-        lp: &SimplexWorkspace<T, L>,
+        lp: &SimplexWorkspace<T, L, R>,
         lp_settings: &SimplexSettings,
         marks: &mut Marks<'_>,
     ) -> LpOutcome {
         let tol = crate::lp::verify::tolerance(lp_settings);
-        let d = self.d().map_or(0.0, |d| lp.value(d));
-        let mut v = Violation(0.0);
+        let d = self.d().map_or(R::ZERO, |d| lp.value(d));
+        let mut v = Violation(R::ZERO);
         marks.clear();
         self.rows_at(&|k| lp.value(k), |r| {
             if matches!(r.family, Family::Friction(_)) {
-                v.row(r.sum - d, r.abs + libm::fabs(d), r.rel, r.b);
+                v.row(r.sum - d, r.abs + d.abs(), r.rel, r.b);
             } else {
                 v.row(r.sum, r.abs, r.rel, r.b);
             }
             marks.mark(&r, tol);
         });
-        LpOutcome::verified(lp.result(), v.0, lp_settings)
+        LpOutcome::verified(lp.result(), v.0.to_f64(), lp_settings)
     }
 }
 
@@ -297,7 +299,7 @@ impl Marks<'_> {
     /// Records row `r`: at its bound, violated (relative tolerance `tol`).
     /// A family blocks when one of its rows is violated or at its bound at
     /// the last point (the equilibrium rows: violated).
-    fn mark(&mut self, r: &RowValue, tol: f64) {
+    fn mark<R: Real>(&mut self, r: &RowValue<R>, tol: f64) {
         let (at, bad) = (r.at_bound(tol), r.violated(tol));
         let b = &mut self.blocking;
         match r.family {

@@ -5,6 +5,7 @@
 
 use crate::config::Settings;
 use crate::error::{Error, Field, Place};
+use crate::linalg::real::Real;
 
 /// Which contact forces among those that hold the object.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,6 +33,9 @@ impl Objective {
 }
 
 /// One cycle's request: the objective, the safety factor s and the limits.
+/// Like [`crate::Config`], a request is given in `f64` whatever the scalar
+/// of the solver; its values are rounded to that scalar where the program
+/// is written.
 /// Every limit slice is either empty (no limit) or has one entry per contact
 /// (`f_min`, `f_max`) or per joint (`tau_max`, the columns of J); an entry
 /// of `+inf` in `f_max` or `tau_max` is no limit for that contact or joint.
@@ -138,30 +142,49 @@ impl ForceRequest<'_> {
         Ok(())
     }
 
-    /// The bounds of contact i's normal component.
-    pub(crate) fn normal_bounds(&self, i: usize) -> (f64, f64) {
+    /// The bounds of contact i's normal component, in the scalar `R`.
+    pub(crate) fn normal_bounds<R: Real>(&self, i: usize) -> (R, R) {
         let lo = match (self.f_min.get(i), self.objective) {
             (Some(&v), _) => v,
             (None, Objective::Grip) => 0.0,
             (None, Objective::Margin { .. }) => f64::NEG_INFINITY,
         };
-        (lo, self.f_max.get(i).copied().unwrap_or(f64::INFINITY))
+        let hi = self.f_max.get(i).copied().unwrap_or(f64::INFINITY);
+        (R::from_f64(lo), R::from_f64(hi))
     }
 
-    /// Joint q's torque limit, when finite.
-    pub(crate) fn torque_limit(&self, q: usize) -> Option<f64> {
-        self.tau_max.get(q).copied().filter(|t| t.is_finite())
+    /// Joint q's torque limit, when finite, in the scalar `R`.
+    pub(crate) fn torque_limit<R: Real>(&self, q: usize) -> Option<R> {
+        self.tau_max
+            .get(q)
+            .copied()
+            .filter(|t| t.is_finite())
+            .map(R::from_f64)
+    }
+
+    /// The safety factor s in the scalar `R`.
+    pub(crate) fn safety<R: Real>(&self) -> R {
+        R::from_f64(self.safety)
+    }
+
+    /// The budget of the margin objective in the scalar `R`.
+    pub(crate) fn budget<R: Real>(&self) -> Option<R> {
+        match self.objective {
+            Objective::Margin { budget } => Some(R::from_f64(budget)),
+            Objective::Grip => None,
+        }
     }
 }
 
 /// Checks the wrench g (n_nu entries, finite, within the magnitude limit)
 /// and writes -g into `minus_g`.
-pub(crate) fn check_wrench(
-    g: &[f64],
+pub(crate) fn check_wrench<R: Real>(
+    g: &[R],
     n_nu: usize,
     settings: &Settings,
-    minus_g: &mut [f64; 6],
+    minus_g: &mut [R; 6],
 ) -> Result<(), Error> {
+    let limit = R::from_f64(settings.max_magnitude);
     if g.len() != n_nu {
         return Err(Error::Dimension {
             name: 'g',
@@ -181,7 +204,7 @@ pub(crate) fn check_wrench(
                 field: Field::Entry,
             });
         }
-        if libm::fabs(x) > settings.max_magnitude {
+        if x.abs() > limit {
             return Err(Error::TooLarge {
                 place,
                 field: Field::Entry,

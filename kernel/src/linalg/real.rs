@@ -72,6 +72,8 @@ pub trait Real:
     + MulAssign
     + DivAssign
     + Sum
+    + num_traits::Zero
+    + num_traits::One
     + 'static
 {
     /// 0.
@@ -102,6 +104,10 @@ pub trait Real:
     /// One more than the largest binary exponent: `MAX` is below 2^MAX_EXP
     /// (1024, 128), as `f64::MAX_EXP`.
     const MAX_EXP: i32;
+    /// The default configuration of a front-door type computing in this
+    /// scalar: [`crate::Config::DEFAULT`] for `f64`, [`crate::Config::F32`]
+    /// for `f32` (the table in the module documentation).
+    const CONFIG: crate::Config;
 
     /// |x|.
     fn abs(self) -> Self;
@@ -149,6 +155,7 @@ impl Real for f64 {
     const NEG_INFINITY: Self = f64::NEG_INFINITY;
     const MIN_EXP: i32 = f64::MIN_EXP;
     const MAX_EXP: i32 = f64::MAX_EXP;
+    const CONFIG: crate::Config = crate::Config::DEFAULT;
 
     #[inline]
     fn abs(self) -> Self {
@@ -224,6 +231,7 @@ impl Real for f32 {
     const NEG_INFINITY: Self = f32::NEG_INFINITY;
     const MIN_EXP: i32 = f32::MIN_EXP;
     const MAX_EXP: i32 = f32::MAX_EXP;
+    const CONFIG: crate::Config = crate::Config::F32;
 
     #[inline]
     fn abs(self) -> Self {

@@ -5,6 +5,7 @@
 //! fails is `Inaccurate`, never a verdict.
 
 use crate::linalg::mat::dot_abs;
+use crate::linalg::real::Real;
 use crate::simplex::{Relation, SimplexResult, SimplexSettings, Status};
 
 /// The independent check of an optimal point accepts a relative violation of
@@ -58,23 +59,25 @@ impl LpOutcome {
     }
 }
 
-/// Accumulates the largest relative row violation of a point.
+/// Accumulates the largest relative row violation of a point, computed in
+/// the scalar `R` of the program (the tolerance it is held to,
+/// [`tolerance`], follows the simplex settings of that scalar).
 #[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct Violation(pub(crate) f64);
+pub(crate) struct Violation<R: Real = f64>(pub(crate) R);
 
-impl Violation {
+impl<R: Real> Violation<R> {
     /// Row `sum_k terms (rel) b` with `sum` its value and `abs` the sum of the
     /// absolute values of its terms: `violation / (1 + abs + |b|)`.
-    pub(crate) fn row(&mut self, sum: f64, abs: f64, rel: Relation, b: f64) {
+    pub(crate) fn row(&mut self, sum: R, abs: R, rel: Relation, b: R) {
         let v = match rel {
-            Relation::Eq => libm::fabs(sum - b),
-            Relation::Le => (sum - b).max(0.0),
-            Relation::Ge => (b - sum).max(0.0),
+            Relation::Eq => (sum - b).abs(),
+            Relation::Le => (sum - b).max(R::ZERO),
+            Relation::Ge => (b - sum).max(R::ZERO),
         };
-        let r = v / (1.0 + abs + libm::fabs(b));
+        let r = v / (R::ONE + abs + b.abs());
         // A NaN violation counts as infinite.
         self.0 = if r.is_nan() {
-            f64::INFINITY
+            R::INFINITY
         } else {
             self.0.max(r)
         };
@@ -83,10 +86,10 @@ impl Violation {
     /// Row `a . x (rel) b`.
     pub(crate) fn dot_row(
         &mut self,
-        a: impl IntoIterator<Item = f64>,
-        x: impl IntoIterator<Item = f64>,
+        a: impl IntoIterator<Item = R>,
+        x: impl IntoIterator<Item = R>,
         rel: Relation,
-        b: f64,
+        b: R,
     ) {
         let (sum, abs) = dot_abs(a, x);
         self.row(sum, abs, rel, b);

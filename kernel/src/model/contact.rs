@@ -3,6 +3,7 @@
 
 use crate::error::{Error, Field, Place};
 use crate::frame::Space;
+use crate::linalg::real::Real;
 
 /// The three contact models of section 28.3.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -44,45 +45,46 @@ impl ContactModel {
     }
 }
 
-/// One contact between hand and object, all vectors in {N}.
+/// One contact between hand and object, all vectors in {N}, in the scalar
+/// `R` of the analysis (`f64` unless chosen).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Contact {
+pub struct Contact<R: Real = f64> {
     /// Contact point c_i (planar: z = 0).
-    pub point: [f64; 3],
+    pub point: [R; 3],
     /// Unit normal n_i, pointing into the object.
-    pub normal: [f64; 3],
+    pub normal: [R; 3],
     /// Optional unit tangent t_i, orthogonal to n_i; see [`crate::frame::default_tangent`].
-    pub tangent: Option<[f64; 3]>,
+    pub tangent: Option<[R; 3]>,
     /// Contact model.
     pub model: ContactModel,
     /// Coulomb friction coefficient mu_i (ignored for PwoF).
-    pub mu: f64,
+    pub mu: R,
     /// Torsional friction coefficient upsilon_i (SF only).
-    pub torsion: f64,
+    pub torsion: R,
 }
 
-impl Contact {
+impl<R: Real> Contact<R> {
     /// A contact with the given point, normal and model, mu = torsion = 0.
-    pub const fn new(point: [f64; 3], normal: [f64; 3], model: ContactModel) -> Self {
+    pub const fn new(point: [R; 3], normal: [R; 3], model: ContactModel) -> Self {
         Self {
             point,
             normal,
             tangent: None,
             model,
-            mu: 0.0,
-            torsion: 0.0,
+            mu: R::ZERO,
+            torsion: R::ZERO,
         }
     }
 }
 
 /// Checks contact `index`'s coefficients mu and upsilon: finite and non-negative.
-pub fn check_coefficients(index: usize, mu: f64, torsion: f64) -> Result<(), Error> {
+pub fn check_coefficients<R: Real>(index: usize, mu: R, torsion: R) -> Result<(), Error> {
     let place = Place::Contact(index);
     for (v, field) in [(mu, Field::Mu), (torsion, Field::Torsion)] {
         if !v.is_finite() {
             return Err(Error::NonFinite { place, field });
         }
-        if v < 0.0 {
+        if v < R::ZERO {
             return Err(Error::Negative { place, field });
         }
     }
@@ -91,11 +93,11 @@ pub fn check_coefficients(index: usize, mu: f64, torsion: f64) -> Result<(), Err
 
 /// Checks a contact's friction data: finite, non-negative coefficients
 /// ([`check_coefficients`]) and a model that exists in `space`.
-pub fn check_friction(
+pub fn check_friction<R: Real>(
     index: usize,
     model: ContactModel,
-    mu: f64,
-    torsion: f64,
+    mu: R,
+    torsion: R,
     space: Space,
 ) -> Result<(), Error> {
     check_coefficients(index, mu, torsion)?;

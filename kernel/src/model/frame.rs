@@ -5,6 +5,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use crate::config::Settings;
 use crate::error::{Error, Field, Place};
+use crate::linalg::real::Real;
 
 /// Which space a grasp lives in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -28,30 +29,30 @@ impl Space {
 /// A contact frame: the orthonormal matrix R_i = [n_i t_i o_i] of (28.4),
 /// columns expressed in {N}, with o_i = n_i x t_i.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Frame {
+pub struct Frame<R: Real = f64> {
     /// R_i, columns n, t, o.
-    pub r: Matrix3<f64>,
+    pub r: Matrix3<R>,
     /// True when t_i was not given and the default of [`default_tangent`] was used.
     pub tangent_defaulted: bool,
 }
 
-impl Frame {
+impl<R: Real> Frame<R> {
     /// The normal n_i.
-    pub fn normal(&self) -> Vector3<f64> {
+    pub fn normal(&self) -> Vector3<R> {
         self.r.column(0).into_owned()
     }
     /// The tangent t_i.
-    pub fn tangent(&self) -> Vector3<f64> {
+    pub fn tangent(&self) -> Vector3<R> {
         self.r.column(1).into_owned()
     }
     /// The second tangent o_i = n_i x t_i.
-    pub fn other(&self) -> Vector3<f64> {
+    pub fn other(&self) -> Vector3<R> {
         self.r.column(2).into_owned()
     }
 }
 
 /// Checks every component is finite.
-pub fn check_finite(v: &[f64; 3], place: Place, field: Field) -> Result<(), Error> {
+pub fn check_finite<R: Real>(v: &[R; 3], place: Place, field: Field) -> Result<(), Error> {
     if v.iter().all(|x| x.is_finite()) {
         Ok(())
     } else {
@@ -60,19 +61,20 @@ pub fn check_finite(v: &[f64; 3], place: Place, field: Field) -> Result<(), Erro
 }
 
 /// Checks a direction is finite, non-zero and unit to within `settings.unit_tol`.
-pub fn check_unit(
-    v: &[f64; 3],
+pub fn check_unit<R: Real>(
+    v: &[R; 3],
     place: Place,
     field: Field,
     settings: &Settings,
-) -> Result<Vector3<f64>, Error> {
+) -> Result<Vector3<R>, Error> {
     check_finite(v, place, field)?;
     let u = Vector3::new(v[0], v[1], v[2]);
-    let norm = u.norm();
-    if norm == 0.0 {
+    let norm = norm(&u);
+    if norm == R::ZERO {
         return Err(Error::ZeroVector { place, field });
     }
-    if libm::fabs(norm - 1.0) > settings.unit_tol {
+    if (norm - R::ONE).abs() > R::from_f64(settings.unit_tol) {
+        let norm = norm.to_f64();
         return Err(Error::NotUnit { place, field, norm });
     }
     Ok(u)
@@ -84,8 +86,8 @@ pub fn check_unit(
 ///
 /// For normals in the xy-plane this is e_z x n, the convention of Example 1
 /// (28.48): n = (-cos, -sin, 0) gives t = (sin, -cos, 0).
-pub fn default_tangent(n: &Vector3<f64>) -> Vector3<f64> {
-    let a = [libm::fabs(n.x), libm::fabs(n.y), libm::fabs(n.z)];
+pub fn default_tangent<R: Real>(n: &Vector3<R>) -> Vector3<R> {
+    let a = [n.x.abs(), n.y.abs(), n.z.abs()];
     let e = if a[0] <= a[1] && a[0] <= a[2] {
         Vector3::x()
     } else if a[1] <= a[2] {
@@ -94,25 +96,35 @@ pub fn default_tangent(n: &Vector3<f64>) -> Vector3<f64> {
         Vector3::z()
     };
     let t = e.cross(n);
-    let norm = t.norm();
+    let norm = norm(&t);
     // |e_k x n| >= sqrt(2/3) for a unit n, since |n_k| <= 1/sqrt(3).
-    if norm > 0.0 { t / norm } else { Vector3::y() }
+    if norm > R::ZERO {
+        t / norm
+    } else {
+        Vector3::y()
+    }
+}
+
+/// |v|: the square root of v . v, as nalgebra's `norm` computes it for real
+/// scalars (the same sum in the same order, so the `f64` value is its).
+pub fn norm<R: Real>(v: &Vector3<R>) -> R {
+    v.dot(v).sqrt()
 }
 
 /// Builds the frame R_i of contact `index` from its normal and optional tangent.
 ///
 /// Spatial: o = n x t. Planar: n and t must lie in the xy-plane, the default
 /// tangent is n rotated by +90 degrees about z, and o = n x t is +z or -z.
-pub fn contact_frame(
+pub fn contact_frame<R: Real>(
     index: usize,
     space: Space,
-    normal: &[f64; 3],
-    tangent: Option<&[f64; 3]>,
+    normal: &[R; 3],
+    tangent: Option<&[R; 3]>,
     settings: &Settings,
-) -> Result<Frame, Error> {
+) -> Result<Frame<R>, Error> {
     let place = Place::Contact(index);
     let n = check_unit(normal, place, Field::Normal, settings)?;
-    if space == Space::Planar && n.z != 0.0 {
+    if space == Space::Planar && n.z != R::ZERO {
         return Err(Error::NotInPlane {
             place,
             field: Field::Normal,
@@ -121,24 +133,24 @@ pub fn contact_frame(
     let (t, defaulted) = match tangent {
         Some(t) => {
             let t = check_unit(t, place, Field::Tangent, settings)?;
-            if space == Space::Planar && t.z != 0.0 {
+            if space == Space::Planar && t.z != R::ZERO {
                 return Err(Error::NotInPlane {
                     place,
                     field: Field::Tangent,
                 });
             }
-            let dot = libm::fabs(n.dot(&t));
-            if dot > settings.orthogonality_tol {
+            let dot = n.dot(&t).abs();
+            if dot > R::from_f64(settings.orthogonality_tol) {
                 return Err(Error::NotOrthogonal {
                     contact: index,
-                    dot,
+                    dot: dot.to_f64(),
                 });
             }
             (t, false)
         }
         None => match space {
             Space::Spatial => (default_tangent(&n), true),
-            Space::Planar => (Vector3::new(-n.y, n.x, 0.0), true),
+            Space::Planar => (Vector3::new(-n.y, n.x, R::ZERO), true),
         },
     };
     let o = n.cross(&t);
@@ -149,8 +161,9 @@ pub fn contact_frame(
 }
 
 /// The cross-product matrix S(r), with S(r) x = r x x (28.3).
-pub fn skew(r: &Vector3<f64>) -> Matrix3<f64> {
-    Matrix3::new(0.0, -r.z, r.y, r.z, 0.0, -r.x, -r.y, r.x, 0.0)
+pub fn skew<R: Real>(r: &Vector3<R>) -> Matrix3<R> {
+    let z = R::ZERO;
+    Matrix3::new(z, -r.z, r.y, r.z, z, -r.x, -r.y, r.x, z)
 }
 
 #[cfg(test)]
@@ -182,7 +195,7 @@ mod tests {
             -Vector3::x(),
             -Vector3::z(),
         ] {
-            let t = default_tangent(&n);
+            let t = default_tangent::<f64>(&n);
             assert!(n.dot(&t).abs() < 1e-15);
             assert!((t.norm() - 1.0).abs() < 1e-15);
         }

@@ -11,27 +11,29 @@ use crate::contact::{Contact, check_friction};
 use crate::error::{Error, Field, Item, Place};
 use crate::frame::{Frame, Space, check_finite, check_unit, contact_frame};
 use crate::hand::{Joint, JointKind};
+use crate::linalg::real::Real;
 use crate::mat::Mat;
 use crate::system::System;
 
-/// A grasp of at most `C` contacts (C <= 64) by a hand of at most `Q` joints.
+/// A grasp of at most `C` contacts (C <= 64) by a hand of at most `Q` joints,
+/// in the scalar `R` (`f64` unless chosen).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Grasp<const C: usize, const Q: usize> {
+pub struct Grasp<const C: usize, const Q: usize, R: Real = f64> {
     /// Spatial or planar.
     pub space: Space,
     /// Origin p of the object frame {B}, in {N}.
-    pub object_origin: [f64; 3],
-    contacts: Vec<Contact, C>,
-    joints: Vec<Joint, Q>,
+    pub object_origin: [R; 3],
+    contacts: Vec<Contact<R>, C>,
+    joints: Vec<Joint<R>, Q>,
 }
 
-impl<const C: usize, const Q: usize> Grasp<C, Q> {
+impl<const C: usize, const Q: usize, R: Real> Grasp<C, Q, R> {
     /// An empty grasp with the object origin at the origin of {N}.
     pub const fn new(space: Space) -> Self {
         const { assert!(C <= 64, "joint contact masks hold 64 contacts") };
         Self {
             space,
-            object_origin: [0.0; 3],
+            object_origin: [R::ZERO; 3],
             contacts: Vec::new(),
             joints: Vec::new(),
         }
@@ -45,7 +47,7 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
     /// coefficients of its model): a bad contact is refused here, naming it,
     /// not later by [`Grasp::system_into`] (which checks again with the
     /// configured tolerances).
-    pub fn push_contact(&mut self, c: Contact) -> Result<(), Error> {
+    pub fn push_contact(&mut self, c: Contact<R>) -> Result<(), Error> {
         let (i, d) = (self.contacts.len(), &Settings::DEFAULT);
         self.check_point(i, &c, d)?;
         contact_frame(i, self.space, &c.normal, c.tangent.as_ref(), d)?;
@@ -58,7 +60,7 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
     }
 
     /// Adds a joint; over capacity is [`Error::Capacity`].
-    pub fn push_joint(&mut self, j: Joint) -> Result<(), Error> {
+    pub fn push_joint(&mut self, j: Joint<R>) -> Result<(), Error> {
         self.joints.push(j).map_err(|_| Error::Capacity {
             item: Item::Joints,
             needed: Q + 1,
@@ -67,22 +69,22 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
     }
 
     /// The contacts, in order.
-    pub fn contacts(&self) -> &[Contact] {
+    pub fn contacts(&self) -> &[Contact<R>] {
         &self.contacts
     }
 
     /// The contacts, mutable (for sweeps); re-validated on every use.
-    pub fn contacts_mut(&mut self) -> &mut [Contact] {
+    pub fn contacts_mut(&mut self) -> &mut [Contact<R>] {
         &mut self.contacts
     }
 
     /// The joints, in order.
-    pub fn joints(&self) -> &[Joint] {
+    pub fn joints(&self) -> &[Joint<R>] {
         &self.joints
     }
 
     /// The joints, mutable.
-    pub fn joints_mut(&mut self) -> &mut [Joint] {
+    pub fn joints_mut(&mut self) -> &mut [Joint<R>] {
         &mut self.joints
     }
 
@@ -99,10 +101,10 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
     /// Checks contact `i`'s point: finite, within the magnitude limit, in the
     /// plane for a planar grasp (its frame and friction are checked by
     /// `contact_frame` and `check_friction`).
-    fn check_point(&self, i: usize, c: &Contact, settings: &Settings) -> Result<(), Error> {
+    fn check_point(&self, i: usize, c: &Contact<R>, settings: &Settings) -> Result<(), Error> {
         let place = Place::Contact(i);
         check_coordinates(&c.point, place, Field::Point, settings)?;
-        if self.space == Space::Planar && c.point[2] != 0.0 {
+        if self.space == Space::Planar && c.point[2] != R::ZERO {
             return Err(Error::NotInPlane {
                 place,
                 field: Field::Point,
@@ -112,7 +114,7 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
     }
 
     /// Validates every input and returns the contact frames R_i.
-    pub fn frames(&self, settings: &Settings) -> Result<Vec<Frame, C>, Error> {
+    pub fn frames(&self, settings: &Settings) -> Result<Vec<Frame<R>, C>, Error> {
         settings.validate()?;
         if self.contacts.is_empty() {
             return Err(Error::EmptyGrasp);
@@ -123,7 +125,7 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
             Field::ObjectOrigin,
             settings,
         )?;
-        if self.space == Space::Planar && self.object_origin[2] != 0.0 {
+        if self.space == Space::Planar && self.object_origin[2] != R::ZERO {
             return Err(Error::NotInPlane {
                 place: Place::Object,
                 field: Field::ObjectOrigin,
@@ -146,8 +148,10 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
             // (Example 1, Part 3 locks the two out-of-plane joints 3 and 4).
             if self.space == Space::Planar && !joint.locked {
                 let in_plane = match joint.kind {
-                    JointKind::Revolute => z.x == 0.0 && z.y == 0.0 && joint.origin[2] == 0.0,
-                    JointKind::Prismatic => z.z == 0.0,
+                    JointKind::Revolute => {
+                        z.x == R::ZERO && z.y == R::ZERO && joint.origin[2] == R::ZERO
+                    }
+                    JointKind::Prismatic => z.z == R::ZERO,
                 };
                 if !in_plane {
                     return Err(Error::NotInPlane {
@@ -169,13 +173,14 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
     /// the object point at c_i is `rows * nu`. Spatial: 6 x 6, rows
     /// (n, t, o, rot n, rot t, rot o). Planar: 3 x 3 in the top-left corner,
     /// rows (n, t, rot z), columns (vx, vy, wz).
-    pub fn partial_grasp_matrix_t(&self, c: &Contact, f: &Frame) -> [[f64; 6]; 6] {
+    pub fn partial_grasp_matrix_t(&self, c: &Contact<R>, f: &Frame<R>) -> [[R; 6]; 6] {
+        let (z, one) = (R::ZERO, R::ONE);
         let r = Vector3::new(
             c.point[0] - self.object_origin[0],
             c.point[1] - self.object_origin[1],
             c.point[2] - self.object_origin[2],
         );
-        let mut out = [[0.0; 6]; 6];
+        let mut out = [[z; 6]; 6];
         match self.space {
             Space::Spatial => {
                 for (k, (top, bottom)) in frame_rows(&f.r).enumerate() {
@@ -184,7 +189,7 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
                         *row = [top.x, top.y, top.z, rk.x, rk.y, rk.z];
                     }
                     if let Some(row) = out.get_mut(k + 3) {
-                        *row = [0.0, 0.0, 0.0, bottom.x, bottom.y, bottom.z];
+                        *row = [z, z, z, bottom.x, bottom.y, bottom.z];
                     }
                 }
             }
@@ -193,10 +198,10 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
                 for row in out.iter_mut().take(2) {
                     if let Some((a, _)) = axes.next() {
                         let rk = r.cross(&a);
-                        *row = [a.x, a.y, rk.z, 0.0, 0.0, 0.0];
+                        *row = [a.x, a.y, rk.z, z, z, z];
                     }
                 }
-                out[2] = [0.0, 0.0, 1.0, 0.0, 0.0, 0.0];
+                out[2] = [z, z, one, z, z, z];
             }
         }
         out
@@ -208,11 +213,11 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
     pub fn partial_hand_jacobian_col(
         &self,
         i: usize,
-        c: &Contact,
-        f: &Frame,
-        joint: &Joint,
-    ) -> [f64; 6] {
-        let mut out = [0.0; 6];
+        c: &Contact<R>,
+        f: &Frame<R>,
+        joint: &Joint<R>,
+    ) -> [R; 6] {
+        let mut out = [R::ZERO; 6];
         if !joint.moves(i) {
             return out;
         }
@@ -251,7 +256,7 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
     pub fn complete_grasp_matrix_t<const N: usize>(
         &self,
         settings: &Settings,
-        out: &mut Mat<N>,
+        out: &mut Mat<N, R>,
     ) -> Result<(), Error> {
         let frames = self.frames(settings)?;
         let b = self.block();
@@ -274,7 +279,7 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
     pub fn complete_hand_jacobian<const N: usize>(
         &self,
         settings: &Settings,
-        out: &mut Mat<N>,
+        out: &mut Mat<N, R>,
     ) -> Result<(), Error> {
         let frames = self.frames(settings)?;
         let b = self.block();
@@ -295,7 +300,7 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
     pub fn system_into<const SC: usize, const N: usize>(
         &self,
         settings: &Settings,
-        sys: &mut System<SC, N>,
+        sys: &mut System<SC, N, R>,
     ) -> Result<(), Error> {
         let frames = self.frames(settings)?;
         let n_nu = self.space.n_nu();
@@ -316,7 +321,7 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
                 let col = self.partial_hand_jacobian_col(i, c, f, joint);
                 for (k, &sel) in c.model.selected(self.space).iter().enumerate() {
                     sys.j
-                        .set(offset + k, q, col.get(sel).copied().unwrap_or(0.0));
+                        .set(offset + k, q, col.get(sel).copied().unwrap_or(R::ZERO));
                 }
             }
         }
@@ -332,16 +337,16 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
     /// The largest distance of a contact point or a revolute joint's origin
     /// from the object origin: the unit in which the subspace analysis
     /// measures lengths (see [`System::characteristic_length`]).
-    pub fn characteristic_length(&self) -> f64 {
+    pub fn characteristic_length(&self) -> R {
         let o = self.object_origin;
         // Scaled by the largest component, so lengths near 1e-200 or 1e200
         // do not underflow or overflow in the squares.
-        let dist = |p: &[f64; 3]| {
+        let dist = |p: &[R; 3]| {
             let d = [p[0] - o[0], p[1] - o[1], p[2] - o[2]];
-            let m = d.iter().fold(0.0f64, |a, x| a.max(libm::fabs(*x)));
-            if m > 0.0 && m.is_finite() {
+            let m = d.iter().fold(R::ZERO, |a, x| a.max(x.abs()));
+            if m > R::ZERO && m.is_finite() {
                 let [x, y, z] = d.map(|v| v / m);
-                m * libm::sqrt(x * x + y * y + z * z)
+                m * (x * x + y * y + z * z).sqrt()
             } else {
                 m
             }
@@ -352,20 +357,25 @@ impl<const C: usize, const Q: usize> Grasp<C, Q> {
             .iter()
             .filter(|j| !j.locked && j.kind == JointKind::Revolute)
             .map(|j| dist(&j.origin));
-        let l = contacts.chain(joints).fold(0.0f64, f64::max);
-        if l > 0.0 && l.is_finite() { l } else { 1.0 }
+        let l = contacts.chain(joints).fold(R::ZERO, R::max);
+        if l > R::ZERO && l.is_finite() {
+            l
+        } else {
+            R::ONE
+        }
     }
 }
 
 /// Checks a position is finite and within `settings.max_magnitude`.
-fn check_coordinates(
-    v: &[f64; 3],
+fn check_coordinates<R: Real>(
+    v: &[R; 3],
     place: Place,
     field: Field,
     settings: &Settings,
 ) -> Result<(), Error> {
     check_finite(v, place, field)?;
-    if v.iter().any(|x| libm::fabs(*x) > settings.max_magnitude) {
+    let limit = R::from_f64(settings.max_magnitude);
+    if v.iter().any(|x| x.abs() > limit) {
         return Err(Error::TooLarge {
             place,
             field,
@@ -379,7 +389,7 @@ fn check_coordinates(
 /// is the rotational block of R̄ = blockdiag(R, R)).
 /// Built entry by entry: nalgebra's column views keep slicing asserts that
 /// survive optimisation in some builds (a C library, opt-level "s").
-fn frame_rows(r: &Matrix3<f64>) -> impl Iterator<Item = (Vector3<f64>, Vector3<f64>)> + '_ {
+fn frame_rows<R: Real>(r: &Matrix3<R>) -> impl Iterator<Item = (Vector3<R>, Vector3<R>)> + '_ {
     // The storage is column-major: its three arrays are the columns.
     r.data.0.iter().map(|&[x, y, z]| {
         let c = Vector3::new(x, y, z);

@@ -2,6 +2,8 @@
 
 use nalgebra::Vector3;
 
+use crate::linalg::real::Real;
+
 /// Joint kinds of (28.8).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum JointKind {
@@ -11,16 +13,17 @@ pub enum JointKind {
     Prismatic,
 }
 
-/// One joint of the hand, vectors in {N}.
+/// One joint of the hand, vectors in {N}, in the scalar `R` of the analysis
+/// (`f64` unless chosen).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Joint {
+pub struct Joint<R: Real = f64> {
     /// Revolute or prismatic.
     pub kind: JointKind,
     /// Origin zeta_j of the joint frame.
-    pub origin: [f64; 3],
+    pub origin: [R; 3],
     /// Unit axis z_j (rotation axis or direction of travel). Planar revolute
     /// joints have axis +z or -z.
-    pub axis: [f64; 3],
+    pub axis: [R; 3],
     /// Bit i set: the joint moves the link touching contact i (0-based), that
     /// is, contact force i affects joint j (28.8). At most 64 contacts.
     pub contacts: u64,
@@ -28,9 +31,9 @@ pub struct Joint {
     pub locked: bool,
 }
 
-impl Joint {
+impl<R: Real> Joint<R> {
     /// A revolute joint at `origin` about `axis` moving the contacts in `contacts`.
-    pub const fn revolute(origin: [f64; 3], axis: [f64; 3], contacts: u64) -> Self {
+    pub const fn revolute(origin: [R; 3], axis: [R; 3], contacts: u64) -> Self {
         Self {
             kind: JointKind::Revolute,
             origin,
@@ -41,10 +44,10 @@ impl Joint {
     }
 
     /// A prismatic joint along `axis` moving the contacts in `contacts`.
-    pub const fn prismatic(axis: [f64; 3], contacts: u64) -> Self {
+    pub const fn prismatic(axis: [R; 3], contacts: u64) -> Self {
         Self {
             kind: JointKind::Prismatic,
-            origin: [0.0; 3],
+            origin: [R::ZERO; 3],
             axis,
             contacts,
             locked: false,
@@ -58,7 +61,7 @@ impl Joint {
 
     /// The twist (v, omega) the joint gives the hand point at `c` per unit
     /// joint rate: (d_ij, l_ij) of (28.8), without the "affects" test.
-    pub fn twist_at(&self, c: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    pub fn twist_at(&self, c: &Vector3<R>) -> (Vector3<R>, Vector3<R>) {
         let z = Vector3::new(self.axis[0], self.axis[1], self.axis[2]);
         match self.kind {
             JointKind::Prismatic => (z, Vector3::zeros()),

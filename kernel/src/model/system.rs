@@ -8,6 +8,7 @@ use heapless::Vec;
 use crate::contact::{ContactModel, check_friction};
 use crate::error::{Error, Item, Place};
 use crate::frame::Space;
+use crate::linalg::real::Real;
 use crate::mat::Mat;
 
 /// A characteristic length in [2^-4, 2^4) is used as the length unit as it
@@ -17,28 +18,29 @@ use crate::mat::Mat;
 pub const UNITS_BAND: (i32, i32) = (-3, 4);
 
 /// A grasping system given by its matrices instead of its geometry (where the
-/// chapter prints G and J, or a kinematics library supplies J).
+/// chapter prints G and J, or a kinematics library supplies J), in the
+/// scalar `R` (`f64` unless chosen).
 #[derive(Debug, Clone, Copy)]
-pub struct Matrices<'a> {
+pub struct Matrices<'a, R: Real = f64> {
     /// Spatial or planar.
     pub space: Space,
     /// G, n_nu rows of l entries.
-    pub g: &'a [&'a [f64]],
+    pub g: &'a [&'a [R]],
     /// J, l rows of n_q entries; empty for no hand (n_q = 0).
-    pub j: &'a [&'a [f64]],
+    pub j: &'a [&'a [R]],
     /// Each contact's (model, mu, torsion), in column order of G.
-    pub contacts: &'a [(ContactModel, f64, f64)],
+    pub contacts: &'a [(ContactModel, R, R)],
 }
 
 /// One contact's block of columns of G (rows of J).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ContactBlock {
+pub struct ContactBlock<R: Real = f64> {
     /// Contact model.
     pub model: ContactModel,
     /// Coulomb friction coefficient mu_i.
-    pub mu: f64,
+    pub mu: R,
     /// Torsional coefficient upsilon_i.
-    pub torsion: f64,
+    pub torsion: R,
     /// First column of this contact in G; its normal-force column.
     pub offset: usize,
     /// l_i.
@@ -47,30 +49,31 @@ pub struct ContactBlock {
     pub tangent_defaulted: bool,
 }
 
-/// G, J and the contact blocks; at most `C` contacts, matrices of at most `N` entries.
+/// G, J and the contact blocks; at most `C` contacts, matrices of at most `N`
+/// entries, in the scalar `R` (`f64` unless chosen).
 #[derive(Debug, Clone, PartialEq)]
-pub struct System<const C: usize, const N: usize> {
+pub struct System<const C: usize, const N: usize, R: Real = f64> {
     /// Spatial or planar.
     pub space: Space,
     /// The grasp matrix G = (H G~^T)^T, n_nu x l (28.18).
-    pub g: Mat<N>,
+    pub g: Mat<N, R>,
     /// The hand Jacobian J = H J~, l x n_q (28.18).
-    pub j: Mat<N>,
-    blocks: Vec<ContactBlock, C>,
+    pub j: Mat<N, R>,
+    blocks: Vec<ContactBlock<R>, C>,
     /// The grasp's characteristic length (see [`System::characteristic_length`]);
     /// 0 (an empty system, all-zero bytes so it can land in `.bss`) reads as 1.
-    length: f64,
+    length: R,
     /// Per column of J: the joint is prismatic (its rate is a length per time).
     prismatic: Vec<bool, N>,
 }
 
-impl<const C: usize, const N: usize> Default for System<C, N> {
+impl<const C: usize, const N: usize, R: Real> Default for System<C, N, R> {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<const C: usize, const N: usize> System<C, N> {
+impl<const C: usize, const N: usize, R: Real> System<C, N, R> {
     /// An empty system; `const`, so it can live in a `static`.
     pub const fn new() -> Self {
         Self {
@@ -78,7 +81,7 @@ impl<const C: usize, const N: usize> System<C, N> {
             g: Mat::new(),
             j: Mat::new(),
             blocks: Vec::new(),
-            length: 0.0,
+            length: R::ZERO,
             prismatic: Vec::new(),
         }
     }
@@ -87,14 +90,14 @@ impl<const C: usize, const N: usize> System<C, N> {
     pub(crate) fn begin_empty(&mut self) {
         self.blocks.clear();
         self.prismatic.clear();
-        self.length = 1.0;
+        self.length = R::ONE;
     }
 
     /// Starts a system of `l` contact components and `n_q` joints.
     pub(crate) fn begin(&mut self, space: Space, l: usize, n_q: usize) -> Result<(), Error> {
         self.space = space;
         self.blocks.clear();
-        self.length = 1.0;
+        self.length = R::ONE;
         self.prismatic.clear();
         self.g.reshape(space.n_nu(), l)?;
         self.j.reshape(l, n_q)?;
@@ -105,8 +108,8 @@ impl<const C: usize, const N: usize> System<C, N> {
     pub(crate) fn push_contact(
         &mut self,
         model: ContactModel,
-        mu: f64,
-        torsion: f64,
+        mu: R,
+        torsion: R,
         tangent_defaulted: bool,
     ) -> Result<usize, Error> {
         let offset = self.blocks.last().map_or(0, |b| b.offset + b.len);
@@ -135,7 +138,7 @@ impl<const C: usize, const N: usize> System<C, N> {
     /// `settings.max_magnitude` ([`Error::TooLarge`]).
     pub fn from_matrices(
         &mut self,
-        m: &Matrices<'_>,
+        m: &Matrices<'_, R>,
         settings: &crate::Settings,
     ) -> Result<(), Error> {
         let Matrices {
@@ -145,6 +148,7 @@ impl<const C: usize, const N: usize> System<C, N> {
             contacts,
         } = *m;
         let limit = settings.max_magnitude;
+        let limit_r = R::from_f64(limit);
         if contacts.is_empty() {
             return Err(Error::EmptyGrasp);
         }
@@ -198,7 +202,7 @@ impl<const C: usize, const N: usize> System<C, N> {
                         field: crate::error::Field::Entry,
                     });
                 }
-                if let Some(c) = row.iter().position(|x| libm::fabs(*x) > limit) {
+                if let Some(c) = row.iter().position(|x| x.abs() > limit_r) {
                     return Err(Error::TooLarge {
                         place: Place::Matrix {
                             name,
@@ -228,7 +232,7 @@ impl<const C: usize, const N: usize> System<C, N> {
     /// contacts, joints or entries than this one holds is [`Error::Capacity`].
     pub fn copy_from<const C2: usize, const N2: usize>(
         &mut self,
-        other: &System<C2, N2>,
+        other: &System<C2, N2, R>,
     ) -> Result<(), Error> {
         self.begin(other.space, other.l(), other.n_q())?;
         for b in other.blocks() {
@@ -247,13 +251,13 @@ impl<const C: usize, const N: usize> System<C, N> {
     /// column of J, whether the joint is prismatic.
     pub(crate) fn set_units(
         &mut self,
-        length: f64,
+        length: R,
         prismatic: impl Iterator<Item = bool>,
     ) -> Result<(), Error> {
-        self.length = if length.is_finite() && length > 0.0 {
+        self.length = if length.is_finite() && length > R::ZERO {
             length
         } else {
-            1.0
+            R::ONE
         };
         self.prismatic.clear();
         for p in prismatic {
@@ -272,19 +276,23 @@ impl<const C: usize, const N: usize> System<C, N> {
     /// (they are analysed in the units they are written in). The subspace
     /// analysis measures lengths in this unit before it decides ranks
     /// ([`crate::subspace::analyze`], "Units").
-    pub fn characteristic_length(&self) -> f64 {
-        if self.length > 0.0 { self.length } else { 1.0 }
+    pub fn characteristic_length(&self) -> R {
+        if self.length > R::ZERO {
+            self.length
+        } else {
+            R::ONE
+        }
     }
 
     /// The factor that measures lengths in units of the characteristic
     /// length L for the rank decisions: 1 when L lies in [2^-4, 2^4)
     /// ([`UNITS_BAND`]: the lengths are used as given), else the power of 2
     /// f with L f in [1/2, 1) (exact, so scaling by it loses nothing).
-    pub fn length_factor(&self) -> f64 {
+    pub fn length_factor(&self) -> R {
         let length = self.characteristic_length();
         match crate::mat::pow2_into(length, UNITS_BAND) {
-            Some(_) => crate::mat::pow2_into(length, (0, 0)).unwrap_or(1.0),
-            None => 1.0,
+            Some(_) => crate::mat::pow2_into(length, (0, 0)).unwrap_or(R::ONE),
+            None => R::ONE,
         }
     }
 
@@ -320,18 +328,18 @@ impl<const C: usize, const N: usize> System<C, N> {
         self.j.cols()
     }
     /// The contact blocks, in order.
-    pub fn blocks(&self) -> &[ContactBlock] {
+    pub fn blocks(&self) -> &[ContactBlock<R>] {
         &self.blocks
     }
     /// The contact blocks, mutable: sweeps may change mu and torsion in place
     /// (values are re-checked by the analyses that use them).
-    pub fn blocks_mut(&mut self) -> &mut [ContactBlock] {
+    pub fn blocks_mut(&mut self) -> &mut [ContactBlock<R>] {
         &mut self.blocks
     }
 
     /// G_n (28.33): the normal-force column of every contact, as if every
     /// contact were PwoF (n_nu x n_c).
-    pub fn normal_grasp_matrix<const M: usize>(&self, out: &mut Mat<M>) -> Result<(), Error> {
+    pub fn normal_grasp_matrix<const M: usize>(&self, out: &mut Mat<M, R>) -> Result<(), Error> {
         out.reshape(self.n_nu(), self.n_c())?;
         for (i, b) in self.blocks.iter().enumerate() {
             for a in 0..self.n_nu() {

@@ -9,6 +9,7 @@ use super::{
 };
 use crate::config::Settings;
 use crate::error::Error;
+use crate::linalg::real::Real;
 use crate::mat::{Mat, dot};
 use crate::svd::{Factors, Svd, SvdWorkspace};
 use crate::system::System;
@@ -24,11 +25,12 @@ fn both_null_spaces<
     const A: usize,
     const B: usize,
     const X: usize,
+    R: Real,
 >(
-    svd: &SvdWorkspace<U, V, K>,
-    null_a: &mut Mat<A>,
-    null_at: &mut Mat<B>,
-    scratch: &mut Mat<X>,
+    svd: &SvdWorkspace<U, V, K, R>,
+    null_a: &mut Mat<A, R>,
+    null_at: &mut Mat<B, R>,
+    scratch: &mut Mat<X, R>,
 ) -> Result<(), Error> {
     svd.null_space_into(null_a)?;
     svd.left_null_rows_into(scratch)?;
@@ -97,10 +99,11 @@ pub fn analyze<
     const U: usize,
     const V: usize,
     const K: usize,
+    R: Real,
 >(
-    sys: &System<C, N>,
+    sys: &System<C, N, R>,
     settings: &Settings,
-    ws: &mut SubspaceWorkspace<W, Q2, X, U, V, K>,
+    ws: &mut SubspaceWorkspace<W, Q2, X, U, V, K, R>,
 ) -> Result<Subspaces, Error> {
     analyze_into(sys, settings, &mut ws.bases, &mut ws.work)
 }
@@ -116,11 +119,12 @@ pub(crate) fn analyze_into<
     const U: usize,
     const V: usize,
     const K: usize,
+    R: Real,
 >(
-    sys: &System<C, N>,
+    sys: &System<C, N, R>,
     settings: &Settings,
-    bases: &mut SubspaceBases<L2, Q2>,
-    work: &mut SubspaceScratch<X, U, V, K>,
+    bases: &mut SubspaceBases<L2, Q2, R>,
+    work: &mut SubspaceScratch<X, U, V, K, R>,
 ) -> Result<Subspaces, Error> {
     settings.validate()?;
     check_shapes(sys)?;
@@ -130,7 +134,7 @@ pub(crate) fn analyze_into<
     let (svd, scratch) = (&mut work.svd, &mut work.scratch);
     let (g, j) = (&sys.g, &sys.j);
     let f = equilibrate(sys, &mut work.scale)?;
-    let scaled = f != 1.0;
+    let scaled = f != R::ONE;
     let u = Units {
         sc: work.scale.row(0),
         n_nu,
@@ -139,7 +143,7 @@ pub(crate) fn analyze_into<
     };
     let mut sweeps = 0;
     let mut converged = true;
-    let mut note = |s: &Svd| {
+    let mut note = |s: &Svd<R>| {
         sweeps = sweeps.max(s.sweeps);
         converged &= s.converged;
     };
@@ -225,35 +229,35 @@ pub(crate) fn analyze_into<
 /// 1 when nothing is scaled: then every product is exact), from the one-row
 /// factor matrix [`equilibrate`] wrote.
 #[derive(Clone, Copy)]
-struct Units<'a> {
-    sc: &'a [f64],
+struct Units<'a, R: Real> {
+    sc: &'a [R],
     n_nu: usize,
     l: usize,
     /// The length factor f.
-    f: f64,
+    f: R,
 }
 
-impl Units<'_> {
+impl<R: Real> Units<'_, R> {
     /// R: wrench row a of G.
     #[inline]
-    fn rg(&self, a: usize) -> f64 {
+    fn rg(&self, a: usize) -> R {
         at_or_1(self.sc, a)
     }
     /// D: contact component k.
     #[inline]
-    fn dl(&self, k: usize) -> f64 {
+    fn dl(&self, k: usize) -> R {
         at_or_1(self.sc, self.n_nu + k)
     }
     /// Q: joint q.
     #[inline]
-    fn dq(&self, q: usize) -> f64 {
+    fn dq(&self, q: usize) -> R {
         at_or_1(self.sc, self.n_nu + self.l + q)
     }
     /// J' = f D J Q: the factor f (a power of 2) makes its translational
     /// entries dimensionless too, so that the rank rule's max(1, sigma_max)
     /// sees J' at its true size.
     #[inline]
-    fn dj(&self, k: usize) -> f64 {
+    fn dj(&self, k: usize) -> R {
         self.f * at_or_1(self.sc, self.n_nu + k)
     }
 }
@@ -278,14 +282,15 @@ fn null_spaces<
     const A: usize,
     const B: usize,
     const X: usize,
+    R: Real,
 >(
-    svd: &mut SvdWorkspace<U, V, K>,
+    svd: &mut SvdWorkspace<U, V, K, R>,
     shape: Shape,
     settings: &Settings,
-    entry: impl Fn(usize, usize) -> f64,
-    bases: (&mut Mat<A>, &mut Mat<B>),
-    scratch: &mut Mat<X>,
-) -> Result<Svd, Error> {
+    entry: impl Fn(usize, usize) -> R,
+    bases: (&mut Mat<A, R>, &mut Mat<B, R>),
+    scratch: &mut Mat<X, R>,
+) -> Result<Svd<R>, Error> {
     let Shape {
         rows,
         cols,
@@ -325,13 +330,14 @@ fn rank_gj<
     const V: usize,
     const K: usize,
     const X: usize,
+    R: Real,
 >(
-    sys: &System<C, N>,
+    sys: &System<C, N, R>,
     scaled: bool,
     settings: &Settings,
-    svd: &mut SvdWorkspace<U, V, K>,
-    scratch: &mut Mat<X>,
-) -> Result<Svd, Error> {
+    svd: &mut SvdWorkspace<U, V, K, R>,
+    scratch: &mut Mat<X, R>,
+) -> Result<Svd<R>, Error> {
     let (n_nu, n_q) = (sys.n_nu(), sys.n_q());
     sys.g.mul_into(&sys.j, scratch)?;
     if scaled {
@@ -351,13 +357,20 @@ fn rank_gj<
 
 /// The workspace parts [`hyperstatic`] reads (the bases of N(G') and
 /// N(J'^T)) and writes (the SVD, the intersection's basis, scratch).
-struct Buffers<'a, const L2: usize, const U: usize, const V: usize, const K: usize, const X: usize>
-{
-    null_g: &'a Mat<L2>,
-    null_jt: &'a Mat<L2>,
-    svd: &'a mut SvdWorkspace<U, V, K>,
-    out: &'a mut Mat<L2>,
-    scratch: &'a mut Mat<X>,
+struct Buffers<
+    'a,
+    const L2: usize,
+    const U: usize,
+    const V: usize,
+    const K: usize,
+    const X: usize,
+    R: Real,
+> {
+    null_g: &'a Mat<L2, R>,
+    null_jt: &'a Mat<L2, R>,
+    svd: &'a mut SvdWorkspace<U, V, K, R>,
+    out: &'a mut Mat<L2, R>,
+    scratch: &'a mut Mat<X, R>,
 }
 
 /// N(G') ∩ N(J'^T) into `b.out`, from the bases of N(G') and N(J'^T) in
@@ -373,13 +386,14 @@ fn hyperstatic<
     const V: usize,
     const K: usize,
     const X: usize,
+    R: Real,
 >(
-    sys: &System<C, N>,
-    u: Units<'_>,
+    sys: &System<C, N, R>,
+    u: Units<'_, R>,
     settings: &Settings,
-    floor: f64,
-    b: Buffers<'_, L2, U, V, K, X>,
-) -> Result<(usize, Svd), Error> {
+    floor: R,
+    b: Buffers<'_, L2, U, V, K, X, R>,
+) -> Result<(usize, Svd<R>), Error> {
     let (g, j) = (&sys.g, &sys.j);
     let on_jt = Restriction {
         rows: sys.n_nu(),
@@ -405,14 +419,14 @@ fn hyperstatic<
 /// given by `entry`) restricted to the null space of the other side's, whose
 /// basis N (l x k) is `basis`: N(G') ∩ N(J'^T) = N null(A' N). G' on
 /// N(J'^T), or J'^T on N(G').
-struct Restriction<'a, const W: usize, E> {
+struct Restriction<'a, const W: usize, E, R: Real> {
     rows: usize,
     entry: E,
-    basis: &'a Mat<W>,
+    basis: &'a Mat<W, R>,
     name: char,
 }
 
-impl<const W: usize, E> Restriction<'_, W, E> {
+impl<const W: usize, E, R: Real> Restriction<'_, W, E, R> {
     /// The work of its decomposition: about cols^2 rows for the orientation
     /// with fewer columns.
     fn cost(&self) -> usize {
@@ -432,15 +446,16 @@ fn intersection<
     const V: usize,
     const K: usize,
     const X: usize,
-    E: Fn(usize, usize) -> f64,
+    R: Real,
+    E: Fn(usize, usize) -> R,
 >(
-    r: Restriction<'_, L2, E>,
+    r: Restriction<'_, L2, E, R>,
     settings: &Settings,
-    sigma_floor: f64,
-    svd: &mut SvdWorkspace<U, V, K>,
-    out: &mut Mat<L2>,
-    scratch: &mut Mat<X>,
-) -> Result<(usize, Svd), Error> {
+    sigma_floor: R,
+    svd: &mut SvdWorkspace<U, V, K, R>,
+    out: &mut Mat<L2, R>,
+    scratch: &mut Mat<X, R>,
+) -> Result<(usize, Svd<R>), Error> {
     let Restriction {
         rows,
         entry,
@@ -450,7 +465,7 @@ fn intersection<
     let (l, k) = (basis.rows(), basis.cols());
     let floor = Factors {
         v: true,
-        sigma_floor,
+        sigma_floor: sigma_floor.to_f64(),
     };
     let res = if k <= rows {
         // A' N (rows x k): the trailing columns of V (k x k) give its null

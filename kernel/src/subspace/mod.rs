@@ -26,6 +26,7 @@ pub use workspace::{GT_ENTRIES, Sizes, SubspaceBases, SubspaceScratch, SubspaceW
 #[cfg(test)]
 use crate::config::Settings;
 use crate::error::{Error, Field, Place};
+use crate::linalg::real::Real;
 use crate::mat::Mat;
 use crate::system::System;
 
@@ -152,8 +153,8 @@ pub struct LeastNorm {
 }
 
 /// Checks G is n_nu x l, J is l x n_q, and both are finite.
-pub(super) fn check_shapes<const C: usize, const N: usize>(
-    sys: &System<C, N>,
+pub(super) fn check_shapes<const C: usize, const N: usize, R: Real>(
+    sys: &System<C, N, R>,
 ) -> Result<(), Error> {
     if sys.g.rows() != sys.n_nu() {
         return Err(Error::Dimension {
@@ -181,14 +182,14 @@ pub(super) fn check_shapes<const C: usize, const N: usize>(
 }
 
 /// Column k of a matrix into `col`.
-pub(super) fn fill_col<const N: usize>(g: &Mat<N>, k: usize, col: &mut [f64]) {
+pub(super) fn fill_col<const N: usize, R: Real>(g: &Mat<N, R>, k: usize, col: &mut [R]) {
     for (a, x) in col.iter_mut().enumerate() {
         *x = g.get(a, k);
     }
 }
 
 /// Copies a row of a matrix into `col`.
-pub(super) fn fill_row<const N: usize>(m: &Mat<N>, k: usize, col: &mut [f64]) {
+pub(super) fn fill_row<const N: usize, R: Real>(m: &Mat<N, R>, k: usize, col: &mut [R]) {
     for (x, &v) in col.iter_mut().zip(m.row(k)) {
         *x = v;
     }

@@ -3,6 +3,7 @@
 
 use crate::error::Error;
 use crate::linalg::gram_schmidt::orthonormalise_block;
+use crate::linalg::real::Real;
 use crate::mat::Mat;
 use crate::system::System;
 
@@ -12,18 +13,18 @@ use crate::system::System;
 /// factors). With f = 2^k, L f in [1/2, 1): moment rows of G times f,
 /// torsion components times 1 / f, prismatic joints times 1 / f. Returns
 /// f ([`System::length_factor`]; 1: nothing is scaled).
-pub(super) fn equilibrate<const C: usize, const N: usize, const K: usize>(
-    sys: &System<C, N>,
-    scale: &mut Mat<K>,
-) -> Result<f64, Error> {
+pub(super) fn equilibrate<const C: usize, const N: usize, const K: usize, R: Real>(
+    sys: &System<C, N, R>,
+    scale: &mut Mat<K, R>,
+) -> Result<R, Error> {
     let (n_nu, l, n_q) = (sys.n_nu(), sys.l(), sys.n_q());
     scale.reshape(1, n_nu + l + n_q)?;
     let out = scale.row_mut(0);
     for x in out.iter_mut() {
-        *x = 1.0;
+        *x = R::ONE;
     }
     let f = sys.length_factor();
-    if f == 1.0 {
+    if f == R::ONE {
         return Ok(f);
     }
     for a in (0..n_nu).filter(|&a| sys.is_moment_row(a)) {
@@ -31,24 +32,24 @@ pub(super) fn equilibrate<const C: usize, const N: usize, const K: usize>(
     }
     for b in sys.blocks() {
         if b.model == crate::contact::ContactModel::SF && b.len == 4 {
-            put_at(out, n_nu + b.offset + 3, 1.0 / f);
+            put_at(out, n_nu + b.offset + 3, R::ONE / f);
         }
     }
     for q in 0..n_q {
         if sys.joint_is_prismatic(q) {
-            put_at(out, n_nu + l + q, 1.0 / f);
+            put_at(out, n_nu + l + q, R::ONE / f);
         }
     }
     Ok(f)
 }
 
 #[inline]
-pub(super) fn at_or_1(s: &[f64], i: usize) -> f64 {
-    s.get(i).copied().unwrap_or(1.0)
+pub(super) fn at_or_1<R: Real>(s: &[R], i: usize) -> R {
+    s.get(i).copied().unwrap_or(R::ONE)
 }
 
 #[inline]
-fn put_at(s: &mut [f64], i: usize, v: f64) {
+fn put_at<R: Real>(s: &mut [R], i: usize, v: R) {
     if let Some(x) = s.get_mut(i) {
         *x = v;
     }
@@ -56,10 +57,10 @@ fn put_at(s: &mut [f64], i: usize, v: f64) {
 
 /// Scales each row of `m`, then each column, by the power of 2 that brings
 /// its largest |entry| into [1/2, 1) (zero rows and columns stay).
-pub(super) fn equilibrate_rows_then_cols<const W: usize>(m: &mut Mat<W>) {
+pub(super) fn equilibrate_rows_then_cols<const W: usize, R: Real>(m: &mut Mat<W, R>) {
     for a in 0..m.rows() {
         let row = m.row_mut(a);
-        let amax = row.iter().fold(0.0f64, |x, v| x.max(libm::fabs(*v)));
+        let amax = row.iter().fold(R::ZERO, |x, v| x.max((*v).abs()));
         if let Some(f) = crate::mat::pow2_into(amax, (0, 0)) {
             for x in row.iter_mut() {
                 *x *= f;
@@ -67,7 +68,7 @@ pub(super) fn equilibrate_rows_then_cols<const W: usize>(m: &mut Mat<W>) {
         }
     }
     for q in 0..m.cols() {
-        let amax = (0..m.rows()).fold(0.0f64, |x, a| x.max(libm::fabs(m.get(a, q))));
+        let amax = (0..m.rows()).fold(R::ZERO, |x, a| x.max((m.get(a, q)).abs()));
         if let Some(f) = crate::mat::pow2_into(amax, (0, 0)) {
             for a in 0..m.rows() {
                 let v = m.get(a, q);
@@ -83,10 +84,10 @@ pub(super) fn equilibrate_rows_then_cols<const W: usize>(m: &mut Mat<W>) {
 /// largest entry, so factors up to 2^1000 cannot overflow the norms). The
 /// map is diagonal and invertible, so the columns stay independent and span
 /// exactly the mapped subspace. Uses `scratch` for the transposed basis.
-pub(super) fn unscale_basis<const B: usize, const X: usize>(
-    basis: &mut Mat<B>,
-    factor: impl Fn(usize) -> f64,
-    scratch: &mut Mat<X>,
+pub(super) fn unscale_basis<const B: usize, const X: usize, R: Real>(
+    basis: &mut Mat<B, R>,
+    factor: impl Fn(usize) -> R,
+    scratch: &mut Mat<X, R>,
 ) -> Result<(), Error> {
     basis.transpose_into(scratch)?;
     let k = scratch.rows();
@@ -95,14 +96,14 @@ pub(super) fn unscale_basis<const B: usize, const X: usize>(
         for (i, x) in cur.iter_mut().enumerate() {
             *x *= factor(i);
         }
-        let m = cur.iter().fold(0.0f64, |a, &x| a.max(libm::fabs(x)));
-        if m > 0.0 {
+        let m = cur.iter().fold(R::ZERO, |a, &x| a.max(x.abs()));
+        if m > R::ZERO {
             for x in cur.iter_mut() {
                 *x /= m;
             }
         }
     }
     // Independent columns: a tolerance of 0 drops none.
-    orthonormalise_block(scratch, 0, k, 0.0);
+    orthonormalise_block(scratch, 0, k, R::ZERO);
     scratch.transpose_into(basis)
 }

@@ -5,6 +5,7 @@
 //! and which the analyzer shares with the Form Closure Test's SVD of G_n.
 
 use crate::error::{Error, Item};
+use crate::linalg::real::Real;
 use crate::mat::Mat;
 use crate::svd::SvdWorkspace;
 
@@ -131,21 +132,21 @@ impl Sizes {
 /// entries for N(G), N(J^T) and N(G) ∩ N(J^T), `Q2` for N(J),
 /// [`GT_ENTRIES`] for N(G^T).
 #[derive(Debug, Clone)]
-pub struct SubspaceBases<const L2: usize, const Q2: usize> {
-    pub(super) null_j: Mat<Q2>,
-    pub(super) null_gt: Mat<GT_ENTRIES>,
-    pub(super) null_g: Mat<L2>,
-    pub(super) null_jt: Mat<L2>,
-    pub(super) null_g_jt: Mat<L2>,
+pub struct SubspaceBases<const L2: usize, const Q2: usize, R: Real = f64> {
+    pub(super) null_j: Mat<Q2, R>,
+    pub(super) null_gt: Mat<GT_ENTRIES, R>,
+    pub(super) null_g: Mat<L2, R>,
+    pub(super) null_jt: Mat<L2, R>,
+    pub(super) null_g_jt: Mat<L2, R>,
 }
 
-impl<const L2: usize, const Q2: usize> Default for SubspaceBases<L2, Q2> {
+impl<const L2: usize, const Q2: usize, R: Real> Default for SubspaceBases<L2, Q2, R> {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<const L2: usize, const Q2: usize> SubspaceBases<L2, Q2> {
+impl<const L2: usize, const Q2: usize, R: Real> SubspaceBases<L2, Q2, R> {
     /// Empty bases; `const`, all-zero bytes.
     pub const fn new() -> Self {
         Self {
@@ -159,29 +160,29 @@ impl<const L2: usize, const Q2: usize> SubspaceBases<L2, Q2> {
 
     /// Orthonormal basis of N(J) (n_q x nullity): internal hand velocities,
     /// the alpha term of (28.24).
-    pub fn null_j(&self) -> &Mat<Q2> {
+    pub fn null_j(&self) -> &Mat<Q2, R> {
         &self.null_j
     }
     /// Orthonormal basis of N(G^T) (n_nu x nullity): internal object twists,
     /// the beta term of (28.25).
-    pub fn null_gt(&self) -> &Mat<GT_ENTRIES> {
+    pub fn null_gt(&self) -> &Mat<GT_ENTRIES, R> {
         &self.null_gt
     }
     /// Orthonormal basis of N(G) (l x nullity): internal object forces, the
     /// gamma term of (28.26).
-    pub fn null_g(&self) -> &Mat<L2> {
+    pub fn null_g(&self) -> &Mat<L2, R> {
         &self.null_g
     }
     /// Orthonormal basis of N(J^T) (l x nullity): internal hand forces, the
     /// eta term of (28.27).
-    pub fn null_jt(&self) -> &Mat<L2> {
+    pub fn null_jt(&self) -> &Mat<L2, R> {
         &self.null_jt
     }
     /// Orthonormal basis of N(G) ∩ N(J^T) (l x nullity), the null space of
     /// the stacked [G; J^T], computed as N_JT null(G N_JT) or
     /// N_G null(J^T N_G) (see [`analyze`](super::analyze)): hyperstatic
     /// forces (Definition 5).
-    pub fn null_g_jt(&self) -> &Mat<L2> {
+    pub fn null_g_jt(&self) -> &Mat<L2, R> {
         &self.null_g_jt
     }
 }
@@ -191,26 +192,34 @@ impl<const L2: usize, const Q2: usize> SubspaceBases<L2, Q2> {
 /// values), `X` entries of scratch and `K` for the units scale. Nothing in
 /// them is needed once a call returns.
 #[derive(Debug, Clone)]
-pub struct SubspaceScratch<const X: usize, const U: usize, const V: usize, const K: usize> {
-    pub(crate) svd: SvdWorkspace<U, V, K>,
+pub struct SubspaceScratch<
+    const X: usize,
+    const U: usize,
+    const V: usize,
+    const K: usize,
+    R: Real = f64,
+> {
+    pub(crate) svd: SvdWorkspace<U, V, K, R>,
     /// Rows of a complement basis before they are transposed, GJ, the null
     /// vectors of the intersection.
-    pub(super) scratch: Mat<X>,
+    pub(super) scratch: Mat<X, R>,
     /// The units equilibration of [`analyze`](super::analyze): one row, the
     /// factors of the n_nu wrench rows, then the l contact components, then
     /// the n_q joints.
-    pub(super) scale: Mat<K>,
+    pub(super) scale: Mat<K, R>,
 }
 
-impl<const X: usize, const U: usize, const V: usize, const K: usize> Default
-    for SubspaceScratch<X, U, V, K>
+impl<const X: usize, const U: usize, const V: usize, const K: usize, R: Real> Default
+    for SubspaceScratch<X, U, V, K, R>
 {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<const X: usize, const U: usize, const V: usize, const K: usize> SubspaceScratch<X, U, V, K> {
+impl<const X: usize, const U: usize, const V: usize, const K: usize, R: Real>
+    SubspaceScratch<X, U, V, K, R>
+{
     /// Empty buffers; `const`, all-zero bytes.
     pub const fn new() -> Self {
         Self {
@@ -221,7 +230,7 @@ impl<const X: usize, const U: usize, const V: usize, const K: usize> SubspaceScr
     }
 
     /// The SVD buffers of the last decomposition.
-    pub fn svd(&self) -> &SvdWorkspace<U, V, K> {
+    pub fn svd(&self) -> &SvdWorkspace<U, V, K, R> {
         &self.svd
     }
 }
@@ -241,9 +250,10 @@ pub struct SubspaceWorkspace<
     const U: usize = W,
     const V: usize = W,
     const K: usize = W,
+    R: Real = f64,
 > {
-    pub(super) bases: SubspaceBases<W, Q2>,
-    pub(super) work: SubspaceScratch<X, U, V, K>,
+    pub(super) bases: SubspaceBases<W, Q2, R>,
+    pub(super) work: SubspaceScratch<X, U, V, K, R>,
 }
 
 impl<
@@ -253,7 +263,8 @@ impl<
     const U: usize,
     const V: usize,
     const K: usize,
-> Default for SubspaceWorkspace<W, Q2, X, U, V, K>
+    R: Real,
+> Default for SubspaceWorkspace<W, Q2, X, U, V, K, R>
 {
     fn default() -> Self {
         Self::new()
@@ -267,7 +278,8 @@ impl<
     const U: usize,
     const V: usize,
     const K: usize,
-> SubspaceWorkspace<W, Q2, X, U, V, K>
+    R: Real,
+> SubspaceWorkspace<W, Q2, X, U, V, K, R>
 {
     /// Empty buffers; `const`, so it can initialise a `static`.
     pub const fn new() -> Self {
@@ -278,33 +290,33 @@ impl<
     }
 
     /// The bases of the last analysis.
-    pub fn bases(&self) -> &SubspaceBases<W, Q2> {
+    pub fn bases(&self) -> &SubspaceBases<W, Q2, R> {
         &self.bases
     }
     /// See [`SubspaceBases::null_j`].
-    pub fn null_j(&self) -> &Mat<Q2> {
+    pub fn null_j(&self) -> &Mat<Q2, R> {
         self.bases.null_j()
     }
     /// See [`SubspaceBases::null_gt`].
-    pub fn null_gt(&self) -> &Mat<GT_ENTRIES> {
+    pub fn null_gt(&self) -> &Mat<GT_ENTRIES, R> {
         self.bases.null_gt()
     }
     /// See [`SubspaceBases::null_g`].
-    pub fn null_g(&self) -> &Mat<W> {
+    pub fn null_g(&self) -> &Mat<W, R> {
         self.bases.null_g()
     }
     /// See [`SubspaceBases::null_jt`].
-    pub fn null_jt(&self) -> &Mat<W> {
+    pub fn null_jt(&self) -> &Mat<W, R> {
         self.bases.null_jt()
     }
     /// See [`SubspaceBases::null_g_jt`].
-    pub fn null_g_jt(&self) -> &Mat<W> {
+    pub fn null_g_jt(&self) -> &Mat<W, R> {
         self.bases.null_g_jt()
     }
     /// The SVD buffers of the last decomposition (G N_JT, J^T N_G or a
     /// transpose after [`analyze`](super::analyze), see there; V may be
     /// absent).
-    pub fn svd(&self) -> &SvdWorkspace<U, V, K> {
+    pub fn svd(&self) -> &SvdWorkspace<U, V, K, R> {
         self.work.svd()
     }
 }
@@ -317,9 +329,10 @@ pub(super) const fn capacity<
     const U: usize,
     const V: usize,
     const K: usize,
+    R: Real,
 >(
-    _bases: &SubspaceBases<L2, Q2>,
-    _work: &SubspaceScratch<X, U, V, K>,
+    _bases: &SubspaceBases<L2, Q2, R>,
+    _work: &SubspaceScratch<X, U, V, K, R>,
 ) -> Sizes {
     Sizes {
         bases_l: L2,

@@ -201,6 +201,9 @@ impl core::fmt::Display for Status {
     }
 }
 
+/// Every tolerance of [`SimplexSettings::F32`]: 2^7 `f32::EPSILON`.
+const F32_TOL: f64 = 128.0 * f32::EPSILON as f64;
+
 /// Tolerances and limits of the simplex, each with a documented default.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimplexSettings {
@@ -245,6 +248,19 @@ impl SimplexSettings {
         optimality_abs: 1e-9,
         optimality_rel: 1e-9,
         pivot_tol: 1e-9,
+        bland_after: 64,
+        pivot_limit_factor: 20,
+    };
+
+    /// The defaults for an `f32` simplex: every tolerance 2^7
+    /// `f32::EPSILON` = 1.53e-5 (see the table of [`crate::linalg::real`]),
+    /// the limits as in [`SimplexSettings::DEFAULT`].
+    pub const F32: SimplexSettings = SimplexSettings {
+        feasibility_abs: F32_TOL,
+        feasibility_rel: F32_TOL,
+        optimality_abs: F32_TOL,
+        optimality_rel: F32_TOL,
+        pivot_tol: F32_TOL,
         bland_after: 64,
         pivot_limit_factor: 20,
     };

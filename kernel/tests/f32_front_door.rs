@@ -1,0 +1,112 @@
+//! The front-door types in single precision: `Analyzer<K, f32>` and
+//! `ContactForceSolver<K, f32>` on Example 1 of the chapter, against the
+//! `f64` kernel (the reference) and the chapter's published values.
+
+use grasp_kernel::{
+    Analyzer, Config, Contact, ContactForceSolver, ContactModel, Joint, Real, Resist, Space, caps,
+};
+
+/// Example 1, Part 5 (SF at contact 1, HF at contact 2, mu = 1, five
+/// joints), in the scalar `R`: the inputs are the f64 values rounded.
+#[allow(clippy::unwrap_used)] // a test helper: a failure is the test failing
+fn example_1<R: Real>() -> caps::GraspOf<caps::Small, R> {
+    let r = R::from_f64;
+    let mut grasp = caps::GraspOf::<caps::Small, R>::new(Space::Spatial);
+    for (c, s, model) in [
+        (-0.8, -0.6, ContactModel::SF),
+        (0.8, -0.6, ContactModel::HF),
+    ] {
+        let mut k = Contact::new([r(c), r(s), r(0.0)], [r(-c), r(-s), r(0.0)], model);
+        k.tangent = Some([r(s), r(-c), r(0.0)]);
+        k.mu = r(1.0);
+        k.torsion = r(0.5);
+        grasp.push_contact(k).unwrap();
+    }
+    let z = [r(0.0), r(0.0), r(1.0)];
+    let joints = [
+        ([-0.6, -1.7, 0.0], None, 0b01),
+        ([0.1, -1.8, 0.0], None, 0b01),
+        ([1.3, -1.6, 0.0], Some([0.6, 0.8, 0.0]), 0b10),
+        ([1.3, -1.6, 0.0], Some([0.98994949, 0.14142136, 0.0]), 0b10),
+        ([1.44, -1.08, 0.0], None, 0b10),
+    ];
+    for (o, axis, mask) in joints {
+        let axis = axis.map_or(z, |a: [f64; 3]| a.map(r));
+        grasp
+            .push_joint(Joint::revolute(o.map(r), axis, mask))
+            .unwrap();
+    }
+    grasp
+}
+
+#[test]
+fn f32_analyzer_gives_the_f64_answers_on_example_1() {
+    let mut a64 = Box::new(Analyzer::<caps::Small>::new());
+    let mut a32 = Box::new(Analyzer::<caps::Small, f32>::new());
+    assert_eq!(*a32.config(), Config::F32);
+    assert_eq!(*a64.config(), Config::DEFAULT);
+    a64.set_exact(true);
+    a32.set_exact(true);
+    let r64 = *a64.analyze(&example_1::<f64>()).unwrap();
+    let r32 = *a32.analyze(&example_1::<f32>()).unwrap();
+    // The chapter's ranks (28.49-28.50) and Part 6's verdicts.
+    assert_eq!(
+        (
+            r64.subspaces.rank.g,
+            r64.subspaces.rank.j,
+            r64.subspaces.rank.gj
+        ),
+        (6, 4, 4)
+    );
+    // Everything but the sweep count (f32 converges in fewer sweeps).
+    let (s32, s64) = (r32.subspaces, r64.subspaces);
+    assert_eq!((s32.rank, s32.nullity), (s64.rank, s64.nullity));
+    assert_eq!((s32.classes, s32.properties), (s64.classes, s64.properties));
+    assert!(s32.converged && s64.converged);
+    assert_eq!(r32.form_closure.closed, r64.form_closure.closed);
+    assert_eq!(r32.form_closure.rank_gn, r64.form_closure.rank_gn);
+    let (f32c, f64c) = (r32.force_closure, r64.force_closure);
+    assert_eq!(f32c.frictional_form_closure, f64c.frictional_form_closure);
+    assert_eq!(f32c.closed, f64c.closed);
+    let (d32, d64) = (f32c.d_lp2.unwrap(), f64c.d_lp2.unwrap());
+    // The LP2 optimum agrees to the f32 simplex's tolerances (2^7 eps,
+    // certified to 10 (abs + rel) = 3.1e-4 relative).
+    assert!(
+        (d32 - d64).abs() <= 3.1e-4 * (1.0 + d64.abs()),
+        "{d32} vs {d64}"
+    );
+    assert_eq!(
+        r32.exact.map(|e| e.force_closure),
+        r64.exact.map(|e| e.force_closure)
+    );
+    // The bases have the f64 dimensions.
+    assert_eq!(a32.bases().null_g().cols(), a64.bases().null_g().cols());
+    assert_eq!(a32.bases().null_j().cols(), a64.bases().null_j().cols());
+}
+
+#[test]
+fn f32_solver_resists_as_the_f64_one() {
+    let mut s64 = Box::new(ContactForceSolver::<caps::Small>::new());
+    let mut s32 = Box::new(ContactForceSolver::<caps::Small, f32>::new());
+    s64.load(&example_1::<f64>()).unwrap();
+    s32.load(&example_1::<f32>()).unwrap();
+    let g64 = [0.0, -0.5, 0.0, 0.0, 0.0, 0.0];
+    let g32 = g64.map(|x| x as f32);
+    let f64r = s64.resist(&g64, 2.0).unwrap();
+    let (st64, m64, l64) = (f64r.status, f64r.margin.unwrap(), f64r.lambda().to_vec());
+    let f32r = s32.resist(&g32, 2.0).unwrap();
+    assert_eq!(st64, Resist::Resisted);
+    assert_eq!(f32r.status, st64);
+    let m32 = f32r.margin.unwrap();
+    assert!(
+        (m32 - m64).abs() <= 3.1e-4 * (1.0 + m64.abs()),
+        "{m32} vs {m64}"
+    );
+    assert_eq!(f32r.lambda().len(), l64.len());
+    // tau = J^T lambda in f32 is J^T of its own lambda.
+    assert_eq!(f32r.tau().len(), 5);
+    let grip = s32
+        .forces(&g32, &grasp_kernel::controller::ForceRequest::GRIP)
+        .unwrap();
+    assert_eq!(grip.status, Resist::Resisted);
+}
