@@ -72,6 +72,12 @@ struct AnalyzeArgs {
     /// (default n_c * max(1, |g|)).
     #[arg(long)]
     budget: Option<f64>,
+    /// Run the single-precision (f32) kernel, with its own tolerances
+    /// (grasp_kernel::Config::F32): the same report, values printed as
+    /// computed, and the decisions within the verdict band of their
+    /// threshold flagged as marginal.
+    #[arg(long)]
+    f32: bool,
 }
 
 /// The arguments of `grasp forces`.
@@ -212,10 +218,15 @@ fn analyze(a: AnalyzeArgs, settings: &Settings) -> Result<ExitCode, FixtureError
         bases,
         wrench,
         budget,
+        f32,
     } = a;
     let fx = Fixture::load(&file)?;
     warn(&fx.warnings);
-    let mut report = pipeline::analyze(&fx, settings)?;
+    let mut report = if f32 {
+        pipeline::analyze_in::<f32>(&fx, settings)?
+    } else {
+        pipeline::analyze(&fx, settings)?
+    };
     if let Some(w) = wrench {
         let name = file.display().to_string();
         let g = forces::parse_list(&name, "--wrench", &w)?;
@@ -226,7 +237,11 @@ fn analyze(a: AnalyzeArgs, settings: &Settings) -> Result<ExitCode, FixtureError
                 format!("{} values given, n_nu = {}", g.len(), fx.space.n_nu()),
             ));
         }
-        pipeline::resist(&mut report, &fx, &g, budget, settings)?;
+        if f32 {
+            pipeline::resist_in::<f32>(&mut report, &fx, &g, budget, settings)?;
+        } else {
+            pipeline::resist(&mut report, &fx, &g, budget, settings)?;
+        }
     }
     if json {
         println!("{}", report.to_json(bases));

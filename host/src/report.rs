@@ -5,7 +5,7 @@ use grasp_kernel::closure::FormClosure;
 use grasp_kernel::exact::ExactClosure;
 use grasp_kernel::force::ForceClosure;
 use grasp_kernel::subspace::Subspaces;
-use grasp_kernel::{Mat, Resist, Space, caps};
+use grasp_kernel::{Mat, Real, Resist, Space, caps};
 use serde_json::{Value, json};
 
 /// Contact forces resisting an external wrench.
@@ -28,6 +28,9 @@ pub struct WrenchReport {
 pub struct Report {
     /// The fixture.
     pub name: String,
+    /// The kernel's scalar: "f64", or "f32" for `grasp analyze --f32` (then
+    /// the JSON has the key `precision` and the text a line saying so).
+    pub scalar: &'static str,
     /// Spatial or planar.
     pub space: Space,
     /// G, J and the contact blocks.
@@ -61,7 +64,7 @@ pub struct Report {
 }
 
 /// Basis vectors (the columns of `m`).
-pub fn columns<const N: usize>(m: &Mat<N>) -> Vec<Vec<f64>> {
+pub fn columns<const N: usize, R: Real>(m: &Mat<N, R>) -> Vec<Vec<f64>> {
     rows_t(m)
 }
 
@@ -71,13 +74,33 @@ pub fn rows<const N: usize>(m: &Mat<N>) -> Vec<Vec<f64>> {
 }
 
 /// Transpose of a kernel matrix as nested vectors.
-pub fn rows_t<const N: usize>(m: &Mat<N>) -> Vec<Vec<f64>> {
+pub fn rows_t<const N: usize, R: Real>(m: &Mat<N, R>) -> Vec<Vec<f64>> {
     (0..m.cols())
-        .map(|j| (0..m.rows()).map(|i| m.get(i, j)).collect())
+        .map(|j| (0..m.rows()).map(|i| m.get(i, j).to_f64()).collect())
         .collect()
 }
 
 impl Report {
+    /// The line of a report made by a kernel other than `f64`'s: its scalar
+    /// and which decisions are marginal (within the verdict band).
+    fn precision_text(&self) -> String {
+        let flags = [
+            ("ranks", self.subspaces.marginal),
+            ("form closure", self.form.marginal),
+            ("force closure", self.force.marginal),
+        ];
+        let marginal: Vec<&str> = flags.iter().filter(|f| f.1).map(|f| f.0).collect();
+        let what = if marginal.is_empty() {
+            "none".to_string()
+        } else {
+            marginal.join(", ")
+        };
+        format!(
+            "  scalar: {} kernel (values as computed); marginal (within a factor 16 of the threshold, not resolved at this precision): {}\n",
+            self.scalar, what
+        )
+    }
+
     /// The form-closure JSON object.
     fn form_json(&self) -> Value {
         let f = &self.form;
@@ -179,6 +202,15 @@ impl Report {
                 "svd".into(),
                 json!({ "sweeps": sub.sweeps, "converged": sub.converged }),
             );
+            if self.scalar != "f64" {
+                obj.insert(
+                    "precision".into(),
+                    json!({ "scalar": self.scalar, "marginal": {
+                        "rank": sub.marginal,
+                        "form_closure": self.form.marginal,
+                        "force_closure": self.force.marginal } }),
+                );
+            }
             obj.insert("form_closure".into(), self.form_json());
             obj.insert("force_closure".into(), self.force_json());
             self.measures.insert_json(obj);
@@ -247,6 +279,9 @@ impl Report {
         ));
         let models: Vec<&str> = s.blocks().iter().map(|b| b.model.name()).collect();
         out.push_str(&format!("  contact models: {}\n", models.join(", ")));
+        if self.scalar != "f64" {
+            out.push_str(&self.precision_text());
+        }
         if !self.defaulted_tangents.is_empty() {
             out.push_str(&format!(
                 "  tangent defaulted at contacts {:?} (t = e_k x n, e_k the axis least aligned with n)\n",

@@ -82,6 +82,17 @@ pub struct Analysis {
     pub exact: Option<ExactClosure>,
 }
 
+impl Analysis {
+    /// Some decision of the analysis lies within the verdict band of its
+    /// threshold ([`Real::in_band`]): a rank ([`Subspaces::marginal`]), the
+    /// Form Closure Test ([`FormClosure::marginal`]) or LP2 / LP3
+    /// ([`ForceClosure::marginal`]). Such a verdict is reported as computed
+    /// but is not resolved at the precision of the analysis; never in `f64`.
+    pub fn marginal(&self) -> bool {
+        self.subspaces.marginal || self.form_closure.marginal || self.force_closure.marginal
+    }
+}
+
 /// The buffers of one [`Analyzer`]: the system, the null-space bases, the
 /// working buffers of the subspace analysis (whose SVD also decomposes G_n
 /// for the Form Closure Test, which runs after it) and the force-closure

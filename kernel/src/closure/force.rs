@@ -407,6 +407,11 @@ pub struct ForceClosure {
     pub closed: bool,
     /// Why not closed (the first step that failed).
     pub reason: Option<NotForceClosed>,
+    /// LP2's or LP3's d* lies within the verdict band of `closed_tol`
+    /// ([`crate::Real::in_band`]): the verdict is not resolved at the
+    /// precision of the analysis (never in `f64`; the ranks it starts from
+    /// have their own flag, [`Subspaces::marginal`]).
+    pub marginal: bool,
 }
 
 /// The Approximate Force Closure Test: rank(G) (from `sub`), LP2, LP3, and
@@ -474,6 +479,10 @@ pub(crate) fn force_closure_checked<
         internal_forces_controllable: controllable,
         closed: false,
         reason: None,
+        marginal: false,
+    };
+    let band = |d: Option<f64>| {
+        d.is_some_and(|d| R::in_band(R::from_f64(d), R::from_f64(config.tolerances.closed_tol)))
     };
     if sub.rank.g < n_nu {
         out.reason = Some(NotForceClosed::RankDeficient {
@@ -485,6 +494,7 @@ pub(crate) fn force_closure_checked<
     let r2 = lp2_checked(sys, &config.cone, &config.lp, ws)?;
     out.lp2 = Some(r2);
     out.d_lp2 = r2.d;
+    out.marginal = band(r2.d);
     match r2.d {
         None if r2.inaccurate() => {
             out.reason = Some(NotForceClosed::Inaccurate {
@@ -510,6 +520,7 @@ pub(crate) fn force_closure_checked<
         let r3 = lp3_checked(sys, &config.lp, &mut ws.lp)?;
         out.lp3 = Some(r3);
         out.d_lp3 = r3.d;
+        out.marginal |= band(r3.d);
     }
     if controllable {
         out.closed = true;

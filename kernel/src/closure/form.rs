@@ -154,6 +154,10 @@ pub struct FormClosure {
     pub rows: usize,
     /// The simplex's result, when an LP was solved.
     pub lp: Option<SimplexResult>,
+    /// rank(G_n) or d* lies within the verdict band of its threshold
+    /// ([`crate::Real::in_band`]): the verdict is not resolved at the
+    /// precision of the analysis (never in `f64`).
+    pub marginal: bool,
 }
 
 /// Buffers of the Form Closure Test: the LP tableau and the SVD of G_n.
@@ -274,7 +278,7 @@ pub fn normal_rank<
 ) -> Result<usize, Error> {
     sys.require_contacts()?;
     let set = RowSet::new(sys.n_nu(), rows)?;
-    rank_of(sys, &set, settings, svd)
+    Ok(rank_of(sys, &set, settings, svd)?.rank)
 }
 
 fn rank_of<
@@ -289,7 +293,7 @@ fn rank_of<
     set: &RowSet,
     settings: &Settings,
     svd: &mut SvdWorkspace<U, V, K, R>,
-) -> Result<usize, Error> {
+) -> Result<crate::svd::Svd<R>, Error> {
     let r = set.as_slice();
     // Moment rows in units of the grasp's characteristic length, as in the
     // subspace analysis (an exact power of 2; 1 for most grasps).
@@ -302,7 +306,7 @@ fn rank_of<
             *x = gn(sys, a, i) * w;
         }
     })?;
-    Ok(info.rank)
+    Ok(info)
 }
 
 pub(super) fn check_variant(v: Lp1Variant) -> Result<(), Error> {
@@ -508,7 +512,8 @@ pub(crate) fn form_closure_checked<
             capacity,
         });
     }
-    let rank = rank_of(sys, &set, settings, svd)?;
+    let info = rank_of(sys, &set, settings, svd)?;
+    let rank = info.rank;
     let mut out = FormClosure {
         closed: false,
         d: None,
@@ -516,6 +521,7 @@ pub(crate) fn form_closure_checked<
         rank_gn: rank,
         rows: k,
         lp: None,
+        marginal: info.marginal,
     };
     if rank < k {
         out.reason = Some(NotComputed::RankDeficient { rank, n_nu: k });
@@ -544,6 +550,7 @@ pub(crate) fn form_closure_checked<
         (_, Status::Optimal) => {
             out.d = Some(r.objective);
             out.closed = r.objective > settings.closed_tol;
+            out.marginal |= R::in_band(R::from_f64(r.objective), R::from_f64(settings.closed_tol));
         }
         (_, status) => out.reason = Some(NotComputed::Solver(status)),
     }

@@ -164,6 +164,20 @@ impl<const N: usize, R: Real> Mat<N, R> {
         Ok(())
     }
 
+    /// Copies `other` (any capacity, any scalar) into `self`, each entry
+    /// rounded to nearest in `R` (exact when `S` is `R`, or `f32` into
+    /// `f64`).
+    pub fn convert_from<const M: usize, S: Real>(
+        &mut self,
+        other: &Mat<M, S>,
+    ) -> Result<(), Error> {
+        self.reshape(other.rows(), other.cols())?;
+        for (d, s) in self.as_mut_slice().iter_mut().zip(other.as_slice()) {
+            *d = R::from_f64(s.to_f64());
+        }
+        Ok(())
+    }
+
     /// Writes the transpose of `self` into `out`.
     pub fn transpose_into<const M: usize>(&self, out: &mut Mat<M, R>) -> Result<(), Error> {
         out.reshape(self.cols, self.rows)?;

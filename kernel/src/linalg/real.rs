@@ -108,6 +108,23 @@ pub trait Real:
     /// scalar: [`crate::Config::DEFAULT`] for `f64`, [`crate::Config::F32`]
     /// for `f32` (the table in the module documentation).
     const CONFIG: crate::Config;
+    /// The verdict band: a singular value deciding a rank, or a d* deciding
+    /// a closure verdict, that lies within this factor of its threshold
+    /// (`tol / VERDICT_BAND < x <= tol * VERDICT_BAND`) is reported as
+    /// *marginal*: the decision is not resolved at this precision. 1 for
+    /// `f64` (no band: the reference precision, whose answers are what they
+    /// always were), 16 for `f32` (see the module documentation).
+    const VERDICT_BAND: f64;
+    /// The scalar's name: "f64" or "f32".
+    const NAME: &'static str;
+
+    /// Whether `x` lies within [`Real::VERDICT_BAND`] of the threshold
+    /// `tol` (never for `f64`, whose band is empty).
+    #[inline]
+    fn in_band(x: Self, tol: Self) -> bool {
+        let band = Self::from_f64(Self::VERDICT_BAND);
+        band > Self::ONE && x > tol / band && x <= tol * band
+    }
 
     /// |x|.
     fn abs(self) -> Self;
@@ -156,6 +173,8 @@ impl Real for f64 {
     const MIN_EXP: i32 = f64::MIN_EXP;
     const MAX_EXP: i32 = f64::MAX_EXP;
     const CONFIG: crate::Config = crate::Config::DEFAULT;
+    const VERDICT_BAND: f64 = 1.0;
+    const NAME: &'static str = "f64";
 
     #[inline]
     fn abs(self) -> Self {
@@ -232,6 +251,8 @@ impl Real for f32 {
     const MIN_EXP: i32 = f32::MIN_EXP;
     const MAX_EXP: i32 = f32::MAX_EXP;
     const CONFIG: crate::Config = crate::Config::F32;
+    const VERDICT_BAND: f64 = 16.0;
+    const NAME: &'static str = "f32";
 
     #[inline]
     fn abs(self) -> Self {

@@ -91,6 +91,10 @@ pub struct Svd<R: Real = f64> {
     pub rank: usize,
     /// Largest singular value (0 for an empty or zero matrix).
     pub sigma_max: R,
+    /// A singular value lies within the verdict band of the rank threshold
+    /// ([`Real::in_band`]): the rank is not resolved at this precision
+    /// (never for `f64`).
+    pub marginal: bool,
     /// Sweeps performed, the last one being the sweep that found every pair
     /// orthogonal when `converged`.
     pub sweeps: usize,
@@ -110,6 +114,7 @@ impl<R: Real> Svd<R> {
         cols: 0,
         rank: 0,
         sigma_max: R::ZERO,
+        marginal: false,
         sweeps: 0,
         converged: true,
     };
@@ -364,11 +369,13 @@ impl<const N: usize, const V: usize, const S: usize, R: Real> SvdWorkspace<N, V,
         let threshold = R::from_f64(settings.rank_tol)
             * sigma_max.max(R::from_f64(factors.sigma_floor)).max(R::ONE);
         let rank = self.sigma().iter().filter(|&&s| s > threshold).count();
+        let marginal = self.sigma().iter().any(|&s| R::in_band(s, threshold));
         self.info = Svd {
             rows: m,
             cols: n,
             rank,
             sigma_max,
+            marginal,
             sweeps,
             converged,
         };

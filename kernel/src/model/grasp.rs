@@ -41,14 +41,14 @@ impl<const C: usize, const Q: usize, R: Real> Grasp<C, Q, R> {
 
     /// Adds a contact; over capacity is [`Error::Capacity`].
     ///
-    /// The contact is checked first, with the default tolerances of
-    /// [`Settings::DEFAULT`] (finite point, unit normal and tangent, tangent
+    /// The contact is checked first, with the default tolerances of the
+    /// scalar ([`Real::CONFIG`]: [`Settings::DEFAULT`] for `f64`; finite point, unit normal and tangent, tangent
     /// orthogonal to the normal, in the plane for a planar grasp, friction
     /// coefficients of its model): a bad contact is refused here, naming it,
     /// not later by [`Grasp::system_into`] (which checks again with the
     /// configured tolerances).
     pub fn push_contact(&mut self, c: Contact<R>) -> Result<(), Error> {
-        let (i, d) = (self.contacts.len(), &Settings::DEFAULT);
+        let (i, d) = (self.contacts.len(), &R::CONFIG.tolerances);
         self.check_point(i, &c, d)?;
         contact_frame(i, self.space, &c.normal, c.tangent.as_ref(), d)?;
         check_friction(i, c.model, c.mu, c.torsion, self.space)?;
@@ -66,6 +66,32 @@ impl<const C: usize, const Q: usize, R: Real> Grasp<C, Q, R> {
             needed: Q + 1,
             capacity: Q,
         })
+    }
+
+    /// This grasp in the scalar `S`: every coordinate, direction and
+    /// coefficient rounded to nearest (exact for the same scalar or `f32`
+    /// into `f64`), checked again as [`Grasp::push_contact`] checks.
+    pub fn convert<S: Real>(&self) -> Result<Grasp<C, Q, S>, Error> {
+        let v = |a: [R; 3]| a.map(|x| S::from_f64(x.to_f64()));
+        let mut out = Grasp::<C, Q, S>::new(self.space);
+        out.object_origin = v(self.object_origin);
+        for c in &self.contacts {
+            let mut k = Contact::new(v(c.point), v(c.normal), c.model);
+            k.tangent = c.tangent.map(v);
+            k.mu = S::from_f64(c.mu.to_f64());
+            k.torsion = S::from_f64(c.torsion.to_f64());
+            out.push_contact(k)?;
+        }
+        for j in &self.joints {
+            out.push_joint(Joint {
+                kind: j.kind,
+                origin: v(j.origin),
+                axis: v(j.axis),
+                contacts: j.contacts,
+                locked: j.locked,
+            })?;
+        }
+        Ok(out)
     }
 
     /// The contacts, in order.

@@ -228,20 +228,23 @@ impl<const C: usize, const N: usize, R: Real> System<C, N, R> {
         Ok(())
     }
 
-    /// Copies `other` (a system of any capacity) into this one; more
-    /// contacts, joints or entries than this one holds is [`Error::Capacity`].
-    pub fn copy_from<const C2: usize, const N2: usize>(
+    /// Copies `other` (a system of any capacity and any scalar: every value
+    /// rounded to nearest in `R`, exact when the scalars are the same or
+    /// `f32` goes into `f64`) into this one; more contacts, joints or
+    /// entries than this one holds is [`Error::Capacity`].
+    pub fn copy_from<const C2: usize, const N2: usize, S: Real>(
         &mut self,
-        other: &System<C2, N2, R>,
+        other: &System<C2, N2, S>,
     ) -> Result<(), Error> {
+        let r = |x: S| R::from_f64(x.to_f64());
         self.begin(other.space, other.l(), other.n_q())?;
         for b in other.blocks() {
-            self.push_contact(b.model, b.mu, b.torsion, b.tangent_defaulted)?;
+            self.push_contact(b.model, r(b.mu), r(b.torsion), b.tangent_defaulted)?;
         }
-        self.g.copy_from(&other.g)?;
-        self.j.copy_from(&other.j)?;
+        self.g.convert_from(&other.g)?;
+        self.j.convert_from(&other.j)?;
         self.set_units(
-            other.characteristic_length(),
+            r(other.characteristic_length()),
             other.prismatic.iter().copied(),
         )
     }

@@ -143,9 +143,11 @@ pub(crate) fn analyze_into<
     };
     let mut sweeps = 0;
     let mut converged = true;
+    let mut marginal = false;
     let mut note = |s: &Svd<R>| {
         sweeps = sweeps.max(s.sweeps);
         converged &= s.converged;
+        marginal |= s.marginal;
     };
 
     // 1. G: rank(G), N(G) (Definition 3) and N(G^T) (Definition 2); G^T
@@ -221,7 +223,7 @@ pub(crate) fn analyze_into<
         (n_nu, l, n_q),
         rank,
         g_jt,
-        (sweeps, converged),
+        (sweeps, converged, marginal),
     ))
 }
 
@@ -519,12 +521,12 @@ fn intersection<
 impl Subspaces {
     /// The nullities, classes (Table 28.4) and properties (Table 28.5) that
     /// follow from the dimensions `(n_nu, l, n_q)`, the ranks and
-    /// dim N(G) ∩ N(J^T); `report` is `(sweeps, converged)`.
+    /// dim N(G) ∩ N(J^T); `report` is `(sweeps, converged, marginal)`.
     fn from_ranks(
         dims: (usize, usize, usize),
         rank: Ranks,
         g_jt: usize,
-        report: (usize, bool),
+        report: (usize, bool, bool),
     ) -> Subspaces {
         let (n_nu, l, n_q) = dims;
         let nullity = Nullities {
@@ -554,6 +556,7 @@ impl Subspaces {
             },
             sweeps: report.0,
             converged: report.1,
+            marginal: report.2,
         }
     }
 }

@@ -133,6 +133,11 @@ pub struct Subspaces {
     pub sweeps: usize,
     /// Every decomposition converged within [`crate::svd::MAX_SWEEPS`].
     pub converged: bool,
+    /// A singular value deciding one of the ranks lies within the verdict
+    /// band of the rank threshold ([`crate::Real::in_band`]): a rank, and
+    /// the classes and properties that follow from it, are not resolved at
+    /// the precision of the analysis (never in `f64`).
+    pub marginal: bool,
 }
 
 /// Outcome of a least-norm solve (28.24)–(28.27): `x = A^+ b`, and the
