@@ -119,27 +119,28 @@ fn fold_display(acc: u64, e: &dyn core::fmt::Display) -> u64 {
     sink.0
 }
 
-fn example_1<const C: usize, const Q: usize>(g: &mut Grasp<C, Q>, models: [ContactModel; 2]) {
+/// Example 1 in the scalar `R` (the f64 values rounded to it).
+pub(crate) fn example_1<const C: usize, const Q: usize, R: grasp_kernel::Real>(
+    g: &mut Grasp<C, Q, R>,
+    models: [ContactModel; 2],
+) {
+    let v = |a: [f64; 3]| black_box(a.map(R::from_f64));
     *g = Grasp::new(black_box(Space::Spatial));
     let th = black_box([(-0.8, -0.6), (0.8, -0.6)]);
     for (i, (c, s)) in th.into_iter().enumerate() {
         let model = models.get(i).copied().unwrap_or(ContactModel::PwoF);
-        let mut k = Contact::new([c, s, 0.0], [-c, -s, 0.0], model);
-        k.tangent = black_box(Some([s, -c, 0.0]));
-        k.mu = black_box(1.0);
-        k.torsion = black_box(0.5);
+        let mut k = Contact::new(v([c, s, 0.0]), v([-c, -s, 0.0]), model);
+        k.tangent = black_box(Some(v([s, -c, 0.0])));
+        k.mu = black_box(R::from_f64(1.0));
+        k.torsion = black_box(R::from_f64(0.5));
         let _ = g.push_contact(k);
     }
-    let z = black_box([0.0, 0.0, 1.0]);
-    let _ = g.push_joint(Joint::revolute(black_box([-0.6, -1.7, 0.0]), z, 1));
-    let _ = g.push_joint(Joint::revolute(black_box([0.1, -1.8, 0.0]), z, 1));
-    let _ = g.push_joint(Joint::revolute(
-        black_box([1.3, -1.6, 0.0]),
-        black_box([0.6, 0.8, 0.0]),
-        2,
-    ));
-    let _ = g.push_joint(Joint::prismatic(black_box([0.6, 0.8, 0.0]), 2));
-    let _ = g.push_joint(Joint::revolute(black_box([1.44, -1.08, 0.0]), z, 2));
+    let z = v([0.0, 0.0, 1.0]);
+    let _ = g.push_joint(Joint::revolute(v([-0.6, -1.7, 0.0]), z, 1));
+    let _ = g.push_joint(Joint::revolute(v([0.1, -1.8, 0.0]), z, 1));
+    let _ = g.push_joint(Joint::revolute(v([1.3, -1.6, 0.0]), v([0.6, 0.8, 0.0]), 2));
+    let _ = g.push_joint(Joint::prismatic(v([0.6, 0.8, 0.0]), 2));
+    let _ = g.push_joint(Joint::revolute(v([1.44, -1.08, 0.0]), z, 2));
 }
 
 /// Exact unit vectors (Pythagorean quadruples), so no square root is needed.

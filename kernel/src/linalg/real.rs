@@ -32,13 +32,43 @@
 //! | overflow guard of the Jacobi angle | [`crate::svd`] | [`Real::SQUARE_SAFE`] | `1e150` | `1e18` |
 //! | residual needing no refinement | the dense simplex's certification | `450.4 eps` relative | `1e-13` | `5.37e-5` |
 //!
-//! The caller's tolerances, [`crate::Settings::rank_tol`] and the
-//! [`crate::simplex::SimplexSettings`], are `f64` settings converted to the
-//! scalar where they are used, and their defaults (1e-9) are chosen for
-//! `f64`: below the rounding noise of `f32` (an `f32` SVD's noise singular
-//! values reach `sweeps n eps_f32 sigma_max`, about 2e-5 at n = 15). The
-//! `f32` tests use `rank_tol = 1e-4` and simplex tolerances of 1e-5; `f32`
-//! defaults of their own are not chosen yet.
+//! # The caller's tolerances in `f32`
+//!
+//! The configuration ([`crate::Config`]: [`crate::Settings`],
+//! [`crate::simplex::SimplexSettings`]) is given in `f64` whatever the
+//! scalar and rounded to it where it is used. Its `f64` defaults (1e-9) lie
+//! below the rounding noise of `f32` (an `f32` SVD's noise singular values
+//! reach about `sweeps n eps_f32 sigma_max`, 2e-5 at n = 15), so a
+//! front-door type over `f32` starts from [`crate::Config::F32`]
+//! ([`Real::CONFIG`]), every tolerance a power of 2 times `eps_f32` =
+//! 2^-23 = 1.19e-7 and relative to the data's scale as in `f64`:
+//!
+//! | tolerance | `f64` | `f32` | stated as | why the `f32` value is safe |
+//! |---|---:|---:|---|---|
+//! | `unit_tol`, `orthogonality_tol` | 1e-6 | 7.63e-6 | `2^6 eps`, absolute on a unit vector | a unit vector rounded to `f32` and its norm (or dot product) formed in `f32` are off by at most about 4 eps = 4.8e-7, so `f32` accepts every vector the `f64` tolerance accepts, with that rounding on top |
+//! | `rank_tol` | 1e-9 | 1.22e-4 | `2^10 eps` times `max(1, sigma_max)` | above the noise singular values of the `f32` Jacobi SVD (about `sweeps n eps`: 3e-5 for the 32 columns of J at the shipped capacity, 8 sweeps) by a factor of 4 or more; a true singular value below about `tol / 16` cannot be told from that noise in `f32` (the verdict band, below) |
+//! | `closed_tol` (d* of LP1, LP2, LP3) | 1e-9 | 1.22e-4 | `2^10 eps`, d* being normalised (normal forces summing to at most n_c) | ten times the largest f32 - f64 difference of d* measured over the chapter fixtures and 3,000 random grasps (1.3e-5, `host/tests/f32_accuracy.rs`), and above the simplex's feasibility tolerance below |
+//! | `max_magnitude` | 1e50 | 1e6 | about `MAX^(1/6)` | the deepest products the analysis forms (G J, the tableau's pivots) stay finite: 1e36 < `f32::MAX` = 3.4e38, as 1e300 < `f64::MAX` |
+//! | simplex `feasibility_*`, `optimality_*`, `pivot_tol` | 1e-9 | 1.53e-5 | `2^7 eps`, absolute plus relative | above the rounding a tableau entry gathers over the pivots of these programs (about `pivots eps` on the equilibrated rows: 1.2e-5 after 100 pivots); a point still has to pass the certification below |
+//! | certification of an optimum (`lp::verify::tolerance`) | 2e-8 | 3.05e-4 | `10 (feasibility_abs + feasibility_rel)`, relative per row | the point is rebuilt against the printed program in `f32`; an optimum that fails is `Inaccurate`, never a verdict, exactly as in `f64` |
+//!
+//! The SVD's and the simplex's internal thresholds (the first table) follow
+//! `R::EPSILON` by themselves.
+//!
+//! # The verdict band
+//!
+//! A decision is *marginal* when the value deciding it lies within
+//! [`Real::VERDICT_BAND`] of its threshold ([`Real::in_band`]): a singular
+//! value within a factor 16 of `rank_tol * max(1, sigma_max)`, a d* within
+//! a factor 16 of `closed_tol`. The `f32` kernel reports such a decision as
+//! computed *and* flags it ([`crate::subspace::Subspaces::marginal`],
+//! [`crate::FormClosure::marginal`],
+//! [`crate::force::ForceClosure::marginal`], [`crate::Analysis::marginal`]):
+//! a status, not a guess. The `f64` band is empty (factor 1), so no `f64`
+//! answer changes. The `f32` and `f64` kernels may decide differently only
+//! where the `f64` value lies in (1e-9, 16 x 1.22e-4]: in the random study
+//! of `host/tests/f32_accuracy.rs` that happened for 116 of 3,000 grasps
+//! (12 decided differently), never outside it.
 
 use core::fmt::Debug;
 use core::iter::Sum;
