@@ -201,7 +201,8 @@ fn random_case(rng: &mut Rng) -> Box<caps::Grasp> {
     let mut points = Vec::new();
     for _ in 0..n_c {
         let (p, t) = if planar {
-            let (a, b) = (rng.range(0.0, 6.2832), rng.range(0.0, 6.2832));
+            let tau = std::f64::consts::TAU;
+            let (a, b) = (rng.range(0.0, tau), rng.range(0.0, tau));
             ([a.cos(), a.sin(), 0.0], [b.cos(), b.sin(), 0.0])
         } else {
             let d = rng.direction();

@@ -110,3 +110,47 @@ fn f32_solver_resists_as_the_f64_one() {
         .unwrap();
     assert_eq!(grip.status, Resist::Resisted);
 }
+
+/// Certification in f32 is the f64 one: an optimum whose point fails a
+/// check is never a verdict. With the tolerances set below f32's rounding
+/// of the rows (feasibility 1e-12, so the independent check's 10 (abs +
+/// rel) = 2e-11, while an f32 row activity is rounded to about 1e-7), no
+/// f32 optimum of LP2 can be certified: the simplex's own certification
+/// refuses it (`Numerical`) or the independent check does (`Inaccurate`),
+/// and the analysis reports that, with no d* and no closure.
+#[test]
+fn an_uncertified_f32_optimum_is_never_a_verdict() {
+    let mut a32 = Box::new(Analyzer::<caps::Small, f32>::new());
+    let mut config = Config::F32;
+    config.lp.feasibility_abs = 1e-12;
+    config.lp.feasibility_rel = 1e-12;
+    a32.set_config(config).unwrap();
+    let r = *a32.analyze(&example_1::<f32>()).unwrap();
+    let lp2 = r.force_closure.lp2.expect("rank(G) = 6: LP2 is solved");
+    use grasp_kernel::Status;
+    use grasp_kernel::force::NotForceClosed;
+    match lp2.result.status {
+        Status::Optimal => {
+            assert!(lp2.violation > grasp_kernel::lp::verify::tolerance(&config.lp));
+            assert!(lp2.inaccurate());
+            assert!(matches!(
+                r.force_closure.reason,
+                Some(NotForceClosed::Inaccurate { .. })
+            ));
+        }
+        s => {
+            assert_eq!(s, Status::Numerical);
+            assert_eq!(
+                r.force_closure.reason,
+                Some(NotForceClosed::Solver(Status::Numerical))
+            );
+        }
+    }
+    assert_eq!(r.force_closure.d_lp2, None);
+    assert!(!r.force_closure.frictional_form_closure && !r.force_closure.closed);
+    // With the f32 defaults the same program is certified and decided.
+    let mut a32 = Box::new(Analyzer::<caps::Small, f32>::new());
+    let r = *a32.analyze(&example_1::<f32>()).unwrap();
+    assert!(r.force_closure.lp2.is_some_and(|o| !o.inaccurate()));
+    assert!(r.force_closure.frictional_form_closure);
+}

@@ -42,9 +42,9 @@ impl<const C: usize, const Q: usize, R: Real> Grasp<C, Q, R> {
     /// Adds a contact; over capacity is [`Error::Capacity`].
     ///
     /// The contact is checked first, with the default tolerances of the
-    /// scalar ([`Real::CONFIG`]: [`Settings::DEFAULT`] for `f64`; finite point, unit normal and tangent, tangent
-    /// orthogonal to the normal, in the plane for a planar grasp, friction
-    /// coefficients of its model): a bad contact is refused here, naming it,
+    /// scalar ([`Real::CONFIG`]: [`Settings::DEFAULT`] for `f64`; finite
+    /// point, unit normal and tangent, tangent orthogonal to the normal, in
+    /// the plane for a planar grasp, friction coefficients of its model): a bad contact is refused here, naming it,
     /// not later by [`Grasp::system_into`] (which checks again with the
     /// configured tolerances).
     pub fn push_contact(&mut self, c: Contact<R>) -> Result<(), Error> {
