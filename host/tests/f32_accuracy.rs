@@ -107,7 +107,10 @@ struct Tally {
     /// f32 reported an LP as Inaccurate (no verdict).
     inaccurate: usize,
     max_d_difference: f64,
-    /// Decided differently with every f64 value outside the band.
+    /// Decided differently with every f64 value outside the band, or
+    /// decided differently without the f32 analysis flagging it marginal
+    /// (the f32 user sees only the f32 answer: a verdict that may differ
+    /// must say so).
     failures: Vec<String>,
 }
 
@@ -121,7 +124,13 @@ impl Tally {
         self.inaccurate += usize::from(no_verdict);
         self.max_d_difference = self.max_d_difference.max(d_difference(a32, a64));
         if decisions(a32) != decisions(a64) {
-            if in_band {
+            if !(a32.marginal() || no_verdict) {
+                self.failures.push(format!(
+                    "{name}: decided differently, f32 not marginal: f64 {:?}\n  f32 {:?}",
+                    decisions(a64),
+                    decisions(a32)
+                ));
+            } else if in_band {
                 self.differ_in_band += 1;
             } else if !no_verdict {
                 self.failures.push(format!(
