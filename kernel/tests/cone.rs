@@ -143,3 +143,41 @@ fn cone_settings_are_checked_at_their_edges() {
         );
     }
 }
+
+/// A torsion coefficient so small that b upsilon is denormal (1e-310: its
+/// reciprocal overflows) is no torsion at all: the SF cone gets the
+/// zero-torsion faces, n_g + 2 rows with the two moment rows fo = 0, every
+/// entry finite. Treating it as a bipyramid would give 2 n_g rows with
+/// infinite moment coefficients 1 / (b upsilon).
+#[test]
+fn a_denormal_torsion_is_no_torsion() {
+    let upsilon = 1e-310;
+    assert!(upsilon < f64::MIN_POSITIVE && (1.0 / upsilon).is_infinite());
+    let cone = ConeSettings::DEFAULT;
+    assert_eq!(
+        cone::face_count(ContactModel::SF, Space::Spatial, 1.0, upsilon, &cone),
+        cone.generators + 2
+    );
+    let mut f = Mat::<256>::new();
+    cone::faces(
+        0,
+        ContactModel::SF,
+        Space::Spatial,
+        1.0,
+        upsilon,
+        &cone,
+        &mut f,
+    )
+    .unwrap();
+    assert_eq!(f.rows(), cone.generators + 2);
+    let n_g = cone.generators;
+    assert_eq!(f.row(n_g), &[0.0, 0.0, 0.0, 1.0]);
+    assert_eq!(f.row(n_g + 1), &[0.0, 0.0, 0.0, -1.0]);
+    for r in 0..f.rows() {
+        assert!(
+            f.row(r).iter().all(|v| v.is_finite()),
+            "row {r}: {:?}",
+            f.row(r)
+        );
+    }
+}

@@ -270,3 +270,63 @@ fn solver_states_and_arguments() {
     let wider = s.resist(&w, 2.0).unwrap().margin.unwrap();
     assert!(wider > inscribed + 1e-6, "{wider} vs {inscribed}");
 }
+
+/// A grasp loaded by its matrices is the grasp loaded by its geometry: the
+/// solver given Example 1's G and J (read back from a solver that loaded
+/// the geometry) and the same contact models resists the same wrench with
+/// the same contact forces, and has nothing loaded before.
+#[test]
+fn solver_loads_a_grasp_by_its_matrices() {
+    let g = common::example_1([ContactModel::SF, ContactModel::HF]);
+    let mut by_geometry: Box<ContactForceSolver<Shipped>> = Box::default();
+    by_geometry.load(&g).unwrap();
+    let sys = by_geometry.system();
+    let (l, n_q) = (sys.l(), g.joints().len());
+    assert_eq!((l, n_q), (7, 5)); // rank J = 4, nullity 1 (chapter-examples.md)
+    let g_rows: Vec<Vec<f64>> = (0..6)
+        .map(|a| (0..l).map(|k| sys.g.get(a, k)).collect())
+        .collect();
+    let j_rows: Vec<Vec<f64>> = (0..l)
+        .map(|k| (0..n_q).map(|q| sys.j.get(k, q)).collect())
+        .collect();
+    let contacts: Vec<(ContactModel, f64, f64)> = g
+        .contacts()
+        .iter()
+        .map(|c| (c.model, c.mu, c.torsion))
+        .collect();
+    let g_refs: Vec<&[f64]> = g_rows.iter().map(Vec::as_slice).collect();
+    let j_refs: Vec<&[f64]> = j_rows.iter().map(Vec::as_slice).collect();
+
+    let mut by_matrices: Box<ContactForceSolver<Shipped>> = Box::default();
+    let w = [0.0, -0.5, 0.0, 0.0, 0.0, 0.0];
+    assert_eq!(by_matrices.resist(&w, 2.0).unwrap_err(), Error::NotLoaded);
+    by_matrices
+        .load_matrices(&grasp_kernel::Matrices {
+            space: Space::Spatial,
+            g: &g_refs,
+            j: &j_refs,
+            contacts: &contacts,
+        })
+        .unwrap();
+    assert_eq!(by_matrices.system().l(), 7);
+    let expected = by_geometry.resist(&w, 2.0).unwrap();
+    assert_eq!(expected.status, Resist::Resisted);
+    let (lam, tau) = (expected.lambda().to_vec(), expected.tau().to_vec());
+    let got = by_matrices.resist(&w, 2.0).unwrap();
+    assert_eq!(got.status, Resist::Resisted);
+    for (k, (a, b)) in got.lambda().iter().zip(&lam).enumerate() {
+        assert!(
+            (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+            "lambda {}: {a} vs {b}",
+            k + 1
+        );
+    }
+    assert_eq!(got.tau().len(), n_q);
+    for (q, (a, b)) in got.tau().iter().zip(&tau).enumerate() {
+        assert!(
+            (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+            "tau {}: {a} vs {b}",
+            q + 1
+        );
+    }
+}
