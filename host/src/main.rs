@@ -1,6 +1,8 @@
 //! `grasp`: analyze a fixture, find the contact forces holding it, validate the chapter's examples, sweep a
 //! parameter, draw a grasp.
 
+use std::fmt::Display;
+use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -191,7 +193,7 @@ fn run(cli: Cli) -> Result<ExitCode, FixtureError> {
                 Some(d) => load_dir(&d)?,
                 None => builtin::fixtures()?,
             };
-            print!("{}", grasp_host::measures::markdown(&fixtures, &settings)?);
+            emit(grasp_host::measures::markdown(&fixtures, &settings)?);
             Ok(ExitCode::SUCCESS)
         }
         Command::Draw { file, svg } => {
@@ -244,9 +246,9 @@ fn analyze(a: AnalyzeArgs, settings: &Settings) -> Result<ExitCode, FixtureError
         }
     }
     if json {
-        println!("{}", report.to_json(bases));
+        emit(format_args!("{}\n", report.to_json(bases)));
     } else {
-        print!("{}", report.to_text(bases));
+        emit(report.to_text(bases));
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -266,7 +268,7 @@ fn forces_cmd(f: ForcesCli, settings: &Settings) -> Result<ExitCode, FixtureErro
             .transpose()?,
         budget: f.budget,
     };
-    print!("{}", forces::run(&f.file, &args, f.json, settings)?);
+    emit(forces::run(&f.file, &args, f.json, settings)?);
     Ok(ExitCode::SUCCESS)
 }
 
@@ -301,7 +303,7 @@ fn sweep_cmd(w: SweepArgs, settings: &Settings) -> Result<ExitCode, FixtureError
     };
     match &w.csv {
         Some(p) => write(p, &text)?,
-        None => print!("{text}"),
+        None => emit(text),
     }
     if let Some(p) = &w.svg {
         let set = w.set.join(", ");
@@ -327,9 +329,9 @@ fn validate_cmd(v: ValidateArgs, settings: &Settings) -> Result<ExitCode, Fixtur
         all.extend(validate::checks(fx, &report));
     }
     if v.markdown {
-        print!("{}", validate::markdown(&all));
+        emit(validate::markdown(&all));
     } else {
-        print!("{}", validate::table(&all));
+        emit(validate::table(&all));
     }
     let bad = all.iter().filter(|c| !c.ok).count();
     let n_fx = fixtures.iter().filter(|f| f.expect.is_some()).count();
@@ -347,13 +349,13 @@ fn validate_cmd(v: ValidateArgs, settings: &Settings) -> Result<ExitCode, Fixtur
             skipped.join(", ")
         )
     };
-    println!(
-        "\n{} fixtures, {} checks: {} passed, {} failed{skip_note}",
+    emit(format_args!(
+        "\n{} fixtures, {} checks: {} passed, {} failed{skip_note}\n",
         n_fx,
         all.len(),
         all.len() - bad,
         bad
-    );
+    ));
     if all.is_empty() {
         eprintln!(
             "error: nothing was checked: {} fixtures, none with an [expect] value{skip_note}",
@@ -366,6 +368,18 @@ fn validate_cmd(v: ValidateArgs, settings: &Settings) -> Result<ExitCode, Fixtur
     } else {
         ExitCode::from(1)
     })
+}
+
+/// Writes to standard output. A reader that closed the pipe early (`grasp
+/// analyze ... | head`) ends the output quietly instead of a panic; any
+/// other write error is reported on standard error.
+fn emit(text: impl Display) {
+    let mut out = io::stdout().lock();
+    if let Err(e) = write!(out, "{text}").and_then(|()| out.flush()) {
+        if e.kind() != io::ErrorKind::BrokenPipe {
+            eprintln!("error: writing the output: {e}");
+        }
+    }
 }
 
 fn main() -> ExitCode {
