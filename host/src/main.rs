@@ -375,10 +375,10 @@ fn validate_cmd(v: ValidateArgs, settings: &Settings) -> Result<ExitCode, Fixtur
 /// other write error is reported on standard error.
 fn emit(text: impl Display) {
     let mut out = io::stdout().lock();
-    if let Err(e) = write!(out, "{text}").and_then(|()| out.flush()) {
-        if e.kind() != io::ErrorKind::BrokenPipe {
-            eprintln!("error: writing the output: {e}");
-        }
+    if let Err(e) = write!(out, "{text}").and_then(|()| out.flush())
+        && e.kind() != io::ErrorKind::BrokenPipe
+    {
+        eprintln!("error: writing the output: {e}");
     }
 }
 
