@@ -20,6 +20,7 @@ mod common;
 use grasp_kernel::quality::{
     CapsQualityWorkspace, CapsStiffnessWorkspace, Diagonal, Quality, StiffnessInput,
     StiffnessWorkspace, Synergies, grasp_stiffness, quality, synergy_jacobian_into,
+    synergy_system_into,
 };
 use grasp_kernel::subspace::{self, CapsWorkspace};
 use grasp_kernel::{Contact, ContactModel, Error, Joint, Mat, Settings, Space, caps};
@@ -386,6 +387,44 @@ fn stiffness_matches_dense_reference() {
         let jsr = &j * &sm;
         assert!((dense(&js) - &jsr).abs().max() <= 1e-14 * jsr.abs().max());
     }
+}
+
+/// The synergy-actuated system (G, J S): G, the contact blocks and the
+/// characteristic length are the hand's, J S is the dense product, its
+/// n_z columns count as dimensionless inputs; with S selecting a subset of
+/// the joints, rank(J S) is the rank of those columns of J (nalgebra's SVD
+/// here). The output system starts out holding another grasp, so every
+/// part must be overwritten.
+#[test]
+fn synergy_system_is_g_and_j_s() {
+    let mut rng = Rng(7);
+    let hand = Hand::random(
+        &mut rng,
+        &[ContactModel::SF, ContactModel::HF, ContactModel::SF],
+    );
+    let sys = hand.system(&Motion::IDENTITY, &[0, 1, 2]);
+    let stale = Hand::random(&mut rng, &[ContactModel::PwoF, ContactModel::PwoF]);
+    let mut out = stale.system(&Motion::IDENTITY, &[1, 0]);
+    let (l, n_q, n_z) = (sys.l(), sys.n_q(), 3);
+    // S: synergy 1 moves joint 1, synergy 2 joints 2 and 3 together,
+    // synergy 3 the wrist (joint 1) again: rank 2 of J's columns 1..3.
+    let mut s = vec![0.0; n_q * n_z];
+    s[0] = 1.0;
+    s[n_z + 1] = 1.0;
+    s[2 * n_z + 1] = 1.0;
+    s[2] = 2.0;
+    synergy_system_into(&sys, &s, n_z, &mut out).unwrap();
+    assert_eq!((out.l(), out.n_q(), out.n_c()), (l, n_z, sys.n_c()));
+    assert_eq!(out.blocks(), sys.blocks());
+    assert_eq!(out.characteristic_length(), sys.characteristic_length());
+    assert_eq!(dense(&out.g), dense(&sys.g));
+    let js = dense(&sys.j) * DMatrix::from_row_slice(n_q, n_z, &s);
+    assert!((dense(&out.j) - &js).abs().max() <= 1e-14 * js.abs().max());
+    let want = js.clone().svd(false, false).rank(1e-9 * js.norm());
+    assert_eq!(want, 2);
+    let mut ws = Box::new(CapsWorkspace::new());
+    let sub = subspace::analyze(&out, &Settings::DEFAULT, &mut ws).unwrap();
+    assert_eq!(sub.rank.j, want);
 }
 
 /// Where rank(GJ) < n_nu (Example 1: n_q = 5 < 6; Example 3: n_q = 3)

@@ -312,7 +312,10 @@ pub fn synergy_system_into<const C: usize, const N: usize>(
     n_z: usize,
     out: &mut System<C, N>,
 ) -> Result<(), Error> {
-    out.clone_from(sys);
+    // Copied in place: `clone_from` on the derived `Clone` builds the whole
+    // system as a stack temporary first (49 KB at the shipped capacity, in
+    // some builds), which a small controller stack cannot hold.
+    out.copy_from(sys)?;
     synergy_jacobian_into(sys, s, n_z, &mut out.j)?;
     out.set_units(
         sys.characteristic_length(),
