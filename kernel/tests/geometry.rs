@@ -439,3 +439,22 @@ proptest! {
         }
     }
 }
+
+/// `Grasp::clone_from` (in place, as the solver's `load` copies a grasp)
+/// over a grasp holding more contacts and joints and another space gives
+/// the source exactly; `clone` too.
+#[test]
+fn a_grasp_cloned_in_place_is_its_source() {
+    let src = common::example_1([ContactModel::SF, ContactModel::HF]);
+    let mut dst = common::example_1([ContactModel::PwoF, ContactModel::PwoF]);
+    dst.object_origin = [1.0, 2.0, 3.0];
+    let extra = *src.contacts().first().unwrap();
+    dst.push_contact(extra).unwrap();
+    dst.push_joint(*src.joints().first().unwrap()).unwrap();
+    dst.space = Space::Planar;
+    assert_ne!(dst, src);
+    dst.clone_from(&src);
+    assert_eq!(dst, src);
+    assert_eq!((dst.contacts().len(), dst.joints().len()), (2, 5));
+    assert_eq!(src.clone(), src);
+}

@@ -17,7 +17,7 @@ use crate::system::System;
 
 /// A grasp of at most `C` contacts (C <= 64) by a hand of at most `Q` joints,
 /// in the scalar `R` (`f64` unless chosen).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, PartialEq)]
 pub struct Grasp<const C: usize, const Q: usize, R: Real = f64> {
     /// Spatial or planar.
     pub space: Space,
@@ -25,6 +25,31 @@ pub struct Grasp<const C: usize, const Q: usize, R: Real = f64> {
     pub object_origin: [R; 3],
     contacts: Vec<Contact<R>, C>,
     joints: Vec<Joint<R>, Q>,
+}
+
+impl<const C: usize, const Q: usize, R: Real> Clone for Grasp<C, Q, R> {
+    fn clone(&self) -> Self {
+        let mut g = Self::new(self.space);
+        g.clone_from(self);
+        g
+    }
+
+    /// In place, element by element: the derived form would build the whole
+    /// grasp as a stack temporary first (a controller's `load` copies the
+    /// grasp it is given into the solver's workspace this way).
+    fn clone_from(&mut self, source: &Self) {
+        self.space = source.space;
+        self.object_origin = source.object_origin;
+        self.contacts.clear();
+        self.joints.clear();
+        // Same capacities: no push can fail.
+        for c in &source.contacts {
+            let _ = self.contacts.push(*c);
+        }
+        for j in &source.joints {
+            let _ = self.joints.push(*j);
+        }
+    }
 }
 
 impl<const C: usize, const Q: usize, R: Real> Grasp<C, Q, R> {
