@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
 # The firmware program (firmware/: Example 1 on bare-metal Cortex-M) built
 # for Cortex-M4F and Cortex-M7 (thumbv7em-none-eabihf) at opt-levels 3, s
-# and z, at both capacity presets, each link a proof that no panic is
-# reachable, each run under qemu (MPS2 AN386 / AN500, -icount shift=0,
-# semihosting). Prints the table of the README's "Firmware" section.
+# and z, at both capacity presets, with the kernel in f64 on both CPUs and
+# in f32 (`--features f32`) on the M4F, whose FPU has single precision only
+# (the M7's FPU has double precision: f64 is already in hardware there),
+# each link a proof that no panic is reachable, each run under qemu (MPS2
+# AN386 / AN500, -icount shift=0, semihosting). Prints the table of the
+# README's "Firmware" section, f32 rows beside the f64 ones, and the
+# double-precision software routines each f32 build still links.
 #
 # Needs the library sources of exactly this rustc (`-Zbuild-std` compiles
 # core for the target; no target is installed through rustup here): Debian's
@@ -16,8 +20,8 @@
 # other failure (qemu, a build, a link with a reachable panic, a mismatch
 # against the chapter) exits non-zero.
 #
-#   scripts/firmware.sh            all 12 builds and runs, the table
-#   FIRMWARE_QUICK=1 scripts/...   M4F and M7 at "s", both presets only
+#   scripts/firmware.sh            all 18 builds and runs, the table
+#   FIRMWARE_QUICK=1 scripts/...   at "s" only: M4F f64 and f32, M7 f64, both presets
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
@@ -140,12 +144,14 @@ if [ "${FIRMWARE_QUICK:-}" = 1 ]; then opts=(s); fi
 declare -A cpu_flag=([m4]=cortex-m4 [m7]=cortex-m7)
 declare -A machine=([m4]=mps2-an386 [m7]=mps2-an500)
 declare -A name=([m4]=M4F [m7]=M7)
+# The kernel's scalars built per CPU (f32 where the FPU is single precision).
+declare -A precisions=([m4]="f64 f32" [m7]=f64)
 # Clippy on the firmware program (both presets), as the workspace gets in
 # .ci/run: it is outside the workspace and builds only for the Cortex-M
 # target, so it is linted here, where that target's core can be built.
 # clippy-driver finds the library sources through SYSROOT (the shadow
 # sysroot when one is in use).
-for features in "" small; do
+for features in "" small f32 small,f32; do
   if ! SYSROOT="$("$RUSTC" --print sysroot)" "$cargo_bin" clippy -q --manifest-path firmware/Cargo.toml \
     --target "$target" -Zbuild-std=core,compiler_builtins -Zbuild-std-features=compiler-builtins-mem \
     --target-dir "$root/target/firmware/clippy" ${features:+--features "$features"} -- -D warnings; then
@@ -153,48 +159,53 @@ for features in "" small; do
     exit 1
   fi
 done
-echo "firmware: clippy -D warnings clean (both presets)"
+echo "firmware: clippy -D warnings clean (both presets, f64 and f32)"
 
 rows=()
 failed=0
+soft_f64=()
 for cpu in "${cpus[@]}"; do
   for opt in "${opts[@]}"; do
-    dir="$root/target/firmware/$cpu-$opt"
     for preset in Shipped Small; do
-      features=()
-      [ "$preset" = Small ] && features=(--features small)
-      label="${name[$cpu]}, $preset, opt-level $opt"
-      log="$dir/build-$preset.log"
-      mkdir -p "$dir"
-      if ! CARGO_TARGET_THUMBV7EM_NONE_EABIHF_RUSTFLAGS="-C target-cpu=${cpu_flag[$cpu]}" \
-        CARGO_PROFILE_RELEASE_OPT_LEVEL="$opt" \
-        "$cargo_bin" build --release -q --manifest-path firmware/Cargo.toml --target "$target" \
-        -Zbuild-std=core,compiler_builtins -Zbuild-std-features=compiler-builtins-mem \
-        --target-dir "$dir" "${features[@]}" > "$log" 2>&1; then
-        cat "$log" >&2
-        if grep -q grasp_kernel_reachable_panic "$log"; then
-          echo "firmware: $label: a panic is reachable (the link needs grasp_kernel_reachable_panic)" >&2
-        else
-          echo "firmware: $label: build failed" >&2
+      for prec in ${precisions[$cpu]}; do
+        dir="$root/target/firmware/$cpu-$prec-$opt"
+        feats=()
+        [ "$preset" = Small ] && feats+=(small)
+        [ "$prec" = f32 ] && feats+=(f32)
+        features=()
+        [ "${#feats[@]}" = 0 ] || features=(--features "$(IFS=,; echo "${feats[*]}")")
+        label="${name[$cpu]}, $prec, $preset, opt-level $opt"
+        log="$dir/build-$preset.log"
+        mkdir -p "$dir"
+        if ! CARGO_TARGET_THUMBV7EM_NONE_EABIHF_RUSTFLAGS="-C target-cpu=${cpu_flag[$cpu]}" \
+          CARGO_PROFILE_RELEASE_OPT_LEVEL="$opt" \
+          "$cargo_bin" build --release -q --manifest-path firmware/Cargo.toml --target "$target" \
+          -Zbuild-std=core,compiler_builtins -Zbuild-std-features=compiler-builtins-mem \
+          --target-dir "$dir" "${features[@]}" > "$log" 2>&1; then
+          cat "$log" >&2
+          if grep -q grasp_kernel_reachable_panic "$log"; then
+            echo "firmware: $label: a panic is reachable (the link needs grasp_kernel_reachable_panic)" >&2
+          else
+            echo "firmware: $label: build failed" >&2
+          fi
+          failed=1
+          continue
         fi
-        failed=1
-        continue
-      fi
-      elf="$dir/$target/release/grasp-firmware"
-      cp "$elf" "$dir/grasp-firmware-$preset"
-      elf="$dir/grasp-firmware-$preset"
-      out="$dir/run-$preset.log"
-      if ! timeout 600 qemu-system-arm -machine "${machine[$cpu]}" -cpu "${cpu_flag[$cpu]}" \
-        -nographic -monitor none -serial none -semihosting-config enable=on,target=native \
-        -icount shift=0 -kernel "$elf" > "$out" 2>&1; then
-        cat "$out" >&2
-        echo "firmware: $label: the run failed" >&2
-        failed=1
-        continue
-      fi
-      grep -q '^firmware: PASS' "$out" || { cat "$out" >&2; echo "firmware: $label: no PASS" >&2; failed=1; continue; }
-      # Section sizes from the ELF's section headers (readelf reads any ELF).
-      sizes=$(readelf -SW "$elf" | python3 -c '
+        elf="$dir/$target/release/grasp-firmware"
+        cp "$elf" "$dir/grasp-firmware-$preset"
+        elf="$dir/grasp-firmware-$preset"
+        out="$dir/run-$preset.log"
+        if ! timeout 600 qemu-system-arm -machine "${machine[$cpu]}" -cpu "${cpu_flag[$cpu]}" \
+          -nographic -monitor none -serial none -semihosting-config enable=on,target=native \
+          -icount shift=0 -kernel "$elf" > "$out" 2>&1; then
+          cat "$out" >&2
+          echo "firmware: $label: the run failed" >&2
+          failed=1
+          continue
+        fi
+        grep -q '^firmware: PASS' "$out" || { cat "$out" >&2; echo "firmware: $label: no PASS" >&2; failed=1; continue; }
+        # Section sizes from the ELF's section headers (readelf reads any ELF).
+        sizes=$(readelf -SW "$elf" | python3 -c '
 import sys, re
 s = {}
 for line in sys.stdin:
@@ -204,30 +215,57 @@ for line in sys.stdin:
 g = lambda k: s.get(k, 0)
 text, ro, data, bss = g(".vector_table") + g(".text"), g(".rodata"), g(".data"), g(".bss")
 print(text, ro, data, bss, data + bss, text + ro + data)')
-      read -r text ro data bss ram flash <<< "$sizes"
-      # Every static is all-zero at construction: nothing in .data, so
-      # flash holds code and constants only and start-up copies nothing.
-      if [ "$data" != 0 ]; then
-        echo "firmware: $label: $data bytes of .data (a const fn new() is not all-zero)" >&2
-        failed=1
-      fi
-      line=$(grep '^firmware: peak_stack=' "$out")
-      peak=$(sed -E 's/.*peak_stack=([0-9]+).*/\1/' <<< "$line")
-      ai=$(sed -E 's/.*analysis_insns=([0-9]+).*/\1/' <<< "$line")
-      ci=$(sed -E 's/.*cycle_insns=([0-9]+).*/\1/' <<< "$line")
-      rows+=("$(printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |' "$label" \
-        "$text" "$ro" "$data" "$bss" "$ram" "$flash" "$peak" "$ai" "$ci")")
+        read -r text ro data bss ram flash <<< "$sizes"
+        # Every static is all-zero at construction: nothing in .data, so
+        # flash holds code and constants only and start-up copies nothing.
+        if [ "$data" != 0 ]; then
+          echo "firmware: $label: $data bytes of .data (a const fn new() is not all-zero)" >&2
+          failed=1
+        fi
+        line=$(grep '^firmware: peak_stack=' "$out")
+        peak=$(sed -E 's/.*peak_stack=([0-9]+).*/\1/' <<< "$line")
+        ai=$(sed -E 's/.*analysis_insns=([0-9]+).*/\1/' <<< "$line")
+        ci=$(sed -E 's/.*cycle_insns=([0-9]+).*/\1/' <<< "$line")
+        rows+=("$(printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |' \
+          "${name[$cpu]}, $preset, opt-level $opt" "$prec" \
+          "$text" "$ro" "$data" "$bss" "$ram" "$flash" "$peak" "$ai" "$ci")")
+        # The double-precision software routines an f32 build still links
+        # (compiler_builtins' __aeabi_d* and conversions to and from double,
+        # libm's f64 functions): the f64 the kernel keeps by design (its
+        # configuration, the reported d* and margins, rounded at each solve's
+        # boundary), libm's sinf / cosf (f64 inside), the program's f64
+        # inputs and checks.
+        if [ "$prec" = f32 ]; then
+          soft_f64+=("$label: $(readelf -sW "$elf" | python3 -c '
+import re, sys
+names = set()
+for line in sys.stdin:
+    f = line.split()
+    if len(f) < 8 or f[3] != "FUNC":
+        continue
+    if re.match(r"__aeabi_(d[a-z0-9]*|[a-z]*2d)$", f[7]):
+        names.add(f[7])
+    m = re.search(r"4libm4math\d+\w+?\d+([a-z_0-9]+)$", f[7])
+    if m and not m.group(1).endswith("f"):
+        names.add("libm::" + m.group(1))
+print(" ".join(sorted(names)))')")
+        fi
+      done
     done
   done
 done
 
-echo "| build (Example 1 program, workspaces in statics) | .text | .rodata | .data | .bss | RAM | flash | peak stack | instructions / analysis | instructions / cycle |"
-echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+echo "| build (Example 1 program, workspaces in statics) | scalar | .text | .rodata | .data | .bss | RAM | flash | peak stack | instructions / analysis | instructions / cycle |"
+echo "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
 printf '%s\n' "${rows[@]}" | python3 -c '
 import sys
 for line in sys.stdin:
     cells = line.rstrip("\n").split("|")
     print("|".join(f" {int(c):,} " if c.strip().isdigit() else c for c in cells))'
+if [ "${#soft_f64[@]}" != 0 ]; then
+  echo "f64 software routines linked by the f32 builds:"
+  printf '  %s\n' "${soft_f64[@]}"
+fi
 if [ "$failed" != 0 ]; then
   echo "firmware: FAILED (see above)" >&2
   exit 1

@@ -3,16 +3,29 @@
 use core::fmt::Write;
 use core::hint::black_box;
 
-use grasp_kernel::{Analysis, ContactForceSolver, ContactModel, Resist, System};
+use grasp_kernel::{Analysis, ContactForceSolver, ContactModel, Real, Resist, System};
 
 use crate::expected::Case;
-use crate::{K, rt};
+use crate::{K, R, rt};
 
 /// Controller cycles run after the analyses.
 pub const CYCLES: usize = 100;
 /// Agreement asked of d*, relative to 1 + |d*|; of the cycles' equilibrium
-/// and joint loads, relative to the load's scale.
+/// and joint loads, relative to the load's scale: 1e-9 in `f64`.
+#[cfg(not(feature = "f32"))]
 const TOL: f64 = 1e-9;
+/// Agreement asked of d*, relative to 1 + |d*|; of the cycles' equilibrium
+/// and joint loads, relative to the load's scale. In `f32` it is the
+/// tolerance to which the kernel certifies an optimum
+/// ([`grasp_kernel::lp::verify::tolerance`] of [`grasp_kernel::Config::F32`],
+/// ten times the sum of the simplex's feasibility tolerances, 2^7 eps_f32
+/// each: 3.05e-4; the table of the kernel's `linalg/real.rs`). Every row of
+/// a point the `f32` kernel accepts holds to it relative to 1 plus the row's
+/// magnitude; the checks below ask it relative to the load's scale (|g|, about
+/// 1 here), no looser.
+#[cfg(feature = "f32")]
+const TOL: f64 = grasp_kernel::lp::verify::VERIFY_FACTOR
+    * (grasp_kernel::Config::F32.lp.feasibility_abs + grasp_kernel::Config::F32.lp.feasibility_rel);
 
 /// Mismatches of one analysis (reported on `out`).
 pub fn analysis(out: &mut rt::Out, case: &Case, r: &Analysis) -> u32 {
@@ -54,6 +67,10 @@ pub fn analysis(out: &mut rt::Out, case: &Case, r: &Analysis) -> u32 {
             ] == p,
         );
     }
+    // Every decision of Example 1 lies far outside the verdict band (no
+    // singular value near rank_tol, every d* 0 or above 16 closed_tol):
+    // a flag would itself be a wrong answer (never set in f64).
+    check("not marginal", !r.marginal());
     // Two contacts never form-close a spatial object (at least 7 are needed).
     check("form closure", !r.form_closure.closed);
     let f = &r.force_closure;
@@ -75,14 +92,15 @@ pub fn analysis(out: &mut rt::Out, case: &Case, r: &Analysis) -> u32 {
 /// direction tilted from -y by up to +-0.5 in x, resisted with normal forces
 /// of at most 4 |g|. Every cycle must be resisted with G lambda = -g and
 /// tau = J^T lambda. Returns the mismatches and the ticks of all cycles.
-pub fn cycles(out: &mut rt::Out, s: &mut ContactForceSolver<K>) -> (u32, u32) {
+pub fn cycles(out: &mut rt::Out, s: &mut ContactForceSolver<K, R>) -> (u32, u32) {
     const W: f64 = 0.1 * 9.81;
     let mut bad = 0;
     let mut ticks = 0u32;
     for k in 0..CYCLES {
+        // The load is formed in f64 and rounded to R, as a sensor's reading.
         let x = (k as f64 - 49.5) / 99.0;
-        let g = black_box([W * x, -W, 0.0, 0.0, 0.0, 0.0]);
-        let (mut lambda, mut tau) = ([0.0; MAX_L], [0.0; MAX_Q]);
+        let g = black_box([W * x, -W, 0.0, 0.0, 0.0, 0.0].map(R::from_f64));
+        let (mut lambda, mut tau) = ([R::ZERO; MAX_L], [R::ZERO; MAX_Q]);
         let t0 = rt::ticks();
         let r = s.resist(&g, 4.0 * W);
         ticks = ticks.wrapping_add(rt::ticks().wrapping_sub(t0));
@@ -110,32 +128,34 @@ const MAX_L: usize = grasp_kernel::caps::L;
 const MAX_Q: usize = grasp_kernel::caps::JOINTS;
 
 /// G lambda = -g and tau = J^T lambda, to TOL of the load's scale (|g|
-/// and the largest |J_ij lambda_i| term).
+/// and the largest |J_ij lambda_i| term). The sums are formed in f64 from
+/// the kernel's values (exact conversions), so in `f32` the check adds no
+/// rounding of its own.
 fn balanced<const C: usize, const N: usize>(
-    sys: &System<C, N>,
-    g: &[f64; 6],
-    lambda: &[f64],
-    tau: &[f64],
+    sys: &System<C, N, R>,
+    g: &[R; 6],
+    lambda: &[R],
+    tau: &[R],
 ) -> bool {
-    let scale = g.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let scale = g.iter().fold(0.0f64, |m, x| m.max(x.to_f64().abs()));
     let mut ok = sys.l() > 0 && sys.n_q() > 0;
     for (a, ga) in g.iter().enumerate() {
         let row: f64 = lambda
             .iter()
             .take(sys.l())
             .enumerate()
-            .map(|(i, x)| sys.g.get(a, i) * x)
+            .map(|(i, x)| sys.g.get(a, i).to_f64() * x.to_f64())
             .sum();
-        ok &= (row + ga).abs() <= TOL * scale;
+        ok &= (row + ga.to_f64()).abs() <= TOL * scale;
     }
     for (q, t) in tau.iter().take(sys.n_q()).enumerate() {
         let (mut sum, mut big) = (0.0, scale);
         for (i, x) in lambda.iter().take(sys.l()).enumerate() {
-            let term = sys.j.get(i, q) * x;
+            let term = sys.j.get(i, q).to_f64() * x.to_f64();
             sum += term;
             big = big.max(term.abs());
         }
-        ok &= (sum - t).abs() <= TOL * big;
+        ok &= (sum - t.to_f64()).abs() <= TOL * big;
     }
     ok
 }

@@ -11,8 +11,14 @@
 //! The panic handler calls a function defined nowhere: if any panic path
 //! survives optimisation the link fails (`grasp_kernel_reachable_panic`).
 //!
+//! The scalar of the kernel is chosen once, as [`R`]: `f64` by default,
+//! `f32` with `--features f32` (for the Cortex-M4F, whose FPU has single
+//! precision only). The chapter's inputs are written in `f64` and rounded to
+//! `R`; the answers the kernel reports (d*, margins) are `f64` either way.
+//!
 //! `scripts/firmware.sh` builds it for both CPUs, at opt-levels 3, s and z
-//! and both capacity presets (`--features small`), and runs it under qemu.
+//! and both capacity presets (`--features small`), in `f64` and (on the
+//! M4F) in `f32`, and runs it under qemu.
 #![no_std]
 #![no_main]
 
@@ -25,7 +31,7 @@ use core::fmt::Write;
 use core::hint::black_box;
 use core::panic::PanicInfo;
 
-use grasp_kernel::{Analyzer, Contact, ContactForceSolver, ContactModel, Joint, Space, caps};
+use grasp_kernel::{Analyzer, Contact, ContactForceSolver, ContactModel, Joint, Real, Space, caps};
 
 use rt::Out;
 
@@ -38,6 +44,14 @@ const PRESET: &str = if cfg!(feature = "small") {
 } else {
     "Shipped"
 };
+/// The kernel's scalar: every analyzer, solver and grasp of the program is
+/// in it.
+#[cfg(feature = "f32")]
+pub type R = f32;
+/// The kernel's scalar: every analyzer, solver and grasp of the program is
+/// in it.
+#[cfg(not(feature = "f32"))]
+pub type R = f64;
 
 unsafe extern "C" {
     fn grasp_kernel_reachable_panic() -> !;
@@ -64,37 +78,39 @@ impl<T> Global<T> {
     }
 }
 
-static ANALYZER: Global<Analyzer<K>> = Global::new(Analyzer::new());
-static SOLVER: Global<ContactForceSolver<K>> = Global::new(ContactForceSolver::new());
-static GRASP: Global<caps::GraspOf<K>> = Global::new(caps::GraspOf::<K>::new(Space::Spatial));
+static ANALYZER: Global<Analyzer<K, R>> = Global::new(Analyzer::new());
+static SOLVER: Global<ContactForceSolver<K, R>> = Global::new(ContactForceSolver::new());
+static GRASP: Global<caps::GraspOf<K, R>> = Global::new(caps::GraspOf::<K, R>::new(Space::Spatial));
 
 /// Example 1's grasp (chapter-examples.md; the fixtures' lengths l1 = 1,
 /// l2 = 0.5, l3 = 1.5, l4 = 1, l5 = 0.5, l6 = 0.8, l7 = 0): contacts at
 /// theta with cos = -0.8 / 0.8, sin = -0.6 on the unit sphere, n_i =
 /// (-cos, -sin, 0), t_i = (sin, -cos, 0) (28.48–28.49); joints 1–2 move
-/// contact 1, joints 3–5 contact 2, converted to {N} (28.51–28.58).
-fn example_1(g: &mut caps::GraspOf<K>, models: [ContactModel; 2], mu: [f64; 2]) -> bool {
-    *g = caps::GraspOf::<K>::new(Space::Spatial);
+/// contact 1, joints 3–5 contact 2, converted to {N} (28.51–28.58). The
+/// values are written in `f64` and rounded to [`R`] (exact for `f64`).
+fn example_1(g: &mut caps::GraspOf<K, R>, models: [ContactModel; 2], mu: [f64; 2]) -> bool {
+    let r = |v: [f64; 3]| v.map(R::from_f64);
+    *g = caps::GraspOf::<K, R>::new(Space::Spatial);
     let mut ok = true;
     for (i, (c, s)) in black_box([(-0.8, -0.6), (0.8, -0.6)])
         .into_iter()
         .enumerate()
     {
-        let mut k = Contact::new([c, s, 0.0], [-c, -s, 0.0], models[i % 2]);
-        k.tangent = Some([s, -c, 0.0]);
-        k.mu = mu[i % 2];
-        k.torsion = 0.5;
+        let mut k = Contact::new(r([c, s, 0.0]), r([-c, -s, 0.0]), models[i % 2]);
+        k.tangent = Some(r([s, -c, 0.0]));
+        k.mu = R::from_f64(mu[i % 2]);
+        k.torsion = R::from_f64(0.5);
         ok &= g.push_contact(k).is_ok();
     }
-    let z = [0.0, 0.0, 1.0];
+    let z = r([0.0, 0.0, 1.0]);
     let s2 = black_box(core::f64::consts::FRAC_1_SQRT_2);
     let joints = [
-        Joint::revolute([-0.6, -1.7, 0.0], z, 0b01),
-        Joint::revolute([0.1, -1.8, 0.0], z, 0b01),
-        Joint::revolute([1.3, -1.6, 0.0], [0.6, 0.8, 0.0], 0b10),
+        Joint::revolute(r([-0.6, -1.7, 0.0]), z, 0b01),
+        Joint::revolute(r([0.1, -1.8, 0.0]), z, 0b01),
+        Joint::revolute(r([1.3, -1.6, 0.0]), r([0.6, 0.8, 0.0]), 0b10),
         // z_4 = -(n_2 + t_2) / sqrt 2.
-        Joint::revolute([1.3, -1.6, 0.0], [1.4 * s2, 0.2 * s2, 0.0], 0b10),
-        Joint::revolute([1.44, -1.08, 0.0], z, 0b10),
+        Joint::revolute(r([1.3, -1.6, 0.0]), r([1.4 * s2, 0.2 * s2, 0.0]), 0b10),
+        Joint::revolute(r([1.44, -1.08, 0.0]), z, 0b10),
     ];
     for j in black_box(joints) {
         ok &= g.push_joint(j).is_ok();
@@ -106,7 +122,11 @@ fn example_1(g: &mut caps::GraspOf<K>, models: [ContactModel; 2], mu: [f64; 2]) 
 extern "C" fn fw_main() -> ! {
     rt::paint_stack();
     let mut out = Out::new();
-    let _ = writeln!(out, "firmware: Example 1, preset {PRESET}");
+    let _ = writeln!(
+        out,
+        "firmware: Example 1, preset {PRESET}, scalar {}",
+        R::NAME
+    );
     let (a, s, g) = (ANALYZER.get(), SOLVER.get(), GRASP.get());
     let mut failures = 0u32;
     let mut analysis_ticks = 0u32;
