@@ -204,6 +204,8 @@ for cpu in "${cpus[@]}"; do
           continue
         fi
         grep -q '^firmware: PASS' "$out" || { cat "$out" >&2; echo "firmware: $label: no PASS" >&2; failed=1; continue; }
+        grep -q "^firmware: Example 1, preset $preset, scalar $prec\$" "$out" \
+          || { cat "$out" >&2; echo "firmware: $label: not the $preset / $prec build" >&2; failed=1; continue; }
         # Section sizes from the ELF's section headers (readelf reads any ELF).
         sizes=$(readelf -SW "$elf" | python3 -c '
 import sys, re
@@ -236,18 +238,15 @@ print(text, ro, data, bss, data + bss, text + ro + data)')
         # boundary), libm's sinf / cosf (f64 inside), the program's f64
         # inputs and checks.
         if [ "$prec" = f32 ]; then
-          soft_f64+=("$label: $(readelf -sW "$elf" | python3 -c '
+          soft_f64+=("$label: $(readelf -sW "$elf" | awk '$4 == "FUNC" {print $8}' | c++filt | python3 -c '
 import re, sys
 names = set()
 for line in sys.stdin:
-    f = line.split()
-    if len(f) < 8 or f[3] != "FUNC":
-        continue
-    if re.match(r"__aeabi_(d[a-z0-9]*|[a-z]*2d)$", f[7]):
-        names.add(f[7])
-    m = re.search(r"4libm4math\d+\w+?\d+([a-z_0-9]+)$", f[7])
-    if m and not m.group(1).endswith("f"):
-        names.add("libm::" + m.group(1))
+    f = re.sub(r"\[[0-9a-f]+\]", "", line.strip())
+    if re.match(r"__aeabi_(d[a-z0-9]*|[a-z]*2d)$", f):
+        names.add(f)
+    elif f.startswith("libm::math::") and ("<f64" in f or ("<" not in f and not f.endswith("f"))):
+        names.add("libm::" + re.sub(r"::<.*", "", f).split("::")[-1])
 print(" ".join(sorted(names)))')")
         fi
       done

@@ -21,8 +21,11 @@ const TOL: f64 = 1e-9;
 /// ten times the sum of the simplex's feasibility tolerances, 2^7 eps_f32
 /// each: 3.05e-4; the table of the kernel's `linalg/real.rs`). Every row of
 /// a point the `f32` kernel accepts holds to it relative to 1 plus the row's
-/// magnitude; the checks below ask it relative to the load's scale (|g|, about
-/// 1 here), no looser.
+/// magnitude; the cycles' checks ask it relative to the load's scale (|g|,
+/// about 1 here), no looser. d* is such a point's optimum: asked to the same
+/// tolerance relative to 1 + |d*| as in `kernel/tests/f32_front_door.rs`
+/// (the f32 - f64 differences of d* over 3,000 random grasps stay below
+/// 1.3e-5, `host/tests/f32_accuracy.rs`).
 #[cfg(feature = "f32")]
 const TOL: f64 = grasp_kernel::lp::verify::VERIFY_FACTOR
     * (grasp_kernel::Config::F32.lp.feasibility_abs + grasp_kernel::Config::F32.lp.feasibility_rel);
@@ -67,9 +70,10 @@ pub fn analysis(out: &mut rt::Out, case: &Case, r: &Analysis) -> u32 {
             ] == p,
         );
     }
-    // Every decision of Example 1 lies far outside the verdict band (no
-    // singular value near rank_tol, every d* 0 or above 16 closed_tol):
-    // a flag would itself be a wrong answer (never set in f64).
+    // No decision of Example 1 lies in the verdict band (the positive d*
+    // are 0.17 and 0.0076, above 16 closed_tol = 1.95e-3 in f32; no
+    // singular value lies near rank_tol): a flag would itself be a wrong
+    // answer here (and f64 never sets it).
     check("not marginal", !r.marginal());
     // Two contacts never form-close a spatial object (at least 7 are needed).
     check("form closure", !r.form_closure.closed);
@@ -129,8 +133,8 @@ const MAX_Q: usize = grasp_kernel::caps::JOINTS;
 
 /// G lambda = -g and tau = J^T lambda, to TOL of the load's scale (|g|
 /// and the largest |J_ij lambda_i| term). The sums are formed in f64 from
-/// the kernel's values (exact conversions), so in `f32` the check adds no
-/// rounding of its own.
+/// the kernel's values (converted exactly), so in `f32` the check adds only
+/// f64's rounding to what it measures.
 fn balanced<const C: usize, const N: usize>(
     sys: &System<C, N, R>,
     g: &[R; 6],
