@@ -86,7 +86,8 @@ static ANALYZER: Global<Analyzer<Shipped>> = Global::new(Analyzer::new());
 static SOLVER: Global<ContactForceSolver<Shipped>> = Global::new(ContactForceSolver::new());
 static SMALL_ANALYZER: Global<Analyzer<Small>> = Global::new(Analyzer::new());
 static SMALL_SOLVER: Global<ContactForceSolver<Small>> = Global::new(ContactForceSolver::new());
-static SMALL_GRASP: Global<<Small as Capacity>::Grasp<f64>> = Global::new(Grasp::new(Space::Spatial));
+static SMALL_GRASP: Global<<Small as Capacity>::Grasp<f64>> =
+    Global::new(Grasp::new(Space::Spatial));
 
 /// stdout through libc's `write`, for the measurements.
 struct Out;

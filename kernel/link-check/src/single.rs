@@ -10,7 +10,9 @@ use core::hint::black_box;
 use grasp_kernel::caps::{GraspOf, Small};
 use grasp_kernel::simplex::{Relation, SimplexSettings, SimplexWorkspace, Status};
 use grasp_kernel::svd::SvdWorkspace;
-use grasp_kernel::{Analyzer, ContactForceSolver, ContactModel, Grasp, Mat, Resist, Settings, Space};
+use grasp_kernel::{
+    Analyzer, ContactForceSolver, ContactModel, Grasp, Mat, Resist, Settings, Space,
+};
 
 use crate::Global;
 
