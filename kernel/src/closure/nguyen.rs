@@ -48,8 +48,15 @@
 use crate::config::Settings;
 use crate::error::{Error, Field, Place};
 use crate::frame::check_unit;
+use crate::linalg::real::Real;
 
-/// Geometric tolerances of Nguyen's test.
+/// Geometric tolerances of Nguyen's test, given in `f64` whatever the
+/// scalar of the points and normals and rounded to it where they are used.
+///
+/// [`NguyenSettings::DEFAULT`] is for `f64`; in `f32` start from
+/// [`NguyenSettings::F32`] ([`NguyenSettings::for_scalar`]), whose
+/// tolerances are the `f64` ones scaled by `eps_f32 / eps_f64` = 2^29 (the
+/// table of [`crate::linalg::real`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NguyenSettings {
     /// Two unit normals count as parallel when `|n_a x n_b| <=` this
@@ -70,12 +77,36 @@ impl Default for NguyenSettings {
 }
 
 impl NguyenSettings {
-    /// The documented defaults.
+    /// The documented defaults (for `f64`): `parallel_tol` and
+    /// `coincide_tol` 1e-12 = 4503.6 eps_f64.
     pub const DEFAULT: NguyenSettings = NguyenSettings {
         parallel_tol: 1e-12,
         coincide_tol: 1e-12,
         interior_tol: 0.0,
     };
+
+    /// The defaults for `f32`: the same multiples of the scalar's epsilon
+    /// as [`NguyenSettings::DEFAULT`], 4503.6 eps_f32 = 5.37e-4 (1e-12
+    /// times eps_f32 / eps_f64 = 2^29, exactly). A unit normal rounded to
+    /// `f32` and a cross product formed in it are off by a few eps_f32
+    /// (about 5e-7), which 1e-12 would not absorb: parallel normals would
+    /// get a vertex at about 1e6 times the grasp's scale, and concurrent
+    /// lines two vertices apart by rounding.
+    pub const F32: NguyenSettings = NguyenSettings {
+        parallel_tol: 1e-12 * EPS_RATIO,
+        coincide_tol: 1e-12 * EPS_RATIO,
+        interior_tol: 0.0,
+    };
+
+    /// The defaults for the scalar `R`: [`NguyenSettings::DEFAULT`] for
+    /// `f64`, [`NguyenSettings::F32`] for `f32`.
+    pub const fn for_scalar<R: Real>() -> NguyenSettings {
+        if R::MANTISSA_DIGITS == f32::MANTISSA_DIGITS {
+            Self::F32
+        } else {
+            Self::DEFAULT
+        }
+    }
 
     fn validate(&self) -> Result<(), Error> {
         let ok = |x: f64| x.is_finite() && (0.0..1.0).contains(&x);
@@ -111,27 +142,48 @@ pub struct Nguyen {
     pub pairing: Option<[usize; 4]>,
 }
 
-type V2 = [f64; 2];
+/// eps_f32 / eps_f64 = 2^-23 / 2^-52 = 2^29, exactly.
+const EPS_RATIO: f64 = (f32::EPSILON as f64) / f64::EPSILON;
+
+type V2<R> = [R; 2];
 
 #[inline]
-fn cross(a: V2, b: V2) -> f64 {
+fn cross<R: Real>(a: V2<R>, b: V2<R>) -> R {
     a[0] * b[1] - a[1] * b[0]
 }
 
 #[inline]
-fn sub(a: V2, b: V2) -> V2 {
+fn sub<R: Real>(a: V2<R>, b: V2<R>) -> V2<R> {
     [a[0] - b[0], a[1] - b[1]]
 }
 
 #[inline]
-fn norm(a: V2) -> f64 {
-    libm::hypot(a[0], a[1])
+fn norm<R: Real>(a: V2<R>) -> R {
+    a[0].hypot(a[1])
+}
+
+/// [`NguyenSettings`] in the scalar `R`.
+#[derive(Clone, Copy)]
+struct Tols<R> {
+    parallel: R,
+    coincide: R,
+    interior: R,
+}
+
+impl<R: Real> Tols<R> {
+    fn new(ns: &NguyenSettings) -> Self {
+        Tols {
+            parallel: R::from_f64(ns.parallel_tol),
+            coincide: R::from_f64(ns.coincide_tol),
+            interior: R::from_f64(ns.interior_tol),
+        }
+    }
 }
 
 /// The vertex of the pair: where `p_a + s n_a` meets `p_b + t n_b`.
-fn vertex(pa: V2, na: V2, pb: V2, nb: V2, s: &NguyenSettings) -> Option<V2> {
+fn vertex<R: Real>(pa: V2<R>, na: V2<R>, pb: V2<R>, nb: V2<R>, s: &Tols<R>) -> Option<V2<R>> {
     let den = cross(na, nb);
-    if libm::fabs(den) <= s.parallel_tol {
+    if den.abs() <= s.parallel {
         return None;
     }
     // p_a + s n_a = p_b + t n_b  =>  s = ((p_b - p_a) x n_b) / (n_a x n_b).
@@ -140,7 +192,7 @@ fn vertex(pa: V2, na: V2, pb: V2, nb: V2, s: &NguyenSettings) -> Option<V2> {
 }
 
 /// Coefficients (alpha, beta) with `u = alpha a + beta b` (a, b not parallel).
-fn coefficients(u: V2, a: V2, b: V2) -> (f64, f64) {
+fn coefficients<R: Real>(u: V2<R>, a: V2<R>, b: V2<R>) -> (R, R) {
     let den = cross(a, b);
     (cross(u, b) / den, cross(a, u) / den)
 }
@@ -148,9 +200,9 @@ fn coefficients(u: V2, a: V2, b: V2) -> (f64, f64) {
 /// Nguyen's test for four frictionless contacts in the plane: points `c_i`
 /// and unit inward normals `n_i` (Fig. 28.9). Errors: a non-finite point,
 /// a normal not unit to within `settings.unit_tol`, bad settings.
-pub fn nguyen_four(
-    points: &[[f64; 2]; 4],
-    normals: &[[f64; 2]; 4],
+pub fn nguyen_four<R: Real>(
+    points: &[[R; 2]; 4],
+    normals: &[[R; 2]; 4],
     settings: &Settings,
     ns: &NguyenSettings,
 ) -> Result<Nguyen, Error> {
@@ -164,26 +216,31 @@ pub fn nguyen_four(
             });
         }
         check_unit(
-            &[n[0], n[1], 0.0],
+            &[n[0], n[1], R::ZERO],
             Place::Contact(i),
             Field::Normal,
             settings,
         )?;
     }
-    Ok(four(points, normals, ns))
+    Ok(four(points, normals, &Tols::new(ns)))
 }
 
-fn four(points: &[V2; 4], normals: &[V2; 4], ns: &NguyenSettings) -> Nguyen {
+/// The best pairing of four contacts: its margin and pairing, in `R`.
+struct Best<R> {
+    margin: R,
+    pairing: Option<[usize; 4]>,
+}
+
+fn four<R: Real>(points: &[V2<R>; 4], normals: &[V2<R>; 4], ns: &Tols<R>) -> Nguyen {
     const PAIRINGS: [[usize; 4]; 3] = [[0, 1, 2, 3], [0, 2, 1, 3], [0, 3, 1, 2]];
-    let mut best = Nguyen {
-        closed: false,
-        margin: f64::NEG_INFINITY,
+    let mut best = Best {
+        margin: R::NEG_INFINITY,
         pairing: None,
     };
-    let get = |k: usize| -> (V2, V2) {
+    let get = |k: usize| -> (V2<R>, V2<R>) {
         (
-            points.get(k).copied().unwrap_or([0.0; 2]),
-            normals.get(k).copied().unwrap_or([0.0; 2]),
+            points.get(k).copied().unwrap_or([R::ZERO; 2]),
+            normals.get(k).copied().unwrap_or([R::ZERO; 2]),
         )
     };
     for pairing in PAIRINGS {
@@ -194,10 +251,10 @@ fn four(points: &[V2; 4], normals: &[V2; 4], ns: &NguyenSettings) -> Nguyen {
         };
         let w = sub(v2, v1);
         let len = norm(w);
-        if len <= ns.coincide_tol * (1.0 + norm(v1) + norm(v2)) {
+        if len <= ns.coincide * (R::ONE + norm(v1) + norm(v2)) {
             // All four lines concurrent: rank(G_n) <= 2, never form closed.
-            if best.margin == f64::NEG_INFINITY {
-                best.margin = f64::MIN;
+            if best.margin == R::NEG_INFINITY {
+                best.margin = -R::MAX;
                 best.pairing = Some(pairing);
             }
             continue;
@@ -215,25 +272,28 @@ fn four(points: &[V2; 4], normals: &[V2; 4], ns: &NguyenSettings) -> Nguyen {
             }
         }
     }
-    best.closed = best.margin > ns.interior_tol;
-    best
+    Nguyen {
+        closed: best.margin > ns.interior,
+        margin: best.margin.to_f64(),
+        pairing: best.pairing,
+    }
 }
 
 /// Nguyen's test for two hard-finger contacts in the plane (frictional form
 /// closure): points `c_i`, unit inward normals `n_i`, friction coefficients
 /// `mu_i >= 0`. The four "normals" are the cone edges `(n_i +- mu_i t_i) /
 /// sqrt(1 + mu_i^2)`, `t_i` = `n_i` turned +90 degrees (28.47).
-pub fn nguyen_two_cones(
-    points: &[[f64; 2]; 2],
-    normals: &[[f64; 2]; 2],
-    mu: &[f64; 2],
+pub fn nguyen_two_cones<R: Real>(
+    points: &[[R; 2]; 2],
+    normals: &[[R; 2]; 2],
+    mu: &[R; 2],
     settings: &Settings,
     ns: &NguyenSettings,
 ) -> Result<Nguyen, Error> {
     settings.validate()?;
     ns.validate()?;
-    let mut pts = [[0.0; 2]; 4];
-    let mut edges = [[0.0; 2]; 4];
+    let mut pts = [[R::ZERO; 2]; 4];
+    let mut edges = [[R::ZERO; 2]; 4];
     for (i, ((p, n), &m)) in points.iter().zip(normals).zip(mu).enumerate() {
         let place = Place::Contact(i);
         if !(p[0].is_finite() && p[1].is_finite()) {
@@ -242,22 +302,22 @@ pub fn nguyen_two_cones(
                 field: Field::Point,
             });
         }
-        check_unit(&[n[0], n[1], 0.0], place, Field::Normal, settings)?;
+        check_unit(&[n[0], n[1], R::ZERO], place, Field::Normal, settings)?;
         if !m.is_finite() {
             return Err(Error::NonFinite {
                 place,
                 field: Field::Mu,
             });
         }
-        if m < 0.0 {
+        if m < R::ZERO {
             return Err(Error::Negative {
                 place,
                 field: Field::Mu,
             });
         }
         let t = [-n[1], n[0]];
-        let s = 1.0 / libm::sqrt(1.0 + m * m);
-        for (k, sign) in [(2 * i, 1.0), (2 * i + 1, -1.0)] {
+        let s = R::ONE / (R::ONE + m * m).sqrt();
+        for (k, sign) in [(2 * i, R::ONE), (2 * i + 1, -R::ONE)] {
             if let Some(e) = edges.get_mut(k) {
                 *e = [(n[0] + sign * m * t[0]) * s, (n[1] + sign * m * t[1]) * s];
             }
@@ -266,5 +326,5 @@ pub fn nguyen_two_cones(
             }
         }
     }
-    Ok(four(&pts, &edges, ns))
+    Ok(four(&pts, &edges, &Tols::new(ns)))
 }

@@ -38,6 +38,7 @@
 
 use crate::config::Settings;
 use crate::error::Error;
+use crate::linalg::real::Real;
 use crate::mat::Mat;
 use crate::subspace::Ranks;
 use crate::svd::SvdWorkspace;
@@ -60,9 +61,11 @@ pub const fn required_entries(n_nu: usize, l: usize, n_q: usize) -> usize {
 pub const CAPS_ENTRIES: usize = required_entries(6, crate::caps::L, crate::caps::JOINTS);
 
 /// The workspace type for [`crate::caps::System`].
-pub type CapsQualityWorkspace = QualityWorkspace<CAPS_ENTRIES>;
+pub type CapsQualityWorkspace<R = f64> = QualityWorkspace<CAPS_ENTRIES, R>;
 
-/// The quality indices of one grasp (see the module documentation).
+/// The quality indices of one grasp (see the module documentation),
+/// reported in `f64` whatever the scalar they were computed in (the
+/// conversion is exact).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Quality {
     /// sigma_min(G); 0 when rank(G) < n_nu.
@@ -80,20 +83,20 @@ pub struct Quality {
 }
 
 /// Caller-owned buffers of [`quality`], `W` entries per buffer
-/// (at least [`required_entries`]).
+/// (at least [`required_entries`]), in the scalar `R`.
 #[derive(Debug, Clone)]
-pub struct QualityWorkspace<const W: usize> {
-    svd: SvdWorkspace<W>,
-    t: Mat<W>,
+pub struct QualityWorkspace<const W: usize, R: Real = f64> {
+    svd: SvdWorkspace<W, W, W, R>,
+    t: Mat<W, R>,
 }
 
-impl<const W: usize> Default for QualityWorkspace<W> {
+impl<const W: usize, R: Real> Default for QualityWorkspace<W, R> {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<const W: usize> QualityWorkspace<W> {
+impl<const W: usize, R: Real> QualityWorkspace<W, R> {
     /// Empty buffers; `const`, so it can live in a `static`.
     pub const fn new() -> Self {
         Self {
@@ -108,11 +111,11 @@ impl<const W: usize> QualityWorkspace<W> {
 ///
 /// Errors: a bad setting, `W` below [`required_entries`]
 /// ([`Error::Capacity`]), or a G or J that is not finite.
-pub fn quality<const C: usize, const N: usize, const W: usize>(
-    sys: &System<C, N>,
+pub fn quality<const C: usize, const N: usize, const W: usize, R: Real>(
+    sys: &System<C, N, R>,
     ranks: &Ranks,
     settings: &Settings,
-    ws: &mut QualityWorkspace<W>,
+    ws: &mut QualityWorkspace<W, R>,
 ) -> Result<Quality, Error> {
     settings.validate()?;
     let (n_nu, l, n_q) = (sys.n_nu(), sys.l(), sys.n_q());
@@ -140,11 +143,11 @@ pub fn quality<const C: usize, const N: usize, const W: usize>(
     }
     let sigma = ws.svd.sigma();
     let (s_max, s_min) = match (sigma.first(), sigma.get(n_nu - 1)) {
-        (Some(&a), Some(&b)) if b > 0.0 => (a, b),
+        (Some(&a), Some(&b)) if b > R::ZERO => (a, b),
         _ => return Ok(q),
     };
-    q.sigma_min_g = s_min;
-    q.isotropy_g = s_min / s_max;
+    q.sigma_min_g = s_min.to_f64();
+    q.isotropy_g = (s_min / s_max).to_f64();
     if ranks.gj < n_nu || n_q < n_nu {
         return Ok(q);
     }
@@ -152,9 +155,9 @@ pub fn quality<const C: usize, const N: usize, const W: usize>(
     ws.t.reshape(n_nu, n_q)?;
     for k in 0..n_nu {
         let u = ws.svd.u_col(k);
-        let s = sigma.get(k).copied().unwrap_or(1.0);
+        let s = sigma.get(k).copied().unwrap_or(R::ONE);
         for c in 0..n_q {
-            let mut acc = 0.0;
+            let mut acc = R::ZERO;
             for (i, &ui) in u.iter().enumerate() {
                 acc += ui * sys.j.get(i, c);
             }
@@ -166,11 +169,17 @@ pub fn quality<const C: usize, const N: usize, const W: usize>(
     q.converged &= sh.converged;
     let sigma = ws.svd.sigma();
     let (h_max, h_min) = match (sigma.first(), sigma.get(n_nu - 1)) {
-        (Some(&a), Some(&b)) if b > 0.0 => (a, b),
+        (Some(&a), Some(&b)) if b > R::ZERO => (a, b),
         _ => return Ok(q),
     };
-    q.ellipsoid_volume = sigma.iter().take(n_nu).product();
-    q.sigma_min_ho = h_min;
-    q.uniformity_ho = h_max / h_min;
+    q.ellipsoid_volume = product(sigma.iter().take(n_nu).copied()).to_f64();
+    q.sigma_min_ho = h_min.to_f64();
+    q.uniformity_ho = (h_max / h_min).to_f64();
     Ok(q)
+}
+
+/// The product of `xs`, from 1, left to right (the order of
+/// `Iterator::product` for `f64`).
+fn product<R: Real>(xs: impl Iterator<Item = R>) -> R {
+    xs.fold(R::ONE, |p, x| p * x)
 }

@@ -36,41 +36,43 @@
 
 use crate::config::Settings;
 use crate::error::{Error, Field, Place};
+use crate::linalg::real::Real;
 use crate::mat::Mat;
 use crate::svd::SvdWorkspace;
 use crate::system::System;
 
-/// A diagonal stiffness: one value for every entry, or one per entry.
+/// A diagonal stiffness: one value for every entry, or one per entry, in
+/// the scalar `R` of the system.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Diagonal<'a> {
+pub enum Diagonal<'a, R: Real = f64> {
     /// The same value everywhere (a scalar times the identity).
-    Scalar(f64),
+    Scalar(R),
     /// One value per contact, per contact component, per joint or per
     /// synergy (see [`StiffnessInput`]).
-    Each(&'a [f64]),
+    Each(&'a [R]),
 }
 
 /// Postural synergies q = S z and their stiffness.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Synergies<'a> {
+pub struct Synergies<'a, R: Real = f64> {
     /// S, n_q x n_z, row-major (`n_q * n_z` entries).
-    pub s: &'a [f64],
+    pub s: &'a [R],
     /// n_z, the number of synergies (columns of S).
     pub n_z: usize,
     /// K_z: a scalar or one value per synergy.
-    pub stiffness: Diagonal<'a>,
+    pub stiffness: Diagonal<'a, R>,
 }
 
 /// The stiffnesses of [`grasp_stiffness`].
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StiffnessInput<'a> {
+pub struct StiffnessInput<'a, R: Real = f64> {
     /// K_c: a scalar, one value per contact (n_c), or one per contact
     /// component (l).
-    pub contact: Diagonal<'a>,
+    pub contact: Diagonal<'a, R>,
     /// K_q: a scalar or one value per unlocked joint (n_q).
-    pub joint: Diagonal<'a>,
+    pub joint: Diagonal<'a, R>,
     /// S and K_z, when the hand is driven through synergies.
-    pub synergies: Option<Synergies<'a>>,
+    pub synergies: Option<Synergies<'a, R>>,
 }
 
 /// Summary of [`grasp_stiffness`]; K is written to the caller's matrix.
@@ -96,22 +98,22 @@ pub const CAPS_ENTRIES: usize =
     required_entries(6, crate::caps::L, crate::caps::JOINTS, crate::caps::JOINTS);
 
 /// The workspace type for [`crate::caps::System`].
-pub type CapsStiffnessWorkspace = StiffnessWorkspace<CAPS_ENTRIES>;
+pub type CapsStiffnessWorkspace<R = f64> = StiffnessWorkspace<CAPS_ENTRIES, R>;
 
-/// Caller-owned buffers of [`grasp_stiffness`].
+/// Caller-owned buffers of [`grasp_stiffness`], in the scalar `R`.
 #[derive(Debug, Clone)]
-pub struct StiffnessWorkspace<const W: usize> {
-    svd: SvdWorkspace<W>,
-    b: Mat<W>,
+pub struct StiffnessWorkspace<const W: usize, R: Real = f64> {
+    svd: SvdWorkspace<W, W, W, R>,
+    b: Mat<W, R>,
 }
 
-impl<const W: usize> Default for StiffnessWorkspace<W> {
+impl<const W: usize, R: Real> Default for StiffnessWorkspace<W, R> {
     fn default() -> Self {
         Self::new()
     }
 }
 
-impl<const W: usize> StiffnessWorkspace<W> {
+impl<const W: usize, R: Real> StiffnessWorkspace<W, R> {
     /// Empty buffers; `const`, so it can live in a `static`.
     pub const fn new() -> Self {
         Self {
@@ -123,12 +125,12 @@ impl<const W: usize> StiffnessWorkspace<W> {
 
 /// Entry `k` of a diagonal stiffness, checked positive and finite (a
 /// missing entry is an error too); errors name `item` `k`.
-fn diagonal_at(d: &Diagonal<'_>, k: usize, item: &'static str) -> Result<f64, Error> {
+fn diagonal_at<R: Real>(d: &Diagonal<'_, R>, k: usize, item: &'static str) -> Result<R, Error> {
     let (v, index) = match *d {
         Diagonal::Scalar(v) => (v, 0),
-        Diagonal::Each(vs) => (vs.get(k).copied().unwrap_or(f64::NAN), k),
+        Diagonal::Each(vs) => (vs.get(k).copied().unwrap_or(R::INFINITY), k),
     };
-    if v.is_finite() && v > 0.0 {
+    if v.is_finite() && v > R::ZERO {
         Ok(v)
     } else {
         Err(Error::NotPositive { item, index })
@@ -136,7 +138,7 @@ fn diagonal_at(d: &Diagonal<'_>, k: usize, item: &'static str) -> Result<f64, Er
 }
 
 /// Checks that an [`Diagonal::Each`] has one of the lengths `allowed`.
-fn check_len(d: &Diagonal<'_>, name: char, allowed: [usize; 2]) -> Result<(), Error> {
+fn check_len<R: Real>(d: &Diagonal<'_, R>, name: char, allowed: [usize; 2]) -> Result<(), Error> {
     match *d {
         Diagonal::Each(vs) if !allowed.contains(&vs.len()) => Err(Error::Dimension {
             name,
@@ -148,11 +150,11 @@ fn check_len(d: &Diagonal<'_>, name: char, allowed: [usize; 2]) -> Result<(), Er
 }
 
 /// The inverse square root of the contact stiffness of component `i`.
-fn contact_compliance<const C: usize, const N: usize>(
-    sys: &System<C, N>,
-    d: &Diagonal<'_>,
+fn contact_compliance<const C: usize, const N: usize, R: Real>(
+    sys: &System<C, N, R>,
+    d: &Diagonal<'_, R>,
     i: usize,
-) -> Result<f64, Error> {
+) -> Result<R, Error> {
     let per_component = matches!(d, Diagonal::Each(vs) if vs.len() == sys.l());
     let k = if per_component {
         i
@@ -168,11 +170,11 @@ fn contact_compliance<const C: usize, const N: usize>(
     } else {
         "contact"
     };
-    Ok(1.0 / libm::sqrt(diagonal_at(d, k, item)?))
+    Ok(R::ONE / diagonal_at(d, k, item)?.sqrt())
 }
 
 /// Checks S (n_q x n_z, finite) and K_z.
-fn check_synergies(sy: &Synergies<'_>, n_q: usize) -> Result<(), Error> {
+fn check_synergies<R: Real>(sy: &Synergies<'_, R>, n_q: usize) -> Result<(), Error> {
     let entries = n_q.saturating_mul(sy.n_z);
     if sy.n_z == 0 || sy.s.len() != entries {
         return Err(Error::Dimension {
@@ -199,10 +201,10 @@ fn check_synergies(sy: &Synergies<'_>, n_q: usize) -> Result<(), Error> {
 }
 
 /// Entry (i, c) of J S, S row-major n_q x n_z.
-fn js_entry<const N: usize>(j: &Mat<N>, s: &[f64], n_z: usize, i: usize, c: usize) -> f64 {
-    let mut acc = 0.0;
+fn js_entry<const N: usize, R: Real>(j: &Mat<N, R>, s: &[R], n_z: usize, i: usize, c: usize) -> R {
+    let mut acc = R::ZERO;
     for (q, &jq) in j.row(i).iter().enumerate() {
-        acc += jq * s.get(q * n_z + c).copied().unwrap_or(0.0);
+        acc += jq * s.get(q * n_z + c).copied().unwrap_or(R::ZERO);
     }
     acc
 }
@@ -215,12 +217,12 @@ fn js_entry<const N: usize>(j: &Mat<N>, s: &[f64], n_z: usize, i: usize, c: usiz
 /// of the wrong length or an S of the wrong shape ([`Error::Dimension`],
 /// `'c'`, `'q'`, `'z'`, `'S'`), a non-finite S entry, or `W` below
 /// [`required_entries`].
-pub fn grasp_stiffness<const C: usize, const N: usize, const W: usize, const K: usize>(
-    sys: &System<C, N>,
-    input: &StiffnessInput<'_>,
+pub fn grasp_stiffness<const C: usize, const N: usize, const W: usize, const K: usize, R: Real>(
+    sys: &System<C, N, R>,
+    input: &StiffnessInput<'_, R>,
     settings: &Settings,
-    ws: &mut StiffnessWorkspace<W>,
-    k: &mut Mat<K>,
+    ws: &mut StiffnessWorkspace<W, R>,
+    k: &mut Mat<K, R>,
 ) -> Result<Stiffness, Error> {
     settings.validate()?;
     let (n_nu, l, n_q) = (sys.n_nu(), sys.l(), sys.n_q());
@@ -240,12 +242,12 @@ pub fn grasp_stiffness<const C: usize, const N: usize, const W: usize, const K: 
     for i in 0..l {
         ws.b.set(i, i, contact_compliance(sys, &input.contact, i)?);
         for q in 0..n_q {
-            let w = 1.0 / libm::sqrt(diagonal_at(&input.joint, q, "joint")?);
+            let w = R::ONE / diagonal_at(&input.joint, q, "joint")?.sqrt();
             ws.b.set(l + q, i, w * sys.j.get(i, q));
         }
         if let Some(sy) = &input.synergies {
             for z in 0..n_z {
-                let w = 1.0 / libm::sqrt(diagonal_at(&sy.stiffness, z, "synergy")?);
+                let w = R::ONE / diagonal_at(&sy.stiffness, z, "synergy")?.sqrt();
                 ws.b.set(l + n_q + z, i, w * js_entry(&sys.j, sy.s, n_z, i, z));
             }
         }
@@ -257,11 +259,11 @@ pub fn grasp_stiffness<const C: usize, const N: usize, const W: usize, const K: 
     for (c, &s) in ws.svd.sigma().iter().enumerate().take(l) {
         let v = ws.svd.v_col(c);
         for a in 0..n_nu {
-            let m = if s > 0.0 {
+            let m = if s > R::ZERO {
                 crate::mat::dot(sys.g.row(a), v) / s
             } else {
                 complete = false;
-                0.0
+                R::ZERO
             };
             ws.b.set(a, c, m);
         }
@@ -281,16 +283,16 @@ pub fn grasp_stiffness<const C: usize, const N: usize, const W: usize, const K: 
 }
 
 /// J_S = J S (l x n_z), S row-major n_q x n_z, written to `out`.
-pub fn synergy_jacobian_into<const C: usize, const N: usize, const M: usize>(
-    sys: &System<C, N>,
-    s: &[f64],
+pub fn synergy_jacobian_into<const C: usize, const N: usize, const M: usize, R: Real>(
+    sys: &System<C, N, R>,
+    s: &[R],
     n_z: usize,
-    out: &mut Mat<M>,
+    out: &mut Mat<M, R>,
 ) -> Result<(), Error> {
     let sy = Synergies {
         s,
         n_z,
-        stiffness: Diagonal::Scalar(1.0),
+        stiffness: Diagonal::Scalar(R::ONE),
     };
     check_synergies(&sy, sys.n_q())?;
     out.reshape(sys.l(), n_z)?;
@@ -306,11 +308,11 @@ pub fn synergy_jacobian_into<const C: usize, const N: usize, const M: usize>(
 /// with J replaced by J_S = J S, its columns counted as dimensionless
 /// inputs (not prismatic). [`crate::subspace::analyze`] on it gives rank(J_S),
 /// rank(G J_S), N(J_S) and the other subspaces of the synergy-actuated hand.
-pub fn synergy_system_into<const C: usize, const N: usize>(
-    sys: &System<C, N>,
-    s: &[f64],
+pub fn synergy_system_into<const C: usize, const N: usize, R: Real>(
+    sys: &System<C, N, R>,
+    s: &[R],
     n_z: usize,
-    out: &mut System<C, N>,
+    out: &mut System<C, N, R>,
 ) -> Result<(), Error> {
     // Copied in place: `clone_from` on the derived `Clone` builds the whole
     // system as a stack temporary first (49 KB at the shipped capacity, in

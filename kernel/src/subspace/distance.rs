@@ -4,6 +4,7 @@
 use crate::config::Settings;
 use crate::error::{Error, Field, Place};
 use crate::linalg::gram_schmidt::orthonormalise_block;
+use crate::linalg::real::Real;
 use crate::mat::{Mat, dot, two_rows};
 
 /// Distance between the column spans of `a` and `b` (both with the same
@@ -17,12 +18,14 @@ use crate::mat::{Mat, dot, two_rows};
 /// are dropped, so bases with redundant columns compare by span. Two empty
 /// spans (no columns, or only zero columns) are at distance 0.
 ///
-/// `scratch` needs `(a.cols() + b.cols() + 1) * rows` entries.
-pub fn subspace_distance<const A: usize, const B: usize, const S: usize>(
-    a: &Mat<A>,
-    b: &Mat<B>,
+/// `scratch` needs `(a.cols() + b.cols() + 1) * rows` entries. The distance
+/// is computed in the scalar `R` of the matrices and reported in `f64`
+/// (exactly).
+pub fn subspace_distance<const A: usize, const B: usize, const S: usize, R: Real>(
+    a: &Mat<A, R>,
+    b: &Mat<B, R>,
     settings: &Settings,
-    scratch: &mut Mat<S>,
+    scratch: &mut Mat<S, R>,
 ) -> Result<f64, Error> {
     settings.validate()?;
     let rows = a.rows();
@@ -58,13 +61,14 @@ pub fn subspace_distance<const A: usize, const B: usize, const S: usize>(
             *x = b.get(i, c);
         }
     }
-    let ra = orthonormalise_block(scratch, 0, ka, settings.rank_tol);
-    let rb = orthonormalise_block(scratch, ka, kb, settings.rank_tol);
+    let rank_tol = R::from_f64(settings.rank_tol);
+    let ra = orthonormalise_block(scratch, 0, ka, rank_tol);
+    let rb = orthonormalise_block(scratch, ka, kb, rank_tol);
     if ra != rb {
         return Ok(1.0);
     }
     let spare = ka + kb;
-    let mut sum = 0.0;
+    let mut sum = R::ZERO;
     for c in 0..rb {
         // spare <- q_b,c, then project out q_a,0..ra (modified Gram–Schmidt).
         if let Some((qb, r)) = two_rows(scratch, ka + c, spare) {
@@ -85,17 +89,17 @@ pub fn subspace_distance<const A: usize, const B: usize, const S: usize>(
         let r = scratch.row(spare);
         sum += dot(r, r);
     }
-    Ok(libm::sqrt(sum))
+    Ok(sum.sqrt().to_f64())
 }
 
 /// True when span(a) = span(b) to within `tol` in the distance of
 /// [`subspace_distance`] (which see for `scratch`).
-pub fn same_subspace<const A: usize, const B: usize, const S: usize>(
-    a: &Mat<A>,
-    b: &Mat<B>,
+pub fn same_subspace<const A: usize, const B: usize, const S: usize, R: Real>(
+    a: &Mat<A, R>,
+    b: &Mat<B, R>,
     tol: f64,
     settings: &Settings,
-    scratch: &mut Mat<S>,
+    scratch: &mut Mat<S, R>,
 ) -> Result<bool, Error> {
     Ok(subspace_distance(a, b, settings, scratch)? <= tol)
 }

@@ -4,12 +4,13 @@
 use super::{LeastNorm, SubspaceWorkspace, check_shapes, fill_col, fill_row};
 use crate::config::Settings;
 use crate::error::{Error, Field, Place};
+use crate::linalg::real::Real;
 use crate::mat::{Mat, dot};
 use crate::svd::{Svd, SvdWorkspace};
 use crate::system::System;
 
 /// Checks a vector's length and finiteness.
-fn check_vec(v: &[f64], name: char, len: usize) -> Result<(), Error> {
+fn check_vec<R: Real>(v: &[R], name: char, len: usize) -> Result<(), Error> {
     if v.len() != len {
         return Err(Error::Dimension {
             name,
@@ -28,12 +29,10 @@ fn check_vec(v: &[f64], name: char, len: usize) -> Result<(), Error> {
 
 /// Checks a right-hand side: length, finite, and within
 /// [`Settings::max_magnitude`] ([`Error::TooLarge`]).
-fn check_rhs(v: &[f64], name: char, len: usize, settings: &Settings) -> Result<(), Error> {
+fn check_rhs<R: Real>(v: &[R], name: char, len: usize, settings: &Settings) -> Result<(), Error> {
     check_vec(v, name, len)?;
-    if let Some(row) = v
-        .iter()
-        .position(|x| libm::fabs(*x) > settings.max_magnitude)
-    {
+    let limit = R::from_f64(settings.max_magnitude);
+    if let Some(row) = v.iter().position(|x| x.abs() > limit) {
         return Err(Error::TooLarge {
             place: Place::Matrix { name, row, col: 0 },
             field: Field::Entry,
@@ -45,15 +44,15 @@ fn check_rhs(v: &[f64], name: char, len: usize, settings: &Settings) -> Result<(
 
 /// `sqrt(sum_i (f(i) - b_i)^2)` over the entries of `b`, scaled by the
 /// largest |f(i) - b_i| first so the squares cannot overflow.
-fn residual(b: &[f64], f: impl Fn(usize) -> f64) -> f64 {
+fn residual<R: Real>(b: &[R], f: impl Fn(usize) -> R) -> R {
     let scale = b
         .iter()
         .enumerate()
-        .fold(0.0f64, |m, (i, &bi)| m.max(libm::fabs(f(i) - bi)));
-    if scale == 0.0 || !scale.is_finite() {
+        .fold(R::ZERO, |m, (i, &bi)| m.max((f(i) - bi).abs()));
+    if scale == R::ZERO || !scale.is_finite() {
         return scale;
     }
-    let sum: f64 = b
+    let sum: R = b
         .iter()
         .enumerate()
         .map(|(i, &bi)| {
@@ -61,7 +60,7 @@ fn residual(b: &[f64], f: impl Fn(usize) -> f64) -> f64 {
             r * r
         })
         .sum();
-    scale * libm::sqrt(sum)
+    scale * sum.sqrt()
 }
 
 /// The operator A of a least-norm solve: `m x n`, named `name` in errors,
@@ -77,14 +76,14 @@ struct Operator {
 /// What every least-norm solve shares: checks `b` (m entries) and `x` (n),
 /// decomposes A (column k written by `fill`), leaves N(A) in `null` and the
 /// least-norm solution `A^+ b` in `x`.
-fn decompose_and_solve<const U: usize, const V: usize, const K: usize, const B: usize>(
-    svd: &mut SvdWorkspace<U, V, K>,
-    null: &mut Mat<B>,
+fn decompose_and_solve<const U: usize, const V: usize, const K: usize, const B: usize, R: Real>(
+    svd: &mut SvdWorkspace<U, V, K, R>,
+    null: &mut Mat<B, R>,
     a: Operator,
     settings: &Settings,
-    fill: impl FnMut(usize, &mut [f64]),
-    (b, x): (&[f64], &mut [f64]),
-) -> Result<Svd, Error> {
+    fill: impl FnMut(usize, &mut [R]),
+    (b, x): (&[R], &mut [R]),
+) -> Result<Svd<R>, Error> {
     check_rhs(b, a.rhs, a.m, settings)?;
     check_vec(x, 'x', a.n)?;
     let s = svd.compute_columns(a.m, a.n, a.name, settings, fill)?;
@@ -94,12 +93,13 @@ fn decompose_and_solve<const U: usize, const V: usize, const K: usize, const B: 
 }
 
 impl LeastNorm {
-    /// The report of a solve decomposed as `s`, with its residual.
-    fn from_svd(s: &Svd, residual: f64) -> LeastNorm {
+    /// The report of a solve decomposed as `s`, with its residual (reported
+    /// in `f64`, exactly).
+    fn from_svd<R: Real>(s: &Svd<R>, residual: R) -> LeastNorm {
         LeastNorm {
             rank: s.rank,
             nullity: s.nullity(),
-            residual,
+            residual: residual.to_f64(),
             converged: s.converged,
         }
     }
@@ -117,12 +117,13 @@ pub fn joint_velocity<
     const U: usize,
     const V: usize,
     const K: usize,
+    R: Real,
 >(
-    sys: &System<C, N>,
+    sys: &System<C, N, R>,
     settings: &Settings,
-    nu_cc: &[f64],
-    q_dot: &mut [f64],
-    ws: &mut SubspaceWorkspace<W, Q2, X, U, V, K>,
+    nu_cc: &[R],
+    q_dot: &mut [R],
+    ws: &mut SubspaceWorkspace<W, Q2, X, U, V, K, R>,
 ) -> Result<LeastNorm, Error> {
     settings.validate()?;
     check_shapes(sys)?;
@@ -133,7 +134,7 @@ pub fn joint_velocity<
         name: 'J',
         rhs: 'b',
     };
-    let fill = |k, c: &mut [f64]| fill_col(j, k, c);
+    let fill = |k, c: &mut [R]| fill_col(j, k, c);
     let s = decompose_and_solve(
         &mut ws.work.svd,
         &mut ws.bases.null_j,
@@ -158,12 +159,13 @@ pub fn object_twist<
     const U: usize,
     const V: usize,
     const K: usize,
+    R: Real,
 >(
-    sys: &System<C, N>,
+    sys: &System<C, N, R>,
     settings: &Settings,
-    nu_cc: &[f64],
-    nu: &mut [f64],
-    ws: &mut SubspaceWorkspace<W, Q2, X, U, V, K>,
+    nu_cc: &[R],
+    nu: &mut [R],
+    ws: &mut SubspaceWorkspace<W, Q2, X, U, V, K, R>,
 ) -> Result<LeastNorm, Error> {
     settings.validate()?;
     check_shapes(sys)?;
@@ -174,7 +176,7 @@ pub fn object_twist<
         name: 'G',
         rhs: 'b',
     };
-    let fill = |k, c: &mut [f64]| fill_row(g, k, c);
+    let fill = |k, c: &mut [R]| fill_row(g, k, c);
     let s = decompose_and_solve(
         &mut ws.work.svd,
         &mut ws.bases.null_gt,
@@ -183,7 +185,7 @@ pub fn object_twist<
         fill,
         (nu_cc, nu),
     )?;
-    let gt_nu = |i: usize| -> f64 { nu.iter().enumerate().map(|(a, &v)| g.get(a, i) * v).sum() };
+    let gt_nu = |i: usize| -> R { nu.iter().enumerate().map(|(a, &v)| g.get(a, i) * v).sum() };
     Ok(LeastNorm::from_svd(&s, residual(nu_cc, gt_nu)))
 }
 
@@ -200,12 +202,13 @@ pub fn contact_force_for_wrench<
     const U: usize,
     const V: usize,
     const K: usize,
+    R: Real,
 >(
-    sys: &System<C, N>,
+    sys: &System<C, N, R>,
     settings: &Settings,
-    wrench: &[f64],
-    lambda: &mut [f64],
-    ws: &mut SubspaceWorkspace<W, Q2, X, U, V, K>,
+    wrench: &[R],
+    lambda: &mut [R],
+    ws: &mut SubspaceWorkspace<W, Q2, X, U, V, K, R>,
 ) -> Result<LeastNorm, Error> {
     settings.validate()?;
     check_shapes(sys)?;
@@ -216,7 +219,7 @@ pub fn contact_force_for_wrench<
         name: 'G',
         rhs: 'g',
     };
-    let fill = |k, c: &mut [f64]| fill_col(g, k, c);
+    let fill = |k, c: &mut [R]| fill_col(g, k, c);
     let s = decompose_and_solve(
         &mut ws.work.svd,
         &mut ws.bases.null_g,
@@ -229,16 +232,15 @@ pub fn contact_force_for_wrench<
         *x = -*x;
     }
     // G lambda - (-g)
-    let res = libm::sqrt(
-        wrench
-            .iter()
-            .enumerate()
-            .map(|(a, &ga)| {
-                let r = dot(g.row(a), lambda) + ga;
-                r * r
-            })
-            .sum(),
-    );
+    let res = wrench
+        .iter()
+        .enumerate()
+        .map(|(a, &ga)| {
+            let r = dot(g.row(a), lambda) + ga;
+            r * r
+        })
+        .sum::<R>()
+        .sqrt();
     Ok(LeastNorm::from_svd(&s, res))
 }
 
@@ -255,12 +257,13 @@ pub fn contact_force_for_torque<
     const U: usize,
     const V: usize,
     const K: usize,
+    R: Real,
 >(
-    sys: &System<C, N>,
+    sys: &System<C, N, R>,
     settings: &Settings,
-    tau: &[f64],
-    lambda: &mut [f64],
-    ws: &mut SubspaceWorkspace<W, Q2, X, U, V, K>,
+    tau: &[R],
+    lambda: &mut [R],
+    ws: &mut SubspaceWorkspace<W, Q2, X, U, V, K, R>,
 ) -> Result<LeastNorm, Error> {
     settings.validate()?;
     check_shapes(sys)?;
@@ -271,7 +274,7 @@ pub fn contact_force_for_torque<
         name: 'J',
         rhs: 'b',
     };
-    let fill = |k, c: &mut [f64]| fill_row(j, k, c);
+    let fill = |k, c: &mut [R]| fill_row(j, k, c);
     let s = decompose_and_solve(
         &mut ws.work.svd,
         &mut ws.bases.null_jt,
@@ -280,7 +283,7 @@ pub fn contact_force_for_torque<
         fill,
         (tau, lambda),
     )?;
-    let jt_lambda = |k: usize| -> f64 {
+    let jt_lambda = |k: usize| -> R {
         lambda
             .iter()
             .enumerate()
