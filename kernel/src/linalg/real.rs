@@ -52,6 +52,21 @@
 //! | simplex `feasibility_*`, `optimality_*`, `pivot_tol` | 1e-9 | 1.53e-5 | `2^7 eps`, absolute plus relative | above the rounding a tableau entry gathers over the pivots of these programs (about `pivots eps` on the equilibrated rows: 1.2e-5 after 100 pivots); a point still has to pass the certification below |
 //! | certification of an optimum (`lp::verify::tolerance`) | 2e-8 | 3.05e-4 | `10 (feasibility_abs + feasibility_rel)`, relative per row | the point is rebuilt against the printed program in `f32`; an optimum that fails is `Inaccurate`, never a verdict, exactly as in `f64` |
 //!
+//! Nguyen's test ([`crate::nguyen`]) takes its own settings, likewise in
+//! `f64` with an `f32` set ([`crate::nguyen::NguyenSettings::F32`], chosen
+//! by [`crate::nguyen::NguyenSettings::for_scalar`]); its tolerances are the
+//! same multiple of epsilon in both scalars, so the `f64` value is the one
+//! it always was:
+//!
+//! | tolerance | `f64` | `f32` | stated as | why the `f32` value is safe |
+//! |---|---:|---:|---|---|
+//! | `parallel_tol`, `coincide_tol` | 1e-12 | 5.37e-4 | `4503.6 eps` (1e-12 eps / eps_f64; absolute on the cross product of unit normals, relative to `1 + \|V1\| + \|V2\|` for the vertices) | a unit normal rounded to `f32` and a cross product formed in it are off by about `4 eps` = 4.8e-7, so 1e-12 would take rounding for non-parallel normals and give a vertex some 1e6 grasp sizes away; 5.37e-4 (0.03 degrees) is 1,000 times that rounding |
+//!
+//! The quality indices and the grasp stiffness ([`crate::quality`]), the
+//! least-norm solves and [`crate::subspace::subspace_distance`] have no
+//! tolerance of their own: they use `rank_tol` and `max_magnitude` above,
+//! and test for exact zeros.
+//!
 //! The SVD's and the simplex's internal thresholds (the first table) follow
 //! `R::EPSILON` by themselves.
 //!

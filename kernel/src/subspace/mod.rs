@@ -49,14 +49,15 @@ pub const CAPS_ENTRIES: usize = required_entries(6, crate::caps::L, crate::caps:
 pub const CAPS_SIZES: Sizes = Sizes::solves(6, crate::caps::L, crate::caps::JOINTS);
 
 /// The workspace type for [`crate::caps::System`], each buffer sized by
-/// [`CAPS_SIZES`].
-pub type CapsWorkspace = SubspaceWorkspace<
+/// [`CAPS_SIZES`], in the scalar `R`.
+pub type CapsWorkspace<R = f64> = SubspaceWorkspace<
     { CAPS_SIZES.bases_l },
     { CAPS_SIZES.bases_q },
     { CAPS_SIZES.scratch },
     { CAPS_SIZES.svd_u },
     { CAPS_SIZES.svd_v },
     { CAPS_SIZES.small },
+    R,
 >;
 
 /// Ranks of G, J and GJ.

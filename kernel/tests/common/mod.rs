@@ -9,6 +9,8 @@
 )]
 #![allow(dead_code)]
 
+pub mod hand;
+
 use grasp_kernel::{Contact, ContactModel, Grasp, Joint, Space};
 
 /// The shipped capacities.
