@@ -134,8 +134,11 @@ impl NguyenSettings {
 pub struct Nguyen {
     /// Form closed (two cones: frictional form closed).
     pub closed: bool,
-    /// The largest pairing margin (see the module documentation); `-inf`
-    /// when no pairing has a finite, distinct pair of vertices.
+    /// The largest pairing margin (see the module documentation), computed
+    /// in the scalar of the input and reported in `f64` (exactly); `-inf`
+    /// when no pairing has a finite, distinct pair of vertices, the
+    /// scalar's lowest finite value (`-R::MAX`) when the only finite
+    /// vertices coincide (concurrent lines).
     pub margin: f64,
     /// The pairing that gave the margin, as `[a, b, c, d]` (pairs (a, b) and
     /// (c, d), 0-based); `None` with a margin of `-inf`.
