@@ -36,6 +36,9 @@
     missing_docs
 )]
 
+mod common;
+
+use common::splitmix::SplitMix as Rng;
 use grasp_kernel::svd::SvdWorkspace;
 use grasp_kernel::{Mat, Settings};
 
@@ -69,20 +72,6 @@ const SHAPES: [(usize, usize); 8] = [
     (12, 12),
     (6, 15),
 ];
-
-/// splitmix64: a deterministic stream of uniform numbers in [-1, 1).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-}
 
 /// An m x n f32 matrix of entries uniform in [-1, 1), each at least 1e-3 in
 /// magnitude (so scaling by 2^-110 stays in the normal range).

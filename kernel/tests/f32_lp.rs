@@ -28,6 +28,9 @@
     missing_docs
 )]
 
+mod common;
+
+use common::splitmix::SplitMix as Rng;
 use grasp_kernel::Error;
 use grasp_kernel::Real;
 use grasp_kernel::simplex::{Relation, SimplexResult, SimplexSettings, SimplexWorkspace, Status};
@@ -118,23 +121,6 @@ fn doc_example(ws: &mut dyn Lp<f32>, name: &str) {
         "{name}: {}",
         r.objective
     );
-}
-
-/// splitmix64: uniform numbers in [-1, 1).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-    fn f32(&mut self) -> f32 {
-        self.next() as f32
-    }
 }
 
 /// A random program with a strictly feasible point x0 (every row has slack
