@@ -181,3 +181,77 @@ fn a_denormal_torsion_is_no_torsion() {
         );
     }
 }
+
+/// The planar generators (28.43 in the plane): a hard finger's two edges of
+/// the friction cone, (1, mu) and (1, -mu), one per column.
+#[test]
+fn planar_generators_are_one_and_plus_minus_mu() {
+    let mut s = Mat::<16>::new();
+    cone::generators(
+        0,
+        ContactModel::HF,
+        Space::Planar,
+        0.3,
+        0.0,
+        &ConeSettings::DEFAULT,
+        &mut s,
+    )
+    .unwrap();
+    assert_eq!((s.rows(), s.cols()), (2, 2));
+    assert_eq!([s.get(0, 0), s.get(1, 0)], [1.0, 0.3]);
+    assert_eq!([s.get(0, 1), s.get(1, 1)], [1.0, -0.3]);
+}
+
+/// A frictionless soft finger (mu = 0, upsilon > 0) has no friction
+/// polygon to build a bipyramid on: its cone is fn >= 0 with ft = fo = 0
+/// and |m| <= b upsilon fn, written as the n_g + 2 rows of the
+/// non-bipyramid form (n_g rows (0, -cos, -sin, 0) and the two torsion
+/// rows), and counted as such.
+#[test]
+fn a_frictionless_soft_finger_is_not_a_bipyramid() {
+    let c = ConeSettings::DEFAULT;
+    let n_g = c.generators;
+    assert_eq!(
+        cone::face_count(ContactModel::SF, Space::Spatial, 0.0, 0.5, &c),
+        n_g + 2
+    );
+    let mut f = Mat::<256>::new();
+    cone::faces(0, ContactModel::SF, Space::Spatial, 0.0, 0.5, &c, &mut f).unwrap();
+    assert_eq!(f.rows(), n_g + 2);
+    for r in 0..n_g {
+        let row = f.row(r);
+        assert_eq!((row[0], row[3]), (0.0, 0.0), "row {r}: {row:?}");
+        assert!(
+            (row[1].hypot(row[2]) - 1.0).abs() < 1e-12,
+            "row {r}: {row:?}"
+        );
+    }
+    // |m| <= b upsilon fn with b = 1: (0.5, 0, 0, -1) and (0.5, 0, 0, 1),
+    // up to a positive scale of each row.
+    for (r, sign) in [(n_g, -1.0), (n_g + 1, 1.0)] {
+        let row = f.row(r);
+        assert!(
+            row[0] > 0.0 && row[1] == 0.0 && row[2] == 0.0,
+            "row {r}: {row:?}"
+        );
+        assert!(
+            (row[3] / row[0] - sign * 2.0).abs() < 1e-12,
+            "row {r}: {row:?}"
+        );
+    }
+}
+
+/// `FaceAngles` holds the n_g it was made for (clamped to
+/// `MAX_GENERATORS`) and follows `set`.
+#[test]
+fn face_angles_know_their_generator_count() {
+    use grasp_kernel::cone::{FaceAngles, MAX_GENERATORS};
+    let mut a = FaceAngles::<f64>::new(8);
+    assert_eq!(a.generators(), 8);
+    a.set(5);
+    assert_eq!(a.generators(), 5);
+    assert_eq!(
+        FaceAngles::<f64>::new(MAX_GENERATORS + 3).generators(),
+        MAX_GENERATORS
+    );
+}
