@@ -8,6 +8,8 @@
     clippy::needless_range_loop
 )]
 
+mod common;
+
 use grasp_kernel::cone::{self, Approximation, ConeSettings};
 use grasp_kernel::{ContactModel, Mat, Space};
 use proptest::prelude::*;
@@ -254,4 +256,37 @@ fn face_angles_know_their_generator_count() {
         FaceAngles::<f64>::new(MAX_GENERATORS + 3).generators(),
         MAX_GENERATORS
     );
+}
+
+/// The composite F (28.46) stacks each contact's F_i at its row and column
+/// offsets: Example 1 with a frictionless soft finger first (n_g + 2 rows,
+/// columns 1-4) and a hard finger second (n_g rows, columns 5-7), each
+/// block equal to that contact's own `faces`, zero elsewhere.
+#[test]
+fn the_composite_f_stacks_each_contacts_faces() {
+    let mut g = common::example_1([ContactModel::SF, ContactModel::HF]);
+    g.contacts_mut()[0].mu = 0.0;
+    let mut sys = grasp_kernel::System::<16, 4096>::new();
+    g.system_into(&grasp_kernel::Settings::DEFAULT, &mut sys)
+        .unwrap();
+    let c = ConeSettings::DEFAULT;
+    let n_g = c.generators;
+    assert_eq!(cone::friction_rows(&sys, &c), (n_g + 2) + n_g);
+    let mut f = Mat::<512>::new();
+    cone::friction_constraints(&sys, &c, &mut f).unwrap();
+    assert_eq!((f.rows(), f.cols()), (2 * n_g + 2, 7));
+    let mut f1 = Mat::<256>::new();
+    cone::faces(0, ContactModel::SF, Space::Spatial, 0.0, 0.5, &c, &mut f1).unwrap();
+    let mut f2 = Mat::<256>::new();
+    cone::faces(1, ContactModel::HF, Space::Spatial, 1.0, 0.5, &c, &mut f2).unwrap();
+    for r in 0..f.rows() {
+        for k in 0..7 {
+            let want = match (r < n_g + 2, k < 4) {
+                (true, true) => f1.get(r, k),
+                (false, false) => f2.get(r - (n_g + 2), k - 4),
+                _ => 0.0,
+            };
+            assert_eq!(f.get(r, k), want, "F row {} column {}", r + 1, k + 1);
+        }
+    }
 }
