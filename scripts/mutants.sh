@@ -56,7 +56,7 @@ case "$slice" in
   verify) tests=(--lib --test lp1_check --test force_closure --test lp2_oracle) ;;
   force) tests=(--lib --test force_closure --test lp2_oracle --test sf_cone --test thresholds --test force_check --test lp_capacity) ;;
   force_check) tests=(--test force_check --test force_closure) ;;
-  cone) tests=(--lib --test cone --test sf_cone --test lp2_oracle --test force_closure) ;;
+  cone) tests=(--lib --test cone --test sf_cone --test lp2_oracle --test force_closure --test front_door) ;;
   contact_forces) tests=(--lib --test force_closure --test thresholds --test front_door --test grip) ;;
   validate) tests=(--test validate_checks --test cli) ;;
 esac
