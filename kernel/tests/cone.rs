@@ -290,3 +290,29 @@ fn the_composite_f_stacks_each_contacts_faces() {
         }
     }
 }
+
+/// e (LP2, LP3) selects each contact's normal component: Example 1 (SF
+/// columns 1-4, HF columns 5-7) gives e = (1, 0, 0, 0, 1, 0, 0); a longer
+/// buffer is zero past l, a shorter one is a dimension error naming e.
+#[test]
+fn the_normal_selector_picks_each_contacts_normal_column() {
+    use grasp_kernel::Error;
+    let g = common::example_1([ContactModel::SF, ContactModel::HF]);
+    let mut sys = grasp_kernel::System::<16, 4096>::new();
+    g.system_into(&grasp_kernel::Settings::DEFAULT, &mut sys)
+        .unwrap();
+    let mut e = [7.0; 9];
+    cone::normal_selector(&sys, &mut e).unwrap();
+    assert_eq!(e, [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0]);
+    let mut exact = [7.0; 7];
+    cone::normal_selector(&sys, &mut exact).unwrap();
+    assert_eq!(exact, [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
+    assert_eq!(
+        cone::normal_selector(&sys, &mut [0.0; 6]),
+        Err(Error::Dimension {
+            name: 'e',
+            expected: 7,
+            found: 6
+        })
+    );
+}
