@@ -54,7 +54,7 @@ case "$slice" in
   form) tests=(--lib --test form_closure --test thresholds --test lp_capacity) ;;
   lp1_check) tests=(--test lp1_check --test form_closure) ;;
   verify) tests=(--lib --test lp1_check --test force_closure --test lp2_oracle) ;;
-  force) tests=(--lib --test force_closure --test lp2_oracle --test sf_cone --test thresholds --test force_check --test lp_capacity) ;;
+  force) tests=(--lib --test force_closure --test lp2_oracle --test sf_cone --test thresholds --test force_check --test lp_capacity --test f32_front_door) ;;
   force_check) tests=(--test force_check --test force_closure) ;;
   cone) tests=(--lib --test cone --test sf_cone --test lp2_oracle --test force_closure --test front_door) ;;
   contact_forces) tests=(--lib --test force_closure --test thresholds --test front_door --test grip) ;;

@@ -154,3 +154,34 @@ fn an_uncertified_f32_optimum_is_never_a_verdict() {
     assert!(r.force_closure.lp2.is_some_and(|o| !o.inaccurate()));
     assert!(r.force_closure.frictional_form_closure);
 }
+
+/// A verdict inside the f32 band stays flagged whatever LP3 finds: two
+/// opposed planar hard fingers with no hand (N(G) ∩ N(J^T) = N(G) != 0, so
+/// LP3 is solved) and the mu that puts LP2's exact d* = mu / sqrt(1 + mu^2)
+/// at 4 `closed_tol` (inside (closed_tol / 16, 16 closed_tol]): frictional
+/// form closure, not force closure, and the analysis is marginal.
+#[test]
+fn an_lp2_verdict_in_the_band_stays_marginal_after_lp3() {
+    let tol = Config::F32.tolerances.closed_tol;
+    let d = 4.0 * tol;
+    let mu = (d / (1.0 - d * d).sqrt()) as f32;
+    let mut g = caps::GraspOf::<caps::Small, f32>::new(Space::Planar);
+    for (p, n) in [
+        ([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]),
+        ([1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]),
+    ] {
+        let mut k = Contact::new(p, n, ContactModel::HF);
+        k.mu = mu;
+        g.push_contact(k).unwrap();
+    }
+    let mut a = Box::new(Analyzer::<caps::Small, f32>::new());
+    let r = *a.analyze(&g).unwrap();
+    let fc = r.force_closure;
+    assert!(
+        fc.frictional_form_closure && !fc.closed && !fc.lp3_skipped,
+        "{fc:?}"
+    );
+    let d_lp2 = fc.d_lp2.unwrap();
+    assert!((d_lp2 - d).abs() <= 1e-2 * d, "d* {d_lp2} vs {d}");
+    assert!(fc.marginal && r.marginal(), "{fc:?}");
+}
