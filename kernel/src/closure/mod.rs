@@ -6,6 +6,7 @@ pub mod cone;
 pub mod exact;
 pub mod force;
 pub mod force_check;
+mod force_verdict;
 pub mod form;
 pub mod lp1_check;
 pub mod nguyen;
