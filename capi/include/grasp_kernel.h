@@ -40,12 +40,12 @@
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SMALL`.
  */
-#define GK_SOLVER_SMALL_SIZE 44144
+#define GK_SOLVER_SMALL_SIZE 44352
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SHIPPED`.
  */
-#define GK_SOLVER_SHIPPED_SIZE 404208
+#define GK_SOLVER_SHIPPED_SIZE 404768
 
 /**
  * Alignment of a grasp (both presets).

@@ -19,9 +19,9 @@ pub const GK_ANALYZER_SMALL_SIZE: usize = 50456;
 /// Bytes of an analyzer at `GK_PRESET_SHIPPED`.
 pub const GK_ANALYZER_SHIPPED_SIZE: usize = 525016;
 /// Bytes of a contact-force solver at `GK_PRESET_SMALL`.
-pub const GK_SOLVER_SMALL_SIZE: usize = 44144;
+pub const GK_SOLVER_SMALL_SIZE: usize = 44352;
 /// Bytes of a contact-force solver at `GK_PRESET_SHIPPED`.
-pub const GK_SOLVER_SHIPPED_SIZE: usize = 404208;
+pub const GK_SOLVER_SHIPPED_SIZE: usize = 404768;
 /// Alignment of a grasp (both presets).
 pub const GK_GRASP_ALIGN: usize = 8;
 /// Alignment of an analyzer (both presets).

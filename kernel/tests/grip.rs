@@ -440,6 +440,53 @@ fn warm_start_matches_cold_over_1000_cycles() {
     );
 }
 
+/// Requests changing between cycles (the safety factor, a force limit, a
+/// torque limit, the objective) while the wrench turns: each cycle is
+/// checked against a cold solve, so a cycle that re-solved the last
+/// cycle's program in place (only g changed) with another request's rows
+/// would fail here.
+#[test]
+fn a_changed_request_is_a_new_program() {
+    let (mut warm, mut cold) = (solver(), solver());
+    warm.load(&example_1()).unwrap();
+    cold.load(&example_1()).unwrap();
+    cold.set_warm_start(false);
+    let n_q = warm.system().n_q();
+    // Example 1 holds this wrench with |tau_2| about 0.29 unlimited.
+    let tau = vec![0.2; n_q];
+    // Every other request is the plain grip, so that each change (to and
+    // back) differs from the last request in one field only.
+    let g0 = ForceRequest::GRIP;
+    let requests = [
+        g0,
+        ForceRequest { safety: 1.5, ..g0 },
+        g0,
+        ForceRequest {
+            f_max: &[1.0, 1.0],
+            ..g0
+        },
+        g0,
+        ForceRequest {
+            f_min: &[0.5, 0.0],
+            ..g0
+        },
+        g0,
+        ForceRequest {
+            tau_max: &tau,
+            ..g0
+        },
+        g0,
+        ForceRequest::margin(2.0),
+    ];
+    for k in 0..200usize {
+        let th = (k as f64).to_radians();
+        let g = [0.6 * th.cos(), -1.0, 0.6 * th.sin(), 0.0, 0.0, 0.0];
+        // Each request for 3 cycles, then the next.
+        let req = &requests[(k / 3) % requests.len()];
+        warm_equals_cold(k, &mut warm, &mut cold, &g, req);
+    }
+}
+
 /// The geometry moving a little between cycles (contact 1 sliding along the
 /// sphere by 0.2 degree per cycle, reloaded every cycle): the warm start
 /// keeps the last basis across loads, with the cold solve's answers.

@@ -12,6 +12,7 @@ use crate::simplex::{Basis, Status};
 use crate::system::{Matrices, System};
 
 use super::frames::KeptFrames;
+use super::kept::KeptRequest;
 use super::outcome::{ContactForces, ContactLimits, Resist, TorqueBound};
 use super::program::{Marks, Program};
 use super::request::{ForceRequest, Objective, check_wrench};
@@ -35,6 +36,8 @@ pub struct SolverWorkspace<
     system: System<C, N, R>,
     force: ForceWorkspace<T, L, F, R>,
     basis: Basis<L>,
+    /// The request of the program the simplex holds (see [`KeptRequest`]).
+    kept: KeptRequest<C, Q>,
     grasp: Grasp<C, Q, R>,
     frames: KeptFrames<C, R>,
     lambda: [R; LAMBDA],
@@ -68,6 +71,7 @@ impl<
             system: System::new(),
             force: ForceWorkspace::new(),
             basis: Basis::new(),
+            kept: KeptRequest::new(),
             grasp: Grasp::new(crate::frame::Space::Spatial),
             frames: KeptFrames::new(),
             lambda: [R::ZERO; LAMBDA],
@@ -188,6 +192,7 @@ impl<
     }
 
     fn reload_faces(&mut self, config: &Config) -> Result<(), Error> {
+        self.kept.clear();
         if self.system.n_c() == 0 {
             return Ok(());
         }
@@ -222,11 +227,28 @@ impl<
             req: request,
             rhs: minus_g.get(..n_nu).unwrap_or(&[]),
         };
-        program.write(lp)?;
-        let (r, mut warmed) = if warm {
-            lp.solve_from(&self.basis, &config.lp)?
-        } else {
-            (lp.solve(&config.lp)?, false)
+        // Only g changed since the last optimal cycle: re-solve in place.
+        let mut resolved = None;
+        if warm && self.kept.same(request) {
+            let mut ranges = [(R::ZERO, R::ZERO); 6];
+            for (r, &b) in ranges.iter_mut().zip(program.rhs) {
+                *r = (b, b);
+            }
+            let ranges = ranges.get(..n_nu).unwrap_or(&[]);
+            resolved = lp.resolve_ranges(0, ranges, &config.lp)?;
+        }
+        let (r, mut warmed) = match resolved {
+            Some(r) => (r, true),
+            None => {
+                self.kept.clear();
+                program.write(lp)?;
+                self.kept.keep(request);
+                if warm {
+                    lp.solve_from(&self.basis, &config.lp)?
+                } else {
+                    (lp.solve(&config.lp)?, false)
+                }
+            }
         };
         if warmed && r.status != Status::Optimal {
             // Every outcome but an optimum is the cold solve's own (kept in
@@ -289,6 +311,7 @@ impl<
 
     fn forget(&mut self) {
         self.basis.clear();
+        self.kept.clear();
         self.frames.clear();
     }
 
@@ -316,4 +339,34 @@ fn friction_use_of<R: Real>(
     };
     let cap = mu * n;
     (cap > R::ZERO).then(|| t.hypot(o) / cap)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::friction_use_of;
+    use crate::{ContactModel, Space};
+
+    #[test]
+    fn friction_use_is_on_the_exact_cone_and_none_without_a_normal_force() {
+        // |(0.3, 0.4)| / (0.5 * 2) = 0.5; planar: o is not a component.
+        let part = [2.0f64, 0.3, 0.4];
+        let u = friction_use_of(&part, 0.5, ContactModel::HF, Space::Spatial);
+        assert!((u.unwrap() - 0.5).abs() < 1e-15);
+        let u = friction_use_of(&part, 0.5, ContactModel::HF, Space::Planar);
+        assert!((u.unwrap() - 0.3).abs() < 1e-15);
+        // No normal force, no friction coefficient, or no friction at all:
+        // no ratio (not 0 / 0 or x / 0).
+        for (part, mu, model) in [
+            ([0.0f64, 0.0, 0.0], 0.5, ContactModel::HF),
+            ([0.0, 0.1, 0.0], 0.5, ContactModel::SF),
+            ([1.0, 0.0, 0.0], 0.0, ContactModel::HF),
+            ([1.0, 0.1, 0.0], 0.5, ContactModel::PwoF),
+        ] {
+            assert_eq!(
+                friction_use_of(&part, mu, model, Space::Spatial),
+                None,
+                "{part:?} {mu} {model:?}"
+            );
+        }
+    }
 }

@@ -84,3 +84,41 @@ impl<const C: usize, R: Real> KeptFrames<C, R> {
         self.count = grasp.contacts().len().min(C);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Contact, ContactModel};
+
+    /// One HF contact at the origin with normal `n` and no tangent.
+    fn one_contact(n: [f64; 3]) -> Grasp<1, 1> {
+        let mut g = Grasp::new(Space::Spatial);
+        g.push_contact(Contact::new([0.0; 3], [0.0, 0.0, 1.0], ContactModel::HF))
+            .unwrap();
+        g.contacts_mut()[0].normal = n;
+        g
+    }
+
+    #[test]
+    fn a_tangent_is_transported_onto_a_normal_of_any_length() {
+        let mut kept = KeptFrames::<1>::new();
+        let mut first = one_contact([0.0, 0.0, 1.0]);
+        first.contacts_mut()[0].tangent = Some([0.0, 1.0, 0.0]);
+        kept.record(&first);
+        // (0, 1, 0) projected onto the plane of (0, 2, 2): (0, 1/2, -1/2),
+        // normalised (the normal's length does not matter).
+        let mut next = one_contact([0.0, 2.0, 2.0]);
+        kept.transport(&mut next);
+        let t = next.contacts()[0].tangent.unwrap();
+        let h = 0.5f64.sqrt();
+        assert!(t[0].abs() < 1e-15 && (t[1] - h).abs() < 1e-15 && (t[2] + h).abs() < 1e-15);
+        // A normal turned by more than 60 degrees from the plane the
+        // tangent lay in, a normal whose square overflows, a zero normal:
+        // nothing transported (the default tangent at load).
+        for n in [[0.0, 1.0, 0.5], [1e200, 0.0, 0.0], [0.0; 3]] {
+            let mut g = one_contact(n);
+            kept.transport(&mut g);
+            assert_eq!(g.contacts()[0].tangent, None, "{n:?}");
+        }
+    }
+}

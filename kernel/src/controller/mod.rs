@@ -59,6 +59,7 @@
 
 mod buffers;
 pub mod frames;
+mod kept;
 mod outcome;
 pub mod program;
 mod request;

@@ -211,4 +211,23 @@ mod tests {
             Resist::Solver(Status::IterationLimit)
         );
     }
+
+    /// The JSON `status` values of `grasp forces` (issue text and SPEC:
+    /// `resisted`, `cannot_resist`, or the simplex's outcome), distinct.
+    #[test]
+    fn each_status_has_its_json_key() {
+        let all = [
+            (Resist::Resisted, "resisted"),
+            (Resist::CannotResist, "cannot_resist"),
+            (Resist::Inaccurate, "inaccurate"),
+            (Resist::Solver(Status::Optimal), "optimal"),
+            (Resist::Solver(Status::Infeasible), "infeasible"),
+            (Resist::Solver(Status::Unbounded), "unbounded"),
+            (Resist::Solver(Status::IterationLimit), "iteration_limit"),
+            (Resist::Solver(Status::Numerical), "numerical_trouble"),
+        ];
+        for (r, key) in all {
+            assert_eq!(r.key(), key);
+        }
+    }
 }

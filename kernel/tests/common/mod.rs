@@ -10,6 +10,7 @@
 #![allow(dead_code)]
 
 pub mod hand;
+pub mod lp;
 pub mod splitmix;
 
 use grasp_kernel::{Contact, ContactModel, Grasp, Joint, Space};

@@ -138,6 +138,7 @@ mod certify;
 mod perturb;
 mod problem;
 mod ratio;
+mod resolve;
 mod scaling;
 mod solve;
 mod tableau;

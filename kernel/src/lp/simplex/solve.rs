@@ -87,14 +87,20 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             *f = R::ONE;
         }
         // Empty bounds: the feasible set is empty.
-        for v in 0..nv {
-            let (lo, hi) = (at(&self.prog.lo, v), at(&self.prog.hi, v));
-            if lo > hi || lo == R::INFINITY || hi == R::NEG_INFINITY {
-                return Some(self.finish(Status::Infeasible, 0));
-            }
+        if self.bounds_empty() {
+            return Some(self.finish(Status::Infeasible, 0));
         }
         self.equilibrate();
         None
+    }
+
+    /// Whether some line's bounds are empty (`lo > hi`, or a bound that
+    /// excludes every finite value).
+    pub(super) fn bounds_empty(&self) -> bool {
+        (0..self.prog.n + self.prog.m).any(|v| {
+            let (lo, hi) = (at(&self.prog.lo, v), at(&self.prog.hi, v));
+            lo > hi || lo == R::INFINITY || hi == R::NEG_INFINITY
+        })
     }
 
     /// The Phase I/II loop from the current basis (`pivots` done so far)

@@ -1,0 +1,124 @@
+//! Re-solving the last program with new row ranges: the cycle of a
+//! controller whose program keeps its rows, costs and variable bounds and
+//! changes only right-hand sides (`G lambda = -g` for a new wrench g).
+//!
+//! After an optimal solve the workspace still holds the scaled rows, the
+//! scaling, the final basis and the point. [`SimplexWorkspace::resolve_ranges`]
+//! gives some rows new ranges, puts each non-basic logical of those rows
+//! on its new bound (the side it sat on), and recomputes the basic values
+//! from the original rows ([`refine`](SimplexWorkspace::refine): the LU of
+//! the basic structural columns). The reduced costs of a basis depend on
+//! the rows, the costs and the basis only, none of which changed, so the
+//! last solve's certified reduced costs still hold: if the recomputed
+//! basics are within their bounds, the basis is optimal for the new ranges
+//! and no pivot is needed. Otherwise the tableau of that basis is rebuilt
+//! from the original rows (the re-inversion) and Phase I/II run from there,
+//! certified as every solve is. A warm start
+//! ([`solve_from`](SimplexWorkspace::solve_from)) rewrites every row and
+//! re-inverts each cycle; this path writes one range per changed row.
+
+use super::{SimplexResult, SimplexSettings, SimplexWorkspace, Status};
+use crate::error::{Error, Field, Place};
+use crate::linalg::real::Real;
+use crate::mat::{at, idx, put};
+
+impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
+    /// Whether the last solve ended optimal, so that
+    /// [`resolve_ranges`](Self::resolve_ranges) can start from its basis.
+    pub fn can_resolve(&self) -> bool {
+        self.solved && self.result.status == Status::Optimal
+    }
+
+    /// Re-solves the last problem with rows `first..first + ranges.len()`
+    /// given the ranges `lo <= a^T x <= hi` in `ranges` (`lo` may be `-inf`,
+    /// `hi` `+inf`; an equality has `lo == hi`), everything else as it
+    /// was, starting from the last optimal basis (see the module docs).
+    /// `Ok(None)` when that is not possible: the last solve did not end
+    /// [`Status::Optimal`], or a new bound does not fit the row's scaling;
+    /// the workspace is then left to be written afresh
+    /// ([`begin`](Self::begin)). A row out of range is [`Error::Dimension`],
+    /// a NaN bound [`Error::NonFinite`]; neither changes the workspace.
+    pub fn resolve_ranges(
+        &mut self,
+        first: usize,
+        ranges: &[(R, R)],
+        s: &SimplexSettings,
+    ) -> Result<Option<SimplexResult>, Error> {
+        s.validate()?;
+        let (n, m) = (self.prog.n, self.prog.m);
+        if first + ranges.len() > m {
+            return Err(Error::Dimension {
+                name: 'b',
+                expected: m,
+                found: first + ranges.len(),
+            });
+        }
+        if let Some(k) = ranges.iter().position(|r| r.0.is_nan() || r.1.is_nan()) {
+            return Err(Error::NonFinite {
+                place: Place::Matrix {
+                    name: 'b',
+                    row: first + k,
+                    col: 0,
+                },
+                field: Field::Entry,
+            });
+        }
+        if !self.can_resolve() {
+            return Ok(None);
+        }
+        // Back to the scaled units the bounds and rows are kept in.
+        for (x, &f) in self.prog.x.iter_mut().zip(&self.scale.unscale).take(n + m) {
+            *x /= f;
+        }
+        for (k, &(lo, hi)) in ranges.iter().enumerate() {
+            if !self.set_scaled_range(n + first + k, lo, hi) {
+                return Ok(None);
+            }
+        }
+        self.solved = false;
+        if self.bounds_empty() {
+            return Ok(Some(self.finish(Status::Infeasible, 0)));
+        }
+        if self.refine() && self.basics_feasible(s) {
+            return Ok(Some(self.finish(Status::Optimal, 0)));
+        }
+        // The basis is not feasible for the new ranges (or its system is
+        // singular to working precision): rebuild its tableau and pivot.
+        self.reinvert(s);
+        Ok(Some(self.phases(0, s)))
+    }
+
+    /// Gives line `v` (a row's logical) the scaled bounds of `lo..=hi`; a
+    /// non-basic `v` moves onto the new bound on the side it sat on. False
+    /// when a scaled bound overflows or underflows to 0 from a non-zero one.
+    fn set_scaled_range(&mut self, v: usize, lo: R, hi: R) -> bool {
+        let f = at(&self.scale.unscale, v);
+        let (slo, shi) = (lo / f, hi / f);
+        let lost = |a: R, b: R| a.is_finite() != b.is_finite() || (a != R::ZERO && b == R::ZERO);
+        if lost(lo, slo) || lost(hi, shi) {
+            return false;
+        }
+        let basic = (0..self.prog.m).any(|i| idx(&self.tab.row_var, i) == v);
+        if !basic {
+            let (x, olo, ohi) = (
+                at(&self.prog.x, v),
+                at(&self.prog.lo, v),
+                at(&self.prog.hi, v),
+            );
+            let up = ohi.is_finite() && (!olo.is_finite() || (x - ohi).abs() < (x - olo).abs());
+            let nx = if up && shi.is_finite() {
+                shi
+            } else if slo.is_finite() {
+                slo
+            } else if shi.is_finite() {
+                shi
+            } else {
+                x
+            };
+            put(&mut self.prog.x, v, nx);
+        }
+        put(&mut self.prog.lo, v, slo);
+        put(&mut self.prog.hi, v, shi);
+        true
+    }
+}
