@@ -141,6 +141,15 @@ fn scaled_rows_take_their_new_bounds_in_the_given_units() {
         .row(&[1.0, -1.0], Relation::Le, 1.0);
     let mut ws = solved(&lp);
     assert!((ws.result().objective - 5.0).abs() < 1e-12);
+    // The second row is scaled up inside (by 2^26): a bound of 1e308 would
+    // overflow there, so nothing is re-solved and nothing changes.
+    assert_eq!(
+        ws.resolve_ranges(0, &[(-INF, 5e20), (-INF, 1e308)], &S)
+            .unwrap(),
+        None
+    );
+    assert!(ws.can_resolve());
+    assert!((ws.result().objective - 5.0).abs() < 1e-12);
     let r = ws
         .resolve_ranges(0, &[(-INF, 5e20), (-INF, 2.0)], &S)
         .unwrap()

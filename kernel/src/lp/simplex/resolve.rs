@@ -17,6 +17,7 @@
 //! ([`solve_from`](SimplexWorkspace::solve_from)) rewrites every row and
 //! re-inverts each cycle; this path writes one range per changed row.
 
+use super::warm::{bound_for, on_upper};
 use super::{SimplexResult, SimplexSettings, SimplexWorkspace, Status};
 use crate::error::{Error, Field, Place};
 use crate::linalg::real::Real;
@@ -34,10 +35,10 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// `hi` `+inf`; an equality has `lo == hi`), everything else as it
     /// was, starting from the last optimal basis (see the module docs).
     /// `Ok(None)` when that is not possible: the last solve did not end
-    /// [`Status::Optimal`], or a new bound does not fit the row's scaling;
-    /// the workspace is then left to be written afresh
-    /// ([`begin`](Self::begin)). A row out of range is [`Error::Dimension`],
-    /// a NaN bound [`Error::NonFinite`]; neither changes the workspace.
+    /// [`Status::Optimal`], or a new bound does not fit the row's scaling
+    /// (the workspace is left as it was: write the program afresh). A row
+    /// out of range is [`Error::Dimension`], a NaN bound
+    /// [`Error::NonFinite`]; neither changes the workspace.
     pub fn resolve_ranges(
         &mut self,
         first: usize,
@@ -63,7 +64,11 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 field: Field::Entry,
             });
         }
-        if !self.can_resolve() {
+        let fits = ranges
+            .iter()
+            .enumerate()
+            .all(|(k, &(lo, hi))| self.scaled_range(n + first + k, lo, hi).is_some());
+        if !self.can_resolve() || !fits {
             return Ok(None);
         }
         // Back to the scaled units the bounds and rows are kept in.
@@ -71,9 +76,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             *x /= f;
         }
         for (k, &(lo, hi)) in ranges.iter().enumerate() {
-            if !self.set_scaled_range(n + first + k, lo, hi) {
-                return Ok(None);
-            }
+            self.set_scaled_range(n + first + k, lo, hi);
         }
         self.solved = false;
         if self.bounds_empty() {
@@ -88,16 +91,22 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         Ok(Some(self.phases(0, s)))
     }
 
-    /// Gives line `v` (a row's logical) the scaled bounds of `lo..=hi`; a
-    /// non-basic `v` moves onto the new bound on the side it sat on. False
-    /// when a scaled bound overflows or underflows to 0 from a non-zero one.
-    fn set_scaled_range(&mut self, v: usize, lo: R, hi: R) -> bool {
+    /// `lo..=hi` in line `v`'s scaled units; `None` when a scaled bound
+    /// overflows or underflows to 0 from a non-zero one.
+    fn scaled_range(&self, v: usize, lo: R, hi: R) -> Option<(R, R)> {
         let f = at(&self.scale.unscale, v);
         let (slo, shi) = (lo / f, hi / f);
         let lost = |a: R, b: R| a.is_finite() != b.is_finite() || (a != R::ZERO && b == R::ZERO);
-        if lost(lo, slo) || lost(hi, shi) {
-            return false;
-        }
+        (!(lost(lo, slo) || lost(hi, shi))).then_some((slo, shi))
+    }
+
+    /// Gives line `v` (a row's logical) the scaled bounds of `lo..=hi`
+    /// (checked by [`scaled_range`](Self::scaled_range) first); a non-basic
+    /// `v` moves onto the new bound on the side it sat on.
+    fn set_scaled_range(&mut self, v: usize, lo: R, hi: R) {
+        let Some((slo, shi)) = self.scaled_range(v, lo, hi) else {
+            return;
+        };
         let basic = (0..self.prog.m).any(|i| idx(&self.tab.row_var, i) == v);
         if !basic {
             let (x, olo, ohi) = (
@@ -105,20 +114,10 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 at(&self.prog.lo, v),
                 at(&self.prog.hi, v),
             );
-            let up = ohi.is_finite() && (!olo.is_finite() || (x - ohi).abs() < (x - olo).abs());
-            let nx = if up && shi.is_finite() {
-                shi
-            } else if slo.is_finite() {
-                slo
-            } else if shi.is_finite() {
-                shi
-            } else {
-                x
-            };
+            let nx = bound_for(on_upper(x, olo, ohi), slo, shi, x);
             put(&mut self.prog.x, v, nx);
         }
         put(&mut self.prog.lo, v, slo);
         put(&mut self.prog.hi, v, shi);
-        true
     }
 }

@@ -89,8 +89,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 at(&self.prog.lo, v) * f,
                 at(&self.prog.hi, v) * f,
             );
-            let up = hi.is_finite() && (!lo.is_finite() || (x - hi).abs() < (x - lo).abs());
-            put_bool(&mut basis.upper, v, up);
+            put_bool(&mut basis.upper, v, on_upper(x, lo, hi));
         }
         basis.n = n;
         basis.m = m;
@@ -149,16 +148,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             let (lo, hi) = (at(&self.prog.lo, v), at(&self.prog.hi, v));
             let basic = self.cert.mark.get(v).copied().unwrap_or(true);
             let up = !basic && basis.upper.get(v).copied().unwrap_or(false);
-            let x = if up && hi.is_finite() {
-                hi
-            } else if lo.is_finite() {
-                lo
-            } else if hi.is_finite() {
-                hi
-            } else {
-                R::ZERO
-            };
-            put(&mut self.prog.x, v, x);
+            put(&mut self.prog.x, v, bound_for(up, lo, hi, R::ZERO));
         }
     }
 
@@ -190,5 +180,26 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         put(&mut self.prog.lo, n + row, lo);
         put(&mut self.prog.hi, n + row, hi);
         Ok(())
+    }
+}
+
+/// Whether a line at `x` sits on its upper bound: the upper is finite and,
+/// when the lower is too, nearer.
+pub(super) fn on_upper<R: Real>(x: R, lo: R, hi: R) -> bool {
+    hi.is_finite() && (!lo.is_finite() || (x - hi).abs() < (x - lo).abs())
+}
+
+/// The value of a non-basic line with bounds `lo..=hi`: the upper bound when
+/// `up` and finite, else the lower, else the upper; `free` when neither is
+/// finite.
+pub(super) fn bound_for<R: Real>(up: bool, lo: R, hi: R, free: R) -> R {
+    if up && hi.is_finite() {
+        hi
+    } else if lo.is_finite() {
+        lo
+    } else if hi.is_finite() {
+        hi
+    } else {
+        free
     }
 }
