@@ -72,7 +72,7 @@
 
 mod common;
 
-use common::hand::{Hand, HandRng, Motion};
+use common::hand::{Hand, HandRng, MODELS, Motion};
 use grasp_kernel::nguyen::{Nguyen, NguyenSettings, nguyen_four, nguyen_two_cones};
 use grasp_kernel::quality::{
     CapsQualityWorkspace, CapsStiffnessWorkspace, Diagonal, Quality, StiffnessInput, Synergies,
@@ -136,19 +136,9 @@ fn systems() -> Vec<(String, Box<caps::System>)> {
     let mut sys = Box::new(caps::System::new());
     g.system_into(&Settings::DEFAULT, &mut sys).unwrap();
     out.push(("Example 1".to_string(), sys));
-    let models: [&[ContactModel]; 3] = [
-        &[ContactModel::HF, ContactModel::HF, ContactModel::HF],
-        &[ContactModel::SF, ContactModel::HF, ContactModel::SF],
-        &[
-            ContactModel::HF,
-            ContactModel::PwoF,
-            ContactModel::HF,
-            ContactModel::SF,
-        ],
-    ];
     let mut rng = HandRng(0x5EED_F32A_0000_0001);
     for round in 0..9 {
-        let m = models[round % models.len()];
+        let m = MODELS[round % MODELS.len()];
         let hand = Hand::random(&mut rng, m);
         let order: Vec<usize> = (0..m.len()).collect();
         let motion = if round % 2 == 0 {

@@ -17,7 +17,7 @@
 
 mod common;
 
-use common::hand::{Hand, HandRng as Rng, Motion};
+use common::hand::{Hand, HandRng as Rng, MODELS, Motion};
 
 use grasp_kernel::quality::{
     CapsQualityWorkspace, CapsStiffnessWorkspace, Diagonal, Quality, StiffnessInput,
@@ -78,17 +78,6 @@ fn assert_close5(a: [f64; 5], b: [f64; 5], what: &str) {
         );
     }
 }
-
-const MODELS: [&[ContactModel]; 3] = [
-    &[ContactModel::HF, ContactModel::HF, ContactModel::HF],
-    &[ContactModel::SF, ContactModel::HF, ContactModel::SF],
-    &[
-        ContactModel::HF,
-        ContactModel::PwoF,
-        ContactModel::HF,
-        ContactModel::SF,
-    ],
-];
 
 #[test]
 fn indices_match_dense_reference() {

@@ -6,6 +6,19 @@
 
 use grasp_kernel::{Contact, ContactModel, Joint, Settings, Space, caps};
 
+/// The contact models of the seeded hands of `quality.rs` and
+/// `f32_quality.rs`: three HF; SF, HF, SF; HF, PwoF, HF, SF.
+pub const MODELS: [&[ContactModel]; 3] = [
+    &[ContactModel::HF, ContactModel::HF, ContactModel::HF],
+    &[ContactModel::SF, ContactModel::HF, ContactModel::SF],
+    &[
+        ContactModel::HF,
+        ContactModel::PwoF,
+        ContactModel::HF,
+        ContactModel::SF,
+    ],
+];
+
 /// A small deterministic generator (xorshift64*), so failures reproduce.
 pub struct HandRng(pub u64);
 impl HandRng {

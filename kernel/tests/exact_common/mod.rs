@@ -19,16 +19,16 @@ use grasp_kernel::force::CapsForceWorkspace;
 use grasp_kernel::simplex::SimplexSettings;
 use grasp_kernel::subspace::{self, CapsWorkspace};
 
+#[allow(dead_code)]
+#[path = "../common/splitmix.rs"]
+mod splitmix;
+
 /// SplitMix64, so the grasps are the same on every run.
 pub struct Rng(pub u64);
 
 impl Rng {
     pub fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        (splitmix::splitmix64(&mut self.0) >> 11) as f64 / (1u64 << 53) as f64
     }
     pub fn range(&mut self, a: f64, b: f64) -> f64 {
         a + (b - a) * self.unit()
