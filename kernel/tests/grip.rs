@@ -487,6 +487,44 @@ fn a_changed_request_is_a_new_program() {
     }
 }
 
+/// The same on the parallel jaw, whose internal squeeze is free: with the
+/// margin objective and a budget of 30 N the pads share it, 15 N each; a
+/// force limit of 10 N or a torque limit of 10 N per jaw caps both at 10
+/// (the pads' normal forces balance), so each limit changes the answer.
+/// Each limited request follows the unlimited one and is followed by it: a
+/// limit list left out of the kept request would let the unlimited request
+/// re-solve the limited program in place.
+#[test]
+fn a_changed_limit_is_a_new_program_on_a_jaw() {
+    let (mut warm, mut cold) = (solver(), solver());
+    warm.load(&parallel_jaw()).unwrap();
+    cold.load(&parallel_jaw()).unwrap();
+    cold.set_warm_start(false);
+    let free = ForceRequest::margin(30.0);
+    let requests = [
+        free,
+        ForceRequest {
+            f_max: &[10.0, 10.0],
+            ..free
+        },
+        free,
+        ForceRequest {
+            tau_max: &[10.0, 10.0],
+            ..free
+        },
+    ];
+    for k in 0..40usize {
+        let w = 4.905 * (1.0 + 0.01 * k as f64);
+        let g = [0.0, -w, 0.0, 0.0, 0.0, 0.0];
+        let req = &requests[(k / 2) % requests.len()];
+        let limited = !req.f_max.is_empty() || !req.tau_max.is_empty();
+        let grip = cold.forces(&g, req).unwrap().grip.unwrap();
+        let expected = if limited { 20.0 } else { 30.0 };
+        assert!(close(grip, expected, 1e-9), "cycle {k}: grip {grip}");
+        warm_equals_cold(k, &mut warm, &mut cold, &g, req);
+    }
+}
+
 /// The geometry moving a little between cycles (contact 1 sliding along the
 /// sphere by 0.2 degree per cycle, reloaded every cycle): the warm start
 /// keeps the last basis across loads, with the cold solve's answers.

@@ -215,3 +215,106 @@ pub(crate) fn check_wrench<R: Real>(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GRIP: ForceRequest<'static> = ForceRequest::GRIP;
+
+    /// The request's error for 2 contacts and 1 joint.
+    fn err(r: ForceRequest<'_>) -> Option<Error> {
+        r.validate(2, 1, &Settings::DEFAULT).err()
+    }
+
+    fn bad_limit(e: Option<Error>) -> Option<(Place, &'static str)> {
+        match e {
+            Some(Error::BadLimit { place, name }) => Some((place, name)),
+            _ => None,
+        }
+    }
+
+    #[test]
+    fn limits_are_checked_at_their_edges() {
+        // f_min = f_max fixes a normal force; +inf in f_max or tau_max is
+        // no limit.
+        let ok = ForceRequest {
+            f_min: &[0.0, 1.0],
+            f_max: &[f64::INFINITY, 1.0],
+            tau_max: &[f64::INFINITY],
+            ..GRIP
+        };
+        assert!(err(ok).is_none());
+        let cases: [(ForceRequest<'_>, Place, &str); 6] = [
+            (
+                ForceRequest {
+                    f_min: &[-1.0, 0.0],
+                    ..GRIP
+                },
+                Place::Contact(0),
+                "f_min",
+            ),
+            (
+                ForceRequest {
+                    f_min: &[0.0, f64::INFINITY],
+                    ..GRIP
+                },
+                Place::Contact(1),
+                "f_min",
+            ),
+            (
+                ForceRequest {
+                    f_min: &[0.0, 1e300],
+                    ..GRIP
+                },
+                Place::Contact(1),
+                "f_min",
+            ),
+            (
+                ForceRequest {
+                    f_min: &[0.0, 2.0],
+                    f_max: &[1.0, 1.5],
+                    ..GRIP
+                },
+                Place::Contact(1),
+                "f_min",
+            ),
+            (
+                ForceRequest {
+                    f_max: &[1.0, 0.0],
+                    ..GRIP
+                },
+                Place::Contact(1),
+                "f_max",
+            ),
+            (
+                ForceRequest {
+                    tau_max: &[-2.0],
+                    ..GRIP
+                },
+                Place::Joint(0),
+                "tau_max",
+            ),
+        ];
+        for (r, place, name) in cases {
+            assert_eq!(bad_limit(err(r)), Some((place, name)), "{r:?}");
+        }
+        assert!(matches!(
+            err(ForceRequest {
+                f_min: &[0.0],
+                ..GRIP
+            }),
+            Some(Error::Dimension {
+                name: 'l',
+                expected: 2,
+                found: 1
+            })
+        ));
+    }
+
+    #[test]
+    fn objectives_have_their_json_names() {
+        assert_eq!(Objective::Grip.name(), "grip");
+        assert_eq!(Objective::Margin { budget: 1.0 }.name(), "margin");
+    }
+}
