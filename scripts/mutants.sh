@@ -58,7 +58,7 @@ case "$slice" in
   force_check) tests=(--test force_check --test force_closure) ;;
   cone) tests=(--lib --test cone --test sf_cone --test lp2_oracle --test force_closure --test front_door) ;;
   contact_forces) tests=(--lib --test force_closure --test thresholds --test front_door --test grip) ;;
-  validate) tests=(--test validate_checks --test cli) ;;
+  validate) tests=(--lib --test validate_checks --test cli) ;;
 esac
 
 out="docs/mutants/$slice"

@@ -266,13 +266,30 @@ fn checks_bases(expect: &Expect, report: &Report, sink: &mut Sink) {
     }
 }
 
+/// The longest basis vector `validate` compares: a contact-force vector in
+/// R^{6 n_c} at the shipped capacity (the joint space R^{n_q} is shorter).
+const BASIS_LEN: usize = {
+    let forces = 6 * grasp_kernel::caps::CONTACTS;
+    if forces > grasp_kernel::caps::JOINTS {
+        forces
+    } else {
+        grasp_kernel::caps::JOINTS
+    }
+};
+/// Entries of the largest basis: BASIS_LEN vectors of length BASIS_LEN.
+const BASIS_ENTRIES: usize = BASIS_LEN * BASIS_LEN;
+/// `subspace_distance`'s scratch for two such bases: (k_a + k_b + 1) rows
+/// of the vectors' length.
+const SCRATCH_ENTRIES: usize = (2 * BASIS_LEN + 1) * BASIS_LEN;
+
 /// Subspace distance (sin of the largest principal angle, see
 /// `grasp_kernel::subspace::subspace_distance`) between published vectors
-/// and computed basis vectors.
+/// and computed basis vectors. Sized for any basis of a grasp at the shipped
+/// capacity (a complete basis of R^{6 n_c}); larger input is an error.
 fn basis_distance(published: &[Vec<f64>], computed: &[Vec<f64>]) -> Result<f64, String> {
     let len = published.first().map_or(0, |v| v.len());
-    let to_mat = |vs: &[Vec<f64>]| -> Result<Box<grasp_kernel::Mat<4096>>, String> {
-        let mut m = Box::new(grasp_kernel::Mat::<4096>::new());
+    let to_mat = |vs: &[Vec<f64>]| -> Result<Box<grasp_kernel::Mat<BASIS_ENTRIES>>, String> {
+        let mut m = Box::new(grasp_kernel::Mat::<BASIS_ENTRIES>::new());
         m.reshape(len, vs.len()).map_err(|e| e.to_string())?;
         for (c, v) in vs.iter().enumerate() {
             if v.len() != len {
@@ -286,7 +303,7 @@ fn basis_distance(published: &[Vec<f64>], computed: &[Vec<f64>]) -> Result<f64, 
     };
     let a = to_mat(published)?;
     let b = to_mat(computed)?;
-    let mut scratch = Box::new(grasp_kernel::Mat::<{ 2 * 4096 + 64 }>::new());
+    let mut scratch = Box::new(grasp_kernel::Mat::<SCRATCH_ENTRIES>::new());
     grasp_kernel::subspace::subspace_distance(
         a.as_ref(),
         b.as_ref(),
@@ -373,4 +390,56 @@ pub fn markdown(checks: &[Check]) -> String {
         ));
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{BASIS_LEN, basis_distance};
+
+    /// The n x n identity's columns, or a rotation of them in the (0, 1)
+    /// plane by `angle` (the same span: all of R^n).
+    fn full_basis(n: usize, angle: f64) -> Vec<Vec<f64>> {
+        let (s, c) = angle.sin_cos();
+        (0..n)
+            .map(|j| {
+                let mut v = vec![0.0; n];
+                match j {
+                    0 => (v[0], v[1]) = (c, s),
+                    1 => (v[0], v[1]) = (-s, c),
+                    _ => v[j] = 1.0,
+                }
+                v
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_largest_bases_of_a_grasp_at_capacity_compare() {
+        // 6 n_c = 96 at the shipped capacity: two complete bases of R^96
+        // span the same space (distance 0 up to rounding); one vector fewer
+        // is another dimension (distance 1, the rule for unequal ranks).
+        assert_eq!(BASIS_LEN, 96);
+        let a = full_basis(BASIS_LEN, 0.3);
+        let b = full_basis(BASIS_LEN, -1.1);
+        let d = basis_distance(&a, &b).unwrap();
+        assert!(d < 1e-12, "{d}");
+        let d = basis_distance(&a, &b[1..]).unwrap();
+        assert_eq!(d, 1.0);
+    }
+
+    #[test]
+    fn subspaces_at_an_angle_have_its_sine_as_distance() {
+        // span(e1) and span(cos t e1 + sin t e2) in R^3: sin t.
+        let t = 0.25_f64;
+        let a = vec![vec![1.0, 0.0, 0.0]];
+        let b = vec![vec![t.cos(), t.sin(), 0.0]];
+        let d = basis_distance(&a, &b).unwrap();
+        assert!((d - t.sin()).abs() < 1e-15, "{d}");
+    }
+
+    #[test]
+    fn a_basis_longer_than_the_capacity_is_an_error() {
+        let a = full_basis(BASIS_LEN + 1, 0.0);
+        assert!(basis_distance(&a, &a).is_err());
+    }
 }
