@@ -67,6 +67,46 @@ fn rows_and_columns_in_any_units() {
     assert!((x[0] / 1.6e12 - 1.0).abs() < 1e-12 && (x[1] - 1.2).abs() < 1e-12);
 }
 
+/// Columns scaled by very different powers of 2 keep their costs' weight:
+/// max x + y with 1e20 x <= 3e20 and 1e-20 y <= 2e-20 is 5 at (3, 2) (each
+/// variable bounded by its own row). The scaling brings x's column down by
+/// about 2^-50 and y's up by about 2^56, and so their costs; priced against
+/// one tolerance relative to the largest scaled cost, x's reduced cost
+/// (2^-50) looked like zero and the solve stopped at 2. The same with the
+/// roles of x and y exchanged, and with a third variable in units near 1
+/// sharing a row with x.
+#[test]
+fn columns_in_extreme_units_keep_their_costs() {
+    for (big, small) in [
+        (1e20, 1e-20),
+        (1e-20, 1e20),
+        (1e15, 1e-18),
+        (2f64.powi(70), 2f64.powi(-70)),
+    ] {
+        let lp = Lp::new(&[1.0, 1.0]).row(&[big, 0.0], Le, 3.0 * big).row(
+            &[0.0, small],
+            Le,
+            2.0 * small,
+        );
+        let (st, z, x, _) = lp.kernel(&d());
+        assert_eq!(st, Status::Optimal, "{big:e} {small:e}");
+        assert!((z - 5.0).abs() < 1e-12, "{big:e} {small:e}: {z}");
+        assert!(
+            (x[0] - 3.0).abs() < 1e-12 && (x[1] - 2.0).abs() < 1e-12,
+            "{x:?}"
+        );
+        let lp = Lp::new(&[1.0, 1.0, 1.0])
+            .row(&[big, 0.0, 0.0], Le, 3.0 * big)
+            .row(&[0.0, small, 0.0], Le, 2.0 * small)
+            .row(&[0.0, 0.0, 1.0], Le, 0.5)
+            .row(&[1.0, 0.0, 1.0], Le, 3.25);
+        let (st, z, x, _) = lp.kernel(&d());
+        assert_eq!(st, Status::Optimal, "{big:e} {small:e}");
+        // x + w <= 3.25 with x <= 3, w <= 0.5: x + w = 3.25, y = 2.
+        assert!((z - 5.25).abs() < 1e-12, "{big:e} {small:e}: {z} {x:?}");
+    }
+}
+
 /// A row rejected for a NaN leaves no trace in the scaling: its 1 in
 /// column 0 would make that column look well scaled, while the rows that
 /// follow have only 1e-12 there (x in units of 1e-12; optimum x = 1.6e12).
@@ -336,6 +376,51 @@ proptest! {
             Err(microlp::Error::Unbounded) => prop_assert_eq!(st, Status::Unbounded),
             Err(e) => prop_assert!(false, "microlp failed: {:?}", e),
         }
+    }
+
+    /// A fractional knapsack beside variables in extreme units: max
+    /// sum c_j y_j where each free-standing item is bounded by a row of its
+    /// own, 2^k_j y_j <= 2^k_j u_j (|k_j| <= 70), and the others by
+    /// 0 <= y_j <= u_j and together by sum y_j <= S. The optimum is the sum
+    /// of c_j u_j over the free-standing items plus the greedy knapsack of
+    /// the others (filled in order of decreasing c_j, each up to u_j, until
+    /// S is used), computed here. The kernel's scaling moves the
+    /// free-standing columns, and so their costs, by up to 2^70 each way
+    /// (see `columns_in_extreme_units_keep_their_costs`). (A variable with
+    /// entries 1 and 2^70 in one column cannot be equilibrated by any
+    /// diagonal scaling, so no item is in both.)
+    #[test]
+    fn knapsack_beside_variables_in_any_units(
+        items in prop::collection::vec((1i32..=5, 1i32..=4, -70i32..=70, any::<bool>()), 1..=7),
+        budget in 1i32..=12,
+    ) {
+        let n = items.len();
+        let c: Vec<f64> = items.iter().map(|&(c, ..)| c as f64).collect();
+        let coupled: Vec<f64> = items.iter().map(|&(.., k)| if k { 1.0 } else { 0.0 }).collect();
+        let mut lp = Lp::new(&c).row(&coupled, Le, budget as f64);
+        let mut best = 0.0;
+        for (j, &(cj, u, k, cpl)) in items.iter().enumerate() {
+            if cpl {
+                lp = lp.bound(j, 0.0, u as f64);
+            } else {
+                let f = 2f64.powi(k);
+                let mut a = vec![0.0; n];
+                a[j] = f;
+                lp = lp.row(&a, Le, f * u as f64);
+                best += (cj * u) as f64;
+            }
+        }
+        let mut order: Vec<usize> = (0..n).filter(|&j| items[j].3).collect();
+        order.sort_by_key(|&j| -items[j].0);
+        let mut left = budget as f64;
+        for j in order {
+            let take = (items[j].1 as f64).min(left);
+            best += take * c[j];
+            left -= take;
+        }
+        let (st, z, _, _) = lp.kernel(&d());
+        prop_assert_eq!(st, Status::Optimal);
+        prop_assert!((z - best).abs() <= 1e-9 * (1.0 + best), "{} vs {}", z, best);
     }
 
     /// Real-valued data, always feasible (x = 0 satisfies every row, as b >= 0

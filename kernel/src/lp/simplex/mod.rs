@@ -63,7 +63,14 @@
 //! Every tolerance below then applies to the scaled program: the pivot
 //! tolerance and the feasibility tolerances are relative to the size of the
 //! rows and columns, not to the units the caller wrote them in (a grasp in
-//! micrometres or in kilometres is the same LP).
+//! micrometres or in kilometres is the same LP). The optimality tolerance
+//! is the one exception: a line the scaling brought down (a variable whose
+//! column had entries beyond the band) has its cost and reduced costs
+//! brought down with it, so it is eligible to enter when its reduced cost
+//! passes either the scaled program's tolerance or the same tolerance in
+//! the program's own units (see [`SimplexSettings::optimality_abs`]);
+//! otherwise, beside a column the scaling brought up, it could never enter
+//! (max x + y with 1e20 x <= 3e20 and 1e-20 y <= 2e-20 stopped at 2, not 5).
 //!
 //! *Certification.* The scaled rows are kept (`m x n` more entries, the
 //! size of the tableau again), and no outcome is claimed from the tableau's
@@ -217,7 +224,10 @@ pub struct SimplexSettings {
     /// Absolute part of the optimality tolerance: a reduced cost `r` makes a
     /// variable eligible to enter when
     /// `|r| > optimality_abs + optimality_rel * max_j |c_j|` (Phase II; Phase I
-    /// uses `optimality_abs`, its costs being sums of +-1 rows). Default 1e-9.
+    /// uses `optimality_abs`, its costs being sums of +-1 rows), `r` and `c`
+    /// those of the scaled program; a variable the scaling brought down is
+    /// also eligible when its reduced cost in the program's own units passes
+    /// the same test with the costs as given (see "Scaling"). Default 1e-9.
     pub optimality_abs: f64,
     /// Relative part of the optimality tolerance (default 1e-9).
     pub optimality_rel: f64,
@@ -388,6 +398,8 @@ struct Scaling<const L: usize, R: Real> {
     colmax: [R; L],
     /// Every row added so far has its largest entry in the scaling band.
     rows_in_band: bool,
+    /// Some line's `unscale` is below 1 (set by the equilibration).
+    scaled_down: bool,
 }
 
 /// What the certification keeps (see "Certification").
@@ -448,6 +460,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 unscale: [R::ZERO; L],
                 colmax: [R::ZERO; L],
                 rows_in_band: false,
+                scaled_down: false,
             },
             cert: Certify {
                 orig: [R::ZERO; T],

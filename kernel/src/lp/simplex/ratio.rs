@@ -51,13 +51,35 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
 
     /// Pricing: the entering column (Dantzig's largest |reduced cost|, or
     /// Bland's smallest index), and whether an eligible column was skipped
-    /// as rejected.
+    /// as rejected. `tol` is the optimality tolerance of the scaled program
+    /// and, when a line was scaled down, the tolerance in the program's own
+    /// units: a line `v` with `unscale_v < 1` then needs only
+    /// `|r| > min(tol, own * unscale_v)` (its reduced cost in its own units,
+    /// `r / unscale_v`, above `own`), so a column whose cost the scaling
+    /// shrank is still priced by what it gains in the program as given.
     #[inline(always)]
     pub(super) fn price_in(
         &self,
         phase1: bool,
-        otol: R,
+        tol: (R, Option<R>),
         bland: bool,
+    ) -> (Option<Entering<R>>, bool) {
+        match tol {
+            (all, Some(own)) => {
+                self.price_with(phase1, bland, |v| all.min(own * at(&self.scale.unscale, v)))
+            }
+            (all, None) => self.price_with(phase1, bland, |_| all),
+        }
+    }
+
+    /// [`price_in`](Self::price_in) with the tolerance of each line `v`
+    /// given by `otol(v)` (one loop per kind of tolerance).
+    #[inline(always)]
+    fn price_with(
+        &self,
+        phase1: bool,
+        bland: bool,
+        otol: impl Fn(usize) -> R,
     ) -> (Option<Entering<R>>, bool) {
         let costs = if phase1 {
             &self.price.cost1
@@ -70,6 +92,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             let v = idx(&self.tab.col_var, k);
             let r = at(costs, k);
             let xv = at(&self.prog.x, v);
+            let otol = otol(v);
             let dir = if r > otol && xv < at(&self.prog.hi, v) {
                 R::ONE
             } else if r < -otol && xv > at(&self.prog.lo, v) {

@@ -23,12 +23,14 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// column likewise (rows and columns already in the band keep
     /// their scale, and the pivoting order its meaning). A factor that would
     /// make a bound, right-hand side or cost overflow is left at 1. Copies
-    /// the scaled rows to `orig`.
+    /// the scaled rows to `orig`. Records whether a line was scaled down
+    /// (its reduced costs shrink with it: see `price_in`).
     pub(super) fn equilibrate(&mut self) {
         let (n, m) = (self.prog.n, self.prog.m);
         for f in self.scale.unscale.iter_mut().take(n + m) {
             *f = R::ONE;
         }
+        self.scale.scaled_down = false;
         if n > 0 && !self.in_band() {
             let mut changed = self.col_maxima_scale(EXTREME_BAND, false);
             let finite_after = |v: R, f: R| !v.is_finite() || (v * f).is_finite();
@@ -51,6 +53,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 changed = true;
             }
             self.col_maxima_scale(SCALE_BAND, !changed);
+            self.scale.scaled_down = self.scale.unscale.iter().take(n + m).any(|&u| u < R::ONE);
         }
         let mn = (m * n).min(T);
         if let (Some(dst), Some(src)) = (self.cert.orig.get_mut(..mn), self.tab.cells.get(..mn)) {

@@ -58,6 +58,9 @@ struct Run {
     feasible: bool,
     /// Phase II's optimality tolerance (as `f64`, converted where used).
     otol: f64,
+    /// The same tolerance in the program's own units, `Some` when a line
+    /// was scaled down (see [`SimplexWorkspace::price_in`]).
+    otol_own: Option<f64>,
 }
 
 impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
@@ -109,6 +112,13 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         let (n, m) = (self.prog.n, self.prog.m);
         let nv = n + m;
         let cmax = (0..n).fold(R::ZERO, |a, j| a.max((self.cost(j)).abs()));
+        // A line scaled down (unscale < 1) has its reduced cost scaled down
+        // with it: priced against `otol` alone, a column whose cost the
+        // scaling shrank far below the largest scaled cost would never enter.
+        let own = self.scale.scaled_down.then(|| {
+            let c = (0..n).fold(R::ZERO, |a, j| a.max(at(&self.prog.c, j).abs()));
+            s.optimality_abs + s.optimality_rel * c.to_f64()
+        });
         let mut run = Run {
             pivots,
             done: 0,
@@ -120,6 +130,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             perturb_used: false,
             feasible: false,
             otol: s.optimality_abs + s.optimality_rel * cmax.to_f64(),
+            otol_own: own,
         };
         self.clear_rejected();
         // The loop also prices without pivoting (a certification, rejected
@@ -159,8 +170,12 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             // little before Bland's rule takes over.
             return Some(Recovery::Perturb);
         }
-        let otol = if phase1 { s.optimality_abs } else { run.otol };
-        let (enter, skipped) = self.price_in(phase1, R::from_f64(otol), bland);
+        let (otol, own) = if phase1 {
+            (s.optimality_abs, None)
+        } else {
+            (run.otol, run.otol_own.map(R::from_f64))
+        };
+        let (enter, skipped) = self.price_in(phase1, (R::from_f64(otol), own), bland);
         let Some(e) = enter else {
             return Some(self.no_entering(run, skipped, phase1, s));
         };
