@@ -334,3 +334,53 @@ impl Marks<'_> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{Family, RowValue};
+    use crate::simplex::Relation;
+
+    fn row(sum: f64, abs: f64, rel: Relation, b: f64) -> RowValue<f64> {
+        RowValue {
+            family: Family::Budget,
+            sum,
+            abs,
+            rel,
+            b,
+        }
+    }
+
+    #[test]
+    fn a_row_is_at_its_bound_to_a_tolerance_relative_to_its_terms() {
+        // The scale is 1 + abs + |b| = 1 + 1e6 + 1e3 = 1,001,001; a row off
+        // its bound by 0.9995 tol times that is at it, by 1.001 times is
+        // not (abs - |b| or abs * |b| in the scale would decide otherwise).
+        let tol = 1e-9;
+        let (abs, b) = (1e6, -1e3);
+        let scale = 1.0 + abs + 1e3;
+        for rel in [Relation::Le, Relation::Ge, Relation::Eq] {
+            assert!(row(b + 0.9995 * tol * scale, abs, rel, b).at_bound(tol));
+            assert!(row(b - 0.9995 * tol * scale, abs, rel, b).at_bound(tol));
+            assert!(!row(b + 1.001 * tol * scale, abs, rel, b).at_bound(tol));
+            assert!(!row(b - 1.001 * tol * scale, abs, rel, b).at_bound(tol));
+        }
+        // With no terms and b = 0 the scale is 1: half the tolerance is at
+        // the bound, twice it is not.
+        assert!(row(0.5 * tol, 0.0, Relation::Le, 0.0).at_bound(tol));
+        assert!(!row(2.0 * tol, 0.0, Relation::Le, 0.0).at_bound(tol));
+    }
+
+    #[test]
+    fn a_row_is_violated_by_more_than_the_tolerance_only() {
+        // Ge 0 at sum -0.5 with no terms: violation 0.5 / (1 + 0 + 0) = 0.5
+        // exactly, which is not more than a tolerance of 0.5.
+        assert!(!row(-0.5, 0.0, Relation::Ge, 0.0).violated(0.5));
+        assert!(row(-0.5, 0.0, Relation::Ge, 0.0).violated(0.25));
+        // On the feasible side of a one-sided row nothing is violated; an
+        // equality is violated on both sides.
+        assert!(!row(0.5, 0.0, Relation::Ge, 0.0).violated(0.0));
+        assert!(!row(-0.5, 0.0, Relation::Le, 0.0).violated(0.0));
+        assert!(row(0.5, 0.0, Relation::Eq, 0.0).violated(0.25));
+        assert!(row(-0.5, 0.0, Relation::Eq, 0.0).violated(0.25));
+    }
+}
