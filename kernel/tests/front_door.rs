@@ -12,6 +12,7 @@
 mod common;
 
 use grasp_kernel::caps::{self, Capacity, Shipped, Small};
+use grasp_kernel::controller::ForceRequest;
 use grasp_kernel::error::Item;
 use grasp_kernel::{
     Analyzer, Config, Contact, ContactForceSolver, ContactModel, Error, Grasp, Joint, Resist,
@@ -116,6 +117,18 @@ fn at_capacity<K: Capacity<Grasp<f64> = Grasp<C, Q>>, const C: usize, const Q: u
     let f = solver
         .resist(&[0.0, 0.0, -1.0, 0.0, 0.0, 0.0], 10.0)
         .unwrap();
+    assert_eq!((f.lambda().len(), f.tau().len()), (4 * C, Q));
+    // The largest program the solver writes: the margin objective (d and
+    // the budget row) with a torque limit on every joint (n_nu + faces + 1
+    // + n_q rows, l + 1 variables) fits its workspace.
+    let tau_max = [1e3; Q];
+    let request = ForceRequest {
+        tau_max: &tau_max,
+        ..ForceRequest::margin(10.0)
+    };
+    let f = solver
+        .forces(&[0.0, 0.0, -1.0, 0.0, 0.0, 0.0], &request)
+        .unwrap_or_else(|e| panic!("{C} contacts, {Q} joints: {e}"));
     assert_eq!((f.lambda().len(), f.tau().len()), (4 * C, Q));
     // One contact more than the capacity is an error naming contacts.
     let mut over = g.clone();
