@@ -337,8 +337,15 @@ impl Marks<'_> {
 
 #[cfg(test)]
 mod tests {
-    use super::{Family, RowValue};
+    extern crate std;
+    use super::{Family, Program, RowValue};
+    use std::{boxed::Box, vec::Vec};
+    use crate::cone::{self, ConeSettings};
+    use crate::controller::request::{ForceRequest, Objective};
+    use crate::force::ForceWorkspace;
     use crate::simplex::Relation;
+    use crate::system::{Matrices, System};
+    use crate::{ContactModel, Settings, Space};
 
     fn row(sum: f64, abs: f64, rel: Relation, b: f64) -> RowValue<f64> {
         RowValue {
@@ -382,5 +389,95 @@ mod tests {
         assert!(!row(-0.5, 0.0, Relation::Le, 0.0).violated(0.0));
         assert!(row(0.5, 0.0, Relation::Eq, 0.0).violated(0.25));
         assert!(row(-0.5, 0.0, Relation::Eq, 0.0).violated(0.25));
+    }
+
+    /// (sum, sum of |terms|) of a . x, written out.
+    fn terms(a: &[f64], x: &[f64]) -> (f64, f64) {
+        let sum = a.iter().zip(x).map(|(a, x)| a * x).sum();
+        let abs = a.iter().zip(x).map(|(a, x)| (a * x).abs()).sum();
+        (sum, abs)
+    }
+
+    #[test]
+    fn every_row_of_the_printed_program_at_a_point() {
+        // Two hard fingers (l = 6), any G and J: rows_at reads them as
+        // numbers. The point has a negative normal component, so sums and
+        // sums of |terms| differ everywhere.
+        let g: [[f64; 6]; 6] = core::array::from_fn(|a| {
+            core::array::from_fn(|k| ((a * 6 + k) % 7) as f64 - 3.0 + 0.25 * a as f64)
+        });
+        let j: [[f64; 2]; 6] = core::array::from_fn(|k| [k as f64 - 2.5, 0.5 * k as f64 + 1.0]);
+        let g_rows: [&[f64]; 6] = core::array::from_fn(|a| &g[a][..]);
+        let j_rows: [&[f64]; 6] = core::array::from_fn(|k| &j[k][..]);
+        let contacts = [(ContactModel::HF, 0.5, 0.0), (ContactModel::HF, 0.8, 0.0)];
+        let m = Matrices {
+            space: Space::Spatial,
+            g: &g_rows,
+            j: &j_rows,
+            contacts: &contacts,
+        };
+        let mut sys: Box<System<2, 64>> = Box::new(System::new());
+        sys.from_matrices(&m, &Settings::DEFAULT).unwrap();
+        let cone = ConeSettings {
+            generators: 4,
+            ..ConeSettings::DEFAULT
+        };
+        let mut fw: Box<ForceWorkspace<400, 40, 64>> = Box::new(ForceWorkspace::new());
+        fw.load_faces(&sys, &cone).unwrap();
+        let (_, faces) = fw.split();
+        let req = ForceRequest {
+            objective: Objective::Margin { budget: 10.0 },
+            safety: 2.0,
+            f_min: &[0.5, 0.25],
+            f_max: &[4.0, f64::INFINITY],
+            tau_max: &[f64::INFINITY, 1.5],
+        };
+        let rhs = [1.0, -2.0, 3.0, -4.0, 5.0, -6.0];
+        let program = Program {
+            sys: &sys,
+            faces,
+            cone: &cone,
+            req: &req,
+            rhs: &rhs,
+        };
+        let x = [1.0, 0.2, -0.3, -2.0, -0.1, 0.4];
+        let mut rows = Vec::new();
+        program.rows_at(&|k| x[k], |r| rows.push(r));
+        let mut want: Vec<(Family, f64, f64, Relation, f64)> = Vec::new();
+        for a in 0..6 {
+            let (sum, abs) = terms(&g[a], &x);
+            want.push((Family::Equilibrium, sum, abs, Relation::Eq, rhs[a]));
+        }
+        // The face rows built at load for (mu, upsilon), each entry after
+        // the normal one times s = 2 (the cone of mu / s: see the module).
+        let face_rows: Vec<(usize, Vec<f64>)> = cone::table_rows(&*sys, &cone, faces)
+            .map(|(o, f)| (o, f.to_vec()))
+            .collect();
+        assert_eq!(face_rows.len(), 2 * 4);
+        for (o, f) in &face_rows {
+            let scaled: Vec<f64> = f
+                .iter()
+                .enumerate()
+                .map(|(k, &v)| if k == 0 { v } else { 2.0 * v })
+                .collect();
+            let (sum, abs) = terms(&scaled, &x[*o..*o + 3]);
+            want.push((Family::Friction(o / 3), sum, abs, Relation::Ge, 0.0));
+        }
+        want.push((Family::ForceMin(0), 1.0, 1.0, Relation::Ge, 0.5));
+        want.push((Family::ForceMax(0), 1.0, 1.0, Relation::Le, 4.0));
+        want.push((Family::ForceMin(1), -2.0, 2.0, Relation::Ge, 0.25));
+        // The budget row: the normal components' sum, -1, and |terms| 3.
+        want.push((Family::Budget, -1.0, 3.0, Relation::Le, 10.0));
+        let jt: Vec<f64> = (0..6).map(|k| j[k][1]).collect();
+        let (sum, abs) = terms(&jt, &x);
+        want.push((Family::Torque(1, true), sum, abs, Relation::Le, 1.5));
+        want.push((Family::Torque(1, false), sum, abs, Relation::Ge, -1.5));
+        assert_eq!(rows.len(), want.len());
+        for (k, (r, w)) in rows.iter().zip(&want).enumerate() {
+            assert_eq!((r.family, r.rel), (w.0, w.3), "row {k}");
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
+            assert!(close(r.sum, w.1) && close(r.abs, w.2), "row {k}: {r:?} vs {w:?}");
+            assert_eq!(r.b, w.4, "row {k}");
+        }
     }
 }
