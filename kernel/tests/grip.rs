@@ -176,6 +176,71 @@ fn parallel_jaw_limits() {
     assert!(s.forces(&GRAVITY, &req).is_err());
 }
 
+/// Each cycle reports its own limits: f_max exactly at the least grip is
+/// met (and each pad is at its friction limit), and a cycle after one with
+/// f_min active, asking for the plain least grip, has no f_min flag left.
+/// (With f_min = 10 N the optimum is not unique: the torsion moments are
+/// free inside the cones, so the friction flags of that cycle depend on the
+/// vertex reached and are not checked.)
+#[test]
+fn the_limits_reported_are_the_cycles_own() {
+    let n = 1.5 * (WEIGHT / 2.0) / 0.5;
+    let f = jaw_with(&[], &[n, n], &[]);
+    assert_eq!(f.status, Resist::Resisted);
+    assert!(
+        f.contacts.iter().all(|c| c.f_max && c.friction && !c.f_min),
+        "{:?}",
+        f.contacts
+    );
+    let mut s = solver();
+    s.load(&parallel_jaw()).unwrap();
+    let limited = ForceRequest {
+        safety: 1.5,
+        f_min: &[10.0, 10.0],
+        ..ForceRequest::GRIP
+    };
+    let plain = ForceRequest {
+        safety: 1.5,
+        ..ForceRequest::GRIP
+    };
+    for k in 0..2 {
+        let f = s.forces(&GRAVITY, &limited).unwrap();
+        assert!(
+            f.contact_limits().iter().all(|c| c.f_min),
+            "cycle {k}: {:?}",
+            f.contact_limits()
+        );
+        let f = s.forces(&GRAVITY, &plain).unwrap();
+        assert!(close(f.grip.unwrap(), 2.0 * n, 1e-12));
+        assert!(
+            f.contact_limits().iter().all(|c| !c.f_min && c.friction),
+            "{:?}",
+            f.contact_limits()
+        );
+    }
+}
+
+/// One hard finger pushed along its tangent by a force through the contact
+/// point: G lambda = -g has the one solution lambda = (0, 1, 0) (no normal
+/// force), outside the cone: cannot resist, for friction, with g in the
+/// range of G.
+#[test]
+fn a_tangential_push_on_one_finger_is_blocked_by_friction() {
+    let mut g = caps::Grasp::new(Space::Spatial);
+    let mut c = Contact::new([0.0, 0.0, 0.0], [0.0, 1.0, 0.0], ContactModel::HF);
+    c.tangent = Some([1.0, 0.0, 0.0]);
+    g.push_contact(c).unwrap();
+    let mut s = solver();
+    s.load(&g).unwrap();
+    let f = s
+        .forces(&[-1.0, 0.0, 0.0, 0.0, 0.0, 0.0], &ForceRequest::GRIP)
+        .unwrap();
+    assert_eq!(f.status, Resist::CannotResist);
+    let r = f.reason.unwrap();
+    // (f_min = 0 is the grip objective's default: lambda_n = 0 is at it.)
+    assert!(r.friction && !r.equilibrium && !r.torque_limits, "{r:?}");
+}
+
 /// Two frictionless contacts on the x axis: G's range is the x force only,
 /// so gravity has no balancing lambda at all.
 #[test]

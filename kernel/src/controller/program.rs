@@ -339,13 +339,13 @@ impl Marks<'_> {
 mod tests {
     extern crate std;
     use super::{Family, Program, RowValue};
-    use std::{boxed::Box, vec::Vec};
     use crate::cone::{self, ConeSettings};
     use crate::controller::request::{ForceRequest, Objective};
     use crate::force::ForceWorkspace;
     use crate::simplex::Relation;
     use crate::system::{Matrices, System};
     use crate::{ContactModel, Settings, Space};
+    use std::{boxed::Box, vec::Vec};
 
     fn row(sum: f64, abs: f64, rel: Relation, b: f64) -> RowValue<f64> {
         RowValue {
@@ -476,7 +476,10 @@ mod tests {
         for (k, (r, w)) in rows.iter().zip(&want).enumerate() {
             assert_eq!((r.family, r.rel), (w.0, w.3), "row {k}");
             let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
-            assert!(close(r.sum, w.1) && close(r.abs, w.2), "row {k}: {r:?} vs {w:?}");
+            assert!(
+                close(r.sum, w.1) && close(r.abs, w.2),
+                "row {k}: {r:?} vs {w:?}"
+            );
             assert_eq!(r.b, w.4, "row {k}");
         }
     }
