@@ -241,6 +241,25 @@ fn a_tangential_push_on_one_finger_is_blocked_by_friction() {
     assert!(r.friction && !r.equilibrium && !r.torque_limits, "{r:?}");
 }
 
+/// The margin objective with a budget below the jaw's least grip at s = 1
+/// (W / mu = 9.81 N): the deepest point has d* < 0 with the whole budget
+/// used, so it cannot resist and the budget blocks; with budget 30 it
+/// resists and the budget is no reason.
+#[test]
+fn a_budget_below_the_least_grip_blocks() {
+    let mut s = solver();
+    s.load(&parallel_jaw()).unwrap();
+    let f = s.forces(&GRAVITY, &ForceRequest::margin(5.0)).unwrap();
+    assert_eq!(f.status, Resist::CannotResist);
+    assert!(f.margin.unwrap() < 0.0);
+    assert!(close(f.grip.unwrap(), 5.0, 1e-12));
+    let r = f.reason.unwrap();
+    assert!(r.budget && !r.equilibrium && !r.torque_limits, "{r:?}");
+    let f = s.forces(&GRAVITY, &ForceRequest::margin(30.0)).unwrap();
+    assert_eq!(f.status, Resist::Resisted);
+    assert!(f.reason.is_none());
+}
+
 /// Two frictionless contacts on the x axis: G's range is the x force only,
 /// so gravity has no balancing lambda at all.
 #[test]

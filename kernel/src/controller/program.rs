@@ -266,9 +266,25 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
     ) -> LpOutcome {
         let tol = crate::lp::verify::tolerance(lp_settings);
         let d = self.d().map_or(R::ZERO, |d| lp.value(d));
+        let v = self.violation_at(&|k| lp.value(k), d, tol, marks);
+        LpOutcome::verified(lp.result(), v.to_f64(), lp_settings)
+    }
+
+    /// The largest relative violation ([`Violation`]) of the printed program
+    /// at the point `x` (lambda first) with the margin variable at `d` (0
+    /// for the grip objective; each face row is then `F_i lambda - d >= 0`),
+    /// and at that point the limits at their bounds and the families
+    /// violated, into `marks` (relative tolerance `tol`).
+    pub(crate) fn violation_at<X: Fn(usize) -> R>(
+        &self,
+        x: &X,
+        d: R,
+        tol: f64,
+        marks: &mut Marks<'_>,
+    ) -> R {
         let mut v = Violation(R::ZERO);
         marks.clear();
-        self.rows_at(&|k| lp.value(k), |r| {
+        self.rows_at(x, |r| {
             if matches!(r.family, Family::Friction(_)) {
                 v.row(r.sum - d, r.abs + d.abs(), r.rel, r.b);
             } else {
@@ -276,7 +292,7 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
             }
             marks.mark(&r, tol);
         });
-        LpOutcome::verified(lp.result(), v.0.to_f64(), lp_settings)
+        v.0
     }
 }
 
@@ -338,7 +354,7 @@ impl Marks<'_> {
 #[cfg(test)]
 mod tests {
     extern crate std;
-    use super::{Family, Program, RowValue};
+    use super::{Blocking, ContactLimits, Family, Marks, Program, RowValue};
     use crate::cone::{self, ConeSettings};
     use crate::controller::request::{ForceRequest, Objective};
     use crate::force::ForceWorkspace;
@@ -398,11 +414,15 @@ mod tests {
         (sum, abs)
     }
 
+    /// One row as the test writes it: family, sum, sum of |terms|, relation, b.
+    type Row = (Family, f64, f64, Relation, f64);
+
     #[test]
     fn every_row_of_the_printed_program_at_a_point() {
         // Two hard fingers (l = 6), any G and J: rows_at reads them as
-        // numbers. The point has a negative normal component, so sums and
-        // sums of |terms| differ everywhere.
+        // numbers. The point x has a negative normal component, so sums and
+        // sums of |terms| differ everywhere; at y, G y = -g and every limit
+        // holds, so only the face rows (with d) can be violated.
         let g: [[f64; 6]; 6] = core::array::from_fn(|a| {
             core::array::from_fn(|k| ((a * 6 + k) % 7) as f64 - 3.0 + 0.25 * a as f64)
         });
@@ -430,9 +450,11 @@ mod tests {
             safety: 2.0,
             f_min: &[0.5, 0.25],
             f_max: &[4.0, f64::INFINITY],
-            tau_max: &[f64::INFINITY, 1.5],
+            tau_max: &[f64::INFINITY, 10.0],
         };
-        let rhs = [1.0, -2.0, 3.0, -4.0, 5.0, -6.0];
+        let x = [1.0, 0.2, -0.3, -2.0, -0.1, 0.4];
+        let y = [1.0, 0.2, -0.3, 2.0, -0.1, 0.4];
+        let rhs: [f64; 6] = core::array::from_fn(|a| terms(&g[a], &y).0);
         let program = Program {
             sys: &sys,
             faces,
@@ -440,47 +462,95 @@ mod tests {
             req: &req,
             rhs: &rhs,
         };
-        let x = [1.0, 0.2, -0.3, -2.0, -0.1, 0.4];
-        let mut rows = Vec::new();
-        program.rows_at(&|k| x[k], |r| rows.push(r));
-        let mut want: Vec<(Family, f64, f64, Relation, f64)> = Vec::new();
-        for a in 0..6 {
-            let (sum, abs) = terms(&g[a], &x);
-            want.push((Family::Equilibrium, sum, abs, Relation::Eq, rhs[a]));
-        }
         // The face rows built at load for (mu, upsilon), each entry after
         // the normal one times s = 2 (the cone of mu / s: see the module).
         let face_rows: Vec<(usize, Vec<f64>)> = cone::table_rows(&*sys, &cone, faces)
-            .map(|(o, f)| (o, f.to_vec()))
+            .map(|(o, f)| {
+                let scaled = f
+                    .iter()
+                    .enumerate()
+                    .map(|(k, &v)| if k == 0 { v } else { 2.0 * v })
+                    .collect();
+                (o, scaled)
+            })
             .collect();
         assert_eq!(face_rows.len(), 2 * 4);
-        for (o, f) in &face_rows {
-            let scaled: Vec<f64> = f
-                .iter()
-                .enumerate()
-                .map(|(k, &v)| if k == 0 { v } else { 2.0 * v })
-                .collect();
-            let (sum, abs) = terms(&scaled, &x[*o..*o + 3]);
-            want.push((Family::Friction(o / 3), sum, abs, Relation::Ge, 0.0));
-        }
-        want.push((Family::ForceMin(0), 1.0, 1.0, Relation::Ge, 0.5));
-        want.push((Family::ForceMax(0), 1.0, 1.0, Relation::Le, 4.0));
-        want.push((Family::ForceMin(1), -2.0, 2.0, Relation::Ge, 0.25));
-        // The budget row: the normal components' sum, -1, and |terms| 3.
-        want.push((Family::Budget, -1.0, 3.0, Relation::Le, 10.0));
-        let jt: Vec<f64> = (0..6).map(|k| j[k][1]).collect();
-        let (sum, abs) = terms(&jt, &x);
-        want.push((Family::Torque(1, true), sum, abs, Relation::Le, 1.5));
-        want.push((Family::Torque(1, false), sum, abs, Relation::Ge, -1.5));
-        assert_eq!(rows.len(), want.len());
-        for (k, (r, w)) in rows.iter().zip(&want).enumerate() {
+        let want = |p: &[f64; 6]| -> Vec<Row> {
+            let mut w = Vec::new();
+            for a in 0..6 {
+                let (sum, abs) = terms(&g[a], p);
+                w.push((Family::Equilibrium, sum, abs, Relation::Eq, rhs[a]));
+            }
+            for (o, f) in &face_rows {
+                let (sum, abs) = terms(f, &p[*o..*o + 3]);
+                w.push((Family::Friction(o / 3), sum, abs, Relation::Ge, 0.0));
+            }
+            let (n1, n2) = (p[0], p[3]);
+            w.push((Family::ForceMin(0), n1, n1.abs(), Relation::Ge, 0.5));
+            w.push((Family::ForceMax(0), n1, n1.abs(), Relation::Le, 4.0));
+            w.push((Family::ForceMin(1), n2, n2.abs(), Relation::Ge, 0.25));
+            // The budget row: the normal components' sum and |terms|.
+            w.push((
+                Family::Budget,
+                n1 + n2,
+                n1.abs() + n2.abs(),
+                Relation::Le,
+                10.0,
+            ));
+            let jt: Vec<f64> = (0..6).map(|k| j[k][1]).collect();
+            let (sum, abs) = terms(&jt, p);
+            w.push((Family::Torque(1, true), sum, abs, Relation::Le, 10.0));
+            w.push((Family::Torque(1, false), sum, abs, Relation::Ge, -10.0));
+            w
+        };
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
+        let mut rows = Vec::new();
+        program.rows_at(&|k| x[k], |r| rows.push(r));
+        let want_x = want(&x);
+        // At x: sum -1, |terms| 3 in the budget row.
+        assert_eq!((want_x[17].1, want_x[17].2), (-1.0, 3.0));
+        assert_eq!(rows.len(), want_x.len());
+        for (k, (r, w)) in rows.iter().zip(&want_x).enumerate() {
             assert_eq!((r.family, r.rel), (w.0, w.3), "row {k}");
-            let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
             assert!(
                 close(r.sum, w.1) && close(r.abs, w.2),
                 "row {k}: {r:?} vs {w:?}"
             );
             assert_eq!(r.b, w.4, "row {k}");
         }
+        // The violation at y with d = 2: each row's violation over
+        // 1 + |terms| + |b|, the face rows F_i lambda - d >= 0 with d a
+        // term of their own; only face rows are violated there.
+        let d = 2.0;
+        let (mut expected, mut others) = (0.0f64, 0.0f64);
+        for (family, sum, abs, rel, b) in want(&y) {
+            let friction = matches!(family, Family::Friction(_));
+            let (sum, abs) = if friction {
+                (sum - d, abs + d)
+            } else {
+                (sum, abs)
+            };
+            let v = match rel {
+                Relation::Eq => (sum - b).abs(),
+                Relation::Le => (sum - b).max(0.0),
+                Relation::Ge => (b - sum).max(0.0),
+            } / (1.0 + abs + b.abs());
+            if friction {
+                expected = expected.max(v);
+            } else {
+                others = others.max(v);
+            }
+        }
+        assert!(expected > 0.1 && others < 1e-15, "{expected} {others}");
+        let mut contacts = [ContactLimits::NONE; 2];
+        let mut joints = [None; 2];
+        let mut marks = Marks {
+            contacts: &mut contacts,
+            joints: &mut joints,
+            blocking: Blocking::default(),
+        };
+        let v = program.violation_at(&|k| y[k], d, 1e-9, &mut marks);
+        assert!(close(v, expected), "{v} vs {expected}");
+        assert!(marks.blocking.friction && !marks.blocking.force_limits);
     }
 }
