@@ -10,7 +10,8 @@
 #
 #   scripts/mutants.sh SLICE [BUDGET_SECONDS]
 #
-# SLICE: form | lp1_check | verify | force | force_check | cone | contact_forces | validate | list
+# SLICE: form | lp1_check | verify | force | force_check | cone | contact_forces
+#   | controller_program | controller_rest (parts of contact_forces) | validate | list
 # BUDGET_SECONDS (default 3600): the whole slice is stopped (SIGINT, so
 # cargo-mutants restores the source) when it runs over; the mutants not
 # reached are then simply absent from the slice's outcomes.
@@ -34,6 +35,8 @@ case "$slice" in
   force_check) file=kernel/src/closure/force_check.rs ;;
   cone) file=kernel/src/closure/cone.rs ;;
   contact_forces) file="kernel/src/controller/*.rs" ;;
+  controller_program) file=kernel/src/controller/program.rs ;;
+  controller_rest) file="kernel/src/controller/{kept,request}.rs" ;;
   validate) file=host/src/validate.rs ;;
   list)
     for f in kernel/src/closure/{form,lp1_check,force,force_check,cone}.rs kernel/src/lp/verify.rs "kernel/src/controller/*.rs" host/src/validate.rs; do
@@ -42,7 +45,7 @@ case "$slice" in
     exit 0
     ;;
   *)
-    echo "usage: scripts/mutants.sh form|lp1_check|verify|force|force_check|cone|contact_forces|validate|list [BUDGET_SECONDS]" >&2
+    echo "usage: scripts/mutants.sh form|lp1_check|verify|force|force_check|cone|contact_forces|controller_program|controller_rest|validate|list [BUDGET_SECONDS]" >&2
     exit 2
     ;;
 esac
@@ -57,7 +60,7 @@ case "$slice" in
   force) tests=(--lib --test force_closure --test lp2_oracle --test sf_cone --test thresholds --test force_check --test lp_capacity --test f32_front_door) ;;
   force_check) tests=(--test force_check --test force_closure) ;;
   cone) tests=(--lib --test cone --test sf_cone --test lp2_oracle --test force_closure --test front_door) ;;
-  contact_forces) tests=(--lib --test force_closure --test thresholds --test front_door --test grip) ;;
+  contact_forces | controller_program | controller_rest) tests=(--lib --test force_closure --test thresholds --test front_door --test grip) ;;
   validate) tests=(--lib --test validate_checks --test cli) ;;
 esac
 
