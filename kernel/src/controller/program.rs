@@ -436,13 +436,13 @@ mod tests {
             j: &j_rows,
             contacts: &contacts,
         };
-        let mut sys: Box<System<2, 64>> = Box::new(System::new());
+        let mut sys: Box<System<2, 64>> = Box::default();
         sys.from_matrices(&m, &Settings::DEFAULT).unwrap();
         let cone = ConeSettings {
             generators: 4,
             ..ConeSettings::DEFAULT
         };
-        let mut fw: Box<ForceWorkspace<400, 40, 64>> = Box::new(ForceWorkspace::new());
+        let mut fw: Box<ForceWorkspace<400, 40, 64>> = Box::default();
         fw.load_faces(&sys, &cone).unwrap();
         let (_, faces) = fw.split();
         let req = ForceRequest {

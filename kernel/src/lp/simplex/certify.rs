@@ -190,6 +190,8 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// `matrix`.
     pub(super) fn refine_rhs(&mut self, k: usize, nonbasic_only: bool, matrix: bool) {
         let (n, m) = (self.prog.n, self.prog.m);
+        let pos = self.cert.pos.get(..n).unwrap_or(&[]);
+        let xs = self.prog.x.get(..n).unwrap_or(&[]);
         let mut r = 0usize;
         for i in 0..m {
             if self.cert.mark.get(n + i).copied().unwrap_or(true) {
@@ -197,17 +199,21 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             }
             let row = self.cert.orig.get(i * n..i * n + n).unwrap_or(&[]);
             let mut sum = at(&self.prog.x, n + i);
-            for (j, &a) in row.iter().enumerate() {
-                let c = idx(&self.cert.pos, j);
+            let mut dst = if matrix {
+                self.tab.cells.get_mut(r * k..r * k + k)
+            } else {
+                None
+            };
+            for ((&a, &c), &xj) in row.iter().zip(pos).zip(xs) {
                 if c < k {
-                    if matrix {
-                        put(&mut self.tab.cells, r * k + c, a);
+                    if let Some(d) = dst.as_deref_mut().and_then(|d| d.get_mut(c)) {
+                        *d = a;
                     }
                     if nonbasic_only {
                         continue;
                     }
                 }
-                sum -= a * at(&self.prog.x, j);
+                sum -= a * xj;
             }
             put(&mut self.tab.scratch, r, sum);
             r += 1;
