@@ -185,3 +185,34 @@ fn an_lp2_verdict_in_the_band_stays_marginal_after_lp3() {
     assert!((d_lp2 - d).abs() <= 1e-2 * d, "d* {d_lp2} vs {d}");
     assert!(fc.marginal && r.marginal(), "{fc:?}");
 }
+
+/// An LP1 verdict inside the f32 band is flagged: the four frictionless
+/// contacts of `thresholds.rs`'s `lp1_grasp` (left (-1, 0) and right
+/// (1, eps) along x, bottom (0, -1) and top (1, 1) along y), whose exact
+/// LP1 d* is 2 eps / (1 + eps), with eps putting d* at 4 `closed_tol`:
+/// form closed, d* within 1 % of 4 `closed_tol`, marginal, while the rank
+/// decision itself is clear (rank(G_n) = 3 and not marginal at that eps:
+/// the flag is LP1's).
+#[test]
+fn an_lp1_verdict_in_the_band_is_marginal() {
+    let tol = Config::F32.tolerances.closed_tol;
+    let d = 4.0 * tol;
+    let eps = (d / (2.0 - d)) as f32;
+    let mut g = caps::GraspOf::<caps::Small, f32>::new(Space::Planar);
+    for (p, n) in [
+        ([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]),
+        ([1.0, eps, 0.0], [-1.0, 0.0, 0.0]),
+        ([0.0, -1.0, 0.0], [0.0, 1.0, 0.0]),
+        ([1.0, 1.0, 0.0], [0.0, -1.0, 0.0]),
+    ] {
+        g.push_contact(Contact::new(p, n, ContactModel::PwoF))
+            .unwrap();
+    }
+    let mut a = Box::new(Analyzer::<caps::Small, f32>::new());
+    let r = *a.analyze(&g).unwrap();
+    let fc = r.form_closure;
+    assert!(fc.closed && fc.rank_gn == 3, "{fc:?}");
+    let d_lp1 = fc.d.unwrap();
+    assert!((d_lp1 - d).abs() <= 1e-2 * d, "d* {d_lp1} vs {d}");
+    assert!(fc.marginal && r.marginal(), "{fc:?}");
+}

@@ -124,6 +124,36 @@ fn lp1_the_rank_test_needs_n_c_times_k_entries() {
     );
 }
 
+/// Two frictionless planar contacts facing each other on the x axis:
+/// n_c = 2 < k = 3, so the SVD of G_n^T (2 x 3) needs more entries for V
+/// (3 x 3 = 9) than for U (2 x 3 = 6): with 5 or 8 entries V's need is
+/// reported; with 9 the test runs (G_n has rank 1: not closed).
+#[test]
+fn lp1_the_rank_test_needs_k_squared_entries_for_v() {
+    let mut g = Grasp::<4, 1>::new(Space::Planar);
+    for (p, n) in [([-1.0, 0.0], [1.0, 0.0]), ([1.0, 0.0], [-1.0, 0.0])] {
+        let c = Contact::new([p[0], p[1], 0.0], [n[0], n[1], 0.0], ContactModel::PwoF);
+        g.push_contact(c).unwrap();
+    }
+    let mut sys = Sys::new();
+    g.system_into(&Settings::DEFAULT, &mut sys).unwrap();
+    let std = Lp1Variant::Standard;
+    // With 5 entries neither fits: the larger need, V's, is reported.
+    let mut ws = Box::new(ClosureWorkspace::<1000, 100, 5>::new());
+    assert_eq!(
+        form_closure(&sys, None, std, &Settings::DEFAULT, &LP, &mut ws),
+        Err(cap(Item::MatrixEntries, 9, 5))
+    );
+    let mut ws = Box::new(ClosureWorkspace::<1000, 100, 8>::new());
+    assert_eq!(
+        form_closure(&sys, None, std, &Settings::DEFAULT, &LP, &mut ws),
+        Err(cap(Item::MatrixEntries, 9, 8))
+    );
+    let mut ws = Box::new(ClosureWorkspace::<1000, 100, 9>::new());
+    let r = form_closure(&sys, None, std, &Settings::DEFAULT, &LP, &mut ws).unwrap();
+    assert!(!r.closed && r.rank_gn == 1, "{r:?}");
+}
+
 // ------------------------------------------------------------- LP2, LP3
 
 /// The squeeze of `kernel/tests/force_check.rs`: two planar HF contacts at
