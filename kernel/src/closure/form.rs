@@ -419,13 +419,7 @@ pub fn lp1_lambda<const T: usize, const L: usize, R: Real>(
     variant: Lp1Variant,
     out: &mut [R],
 ) -> Result<usize, Error> {
-    let (n_c, d) = match variant {
-        Lp1Variant::Binary => (ws.n_vars(), R::ZERO),
-        _ => {
-            let n_c = ws.n_vars().saturating_sub(1);
-            (n_c, ws.value(n_c))
-        }
-    };
+    let (n_c, d) = super::lp1_check::point_in(ws, variant);
     let Some(out) = out.get_mut(..n_c) else {
         return Err(Error::Dimension {
             name: 'x',
@@ -530,7 +524,7 @@ pub(crate) fn form_closure_checked<
     let r = solve_lp1(sys, &set, variant, lp_settings, lp)?;
     out.lp = Some(r);
     if r.status == Status::Optimal {
-        let violation = lp1_violation(sys, &set, variant, lp);
+        let violation = super::lp1_check::workspace_violation(sys, &set, variant, lp);
         if !crate::lp::verify::accepts(violation, lp_settings) {
             out.reason = Some(NotComputed::Inaccurate { violation });
             return Ok(out);
@@ -555,24 +549,4 @@ pub(crate) fn form_closure_checked<
         (_, status) => out.reason = Some(NotComputed::Solver(status)),
     }
     Ok(out)
-}
-
-/// Largest relative violation of the printed LP1 (or the variant's rows) by
-/// the point in `ws` ([`super::lp1_check::point_violation`]).
-fn lp1_violation<const C: usize, const N: usize, const T: usize, const L: usize, R: Real>(
-    sys: &System<C, N, R>,
-    set: &RowSet,
-    variant: Lp1Variant,
-    ws: &SimplexWorkspace<T, L, R>,
-) -> f64 {
-    let n_c = sys.n_c();
-    let (d, shift) = match variant {
-        Lp1Variant::Binary => (R::ONE, R::ZERO),
-        _ => {
-            let d = ws.value(n_c);
-            (d, d)
-        }
-    };
-    // lambda = mu + d (Standard, Signed) or lambda = x (Binary, lambda >= 1).
-    super::lp1_check::point_violation(sys, set, variant, |i| ws.value(i) + shift, d).to_f64()
 }
