@@ -54,8 +54,8 @@ esac
 # mutant's rebuild short; a mutant missed here could still be caught by
 # another binary, so "missed" is conservative).
 case "$slice" in
-  form) tests=(--lib --test form_closure --test thresholds --test lp_capacity) ;;
-  lp1_check) tests=(--test lp1_check --test form_closure) ;;
+  form) tests=(--lib --test form_closure --test thresholds --test lp_capacity --test lp1_check --test f32_front_door) ;;
+  lp1_check) tests=(--lib --test lp1_check --test form_closure) ;;
   verify) tests=(--lib --test lp1_check --test force_closure --test lp2_oracle) ;;
   force) tests=(--lib --test force_closure --test lp2_oracle --test sf_cone --test thresholds --test force_check --test lp_capacity --test f32_front_door) ;;
   force_check) tests=(--test force_check --test force_closure) ;;
