@@ -10,7 +10,8 @@
 #
 #   scripts/mutants.sh SLICE [BUDGET_SECONDS]
 #
-# SLICE: form | lp1_check | verify | force | force_check | cone | contact_forces
+# SLICE: form | lp1_check | verify | force | force_check | cone | force_verdict
+#   | exact | nguyen | contact_forces
 #   | controller_program | controller_rest (parts of contact_forces) | validate | list
 # BUDGET_SECONDS (default 3600): the whole slice is stopped (SIGINT, so
 # cargo-mutants restores the source) when it runs over; the mutants not
@@ -34,18 +35,21 @@ case "$slice" in
   force) file=kernel/src/closure/force.rs ;;
   force_check) file=kernel/src/closure/force_check.rs ;;
   cone) file=kernel/src/closure/cone.rs ;;
+  force_verdict) file=kernel/src/closure/force_verdict.rs ;;
+  exact) file=kernel/src/closure/exact.rs ;;
+  nguyen) file=kernel/src/closure/nguyen.rs ;;
   contact_forces) file="kernel/src/controller/*.rs" ;;
   controller_program) file=kernel/src/controller/program.rs ;;
   controller_rest) file="kernel/src/controller/{kept,request}.rs" ;;
   validate) file=host/src/validate.rs ;;
   list)
-    for f in kernel/src/closure/{form,lp1_check,force,force_check,cone}.rs kernel/src/lp/verify.rs "kernel/src/controller/*.rs" host/src/validate.rs; do
+    for f in kernel/src/closure/{form,lp1_check,force,force_check,force_verdict,cone,exact,nguyen}.rs kernel/src/lp/verify.rs "kernel/src/controller/*.rs" host/src/validate.rs; do
       echo "$f: $(cargo mutants --list --file "$f" | wc -l) mutants"
     done
     exit 0
     ;;
   *)
-    echo "usage: scripts/mutants.sh form|lp1_check|verify|force|force_check|cone|contact_forces|controller_program|controller_rest|validate|list [BUDGET_SECONDS]" >&2
+    echo "usage: scripts/mutants.sh form|lp1_check|verify|force|force_check|cone|force_verdict|exact|nguyen|contact_forces|controller_program|controller_rest|validate|list [BUDGET_SECONDS]" >&2
     exit 2
     ;;
 esac
@@ -60,6 +64,9 @@ case "$slice" in
   force) tests=(--lib --test force_closure --test lp2_oracle --test sf_cone --test thresholds --test force_check --test lp_capacity --test f32_front_door) ;;
   force_check) tests=(--test force_check --test force_closure) ;;
   cone) tests=(--lib --test cone --test sf_cone --test lp2_oracle --test force_closure --test front_door) ;;
+  force_verdict) tests=(--lib --test force_closure --test thresholds --test f32_front_door) ;;
+  exact) tests=(--lib --test exact_closure --test f32_front_door) ;;
+  nguyen) tests=(--lib --test form_closure --test f32_quality) ;;
   contact_forces | controller_program | controller_rest) tests=(--lib --test force_closure --test thresholds --test front_door --test grip) ;;
   validate) tests=(--lib --test validate_checks --test cli) ;;
 esac
