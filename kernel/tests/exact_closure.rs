@@ -194,3 +194,69 @@ fn the_face_capacity_bounds_the_refinement() {
         assert_eq!(socp::exact_margin(&sys, 1.0).closed(), mu1 > 0.75);
     }
 }
+
+/// The verdicts' names (the JSON and CSV values) and their display.
+#[test]
+fn exact_verdicts_have_their_names() {
+    for (v, name) in [
+        (ExactVerdict::Closed, "closed"),
+        (ExactVerdict::NotClosed, "not_closed"),
+        (ExactVerdict::Undecided, "undecided"),
+    ] {
+        assert_eq!(v.name(), name);
+        assert_eq!(v.to_string(), name);
+    }
+}
+
+/// Subspaces analysed for another system are refused, whether the number
+/// of wrench components or of force components differs: Example 1 with
+/// both contacts HF (l = 6) against its subspaces with contact 1 SF
+/// (l = 7; n_nu = 6 for both), and a planar grasp (n_nu = 3).
+#[test]
+fn subspaces_of_another_system_are_refused() {
+    use grasp_kernel::cone::ConeSettings;
+    use grasp_kernel::force::CapsForceWorkspace;
+    use grasp_kernel::subspace::{self, CapsWorkspace};
+    use grasp_kernel::{Contact, Grasp, SimplexSettings, Space};
+    let s = Settings::DEFAULT;
+    let mut sys = Box::new(Sys::new());
+    example_1::<16, 32>(1.0, 1.0)
+        .system_into(&s, &mut sys)
+        .unwrap();
+    let mut sws = Box::new(CapsWorkspace::new());
+    let sub = subspace::analyze(&*sys, &s, &mut sws).unwrap();
+    let mut hf = example_1::<16, 32>(1.0, 1.0);
+    hf.contacts_mut()[0].model = ContactModel::HF;
+    let mut planar = Grasp::<16, 32>::new(Space::Planar);
+    for x in [-1.0, 1.0] {
+        planar
+            .push_contact(Contact::new(
+                [x, 0.0, 0.0],
+                [-x, 0.0, 0.0],
+                ContactModel::HF,
+            ))
+            .unwrap();
+    }
+    let mut fws = Box::new(CapsForceWorkspace::new());
+    for other in [hf, planar] {
+        let mut o = Box::new(Sys::new());
+        other.system_into(&s, &mut o).unwrap();
+        assert!(o.l() != sys.l());
+        let e = grasp_kernel::exact::exact_closure(
+            &*o,
+            &sub,
+            &s,
+            &ConeSettings::DEFAULT,
+            &SimplexSettings::DEFAULT,
+            &mut fws,
+        );
+        assert_eq!(
+            e,
+            Err(grasp_kernel::Error::Dimension {
+                name: 'G',
+                expected: o.l(),
+                found: sub.l
+            })
+        );
+    }
+}
