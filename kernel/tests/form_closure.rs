@@ -722,6 +722,52 @@ fn nguyen_on_the_square() {
     ));
 }
 
+/// Nguyen's tolerances are checked (each finite and in [0, 1)), and the
+/// f32 defaults are the f64 ones times eps_f32 / eps_f64 = 2^29 exactly
+/// (1e-12 * 2^29 = 5.37e-4), chosen by `for_scalar`.
+#[test]
+fn nguyen_settings_are_checked_and_scaled_for_f32() {
+    let p = [[-1.0, 0.5], [1.0, -0.5], [0.5, -1.0], [-0.5, 1.0]];
+    let n = [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]];
+    let run = |ns: NguyenSettings| nguyen::nguyen_four(&p, &n, &S, &ns).map(|v| v.closed);
+    for name in ["parallel_tol", "coincide_tol", "interior_tol"] {
+        let with = |x: f64| {
+            let mut ns = NguyenSettings::DEFAULT;
+            match name {
+                "parallel_tol" => ns.parallel_tol = x,
+                "coincide_tol" => ns.coincide_tol = x,
+                _ => ns.interior_tol = x,
+            }
+            ns
+        };
+        for bad in [-1e-3, 1.0, 2.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            assert_eq!(
+                run(with(bad)),
+                Err(Error::BadSetting { name }),
+                "{name} = {bad}"
+            );
+        }
+        for good in [0.0, 1e-9, 0.5] {
+            assert_eq!(run(with(good)), Ok(true), "{name} = {good}");
+        }
+    }
+    let f32_tol = 1e-12 * 2f64.powi(29);
+    assert!((f32_tol - 5.3687e-4).abs() < 1e-8);
+    let f = NguyenSettings::F32;
+    assert_eq!(
+        (f.parallel_tol, f.coincide_tol, f.interior_tol),
+        (f32_tol, f32_tol, 0.0)
+    );
+    let d = NguyenSettings::DEFAULT;
+    assert_eq!(
+        (d.parallel_tol, d.coincide_tol, d.interior_tol),
+        (1e-12, 1e-12, 0.0)
+    );
+    assert_eq!(NguyenSettings::for_scalar::<f32>(), f);
+    assert_eq!(NguyenSettings::for_scalar::<f64>(), d);
+    assert_eq!(NguyenSettings::default(), d);
+}
+
 #[test]
 fn nguyen_two_cones_on_a_disc() {
     // c1 = (-0.8, -0.6), c2 = (0.8, -0.6) on the unit circle with inward
