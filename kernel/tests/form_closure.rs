@@ -768,6 +768,41 @@ fn nguyen_settings_are_checked_and_scaled_for_f32() {
     assert_eq!(NguyenSettings::default(), d);
 }
 
+/// A contact point with either coordinate not finite is an error naming
+/// the contact, for both tests.
+#[test]
+fn nguyen_refuses_points_that_are_not_finite() {
+    let n = [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]];
+    for bad in [[f64::NAN, 0.5], [1.0, f64::INFINITY]] {
+        let mut p = [[-1.0, 0.5], [1.0, -0.5], [0.5, -1.0], [-0.5, 1.0]];
+        p[2] = bad;
+        let e = nguyen::nguyen_four(&p, &n, &S, &NguyenSettings::DEFAULT);
+        assert!(
+            matches!(
+                e,
+                Err(Error::NonFinite {
+                    place: grasp_kernel::error::Place::Contact(2),
+                    ..
+                })
+            ),
+            "{e:?}"
+        );
+        let p2 = [[-0.8, -0.6], bad];
+        let n2 = [[0.8, 0.6], [-0.8, 0.6]];
+        let e = nguyen::nguyen_two_cones(&p2, &n2, &[1.0, 1.0], &S, &NguyenSettings::DEFAULT);
+        assert!(
+            matches!(
+                e,
+                Err(Error::NonFinite {
+                    place: grasp_kernel::error::Place::Contact(1),
+                    ..
+                })
+            ),
+            "{e:?}"
+        );
+    }
+}
+
 #[test]
 fn nguyen_two_cones_on_a_disc() {
     // c1 = (-0.8, -0.6), c2 = (0.8, -0.6) on the unit circle with inward

@@ -331,3 +331,32 @@ pub fn nguyen_two_cones<R: Real>(
     }
     Ok(four(&pts, &edges, &Tols::new(ns)))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::coefficients;
+
+    #[test]
+    fn coefficients_recompose_the_direction() {
+        // u = alpha a + beta b, checked by recomposing u, for a pair at
+        // 90 degrees (|a x b| = 2) and one at about 26.6 degrees.
+        for (u, a, b) in [
+            ([1.0, 0.0], [1.0, 1.0], [1.0, -1.0]),
+            ([0.3, -0.7], [1.0, 0.0], [2.0, 1.0]),
+        ] {
+            let (alpha, beta) = coefficients::<f64>(u, a, b);
+            for k in 0..2 {
+                let w = alpha * a[k] + beta * b[k];
+                assert!(
+                    (w - u[k]).abs() < 1e-15,
+                    "{u:?} = {alpha} {a:?} + {beta} {b:?}"
+                );
+            }
+        }
+        // (1, 0) = 0.5 (1, 1) + 0.5 (1, -1).
+        assert_eq!(
+            coefficients::<f64>([1.0, 0.0], [1.0, 1.0], [1.0, -1.0]),
+            (0.5, 0.5)
+        );
+    }
+}
