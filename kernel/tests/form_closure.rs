@@ -803,6 +803,29 @@ fn nguyen_refuses_points_that_are_not_finite() {
     }
 }
 
+/// Four lines of action through one point far from the origin (all
+/// concurrent: rank(G_n) <= 2, never form closed, margin -f64::MAX): the
+/// vertices computed for each pairing differ by rounding, about eps times
+/// their distance from the origin, which the coincidence test
+/// `|V2 - V1| <= coincide_tol (1 + |V1| + |V2|)` absorbs at every scale.
+#[test]
+fn nguyen_concurrent_lines_far_from_the_origin() {
+    for scale in [1.0, 1e3, 1e6] {
+        let p0 = [0.312_345_678 * scale, 0.456_789_123 * scale];
+        let angles: [f64; 4] = [0.1, 1.9, 3.6, 5.2];
+        let n: [[f64; 2]; 4] = angles.map(|a| [a.cos(), a.sin()]);
+        let reach = [0.37, 0.81, 0.55, 0.93];
+        let p: [[f64; 2]; 4] = core::array::from_fn(|i| {
+            let s = reach[i] * scale;
+            [p0[0] - s * n[i][0], p0[1] - s * n[i][1]]
+        });
+        let v = nguyen4(&p, &n);
+        assert!(!v.closed, "scale {scale}: {v:?}");
+        assert_eq!(v.margin, -f64::MAX, "scale {scale}: {v:?}");
+        assert!(v.pairing.is_some());
+    }
+}
+
 #[test]
 fn nguyen_two_cones_on_a_disc() {
     // c1 = (-0.8, -0.6), c2 = (0.8, -0.6) on the unit circle with inward
