@@ -824,6 +824,25 @@ fn nguyen_concurrent_lines_far_from_the_origin() {
         assert_eq!(v.margin, -f64::MAX, "scale {scale}: {v:?}");
         assert!(v.pairing.is_some());
     }
+    // At the rule's edge: lines a and b along x through P = (0.3, 0.4)
+    // (|P| = 0.5), c through P at 45 degrees, d vertical through
+    // P + (delta, 0). The pairing (a, b) is parallel; the other two have
+    // vertices P and P + (delta, 0), |V1| + |V2| = 1 to 1e-12, so the
+    // rule's bound is 2e-12: delta = 1.6e-12 coincides (a bound of
+    // 1 + |V1| |V2| = 1.25 would not), delta = 2.4e-12 does not.
+    let pc = [0.3, 0.4];
+    let h = core::f64::consts::FRAC_1_SQRT_2;
+    let n = [[1.0, 0.0], [-1.0, 0.0], [h, h], [0.0, 1.0]];
+    for (delta, concurrent) in [(1.6e-12, true), (2.4e-12, false)] {
+        let p = [
+            [pc[0] - 0.3, pc[1]],
+            [pc[0] + 0.4, pc[1]],
+            [pc[0] - 0.5 * h, pc[1] - 0.5 * h],
+            [pc[0] + delta, pc[1] - 0.6],
+        ];
+        let v = nguyen4(&p, &n);
+        assert_eq!(v.margin == -f64::MAX, concurrent, "delta {delta:e}: {v:?}");
+    }
 }
 
 #[test]
