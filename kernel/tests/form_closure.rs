@@ -845,6 +845,35 @@ fn nguyen_concurrent_lines_far_from_the_origin() {
     }
 }
 
+/// The margins worked by hand. The square of `nguyen_on_the_square`: the
+/// pairing (+x, +y), (-x, -y) has vertices (0.5, 0.5) and (-0.5, -0.5),
+/// and u = (1, 1) / sqrt 2 decomposes with coefficients 1 / sqrt 2 in both
+/// cones; the pairing (+x, -y), (-x, +y) ties with it exactly, and the
+/// first in order ([0, 2, 1, 3]) is reported. Two fingers facing each
+/// other on the x axis at mu = 1/2: the cone edges are (n +- mu t) /
+/// sqrt(1 + mu^2); pairing each finger's own edges gives vertices at the
+/// fingers and coefficients sqrt(1 + mu^2) / 2, but the crossed pairing
+/// [0, 3, 1, 2] has vertices (0, +-1/2) and u = (0, -1), whose coefficients
+/// are sqrt(1 + mu^2) = 1.118 (the largest).
+#[test]
+fn nguyen_margins_by_hand() {
+    let p = [[-1.0, 0.5], [1.0, -0.5], [0.5, -1.0], [-0.5, 1.0]];
+    let n = [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]];
+    let v = nguyen4(&p, &n);
+    assert!(v.closed);
+    assert!(
+        (v.margin - core::f64::consts::FRAC_1_SQRT_2).abs() < 1e-15,
+        "{v:?}"
+    );
+    assert_eq!(v.pairing, Some([0, 2, 1, 3]));
+    let p = [[-1.0, 0.0], [1.0, 0.0]];
+    let n = [[1.0, 0.0], [-1.0, 0.0]];
+    let v = nguyen::nguyen_two_cones(&p, &n, &[0.5, 0.5], &S, &NguyenSettings::DEFAULT).unwrap();
+    assert!(v.closed);
+    assert!((v.margin - 1.25f64.sqrt()).abs() < 1e-15, "{v:?}");
+    assert_eq!(v.pairing, Some([0, 3, 1, 2]));
+}
+
 #[test]
 fn nguyen_two_cones_on_a_disc() {
     // c1 = (-0.8, -0.6), c2 = (0.8, -0.6) on the unit circle with inward
