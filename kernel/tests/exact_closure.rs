@@ -260,3 +260,76 @@ fn subspaces_of_another_system_are_refused() {
         );
     }
 }
+
+/// The exact verdicts of `sys` with `settings` (default cones and simplex).
+fn exact_with(sys: &Sys, settings: &Settings) -> grasp_kernel::exact::ExactClosure {
+    use grasp_kernel::cone::ConeSettings;
+    use grasp_kernel::force::CapsForceWorkspace;
+    use grasp_kernel::subspace::{self, CapsWorkspace};
+    let mut sub_ws = Box::new(CapsWorkspace::new());
+    let mut ws = Box::new(CapsForceWorkspace::new());
+    let sub = subspace::analyze(sys, settings, &mut sub_ws).unwrap();
+    grasp_kernel::exact::exact_closure(
+        sys,
+        &sub,
+        settings,
+        &ConeSettings::DEFAULT,
+        &grasp_kernel::SimplexSettings::DEFAULT,
+        &mut ws,
+    )
+    .unwrap()
+}
+
+/// Two hard fingers facing each other on the x axis: G has rank 5 (no
+/// moment about their common line), so no cone closes the grasp; the
+/// verdict is given before any LP (no n_g, no d*).
+#[test]
+fn a_rank_deficient_grasp_is_not_closed_without_a_bracket() {
+    use grasp_kernel::{Contact, Grasp, Space};
+    let mut g = Grasp::<16, 32>::new(Space::Spatial);
+    for x in [-1.0, 1.0] {
+        let mut k = Contact::new([x, 0.0, 0.0], [-x, 0.0, 0.0], ContactModel::HF);
+        k.mu = 1.0;
+        g.push_contact(k).unwrap();
+    }
+    let mut sys = Box::new(Sys::new());
+    g.system_into(&Settings::DEFAULT, &mut sys).unwrap();
+    let k = exact_with(&sys, &Settings::DEFAULT);
+    assert_eq!(
+        (k.frictional_form_closure, k.force_closure),
+        (ExactVerdict::NotClosed, ExactVerdict::NotClosed)
+    );
+    assert_eq!(
+        (k.generators, k.d_inscribed, k.d_circumscribed),
+        (None, None, None)
+    );
+}
+
+/// Closed means d* > closed_tol (SPEC.md section 5): with closed_tol set to
+/// Example 1's inscribed d* at n_g = 8 exactly, that bracket proves
+/// nothing (nor does the circumscribed one, above it) and closure is proved
+/// at n_g = 16, whose inscribed cone is larger.
+#[test]
+fn an_inscribed_d_at_closed_tol_does_not_prove_closure() {
+    let mut sys = Box::new(Sys::new());
+    example_1::<16, 32>(1.0, 1.0)
+        .system_into(&Settings::DEFAULT, &mut sys)
+        .unwrap();
+    let k = exact_with(&sys, &Settings::DEFAULT);
+    assert_eq!(
+        (k.frictional_form_closure, k.generators),
+        (ExactVerdict::Closed, Some(8))
+    );
+    let d8 = k.d_inscribed.unwrap();
+    let at = Settings {
+        closed_tol: d8,
+        ..Settings::DEFAULT
+    };
+    let k = exact_with(&sys, &at);
+    assert_eq!(
+        (k.frictional_form_closure, k.generators),
+        (ExactVerdict::Closed, Some(16)),
+        "{k:?}"
+    );
+    assert!(k.d_inscribed.unwrap() > d8);
+}
