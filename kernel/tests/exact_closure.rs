@@ -333,3 +333,38 @@ fn an_inscribed_d_at_closed_tol_does_not_prove_closure() {
     );
     assert!(k.d_inscribed.unwrap() > d8);
 }
+
+/// Force closure for the exact cones is frictional form closure and
+/// N(G) ∩ N(J^T) = 0: Example 1's contacts with no hand (N(J^T) is all of
+/// R^l) are not force closed, and with a hand that can press every
+/// component (three prismatic joints at each contact and a revolute one
+/// about contact 1's normal for its torsion: J has rank l = 7) they are.
+#[test]
+fn exact_force_closure_needs_the_hand() {
+    use grasp_kernel::Joint;
+    let mut bare = Box::new(Sys::new());
+    example_1::<16, 32>(1.0, 1.0)
+        .system_into(&Settings::DEFAULT, &mut bare)
+        .unwrap();
+    let k = exact_with(&bare, &Settings::DEFAULT);
+    assert_eq!(
+        (k.frictional_form_closure, k.force_closure),
+        (ExactVerdict::Closed, ExactVerdict::NotClosed)
+    );
+    let mut g = example_1::<16, 32>(1.0, 1.0);
+    for mask in [0b01, 0b10] {
+        for axis in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]] {
+            g.push_joint(Joint::prismatic(axis, mask)).unwrap();
+        }
+    }
+    g.push_joint(Joint::revolute([-0.8, -0.6, 0.0], [0.8, 0.6, 0.0], 0b01))
+        .unwrap();
+    let mut sys = Box::new(Sys::new());
+    g.system_into(&Settings::DEFAULT, &mut sys).unwrap();
+    let k = exact_with(&sys, &Settings::DEFAULT);
+    assert_eq!(
+        (k.frictional_form_closure, k.force_closure),
+        (ExactVerdict::Closed, ExactVerdict::Closed),
+        "{k:?}"
+    );
+}
