@@ -368,3 +368,52 @@ fn exact_force_closure_needs_the_hand() {
         "{k:?}"
     );
 }
+
+/// The exact verdicts of `sys` in a force workspace of `T` tableau
+/// entries, `L` lines and `F` face entries.
+fn exact_in<const T: usize, const L: usize, const F: usize>(
+    sys: &Sys,
+) -> Result<grasp_kernel::exact::ExactClosure, grasp_kernel::Error> {
+    use grasp_kernel::cone::ConeSettings;
+    use grasp_kernel::force::ForceWorkspace;
+    use grasp_kernel::subspace::{self, CapsWorkspace};
+    let s = Settings::DEFAULT;
+    let mut sub_ws = Box::new(CapsWorkspace::new());
+    let sub = subspace::analyze(sys, &s, &mut sub_ws).unwrap();
+    let mut ws = Box::new(ForceWorkspace::<T, L, F>::new());
+    grasp_kernel::exact::exact_closure(
+        sys,
+        &sub,
+        &s,
+        &ConeSettings::DEFAULT,
+        &grasp_kernel::SimplexSettings::DEFAULT,
+        &mut ws,
+    )
+}
+
+/// The refinement stops at the largest n_g whose LP2 fits the workspace.
+/// Example 1 (SF + HF: 3 n_g face rows) has LP2 with l + 1 = 8 variables
+/// and 6 + 3 n_g + 1 rows: 15 + 3 n_g lines. With 32 lines n_g = 5 fits
+/// (30) and 6 does not (33): the verdict is proved at n_g = 5 (mu = 1:
+/// the inscribed pentagon's mu cos(pi / 5) = 0.81 > 0.75). With 40 face
+/// entries (4 per row) only n_g = 3 fits (36; 4 needs 48), where neither
+/// bracket decides (mu cos(pi / 3) = 0.5 < 0.75 < mu / cos(pi / 3)).
+#[test]
+fn the_refinement_stops_where_the_workspace_ends() {
+    let mut sys = Box::new(Sys::new());
+    example_1::<16, 32>(1.0, 1.0)
+        .system_into(&Settings::DEFAULT, &mut sys)
+        .unwrap();
+    let k = exact_in::<4096, 32, 128>(&sys).unwrap();
+    assert_eq!(
+        (k.frictional_form_closure, k.generators),
+        (ExactVerdict::Closed, Some(5)),
+        "{k:?}"
+    );
+    let k = exact_in::<4096, 64, 40>(&sys).unwrap();
+    assert_eq!(
+        (k.frictional_form_closure, k.generators),
+        (ExactVerdict::Undecided, Some(3)),
+        "{k:?}"
+    );
+}
