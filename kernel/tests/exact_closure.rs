@@ -146,6 +146,15 @@ fn example_1<const C: usize, const Q: usize>(mu1: f64, mu2: f64) -> grasp_kernel
     g
 }
 
+/// The system of [`example_1`] (no hand) at the shipped capacity.
+fn example_1_system(mu1: f64, mu2: f64) -> Box<Sys> {
+    let mut sys = Box::new(Sys::new());
+    example_1::<16, 32>(mu1, mu2)
+        .system_into(&Settings::DEFAULT, &mut sys)
+        .unwrap();
+    sys
+}
+
 /// The analyzer's exact verdict (which reuses its own LP2) is the
 /// stand-alone one; it is computed only when switched on (the default is
 /// off, so a controller does not pay for it).
@@ -261,23 +270,30 @@ fn subspaces_of_another_system_are_refused() {
     }
 }
 
-/// The exact verdicts of `sys` with `settings` (default cones and simplex).
-fn exact_with(sys: &Sys, settings: &Settings) -> grasp_kernel::exact::ExactClosure {
-    use grasp_kernel::cone::ConeSettings;
-    use grasp_kernel::force::CapsForceWorkspace;
+/// The exact verdicts of `sys` with `settings` (default cones and simplex)
+/// in the force workspace `ws`.
+fn exact_run<const T: usize, const L: usize, const F: usize>(
+    sys: &Sys,
+    settings: &Settings,
+    ws: &mut grasp_kernel::force::ForceWorkspace<T, L, F>,
+) -> Result<grasp_kernel::exact::ExactClosure, grasp_kernel::Error> {
     use grasp_kernel::subspace::{self, CapsWorkspace};
     let mut sub_ws = Box::new(CapsWorkspace::new());
-    let mut ws = Box::new(CapsForceWorkspace::new());
     let sub = subspace::analyze(sys, settings, &mut sub_ws).unwrap();
     grasp_kernel::exact::exact_closure(
         sys,
         &sub,
         settings,
-        &ConeSettings::DEFAULT,
+        &grasp_kernel::cone::ConeSettings::DEFAULT,
         &grasp_kernel::SimplexSettings::DEFAULT,
-        &mut ws,
+        ws,
     )
-    .unwrap()
+}
+
+/// [`exact_run`] at the shipped capacity.
+fn exact_with(sys: &Sys, settings: &Settings) -> grasp_kernel::exact::ExactClosure {
+    let mut ws = Box::new(grasp_kernel::force::CapsForceWorkspace::new());
+    exact_run(sys, settings, &mut ws).unwrap()
 }
 
 /// Two hard fingers facing each other on the x axis: G has rank 5 (no
@@ -311,10 +327,7 @@ fn a_rank_deficient_grasp_is_not_closed_without_a_bracket() {
 /// at n_g = 16, whose inscribed cone is larger.
 #[test]
 fn an_inscribed_d_at_closed_tol_does_not_prove_closure() {
-    let mut sys = Box::new(Sys::new());
-    example_1::<16, 32>(1.0, 1.0)
-        .system_into(&Settings::DEFAULT, &mut sys)
-        .unwrap();
+    let sys = example_1_system(1.0, 1.0);
     let k = exact_with(&sys, &Settings::DEFAULT);
     assert_eq!(
         (k.frictional_form_closure, k.generators),
@@ -342,10 +355,7 @@ fn an_inscribed_d_at_closed_tol_does_not_prove_closure() {
 #[test]
 fn exact_force_closure_needs_the_hand() {
     use grasp_kernel::Joint;
-    let mut bare = Box::new(Sys::new());
-    example_1::<16, 32>(1.0, 1.0)
-        .system_into(&Settings::DEFAULT, &mut bare)
-        .unwrap();
+    let bare = example_1_system(1.0, 1.0);
     let k = exact_with(&bare, &Settings::DEFAULT);
     assert_eq!(
         (k.frictional_form_closure, k.force_closure),
@@ -374,21 +384,8 @@ fn exact_force_closure_needs_the_hand() {
 fn exact_in<const T: usize, const L: usize, const F: usize>(
     sys: &Sys,
 ) -> Result<grasp_kernel::exact::ExactClosure, grasp_kernel::Error> {
-    use grasp_kernel::cone::ConeSettings;
-    use grasp_kernel::force::ForceWorkspace;
-    use grasp_kernel::subspace::{self, CapsWorkspace};
-    let s = Settings::DEFAULT;
-    let mut sub_ws = Box::new(CapsWorkspace::new());
-    let sub = subspace::analyze(sys, &s, &mut sub_ws).unwrap();
-    let mut ws = Box::new(ForceWorkspace::<T, L, F>::new());
-    grasp_kernel::exact::exact_closure(
-        sys,
-        &sub,
-        &s,
-        &ConeSettings::DEFAULT,
-        &grasp_kernel::SimplexSettings::DEFAULT,
-        &mut ws,
-    )
+    let mut ws = Box::new(grasp_kernel::force::ForceWorkspace::<T, L, F>::new());
+    exact_run(sys, &Settings::DEFAULT, &mut ws)
 }
 
 /// The refinement stops at the largest n_g whose LP2 fits the workspace.
@@ -400,10 +397,7 @@ fn exact_in<const T: usize, const L: usize, const F: usize>(
 /// bracket decides (mu cos(pi / 3) = 0.5 < 0.75 < mu / cos(pi / 3)).
 #[test]
 fn the_refinement_stops_where_the_workspace_ends() {
-    let mut sys = Box::new(Sys::new());
-    example_1::<16, 32>(1.0, 1.0)
-        .system_into(&Settings::DEFAULT, &mut sys)
-        .unwrap();
+    let sys = example_1_system(1.0, 1.0);
     let k = exact_in::<4096, 32, 128>(&sys).unwrap();
     assert_eq!(
         (k.frictional_form_closure, k.generators),
