@@ -32,7 +32,7 @@ BUGS = [
      [("kernel/src/closure/form.rs",
        "out.closed = r.objective > settings.closed_tol;",
        "out.closed = r.objective > 0.0;"),
-      ("kernel/src/closure/force.rs",
+      ("kernel/src/closure/force_verdict.rs",
        "Some(d) if d <= closed_tol =>",
        "Some(d) if d <= 0.0 =>")]),
     ("SF cone ignoring the characteristic length (`bt = torsion`)",
