@@ -31,7 +31,7 @@
 use crate::cone::{self, ConeSettings};
 use crate::error::Error;
 use crate::force::{self, LpOutcome};
-use crate::linalg::mat::dot_abs;
+use crate::linalg::mat::{at, dot_abs};
 use crate::linalg::real::Real;
 use crate::lp::verify::Violation;
 use crate::mat::Mat;
@@ -71,17 +71,36 @@ pub(crate) struct RowValue<R: Real> {
 
 impl<R: Real> RowValue<R> {
     /// Whether the row holds with equality, to `tol` relative to its terms.
+    #[cfg(test)]
     pub(crate) fn at_bound(&self, tol: f64) -> bool {
-        let tol = R::from_f64(tol);
-        (self.sum - self.b).abs() <= tol * (R::ONE + self.abs + self.b.abs())
+        self.check(R::from_f64(tol)).at
     }
 
     /// Whether the row is violated by more than `tol` relative to its terms.
+    #[cfg(test)]
     pub(crate) fn violated(&self, tol: f64) -> bool {
-        let mut v = Violation(R::ZERO);
-        v.row(self.sum, self.abs, self.rel, self.b);
-        v.0 > R::from_f64(tol)
+        self.check(R::from_f64(tol)).bad
     }
+
+    /// The row's relative violation ([`Violation::relative`]) and whether
+    /// it is at its bound and violated, to `tol` relative to its terms.
+    #[inline]
+    fn check(&self, tol: R) -> RowCheck<R> {
+        let scale = R::ONE + self.abs + self.b.abs();
+        let viol = Violation::relative(self.sum, self.abs, self.rel, self.b);
+        RowCheck {
+            viol,
+            at: (self.sum - self.b).abs() <= tol * scale,
+            bad: viol > tol,
+        }
+    }
+}
+
+/// What [`RowValue::check`] finds.
+struct RowCheck<R> {
+    viol: R,
+    at: bool,
+    bad: bool,
 }
 
 /// The data of one cycle's program: the system with its face rows, the
@@ -172,13 +191,14 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
     }
 
     /// Every row of the printed program (and every finite bound on a normal
-    /// component) at the point `x` (lambda first), recomputed from G, the
-    /// face rows, J and the limits, not from the simplex's tableau.
-    pub(crate) fn rows_at<X: Fn(usize) -> R>(&self, x: &X, mut f: impl FnMut(RowValue<R>)) {
+    /// component) at the point `x` (lambda, l entries; anything after them
+    /// is not read), recomputed from G, the face rows, J and the limits, not
+    /// from the simplex's tableau.
+    pub(crate) fn rows_at(&self, x: &[R], mut f: impl FnMut(RowValue<R>)) {
         let (sys, req) = (self.sys, self.req);
         let l = sys.l();
         for a in 0..sys.n_nu() {
-            let (sum, abs) = dot_abs(sys.g.row(a).iter().copied(), (0..l).map(x));
+            let (sum, abs) = dot_abs(sys.g.row(a).iter().copied(), x.iter().copied());
             let b = self.rhs.get(a).copied().unwrap_or(R::ZERO);
             f(RowValue {
                 family: Family::Equilibrium,
@@ -200,7 +220,8 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
                 .iter()
                 .enumerate()
                 .map(|(k, &v)| if k == 0 { v } else { v * s });
-            let (sum, abs) = dot_abs(scaled, (offset..offset + face.len()).map(x));
+            let xs = x.get(offset..offset + face.len()).unwrap_or(&[]);
+            let (sum, abs) = dot_abs(scaled, xs.iter().copied());
             f(RowValue {
                 family: Family::Friction(contact),
                 sum,
@@ -211,7 +232,7 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
         }
         let mut normal_sum = (R::ZERO, R::ZERO);
         for (i, b) in sys.blocks().iter().enumerate() {
-            let n = x(b.offset);
+            let n = at(x, b.offset);
             normal_sum = (normal_sum.0 + n, normal_sum.1 + n.abs());
             let (lo, hi) = req.normal_bounds::<R>(i);
             for (bound, family, rel) in [
@@ -240,7 +261,7 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
         }
         for q in 0..sys.n_q() {
             if let Some(t) = req.torque_limit::<R>(q) {
-                let (sum, abs) = dot_abs((0..l).map(|k| sys.j.get(k, q)), (0..l).map(x));
+                let (sum, abs) = dot_abs((0..l).map(|k| sys.j.get(k, q)), x.iter().copied());
                 for (upper, rel, b) in [(true, Relation::Le, t), (false, Relation::Ge, -t)] {
                     f(RowValue {
                         family: Family::Torque(q, upper),
@@ -266,7 +287,7 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
     ) -> LpOutcome {
         let tol = crate::lp::verify::tolerance(lp_settings);
         let d = self.d().map_or(R::ZERO, |d| lp.value(d));
-        let v = self.violation_at(&|k| lp.value(k), d, tol, marks);
+        let v = self.violation_at(lp.solution(), d, tol, marks);
         LpOutcome::verified(lp.result(), v.to_f64(), lp_settings)
     }
 
@@ -275,22 +296,24 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
     /// for the grip objective; each face row is then `F_i lambda - d >= 0`),
     /// and at that point the limits at their bounds and the families
     /// violated, into `marks` (relative tolerance `tol`).
-    pub(crate) fn violation_at<X: Fn(usize) -> R>(
+    pub(crate) fn violation_at(
         &self,
-        x: &X,
+        x: &[R],
         d: R,
         tol: f64,
         marks: &mut Marks<'_>,
     ) -> R {
         let mut v = Violation(R::ZERO);
+        let tol_r = R::from_f64(tol);
         marks.clear();
         self.rows_at(x, |r| {
-            if matches!(r.family, Family::Friction(_)) {
+            let c = r.check(tol_r);
+            if d != R::ZERO && matches!(r.family, Family::Friction(_)) {
                 v.row(r.sum - d, r.abs + d.abs(), r.rel, r.b);
             } else {
-                v.row(r.sum, r.abs, r.rel, r.b);
+                v.add(c.viol);
             }
-            marks.mark(&r, tol);
+            marks.mark(&r, &c);
         });
         v.0
     }
@@ -315,8 +338,8 @@ impl Marks<'_> {
     /// Records row `r`: at its bound, violated (relative tolerance `tol`).
     /// A family blocks when one of its rows is violated or at its bound at
     /// the last point (the equilibrium rows: violated).
-    fn mark<R: Real>(&mut self, r: &RowValue<R>, tol: f64) {
-        let (at, bad) = (r.at_bound(tol), r.violated(tol));
+    fn mark<R: Real>(&mut self, r: &RowValue<R>, c: &RowCheck<R>) {
+        let (at, bad) = (c.at, c.bad);
         let b = &mut self.blocking;
         match r.family {
             Family::Equilibrium => b.equilibrium |= bad,
@@ -505,7 +528,7 @@ mod tests {
         };
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
         let mut rows = Vec::new();
-        program.rows_at(&|k| x[k], |r| rows.push(r));
+        program.rows_at(&x, |r| rows.push(r));
         let want_x = want(&x);
         // At x: sum -1, |terms| 3 in the budget row.
         assert_eq!((want_x[17].1, want_x[17].2), (-1.0, 3.0));
@@ -549,7 +572,7 @@ mod tests {
             joints: &mut joints,
             blocking: Blocking::default(),
         };
-        let v = program.violation_at(&|k| y[k], d, 1e-9, &mut marks);
+        let v = program.violation_at(&y, d, 1e-9, &mut marks);
         assert!(close(v, expected), "{v} vs {expected}");
         assert!(marks.blocking.friction && !marks.blocking.force_limits);
     }

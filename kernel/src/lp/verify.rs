@@ -69,6 +69,13 @@ impl<R: Real> Violation<R> {
     /// Row `sum_k terms (rel) b` with `sum` its value and `abs` the sum of the
     /// absolute values of its terms: `violation / (1 + abs + |b|)`.
     pub(crate) fn row(&mut self, sum: R, abs: R, rel: Relation, b: R) {
+        self.add(Self::relative(sum, abs, rel, b));
+    }
+
+    /// The relative violation of one row (as [`row`](Self::row) measures
+    /// it), NaN as infinite.
+    #[inline]
+    pub(crate) fn relative(sum: R, abs: R, rel: Relation, b: R) -> R {
         let v = match rel {
             Relation::Eq => (sum - b).abs(),
             Relation::Le => (sum - b).max(R::ZERO),
@@ -76,11 +83,13 @@ impl<R: Real> Violation<R> {
         };
         let r = v / (R::ONE + abs + b.abs());
         // A NaN violation counts as infinite.
-        self.0 = if r.is_nan() {
-            R::INFINITY
-        } else {
-            self.0.max(r)
-        };
+        if r.is_nan() { R::INFINITY } else { r }
+    }
+
+    /// Takes in a relative violation from [`relative`](Self::relative).
+    #[inline]
+    pub(crate) fn add(&mut self, r: R) {
+        self.0 = self.0.max(r);
     }
 
     /// Row `a . x (rel) b`.

@@ -63,6 +63,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     pub(super) fn reinvert(&mut self, s: &SimplexSettings) {
         let (n, m) = (self.prog.n, self.prog.m);
         let lines = n + m;
+        self.cert.lu_k = 0;
         for b in self.cert.mark.iter_mut().take(lines) {
             *b = false;
         }
@@ -172,12 +173,14 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             }
         }
         // Basic logicals: their rows' activities.
-        for i in 0..m {
-            let v = n + i;
-            if self.cert.mark.get(v).copied().unwrap_or(false) {
-                let row = self.cert.orig.get(i * n..i * n + n).unwrap_or(&[]);
-                let a = dot(row, self.prog.x.get(..n).unwrap_or(&[]));
-                put(&mut self.prog.x, v, a);
+        let (xs, xl) = self.prog.x.split_at_mut(n.min(L));
+        let marks = self.cert.mark.get(n..).unwrap_or(&[]);
+        if n > 0 {
+            let rows = self.cert.orig.chunks_exact(n).zip(marks).zip(xl.iter_mut());
+            for ((row, &basic), x) in rows.take(m) {
+                if basic {
+                    *x = dot(row, xs);
+                }
             }
         }
         self.prog.x.iter().take(n + m).all(|x| !x.is_nan())
@@ -227,10 +230,17 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         if k == 0 {
             return true;
         }
-        self.refine_rhs(k, true, true);
-        // Factor in place: cells[r * k + c]; row interchanges in piv.
-        if !lu::factor(&mut self.tab.cells, k, &mut self.cert.piv) {
-            return false;
+        if self.cert.lu_k == k {
+            // The factors of this basis's system are still in place.
+            self.refine_rhs(k, true, false);
+        } else {
+            self.cert.lu_k = 0;
+            self.refine_rhs(k, true, true);
+            // Factor in place: cells[r * k + c]; row interchanges in piv.
+            if !lu::factor(&mut self.tab.cells, k, &mut self.cert.piv) {
+                return false;
+            }
+            self.cert.lu_k = k;
         }
         // Solve, set the basics, then correct once with the residual.
         for pass in 0..2 {
@@ -238,17 +248,13 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 self.refine_rhs(k, false, false);
             }
             lu::solve(&self.tab.cells, k, &self.cert.piv, &mut self.tab.scratch);
-            for i in 0..self.prog.m {
-                let v = idx(&self.tab.row_var, i);
-                let c = idx(&self.cert.pos, v.min(self.prog.n.saturating_sub(1)));
-                if v < self.prog.n && c < k {
+            // Each basic structural has its column c < k (the others
+            // usize::MAX).
+            let n = self.prog.n;
+            for (x, &c) in self.prog.x.iter_mut().zip(&self.cert.pos).take(n) {
+                if c < k {
                     let dx = at(&self.tab.scratch, c);
-                    let x = if pass == 0 {
-                        dx
-                    } else {
-                        at(&self.prog.x, v) + dx
-                    };
-                    put(&mut self.prog.x, v, x);
+                    *x = if pass == 0 { dx } else { *x + dx };
                 }
             }
         }

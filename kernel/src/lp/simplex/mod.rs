@@ -414,6 +414,14 @@ struct Certify<const T: usize, const L: usize, R: Real> {
     pos: [usize; L],
     /// Row interchanges of the refinement LU.
     piv: [usize; L],
+    /// The order k of the LU the tableau's storage holds, 0 for none: the
+    /// factors of the basic structural columns of the current basis, left
+    /// by a refinement, so the next one (a re-solve with new row ranges,
+    /// whose rows and basis are unchanged) solves with them instead of
+    /// factoring again. Cleared by everything that writes the storage or
+    /// changes the basis (a new program, a solve's start, a pivot, a
+    /// column deletion, a re-inversion).
+    lu_k: usize,
 }
 
 /// Pricing and the ratio test.
@@ -467,6 +475,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 mark: [false; L],
                 pos: [0; L],
                 piv: [0; L],
+                lu_k: 0,
             },
             price: Pricing {
                 cost1: [R::ZERO; L],

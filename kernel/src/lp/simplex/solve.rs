@@ -86,6 +86,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// (`Some` with the infeasible result) and the equilibration.
     pub(super) fn prepare(&mut self) -> Option<SimplexResult> {
         let nv = self.prog.n + self.prog.m;
+        self.cert.lu_k = 0;
         for f in self.scale.unscale.iter_mut().take(nv) {
             *f = R::ONE;
         }
