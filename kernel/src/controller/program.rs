@@ -296,13 +296,7 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
     /// for the grip objective; each face row is then `F_i lambda - d >= 0`),
     /// and at that point the limits at their bounds and the families
     /// violated, into `marks` (relative tolerance `tol`).
-    pub(crate) fn violation_at(
-        &self,
-        x: &[R],
-        d: R,
-        tol: f64,
-        marks: &mut Marks<'_>,
-    ) -> R {
+    pub(crate) fn violation_at(&self, x: &[R], d: R, tol: f64, marks: &mut Marks<'_>) -> R {
         let mut v = Violation(R::ZERO);
         let tol_r = R::from_f64(tol);
         marks.clear();

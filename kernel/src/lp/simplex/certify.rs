@@ -2,6 +2,7 @@
 //! check of the tableau against the original rows, the recomputation of the
 //! basic values (refinement) and the rebuild of the tableau (re-inversion).
 
+use super::ratio::line_infeasibility;
 use super::{SimplexSettings, SimplexWorkspace, put_bool};
 use crate::linalg::lu;
 use crate::linalg::real::Real;
@@ -127,23 +128,12 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// singular to working precision (the point is left as it was).
     pub(super) fn refine(&mut self) -> bool {
         let (n, m) = (self.prog.n, self.prog.m);
-        for b in self.cert.mark.iter_mut().take(n + m) {
-            *b = false;
-        }
-        for p in self.cert.pos.iter_mut().take(n) {
-            *p = usize::MAX;
-        }
-        let mut k = 0usize;
-        for i in 0..m {
-            let v = idx(&self.tab.row_var, i);
-            put_bool(&mut self.cert.mark, v, true);
-            if v < n {
-                if let Some(p) = self.cert.pos.get_mut(v) {
-                    *p = k;
-                }
-                k += 1;
-            }
-        }
+        // A kept LU is of this basis: its marks are still in place.
+        let k = if self.cert.lu_k > 0 {
+            self.cert.lu_k
+        } else {
+            self.mark_basics()
+        };
         // The residuals of the rows with a non-basic logical first: when
         // they are at rounding level the point is already the solution of
         // the system (to working precision) and the LU is skipped.
@@ -184,6 +174,30 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             }
         }
         self.prog.x.iter().take(n + m).all(|x| !x.is_nan())
+    }
+
+    /// Marks the basic lines (`mark`) and gives each basic structural its
+    /// column in the refinement system (`pos`, in row order; the others
+    /// `usize::MAX`); returns their number k.
+    pub(super) fn mark_basics(&mut self) -> usize {
+        let (n, m) = (self.prog.n, self.prog.m);
+        for b in self.cert.mark.iter_mut().take(n + m) {
+            *b = false;
+        }
+        for p in self.cert.pos.iter_mut().take(n) {
+            *p = usize::MAX;
+        }
+        let mut k = 0usize;
+        for &v in self.tab.row_var.iter().take(m) {
+            put_bool(&mut self.cert.mark, v, true);
+            if v < n {
+                if let Some(p) = self.cert.pos.get_mut(v) {
+                    *p = k;
+                }
+                k += 1;
+            }
+        }
+        k
     }
 
     /// Residual `s_i - a_i^T x` of each row with a non-basic logical, in
@@ -234,7 +248,6 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             // The factors of this basis's system are still in place.
             self.refine_rhs(k, true, false);
         } else {
-            self.cert.lu_k = 0;
             self.refine_rhs(k, true, true);
             // Factor in place: cells[r * k + c]; row interchanges in piv.
             if !lu::factor(&mut self.tab.cells, k, &mut self.cert.piv) {
@@ -264,9 +277,10 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// Whether every basic variable is within its bounds (to the feasibility
     /// tolerance).
     pub(super) fn basics_feasible(&self, s: &SimplexSettings) -> bool {
-        (0..self.prog.m).all(|i| {
-            let v = idx(&self.tab.row_var, i);
-            self.infeasibility(i, s) == R::ZERO && !at(&self.prog.x, v).is_nan()
+        self.tab.row_var.iter().take(self.prog.m).all(|&v| {
+            let x = at(&self.prog.x, v);
+            let (lo, hi) = (at(&self.prog.lo, v), at(&self.prog.hi, v));
+            line_infeasibility(x, lo, hi, s) == R::ZERO && !x.is_nan()
         })
     }
 }
@@ -281,4 +295,76 @@ const REFINE_TOL_EPS: f64 = 1e-13 / f64::EPSILON;
 #[inline]
 fn refine_tol<R: Real>() -> R {
     R::from_f64(REFINE_TOL_EPS) * R::EPSILON
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Relation, SimplexSettings, SimplexWorkspace, Status};
+
+    const S: SimplexSettings = SimplexSettings::DEFAULT;
+
+    /// max x + y on x + 2y <= 4, 3x + y <= 6: the optimum (1.6, 1.2) has
+    /// both structurals basic, so its certification factors a 2 x 2 system.
+    fn two_basic(ws: &mut SimplexWorkspace<64, 16>, c: [f64; 2]) {
+        ws.begin(2).unwrap();
+        ws.set_objective(&c).unwrap();
+        ws.add_row(&[1.0, 2.0], Relation::Le, 4.0).unwrap();
+        ws.add_row(&[3.0, 1.0], Relation::Le, 6.0).unwrap();
+    }
+
+    /// Solved, then re-solved with the first row's bound 4.2: the optimum
+    /// moves to (1.56, 1.32), and the re-solve's refinement (not a rounding-
+    /// level residual now) factors the basis and keeps the factors.
+    fn resolved(ws: &mut SimplexWorkspace<64, 16>) {
+        two_basic(ws, [1.0, 1.0]);
+        assert_eq!(ws.solve(&S).unwrap().status, Status::Optimal);
+        assert!(close(ws.solution(), &[1.6, 1.2]), "{:?}", ws.solution());
+        let r = ws.resolve_ranges(0, &[(f64::NEG_INFINITY, 4.2)], &S).unwrap();
+        assert_eq!(r.map(|r| (r.status, r.pivots)), Some((Status::Optimal, 0)));
+        assert!(close(ws.solution(), &[1.56, 1.32]), "{:?}", ws.solution());
+        assert_eq!(ws.cert.lu_k, 2);
+    }
+
+    fn close(a: &[f64], b: &[f64]) -> bool {
+        a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12)
+    }
+
+    #[test]
+    fn a_reinversion_drops_the_kept_factors() {
+        let mut ws = SimplexWorkspace::<64, 16>::new();
+        resolved(&mut ws);
+        // The rows are in the scaling band: the point is in scaled units.
+        assert!(ws.scale.unscale.iter().take(4).all(|&f| f == 1.0));
+        // Rebuilding the tableau overwrites the factors' storage; with x moved
+        // off the solution (so the rows' residuals are not at rounding
+        // level) the next refinement must factor again to find the point.
+        ws.reinvert(&S);
+        assert_eq!(ws.cert.lu_k, 0);
+        ws.prog.x[0] += 0.25;
+        assert!(ws.refine());
+        assert!(close(ws.solution(), &[1.56, 1.32]), "{:?}", ws.solution());
+        assert_eq!(ws.cert.lu_k, 2);
+    }
+
+    #[test]
+    fn a_new_program_does_not_inherit_the_kept_factors() {
+        let mut ws = SimplexWorkspace::<64, 16>::new();
+        resolved(&mut ws);
+        // Same rows, x and y at most 1: the optimum (1, 1) is reached by two
+        // bound flips from the all-logical basis, with no pivot, so nothing
+        // but the solve's start drops the last program's factors (and marks
+        // of its basis, x and y basic). Here the final point is exact in
+        // those rows, so its certification would not read the stale
+        // factors; elsewhere it would, and rebuild. The start must drop them.
+        two_basic(&mut ws, [1.0, 1.0]);
+        ws.set_bounds(0, 0.0, 1.0).unwrap();
+        ws.set_bounds(1, 0.0, 1.0).unwrap();
+        let mut started = ws.clone();
+        assert!(started.prepare().is_none());
+        assert_eq!(started.cert.lu_k, 0);
+        let r = ws.solve(&S).unwrap();
+        assert_eq!((r.status, r.pivots), (Status::Optimal, 2));
+        assert!(close(ws.solution(), &[1.0, 1.0]), "{:?}", ws.solution());
+        assert!((r.objective - 2.0).abs() < 1e-12);
+    }
 }

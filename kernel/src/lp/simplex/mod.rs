@@ -418,9 +418,11 @@ struct Certify<const T: usize, const L: usize, R: Real> {
     /// factors of the basic structural columns of the current basis, left
     /// by a refinement, so the next one (a re-solve with new row ranges,
     /// whose rows and basis are unchanged) solves with them instead of
-    /// factoring again. Cleared by everything that writes the storage or
-    /// changes the basis (a new program, a solve's start, a pivot, a
-    /// column deletion, a re-inversion).
+    /// factoring again, and `mark` / `pos` still describe that basis. After
+    /// a refinement the only ways on are to finish or to rebuild the
+    /// tableau, so the two places that rewrite the storage clear it: a
+    /// solve's start (`prepare`, after the rows were written) and the
+    /// re-inversion. (A pivot never sees the storage holding an LU.)
     lu_k: usize,
 }
 

@@ -21,7 +21,6 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         self.prog.n = n_vars;
         self.prog.m = 0;
         self.tab.ncols = 0;
-        self.cert.lu_k = 0;
         self.solved = false;
         self.result = SimplexResult::EMPTY;
         for v in self.prog.lo.iter_mut().take(n_vars) {

@@ -17,11 +17,12 @@
 //! ([`solve_from`](SimplexWorkspace::solve_from)) rewrites every row and
 //! re-inverts each cycle; this path writes one range per changed row.
 
+use super::solve::empty_range;
 use super::warm::{bound_for, on_upper};
 use super::{SimplexResult, SimplexSettings, SimplexWorkspace, Status};
 use crate::error::{Error, Field, Place};
 use crate::linalg::real::Real;
-use crate::mat::{at, idx, put};
+use crate::mat::{at, put};
 
 impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// Whether the last solve ended optimal, so that
@@ -75,11 +76,18 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         for (x, &f) in self.prog.x.iter_mut().zip(&self.scale.unscale).take(n + m) {
             *x /= f;
         }
+        // Which lines are basic (a kept LU's marks are still in place).
+        if self.cert.lu_k == 0 {
+            self.mark_basics();
+        }
+        let mut empty = false;
         for (k, &(lo, hi)) in ranges.iter().enumerate() {
-            self.set_scaled_range(n + first + k, lo, hi);
+            empty |= self.set_scaled_range(n + first + k, lo, hi);
         }
         self.solved = false;
-        if self.bounds_empty() {
+        // The other lines' bounds are those of the last solve, an optimum:
+        // none of them is empty.
+        if empty {
             return Ok(Some(self.finish(Status::Infeasible, 0)));
         }
         if self.refine() && self.basics_feasible(s) {
@@ -102,12 +110,14 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
 
     /// Gives line `v` (a row's logical) the scaled bounds of `lo..=hi`
     /// (checked by [`scaled_range`](Self::scaled_range) first); a non-basic
-    /// `v` moves onto the new bound on the side it sat on.
-    fn set_scaled_range(&mut self, v: usize, lo: R, hi: R) {
+    /// `v` (by the marks of [`mark_basics`](Self::mark_basics)) moves onto
+    /// the new bound on the side it sat on. True when the new bounds are
+    /// empty.
+    fn set_scaled_range(&mut self, v: usize, lo: R, hi: R) -> bool {
         let Some((slo, shi)) = self.scaled_range(v, lo, hi) else {
-            return;
+            return false;
         };
-        let basic = (0..self.prog.m).any(|i| idx(&self.tab.row_var, i) == v);
+        let basic = self.cert.mark.get(v).copied().unwrap_or(true);
         if !basic {
             let (x, olo, ohi) = (
                 at(&self.prog.x, v),
@@ -119,5 +129,6 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         }
         put(&mut self.prog.lo, v, slo);
         put(&mut self.prog.hi, v, shi);
+        empty_range(slo, shi)
     }
 }

@@ -101,10 +101,8 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// Whether some line's bounds are empty (`lo > hi`, or a bound that
     /// excludes every finite value).
     pub(super) fn bounds_empty(&self) -> bool {
-        (0..self.prog.n + self.prog.m).any(|v| {
-            let (lo, hi) = (at(&self.prog.lo, v), at(&self.prog.hi, v));
-            lo > hi || lo == R::INFINITY || hi == R::NEG_INFINITY
-        })
+        (0..self.prog.n + self.prog.m)
+            .any(|v| empty_range(at(&self.prog.lo, v), at(&self.prog.hi, v)))
     }
 
     /// The Phase I/II loop from the current basis (`pivots` done so far)
@@ -329,4 +327,11 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         }
         None
     }
+}
+
+/// Whether the bounds `lo..=hi` admit no finite value (`lo > hi`, or a bound
+/// that excludes every finite value).
+#[inline]
+pub(super) fn empty_range<R: Real>(lo: R, hi: R) -> bool {
+    lo > hi || lo == R::INFINITY || hi == R::NEG_INFINITY
 }

@@ -111,7 +111,6 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// Deletes live column `k` (its variable is non-basic and fixed): the last
     /// live column moves into its place.
     pub(super) fn delete_col(&mut self, k: usize) {
-        self.cert.lu_k = 0;
         let Some(last) = self.tab.ncols.checked_sub(1) else {
             return;
         };
@@ -134,7 +133,6 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// Exchange pivot on (row p, live column q): the basic variable of row p
     /// and the non-basic variable of column q trade places.
     pub(super) fn pivot(&mut self, p: usize, q: usize) {
-        self.cert.lu_k = 0;
         let n = self.prog.n;
         let nc = self.tab.ncols;
         if n == 0 {
