@@ -571,6 +571,35 @@ fn a_changed_request_is_a_new_program() {
     }
 }
 
+/// A warm cycle starts from the basis the last cycle ended in, also when
+/// that cycle was cold: the plain grip (warm), the torque-limited grip cold
+/// (its program has a row per limited joint more), the same request warm
+/// (re-solved in place, no pivot), then other limits of the same shape
+/// (a new program): it starts from the third cycle's basis. A basis left
+/// over from the first cycle would not fit the shape and the solve would
+/// start cold.
+#[test]
+fn a_cold_cycle_leaves_its_basis_to_the_next_warm_one() {
+    let mut s = solver();
+    s.load(&example_1()).unwrap();
+    let n_q = s.system().n_q();
+    let (loose, looser) = (vec![50.0; n_q], vec![60.0; n_q]);
+    let limited = |tau_max| ForceRequest {
+        tau_max,
+        ..ForceRequest::GRIP
+    };
+    let g = |k: f64| [0.0, -1.0, 0.01 * k, 0.0, 0.0, 0.0];
+    assert!(!s.forces(&g(0.0), &ForceRequest::GRIP).unwrap().warm);
+    s.set_warm_start(false);
+    assert!(!s.forces(&g(1.0), &limited(&loose)).unwrap().warm);
+    s.set_warm_start(true);
+    let w = s.forces(&g(2.0), &limited(&loose)).unwrap();
+    assert!(w.warm && w.lp.result.pivots == 0, "{w:?}");
+    let w = s.forces(&g(3.0), &limited(&looser)).unwrap();
+    assert!(w.warm, "{w:?}");
+    assert_eq!(w.status, Resist::Resisted);
+}
+
 /// The same on the parallel jaw, whose internal squeeze is free: with the
 /// margin objective and a budget of 30 N the pads share it, 15 N each; a
 /// force limit of 10 N or a torque limit of 10 N per jaw caps both at 10

@@ -36,6 +36,10 @@ pub struct SolverWorkspace<
     system: System<C, N, R>,
     force: ForceWorkspace<T, L, F, R>,
     basis: Basis<L>,
+    /// `basis` is the one the simplex ended the last cycle in: every warm
+    /// cycle records it but one re-solved in place with no pivot, which
+    /// ends where it started; a cold cycle leaves it behind.
+    basis_current: bool,
     /// The request of the program the simplex holds (see [`KeptRequest`]).
     kept: KeptRequest<C, Q>,
     grasp: Grasp<C, Q, R>,
@@ -71,6 +75,7 @@ impl<
             system: System::new(),
             force: ForceWorkspace::new(),
             basis: Basis::new(),
+            basis_current: false,
             kept: KeptRequest::new(),
             grasp: Grasp::new(crate::frame::Space::Spatial),
             frames: KeptFrames::new(),
@@ -237,6 +242,9 @@ impl<
             let ranges = ranges.get(..n_nu).unwrap_or(&[]);
             resolved = lp.resolve_ranges(0, ranges, &config.lp)?;
         }
+        // A re-solve in place that needed no pivot and no bound flip ends in
+        // the basis it started from, each non-basic line on its side.
+        let kept_basis = resolved.is_some_and(|r| r.status == Status::Optimal && r.pivots == 0);
         let (r, mut warmed) = match resolved {
             Some(r) => (r, true),
             None => {
@@ -257,9 +265,10 @@ impl<
             lp.solve(&config.lp)?;
             warmed = false;
         }
-        if warm {
+        if warm && !(kept_basis && self.basis_current) {
             lp.record_basis(&mut self.basis);
         }
+        self.basis_current = warm;
         let mut marks = Marks {
             contacts: self.contact_limits.get_mut(..n_c).unwrap_or(&mut []),
             joints: self.joint_limits.get_mut(..n_q).unwrap_or(&mut []),

@@ -334,6 +334,11 @@ impl Marks<'_> {
     /// the last point (the equilibrium rows: violated).
     fn mark<R: Real>(&mut self, r: &RowValue<R>, c: &RowCheck<R>) {
         let (at, bad) = (c.at, c.bad);
+        // Every mark is an or with at or bad: a row strictly inside its
+        // bounds marks nothing.
+        if !(at || bad) {
+            return;
+        }
         let b = &mut self.blocking;
         match r.family {
             Family::Equilibrium => b.equilibrium |= bad,

@@ -100,18 +100,27 @@ pub(crate) fn solve<R: Real>(lu: &[R], k: usize, piv: &[usize], b: &mut [R]) {
         }
     }
     for (c, row) in lu.chunks_exact(k).enumerate() {
-        // Row c of L (below the diagonal) times the solved part.
-        let lower = row.get(..c).unwrap_or(&[]);
-        let sum: R = lower.iter().zip(b.iter()).map(|(&l, &y)| l * y).sum();
-        let v = at(b, c) - sum;
-        put(b, c, v);
+        // Row c of L (below the diagonal) times the solved part b[..c].
+        let Some((done, rest)) = b.split_at_mut_checked(c) else {
+            break;
+        };
+        let Some(bc) = rest.first_mut() else {
+            break;
+        };
+        let sum: R = row.iter().zip(done.iter()).map(|(&l, &y)| l * y).sum();
+        *bc -= sum;
     }
     for (c, row) in lu.chunks_exact(k).enumerate().rev() {
+        // Row c of U (right of the diagonal) times the solved part b[c + 1..].
+        let Some((head, done)) = b.split_at_mut_checked(c + 1) else {
+            continue;
+        };
+        let Some(bc) = head.last_mut() else {
+            continue;
+        };
         let upper = row.get(c + 1..).unwrap_or(&[]);
-        let done = b.get(c + 1..).unwrap_or(&[]);
-        let sum: R = upper.iter().zip(done).map(|(&u, &x)| u * x).sum();
-        let v = (at(b, c) - sum) / at(row, c);
-        put(b, c, v);
+        let sum: R = upper.iter().zip(done.iter()).map(|(&u, &x)| u * x).sum();
+        *bc = (*bc - sum) / at(row, c);
     }
 }
 

@@ -2,7 +2,6 @@
 //! check of the tableau against the original rows, the recomputation of the
 //! basic values (refinement) and the rebuild of the tableau (re-inversion).
 
-use super::ratio::line_infeasibility;
 use super::{SimplexSettings, SimplexWorkspace, put_bool};
 use crate::linalg::lu;
 use crate::linalg::real::Real;
@@ -207,30 +206,37 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// `matrix`.
     pub(super) fn refine_rhs(&mut self, k: usize, nonbasic_only: bool, matrix: bool) {
         let (n, m) = (self.prog.n, self.prog.m);
+        if n == 0 {
+            return;
+        }
         let pos = self.cert.pos.get(..n).unwrap_or(&[]);
-        let xs = self.prog.x.get(..n).unwrap_or(&[]);
+        let (xs, xl) = self.prog.x.split_at(n.min(L));
+        let marks = self.cert.mark.get(n..).unwrap_or(&[]);
+        let rows = self.cert.orig.chunks_exact(n).zip(marks).zip(xl);
         let mut r = 0usize;
-        for i in 0..m {
-            if self.cert.mark.get(n + i).copied().unwrap_or(true) {
+        for ((row, &basic), &s) in rows.take(m) {
+            if basic {
                 continue;
             }
-            let row = self.cert.orig.get(i * n..i * n + n).unwrap_or(&[]);
-            let mut sum = at(&self.prog.x, n + i);
-            let mut dst = if matrix {
-                self.tab.cells.get_mut(r * k..r * k + k)
-            } else {
-                None
-            };
-            for ((&a, &c), &xj) in row.iter().zip(pos).zip(xs) {
-                if c < k {
-                    if let Some(d) = dst.as_deref_mut().and_then(|d| d.get_mut(c)) {
+            if matrix && let Some(dst) = self.tab.cells.get_mut(r * k..r * k + k) {
+                for (&a, &c) in row.iter().zip(pos) {
+                    if let Some(d) = dst.get_mut(c) {
                         *d = a;
                     }
-                    if nonbasic_only {
-                        continue;
+                }
+            }
+            // The terms subtracted one by one, in column order.
+            let mut sum = s;
+            if nonbasic_only {
+                for ((&a, &c), &xj) in row.iter().zip(pos).zip(xs) {
+                    if c >= k {
+                        sum -= a * xj;
                     }
                 }
-                sum -= a * xj;
+            } else {
+                for (&a, &xj) in row.iter().zip(xs) {
+                    sum -= a * xj;
+                }
             }
             put(&mut self.tab.scratch, r, sum);
             r += 1;
@@ -277,10 +283,9 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// Whether every basic variable is within its bounds (to the feasibility
     /// tolerance).
     pub(super) fn basics_feasible(&self, s: &SimplexSettings) -> bool {
-        self.tab.row_var.iter().take(self.prog.m).all(|&v| {
-            let x = at(&self.prog.x, v);
-            let (lo, hi) = (at(&self.prog.lo, v), at(&self.prog.hi, v));
-            line_infeasibility(x, lo, hi, s) == R::ZERO && !x.is_nan()
+        (0..self.prog.m).all(|i| {
+            let v = idx(&self.tab.row_var, i);
+            self.infeasibility(i, s) == R::ZERO && !at(&self.prog.x, v).is_nan()
         })
     }
 }
@@ -319,7 +324,9 @@ mod tests {
         two_basic(ws, [1.0, 1.0]);
         assert_eq!(ws.solve(&S).unwrap().status, Status::Optimal);
         assert!(close(ws.solution(), &[1.6, 1.2]), "{:?}", ws.solution());
-        let r = ws.resolve_ranges(0, &[(f64::NEG_INFINITY, 4.2)], &S).unwrap();
+        let r = ws
+            .resolve_ranges(0, &[(f64::NEG_INFINITY, 4.2)], &S)
+            .unwrap();
         assert_eq!(r.map(|r| (r.status, r.pivots)), Some((Status::Optimal, 0)));
         assert!(close(ws.solution(), &[1.56, 1.32]), "{:?}", ws.solution());
         assert_eq!(ws.cert.lu_k, 2);

@@ -200,7 +200,13 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             at(&self.prog.lo, v),
             at(&self.prog.hi, v),
         );
-        line_infeasibility(x, lo, hi, s)
+        if x < lo - s.ftol(lo) {
+            R::ONE
+        } else if x > hi + s.ftol(hi) {
+            -R::ONE
+        } else {
+            R::ZERO
+        }
     }
 
     pub(super) fn clear_rejected(&mut self) {
@@ -294,19 +300,6 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             (a > R::ZERO && at(&self.prog.hi, v).is_finite())
                 || (a < R::ZERO && at(&self.prog.lo, v).is_finite())
         })
-    }
-}
-
-/// +1 when a line at `x` lies below `lo` by more than the feasibility
-/// tolerance, -1 when above `hi`, 0 when within.
-#[inline]
-pub(super) fn line_infeasibility<R: Real>(x: R, lo: R, hi: R, s: &SimplexSettings) -> R {
-    if x < lo - s.ftol(lo) {
-        R::ONE
-    } else if x > hi + s.ftol(hi) {
-        -R::ONE
-    } else {
-        R::ZERO
     }
 }
 
