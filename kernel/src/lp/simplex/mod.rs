@@ -400,6 +400,9 @@ struct Scaling<const L: usize, R: Real> {
     rows_in_band: bool,
     /// Some line's `unscale` is below 1 (set by the equilibration).
     scaled_down: bool,
+    /// Every line's `unscale` is 1 (set by the equilibration): scaling and
+    /// unscaling the point are skipped.
+    unit: bool,
 }
 
 /// What the certification keeps (see "Certification").
@@ -471,6 +474,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 colmax: [R::ZERO; L],
                 rows_in_band: false,
                 scaled_down: false,
+                unit: false,
             },
             cert: Certify {
                 orig: [R::ZERO; T],

@@ -283,8 +283,10 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     pub(super) fn finish(&mut self, status: Status, pivots: usize) -> SimplexResult {
         // Back to the units of the problem as given (powers of 2: exact).
         let lines = self.prog.n + self.prog.m;
-        for (x, &f) in self.prog.x.iter_mut().zip(&self.scale.unscale).take(lines) {
-            *x *= f;
+        if !self.scale.unit {
+            for (x, &f) in self.prog.x.iter_mut().zip(&self.scale.unscale).take(lines) {
+                *x *= f;
+            }
         }
         let objective = match status {
             Status::Infeasible => R::NEG_INFINITY,

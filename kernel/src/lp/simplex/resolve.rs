@@ -73,8 +73,10 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             return Ok(None);
         }
         // Back to the scaled units the bounds and rows are kept in.
-        for (x, &f) in self.prog.x.iter_mut().zip(&self.scale.unscale).take(n + m) {
-            *x /= f;
+        if !self.scale.unit {
+            for (x, &f) in self.prog.x.iter_mut().zip(&self.scale.unscale).take(n + m) {
+                *x /= f;
+            }
         }
         // Which lines are basic (a kept LU's marks are still in place).
         if self.cert.lu_k == 0 {

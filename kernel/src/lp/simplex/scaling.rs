@@ -31,6 +31,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             *f = R::ONE;
         }
         self.scale.scaled_down = false;
+        self.scale.unit = true;
         if n > 0 && !self.in_band() {
             let mut changed = self.col_maxima_scale(EXTREME_BAND, false);
             let finite_after = |v: R, f: R| !v.is_finite() || (v * f).is_finite();
@@ -53,7 +54,9 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 changed = true;
             }
             self.col_maxima_scale(SCALE_BAND, !changed);
-            self.scale.scaled_down = self.scale.unscale.iter().take(n + m).any(|&u| u < R::ONE);
+            let unscale = self.scale.unscale.iter().take(n + m);
+            self.scale.scaled_down = unscale.clone().any(|&u| u < R::ONE);
+            self.scale.unit = unscale.clone().all(|&u| u == R::ONE);
         }
         let mn = (m * n).min(T);
         if let (Some(dst), Some(src)) = (self.cert.orig.get_mut(..mn), self.tab.cells.get(..mn)) {
