@@ -162,11 +162,18 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             }
         }
         // Basic logicals: their rows' activities.
-        let (xs, xl) = self.prog.x.split_at_mut(n.min(L));
         let marks = self.cert.mark.get(n..).unwrap_or(&[]);
-        if n > 0 {
-            let rows = self.cert.orig.chunks_exact(n).zip(marks).zip(xl.iter_mut());
-            for ((row, &basic), x) in rows.take(m) {
+        // (Rows taken one by one, not zipped: a zip with `chunks_exact`,
+        // outlined at opt-level "z", keeps its division by the chunk size
+        // and so a panic path.)
+        if n > 0
+            && let Some((xs, xl)) = self.prog.x.split_at_mut_checked(n)
+        {
+            let mut rows = self.cert.orig.chunks_exact(n);
+            for (x, &basic) in xl.iter_mut().zip(marks).take(m) {
+                let Some(row) = rows.next() else {
+                    break;
+                };
                 if basic {
                     *x = dot(row, xs);
                 }
@@ -206,15 +213,20 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// `matrix`.
     pub(super) fn refine_rhs(&mut self, k: usize, nonbasic_only: bool, matrix: bool) {
         let (n, m) = (self.prog.n, self.prog.m);
+        let pos = self.cert.pos.get(..n).unwrap_or(&[]);
+        let Some((xs, xl)) = self.prog.x.split_at_checked(n) else {
+            return;
+        };
+        let marks = self.cert.mark.get(n..).unwrap_or(&[]);
         if n == 0 {
             return;
         }
-        let pos = self.cert.pos.get(..n).unwrap_or(&[]);
-        let (xs, xl) = self.prog.x.split_at(n.min(L));
-        let marks = self.cert.mark.get(n..).unwrap_or(&[]);
-        let rows = self.cert.orig.chunks_exact(n).zip(marks).zip(xl);
         let mut r = 0usize;
-        for ((row, &basic), &s) in rows.take(m) {
+        let mut rows = self.cert.orig.chunks_exact(n);
+        for (&basic, &s) in marks.iter().zip(xl).take(m) {
+            let Some(row) = rows.next() else {
+                break;
+            };
             if basic {
                 continue;
             }
