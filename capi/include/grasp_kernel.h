@@ -30,22 +30,22 @@
 /**
  * Bytes of an analyzer at `GK_PRESET_SMALL`.
  */
-#define GK_ANALYZER_SMALL_SIZE 50456
+#define GK_ANALYZER_SMALL_SIZE 50464
 
 /**
  * Bytes of an analyzer at `GK_PRESET_SHIPPED`.
  */
-#define GK_ANALYZER_SHIPPED_SIZE 525016
+#define GK_ANALYZER_SHIPPED_SIZE 525024
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SMALL`.
  */
-#define GK_SOLVER_SMALL_SIZE 44352
+#define GK_SOLVER_SMALL_SIZE 44368
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SHIPPED`.
  */
-#define GK_SOLVER_SHIPPED_SIZE 404768
+#define GK_SOLVER_SHIPPED_SIZE 404784
 
 /**
  * Alignment of a grasp (both presets).

@@ -15,13 +15,13 @@ pub const GK_GRASP_SMALL_SIZE: usize = 1240;
 /// Bytes of a grasp at `GK_PRESET_SHIPPED`.
 pub const GK_GRASP_SHIPPED_SIZE: usize = 3768;
 /// Bytes of an analyzer at `GK_PRESET_SMALL`.
-pub const GK_ANALYZER_SMALL_SIZE: usize = 50456;
+pub const GK_ANALYZER_SMALL_SIZE: usize = 50464;
 /// Bytes of an analyzer at `GK_PRESET_SHIPPED`.
-pub const GK_ANALYZER_SHIPPED_SIZE: usize = 525016;
+pub const GK_ANALYZER_SHIPPED_SIZE: usize = 525024;
 /// Bytes of a contact-force solver at `GK_PRESET_SMALL`.
-pub const GK_SOLVER_SMALL_SIZE: usize = 44352;
+pub const GK_SOLVER_SMALL_SIZE: usize = 44368;
 /// Bytes of a contact-force solver at `GK_PRESET_SHIPPED`.
-pub const GK_SOLVER_SHIPPED_SIZE: usize = 404768;
+pub const GK_SOLVER_SHIPPED_SIZE: usize = 404784;
 /// Alignment of a grasp (both presets).
 pub const GK_GRASP_ALIGN: usize = 8;
 /// Alignment of an analyzer (both presets).
