@@ -600,6 +600,24 @@ fn a_cold_cycle_leaves_its_basis_to_the_next_warm_one() {
     assert_eq!(w.status, Resist::Resisted);
 }
 
+/// A request is checked every cycle it is not the kept one: after a grip
+/// cycle, the margin objective with budget 0 (whose budget reads like the
+/// grip's) is refused, not re-solved in place as the grip program.
+#[test]
+fn a_margin_request_with_no_budget_is_refused_after_a_grip_cycle() {
+    let mut s = solver();
+    s.load(&example_1()).unwrap();
+    let g = [0.0, -1.0, 0.0, 0.0, 0.0, 0.0];
+    assert_eq!(
+        s.forces(&g, &ForceRequest::GRIP).unwrap().status,
+        Resist::Resisted
+    );
+    let e = s.forces(&g, &ForceRequest::margin(0.0)).unwrap_err();
+    assert_eq!(e, grasp_kernel::Error::BadArgument { name: "budget" });
+    // The grip program is still the kept one.
+    assert!(s.forces(&g, &ForceRequest::GRIP).unwrap().warm);
+}
+
 /// The same on the parallel jaw, whose internal squeeze is free: with the
 /// margin objective and a budget of 30 N the pads share it, 15 N each; a
 /// force limit of 10 N or a torque limit of 10 N per jaw caps both at 10

@@ -25,7 +25,7 @@ use crate::error::{Error, Item};
 use crate::frame::Space;
 use crate::linalg::real::Real;
 use crate::mat::Mat;
-use crate::system::System;
+use crate::system::{ContactBlock, System};
 
 /// Largest n_g accepted.
 pub const MAX_GENERATORS: usize = 64;
@@ -418,7 +418,7 @@ pub(crate) fn face_table<const C: usize, const N: usize, const M: usize, R: Real
             capacity: M / 4,
         });
     }
-    out.reshape(rows, 4)?;
+    out.reshape(rows, TABLE_COLS)?;
     let mut row = 0;
     for b in sys.blocks() {
         let c = ContactCone {
@@ -432,6 +432,29 @@ pub(crate) fn face_table<const C: usize, const N: usize, const M: usize, R: Real
     Ok(())
 }
 
+/// Entries per row of a [`face_table`] (the largest l_i).
+pub(crate) const TABLE_COLS: usize = 4;
+
+/// The contacts of a [`face_table`] of the same `sys` and `cone`: each
+/// contact's block and its face rows, [`TABLE_COLS`] entries each (the
+/// first l_i used), in order.
+pub(crate) fn table_blocks<'a, const C: usize, const N: usize, const M: usize, R: Real>(
+    sys: &'a System<C, N, R>,
+    cone: &'a ConeSettings,
+    table: &'a Mat<M, R>,
+) -> impl Iterator<Item = (&'a ContactBlock<R>, &'a [R])> + 'a {
+    let mut first = 0;
+    sys.blocks().iter().map(move |b| {
+        let n = face_count(b.model, sys.space, b.mu, b.torsion, cone);
+        let rows = table
+            .as_slice()
+            .get(first * TABLE_COLS..(first + n) * TABLE_COLS)
+            .unwrap_or(&[]);
+        first += n;
+        (b, rows)
+    })
+}
+
 /// The rows of a [`face_table`] of the same `sys` and `cone`: (the contact's
 /// first column in lambda, the face row's l_i entries).
 pub(crate) fn table_rows<'a, const C: usize, const N: usize, const M: usize, R: Real>(
@@ -439,12 +462,9 @@ pub(crate) fn table_rows<'a, const C: usize, const N: usize, const M: usize, R: 
     cone: &'a ConeSettings,
     table: &'a Mat<M, R>,
 ) -> impl Iterator<Item = (usize, &'a [R])> + 'a {
-    let mut first = 0;
-    sys.blocks().iter().flat_map(move |b| {
-        let n = face_count(b.model, sys.space, b.mu, b.torsion, cone);
-        let rows = first..first + n;
-        first += n;
-        rows.map(move |r| (b.offset, table.row(r).get(..b.len).unwrap_or(&[])))
+    table_blocks(sys, cone, table).flat_map(|(b, rows)| {
+        rows.chunks_exact(TABLE_COLS)
+            .map(move |r| (b.offset, r.get(..b.len).unwrap_or(&[])))
     })
 }
 

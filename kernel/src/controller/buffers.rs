@@ -223,7 +223,13 @@ impl<
         let (n_nu, n_c, n_q) = (sys.n_nu(), sys.n_c(), sys.n_q());
         let mut minus_g = [R::ZERO; 6];
         check_wrench(g, n_nu, settings, &mut minus_g)?;
-        request.validate(n_c, n_q, settings)?;
+        // The kept request passed this check at the cycle that kept it, on
+        // this system and configuration (a load or a new configuration
+        // forgets it).
+        let same = warm && self.kept.same(request);
+        if !same {
+            request.validate(n_c, n_q, settings)?;
+        }
         let (lp, faces) = self.force.split();
         let program = Program {
             sys,
@@ -234,13 +240,14 @@ impl<
         };
         // Only g changed since the last optimal cycle: re-solve in place.
         let mut resolved = None;
-        if warm && self.kept.same(request) {
+        if same {
             let mut ranges = [(R::ZERO, R::ZERO); 6];
             for (r, &b) in ranges.iter_mut().zip(program.rhs) {
                 *r = (b, b);
             }
             let ranges = ranges.get(..n_nu).unwrap_or(&[]);
-            resolved = lp.resolve_ranges(0, ranges, &config.lp)?;
+            // (The configuration's settings were checked when it was set.)
+            resolved = lp.resolve_checked(0, ranges, &config.lp)?;
         }
         // A re-solve in place that needed no pivot and no bound flip ends in
         // the basis it started from, each non-basic line on its side.
@@ -277,8 +284,8 @@ impl<
         let out = program.verify(lp, &config.lp, &mut marks);
         let blocking = marks.blocking;
         let lambda = self.lambda.get_mut(..sys.l()).unwrap_or(&mut []);
-        for (k, x) in lambda.iter_mut().enumerate() {
-            *x = lp.value(k);
+        for (x, &v) in lambda.iter_mut().zip(lp.solution()) {
+            *x = v;
         }
         let tau = self.tau.get_mut(..n_q).unwrap_or(&mut []);
         for (q, t) in tau.iter_mut().enumerate() {

@@ -11,8 +11,9 @@ use super::request::{ForceRequest, Objective};
 #[derive(Debug, Clone)]
 pub(crate) struct KeptRequest<const C: usize, const Q: usize> {
     valid: bool,
-    /// The margin objective's budget, 0 for the grip objective (a budget
-    /// is > 0).
+    /// The objective is the margin's.
+    margin: bool,
+    /// The margin objective's budget, 0 for the grip objective.
     budget: f64,
     safety: f64,
     f_min: Limits<C>,
@@ -59,6 +60,7 @@ impl<const C: usize, const Q: usize> KeptRequest<C, Q> {
     pub(crate) const fn new() -> Self {
         Self {
             valid: false,
+            margin: false,
             budget: 0.0,
             safety: 0.0,
             f_min: Limits::new(),
@@ -70,6 +72,7 @@ impl<const C: usize, const Q: usize> KeptRequest<C, Q> {
     /// Whether `req` asks for the program of the kept request.
     pub(crate) fn same(&self, req: &ForceRequest<'_>) -> bool {
         self.valid
+            && self.margin == is_margin(req.objective)
             && self.budget.to_bits() == budget(req.objective).to_bits()
             && self.safety.to_bits() == req.safety.to_bits()
             && self.f_min.holds(req.f_min)
@@ -79,6 +82,7 @@ impl<const C: usize, const Q: usize> KeptRequest<C, Q> {
 
     /// Keeps `req` as the request of the program now written.
     pub(crate) fn keep(&mut self, req: &ForceRequest<'_>) {
+        self.margin = is_margin(req.objective);
         self.budget = budget(req.objective);
         self.safety = req.safety;
         self.valid = self.f_min.keep(req.f_min)
@@ -90,6 +94,13 @@ impl<const C: usize, const Q: usize> KeptRequest<C, Q> {
     pub(crate) fn clear(&mut self) {
         self.valid = false;
     }
+}
+
+/// Whether `o` is the margin objective (its budget alone cannot tell: a
+/// margin request with budget 0, refused by the request's check, is not the
+/// grip program).
+fn is_margin(o: Objective) -> bool {
+    matches!(o, Objective::Margin { .. })
 }
 
 /// The margin objective's budget, 0 for the grip objective.
@@ -132,6 +143,10 @@ mod tests {
             },
             ForceRequest {
                 objective: Objective::Margin { budget: 1.0 },
+                ..r
+            },
+            ForceRequest {
+                objective: Objective::Margin { budget: 0.0 },
                 ..r
             },
         ];

@@ -177,7 +177,8 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
         if let Some(budget) = req.budget() {
             force::add_budget(sys, budget, lp)?;
         }
-        for q in 0..sys.n_q() {
+        // (A joint past the request's list has no limit.)
+        for q in 0..sys.n_q().min(req.tau_max.len()) {
             if let Some(t) = req.torque_limit(q) {
                 let r = lp.add_row_with(Relation::Le, t, |row| {
                     for (k, x) in row.iter_mut().take(sys.l()).enumerate() {
@@ -209,26 +210,19 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
             });
         }
         let s = req.safety::<R>();
-        let mut contact = 0;
-        let mut last_offset = None;
-        for (offset, face) in cone::table_rows(sys, self.cone, self.faces) {
-            if last_offset.is_some_and(|o| o != offset) {
-                contact += 1;
+        let blocks = cone::table_blocks(sys, self.cone, self.faces);
+        for (contact, (b, rows)) in blocks.enumerate() {
+            let xs = x.get(b.offset..b.offset + b.len).unwrap_or(&[]);
+            for face in rows.chunks_exact(cone::TABLE_COLS) {
+                let (sum, abs) = face_dot(face, s, xs);
+                f(RowValue {
+                    family: Family::Friction(contact),
+                    sum,
+                    abs,
+                    rel: Relation::Ge,
+                    b: R::ZERO,
+                });
             }
-            last_offset = Some(offset);
-            let scaled = face
-                .iter()
-                .enumerate()
-                .map(|(k, &v)| if k == 0 { v } else { v * s });
-            let xs = x.get(offset..offset + face.len()).unwrap_or(&[]);
-            let (sum, abs) = dot_abs(scaled, xs.iter().copied());
-            f(RowValue {
-                family: Family::Friction(contact),
-                sum,
-                abs,
-                rel: Relation::Ge,
-                b: R::ZERO,
-            });
         }
         let mut normal_sum = (R::ZERO, R::ZERO);
         for (i, b) in sys.blocks().iter().enumerate() {
@@ -259,7 +253,8 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
                 b: budget,
             });
         }
-        for q in 0..sys.n_q() {
+        // (A joint past the request's list has no limit.)
+        for q in 0..sys.n_q().min(req.tau_max.len()) {
             if let Some(t) = req.torque_limit::<R>(q) {
                 let (sum, abs) = dot_abs((0..l).map(|k| sys.j.get(k, q)), x.iter().copied());
                 for (upper, rel, b) in [(true, Relation::Le, t), (false, Relation::Ge, -t)] {
@@ -311,6 +306,26 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
         });
         v.0
     }
+}
+
+/// `(sum, sum of |terms|)` of a face row of the printed program at the
+/// contact's `xs`: the row's tangential entries scaled by the safety factor
+/// `s` (its normal entry as it is), over the contact's l_i entries, summed
+/// in order as [`dot_abs`] does.
+#[inline]
+fn face_dot<R: Real>(face: &[R], s: R, xs: &[R]) -> (R, R) {
+    let mut terms = face.iter().zip(xs);
+    let Some((&f0, &x0)) = terms.next() else {
+        return (R::ZERO, R::ZERO);
+    };
+    let p0 = f0 * x0;
+    terms.fold(
+        (R::ZERO + p0, R::ZERO + p0.abs()),
+        |(sum, abs), (&f, &x)| {
+            let p = f * s * x;
+            (sum + p, abs + p.abs())
+        },
+    )
 }
 
 /// The limits at their bounds and the families violated at a point.

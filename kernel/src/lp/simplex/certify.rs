@@ -240,7 +240,9 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             // The terms subtracted one by one, in column order.
             let mut sum = s;
             if nonbasic_only {
-                for ((&a, &c), &xj) in row.iter().zip(pos).zip(xs) {
+                // (Nothing to subtract when every structural is basic.)
+                let terms = if k < n { row } else { &[] };
+                for ((&a, &c), &xj) in terms.iter().zip(pos).zip(xs) {
                     if c >= k {
                         sum -= a * xj;
                     }

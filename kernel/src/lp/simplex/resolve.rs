@@ -47,6 +47,17 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         s: &SimplexSettings,
     ) -> Result<Option<SimplexResult>, Error> {
         s.validate()?;
+        self.resolve_checked(first, ranges, s)
+    }
+
+    /// [`resolve_ranges`](Self::resolve_ranges) with settings known to be
+    /// valid: a front door's, checked when its configuration was set.
+    pub(crate) fn resolve_checked(
+        &mut self,
+        first: usize,
+        ranges: &[(R, R)],
+        s: &SimplexSettings,
+    ) -> Result<Option<SimplexResult>, Error> {
         let (n, m) = (self.prog.n, self.prog.m);
         if first + ranges.len() > m {
             return Err(Error::Dimension {
@@ -104,6 +115,10 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// `lo..=hi` in line `v`'s scaled units; `None` when a scaled bound
     /// overflows or underflows to 0 from a non-zero one.
     fn scaled_range(&self, v: usize, lo: R, hi: R) -> Option<(R, R)> {
+        if self.scale.unit {
+            // Every unscale is 1: the bounds are their own scaled values.
+            return Some((lo, hi));
+        }
         let f = at(&self.scale.unscale, v);
         let (slo, shi) = (lo / f, hi / f);
         let lost = |a: R, b: R| a.is_finite() != b.is_finite() || (a != R::ZERO && b == R::ZERO);
