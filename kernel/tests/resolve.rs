@@ -11,6 +11,7 @@ mod common;
 
 use common::lp::{INF, Lp, random_lp};
 use grasp_kernel::Error;
+use grasp_kernel::error::Place;
 use grasp_kernel::simplex::{Relation, SimplexSettings, SimplexWorkspace, Status};
 use proptest::prelude::*;
 
@@ -120,9 +121,24 @@ fn bad_rows_and_bounds_are_errors() {
             found: 3
         })
     ));
+    // The NaN's row is named: range 1 from row 1 is row 2.
+    assert!(matches!(
+        ws.resolve_ranges(1, &[(f64::NAN, 1.0)], &S),
+        Err(Error::NonFinite {
+            place: Place::Matrix {
+                name: 'b',
+                row: 1,
+                col: 0
+            },
+            ..
+        })
+    ));
     assert!(matches!(
         ws.resolve_ranges(0, &[(-INF, 1.0), (f64::NAN, 1.0)], &S),
-        Err(Error::NonFinite { .. })
+        Err(Error::NonFinite {
+            place: Place::Matrix { row: 1, .. },
+            ..
+        })
     ));
     // Neither changed the workspace: it still re-solves.
     assert!(ws.can_resolve());
@@ -166,6 +182,40 @@ fn scaled_rows_take_their_new_bounds_in_the_given_units() {
         ws.solution()
     );
     assert!((r.objective - 8.5).abs() < 1e-12);
+}
+
+/// A program the equilibration scales (entries near 1e20 beside entries
+/// near 1, so columns are scaled down and rows up), with a variable resting
+/// on its upper bound (z <= 0.25: its scaled value is not its value) and a
+/// >= row with a finite bound: re-solved with new ranges, each time the
+/// point and optimum of a cold solve of the changed program, z still on its
+/// bound. At the first optimum z = 0.25, x + y = 2.75, x - y = 1.
+#[test]
+fn a_scaled_program_resolves_as_the_changed_program_solves_cold() {
+    let program = |b: [f64; 3]| {
+        Lp::new(&[2.0, 1.0, 3.0])
+            .bound(2, 0.0, 0.25)
+            .row(&[1e20, 1e20, 1e20], Relation::Le, b[0])
+            .row(&[1.0, -1.0, 0.0], Relation::Le, b[1])
+            .row(&[1.0, 1.0, 0.0], Relation::Ge, b[2])
+    };
+    let mut ws = solved(&program([3e20, 1.0, 0.5]));
+    let close = |a: f64, e: f64| (a - e).abs() <= 1e-12 * (1.0 + e.abs());
+    assert!(close(ws.result().objective, 5.375));
+    for b in [[5e20, 2.0, 1.0], [4e20, 0.5, 2.0], [3.5e20, 1.5, 0.75]] {
+        let r = ws
+            .resolve_ranges(0, &[(-INF, b[0]), (-INF, b[1]), (b[2], INF)], &S)
+            .unwrap()
+            .unwrap();
+        let (status, objective, x, _) = program(b).kernel(&S);
+        assert_eq!((r.status, status), (Status::Optimal, Status::Optimal));
+        assert!(close(r.objective, objective), "{b:?}: {r:?} vs {objective}");
+        assert_eq!(ws.solution().len(), x.len());
+        for (a, e) in ws.solution().iter().zip(&x) {
+            assert!(close(*a, *e), "{b:?}: {:?} vs {x:?}", ws.solution());
+        }
+        assert_eq!(ws.solution()[2], 0.25);
+    }
 }
 
 proptest! {

@@ -89,10 +89,6 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 *x /= f;
             }
         }
-        // Which lines are basic (a kept LU's marks are still in place).
-        if self.cert.lu_k == 0 {
-            self.mark_basics();
-        }
         let mut empty = false;
         for (k, &(lo, hi)) in ranges.iter().enumerate() {
             empty |= self.set_scaled_range(n + first + k, lo, hi);
@@ -127,9 +123,10 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
 
     /// Gives line `v` (a row's logical) the scaled bounds of `lo..=hi`
     /// (checked by [`scaled_range`](Self::scaled_range) first); a non-basic
-    /// `v` (by the marks of [`mark_basics`](Self::mark_basics)) moves onto
-    /// the new bound on the side it sat on. True when the new bounds are
-    /// empty.
+    /// `v` moves onto the new bound on the side it sat on. Which lines are
+    /// basic is read from the marks of [`mark_basics`](Self::mark_basics):
+    /// every optimum ends with a refinement, which marked its basis. True
+    /// when the new bounds are empty.
     fn set_scaled_range(&mut self, v: usize, lo: R, hi: R) -> bool {
         let Some((slo, shi)) = self.scaled_range(v, lo, hi) else {
             return false;
