@@ -88,11 +88,14 @@ fn new_ranges_can_leave_nothing_feasible() {
     let mut ws = solved(&lp);
     let r = ws.resolve_ranges(2, &[(10.0, INF)], &S).unwrap().unwrap();
     assert_eq!(r.status, Status::Infeasible);
-    // An empty range is infeasible at once.
-    let mut ws = solved(&lp);
-    let r = ws.resolve_ranges(2, &[(3.0, 2.0)], &S).unwrap().unwrap();
-    assert_eq!(r.status, Status::Infeasible);
-    assert_eq!(r.pivots, 0);
+    // An empty range is infeasible at once, on a slack row and on a row
+    // at its bound (whose logical is non-basic: put on either end of the
+    // empty range, the basis would otherwise look feasible).
+    for (row, range) in [(2, (3.0, 2.0)), (0, (5.0, 4.0))] {
+        let mut ws = solved(&lp);
+        let r = ws.resolve_ranges(row, &[range], &S).unwrap().unwrap();
+        assert_eq!((r.status, r.pivots), (Status::Infeasible, 0), "row {row}");
+    }
 }
 
 #[test]
@@ -189,7 +192,9 @@ fn scaled_rows_take_their_new_bounds_in_the_given_units() {
 /// on its upper bound (z <= 0.25: its scaled value is not its value) and a
 /// >= row with a finite bound: re-solved with new ranges, each time the
 /// point and optimum of a cold solve of the changed program, z still on its
-/// bound. At the first optimum z = 0.25, x + y = 2.75, x - y = 1.
+/// bound. At the first optimum z = 0.25, x + y = 2.75, x - y = 1 and
+/// y >= 0.5 is slack; the third new ranges make y >= 2 bind (x = 1.75,
+/// y = 2, objective 6.25).
 #[test]
 fn a_scaled_program_resolves_as_the_changed_program_solves_cold() {
     let program = |b: [f64; 3]| {
@@ -197,7 +202,7 @@ fn a_scaled_program_resolves_as_the_changed_program_solves_cold() {
             .bound(2, 0.0, 0.25)
             .row(&[1e20, 1e20, 1e20], Relation::Le, b[0])
             .row(&[1.0, -1.0, 0.0], Relation::Le, b[1])
-            .row(&[1.0, 1.0, 0.0], Relation::Ge, b[2])
+            .row(&[0.0, 1.0, 0.0], Relation::Ge, b[2])
     };
     let mut ws = solved(&program([3e20, 1.0, 0.5]));
     let close = |a: f64, e: f64| (a - e).abs() <= 1e-12 * (1.0 + e.abs());
@@ -215,6 +220,9 @@ fn a_scaled_program_resolves_as_the_changed_program_solves_cold() {
             assert!(close(*a, *e), "{b:?}: {:?} vs {x:?}", ws.solution());
         }
         assert_eq!(ws.solution()[2], 0.25);
+        if b[2] == 2.0 {
+            assert!(close(ws.solution()[1], 2.0) && close(r.objective, 6.25));
+        }
     }
 }
 
