@@ -12,7 +12,8 @@
 #
 # SLICE: form | lp1_check | verify | force | force_check | cone | force_verdict
 #   | exact | nguyen | contact_forces
-#   | controller_program | controller_rest (parts of contact_forces) | validate | list
+#   | controller_program | controller_rest (parts of contact_forces) | validate
+#   | simplex_resolve (the simplex's refinement and re-solve) | list
 # BUDGET_SECONDS (default 3600): the whole slice is stopped (SIGINT, so
 # cargo-mutants restores the source) when it runs over; the mutants not
 # reached are then simply absent from the slice's outcomes.
@@ -42,6 +43,7 @@ case "$slice" in
   controller_program) file=kernel/src/controller/program.rs ;;
   controller_rest) file="kernel/src/controller/{kept,request}.rs" ;;
   validate) file=host/src/validate.rs ;;
+  simplex_resolve) file="kernel/src/lp/simplex/{certify,resolve}.rs" ;;
   list)
     for f in kernel/src/closure/{form,lp1_check,force,force_check,force_verdict,cone,exact,nguyen}.rs kernel/src/lp/verify.rs "kernel/src/controller/*.rs" host/src/validate.rs; do
       echo "$f: $(cargo mutants --list --file "$f" | wc -l) mutants"
@@ -49,7 +51,7 @@ case "$slice" in
     exit 0
     ;;
   *)
-    echo "usage: scripts/mutants.sh form|lp1_check|verify|force|force_check|cone|force_verdict|exact|nguyen|contact_forces|controller_program|controller_rest|validate|list [BUDGET_SECONDS]" >&2
+    echo "usage: scripts/mutants.sh form|lp1_check|verify|force|force_check|cone|force_verdict|exact|nguyen|contact_forces|controller_program|controller_rest|validate|simplex_resolve|list [BUDGET_SECONDS]" >&2
     exit 2
     ;;
 esac
@@ -69,6 +71,7 @@ case "$slice" in
   nguyen) tests=(--lib --test form_closure --test f32_quality) ;;
   contact_forces | controller_program | controller_rest) tests=(--lib --test force_closure --test thresholds --test front_door --test grip) ;;
   validate) tests=(--lib --test validate_checks --test cli) ;;
+  simplex_resolve) tests=(--lib --test resolve --test grip --test simplex) ;;
 esac
 
 out="docs/mutants/$slice"
