@@ -189,8 +189,8 @@ fn scaled_rows_take_their_new_bounds_in_the_given_units() {
 
 /// A program the equilibration scales (entries near 1e20 beside entries
 /// near 1, so columns are scaled down and rows up), with a variable resting
-/// on its upper bound (z <= 0.25: its scaled value is not its value) and a
-/// >= row with a finite bound: re-solved with new ranges, each time the
+/// on its upper bound (z <= 0.25: its scaled value is not its value) and
+/// a `>=` row with a finite bound: re-solved with new ranges, each time the
 /// point and optimum of a cold solve of the changed program, z still on its
 /// bound. At the first optimum z = 0.25, x + y = 2.75, x - y = 1 and
 /// y >= 0.5 is slack; the third new ranges make y >= 2 bind (x = 1.75,
