@@ -30,22 +30,22 @@
 /**
  * Bytes of an analyzer at `GK_PRESET_SMALL`.
  */
-#define GK_ANALYZER_SMALL_SIZE 50464
+#define GK_ANALYZER_SMALL_SIZE 50552
 
 /**
  * Bytes of an analyzer at `GK_PRESET_SHIPPED`.
  */
-#define GK_ANALYZER_SHIPPED_SIZE 525024
+#define GK_ANALYZER_SHIPPED_SIZE 525352
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SMALL`.
  */
-#define GK_SOLVER_SMALL_SIZE 44368
+#define GK_SOLVER_SMALL_SIZE 44464
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SHIPPED`.
  */
-#define GK_SOLVER_SHIPPED_SIZE 404784
+#define GK_SOLVER_SHIPPED_SIZE 405144
 
 /**
  * Alignment of a grasp (both presets).

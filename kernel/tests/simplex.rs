@@ -165,6 +165,54 @@ fn bound_flip_only() {
     assert_eq!(pivots, 1, "one bound flip (x), y already at its best bound");
 }
 
+/// The long Phase I step: min x s.t. x >= 1, x >= 2, ..., x >= 10, x in
+/// [0, 20]. From x = 0 all ten rows are violated; moving x up, the sum of
+/// violations falls at rate 10, then 9 once x passes 1, and so on, so the
+/// step goes straight to x = 10, where the rate reaches 0: one pivot. (The
+/// textbook ratio test stops at each row as it gets feasible: ten pivots.)
+#[test]
+fn a_phase_one_step_passes_the_rows_it_makes_feasible() {
+    let mut lp = Lp::new(&[-1.0]).bound(0, 0.0, 20.0);
+    for b in 1..=10 {
+        lp = lp.row(&[1.0], Ge, f64::from(b));
+    }
+    let (st, z, x, pivots) = lp.kernel(&d());
+    assert_eq!(st, Status::Optimal);
+    assert!(
+        (x[0] - 10.0).abs() < 1e-12 && (z + 10.0).abs() < 1e-12,
+        "{x:?}"
+    );
+    assert_eq!(pivots, 1);
+}
+
+/// The long step never carries a basic past its other bound. min x s.t.
+/// 2y - x = 0, x >= 1, x >= 7, x >= 0, y in [3, 4]: the equality makes y =
+/// x / 2 basic at 0, below 3. Moving x up, x >= 1 is passed at x = 1, then
+/// y gets feasible at x = 6 with the sum of violations still falling; y
+/// would leave [3, 4] at x = 8, so the step stops at x = 6 (y leaves the
+/// basis at 3) and a second step (y up to 3.5) meets x >= 7: optimum x = 7,
+/// y = 3.5, after the elimination and two Phase I pivots. With x >= 10 the
+/// program is infeasible (x = 2y <= 8).
+#[test]
+fn a_phase_one_step_stops_before_a_basic_crosses_its_other_bound() {
+    let lp = |xmin: f64| {
+        Lp::new(&[-1.0, 0.0])
+            .bound(1, 3.0, 4.0)
+            .row(&[-1.0, 2.0], Eq, 0.0)
+            .row(&[1.0, 0.0], Ge, 1.0)
+            .row(&[1.0, 0.0], Ge, xmin)
+    };
+    let (st, z, x, pivots) = lp(7.0).kernel(&d());
+    assert_eq!(st, Status::Optimal);
+    assert!(
+        (x[0] - 7.0).abs() < 1e-12 && (x[1] - 3.5).abs() < 1e-12,
+        "{x:?}"
+    );
+    assert!((z + 7.0).abs() < 1e-12);
+    assert_eq!(pivots, 3, "the elimination and two Phase I steps");
+    assert_eq!(lp(10.0).kernel(&d()).0, Status::Infeasible);
+}
+
 #[test]
 fn infeasible() {
     let lp = Lp::new(&[1.0, 1.0])

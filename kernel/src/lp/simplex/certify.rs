@@ -125,7 +125,15 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// Overwrites the tableau (its storage holds the LU): afterwards either
     /// finish or [`reinvert`](Self::reinvert). False when the system is
     /// singular to working precision (the point is left as it was).
-    pub(super) fn refine(&mut self) -> bool {
+    ///
+    /// The re-solve is skipped when every row with a non-basic logical
+    /// already has a residual below `REFINE_TOL_EPS * EPSILON` relative to
+    /// its terms and below half its feasibility tolerance (`s`): the second
+    /// bound is what makes the skip safe in `f32`, where the first is about
+    /// 5.4e-5 and so above the tolerances of [`SimplexSettings::F32`] (a
+    /// residual of that size is a row violated by it, which the check of the
+    /// basics' bounds does not see, the row's logical being non-basic).
+    pub(super) fn refine(&mut self, s: &SimplexSettings) -> bool {
         let (n, m) = (self.prog.n, self.prog.m);
         // A kept LU is of this basis: its marks are still in place.
         let k = if self.cert.lu_k > 0 {
@@ -148,7 +156,9 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             );
             let sv = at(&self.prog.x, n + i);
             let r = (sv - sum).abs();
-            if r.is_nan() || r > refine_tol::<R>() * (R::ONE + abs + sv.abs()) {
+            let tol =
+                (refine_tol::<R>() * (R::ONE + abs + sv.abs())).min(R::from_f64(0.5) * s.ftol(sv));
+            if r.is_nan() || r > tol {
                 exact = false;
                 break;
             }
@@ -362,7 +372,7 @@ mod tests {
         ws.reinvert(&S);
         assert_eq!(ws.cert.lu_k, 0);
         ws.prog.x[0] += 0.25;
-        assert!(ws.refine());
+        assert!(ws.refine(&S));
         assert!(close(ws.solution(), &[1.56, 1.32]), "{:?}", ws.solution());
         assert_eq!(ws.cert.lu_k, 2);
     }
@@ -387,5 +397,31 @@ mod tests {
         assert_eq!((r.status, r.pivots), (Status::Optimal, 2));
         assert!(close(ws.solution(), &[1.0, 1.0]), "{:?}", ws.solution());
         assert!((r.objective - 2.0).abs() < 1e-12);
+    }
+
+    /// In `f32`, 450 eps (the residual that needs no re-solve in `f64`'s
+    /// terms) is 5.4e-5 relative to a row's terms: above
+    /// [`SimplexSettings::F32`]'s tolerances, so a point off by that much
+    /// in a row with a non-basic logical would be certified while violating
+    /// the row. Moved off the optimum (1.6, 1.2) by 1e-4 in x, the rows'
+    /// residuals (1e-4 and 3e-4) are below 5.4e-5 times their terms (9 and
+    /// 13) but above half the rows' tolerances (1.53e-5 (1 + |b|) / 2 = 3.8e-5
+    /// and 5.4e-5): the refinement must re-solve and land on the optimum.
+    #[test]
+    fn an_f32_residual_above_half_the_tolerance_is_resolved() {
+        let s = SimplexSettings::F32;
+        let mut ws = SimplexWorkspace::<64, 16, f32>::new();
+        ws.begin(2).unwrap();
+        ws.set_objective(&[1.0, 1.0]).unwrap();
+        ws.add_row(&[1.0, 2.0], Relation::Le, 4.0).unwrap();
+        ws.add_row(&[3.0, 1.0], Relation::Le, 6.0).unwrap();
+        assert_eq!(ws.solve(&s).unwrap().status, Status::Optimal);
+        ws.prog.x[0] += 1e-4;
+        assert!(ws.refine(&s));
+        let x = ws.solution();
+        assert!(
+            (x[0] - 1.6).abs() < 1e-6 && (x[1] - 1.2).abs() < 1e-6,
+            "{x:?}"
+        );
     }
 }

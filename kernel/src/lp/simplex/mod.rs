@@ -46,10 +46,19 @@
 //!    (`lo == hi`) are deleted the same way before the start.
 //! 2. *Phase I* (only if a basic variable is now out of its bounds):
 //!    maximise minus the sum of the bound violations, the composite Phase I.
-//!    A step stops at the first basic variable that reaches a bound it is
-//!    moving towards, or that becomes feasible, so the Phase I objective never
-//!    decreases. If it stops improving while a violation remains, the problem
-//!    is [`Status::Infeasible`].
+//!    A step stops at the first feasible basic that reaches a bound it is
+//!    moving towards; an infeasible basic that gets feasible along the way
+//!    is passed while the sum of violations is still falling (the
+//!    piecewise-linear, "long step" ratio test: each one passed lowers the
+//!    rate by its entry), and the step stops at the one where the rate
+//!    reaches zero, or at one that would leave its bounds on the other side
+//!    before the step ends. The Phase I objective never decreases, and one
+//!    step does what the textbook test (stop at the first basic that gets
+//!    feasible) does in as many pivots as the basics it passes: the grip
+//!    program of Example 1 needs one Phase I pivot instead of twelve. Under
+//!    Bland's rule the textbook test is used. If the objective stops
+//!    improving while a violation remains, the problem is
+//!    [`Status::Infeasible`].
 //! 3. *Phase II*: maximise `c^T x` from the feasible basis. No blocking row
 //!    and an entering variable without an opposite bound is
 //!    [`Status::Unbounded`].
@@ -438,6 +447,9 @@ struct Pricing<const L: usize, R: Real> {
     rejected: [bool; L],
     /// Per row: its exact ratio in the current ratio test (+inf: no block).
     ratio: [R; L],
+    /// Per row: an infeasible basic the current Phase I step makes feasible
+    /// (see `long_step`).
+    passing: [bool; L],
 }
 
 impl<const T: usize, const L: usize, R: Real> Default for SimplexWorkspace<T, L, R> {
@@ -487,6 +499,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 cost1: [R::ZERO; L],
                 rejected: [false; L],
                 ratio: [R::ZERO; L],
+                passing: [false; L],
             },
             shift: [R::ZERO; L],
             solved: false,

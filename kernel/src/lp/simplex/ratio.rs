@@ -1,13 +1,28 @@
 //! Pricing (Dantzig's rule, Bland's rule after a degenerate stall) and the
 //! ratio test (Harris' two passes, the textbook test under Bland's rule).
 
-use super::{SimplexSettings, SimplexWorkspace};
+use super::{SimplexSettings, SimplexWorkspace, put_bool};
 use crate::linalg::real::Real;
 use crate::mat::{at, idx, put};
 
 /// A pivot whose objective gain is at most this fraction of the feasibility
 /// tolerance counts as degenerate (for the switch to Bland's rule).
 pub(super) const DEGENERATE_GAIN: f64 = 1e-3;
+
+/// What pass 1 of the ratio test found.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Pass1<R: Real = f64> {
+    /// The entering variable's span to its own bound ahead (+inf: none).
+    pub span: R,
+    /// The step the blocking rows allow (+inf: none blocks).
+    pub theta_max: R,
+    /// The textbook (exact) ratio: the smallest blocking row's.
+    pub theta_min: R,
+    /// A row whose entry is too small to block moves.
+    pub unblocked_move: bool,
+    /// Some row is marked passing (for the long Phase I step).
+    pub passing: bool,
+}
 
 /// The entering column pricing chose.
 #[derive(Debug, Clone, Copy)]
@@ -122,6 +137,10 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// ratio), each row's exact ratio kept in `ratio` for pass 2. Returns
     /// the entering variable's span to its own bound ahead, that step, and
     /// whether a row too small to block moves.
+    ///
+    /// In Phase I, except under Bland's rule, an infeasible basic the step
+    /// makes feasible does not block here: it is marked `passing`, its
+    /// ratio the step at which it gets there, for [`long_step`](Self::long_step).
     #[inline(always)]
     pub(super) fn ratio_pass1(
         &mut self,
@@ -129,45 +148,144 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         phase1: bool,
         bland: bool,
         s: &SimplexSettings,
-    ) -> (R, R, bool) {
-        let (q, dir) = (e.col, e.dir);
+    ) -> Pass1<R> {
         // How far the entering variable can move before its own bound
         // ahead (+inf when it has none). A non-basic sits on a bound
         // exactly (the steps land it there), except a free one or
         // one a rebuild left between its bounds: measured from x, not
         // as hi - lo, so it never steps past that bound.
         let xq = at(&self.prog.x, e.var);
-        let span = if dir > R::ZERO {
+        let span = if e.dir > R::ZERO {
             at(&self.prog.hi, e.var) - xq
         } else {
             xq - at(&self.prog.lo, e.var)
         }
         .max(R::ZERO);
-        let mut theta_max = span; // +inf unless both bounds are finite
-        let mut theta_min = span; // the textbook (exact) ratio
-        // A row whose entry is too small to pivot on does not block, but
-        // its basic still moves: then feasibility must be re-checked.
-        let mut unblocked_move = false;
+        // One loop per kind of step, so Phase II's rows pay for no
+        // passing-row test.
+        let mut p = if phase1 && !bland {
+            self.pass1_rows::<true>(e, span, true, s)
+        } else {
+            self.pass1_rows::<false>(e, span, phase1, s)
+        };
+        if bland {
+            // Bland's rule terminates with the textbook ratio test only:
+            // the rows of the smallest exact ratio.
+            p.theta_max = p.theta_min;
+        }
+        p
+    }
+
+    /// Pass 1's loop over the rows (see [`ratio_pass1`](Self::ratio_pass1)),
+    /// from the entering variable's span; `LONG`: a Phase I step whose
+    /// infeasible rows getting feasible are marked passing instead of
+    /// blocking (with `phase1` true).
+    #[inline(always)]
+    fn pass1_rows<const LONG: bool>(
+        &mut self,
+        e: &Entering<R>,
+        span: R,
+        phase1: bool,
+        s: &SimplexSettings,
+    ) -> Pass1<R> {
+        let (q, dir) = (e.col, e.dir);
+        let mut p = Pass1 {
+            span,
+            theta_max: span, // +inf unless both bounds are finite
+            theta_min: span, // the textbook (exact) ratio
+            // A row whose entry is too small to pivot on does not block,
+            // but its basic still moves: then feasibility must be
+            // re-checked.
+            unblocked_move: false,
+            passing: false,
+        };
         for i in 0..self.prog.m {
             let a = self.t(i, q);
-            unblocked_move |= a != R::ZERO && a.abs() <= R::from_f64(s.pivot_tol);
-            let exact = match self.row_ratio(i, a, dir, phase1, s) {
+            p.unblocked_move |= a != R::ZERO && a.abs() <= R::from_f64(s.pivot_tol);
+            let w = if phase1 {
+                self.infeasibility(i, s)
+            } else {
+                R::ZERO
+            };
+            let mut passing = false;
+            let exact = match self.row_ratio(i, a, dir, w, s) {
+                // Infeasible, getting feasible: the long step decides.
+                Some((exact, _)) if LONG && w != R::ZERO => {
+                    passing = true;
+                    exact
+                }
                 Some((exact, relaxed)) => {
-                    theta_max = theta_max.min(relaxed);
-                    theta_min = theta_min.min(exact);
+                    p.theta_max = p.theta_max.min(relaxed);
+                    p.theta_min = p.theta_min.min(exact);
                     exact
                 }
                 None => R::INFINITY,
             };
+            if LONG {
+                p.passing |= passing;
+                put_bool(&mut self.price.passing, i, passing);
+            }
             // Kept for pass 2 (+inf: the row does not block).
             put(&mut self.price.ratio, i, exact);
         }
-        if bland {
-            // Bland's rule terminates with the textbook ratio test only:
-            // the rows of the smallest exact ratio.
-            theta_max = theta_min;
+        p
+    }
+
+    /// The long Phase I step (the piecewise-linear ratio test): moving the
+    /// entering column `e` at most `limit` (pass 1's step, or the span to
+    /// its own bound if shorter), the sum of infeasibilities falls at rate
+    /// `e.mag` until the first passing row (see
+    /// [`ratio_pass1`](Self::ratio_pass1)) gets feasible, then at `e.mag`
+    /// minus that row's `|T_iq|`, and so on. The passing rows are visited in
+    /// order of their ratios; the step stops at the row where the rate
+    /// falls to `otol` or below, or at a row that would cross its other
+    /// bound within `limit` (so no row passes a bound it is not meant to):
+    /// `Some` with that row and its ratio, the row to pivot on, landing on
+    /// the bound it violated. `None` when every passing row within `limit`
+    /// was passed: the step is pass 1's, and the rows passed have ratio
+    /// `+inf`, so pass 2 does not pick them. Each stop lowers the sum of
+    /// infeasibilities by at least as much as the textbook step, which
+    /// stops at the first of those rows, so Phase I needs fewer pivots.
+    pub(super) fn long_step(&mut self, e: &Entering<R>, limit: R, otol: R) -> Option<(usize, R)> {
+        let mut slope = e.mag;
+        for _ in 0..self.prog.m {
+            // The passing row of the smallest ratio below the limit.
+            let mut next: Option<(usize, R)> = None;
+            for (i, (&p, &t)) in self
+                .price
+                .passing
+                .iter()
+                .zip(&self.price.ratio)
+                .enumerate()
+                .take(self.prog.m)
+            {
+                if p && t <= limit && next.is_none_or(|(_, b)| t < b) {
+                    next = Some((i, t));
+                }
+            }
+            let (k, t) = next?;
+            let rate = self.t(k, e.col) * e.dir;
+            slope -= rate.abs();
+            if slope <= otol || self.far_bound_ratio(k, rate) < limit {
+                return Some((k, t));
+            }
+            // Passed: feasible from here on, and no longer a pivot row.
+            put_bool(&mut self.price.passing, k, false);
+            put(&mut self.price.ratio, k, R::INFINITY);
         }
-        (span, theta_max, unblocked_move)
+        None
+    }
+
+    /// The step at which infeasible row k's basic, moving at `rate` towards
+    /// the bound it violates, reaches its other bound (+inf: none).
+    fn far_bound_ratio(&self, k: usize, rate: R) -> R {
+        let v = idx(&self.tab.row_var, k);
+        let x = at(&self.prog.x, v);
+        if rate > R::ZERO {
+            (at(&self.prog.hi, v) - x) / rate
+        } else {
+            (at(&self.prog.lo, v) - x) / rate
+        }
     }
 
     /// Ratio test, pass 2: among rows whose exact ratio is within
@@ -229,7 +347,8 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     }
 
     /// Ratio of row i, whose entry in the entering column is `a`, for that
-    /// column moving in direction `dir`:
+    /// column moving in direction `dir` (`w`: the row's
+    /// [`infeasibility`](Self::infeasibility) in Phase I, else 0):
     /// `(exact, relaxed)` steps at which its basic variable blocks, or `None`
     /// when it does not block (too small an entry, or no bound ahead).
     #[inline]
@@ -238,7 +357,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         i: usize,
         a: R,
         dir: R,
-        phase1: bool,
+        w: R,
         s: &SimplexSettings,
     ) -> Option<(R, R)> {
         if a.abs() <= R::from_f64(s.pivot_tol) {
@@ -251,11 +370,6 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             at(&self.prog.lo, v),
             at(&self.prog.hi, v),
         );
-        let w = if phase1 {
-            self.infeasibility(i, s)
-        } else {
-            R::ZERO
-        };
         if w > R::ZERO {
             // Below lo: blocks when it becomes feasible.
             return (rate > R::ZERO).then(|| {

@@ -99,7 +99,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         if empty {
             return Ok(Some(self.finish(Status::Infeasible, 0)));
         }
-        if self.refine() && self.basics_feasible(s) {
+        if self.refine(s) && self.basics_feasible(s) {
             return Ok(Some(self.finish(Status::Optimal, 0)));
         }
         // The basis is not feasible for the new ranges (or its system is

@@ -178,8 +178,16 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         let Some(e) = enter else {
             return Some(self.no_entering(run, skipped, phase1, s));
         };
-        let (span, theta_max, unblocked_move) = self.ratio_pass1(&e, phase1, bland, s);
-        if theta_max == R::INFINITY {
+        let r = self.ratio_pass1(&e, phase1, bland, s);
+        let (span, theta_max) = (r.span, r.theta_max);
+        // In Phase I, the infeasible rows the step makes feasible block only
+        // where the sum of infeasibilities stops falling.
+        let stop = if r.passing {
+            self.long_step(&e, theta_max.min(span), R::from_f64(otol))
+        } else {
+            None
+        };
+        if stop.is_none() && theta_max == R::INFINITY {
             return Some(self.no_blocking_row(run, &e, phase1, s));
         }
         if run.done >= run.limit {
@@ -188,8 +196,13 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         run.done += 1;
         run.pivots += 1;
         run.certified = false;
-        if unblocked_move {
+        if r.unblocked_move {
             run.feasible = false;
+        }
+        if let Some((p, theta)) = stop {
+            self.exchange(p, &e, theta, s);
+            self.progress(run, theta * e.mag, s);
+            return None;
         }
         if span <= theta_max {
             // Bound flip: the entering variable crosses to its other bound.
@@ -210,16 +223,21 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             return Some(Recovery::Reject(e.col));
         };
         self.exchange(p, &e, theta, s);
-        // Progress: the (Phase I or II) objective gained more than
-        // rounding; a rounding-sized step counts as degenerate, or
-        // Dantzig's rule could cycle on it without Bland taking over.
-        if theta * e.mag > R::from_f64(DEGENERATE_GAIN * (s.feasibility_abs + s.feasibility_rel)) {
+        self.progress(run, theta * e.mag, s);
+        None
+    }
+
+    /// After a pivot that gained `gain` on the (Phase I or II) objective
+    /// (at most): a gain above rounding is progress; a rounding-sized one
+    /// counts as degenerate, or Dantzig's rule could cycle on it without
+    /// Bland taking over.
+    fn progress(&mut self, run: &mut Run, gain: R, s: &SimplexSettings) {
+        if gain > R::from_f64(DEGENERATE_GAIN * (s.feasibility_abs + s.feasibility_rel)) {
             run.degenerate = 0;
         } else {
             run.degenerate = run.degenerate.saturating_add(1);
         }
         self.clear_rejected();
-        None
     }
 
     /// No improving column: certify before claiming an outcome.
@@ -243,7 +261,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         // Recompute the point from the original rows; claim the outcome only
         // if it still holds there (else the tableau's storage holds the LU:
         // rebuild it).
-        if self.refine() && self.basics_feasible(s) != phase1 {
+        if self.refine(s) && self.basics_feasible(s) != phase1 {
             let status = if phase1 {
                 Status::Infeasible
             } else {
