@@ -1,5 +1,6 @@
 //! The simplex's worst case over seeded random grasps: every LP of the full
-//! analysis (LP1, LP2, LP3) and the contact-force program, run on the
+//! analysis (LP1, LP2, LP3) and the contact-force programs (the margin
+//! objective of `resist`, then the least grip of `forces`, cold), run on the
 //! grasps of [`random_grasp`] at the shipped capacity (16 SF contacts, 32
 //! joints) and at the chapter's sizes (2 to 4 HF or SF contacts, two joints
 //! per contact), with the pivot count and the outcome of each.
@@ -9,6 +10,7 @@
 //! the benches (the table in the README).
 
 use grasp_kernel::caps::Shipped;
+use grasp_kernel::controller::ForceRequest;
 use grasp_kernel::force::LpOutcome;
 use grasp_kernel::simplex::{SimplexResult, SimplexSettings, Status};
 use grasp_kernel::{Analyzer, Config, ContactForceSolver, ContactModel, caps};
@@ -16,7 +18,7 @@ use grasp_kernel::{Analyzer, Config, ContactForceSolver, ContactModel, caps};
 use crate::random::random_grasp;
 
 /// The LPs a grasp's analysis solves, in report order.
-pub const STAGES: [&str; 4] = ["lp1", "lp2", "lp3", "contact_forces"];
+pub const STAGES: [&str; 5] = ["lp1", "lp2", "lp3", "contact_forces", "grip"];
 
 /// The wrench the contact-force program resists: unit weight along -z.
 pub const WEIGHT: [f64; 6] = [0.0, 0.0, -1.0, 0.0, 0.0, 0.0];
@@ -115,9 +117,13 @@ impl Default for Runner {
 impl Runner {
     /// Fresh buffers, default configuration.
     pub fn new() -> Self {
+        let mut solver = Box::new(ContactForceSolver::new());
+        // Each grip solve cold: its pivots are the program's own, not a
+        // warm start's from the margin program before it.
+        solver.set_warm_start(false);
         Self {
             analyzer: Box::new(Analyzer::new()),
-            solver: Box::new(ContactForceSolver::new()),
+            solver,
         }
     }
 
@@ -162,6 +168,11 @@ impl Runner {
             .resist(&WEIGHT[..n_nu], budget)
             .map_err(|e| e.to_string())?;
         out.extend(lp(3, Some(f.lp)));
+        let g = self
+            .solver
+            .forces(&WEIGHT[..n_nu], &ForceRequest::GRIP)
+            .map_err(|e| e.to_string())?;
+        out.extend(lp(4, Some(g.lp)));
         Ok(out)
     }
 }
@@ -222,9 +233,10 @@ pub struct StageSummary {
     /// Solves that ended at the pivot limit.
     pub iteration_limit: usize,
     /// Solves that ended unbounded or in numerical trouble: never a correct
-    /// outcome here (every program is bounded by its budget row). Infeasible
-    /// is not counted: the contact-force program is infeasible when G
-    /// lambda = -g has no solution (rank(G) < n_nu), LP1–LP3 never are.
+    /// outcome here (every program is bounded: by its budget row, the grip
+    /// below by its non-negative normal components). Infeasible is not
+    /// counted: the contact-force programs are infeasible when G lambda = -g
+    /// has no solution (rank(G) < n_nu), LP1–LP3 never are.
     pub other: usize,
     /// The grasp with the most pivots.
     pub worst: usize,

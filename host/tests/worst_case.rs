@@ -1,14 +1,15 @@
 //! The simplex's worst case is bounded: over seeded random grasps at the
 //! shipped capacity (16 SF contacts, 32 joints) and at the chapter's sizes
 //! (2 to 4 HF or SF contacts), no LP of the analysis (LP1, LP2, LP3) and no
-//! contact-force program ends at the pivot limit, unbounded or in numerical
-//! trouble (the contact-force program may be infeasible: G lambda = -g has no
-//! solution when rank(G) < n_nu), and in
+//! contact-force program (margin or grip objective) ends at the pivot limit,
+//! unbounded or in numerical trouble (the contact-force programs may be
+//! infeasible: G lambda = -g has no solution when rank(G) < n_nu), and in
 //! every family the largest pivot count of each LP is at most 3x its median.
 //!
 //! Why these must hold: LP1–LP3 are feasible (lambda = 0, d = 0) and every
-//! program is bounded (the budget row bounds d), so "optimal" (or, for the
-//! contact forces, "infeasible") is the only correct outcome; a pivot rule that
+//! program is bounded (the budget row bounds d; the grip, a sum of normal
+//! components, is at least 0), so "optimal" (or, for the contact forces,
+//! "infeasible") is the only correct outcome; a pivot rule that
 //! stalls at a degenerate vertex shows up as a long tail (before the rule was
 //! fixed, 6 of 10,000 capacity grasps ran LP2 into the 6,566-pivot limit).
 //! The README's worst-case table is the same run with 10,000 grasps per
@@ -29,7 +30,7 @@ fn no_iteration_limit_and_max_pivots_within_3x_median() {
             let s = summary(&all, stage);
             let p = s.pivots;
             let name = shape.name();
-            if shape == CAPACITY && (stage == 1 || stage == 3) {
+            if shape == CAPACITY && (stage == 1 || stage >= 3) {
                 // rank(G) = 6 with 16 SF contacts: LP2 runs on every grasp
                 // (a summary of no solves would pass vacuously).
                 assert_eq!(p.count, GRASPS, "{name} {label}");
