@@ -13,10 +13,14 @@
 # SLICE: form | lp1_check | verify | force | force_check | cone | force_verdict
 #   | exact | nguyen | contact_forces
 #   | controller_program | controller_rest (parts of contact_forces) | validate
-#   | simplex_resolve (the simplex's refinement and re-solve) | list
+#   | simplex_resolve (the simplex's refinement and re-solve)
+#   | simplex_ratio (pricing, the ratio test and the long Phase I step) | list
 # BUDGET_SECONDS (default 3600): the whole slice is stopped (SIGINT, so
 # cargo-mutants restores the source) when it runs over; the mutants not
 # reached are then simply absent from the slice's outcomes.
+#
+# MUTANTS_RE=REGEX mutates only the functions whose names match (cargo-mutants
+# --re), e.g. the functions a change touched.
 #
 # MUTANTS_ITERATE=1 continues a slice: the mutants already caught or
 # unviable in its output directory are skipped (cargo-mutants --iterate).
@@ -44,6 +48,7 @@ case "$slice" in
   controller_rest) file="kernel/src/controller/{kept,request}.rs" ;;
   validate) file=host/src/validate.rs ;;
   simplex_resolve) file="kernel/src/lp/simplex/{certify,resolve}.rs" ;;
+  simplex_ratio) file=kernel/src/lp/simplex/ratio.rs ;;
   list)
     for f in kernel/src/closure/{form,lp1_check,force,force_check,force_verdict,cone,exact,nguyen}.rs kernel/src/lp/verify.rs "kernel/src/controller/*.rs" host/src/validate.rs; do
       echo "$f: $(cargo mutants --list --file "$f" | wc -l) mutants"
@@ -51,7 +56,7 @@ case "$slice" in
     exit 0
     ;;
   *)
-    echo "usage: scripts/mutants.sh form|lp1_check|verify|force|force_check|cone|force_verdict|exact|nguyen|contact_forces|controller_program|controller_rest|validate|simplex_resolve|list [BUDGET_SECONDS]" >&2
+    echo "usage: scripts/mutants.sh form|lp1_check|verify|force|force_check|cone|force_verdict|exact|nguyen|contact_forces|controller_program|controller_rest|validate|simplex_resolve|simplex_ratio|list [BUDGET_SECONDS]" >&2
     exit 2
     ;;
 esac
@@ -72,12 +77,14 @@ case "$slice" in
   contact_forces | controller_program | controller_rest) tests=(--lib --test force_closure --test thresholds --test front_door --test grip) ;;
   validate) tests=(--lib --test validate_checks --test cli) ;;
   simplex_resolve) tests=(--lib --test resolve --test grip --test simplex) ;;
+  simplex_ratio) tests=(--lib --test simplex --test grip --test f32_lp) ;;
 esac
 
 out="docs/mutants/$slice"
 mkdir -p "$out"
 iterate=()
 [ "${MUTANTS_ITERATE:-0}" = 1 ] && iterate=(--iterate)
+[ -n "${MUTANTS_RE:-}" ] && iterate+=(--re "$MUTANTS_RE")
 status=0
 timeout --signal=INT --kill-after=120 "$budget" \
   nice -n 15 cargo mutants --in-place --baseline skip \
