@@ -48,7 +48,7 @@ case "$slice" in
   controller_rest) file="kernel/src/controller/{kept,request}.rs" ;;
   validate) file=host/src/validate.rs ;;
   simplex_resolve) file="kernel/src/lp/simplex/{certify,resolve}.rs" ;;
-  simplex_ratio) file=kernel/src/lp/simplex/ratio.rs ;;
+  simplex_ratio) file="kernel/src/lp/simplex/{ratio,ratio_rows}.rs" ;;
   list)
     for f in kernel/src/closure/{form,lp1_check,force,force_check,force_verdict,cone,exact,nguyen}.rs kernel/src/lp/verify.rs "kernel/src/controller/*.rs" host/src/validate.rs; do
       echo "$f: $(cargo mutants --list --file "$f" | wc -l) mutants"

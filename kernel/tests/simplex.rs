@@ -183,6 +183,25 @@ fn a_phase_one_step_passes_the_rows_it_makes_feasible() {
         "{x:?}"
     );
     assert_eq!(pivots, 1);
+    // The rows in the other order: the step visits them by their ratios,
+    // not their indices (by index it would stop at x >= 1, where the rate
+    // reaches 0 after the other nine, and need more steps).
+    let mut rev = Lp::new(&[-1.0]).bound(0, 0.0, 20.0);
+    for b in (1..=10).rev() {
+        rev = rev.row(&[1.0], Ge, f64::from(b));
+    }
+    let (st, _, x, pivots) = rev.kernel(&d());
+    assert_eq!((st, pivots), (Status::Optimal, 1));
+    assert!((x[0] - 10.0).abs() < 1e-12, "{x:?}");
+    // Under Bland's rule (here from the start) the textbook test: one
+    // pivot per row.
+    let bland = SimplexSettings {
+        bland_after: 0,
+        ..d()
+    };
+    let (st, _, x, pivots) = lp.kernel(&bland);
+    assert_eq!((st, pivots), (Status::Optimal, 10));
+    assert!((x[0] - 10.0).abs() < 1e-12, "{x:?}");
 }
 
 /// The long step never carries a basic past its other bound. min x s.t.
@@ -211,6 +230,42 @@ fn a_phase_one_step_stops_before_a_basic_crosses_its_other_bound() {
     assert!((z + 7.0).abs() < 1e-12);
     assert_eq!(pivots, 3, "the elimination and two Phase I steps");
     assert_eq!(lp(10.0).kernel(&d()).0, Status::Infeasible);
+}
+
+/// Where the long step measures a basic's other bound: min x s.t.
+/// 2y - sign x = c, x >= 1, x >= 7, x in [0, 9], y in [lo, hi]. The
+/// equality makes y = (c + sign x) / 2 basic at c / 2, outside its bounds,
+/// and x enters with all three rows violated, so the step is limited by x's
+/// own bound 9 alone. y gets feasible at x = 5 in each case below; the step
+/// passes it when y would reach its other bound beyond x = 9, and stops
+/// there (one pivot more) when before.
+#[test]
+fn a_phase_one_step_measures_the_other_bound_from_the_basic_value() {
+    let lp = |sign: f64, c: f64, lo: f64, hi: f64| {
+        Lp::new(&[-1.0, 0.0])
+            .bound(0, 0.0, 9.0)
+            .bound(1, lo, hi)
+            .row(&[-sign, 2.0], Eq, c)
+            .row(&[1.0, 0.0], Ge, 1.0)
+            .row(&[1.0, 0.0], Ge, 7.0)
+    };
+    // (sign, c, lo, hi, y at the optimum x = 7, pivots): y rising from 0.5
+    // with its upper bound 8 reached at x = 15 (passed) or 4.5 at x = 8
+    // (stopped at); y falling from 8.5 with its lower bound 1 reached at
+    // x = 15 (passed).
+    for (sign, c, lo, hi, y, pivots) in [
+        (1.0, 1.0, 3.0, 8.0, 4.0, 2),
+        (1.0, 1.0, 3.0, 4.5, 4.0, 3),
+        (-1.0, 17.0, 1.0, 6.0, 5.0, 2),
+    ] {
+        let (st, _, x, n) = lp(sign, c, lo, hi).kernel(&d());
+        assert_eq!(st, Status::Optimal);
+        assert!(
+            (x[0] - 7.0).abs() < 1e-12 && (x[1] - y).abs() < 1e-12,
+            "{x:?}"
+        );
+        assert_eq!(n, pivots, "sign {sign}, y in [{lo}, {hi}]");
+    }
 }
 
 #[test]

@@ -154,6 +154,7 @@ mod certify;
 mod perturb;
 mod problem;
 mod ratio;
+mod ratio_rows;
 mod resolve;
 mod scaling;
 mod solve;

@@ -1,9 +1,10 @@
 //! Pricing (Dantzig's rule, Bland's rule after a degenerate stall) and the
 //! ratio test (Harris' two passes, the textbook test under Bland's rule).
 
-use super::{SimplexSettings, SimplexWorkspace, put_bool};
+use super::ratio_rows::{RatioRows, basic_violation};
+use super::{SimplexSettings, SimplexWorkspace};
 use crate::linalg::real::Real;
-use crate::mat::{at, idx, put};
+use crate::mat::{at, idx};
 
 /// A pivot whose objective gain is at most this fraction of the feasibility
 /// tolerance counts as degenerate (for the switch to Bland's rule).
@@ -163,10 +164,11 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         .max(R::ZERO);
         // One loop per kind of step, so Phase II's rows pay for no
         // passing-row test.
+        let mut rows = self.ratio_rows();
         let mut p = if phase1 && !bland {
-            self.pass1_rows::<true>(e, span, true, s)
+            rows.pass1_long(e, span, s)
         } else {
-            self.pass1_rows::<false>(e, span, phase1, s)
+            rows.pass1(e, span, phase1, s)
         };
         if bland {
             // Bland's rule terminates with the textbook ratio test only:
@@ -174,118 +176,6 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             p.theta_max = p.theta_min;
         }
         p
-    }
-
-    /// Pass 1's loop over the rows (see [`ratio_pass1`](Self::ratio_pass1)),
-    /// from the entering variable's span; `LONG`: a Phase I step whose
-    /// infeasible rows getting feasible are marked passing instead of
-    /// blocking (with `phase1` true).
-    #[inline(always)]
-    fn pass1_rows<const LONG: bool>(
-        &mut self,
-        e: &Entering<R>,
-        span: R,
-        phase1: bool,
-        s: &SimplexSettings,
-    ) -> Pass1<R> {
-        let (q, dir) = (e.col, e.dir);
-        let mut p = Pass1 {
-            span,
-            theta_max: span, // +inf unless both bounds are finite
-            theta_min: span, // the textbook (exact) ratio
-            // A row whose entry is too small to pivot on does not block,
-            // but its basic still moves: then feasibility must be
-            // re-checked.
-            unblocked_move: false,
-            passing: false,
-        };
-        for i in 0..self.prog.m {
-            let a = self.t(i, q);
-            p.unblocked_move |= a != R::ZERO && a.abs() <= R::from_f64(s.pivot_tol);
-            let w = if phase1 {
-                self.infeasibility(i, s)
-            } else {
-                R::ZERO
-            };
-            let mut passing = false;
-            let exact = match self.row_ratio(i, a, dir, w, s) {
-                // Infeasible, getting feasible: the long step decides.
-                Some((exact, _)) if LONG && w != R::ZERO => {
-                    passing = true;
-                    exact
-                }
-                Some((exact, relaxed)) => {
-                    p.theta_max = p.theta_max.min(relaxed);
-                    p.theta_min = p.theta_min.min(exact);
-                    exact
-                }
-                None => R::INFINITY,
-            };
-            if LONG {
-                p.passing |= passing;
-                put_bool(&mut self.price.passing, i, passing);
-            }
-            // Kept for pass 2 (+inf: the row does not block).
-            put(&mut self.price.ratio, i, exact);
-        }
-        p
-    }
-
-    /// The long Phase I step (the piecewise-linear ratio test): moving the
-    /// entering column `e` at most `limit` (pass 1's step, or the span to
-    /// its own bound if shorter), the sum of infeasibilities falls at rate
-    /// `e.mag` until the first passing row (see
-    /// [`ratio_pass1`](Self::ratio_pass1)) gets feasible, then at `e.mag`
-    /// minus that row's `|T_iq|`, and so on. The passing rows are visited in
-    /// order of their ratios; the step stops at the row where the rate
-    /// falls to `otol` or below, or at a row that would cross its other
-    /// bound within `limit` (so no row passes a bound it is not meant to):
-    /// `Some` with that row and its ratio, the row to pivot on, landing on
-    /// the bound it violated. `None` when every passing row within `limit`
-    /// was passed: the step is pass 1's, and the rows passed have ratio
-    /// `+inf`, so pass 2 does not pick them. Each stop lowers the sum of
-    /// infeasibilities by at least as much as the textbook step, which
-    /// stops at the first of those rows, so Phase I needs fewer pivots.
-    pub(super) fn long_step(&mut self, e: &Entering<R>, limit: R, otol: R) -> Option<(usize, R)> {
-        let mut slope = e.mag;
-        for _ in 0..self.prog.m {
-            // The passing row of the smallest ratio below the limit.
-            let mut next: Option<(usize, R)> = None;
-            for (i, (&p, &t)) in self
-                .price
-                .passing
-                .iter()
-                .zip(&self.price.ratio)
-                .enumerate()
-                .take(self.prog.m)
-            {
-                if p && t <= limit && next.is_none_or(|(_, b)| t < b) {
-                    next = Some((i, t));
-                }
-            }
-            let (k, t) = next?;
-            let rate = self.t(k, e.col) * e.dir;
-            slope -= rate.abs();
-            if slope <= otol || self.far_bound_ratio(k, rate) < limit {
-                return Some((k, t));
-            }
-            // Passed: feasible from here on, and no longer a pivot row.
-            put_bool(&mut self.price.passing, k, false);
-            put(&mut self.price.ratio, k, R::INFINITY);
-        }
-        None
-    }
-
-    /// The step at which infeasible row k's basic, moving at `rate` towards
-    /// the bound it violates, reaches its other bound (+inf: none).
-    fn far_bound_ratio(&self, k: usize, rate: R) -> R {
-        let v = idx(&self.tab.row_var, k);
-        let x = at(&self.prog.x, v);
-        if rate > R::ZERO {
-            (at(&self.prog.hi, v) - x) / rate
-        } else {
-            (at(&self.prog.lo, v) - x) / rate
-        }
     }
 
     /// Ratio test, pass 2: among rows whose exact ratio is within
@@ -312,18 +202,27 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// increase), feasible (0), above its upper bound (-1).
     #[inline]
     pub(super) fn infeasibility(&self, i: usize, s: &SimplexSettings) -> R {
-        let v = idx(&self.tab.row_var, i);
-        let (x, lo, hi) = (
-            at(&self.prog.x, v),
-            at(&self.prog.lo, v),
-            at(&self.prog.hi, v),
-        );
-        if x < lo - s.ftol(lo) {
-            R::ONE
-        } else if x > hi + s.ftol(hi) {
-            -R::ONE
-        } else {
-            R::ZERO
+        basic_violation(
+            i,
+            &self.tab.row_var,
+            [&self.prog.x, &self.prog.lo, &self.prog.hi],
+            s,
+        )
+    }
+
+    /// The rows as the ratio test's loops read them (see [`RatioRows`]).
+    #[inline]
+    pub(super) fn ratio_rows(&mut self) -> RatioRows<'_, R> {
+        RatioRows {
+            cells: &self.tab.cells,
+            n: self.prog.n,
+            m: self.prog.m,
+            row_var: &self.tab.row_var,
+            x: &self.prog.x,
+            lo: &self.prog.lo,
+            hi: &self.prog.hi,
+            ratio: &mut self.price.ratio,
+            passing: &mut self.price.passing,
         }
     }
 
@@ -344,61 +243,6 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         let to_lo = w > R::ZERO || (w == R::ZERO && rate <= R::ZERO);
         let b = if to_lo { lo } else { hi };
         b.is_finite().then_some(b)
-    }
-
-    /// Ratio of row i, whose entry in the entering column is `a`, for that
-    /// column moving in direction `dir` (`w`: the row's
-    /// [`infeasibility`](Self::infeasibility) in Phase I, else 0):
-    /// `(exact, relaxed)` steps at which its basic variable blocks, or `None`
-    /// when it does not block (too small an entry, or no bound ahead).
-    #[inline]
-    pub(super) fn row_ratio(
-        &self,
-        i: usize,
-        a: R,
-        dir: R,
-        w: R,
-        s: &SimplexSettings,
-    ) -> Option<(R, R)> {
-        if a.abs() <= R::from_f64(s.pivot_tol) {
-            return None;
-        }
-        let rate = a * dir;
-        let v = idx(&self.tab.row_var, i);
-        let (x, lo, hi) = (
-            at(&self.prog.x, v),
-            at(&self.prog.lo, v),
-            at(&self.prog.hi, v),
-        );
-        if w > R::ZERO {
-            // Below lo: blocks when it becomes feasible.
-            return (rate > R::ZERO).then(|| {
-                let t = (lo - x) / rate;
-                (t, t)
-            });
-        }
-        if w < R::ZERO {
-            return (rate < R::ZERO).then(|| {
-                let t = (x - hi) / -rate;
-                (t, t)
-            });
-        }
-        // One division per blocking row: both ratios share 1 / |rate|.
-        if rate > R::ZERO {
-            hi.is_finite().then(|| {
-                let inv = R::ONE / rate;
-                let t = ((hi - x) * inv).max(R::ZERO);
-                let r = ((hi + s.ftol(hi) - x) * inv).max(R::ZERO);
-                (t, r)
-            })
-        } else {
-            lo.is_finite().then(|| {
-                let inv = -R::ONE / rate;
-                let t = ((x - lo) * inv).max(R::ZERO);
-                let r = ((x - lo + s.ftol(lo)) * inv).max(R::ZERO);
-                (t, r)
-            })
-        }
     }
 
     /// Whether a row the ratio test skipped (its entry at most `pivot_tol`

@@ -183,7 +183,8 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         // In Phase I, the infeasible rows the step makes feasible block only
         // where the sum of infeasibilities stops falling.
         let stop = if r.passing {
-            self.long_step(&e, theta_max.min(span), R::from_f64(otol))
+            self.ratio_rows()
+                .long_step(&e, theta_max.min(span), R::from_f64(otol))
         } else {
             None
         };
