@@ -141,7 +141,8 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     ///
     /// In Phase I, except under Bland's rule, an infeasible basic the step
     /// makes feasible does not block here: it is marked `passing`, its
-    /// ratio the step at which it gets there, for [`long_step`](Self::long_step).
+    /// ratio the step at which it gets there, for the long step
+    /// ([`RatioRows::long_step`]).
     #[inline(always)]
     pub(super) fn ratio_pass1(
         &mut self,
