@@ -136,8 +136,9 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// Ratio test, pass 1 (Harris): the largest step with every bound
     /// relaxed by its feasibility tolerance (under Bland's rule the textbook
     /// ratio), each row's exact ratio kept in `ratio` for pass 2. Returns
-    /// the entering variable's span to its own bound ahead, that step, and
-    /// whether a row too small to block moves.
+    /// the entering variable's span to its own bound ahead, that step,
+    /// whether a row too small to block moves and whether a row is passing
+    /// (a [`Pass1`]).
     ///
     /// In Phase I, except under Bland's rule, an infeasible basic the step
     /// makes feasible does not block here: it is marked `passing`, its
