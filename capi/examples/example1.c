@@ -162,5 +162,27 @@ int main(void) {
     }
     printf("partial.form_closure.rank_Gn %zu\npartial.form_closure.closed %s\n", a.rank_gn,
            yes(a.form_closure));
+
+    /* A force cycle on the solver the analyzer holds (no solver memory of its
+     * own): 0.1 kg along -y, normal forces at most 4 N in all. */
+    gk_solver *solver = NULL;
+    double weight[6] = {0.0, -0.981, 0.0, 0.0, 0.0, 0.0}, lambda[7], tau[5];
+    gk_resist_request req = {weight, 6, 4.0, lambda, 7, tau, 5};
+    gk_forces f;
+    if (check(gk_analyzer_solver(analyzer, &solver, &d), &d, "gk_analyzer_solver") ||
+        check(gk_solver_load(solver, grasp, &d), &d, "gk_solver_load") ||
+        check(gk_solver_resist(solver, &req, &f, &d), &d, "gk_solver_resist")) {
+        return 1;
+    }
+    if (f.resist != GK_RESISTED || !f.has_margin || f.l != 7 || f.n_q != 5) {
+        fprintf(stderr, "the analyzer's solver did not resist Example 1's weight\n");
+        return 1;
+    }
+    /* An analysis unloads it until the next load. */
+    if (check(gk_analyze(analyzer, grasp, &a, &d), &d, "gk_analyze (after the cycle)") ||
+        gk_solver_resist(solver, &req, &f, &d) != GK_ERR_NOT_LOADED) {
+        fprintf(stderr, "an analysis did not unload the analyzer's solver\n");
+        return 1;
+    }
     return 0;
 }

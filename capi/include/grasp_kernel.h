@@ -30,12 +30,12 @@
 /**
  * Bytes of an analyzer at `GK_PRESET_SMALL`.
  */
-#define GK_ANALYZER_SMALL_SIZE 50552
+#define GK_ANALYZER_SMALL_SIZE 58208
 
 /**
  * Bytes of an analyzer at `GK_PRESET_SHIPPED`.
  */
-#define GK_ANALYZER_SHIPPED_SIZE 525352
+#define GK_ANALYZER_SHIPPED_SIZE 571784
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SMALL`.
@@ -1166,6 +1166,19 @@ gk_status gk_solver_init(void *mem,
                          uint32_t preset,
                          gk_solver **out,
                          gk_error_detail *detail);
+
+/**
+ * The contact-force solver that lives in `analyzer` (the kernel's
+ * `Analyzer::solver`), as a handle for every `gk_solver_*` call: the
+ * analysis borrows the solver's largest buffers, so a controller that
+ * runs both needs the analyzer's memory only (`GK_ANALYZER_*_SIZE`), not a
+ * solver's as well. The handle is the analyzer's address, valid as long
+ * as the analyzer. The two never run at once: `gk_analyze` unloads the
+ * solver (its next cycle is `GK_ERR_NOT_LOADED` until `gk_solver_load`),
+ * keeping its last basis and its own configuration (`gk_solver_set_config`
+ * on this handle; the analyzer's is apart).
+ */
+gk_status gk_analyzer_solver(gk_analyzer *analyzer, gk_solver **out, gk_error_detail *detail);
 
 /**
  * Loads a grasp given by its geometry (same preset): G, J and every

@@ -15,9 +15,9 @@ pub const GK_GRASP_SMALL_SIZE: usize = 1240;
 /// Bytes of a grasp at `GK_PRESET_SHIPPED`.
 pub const GK_GRASP_SHIPPED_SIZE: usize = 3768;
 /// Bytes of an analyzer at `GK_PRESET_SMALL`.
-pub const GK_ANALYZER_SMALL_SIZE: usize = 50552;
+pub const GK_ANALYZER_SMALL_SIZE: usize = 58208;
 /// Bytes of an analyzer at `GK_PRESET_SHIPPED`.
-pub const GK_ANALYZER_SHIPPED_SIZE: usize = 525352;
+pub const GK_ANALYZER_SHIPPED_SIZE: usize = 571784;
 /// Bytes of a contact-force solver at `GK_PRESET_SMALL`.
 pub const GK_SOLVER_SMALL_SIZE: usize = 44464;
 /// Bytes of a contact-force solver at `GK_PRESET_SHIPPED`.

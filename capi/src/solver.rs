@@ -7,7 +7,7 @@ use core::ffi::c_void;
 use grasp_kernel::caps::{Shipped, Small};
 use grasp_kernel::{ContactForceSolver, ContactForces, Error, Resist};
 
-use crate::analysis::{gk_lp, outcome_lp};
+use crate::analysis::{gk_analyzer, gk_lp, outcome_lp, with_analyzer};
 use crate::grasp::{GraspRef, gk_grasp, grasp_ref};
 use crate::matrices::{gk_matrices, with_matrices};
 use crate::object::{self, Kind, gk_preset};
@@ -113,11 +113,17 @@ pub extern "C" fn gk_solver_init(
     object::finish(r, detail)
 }
 
+/// Runs `small` or `shipped` on the solver behind `h` at its preset: a
+/// solver's own object, or an analyzer's (a handle from
+/// `gk_analyzer_solver` is the analyzer's address).
 pub(crate) fn with_solver<R>(
     h: *mut gk_solver,
     small: impl FnOnce(&mut ContactForceSolver<Small>) -> Result<R, gk_error_detail>,
     shipped: impl FnOnce(&mut ContactForceSolver<Shipped>) -> Result<R, gk_error_detail>,
 ) -> Result<R, gk_error_detail> {
+    if object::tag(h.cast(), Kind::Analyzer).is_ok() {
+        return with_analyzer(h.cast(), |a| small(a.solver()), |a| shipped(a.solver()));
+    }
     match object::tag(h.cast(), Kind::Solver)? {
         // SAFETY: `tag` checked a solver of this preset is there; the call
         // holds the only reference for its duration.
@@ -125,6 +131,26 @@ pub(crate) fn with_solver<R>(
         // SAFETY: as above.
         gk_preset::GK_PRESET_SHIPPED => shipped(unsafe { object::value_mut(h.cast()) }),
     }
+}
+
+/// The contact-force solver that lives in `analyzer` (the kernel's
+/// `Analyzer::solver`), as a handle for every `gk_solver_*` call: the
+/// analysis borrows the solver's largest buffers, so a controller that
+/// runs both needs the analyzer's memory only (`GK_ANALYZER_*_SIZE`), not a
+/// solver's as well. The handle is the analyzer's address, valid as long
+/// as the analyzer. The two never run at once: `gk_analyze` unloads the
+/// solver (its next cycle is `GK_ERR_NOT_LOADED` until `gk_solver_load`),
+/// keeping its last basis and its own configuration (`gk_solver_set_config`
+/// on this handle; the analyzer's is apart).
+#[unsafe(no_mangle)]
+pub extern "C" fn gk_analyzer_solver(
+    analyzer: *mut gk_analyzer,
+    out: *mut *mut gk_solver,
+    detail: *mut gk_error_detail,
+) -> gk_status {
+    let r = object::tag(analyzer.cast_const().cast(), Kind::Analyzer)
+        .and_then(|_| object::write(out, analyzer.cast::<gk_solver>()));
+    object::finish(r, detail)
 }
 
 fn kernel(r: Result<(), Error>) -> Result<(), gk_error_detail> {

@@ -259,3 +259,67 @@ fn bad_arguments_are_codes() {
         assert!(!msg.to_bytes().is_empty());
     }
 }
+
+/// The analyzer's own solver (`gk_analyzer_solver`): the same cycle as a
+/// solver object's, unloaded by an analysis, and refused for a handle that
+/// is not an analyzer.
+#[test]
+fn the_analyzers_solver_at_both_presets() {
+    for preset in [GK_PRESET_SMALL as u32, GK_PRESET_SHIPPED as u32] {
+        let mut gm = memory(gk_grasp_size(preset));
+        let mut am = memory(gk_analyzer_size(preset));
+        let mut sm = memory(gk_solver_size(preset));
+        let (g, a) = (example_1(&mut gm, preset), analyzer(&mut am, preset));
+        let mut alone = null_mut();
+        let s = gk_solver_init(
+            sm.as_mut_ptr().cast(),
+            sm.len() * 8,
+            preset,
+            &mut alone,
+            null_mut(),
+        );
+        assert_eq!(s, GK_OK);
+        let mut shared = null_mut();
+        assert_eq!(gk_analyzer_solver(a, &mut shared, null_mut()), GK_OK);
+        assert_eq!(shared.cast::<c_void>(), a.cast::<c_void>());
+        let mut d = gk_error_detail::of(GK_OK);
+        assert_eq!(
+            gk_analyzer_solver(alone.cast(), &mut shared, &mut d),
+            GK_ERR_NOT_INITIALIZED
+        );
+        assert_eq!(gk_analyzer_solver(a, &mut shared, null_mut()), GK_OK);
+
+        let wrench = [0.0, -1.0, 0.0, 0.0, 0.0, 0.0];
+        let cycle = |s: *mut gk_solver| {
+            let (mut lambda, mut tau) = ([f64::NAN; 7], [f64::NAN; 5]);
+            let req = gk_resist_request {
+                wrench: wrench.as_ptr(),
+                wrench_len: 6,
+                budget: 4.0,
+                lambda: lambda.as_mut_ptr(),
+                lambda_len: 7,
+                tau: tau.as_mut_ptr(),
+                tau_len: 5,
+            };
+            let mut f = core::mem::MaybeUninit::<gk_forces>::uninit();
+            let st = gk_solver_resist(s, &req, f.as_mut_ptr(), null_mut());
+            // SAFETY: read only on GK_OK, when `f` was written.
+            (
+                st,
+                (st == GK_OK).then(|| unsafe { f.assume_init() }.margin),
+                lambda,
+            )
+        };
+        assert_eq!(gk_solver_load(alone, g, null_mut()), GK_OK);
+        let (st, margin, lambda) = cycle(alone);
+        assert_eq!(st, GK_OK);
+        assert_eq!(cycle(shared).0, GK_ERR_NOT_LOADED);
+        assert_eq!(gk_solver_load(shared, g, null_mut()), GK_OK);
+        let (st2, margin2, lambda2) = cycle(shared);
+        assert_eq!((st2, margin2, lambda2), (st, margin, lambda));
+        // An analysis unloads it.
+        let mut out = core::mem::MaybeUninit::<gk_analysis>::uninit();
+        assert_eq!(gk_analyze(a, g, out.as_mut_ptr(), null_mut()), GK_OK);
+        assert_eq!(cycle(shared).0, GK_ERR_NOT_LOADED);
+    }
+}

@@ -1,8 +1,10 @@
 //! Example 1 of the chapter (a sphere held by two fingers, Figs. 28.11–28.12)
 //! on a bare-metal Cortex-M4F or Cortex-M7, as a controller would run it:
-//! the [`Analyzer`] and [`ContactForceSolver`] in `static`s, the full
-//! analysis of every model pair of Table 28.8 and of Part 6, then 100
-//! controller cycles of [`ContactForceSolver::resist`]. Every answer is
+//! the [`Analyzer`] in a `static`, the full analysis of every model pair of
+//! Table 28.8 and of Part 6, then 100 controller cycles of
+//! [`grasp_kernel::ContactForceSolver::resist`] on the analyzer's own solver
+//! ([`Analyzer::solver`]: the two share their largest buffers, as they
+//! never run at once). Every answer is
 //! checked (ranks, nullities, classes, properties, verdicts, LP2's d*,
 //! equilibrium of every cycle); the result, the peak stack and the
 //! instruction counts go out through semihosting, and qemu exits non-zero
@@ -31,7 +33,7 @@ use core::fmt::Write;
 use core::hint::black_box;
 use core::panic::PanicInfo;
 
-use grasp_kernel::{Analyzer, Contact, ContactForceSolver, ContactModel, Joint, Real, Space, caps};
+use grasp_kernel::{Analyzer, Contact, ContactModel, Joint, Real, Space, caps};
 
 use rt::Out;
 
@@ -79,7 +81,6 @@ impl<T> Global<T> {
 }
 
 static ANALYZER: Global<Analyzer<K, R>> = Global::new(Analyzer::new());
-static SOLVER: Global<ContactForceSolver<K, R>> = Global::new(ContactForceSolver::new());
 static GRASP: Global<caps::GraspOf<K, R>> = Global::new(caps::GraspOf::<K, R>::new(Space::Spatial));
 
 /// Example 1's grasp (chapter-examples.md; the fixtures' lengths l1 = 1,
@@ -127,7 +128,7 @@ extern "C" fn fw_main() -> ! {
         "firmware: Example 1, preset {PRESET}, scalar {}",
         R::NAME
     );
-    let (a, s, g) = (ANALYZER.get(), SOLVER.get(), GRASP.get());
+    let (a, g) = (ANALYZER.get(), GRASP.get());
     let mut failures = 0u32;
     let mut analysis_ticks = 0u32;
     for case in expected::TABLE_28_8.iter().chain(expected::PART_6.iter()) {
@@ -151,6 +152,7 @@ extern "C" fn fw_main() -> ! {
         };
     }
     let ok = example_1(g, [ContactModel::SF, ContactModel::HF], [1.0, 1.0]);
+    let s = a.solver();
     let (cycles, cycle_ticks) = if ok && s.load(g).is_ok() {
         checks::cycles(&mut out, s)
     } else {

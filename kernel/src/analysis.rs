@@ -5,7 +5,10 @@
 //! exact friction cones ([`crate::exact`]) — what `grasp analyze` reports.
 //!
 //! [`Analyzer`] owns every buffer, sized by one [`Capacity`] type, and is
-//! `const`-constructible, so it can sit in a `static`:
+//! `const`-constructible, so it can sit in a `static`. It holds a
+//! [`ContactForceSolver`] ([`Analyzer::solver`]) whose system and force
+//! workspace the analysis borrows, so a controller that analyses a grasp
+//! and then runs the force cycles needs one `static`, not two:
 //!
 //! ```
 //! use grasp_kernel::{Analyzer, Contact, ContactModel, Joint, Space, caps};
@@ -33,20 +36,27 @@
 //! assert_eq!((a.subspaces.rank.g, a.subspaces.rank.j, a.subspaces.rank.gj), (6, 4, 4));
 //! assert!(!a.form_closure.closed); // rank(G_n) = 2 < 6
 //! assert!(a.force_closure.frictional_form_closure && a.force_closure.closed);
+//!
+//! // Then the controller's cycles, on the solver the analyzer holds.
+//! let solver = analyzer.solver();
+//! solver.load(&grasp)?;
+//! let f = solver.resist(&[0.0, -0.5, 0.0, 0.0, 0.0, 0.0], 2.0)?;
+//! assert_eq!(f.status, grasp_kernel::Resist::Resisted);
 //! # Ok::<(), grasp_kernel::Error>(())
 //! ```
 
 use crate::caps::{self, Capacity};
 use crate::closure::{self, FormClosure, Lp1Variant};
 use crate::config::{Config, ConfigSlot, Settings};
+use crate::controller::{ContactForceSolver, ForceBuffers, SolverWorkspace};
 use crate::error::Error;
 use crate::exact::{self, ExactClosure};
-use crate::force::{self, ForceClosure, ForceWorkspace};
+use crate::force::{self, ForceClosure};
 use crate::frame::Space;
 use crate::grasp::Grasp;
 use crate::linalg::real::Real;
 use crate::subspace::{self, SubspaceBases, SubspaceScratch, Subspaces};
-use crate::system::{Matrices, System};
+use crate::system::Matrices;
 
 /// The dimensions of the analysed system.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -93,12 +103,15 @@ impl Analysis {
     }
 }
 
-/// The buffers of one [`Analyzer`]: the system, the null-space bases, the
-/// working buffers of the subspace analysis (whose SVD also decomposes G_n
-/// for the Form Closure Test, which runs after it) and the force-closure
-/// workspace (whose simplex also solves LP1, before LP2 and LP3 need it). Sized by [`capacity!`](crate::capacity) (the
-/// subspace buffers by [`caps::analysis_subspace`]); the sizes are checked
-/// at compile time.
+/// The buffers of one [`Analyzer`] besides its solver's: the null-space
+/// bases and the working buffers of the subspace analysis (whose SVD also
+/// decomposes G_n for the Form Closure Test, which runs after it). The
+/// system and the force-closure workspace (whose simplex also solves LP1,
+/// before LP2 and LP3 need it) are those of the analyzer's
+/// [`ContactForceSolver`] ([`Analyzer::solver`]), so the const parameters
+/// after `K` are the solver's ([`SolverWorkspace`]). Sized by
+/// [`capacity!`](crate::capacity) (the subspace buffers by
+/// [`caps::analysis_subspace`]); the sizes are checked at compile time.
 #[derive(Debug, Clone)]
 pub struct AnalysisWorkspace<
     const C: usize,
@@ -113,12 +126,11 @@ pub struct AnalysisWorkspace<
     const T: usize,
     const L: usize,
     const F: usize,
+    const LAMBDA: usize,
     R: Real = f64,
 > {
-    system: System<C, N, R>,
     bases: SubspaceBases<B, BQ, R>,
     work: SubspaceScratch<X, U, V, K, R>,
-    force: ForceWorkspace<T, L, F, R>,
 }
 
 impl<
@@ -134,8 +146,9 @@ impl<
     const T: usize,
     const L: usize,
     const F: usize,
+    const LAMBDA: usize,
     R: Real,
-> AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T, L, F, R>
+> AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T, L, F, LAMBDA, R>
 {
     /// Empty buffers. A size too small for `C` contacts and `Q` joints fails
     /// to compile.
@@ -152,10 +165,8 @@ impl<
             assert!(F >= caps::face_entries(C, 3), "face buffer too small");
         }
         Self {
-            system: System::new(),
             bases: SubspaceBases::new(),
             work: SubspaceScratch::new(),
-            force: ForceWorkspace::new(),
         }
     }
 }
@@ -173,8 +184,9 @@ impl<
     const T: usize,
     const L: usize,
     const F: usize,
+    const LAMBDA: usize,
     R: Real,
-> Default for AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T, L, F, R>
+> Default for AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T, L, F, LAMBDA, R>
 {
     fn default() -> Self {
         Self::new()
@@ -183,7 +195,9 @@ impl<
 
 /// What [`Analyzer`] needs of its buffers; implemented by
 /// [`AnalysisWorkspace`] for every size and scalar. Use it through
-/// [`Analyzer`].
+/// [`Analyzer`]. The system and the force-closure workspace are the
+/// buffers of the analyzer's [`ContactForceSolver`] (`Forces`), lent for
+/// the analysis ([`Analyzer::solver`]).
 pub trait AnalysisBuffers: Sized {
     /// The scalar the buffers compute in.
     type Scalar: Real;
@@ -191,26 +205,40 @@ pub trait AnalysisBuffers: Sized {
     const EMPTY: Self;
     /// The grasp type that fits.
     type Grasp;
-    /// The system type held.
-    type System;
     /// The null-space bases type held.
     type Subspace;
+    /// The solver buffers whose system and force workspace the analysis uses.
+    type Forces;
     /// Selects G and J of `grasp` into the system (28.18).
-    fn load_grasp(&mut self, grasp: &Self::Grasp, settings: &Settings) -> Result<(), Error>;
+    fn load_grasp(
+        &mut self,
+        forces: &mut Self::Forces,
+        grasp: &Self::Grasp,
+        settings: &Settings,
+    ) -> Result<(), Error>;
     /// Copies explicit matrices into the system.
     fn load_matrices(
         &mut self,
+        forces: &mut Self::Forces,
         m: &Matrices<'_, Self::Scalar>,
         settings: &Settings,
     ) -> Result<(), Error>;
     /// Analyses the loaded system with a validated configuration and the
     /// wrench rows of the Form Closure Test (`None`: all); `exact` is `None`.
-    fn run(&mut self, config: &Config, rows: Option<&[usize]>) -> Result<Analysis, Error>;
+    fn run(
+        &mut self,
+        forces: &mut Self::Forces,
+        config: &Config,
+        rows: Option<&[usize]>,
+    ) -> Result<Analysis, Error>;
     /// The exact-cone verdict of the analysis `run` just made of the loaded
     /// system, reusing its LP2 outcome.
-    fn exact(&mut self, config: &Config, analysis: &Analysis) -> Result<ExactClosure, Error>;
-    /// The loaded system.
-    fn system(&self) -> &Self::System;
+    fn exact(
+        &mut self,
+        forces: &mut Self::Forces,
+        config: &Config,
+        analysis: &Analysis,
+    ) -> Result<ExactClosure, Error>;
     /// The null-space bases of the last analysis.
     fn subspace(&self) -> &Self::Subspace;
 }
@@ -228,25 +256,44 @@ impl<
     const T: usize,
     const L: usize,
     const F: usize,
+    const LAMBDA: usize,
     R: Real,
-> AnalysisBuffers for AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T, L, F, R>
+> AnalysisBuffers for AnalysisWorkspace<C, Q, N, B, BQ, X, U, V, K, T, L, F, LAMBDA, R>
 {
     type Scalar = R;
     const EMPTY: Self = Self::new();
     type Grasp = Grasp<C, Q, R>;
-    type System = System<C, N, R>;
     type Subspace = SubspaceBases<B, BQ, R>;
+    type Forces = SolverWorkspace<C, Q, N, T, L, F, LAMBDA, R>;
 
-    fn load_grasp(&mut self, grasp: &Grasp<C, Q, R>, settings: &Settings) -> Result<(), Error> {
-        grasp.system_into(settings, &mut self.system)
+    fn load_grasp(
+        &mut self,
+        forces: &mut Self::Forces,
+        grasp: &Grasp<C, Q, R>,
+        settings: &Settings,
+    ) -> Result<(), Error> {
+        let (system, _) = forces.lend();
+        grasp.system_into(settings, system)
     }
 
-    fn load_matrices(&mut self, m: &Matrices<'_, R>, settings: &Settings) -> Result<(), Error> {
-        self.system.from_matrices(m, settings)
+    fn load_matrices(
+        &mut self,
+        forces: &mut Self::Forces,
+        m: &Matrices<'_, R>,
+        settings: &Settings,
+    ) -> Result<(), Error> {
+        let (system, _) = forces.lend();
+        system.from_matrices(m, settings)
     }
 
-    fn run(&mut self, config: &Config, rows: Option<&[usize]>) -> Result<Analysis, Error> {
-        let sys = &self.system;
+    fn run(
+        &mut self,
+        forces: &mut Self::Forces,
+        config: &Config,
+        rows: Option<&[usize]>,
+    ) -> Result<Analysis, Error> {
+        let (sys, force) = forces.lend();
+        let sys = &*sys;
         let subspaces =
             subspace::analyze_into(sys, &config.tolerances, &mut self.bases, &mut self.work)?;
         let form_closure = closure::form_closure_checked(
@@ -254,10 +301,10 @@ impl<
             rows,
             Lp1Variant::Standard,
             config,
-            &mut self.force.lp,
+            &mut force.lp,
             &mut self.work.svd,
         )?;
-        let force_closure = force::force_closure_checked(sys, &subspaces, config, &mut self.force)?;
+        let force_closure = force::force_closure_checked(sys, &subspaces, config, force)?;
         Ok(Analysis {
             space: sys.space,
             dims: Dims {
@@ -273,18 +320,20 @@ impl<
         })
     }
 
-    fn exact(&mut self, config: &Config, analysis: &Analysis) -> Result<ExactClosure, Error> {
+    fn exact(
+        &mut self,
+        forces: &mut Self::Forces,
+        config: &Config,
+        analysis: &Analysis,
+    ) -> Result<ExactClosure, Error> {
+        let (sys, force) = forces.lend();
         exact::exact_closure_checked(
-            &self.system,
+            sys,
             &analysis.subspaces,
             config,
             Some(&analysis.force_closure),
-            &mut self.force,
+            force,
         )
-    }
-
-    fn system(&self) -> &System<C, N, R> {
-        &self.system
     }
 
     fn subspace(&self) -> &SubspaceBases<B, BQ, R> {
@@ -340,7 +389,12 @@ impl Last {
 }
 
 /// The exact-cone step of an [`Analyzer`] ([`AnalysisBuffers::exact`]).
-type ExactStep<B> = fn(&mut B, &Config, &Analysis) -> Result<ExactClosure, Error>;
+type ExactStep<B> = fn(
+    &mut B,
+    &mut <B as AnalysisBuffers>::Forces,
+    &Config,
+    &Analysis,
+) -> Result<ExactClosure, Error>;
 
 /// The full analysis of a grasp, with every buffer owned (see the module
 /// docs). `K` is the capacity ([`caps::Shipped`], [`caps::Small`], or one
@@ -349,6 +403,9 @@ type ExactStep<B> = fn(&mut B, &Config, &Analysis) -> Result<ExactClosure, Error
 /// defaults of [`Real::CONFIG`]).
 pub struct Analyzer<K: Capacity, R: Real = f64> {
     buffers: K::Analysis<R>,
+    /// The contact-force solver whose system and force workspace the
+    /// analysis borrows ([`Analyzer::solver`]).
+    solver: ContactForceSolver<K, R>,
     config: ConfigSlot,
     rows: FormRows,
     /// The exact-cone step when switched on. A function pointer taken only
@@ -372,6 +429,7 @@ impl<K: Capacity, R: Real> Analyzer<K, R> {
     pub const fn new() -> Self {
         Self {
             buffers: <K::Analysis<R> as AnalysisBuffers>::EMPTY,
+            solver: ContactForceSolver::new(),
             config: ConfigSlot::UNSET,
             rows: FormRows::ALL,
             exact: None,
@@ -439,24 +497,27 @@ impl<K: Capacity, R: Real> Analyzer<K, R> {
     /// Analyses a grasp given by its geometry.
     pub fn analyze(&mut self, grasp: &K::Grasp<R>) -> Result<&Analysis, Error> {
         self.last = Last::None;
+        let settings = &self.config.get::<R>().tolerances;
         self.buffers
-            .load_grasp(grasp, &self.config.get::<R>().tolerances)?;
+            .load_grasp(self.solver.buffers_mut(), grasp, settings)?;
         self.finish()
     }
 
     /// Analyses a grasp given by its matrices G and J.
     pub fn analyze_matrices(&mut self, m: &Matrices<'_, R>) -> Result<&Analysis, Error> {
         self.last = Last::None;
+        let settings = &self.config.get::<R>().tolerances;
         self.buffers
-            .load_matrices(m, &self.config.get::<R>().tolerances)?;
+            .load_matrices(self.solver.buffers_mut(), m, settings)?;
         self.finish()
     }
 
     fn finish(&mut self) -> Result<&Analysis, Error> {
         let config = self.config.get::<R>();
-        let mut a = self.buffers.run(config, self.rows.as_option())?;
+        let forces = self.solver.buffers_mut();
+        let mut a = self.buffers.run(forces, config, self.rows.as_option())?;
         if let Some(step) = self.exact {
-            a.exact = Some(step(&mut self.buffers, config, &a)?);
+            a.exact = Some(step(&mut self.buffers, forces, config, &a)?);
         }
         self.last = Last::Some(a);
         // Always Some: just stored.
@@ -468,9 +529,22 @@ impl<K: Capacity, R: Real> Analyzer<K, R> {
         self.last.get()
     }
 
-    /// The system (G, J, contact blocks) of the last grasp loaded.
-    pub fn system(&self) -> &<K::Analysis<R> as AnalysisBuffers>::System {
-        self.buffers.system()
+    /// The system (G, J, contact blocks) of the last grasp loaded: by the
+    /// last analysis, or by the [`solver`](Self::solver) since.
+    pub fn system(&self) -> &<K::Forces<R> as ForceBuffers>::System {
+        self.solver.system()
+    }
+
+    /// The contact-force solver that lives in this analyzer, for a
+    /// controller that runs both: the analysis borrows the solver's system
+    /// and force workspace (the largest buffers of either type), so one
+    /// `static` serves both instead of two (see the README's Memory
+    /// section for the sizes). The two never run at once; an analysis
+    /// unloads the solver (its next cycle is [`Error::NotLoaded`] until
+    /// [`ContactForceSolver::load`]), keeping its contact frames, its last
+    /// basis and its own configuration (set apart from the analyzer's).
+    pub fn solver(&mut self) -> &mut ContactForceSolver<K, R> {
+        &mut self.solver
     }
 
     /// The null-space bases of the last analysis

@@ -150,7 +150,11 @@ pub trait Capacity: 'static {
     /// The grasp type of this capacity in the scalar `R`.
     type Grasp<R: crate::Real>;
     /// The buffers of [`crate::Analyzer`] in the scalar `R`.
-    type Analysis<R: crate::Real>: crate::analysis::AnalysisBuffers<Scalar = R, Grasp = Self::Grasp<R>>;
+    type Analysis<R: crate::Real>: crate::analysis::AnalysisBuffers<
+            Scalar = R,
+            Grasp = Self::Grasp<R>,
+            Forces = Self::Forces<R>,
+        >;
     /// The buffers of [`crate::ContactForceSolver`] in the scalar `R`.
     type Forces<R: crate::Real>: crate::controller::ForceBuffers<Scalar = R, Grasp = Self::Grasp<R>>;
 }
@@ -185,9 +189,10 @@ macro_rules! capacity {
                 { $crate::caps::analysis_subspace($c, $q).svd_u },
                 { $crate::caps::analysis_subspace($c, $q).svd_v },
                 { $crate::caps::analysis_subspace($c, $q).small },
-                { $crate::caps::force_entries($c, $q, $g) },
-                { $crate::caps::force_lines($c, $q, $g) },
+                { $crate::caps::solver_entries($c, $q, $g) },
+                { $crate::caps::solver_lines($c, $q, $g) },
                 { $crate::caps::face_entries($c, $g) },
+                { $crate::caps::components($c) },
                 R,
             >;
             type Forces<R: $crate::Real> = $crate::controller::SolverWorkspace<

@@ -343,3 +343,75 @@ fn solver_loads_a_grasp_by_its_matrices() {
         );
     }
 }
+
+/// Example 1 (16-contact capacity grasp) copied into the Small capacity.
+fn small_example_1(models: [ContactModel; 2]) -> <Small as Capacity>::Grasp<f64> {
+    let g = common::example_1(models);
+    let mut small = <Small as Capacity>::Grasp::<f64>::new(Space::Spatial);
+    for c in g.contacts() {
+        small.push_contact(*c).unwrap();
+    }
+    for j in g.joints() {
+        small.push_joint(*j).unwrap();
+    }
+    small
+}
+
+/// The analyzer's own solver (`Analyzer::solver`) borrows the analyzer's
+/// system and force workspace: an analysis unloads it, a load makes it the
+/// solver it would be on its own (the same forces, cold and warm, as a
+/// stand-alone `ContactForceSolver`), and its cycles leave the analyses
+/// unchanged.
+#[test]
+fn the_analyzers_solver_shares_its_buffers_and_an_analysis_unloads_it() {
+    let sf_hf = small_example_1([ContactModel::SF, ContactModel::HF]);
+    // Another grasp for the analysis in between: frictionless contacts
+    // (l = 2, other faces), so a solver left running on the analysis'
+    // system or faces would answer for the wrong program.
+    let pwof = small_example_1([ContactModel::PwoF, ContactModel::PwoF]);
+    let w = [0.0, -0.5, 0.0, 0.0, 0.0, 0.0];
+    let grip = ForceRequest {
+        safety: 1.5,
+        ..ForceRequest::GRIP
+    };
+
+    let mut alone: Box<ContactForceSolver<Small>> = Box::default();
+    alone.load(&sf_hf).unwrap();
+    let margin = alone.resist(&w, 2.0).unwrap();
+    let (margin_lambda, margin_d) = (margin.lambda().to_vec(), margin.margin.unwrap());
+    let cold = alone.forces(&w, &grip).unwrap().lambda().to_vec();
+    let w2 = [0.1, -0.5, 0.05, 0.0, 0.0, 0.0];
+    let warm = alone.forces(&w2, &grip).unwrap();
+    assert!(warm.warm);
+    let warm = warm.lambda().to_vec();
+
+    let mut a: Box<Analyzer<Small>> = Box::default();
+    let mut fresh: Box<Analyzer<Small>> = Box::default();
+    let first = *a.analyze(&sf_hf).unwrap();
+    assert_eq!(first, *fresh.analyze(&sf_hf).unwrap());
+    assert_eq!(a.solver().resist(&w, 2.0).unwrap_err(), Error::NotLoaded);
+
+    a.solver().load(&sf_hf).unwrap();
+    let f = a.solver().resist(&w, 2.0).unwrap();
+    assert_eq!(
+        (f.lambda(), f.margin.unwrap()),
+        (&margin_lambda[..], margin_d)
+    );
+    assert_eq!(a.solver().forces(&w, &grip).unwrap().lambda(), &cold[..]);
+
+    // An analysis of another grasp between two cycles: the solver is
+    // unloaded, and the analysis is what a fresh analyzer reports.
+    let other = *a.analyze(&pwof).unwrap();
+    assert_eq!(other, *fresh.analyze(&pwof).unwrap());
+    assert_eq!(a.system().l(), 2);
+    assert_eq!(a.solver().forces(&w2, &grip).unwrap_err(), Error::NotLoaded);
+    // Loaded again, it starts warm from the basis it kept (the stand-alone
+    // solver's second cycle) and gives that cycle's forces.
+    a.solver().load(&sf_hf).unwrap();
+    assert_eq!(a.system().l(), 7);
+    let f = a.solver().forces(&w2, &grip).unwrap();
+    assert!(f.warm);
+    assert_eq!(f.lambda(), &warm[..]);
+    // And the solver's cycles leave the next analysis as it was.
+    assert_eq!(*a.analyze(&sf_hf).unwrap(), first);
+}

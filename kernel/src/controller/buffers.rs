@@ -49,6 +49,10 @@ pub struct SolverWorkspace<
     friction_use: [Option<R>; C],
     contact_limits: [ContactLimits; C],
     joint_limits: [Option<TorqueBound>; Q],
+    /// The system and the force workspace hold the last analysis of the
+    /// [`crate::Analyzer`] this solver lives in (see
+    /// [`crate::Analyzer::solver`]), not a load: nothing is loaded.
+    analyzed: bool,
 }
 
 impl<
@@ -84,7 +88,18 @@ impl<
             friction_use: [None; C],
             contact_limits: [ContactLimits::NONE; C],
             joint_limits: [None; Q],
+            analyzed: false,
         }
+    }
+
+    /// The system and the force workspace, for the full analysis of the
+    /// [`crate::Analyzer`] this solver lives in: unloads the solver (its
+    /// next cycle is [`Error::NotLoaded`] until a grasp is loaded again)
+    /// and keeps its contact frames and last basis.
+    pub(crate) fn lend(&mut self) -> (&mut System<C, N, R>, &mut ForceWorkspace<T, L, F, R>) {
+        self.analyzed = true;
+        self.kept.clear();
+        (&mut self.system, &mut self.force)
     }
 }
 
@@ -166,6 +181,7 @@ impl<
     type System = System<C, N, R>;
 
     fn load_grasp(&mut self, grasp: &Grasp<C, Q, R>, config: &Config) -> Result<(), Error> {
+        self.analyzed = false;
         self.grasp.clone_from(grasp);
         self.frames.transport(&mut self.grasp);
         self.system.begin_empty();
@@ -179,6 +195,7 @@ impl<
     }
 
     fn load_matrices(&mut self, m: &Matrices<'_, R>, config: &Config) -> Result<(), Error> {
+        self.analyzed = false;
         self.frames.clear();
         self.system.begin_empty();
         self.system.from_matrices(m, &config.tolerances)?;
@@ -190,6 +207,7 @@ impl<
         sys: &System<C2, N2, R>,
         config: &Config,
     ) -> Result<(), Error> {
+        self.analyzed = false;
         self.frames.clear();
         self.system.begin_empty();
         self.system.copy_from(sys)?;
@@ -198,7 +216,7 @@ impl<
 
     fn reload_faces(&mut self, config: &Config) -> Result<(), Error> {
         self.kept.clear();
-        if self.system.n_c() == 0 {
+        if self.system.n_c() == 0 || self.analyzed {
             return Ok(());
         }
         let r = self.force.load_faces(&self.system, &config.cone);
@@ -216,7 +234,7 @@ impl<
         warm: bool,
     ) -> Result<ContactForces<'_, R>, Error> {
         let sys = &self.system;
-        if sys.n_c() == 0 {
+        if sys.n_c() == 0 || self.analyzed {
             return Err(Error::NotLoaded);
         }
         let settings = &config.tolerances;

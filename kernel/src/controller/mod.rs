@@ -181,7 +181,13 @@ impl<K: Capacity, R: Real> ContactForceSolver<K, R> {
         self.buffers.forget();
     }
 
-    /// The loaded system (G, J, contact blocks).
+    /// The buffers, lent to the [`crate::Analyzer`] this solver lives in.
+    pub(crate) fn buffers_mut(&mut self) -> &mut K::Forces<R> {
+        &mut self.buffers
+    }
+
+    /// The loaded system (G, J, contact blocks); in an
+    /// [`crate::Analyzer`]'s solver, the last analysis' until a load.
     pub fn system(&self) -> &<K::Forces<R> as ForceBuffers>::System {
         self.buffers.system()
     }
