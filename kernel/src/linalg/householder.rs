@@ -29,11 +29,13 @@ pub(crate) fn complement_rows<const N: usize, const S: usize, R: Real>(
     for j in 0..r {
         copy_into(rows.row_mut(k + j), basis.row(j));
     }
+    // v_j is zero before entry j, so H_j reads and changes entries j.. only
+    // (`reflect_from`: the same numbers as over the whole row).
     for j in 0..r {
         reflector(rows.row_mut(k + j), j);
         for q in j + 1..r {
             if let Some((v, a)) = two_rows(rows, k + j, k + q) {
-                reflect(a, v);
+                reflect_from(a, v, j);
             }
         }
     }
@@ -44,7 +46,7 @@ pub(crate) fn complement_rows<const N: usize, const S: usize, R: Real>(
         }
         for j in (0..r).rev() {
             if let Some((y, v)) = two_rows(rows, c, k + j) {
-                reflect(y, v);
+                reflect_from(y, v, j);
             }
         }
     }
@@ -74,6 +76,15 @@ fn reflector<R: Real>(x: &mut [R], j: usize) {
         for t in tail.iter_mut() {
             *t /= vnorm;
         }
+    }
+}
+
+/// `y = (I - 2 v v^T) y` for a `v` zero before entry `j`: entries j.. of
+/// `y` only (the terms left out are exact zeros).
+#[inline]
+fn reflect_from<R: Real>(y: &mut [R], v: &[R], j: usize) {
+    if let (Some(y), Some(v)) = (y.get_mut(j..), v.get(j..)) {
+        reflect(y, v);
     }
 }
 
