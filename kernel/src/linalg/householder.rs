@@ -8,7 +8,7 @@
 
 use super::real::Real;
 use crate::error::Error;
-use crate::mat::{Mat, copy_into, dot, two_rows};
+use crate::mat::{Mat, copy_into, dot, dot_lanes, two_rows};
 
 /// Orthonormal rows spanning the orthogonal complement in R^m of the first
 /// `r` rows of `basis` (orthonormal, m entries each), written as the rows of
@@ -23,7 +23,13 @@ pub(crate) fn complement_rows<const N: usize, const S: usize, R: Real>(
 ) -> Result<usize, Error> {
     let r = r.min(m);
     let k = m - r;
-    rows.reshape(m, m)?;
+    // Rows 0..k zero (the unit vectors are set below); rows k..m are
+    // overwritten by the u_j next when they have m entries.
+    rows.reshape_to_overwrite(m, m)?;
+    let zeros = if basis.cols() >= m { k * m } else { m * m };
+    for x in rows.as_mut_slice().get_mut(..zeros).unwrap_or(&mut []) {
+        *x = R::ZERO;
+    }
     // Rows k..m: the u_j, turned one by one into the unit reflectors v_j
     // (zero before entry j), H_j = I - 2 v_j v_j^T.
     for j in 0..r {
@@ -91,7 +97,7 @@ fn reflect_from<R: Real>(y: &mut [R], v: &[R], j: usize) {
 /// `y = (I - 2 v v^T) y`.
 #[inline]
 fn reflect<R: Real>(y: &mut [R], v: &[R]) {
-    let d = (R::ONE + R::ONE) * dot(v, y);
+    let d = (R::ONE + R::ONE) * dot_lanes(v, y);
     for (a, &b) in y.iter_mut().zip(v) {
         *a -= d * b;
     }

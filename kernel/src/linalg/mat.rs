@@ -64,6 +64,17 @@ impl<const N: usize, R: Real> Mat<N, R> {
 
     /// Sets the shape to `rows x cols` and fills it with zeros.
     pub fn reshape(&mut self, rows: usize, cols: usize) -> Result<(), Error> {
+        self.reshape_to_overwrite(rows, cols)?;
+        for x in self.as_mut_slice() {
+            *x = R::ZERO;
+        }
+        Ok(())
+    }
+
+    /// Sets the shape to `rows x cols` and leaves the entries as they are
+    /// (whatever the buffer held): for a caller that writes every entry
+    /// next, so the zeros of [`Mat::reshape`] would all be overwritten.
+    pub(crate) fn reshape_to_overwrite(&mut self, rows: usize, cols: usize) -> Result<(), Error> {
         let needed = rows.checked_mul(cols).ok_or(Error::Capacity {
             item: Item::MatrixEntries,
             needed: usize::MAX,
@@ -78,9 +89,6 @@ impl<const N: usize, R: Real> Mat<N, R> {
         }
         self.rows = rows;
         self.cols = cols;
-        for x in self.data.iter_mut().take(needed) {
-            *x = R::ZERO;
-        }
         Ok(())
     }
 
@@ -180,10 +188,18 @@ impl<const N: usize, R: Real> Mat<N, R> {
 
     /// Writes the transpose of `self` into `out`.
     pub fn transpose_into<const M: usize>(&self, out: &mut Mat<M, R>) -> Result<(), Error> {
-        out.reshape(self.cols, self.rows)?;
-        for i in 0..self.rows {
-            for (j, &v) in self.row(i).iter().enumerate() {
-                out.set(j, i, v);
+        // Every entry is written below.
+        out.reshape_to_overwrite(self.cols, self.rows)?;
+        let (r, c) = (self.rows, self.cols);
+        if r == 0 || c == 0 {
+            return Ok(());
+        }
+        // Row j of the transpose is column j: every c-th entry from j.
+        let src = self.as_slice();
+        for (j, orow) in out.as_mut_slice().chunks_exact_mut(r).enumerate() {
+            let col = src.get(j..).unwrap_or(&[]).iter().step_by(c);
+            for (o, &v) in orow.iter_mut().zip(col) {
+                *o = v;
             }
         }
         Ok(())
@@ -266,6 +282,41 @@ pub fn copy_into<T: Copy>(dst: &mut [T], src: &[T]) {
 #[inline]
 pub fn dot<R: Real>(a: &[R], b: &[R]) -> R {
     a.iter().zip(b).map(|(&x, &y)| x * y).sum()
+}
+
+/// Length from which [`dot_lanes`] and the SVD's column products sum in
+/// four interleaved partial sums. Below it they sum in order, as [`dot`]:
+/// on short vectors (the chapter's grasps, l <= 13) the partial sums cost
+/// more instructions than they save, most on a Cortex-M's scalar FPU.
+pub(crate) const LANES_FROM: usize = 16;
+
+/// Dot product over the common length; from [`LANES_FROM`] entries in
+/// four interleaved partial sums (entries 4i + k into sum k, then (s0 +
+/// s2) + (s1 + s3), then the tail in order): a fixed order, so the same
+/// numbers on every run and target, which the compiler can keep in vector
+/// registers where one running sum is a chain of dependent additions.
+#[inline]
+pub(crate) fn dot_lanes<R: Real>(a: &[R], b: &[R]) -> R {
+    let n = a.len().min(b.len());
+    if n < LANES_FROM {
+        return dot(a, b);
+    }
+    let (Some(a), Some(b)) = (a.get(..n), b.get(..n)) else {
+        return R::ZERO;
+    };
+    let ((ac, at), (bc, bt)) = (a.as_chunks::<4>(), b.as_chunks::<4>());
+    let mut s = [R::ZERO; 4];
+    for (x, y) in ac.iter().zip(bc) {
+        for ((s, &x), &y) in s.iter_mut().zip(x).zip(y) {
+            *s += x * y;
+        }
+    }
+    let [s0, s1, s2, s3] = s;
+    let mut t = (s0 + s2) + (s1 + s3);
+    for (&x, &y) in at.iter().zip(bt) {
+        t += x * y;
+    }
+    t
 }
 
 /// `(sum, sum of |terms|)` of the dot product `a . x` over the common
@@ -356,7 +407,10 @@ pub(crate) fn pow2_into<R: Real>(amax: R, band: (i32, i32)) -> Option<R> {
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
     use super::*;
+    use std::vec;
+    use std::vec::Vec;
 
     #[test]
     fn shape_and_capacity() {
@@ -392,5 +446,50 @@ mod tests {
         // [1 2 3; 4 5 6] [1 4; 2 5; 3 6] = [14 32; 32 77]
         assert_eq!(p.as_slice(), &[14.0, 32.0, 32.0, 77.0]);
         assert!(a.mul_into(&a, &mut p).is_err());
+    }
+
+    /// A transpose into a buffer that held other numbers overwrites every
+    /// entry (it is not zero-filled first), for tall, wide and empty shapes.
+    #[test]
+    fn transpose_overwrites_stale_entries() {
+        for (r, c) in [(3, 5), (5, 3), (1, 4), (4, 1), (0, 3)] {
+            let mut a = Mat::<20>::zeros(r, c).unwrap();
+            for i in 0..r {
+                for j in 0..c {
+                    a.set(i, j, (10 * i + j) as f64);
+                }
+            }
+            let mut t = Mat::<20>::from_rows(&[&[f64::NAN; 20]]).unwrap();
+            a.transpose_into(&mut t).unwrap();
+            assert_eq!((t.rows(), t.cols()), (c, r));
+            for j in 0..c {
+                for i in 0..r {
+                    assert_eq!(t.get(j, i), (10 * i + j) as f64, "{r}x{c} ({j}, {i})");
+                }
+            }
+        }
+    }
+
+    /// `dot_lanes` sums in the documented order: in sequence below
+    /// LANES_FROM, from it in four partial sums (entry i into sum i mod 4).
+    /// With a = (2^60, 1, 1, 1, -2^60, 1, 1, ...) and b = 1 the sequence
+    /// loses the three ones after 2^60 (its ulp is 256) and gives n - 5,
+    /// the partial sums cancel 2^60 in sum 0 first and give n - 2, exactly.
+    #[test]
+    fn dot_lanes_sums_in_its_documented_order() {
+        let big = 2f64.powi(60);
+        for n in [5, 9, LANES_FROM - 1, LANES_FROM, LANES_FROM + 3, 37] {
+            let a: Vec<f64> = (0..n)
+                .map(|i| match i {
+                    0 => big,
+                    4 => -big,
+                    _ => 1.0,
+                })
+                .collect();
+            let b = vec![1.0; n];
+            let lost = if n < LANES_FROM { 5.0 } else { 2.0 };
+            assert_eq!(dot_lanes(&a, &b), n as f64 - lost, "n = {n}");
+            assert_eq!(dot_lanes(&b, &a), n as f64 - lost, "n = {n}");
+        }
     }
 }

@@ -48,7 +48,7 @@
 use super::real::Real;
 use crate::config::Settings;
 use crate::error::{Error, Field, Place};
-use crate::mat::{Mat, dot, swap_rows, two_rows};
+use crate::mat::{LANES_FROM, Mat, dot_lanes, swap_rows, two_rows};
 
 mod factors;
 
@@ -386,7 +386,7 @@ impl<const N: usize, const V: usize, const S: usize, R: Real> SvdWorkspace<N, V,
     /// until no pair needs a rotation or the sweep limit: `(sweeps,
     /// converged)`.
     fn sweep(&mut self, m: usize, n: usize) -> (usize, bool) {
-        let frob2 = dot(self.ut.as_slice(), self.ut.as_slice());
+        let frob2 = dot_lanes(self.ut.as_slice(), self.ut.as_slice());
         let floor = eps::<R>() * eps::<R>() * frob2;
         let tol = eps::<R>() * R::from_f64(m.max(1) as f64);
         let tol2 = tol * tol;
@@ -417,7 +417,7 @@ impl<const N: usize, const V: usize, const S: usize, R: Real> SvdWorkspace<N, V,
     fn sort_and_normalise(&mut self, n: usize) {
         for (k, s) in self.s.as_mut_slice().iter_mut().enumerate() {
             let r = self.ut.row(k);
-            *s = dot(r, r).sqrt();
+            *s = dot_lanes(r, r).sqrt();
         }
         for k in 0..n {
             let mut best = k;
@@ -464,13 +464,7 @@ fn orthogonalise_pair<const N: usize, R: Real>(
     floor: R,
 ) -> Option<(R, R)> {
     let (a, b) = two_rows(ut, i, j)?;
-    // alpha = a.a, beta = b.b, gamma = a.b in one pass over the two columns.
-    let (mut alpha, mut beta, mut gamma) = (R::ZERO, R::ZERO, R::ZERO);
-    for (&x, &y) in a.iter().zip(b.iter()) {
-        alpha += x * x;
-        beta += y * y;
-        gamma += x * y;
-    }
+    let (alpha, beta, gamma) = gram_pair(a, b);
     if alpha <= floor || beta <= floor {
         return None;
     }
@@ -500,6 +494,46 @@ fn orthogonalise_pair<const N: usize, R: Real>(
 }
 
 /// `(x, y) <- (c x - s y, s x + c y)`.
+/// alpha = a.a, beta = b.b, gamma = a.b in one pass over the two columns
+/// (equal lengths); from [`LANES_FROM`] entries each in four interleaved
+/// partial sums, as [`crate::mat::dot_lanes`] (a fixed order, the same
+/// numbers on every run), in order below it.
+#[inline]
+fn gram_pair<R: Real>(a: &[R], b: &[R]) -> (R, R, R) {
+    if a.len().min(b.len()) < LANES_FROM {
+        let (mut alpha, mut beta, mut gamma) = (R::ZERO, R::ZERO, R::ZERO);
+        for (&x, &y) in a.iter().zip(b.iter()) {
+            alpha += x * x;
+            beta += y * y;
+            gamma += x * y;
+        }
+        return (alpha, beta, gamma);
+    }
+    let ((ac, at), (bc, bt)) = (a.as_chunks::<4>(), b.as_chunks::<4>());
+    let z = [R::ZERO; 4];
+    let (mut sa, mut sb, mut sg) = (z, z, z);
+    for (x, y) in ac.iter().zip(bc) {
+        for k in 0..4 {
+            let (Some(&xk), Some(&yk)) = (x.get(k), y.get(k)) else {
+                continue;
+            };
+            if let (Some(a), Some(b), Some(g)) = (sa.get_mut(k), sb.get_mut(k), sg.get_mut(k)) {
+                *a += xk * xk;
+                *b += yk * yk;
+                *g += xk * yk;
+            }
+        }
+    }
+    let fold = |[s0, s1, s2, s3]: [R; 4]| (s0 + s2) + (s1 + s3);
+    let (mut alpha, mut beta, mut gamma) = (fold(sa), fold(sb), fold(sg));
+    for (&x, &y) in at.iter().zip(bt) {
+        alpha += x * x;
+        beta += y * y;
+        gamma += x * y;
+    }
+    (alpha, beta, gamma)
+}
+
 #[inline]
 fn rotate<R: Real>(x: &mut [R], y: &mut [R], c: R, s: R) {
     for (p, q) in x.iter_mut().zip(y.iter_mut()) {

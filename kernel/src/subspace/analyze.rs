@@ -10,7 +10,7 @@ use super::{
 use crate::config::Settings;
 use crate::error::Error;
 use crate::linalg::real::Real;
-use crate::mat::{Mat, dot};
+use crate::mat::{Mat, dot_lanes};
 use crate::svd::{Factors, Svd, SvdWorkspace};
 use crate::system::System;
 
@@ -512,7 +512,7 @@ fn intersection<
     for i in 0..l {
         let row = basis.row(i);
         for (c, x) in out.row_mut(i).iter_mut().enumerate() {
-            *x = dot(row, scratch.row(c));
+            *x = dot_lanes(row, scratch.row(c));
         }
     }
     Ok(res)
