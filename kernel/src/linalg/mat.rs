@@ -297,10 +297,18 @@ pub(crate) const LANES_FROM: usize = 16;
 /// registers where one running sum is a chain of dependent additions.
 #[inline]
 pub(crate) fn dot_lanes<R: Real>(a: &[R], b: &[R]) -> R {
-    let n = a.len().min(b.len());
-    if n < LANES_FROM {
-        return dot(a, b);
+    if a.len().min(b.len()) < LANES_FROM {
+        dot(a, b)
+    } else {
+        dot_in_lanes(a, b)
     }
+}
+
+/// [`dot_lanes`] from [`LANES_FROM`] entries, out of line so that the short
+/// products keep the code they had.
+#[inline(never)]
+fn dot_in_lanes<R: Real>(a: &[R], b: &[R]) -> R {
+    let n = a.len().min(b.len());
     let (Some(a), Some(b)) = (a.get(..n), b.get(..n)) else {
         return R::ZERO;
     };

@@ -500,15 +500,22 @@ fn orthogonalise_pair<const N: usize, R: Real>(
 /// numbers on every run), in order below it.
 #[inline]
 fn gram_pair<R: Real>(a: &[R], b: &[R]) -> (R, R, R) {
-    if a.len().min(b.len()) < LANES_FROM {
-        let (mut alpha, mut beta, mut gamma) = (R::ZERO, R::ZERO, R::ZERO);
-        for (&x, &y) in a.iter().zip(b.iter()) {
-            alpha += x * x;
-            beta += y * y;
-            gamma += x * y;
-        }
-        return (alpha, beta, gamma);
+    if a.len().min(b.len()) >= LANES_FROM {
+        return gram_in_lanes(a, b);
     }
+    let (mut alpha, mut beta, mut gamma) = (R::ZERO, R::ZERO, R::ZERO);
+    for (&x, &y) in a.iter().zip(b.iter()) {
+        alpha += x * x;
+        beta += y * y;
+        gamma += x * y;
+    }
+    (alpha, beta, gamma)
+}
+
+/// [`gram_pair`] from [`LANES_FROM`] entries, out of line so that short
+/// columns keep the code they had.
+#[inline(never)]
+fn gram_in_lanes<R: Real>(a: &[R], b: &[R]) -> (R, R, R) {
     let ((ac, at), (bc, bt)) = (a.as_chunks::<4>(), b.as_chunks::<4>());
     let z = [R::ZERO; 4];
     let (mut sa, mut sb, mut sg) = (z, z, z);
