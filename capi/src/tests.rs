@@ -88,6 +88,19 @@ pub(crate) fn analyzer(mem: &mut [u64], preset: u32) -> *mut gk_analyzer {
     a
 }
 
+pub(crate) fn solver(mem: &mut [u64], preset: u32) -> *mut gk_solver {
+    let mut h = null_mut();
+    let s = gk_solver_init(
+        mem.as_mut_ptr().cast(),
+        mem.len() * 8,
+        preset,
+        &mut h,
+        null_mut(),
+    );
+    assert_eq!(s, GK_OK);
+    h
+}
+
 #[test]
 fn example_1_at_both_presets() {
     for preset in [GK_PRESET_SMALL as u32, GK_PRESET_SHIPPED as u32] {
@@ -202,15 +215,7 @@ fn bad_arguments_are_codes() {
     assert_eq!(d.contact, 3);
     // The solver before a load, with a short lambda buffer afterwards.
     let mut sm = memory(gk_solver_size(small));
-    let mut solver = null_mut();
-    let s = gk_solver_init(
-        sm.as_mut_ptr().cast(),
-        sm.len() * 8,
-        small,
-        &mut solver,
-        null_mut(),
-    );
-    assert_eq!(s, GK_OK);
+    let solver = solver(&mut sm, small);
     let wrench = [0.0, -1.0, 0.0, 0.0, 0.0, 0.0];
     let (mut lambda, mut tau) = ([0.0; 7], [0.0; 5]);
     let mut req = gk_resist_request {
@@ -270,15 +275,7 @@ fn the_analyzers_solver_at_both_presets() {
         let mut am = memory(gk_analyzer_size(preset));
         let mut sm = memory(gk_solver_size(preset));
         let (g, a) = (example_1(&mut gm, preset), analyzer(&mut am, preset));
-        let mut alone = null_mut();
-        let s = gk_solver_init(
-            sm.as_mut_ptr().cast(),
-            sm.len() * 8,
-            preset,
-            &mut alone,
-            null_mut(),
-        );
-        assert_eq!(s, GK_OK);
+        let alone = solver(&mut sm, preset);
         let mut shared = null_mut();
         assert_eq!(gk_analyzer_solver(a, &mut shared, null_mut()), GK_OK);
         assert_eq!(shared.cast::<c_void>(), a.cast::<c_void>());
