@@ -14,7 +14,9 @@
 #   | exact | nguyen | contact_forces
 #   | controller_program | controller_rest (parts of contact_forces) | validate
 #   | simplex_resolve (the simplex's refinement and re-solve)
-#   | simplex_ratio (pricing, the ratio test and the long Phase I step) | list
+#   | simplex_ratio (pricing, the ratio test and the long Phase I step)
+#   | linalg_lanes (the SVD, the Householder complements, Mat's products)
+#   | list
 # BUDGET_SECONDS (default 3600): the whole slice is stopped (SIGINT, so
 # cargo-mutants restores the source) when it runs over; the mutants not
 # reached are then simply absent from the slice's outcomes.
@@ -49,6 +51,7 @@ case "$slice" in
   validate) file=host/src/validate.rs ;;
   simplex_resolve) file="kernel/src/lp/simplex/{certify,resolve}.rs" ;;
   simplex_ratio) file="kernel/src/lp/simplex/{ratio,ratio_rows}.rs" ;;
+  linalg_lanes) file="kernel/src/linalg/{mat,householder,svd}.rs" ;;
   list)
     for f in kernel/src/closure/{form,lp1_check,force,force_check,force_verdict,cone,exact,nguyen}.rs kernel/src/lp/verify.rs "kernel/src/controller/*.rs" host/src/validate.rs; do
       echo "$f: $(cargo mutants --list --file "$f" | wc -l) mutants"
@@ -56,7 +59,7 @@ case "$slice" in
     exit 0
     ;;
   *)
-    echo "usage: scripts/mutants.sh form|lp1_check|verify|force|force_check|cone|force_verdict|exact|nguyen|contact_forces|controller_program|controller_rest|validate|simplex_resolve|simplex_ratio|list [BUDGET_SECONDS]" >&2
+    echo "usage: scripts/mutants.sh form|lp1_check|verify|force|force_check|cone|force_verdict|exact|nguyen|contact_forces|controller_program|controller_rest|validate|simplex_resolve|simplex_ratio|linalg_lanes|list [BUDGET_SECONDS]" >&2
     exit 2
     ;;
 esac
@@ -78,6 +81,7 @@ case "$slice" in
   validate) tests=(--lib --test validate_checks --test cli) ;;
   simplex_resolve) tests=(--lib --test resolve --test grip --test simplex) ;;
   simplex_ratio) tests=(--lib --test simplex --test grip --test f32_lp) ;;
+  linalg_lanes) tests=(--lib --test svd --test subspace --test f32_linalg --test quality) ;;
 esac
 
 out="docs/mutants/$slice"
