@@ -105,8 +105,55 @@ fn reflect<R: Real>(y: &mut [R], v: &[R]) {
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
     use super::*;
     use crate::linalg::gram_schmidt::orthonormalise_block;
+
+    /// A buffer's old contents never reach the answer: the complement
+    /// computed in a buffer full of NaN is the one computed in a fresh
+    /// buffer, bit for bit, also for rows given with fewer than m entries
+    /// (the missing ones are zeros); and it is the complement (unit rows,
+    /// orthogonal to each other and to the given rows).
+    #[test]
+    fn a_dirty_buffer_gives_the_same_complement() {
+        let short = Mat::<16, f64>::from_rows(&[&[0.6, 0.8, 0.0], &[0.0, 0.0, 1.0]]).unwrap();
+        let full =
+            Mat::<16, f64>::from_rows(&[&[0.6, 0.8, 0.0, 0.0], &[0.0, 0.0, 0.6, 0.8]]).unwrap();
+        let cases = [
+            (&short, 3, 2),
+            (&short, 4, 2),
+            (&short, 3, 1),
+            (&short, 4, 1),
+        ];
+        for (basis, m, r) in cases.into_iter().chain([(&full, 4, 1), (&full, 4, 2)]) {
+            let mut fresh = Mat::<16, f64>::new();
+            let k = complement_rows(basis, r, m, &mut fresh).unwrap();
+            assert_eq!(k, m - r);
+            let mut dirty = Mat::<16, f64>::from_rows(&[&[f64::NAN; 16]]).unwrap();
+            assert_eq!(complement_rows(basis, r, m, &mut dirty).unwrap(), k);
+            let bits = |a: &Mat<16, f64>| {
+                a.as_slice()
+                    .iter()
+                    .map(|x| x.to_bits())
+                    .collect::<std::vec::Vec<_>>()
+            };
+            assert_eq!(bits(&dirty), bits(&fresh), "m = {m}, r = {r}");
+            let given = |i: usize, e: usize| basis.row(i).get(e).copied().unwrap_or(0.0);
+            for c in 0..k {
+                let row = fresh.row(c);
+                assert_eq!(row.len(), m);
+                for d in 0..k {
+                    let x: f64 = row.iter().zip(fresh.row(d)).map(|(a, b)| a * b).sum();
+                    let want = if c == d { 1.0 } else { 0.0 };
+                    assert!((x - want).abs() < 1e-15, "m = {m}, rows {c}, {d}: {x}");
+                }
+                for i in 0..r {
+                    let x: f64 = (0..m).map(|e| row[e] * given(i, e)).sum();
+                    assert!(x.abs() < 1e-15, "m = {m}, row {c} . u_{i} = {x}");
+                }
+            }
+        }
+    }
 
     /// In f32: the complement of three orthonormalised rows in R^6, with
     /// them, is an orthogonal 6 x 6 matrix to 2 m r eps_f32 (the computed Q
