@@ -16,7 +16,7 @@
 #   | simplex_resolve (the simplex's refinement and re-solve)
 #   | simplex_ratio (pricing, the ratio test and the long Phase I step)
 #   | linalg_lanes (the SVD, the Householder complements, Mat's products)
-#   | list
+#   | front_door_share (the analysis on the solver's buffers) | list
 # BUDGET_SECONDS (default 3600): the whole slice is stopped (SIGINT, so
 # cargo-mutants restores the source) when it runs over; the mutants not
 # reached are then simply absent from the slice's outcomes.
@@ -52,6 +52,7 @@ case "$slice" in
   simplex_resolve) file="kernel/src/lp/simplex/{certify,resolve}.rs" ;;
   simplex_ratio) file="kernel/src/lp/simplex/{ratio,ratio_rows}.rs" ;;
   linalg_lanes) file="kernel/src/linalg/{mat,householder,svd}.rs" ;;
+  front_door_share) file="kernel/src/{analysis.rs,controller/buffers.rs}" ;;
   list)
     for f in kernel/src/closure/{form,lp1_check,force,force_check,force_verdict,cone,exact,nguyen}.rs kernel/src/lp/verify.rs "kernel/src/controller/*.rs" host/src/validate.rs; do
       echo "$f: $(cargo mutants --list --file "$f" | wc -l) mutants"
@@ -59,7 +60,7 @@ case "$slice" in
     exit 0
     ;;
   *)
-    echo "usage: scripts/mutants.sh form|lp1_check|verify|force|force_check|cone|force_verdict|exact|nguyen|contact_forces|controller_program|controller_rest|validate|simplex_resolve|simplex_ratio|linalg_lanes|list [BUDGET_SECONDS]" >&2
+    echo "usage: scripts/mutants.sh form|lp1_check|verify|force|force_check|cone|force_verdict|exact|nguyen|contact_forces|controller_program|controller_rest|validate|simplex_resolve|simplex_ratio|linalg_lanes|front_door_share|list [BUDGET_SECONDS]" >&2
     exit 2
     ;;
 esac
@@ -77,7 +78,7 @@ case "$slice" in
   force_verdict) tests=(--lib --test force_closure --test thresholds --test f32_front_door) ;;
   exact) tests=(--lib --test exact_closure --test f32_front_door) ;;
   nguyen) tests=(--lib --test form_closure --test f32_quality) ;;
-  contact_forces | controller_program | controller_rest) tests=(--lib --test force_closure --test thresholds --test front_door --test grip) ;;
+  contact_forces | controller_program | controller_rest | front_door_share) tests=(--lib --test force_closure --test thresholds --test front_door --test grip) ;;
   validate) tests=(--lib --test validate_checks --test cli) ;;
   simplex_resolve) tests=(--lib --test resolve --test grip --test simplex) ;;
   simplex_ratio) tests=(--lib --test simplex --test grip --test f32_lp) ;;
