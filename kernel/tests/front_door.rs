@@ -342,6 +342,33 @@ fn solver_loads_a_grasp_by_its_matrices() {
             q + 1
         );
     }
+
+    // An analyzer given the same matrices analyses them, not the system its
+    // solver held before (frictionless contacts, l = 2): the geometry's
+    // ranks (6, 4, 4), classes and LP2's d*.
+    let mut a: Box<Analyzer<Shipped>> = Box::default();
+    let from_geometry = *a.analyze(&g).unwrap();
+    let mut b: Box<Analyzer<Shipped>> = Box::default();
+    let pwof = common::example_1([ContactModel::PwoF, ContactModel::PwoF]);
+    b.solver().load(&pwof).unwrap();
+    assert_eq!(b.system().l(), 2);
+    let from_matrices = *b
+        .analyze_matrices(&grasp_kernel::Matrices {
+            space: Space::Spatial,
+            g: &g_refs,
+            j: &j_refs,
+            contacts: &contacts,
+        })
+        .unwrap();
+    let (r, s) = (from_matrices.subspaces, from_geometry.subspaces);
+    assert_eq!((r.rank.g, r.rank.j, r.rank.gj), (6, 4, 4));
+    assert_eq!(r.classes, s.classes);
+    let (dm, dg) = (
+        from_matrices.force_closure.d_lp2.unwrap(),
+        from_geometry.force_closure.d_lp2.unwrap(),
+    );
+    assert!((dm - dg).abs() <= 1e-12 * (1.0 + dg.abs()), "{dm} vs {dg}");
+    assert_eq!(b.solver().resist(&w, 2.0).unwrap_err(), Error::NotLoaded);
 }
 
 /// Example 1 (16-contact capacity grasp) copied into the Small capacity.
