@@ -75,22 +75,13 @@ pub(crate) fn example_1(mem: &mut [u64], preset: u32) -> *mut gk_grasp {
     g
 }
 
-pub(crate) fn analyzer(mem: &mut [u64], preset: u32) -> *mut gk_analyzer {
-    let mut a = null_mut();
-    let s = gk_analyzer_init(
-        mem.as_mut_ptr().cast(),
-        mem.len() * 8,
-        preset,
-        &mut a,
-        null_mut(),
-    );
-    assert_eq!(s, GK_OK);
-    a
-}
+/// An object placed in `mem` by its `gk_*_init` (which must succeed).
+type Init<H> =
+    extern "C" fn(*mut c_void, usize, u32, *mut *mut H, *mut gk_error_detail) -> gk_status;
 
-pub(crate) fn solver(mem: &mut [u64], preset: u32) -> *mut gk_solver {
+fn placed<H>(init: Init<H>, mem: &mut [u64], preset: u32) -> *mut H {
     let mut h = null_mut();
-    let s = gk_solver_init(
+    let s = init(
         mem.as_mut_ptr().cast(),
         mem.len() * 8,
         preset,
@@ -99,6 +90,14 @@ pub(crate) fn solver(mem: &mut [u64], preset: u32) -> *mut gk_solver {
     );
     assert_eq!(s, GK_OK);
     h
+}
+
+pub(crate) fn analyzer(mem: &mut [u64], preset: u32) -> *mut gk_analyzer {
+    placed(gk_analyzer_init, mem, preset)
+}
+
+pub(crate) fn solver(mem: &mut [u64], preset: u32) -> *mut gk_solver {
+    placed(gk_solver_init, mem, preset)
 }
 
 #[test]
