@@ -30,22 +30,22 @@
 /**
  * Bytes of an analyzer at `GK_PRESET_SMALL`.
  */
-#define GK_ANALYZER_SMALL_SIZE 58208
+#define GK_ANALYZER_SMALL_SIZE 55240
 
 /**
  * Bytes of an analyzer at `GK_PRESET_SHIPPED`.
  */
-#define GK_ANALYZER_SHIPPED_SIZE 571784
+#define GK_ANALYZER_SHIPPED_SIZE 461264
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SMALL`.
  */
-#define GK_SOLVER_SMALL_SIZE 44464
+#define GK_SOLVER_SMALL_SIZE 41496
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SHIPPED`.
  */
-#define GK_SOLVER_SHIPPED_SIZE 405144
+#define GK_SOLVER_SHIPPED_SIZE 294624
 
 /**
  * Alignment of a grasp (both presets).

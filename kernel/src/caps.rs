@@ -71,9 +71,11 @@ pub const fn analysis_subspace(contacts: usize, joints: usize) -> crate::subspac
     crate::subspace::Sizes::analysis(6, components(contacts), joints).join(gn)
 }
 
-/// Tableau entries of LP1 (28.36–28.40): (n_nu + 1) rows x (n_c + 1) variables.
+/// Simplex entries of LP1 (28.36–28.40): (n_nu + 1) dense rows of
+/// (n_c + 1) variables, the tableau and the stored rows
+/// ([`crate::simplex::dense_entries`]).
 pub const fn lp1_entries(contacts: usize) -> usize {
-    7 * (contacts + 1)
+    crate::simplex::dense_entries(7, contacts + 1)
 }
 
 /// Lines (variables + rows) of LP1.
@@ -101,9 +103,46 @@ pub const fn force_rows(contacts: usize, joints: usize, generators: usize) -> us
     )
 }
 
-/// Tableau entries of the force programs: rows x (l + 1) variables.
+/// Non-zeros of a face row: a contact's components (at most 4) and d.
+const FACE_NONZEROS: usize = 5;
+
+/// Simplex entries of LP2's shape with `extra` dense rows more (the
+/// torque limits): the tableau and the stored rows
+/// ([`crate::simplex::program_entries`]) of n_nu + `extra` dense rows of
+/// l + 1 variables, the face rows of [`FACE_NONZEROS`] and the budget row
+/// of one entry per contact.
+const fn lp2_entries(contacts: usize, generators: usize, extra: usize) -> usize {
+    lp2_program(
+        components(contacts) + 1,
+        6 + extra,
+        faces(contacts, generators),
+        contacts,
+    )
+}
+
+/// Simplex entries of an LP2-shaped program of `vars` variables: `dense`
+/// dense rows, `faces` face rows and the budget row over `contacts`.
+pub(crate) const fn lp2_program(vars: usize, dense: usize, faces: usize, contacts: usize) -> usize {
+    crate::simplex::program_entries(
+        vars,
+        &[(dense, vars), (faces, FACE_NONZEROS), (1, contacts)],
+    )
+}
+
+/// Simplex entries of LP3: n_nu + n_q dense rows (G, J^T), the n_c rows
+/// `lambda_n - d >= 0` of two entries and the budget row.
+const fn lp3_entries(contacts: usize, joints: usize) -> usize {
+    let vars = components(contacts) + 1;
+    crate::simplex::program_entries(vars, &[(6 + joints, vars), (contacts, 2), (1, contacts)])
+}
+
+/// Simplex entries of the force programs (LP2, LP3 and the contact-force
+/// LP): the tableau, rows x (l + 1) variables, and the stored rows.
 pub const fn force_entries(contacts: usize, joints: usize, generators: usize) -> usize {
-    force_rows(contacts, joints, generators) * (components(contacts) + 1)
+    max(
+        lp2_entries(contacts, generators, 0),
+        lp3_entries(contacts, joints),
+    )
 }
 
 /// Lines (variables + rows) of the force programs.
@@ -121,10 +160,14 @@ pub const fn solver_rows(contacts: usize, joints: usize, generators: usize) -> u
     )
 }
 
-/// Tableau entries of [`crate::ContactForceSolver`]'s programs: rows x
-/// (l + 1) variables.
+/// Simplex entries of [`crate::ContactForceSolver`]'s programs: the
+/// tableau, rows x (l + 1) variables, and the stored rows (a torque-limit
+/// row per joint, dense, beside LP2's).
 pub const fn solver_entries(contacts: usize, joints: usize, generators: usize) -> usize {
-    solver_rows(contacts, joints, generators) * (components(contacts) + 1)
+    max(
+        lp2_entries(contacts, generators, joints),
+        force_entries(contacts, joints, generators),
+    )
 }
 
 /// Lines (variables + rows) of [`crate::ContactForceSolver`]'s programs.

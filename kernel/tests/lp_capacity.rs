@@ -4,8 +4,12 @@
 //! `Error::Capacity` naming the item, the LP's *whole* size (the early check,
 //! before anything is written; the simplex itself would stop at the first
 //! row that does not fit) and what fits. An LP of n variables and m rows
-//! needs `n + m` lines and `n m` entries of a `SimplexWorkspace<T, L>`;
-//! with fewer the capacity reported is `min(L - n, T / n)` rows.
+//! needs `n + m` lines and `n m` entries of a `SimplexWorkspace<T, L>` for
+//! its tableau, with fewer the capacity reported is `min(L - n, T / n)`
+//! rows; and its stored rows after the tableau (per row 1 entry and 2 per
+//! non-zero when its non-zeros are fewer than n / 2, else 1 + n), checked
+//! row by row as the rows are written: the first row that does not fit is
+//! reported, the rows before it as what fits.
 //!
 //! And the rank of G_n at lengths far from 1, where the moment rows are
 //! measured in units of the characteristic length.
@@ -71,9 +75,13 @@ fn lp1<const T: usize, const L: usize, const S: usize>(
 #[test]
 fn lp1_standard_needs_n_c_plus_1_variables_and_k_plus_1_rows() {
     let std = Lp1Variant::Standard;
-    // n_c = 4, k = 3: 5 variables, 4 rows: 9 lines, 20 entries.
-    let (closed, d) = lp1::<20, 9, 12>(None, std).unwrap();
+    // n_c = 4, k = 3: 5 variables, 4 rows: 9 lines, 20 tableau entries;
+    // stored, the rows of G_n (two non-zeros each, the sum 0: 1 + 4
+    // entries) and the budget row (five: 1 + 5): 41 entries.
+    let (closed, d) = lp1::<41, 9, 12>(None, std).unwrap();
     assert!(closed && near(d, 1.0), "{d:?}");
+    // 40: the budget row's copy does not fit, the three before it do.
+    assert_eq!(lp1::<40, 9, 12>(None, std), Err(cap(Item::LpRows, 4, 3)));
     // 6 lines: 6 - 5 = 1 row fits.
     assert_eq!(lp1::<1000, 6, 12>(None, std), Err(cap(Item::LpRows, 4, 1)));
     // 12 entries: 12 / 5 = 2 rows fit.
@@ -85,15 +93,20 @@ fn lp1_standard_needs_n_c_plus_1_variables_and_k_plus_1_rows() {
     );
     // The signed variant has the same shape.
     let signed = Lp1Variant::Signed { big: 10.0 };
-    let (closed, d) = lp1::<20, 9, 12>(None, signed).unwrap();
+    let (closed, d) = lp1::<41, 9, 12>(None, signed).unwrap();
     assert!(closed && near(d, 1.0), "{d:?}");
     assert_eq!(
         lp1::<1000, 6, 12>(None, signed),
         Err(cap(Item::LpRows, 4, 1))
     );
-    // Partial form closure on (fx, fy): k = 2, 3 rows: 8 lines, 15 entries.
-    let (closed, d) = lp1::<15, 8, 12>(Some(&[0, 1]), std).unwrap();
+    // Partial form closure on (fx, fy): k = 2, 3 rows: 8 lines, 15 + 5 +
+    // 5 + 6 = 31 entries.
+    let (closed, d) = lp1::<31, 8, 12>(Some(&[0, 1]), std).unwrap();
     assert!(closed && near(d, 1.0), "{d:?}");
+    assert_eq!(
+        lp1::<30, 8, 12>(Some(&[0, 1]), std),
+        Err(cap(Item::LpRows, 3, 2))
+    );
     assert_eq!(
         lp1::<1000, 7, 12>(Some(&[0, 1]), std),
         Err(cap(Item::LpRows, 3, 2))
@@ -103,9 +116,12 @@ fn lp1_standard_needs_n_c_plus_1_variables_and_k_plus_1_rows() {
 #[test]
 fn lp1_binary_needs_n_c_variables_and_k_rows() {
     let bin = Lp1Variant::Binary;
-    // 4 variables (lambda), 3 rows (G_n lambda = 0): 7 lines, 12 entries.
-    let (closed, d) = lp1::<12, 7, 12>(None, bin).unwrap();
+    // 4 variables (lambda), 3 rows (G_n lambda = 0): 7 lines, 12 tableau
+    // entries; the rows stored dense (two non-zeros are not fewer than 4 /
+    // 2): 3 x (1 + 4), 27 entries.
+    let (closed, d) = lp1::<27, 7, 12>(None, bin).unwrap();
     assert!(closed && d.is_none());
+    assert_eq!(lp1::<26, 7, 12>(None, bin), Err(cap(Item::LpRows, 3, 2)));
     // 5 lines: 1 row fits; 8 entries: 2 rows fit.
     assert_eq!(lp1::<1000, 5, 12>(None, bin), Err(cap(Item::LpRows, 3, 1)));
     assert_eq!(lp1::<8, 1000, 12>(None, bin), Err(cap(Item::LpRows, 3, 2)));
@@ -119,7 +135,7 @@ fn lp1_binary_needs_n_c_variables_and_k_rows() {
 fn lp1_the_rank_test_needs_n_c_times_k_entries() {
     // The SVD of G_n^T, 4 x 3: 12 entries.
     assert_eq!(
-        lp1::<20, 9, 11>(None, Lp1Variant::Standard),
+        lp1::<41, 9, 11>(None, Lp1Variant::Standard),
         Err(cap(Item::MatrixEntries, 12, 11))
     );
 }
@@ -167,8 +183,12 @@ fn lp2<const T: usize, const L: usize>() -> Result<Option<f64>, Error> {
 #[test]
 fn lp2_needs_l_plus_1_variables_and_n_nu_plus_faces_plus_1_rows() {
     // l + 1 = 5 variables; n_nu + faces + 1 = 3 + 4 + 1 = 8 rows: 13 lines,
-    // 40 entries.
-    assert!(near(lp2::<40, 13>().unwrap(), 0.2));
+    // 40 tableau entries; stored: G's rows (-1, 0, 1, 0) and (0, -1, 0, 1)
+    // as pairs (1 + 4 each), (1, -1, 1, -1) dense (1 + 5), the four face
+    // rows (two components and d: dense, 1 + 5 each), the budget row (two
+    // normals: 1 + 4): 45, so 85 entries.
+    assert!(near(lp2::<85, 13>().unwrap(), 0.2));
+    assert_eq!(lp2::<84, 13>(), Err(cap(Item::LpRows, 8, 7)));
     // 10 lines: 10 - 5 = 5 rows fit.
     assert_eq!(lp2::<1000, 10>(), Err(cap(Item::LpRows, 8, 5)));
     // 30 entries: 30 / 5 = 6 rows fit.
@@ -188,8 +208,12 @@ fn lp3<const T: usize, const L: usize>() -> Result<Option<f64>, Error> {
 #[test]
 fn lp3_needs_l_plus_1_variables_and_n_nu_plus_n_q_plus_n_c_plus_1_rows() {
     // l + 1 = 3 variables; n_nu + n_q + n_c + 1 = 3 + 1 + 2 + 1 = 7 rows:
-    // 10 lines, 21 entries.
-    assert!(near(lp3::<21, 10>().unwrap(), 1.0));
+    // 10 lines, 21 tableau entries; stored: G's rows (-1, 1, 0), (0, 0,
+    // 0), (0, 0, 0) as 1 + 3, 1, 1 entries, J's (1, -1, 0), the rows
+    // lambda_n - d and the budget row (two non-zeros each: dense, 1 + 3):
+    // 21 + 22 = 43 entries.
+    assert!(near(lp3::<43, 10>().unwrap(), 1.0));
+    assert_eq!(lp3::<42, 10>(), Err(cap(Item::LpRows, 7, 6)));
     // 7 lines: 4 rows fit; 15 entries: 5 rows fit.
     assert_eq!(lp3::<1000, 7>(), Err(cap(Item::LpRows, 7, 4)));
     assert_eq!(lp3::<15, 1000>(), Err(cap(Item::LpRows, 7, 5)));

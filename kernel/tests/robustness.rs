@@ -1696,9 +1696,10 @@ fn degenerate_very_large_mu() {
 /// Klee and Minty's cube (1972): maximise sum 2^(n-j) x_j s.t.
 /// 2 sum_{j<i} 2^(i-j) x_j + x_i <= 5^i, x >= 0. Dantzig's rule visits all
 /// 2^n vertices. With n = 14 that is 16383 pivots, far over the limit of
-/// 20 (m + n) = 560: the solve must stop there and say so.
-fn klee_minty(n: usize) -> Box<SimplexWorkspace<256, 32>> {
-    let mut ws = Box::new(SimplexWorkspace::<256, 32>::new());
+/// 20 (m + n) = 560: the solve must stop there and say so. (The workspace
+/// holds the 14 x 14 tableau and the stored rows: 196 + 168 entries.)
+fn klee_minty(n: usize) -> Box<SimplexWorkspace<512, 32>> {
+    let mut ws = Box::new(SimplexWorkspace::<512, 32>::new());
     ws.begin(n).unwrap();
     let c: Vec<f64> = (0..n).map(|j| 2f64.powi((n - 1 - j) as i32)).collect();
     ws.set_objective(&c).unwrap();

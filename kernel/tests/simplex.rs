@@ -380,7 +380,7 @@ fn iteration_limit_is_a_status() {
 
 #[test]
 fn malformed_input_is_an_error() {
-    let mut ws = SimplexWorkspace::<16, 8>::new();
+    let mut ws = SimplexWorkspace::<35, 8>::new();
     assert!(matches!(ws.begin(9), Err(Error::Capacity { .. })));
     ws.begin(3).unwrap();
     assert!(matches!(
@@ -411,7 +411,8 @@ fn malformed_input_is_an_error() {
         ws.add_sparse_row(&[(5, 1.0)], Le, 1.0),
         Err(Error::Dimension { .. })
     ));
-    // Capacity: 16 entries / 3 columns = 5 rows, 8 lines - 3 vars = 5 rows.
+    // Capacity: 35 entries / (3 tableau + 1 + 3 stored) = 5 rows, 8 lines -
+    // 3 vars = 5 rows.
     for _ in 0..5 {
         ws.add_row(&[1.0, 1.0, 1.0], Le, 1.0).unwrap();
     }

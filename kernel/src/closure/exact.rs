@@ -206,7 +206,8 @@ pub(crate) fn exact_closure_checked<
 }
 
 /// The faces of the n_g-generator cones (both approximations count the
-/// same; n_g >= 3) fit the face table and the LP2 tableau of `ws`.
+/// same; n_g >= 3) fit the face table and the LP2 tableau of `ws` with
+/// its stored rows.
 fn fits<const C: usize, const N: usize, const T: usize, const L: usize, const F: usize, R: Real>(
     sys: &System<C, N, R>,
     n_g: usize,
@@ -225,6 +226,7 @@ fn fits<const C: usize, const N: usize, const T: usize, const L: usize, const F:
     faces.saturating_mul(4) <= F
         && vars <= L
         && crate::lp::lp_rows_fit::<T, L>(vars, sys.n_nu() + faces + 1)
+        && crate::caps::lp2_program(vars, sys.n_nu(), faces, sys.n_c()) <= T
 }
 
 /// LP2 on `cone`: the outcome `known` already holds when it was solved with

@@ -2,10 +2,11 @@
 //! check of the tableau against the original rows, the recomputation of the
 //! basic values (refinement) and the rebuild of the tableau (re-inversion).
 
+use super::rows::Rows;
 use super::{SimplexSettings, SimplexWorkspace, put_bool};
 use crate::linalg::lu;
 use crate::linalg::real::Real;
-use crate::mat::{at, copy_into, dot, dot_abs, idx, put};
+use crate::mat::{at, idx, put};
 
 impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// Checks the tableau against the original rows: its live columns,
@@ -14,7 +15,9 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     pub(super) fn consistent(&mut self, s: &SimplexSettings) -> bool {
         let (n, m, nc) = (self.prog.n, self.prog.m, self.tab.ncols);
         let ttol = R::from_f64((s.feasibility_abs + s.feasibility_rel).max(1e-12));
-        let rows = self.cert.orig.get(..m * n).unwrap_or(&[]);
+        if self.cert.stored < m {
+            return false;
+        }
         // Tableau checksum: every live non-basic moves by 1, the basics by
         // the row sums of the tableau.
         let lines = n + m;
@@ -40,18 +43,24 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             put(&mut self.tab.scratch, v, u);
         }
         let dx = self.tab.scratch.get(..n).unwrap_or(&[]);
-        if n > 0 {
-            for (i, row) in rows.chunks_exact(n).enumerate() {
-                let (sum, abs) = dot_abs(row.iter().copied(), dx.iter().copied());
-                let ds = at(&self.tab.scratch, n + i);
-                let r = (sum - ds).abs();
-                // A NaN fails too.
-                if r.is_nan() || r > ttol * (R::ONE + abs + ds.abs()) {
-                    return false;
-                }
+        for (i, row) in self.stored_rows().take(m).enumerate() {
+            let (sum, abs) = row.dot_abs(dx);
+            let ds = at(&self.tab.scratch, n + i);
+            let r = (sum - ds).abs();
+            // A NaN fails too.
+            if r.is_nan() || r > ttol * (R::ONE + abs + ds.abs()) {
+                return false;
             }
         }
         true
+    }
+
+    /// The stored rows (see [`rows`](super::rows)), from the first.
+    fn stored_rows(&self) -> Rows<'_, R> {
+        Rows::new(
+            self.tab.cells.get(self.cert.store_at..).unwrap_or(&[]),
+            self.prog.n,
+        )
     }
 
     /// Rebuilds the tableau of the current basis from the original rows
@@ -71,9 +80,14 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             let v = idx(&self.tab.row_var, i);
             put_bool(&mut self.cert.mark, v, true);
         }
-        let mn = (m * n).min(T);
-        if let (Some(dst), Some(src)) = (self.tab.cells.get_mut(..mn), self.cert.orig.get(..mn)) {
-            copy_into(dst, src);
+        if n > 0
+            && let Some((dst, store)) = self.tab.cells.split_at_mut_checked(self.cert.store_at)
+        {
+            for (out, row) in dst.chunks_exact_mut(n).zip(Rows::new(store, n)).take(m) {
+                for (o, a) in out.iter_mut().zip(row.values()) {
+                    *o = a;
+                }
+            }
         }
         self.tab.ncols = n;
         for (k, cv) in self.tab.col_var.iter_mut().enumerate().take(n) {
@@ -144,16 +158,16 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         // The residuals of the rows with a non-basic logical first: when
         // they are at rounding level the point is already the solution of
         // the system (to working precision) and the LU is skipped.
-        let mut exact = true;
-        for i in 0..m {
+        let mut exact = self.cert.stored >= m;
+        let xs = self.prog.x.get(..n).unwrap_or(&[]);
+        for (i, row) in self.stored_rows().take(m).enumerate() {
+            if !exact {
+                break;
+            }
             if self.cert.mark.get(n + i).copied().unwrap_or(true) {
                 continue;
             }
-            let row = self.cert.orig.get(i * n..i * n + n).unwrap_or(&[]);
-            let (sum, abs) = dot_abs(
-                row.iter().copied(),
-                self.prog.x.get(..n).unwrap_or(&[]).iter().copied(),
-            );
+            let (sum, abs) = row.dot_abs(xs);
             let sv = at(&self.prog.x, n + i);
             let r = (sv - sum).abs();
             let tol =
@@ -171,21 +185,17 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 return false;
             }
         }
-        // Basic logicals: their rows' activities.
+        // Basic logicals: their rows' activities (entry by entry, as a dense
+        // product: see `rows`).
         let marks = self.cert.mark.get(n..).unwrap_or(&[]);
-        // (Rows taken one by one, not zipped: a zip with `chunks_exact`,
-        // outlined at opt-level "z", keeps its division by the chunk size
-        // and so a panic path.)
+        let store = self.tab.cells.get(self.cert.store_at..).unwrap_or(&[]);
         if n > 0
             && let Some((xs, xl)) = self.prog.x.split_at_mut_checked(n)
         {
-            let mut rows = self.cert.orig.chunks_exact(n);
-            for (x, &basic) in xl.iter_mut().zip(marks).take(m) {
-                let Some(row) = rows.next() else {
-                    break;
-                };
+            let rows = Rows::new(store, n);
+            for ((x, &basic), row) in xl.iter_mut().zip(marks).zip(rows).take(m) {
                 if basic {
-                    *x = dot(row, xs);
+                    *x = row.values().zip(xs.iter()).map(|(a, &b)| a * b).sum();
                 }
             }
         }
@@ -232,16 +242,18 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             return;
         }
         let mut r = 0usize;
-        let mut rows = self.cert.orig.chunks_exact(n);
-        for (&basic, &s) in marks.iter().zip(xl).take(m) {
-            let Some(row) = rows.next() else {
-                break;
-            };
+        // (The LU's k x k entries lie inside the tableau's m x n, before
+        // the store.)
+        let Some((cells, store)) = self.tab.cells.split_at_mut_checked(self.cert.store_at) else {
+            return;
+        };
+        let rows = Rows::new(store, n);
+        for ((&basic, &s), row) in marks.iter().zip(xl).zip(rows).take(m) {
             if basic {
                 continue;
             }
-            if matrix && let Some(dst) = self.tab.cells.get_mut(r * k..r * k + k) {
-                for (&a, &c) in row.iter().zip(pos) {
+            if matrix && let Some(dst) = cells.get_mut(r * k..r * k + k) {
+                for (a, &c) in row.values().zip(pos) {
                     if let Some(d) = dst.get_mut(c) {
                         *d = a;
                     }
@@ -251,14 +263,15 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             let mut sum = s;
             if nonbasic_only {
                 // (Nothing to subtract when every structural is basic.)
-                let terms = if k < n { row } else { &[] };
-                for ((&a, &c), &xj) in terms.iter().zip(pos).zip(xs) {
-                    if c >= k {
-                        sum -= a * xj;
+                if k < n {
+                    for ((a, &c), &xj) in row.values().zip(pos).zip(xs) {
+                        if c >= k {
+                            sum -= a * xj;
+                        }
                     }
                 }
             } else {
-                for (&a, &xj) in row.iter().zip(xs) {
+                for (a, &xj) in row.values().zip(xs) {
                     sum -= a * xj;
                 }
             }

@@ -81,8 +81,11 @@
 //! otherwise, beside a column the scaling brought up, it could never enter
 //! (max x + y with 1e20 x <= 3e20 and 1e-20 y <= 2e-20 stopped at 2, not 5).
 //!
-//! *Certification.* The scaled rows are kept (`m x n` more entries, the
-//! size of the tableau again), and no outcome is claimed from the tableau's
+//! *Certification.* The scaled rows are kept (after the tableau in the
+//! same buffer, each row as its non-zeros when they are fewer than half its
+//! entries: at most `m (n + 1)` entries more, the size of the tableau
+//! again, and about a fifth of that for LP2's face rows at the shipped capacity), and
+//! no outcome is claimed from the tableau's
 //! incrementally updated numbers alone. When pricing finds no improving
 //! column, or an improving column finds no blocking row, the tableau is
 //! first checked against the original rows (a checksum of its columns) and
@@ -156,11 +159,13 @@ mod problem;
 mod ratio;
 mod ratio_rows;
 mod resolve;
+mod rows;
 mod scaling;
 mod solve;
 mod tableau;
 mod warm;
 
+pub use rows::{dense_entries, program_entries, stored_len};
 pub use warm::Basis;
 
 use crate::error::Error;
@@ -343,12 +348,16 @@ impl SimplexResult {
     };
 }
 
-/// The caller-owned buffers of one LP: a flat tableau of `T` entries (rows x
-/// variables must fit), a copy of the scaled rows of `T` entries more (for
-/// the certification), and per-variable and per-row data for `L` lines
-/// (variables + rows must fit): `16 T + 122 L` bytes and a few words. `const
-/// fn new`, so it can be a `static`; a solve touches only the used part,
-/// never the whole capacity.
+/// The caller-owned buffers of one LP: a flat buffer of `T` entries that
+/// holds the tableau (rows x variables) and, after it, the scaled rows the
+/// certification keeps (each row one entry and its non-zeros twice, or its
+/// n entries when that is fewer: [`stored_len`]), and per-variable and
+/// per-row data for `L` lines (variables + rows must fit): `8 T + 122 L`
+/// bytes in `f64` and a few words. A program of m rows of n variables fits
+/// when `T >=` [`program_entries`] of its rows, any program of that shape
+/// when `T >=` [`dense_entries`]`(m, n)`; a row that does not fit is an
+/// error when it is added. `const fn new`, so it can be a `static`; a solve
+/// touches only the used part, never the whole capacity.
 ///
 /// Life cycle: [`begin`](Self::begin), then bounds, objective and rows in any
 /// order, then [`solve`](Self::solve). The solve transforms the tableau in
@@ -364,7 +373,7 @@ pub struct SimplexWorkspace<const T: usize, const L: usize, R: Real = f64> {
     prog: Program<L, R>,
     tab: Tableau<T, L, R>,
     scale: Scaling<L, R>,
-    cert: Certify<T, L, R>,
+    cert: Certify<L>,
     price: Pricing<L, R>,
     /// Per line: how far its bounds are widened (see "Perturbation").
     shift: [R; L],
@@ -417,10 +426,17 @@ struct Scaling<const L: usize, R: Real> {
 
 /// What the certification keeps (see "Certification").
 #[derive(Debug, Clone)]
-struct Certify<const T: usize, const L: usize, R: Real> {
-    /// The rows as given, scaled (see "Scaling"): `m x n` entries, kept to
-    /// re-check and rebuild the tableau from the original data.
-    orig: [R; T],
+struct Certify<const L: usize> {
+    /// Where the rows as given, scaled (see "Scaling"), start in the
+    /// tableau's buffer: right after the tableau's `m x n` entries, in the
+    /// encoding of [`rows`], kept to re-check and rebuild the tableau from
+    /// the original data.
+    store_at: usize,
+    /// How many rows the store holds (set by the solve's start).
+    stored: usize,
+    /// The store's entries for the rows added so far (each row's
+    /// [`stored_len`]), checked against the buffer as rows are added.
+    reserve: usize,
     /// Per line: basic in the basis being rebuilt or refined.
     mark: [bool; L],
     /// Per structural: its column in the refinement system (`usize::MAX`: none).
@@ -490,7 +506,9 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 unit: false,
             },
             cert: Certify {
-                orig: [R::ZERO; T],
+                store_at: 0,
+                stored: 0,
+                reserve: 0,
                 mark: [false; L],
                 pos: [0; L],
                 piv: [0; L],
@@ -508,7 +526,8 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         }
     }
 
-    /// Tableau capacity in entries.
+    /// Capacity in entries of the buffer that holds the tableau and the
+    /// stored rows.
     pub const TABLEAU_CAPACITY: usize = T;
     /// Capacity in lines (variables + rows).
     pub const LINE_CAPACITY: usize = L;

@@ -36,6 +36,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             *v = R::ZERO;
         }
         self.scale.rows_in_band = true;
+        self.cert.reserve = 0;
         Ok(())
     }
 
@@ -169,7 +170,9 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// slice (length n_vars) and writes `a`; the row is `a^T x (rel) rhs`.
     /// Lets a caller write G, F or J^T rows straight into the tableau with no
     /// buffer of its own. Returns the row's index. A non-finite coefficient is
-    /// [`Error::NonFinite`] and the row is not added.
+    /// [`Error::NonFinite`], a row whose tableau entries and stored copy do
+    /// not fit the buffer (see [`SimplexWorkspace`]) [`Error::Capacity`]
+    /// ([`Item::LpRows`]); either way the row is not added.
     pub fn add_row_with<F: FnOnce(&mut [R])>(
         &mut self,
         rel: Relation,
@@ -207,6 +210,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         // scaling starts from (see `in_band`). NaN fails `a < inf` too.
         let mut rmax = R::ZERO;
         let mut finite = true;
+        let mut nnz = 0usize;
         let Some(cm) = self.scale.colmax.get_mut(..n) else {
             return Err(Error::Capacity {
                 item: Item::LpColumns,
@@ -217,6 +221,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         for (c, &v) in cm.iter_mut().zip(row.iter()) {
             let a = v.abs();
             finite &= a < R::INFINITY;
+            nnz += usize::from(a != R::ZERO);
             if a > *c {
                 *c = a;
             }
@@ -238,6 +243,18 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 field: Field::Entry,
             });
         }
+        // The tableau's rows and the stored rows, this one included, fit.
+        let reserve = self.cert.reserve + super::rows::stored_len(n, nnz);
+        if start + n + reserve > T {
+            // The maxima hold this row's entries (as above).
+            self.scale.rows_in_band = false;
+            return Err(Error::Capacity {
+                item: Item::LpRows,
+                needed: i + 1,
+                capacity: i,
+            });
+        }
+        self.cert.reserve = reserve;
         self.scale.rows_in_band &= !out_of_band(rmax);
         let (lo, hi) = match rel {
             Relation::Le => (R::NEG_INFINITY, rhs),

@@ -3,7 +3,7 @@
 
 use super::SimplexWorkspace;
 use crate::linalg::real::Real;
-use crate::mat::{at, band_edges, copy_into, pow2_into, put};
+use crate::mat::{at, band_edges, pow2_into, put};
 
 impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// The objective coefficient of line `v` in the scaled problem.
@@ -22,8 +22,8 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// [2^-10, 2^16) is scaled to bring it to the nearest edge, then each
     /// column likewise (rows and columns already in the band keep
     /// their scale, and the pivoting order its meaning). A factor that would
-    /// make a bound, right-hand side or cost overflow is left at 1. Copies
-    /// the scaled rows to `orig`. Records whether a line was scaled down
+    /// make a bound, right-hand side or cost overflow is left at 1. Stores
+    /// the scaled rows after the tableau (see [`rows`](super::rows)). Records whether a line was scaled down
     /// (its reduced costs shrink with it: see `price_in`).
     pub(super) fn equilibrate(&mut self) {
         let (n, m) = (self.prog.n, self.prog.m);
@@ -58,10 +58,14 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             self.scale.scaled_down = unscale.clone().any(|&u| u < R::ONE);
             self.scale.unit = unscale.clone().all(|&u| u == R::ONE);
         }
+        // The scaled rows into the store, after the tableau (they fit: see
+        // `add_row_with`; a store that did not would fail every check).
         let mn = (m * n).min(T);
-        if let (Some(dst), Some(src)) = (self.cert.orig.get_mut(..mn), self.tab.cells.get(..mn)) {
-            copy_into(dst, src);
-        }
+        self.cert.store_at = mn;
+        self.cert.stored = match self.tab.cells.split_at_mut_checked(mn) {
+            Some((src, dst)) => super::rows::encode(src, n, m, dst),
+            None => 0,
+        };
     }
 
     /// Whether every row's and every column's largest entry lies in
