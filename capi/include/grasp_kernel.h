@@ -35,7 +35,7 @@
 /**
  * Bytes of an analyzer at `GK_PRESET_SHIPPED`.
  */
-#define GK_ANALYZER_SHIPPED_SIZE 461264
+#define GK_ANALYZER_SHIPPED_SIZE 461272
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SMALL`.
@@ -45,7 +45,7 @@
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SHIPPED`.
  */
-#define GK_SOLVER_SHIPPED_SIZE 294624
+#define GK_SOLVER_SHIPPED_SIZE 294632
 
 /**
  * Alignment of a grasp (both presets).

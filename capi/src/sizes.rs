@@ -17,11 +17,11 @@ pub const GK_GRASP_SHIPPED_SIZE: usize = 3768;
 /// Bytes of an analyzer at `GK_PRESET_SMALL`.
 pub const GK_ANALYZER_SMALL_SIZE: usize = 55240;
 /// Bytes of an analyzer at `GK_PRESET_SHIPPED`.
-pub const GK_ANALYZER_SHIPPED_SIZE: usize = 461264;
+pub const GK_ANALYZER_SHIPPED_SIZE: usize = 461272;
 /// Bytes of a contact-force solver at `GK_PRESET_SMALL`.
 pub const GK_SOLVER_SMALL_SIZE: usize = 41496;
 /// Bytes of a contact-force solver at `GK_PRESET_SHIPPED`.
-pub const GK_SOLVER_SHIPPED_SIZE: usize = 294624;
+pub const GK_SOLVER_SHIPPED_SIZE: usize = 294632;
 /// Alignment of a grasp (both presets).
 pub const GK_GRASP_ALIGN: usize = 8;
 /// Alignment of an analyzer (both presets).

@@ -12,8 +12,9 @@
 
 mod oracle;
 
+use grasp_kernel::caps;
 use grasp_kernel::cone::{Approximation, ConeSettings};
-use grasp_kernel::force::{self, CapsForceWorkspace};
+use grasp_kernel::force::{self, CapsForceWorkspace, ForceWorkspace};
 use grasp_kernel::simplex::SimplexSettings;
 use oracle::{SphereContact, Sys, check_lp2, contact, sphere_grasp};
 use proptest::prelude::*;
@@ -23,8 +24,28 @@ const TOL: f64 = 1e-9;
 
 /// The kernel's LP2 (d*, lambda).
 fn kernel_lp2(sys: &Sys, c: &ConeSettings) -> (f64, Vec<f64>) {
-    let mut ws = Box::new(CapsForceWorkspace::new());
-    let o = force::lp2(sys, c, &SimplexSettings::DEFAULT, &mut ws).unwrap();
+    kernel_lp2_in(sys, c, &mut Box::new(CapsForceWorkspace::new()))
+}
+
+/// A workspace sized by `caps` for the largest grasps below (five
+/// soft-finger contacts, n_g = 9): its simplex buffer holds their LP2's
+/// tableau and its rows encoded (face rows as their non-zeros), not a
+/// plain copy of them (lp/simplex/rows.rs), so the certification of the
+/// larger grasps runs on the encoded rows, where `CapsForceWorkspace`'s
+/// room always gives a plain copy.
+type TightWorkspace = ForceWorkspace<
+    { caps::force_entries(5, 0, 9) },
+    { caps::force_lines(5, 0, 9) },
+    { caps::face_entries(5, 9) },
+>;
+
+/// The kernel's LP2 (d*, lambda) in `ws`.
+fn kernel_lp2_in<const T: usize, const L: usize, const F: usize>(
+    sys: &Sys,
+    c: &ConeSettings,
+    ws: &mut ForceWorkspace<T, L, F>,
+) -> (f64, Vec<f64>) {
+    let o = force::lp2(sys, c, &SimplexSettings::DEFAULT, ws).unwrap();
     let d = o.d.unwrap_or_else(|| panic!("LP2 not verified: {o:?}"));
     (d, (0..sys.l()).map(|k| ws.lp.value(k)).collect())
 }
@@ -59,6 +80,10 @@ proptest! {
         let tol = TOL * (1.0 + d.abs());
         if let Err(e) = check_lp2(&sys, &c, d, &lambda, tol) {
             prop_assert!(false, "{}", e);
+        }
+        let (d, lambda) = kernel_lp2_in(&sys, &c, &mut Box::new(TightWorkspace::new()));
+        if let Err(e) = check_lp2(&sys, &c, d, &lambda, tol) {
+            prop_assert!(false, "tight workspace: {}", e);
         }
     }
 }

@@ -190,18 +190,7 @@ impl<const N: usize, R: Real> Mat<N, R> {
     pub fn transpose_into<const M: usize>(&self, out: &mut Mat<M, R>) -> Result<(), Error> {
         // Every entry is written below.
         out.reshape_to_overwrite(self.cols, self.rows)?;
-        let (r, c) = (self.rows, self.cols);
-        if r == 0 || c == 0 {
-            return Ok(());
-        }
-        // Row j of the transpose is column j: every c-th entry from j.
-        let src = self.as_slice();
-        for (j, orow) in out.as_mut_slice().chunks_exact_mut(r).enumerate() {
-            let col = src.get(j..).unwrap_or(&[]).iter().step_by(c);
-            for (o, &v) in orow.iter_mut().zip(col) {
-                *o = v;
-            }
-        }
+        transpose_slice(self.as_slice(), (self.rows, self.cols), out.as_mut_slice());
         Ok(())
     }
 
@@ -290,6 +279,21 @@ pub fn dot<R: Real>(a: &[R], b: &[R]) -> R {
 /// more instructions than they save, most on a Cortex-M's scalar FPU.
 pub(crate) const LANES_FROM: usize = 16;
 
+/// Writes the transpose of the row-major `r x c` matrix `src` into `out`
+/// (row-major, `c x r`); one instance for every pair of matrix sizes.
+fn transpose_slice<R: Real>(src: &[R], (r, c): (usize, usize), out: &mut [R]) {
+    if r == 0 || c == 0 {
+        return;
+    }
+    // Row j of the transpose is column j: every c-th entry from j.
+    for (j, orow) in out.chunks_exact_mut(r).enumerate() {
+        let col = src.get(j..).unwrap_or(&[]).iter().step_by(c);
+        for (o, &v) in orow.iter_mut().zip(col) {
+            *o = v;
+        }
+    }
+}
+
 /// Dot product over the common length; from [`LANES_FROM`] entries in
 /// four interleaved partial sums (entries 4i + k into sum k, then (s0 +
 /// s2) + (s1 + s3), then the tail in order): a fixed order, so the same
@@ -334,12 +338,16 @@ pub(crate) fn dot_abs<R: Real>(
     a: impl IntoIterator<Item = R>,
     x: impl IntoIterator<Item = R>,
 ) -> (R, R) {
-    a.into_iter()
-        .zip(x)
-        .fold((R::ZERO, R::ZERO), |(s, t), (a, x)| {
-            let p = a * x;
-            (s + p, t + p.abs())
-        })
+    dot_abs_pairs(a.into_iter().zip(x))
+}
+
+/// [`dot_abs`] over the pairs `(a_j, x_j)`, in order.
+#[inline]
+pub(crate) fn dot_abs_pairs<R: Real>(pairs: impl Iterator<Item = (R, R)>) -> (R, R) {
+    pairs.fold((R::ZERO, R::ZERO), |(s, t), (a, x)| {
+        let p = a * x;
+        (s + p, t + p.abs())
+    })
 }
 
 /// Entry i of `s`, 0 outside it.

@@ -203,6 +203,14 @@ pub trait Real:
     fn from_f64(x: f64) -> Self;
     /// The value as `f64`: exact for both.
     fn to_f64(self) -> f64;
+    /// `i` as a value's bit pattern (for the small numbers used, a
+    /// subnormal; never computed with): how the simplex stores a column
+    /// index among its entries, with no conversion (a Cortex-M4F converts
+    /// `f64` to integers in software, and `f32` through `f64`).
+    fn from_index(i: usize) -> Self;
+    /// The index that [`from_index`](Real::from_index) stored (its bit
+    /// pattern; a pattern beyond `usize` saturates).
+    fn to_index(self) -> usize;
 }
 
 impl Real for f64 {
@@ -281,6 +289,14 @@ impl Real for f64 {
     fn to_f64(self) -> f64 {
         self
     }
+    #[inline]
+    fn from_index(i: usize) -> Self {
+        f64::from_bits(i as u64)
+    }
+    #[inline]
+    fn to_index(self) -> usize {
+        usize::try_from(self.to_bits()).unwrap_or(usize::MAX)
+    }
 }
 
 impl Real for f32 {
@@ -358,6 +374,14 @@ impl Real for f32 {
     #[inline]
     fn to_f64(self) -> f64 {
         f64::from(self)
+    }
+    #[inline]
+    fn from_index(i: usize) -> Self {
+        f32::from_bits(u32::try_from(i).unwrap_or(u32::MAX))
+    }
+    #[inline]
+    fn to_index(self) -> usize {
+        usize::try_from(self.to_bits()).unwrap_or(usize::MAX)
     }
 }
 

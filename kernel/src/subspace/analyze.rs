@@ -207,7 +207,7 @@ pub(crate) fn analyze_into<
     // N(J) = Q N(J'), N(J^T) = D N(J'^T), and the intersection is D times
     // the equilibrated one.
     if scaled {
-        let (rg, dl, dq) = (|a| u.rg(a), |k| u.dl(k), |q| u.dq(q));
+        let (rg, dl, dq) = (u.from(0), u.from(u.n_nu), u.from(u.n_nu + u.l));
         unscale_basis(&mut ws.null_g, dl, scratch)?;
         unscale_basis(&mut ws.null_jt, dl, scratch)?;
         unscale_basis(&mut ws.null_g_jt, dl, scratch)?;
@@ -239,7 +239,12 @@ struct Units<'a, R: Real> {
     f: R,
 }
 
-impl<R: Real> Units<'_, R> {
+impl<'a, R: Real> Units<'a, R> {
+    /// The factors from line `o` on: R's from 0, D's from n_nu, Q's from
+    /// n_nu + l (read with [`at_or_1`], as the accessors below).
+    fn from(&self, o: usize) -> &'a [R] {
+        self.sc.get(o..).unwrap_or(&[])
+    }
     /// R: wrench row a of G.
     #[inline]
     fn rg(&self, a: usize) -> R {

@@ -79,22 +79,30 @@ pub(super) fn equilibrate_rows_then_cols<const W: usize, R: Real>(m: &mut Mat<W,
 }
 
 /// Maps a basis from the equilibrated coordinates back to the system's:
-/// row i of `basis` times `factor(i)`, then its columns orthonormalised
-/// again by [`orthonormalise_block`] (each column is first divided by its
-/// largest entry, so factors up to 2^1000 cannot overflow the norms). The
-/// map is diagonal and invertible, so the columns stay independent and span
-/// exactly the mapped subspace. Uses `scratch` for the transposed basis.
+/// row i of `basis` times `factors[i]` (1 past them), then its columns
+/// orthonormalised again by [`orthonormalise_block`] (each column is first
+/// divided by its largest entry, so factors up to 2^1000 cannot overflow
+/// the norms). The map is diagonal and invertible, so the columns stay
+/// independent and span exactly the mapped subspace. Uses `scratch` for
+/// the transposed basis.
 pub(super) fn unscale_basis<const B: usize, const X: usize, R: Real>(
     basis: &mut Mat<B, R>,
-    factor: impl Fn(usize) -> R,
+    factors: &[R],
     scratch: &mut Mat<X, R>,
 ) -> Result<(), Error> {
     basis.transpose_into(scratch)?;
+    unscale_columns(scratch, factors);
+    scratch.transpose_into(basis)
+}
+
+/// [`unscale_basis`] on the transposed basis (one instance for every
+/// basis: the factors are data, not a closure per basis).
+fn unscale_columns<const X: usize, R: Real>(scratch: &mut Mat<X, R>, factors: &[R]) {
     let k = scratch.rows();
     for c in 0..k {
         let cur = scratch.row_mut(c);
         for (i, x) in cur.iter_mut().enumerate() {
-            *x *= factor(i);
+            *x *= at_or_1(factors, i);
         }
         let m = cur.iter().fold(R::ZERO, |a, &x| a.max(x.abs()));
         if m > R::ZERO {
@@ -105,5 +113,4 @@ pub(super) fn unscale_basis<const B: usize, const X: usize, R: Real>(
     }
     // Independent columns: a tolerance of 0 drops none.
     orthonormalise_block(scratch, 0, k, R::ZERO);
-    scratch.transpose_into(basis)
 }

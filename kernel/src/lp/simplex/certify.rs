@@ -6,7 +6,7 @@ use super::rows::Rows;
 use super::{SimplexSettings, SimplexWorkspace, put_bool};
 use crate::linalg::lu;
 use crate::linalg::real::Real;
-use crate::mat::{at, idx, put};
+use crate::mat::{at, copy_into, idx, put};
 
 impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// Checks the tableau against the original rows: its live columns,
@@ -60,6 +60,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         Rows::new(
             self.tab.cells.get(self.cert.store_at..).unwrap_or(&[]),
             self.prog.n,
+            self.cert.plain,
         )
     }
 
@@ -83,9 +84,11 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         if n > 0
             && let Some((dst, store)) = self.tab.cells.split_at_mut_checked(self.cert.store_at)
         {
-            for (out, row) in dst.chunks_exact_mut(n).zip(Rows::new(store, n)).take(m) {
-                for (o, a) in out.iter_mut().zip(row.values()) {
-                    *o = a;
+            let rows = Rows::new(store, n, self.cert.plain);
+            for (out, row) in dst.chunks_exact_mut(n).zip(rows).take(m) {
+                match row.dense() {
+                    Some(src) => copy_into(out, src),
+                    None => row.scatter(out, |j| j),
                 }
             }
         }
@@ -185,17 +188,16 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 return false;
             }
         }
-        // Basic logicals: their rows' activities (entry by entry, as a dense
-        // product: see `rows`).
+        // Basic logicals: their rows' activities.
         let marks = self.cert.mark.get(n..).unwrap_or(&[]);
         let store = self.tab.cells.get(self.cert.store_at..).unwrap_or(&[]);
         if n > 0
             && let Some((xs, xl)) = self.prog.x.split_at_mut_checked(n)
         {
-            let rows = Rows::new(store, n);
+            let rows = Rows::new(store, n, self.cert.plain);
             for ((x, &basic), row) in xl.iter_mut().zip(marks).zip(rows).take(m) {
                 if basic {
-                    *x = row.values().zip(xs.iter()).map(|(a, &b)| a * b).sum();
+                    *x = row.terms(xs).map(|(_, a, xj)| a * xj).sum();
                 }
             }
         }
@@ -247,33 +249,26 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         let Some((cells, store)) = self.tab.cells.split_at_mut_checked(self.cert.store_at) else {
             return;
         };
-        let rows = Rows::new(store, n);
+        let rows = Rows::new(store, n, self.cert.plain);
         for ((&basic, &s), row) in marks.iter().zip(xl).zip(rows).take(m) {
             if basic {
                 continue;
             }
             if matrix && let Some(dst) = cells.get_mut(r * k..r * k + k) {
-                for (a, &c) in row.values().zip(pos) {
-                    if let Some(d) = dst.get_mut(c) {
-                        *d = a;
-                    }
-                }
+                row.scatter(dst, |j| pos.get(j).copied().unwrap_or(usize::MAX));
             }
-            // The terms subtracted one by one, in column order.
+            // The terms subtracted one by one, in column order (over the
+            // non-basic structurals only when `nonbasic_only`: nothing to
+            // subtract when every structural is basic).
             let mut sum = s;
-            if nonbasic_only {
-                // (Nothing to subtract when every structural is basic.)
-                if k < n {
-                    for ((a, &c), &xj) in row.values().zip(pos).zip(xs) {
-                        if c >= k {
-                            sum -= a * xj;
-                        }
+            if !nonbasic_only || k < n {
+                sum = row.terms(xs).fold(sum, |sum, (j, a, xj)| {
+                    if !nonbasic_only || pos.get(j).is_some_and(|&c| c >= k) {
+                        sum - a * xj
+                    } else {
+                        sum
                     }
-                }
-            } else {
-                for (a, &xj) in row.values().zip(xs) {
-                    sum -= a * xj;
-                }
+                });
             }
             put(&mut self.tab.scratch, r, sum);
             r += 1;

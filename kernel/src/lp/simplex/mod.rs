@@ -434,9 +434,15 @@ struct Certify<const L: usize> {
     store_at: usize,
     /// How many rows the store holds (set by the solve's start).
     stored: usize,
-    /// The store's entries for the rows added so far (each row's
-    /// [`stored_len`]), checked against the buffer as rows are added.
+    /// The store's entries for the rows added so far, checked against the
+    /// buffer as rows are added: while `counted` is false an upper bound,
+    /// n + 1 per row (so a plain copy fits too), then each row's
+    /// [`stored_len`], counted once that bound no longer fits.
     reserve: usize,
+    counted: bool,
+    /// The store is the rows' plain copy (m x n entries, no headers): the
+    /// rows were admitted by the upper bound (see `reserve`).
+    plain: bool,
     /// Per line: basic in the basis being rebuilt or refined.
     mark: [bool; L],
     /// Per structural: its column in the refinement system (`usize::MAX`: none).
@@ -509,6 +515,8 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 store_at: 0,
                 stored: 0,
                 reserve: 0,
+                counted: false,
+                plain: false,
                 mark: [false; L],
                 pos: [0; L],
                 piv: [0; L],

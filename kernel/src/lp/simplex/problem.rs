@@ -37,6 +37,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         }
         self.scale.rows_in_band = true;
         self.cert.reserve = 0;
+        self.cert.counted = false;
         Ok(())
     }
 
@@ -210,7 +211,6 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         // scaling starts from (see `in_band`). NaN fails `a < inf` too.
         let mut rmax = R::ZERO;
         let mut finite = true;
-        let mut nnz = 0usize;
         let Some(cm) = self.scale.colmax.get_mut(..n) else {
             return Err(Error::Capacity {
                 item: Item::LpColumns,
@@ -221,7 +221,6 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         for (c, &v) in cm.iter_mut().zip(row.iter()) {
             let a = v.abs();
             finite &= a < R::INFINITY;
-            nnz += usize::from(a != R::ZERO);
             if a > *c {
                 *c = a;
             }
@@ -243,9 +242,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 field: Field::Entry,
             });
         }
-        // The tableau's rows and the stored rows, this one included, fit.
-        let reserve = self.cert.reserve + super::rows::stored_len(n, nnz);
-        if start + n + reserve > T {
+        if !self.reserve_store(i) {
             // The maxima hold this row's entries (as above).
             self.scale.rows_in_band = false;
             return Err(Error::Capacity {
@@ -254,7 +251,6 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 capacity: i,
             });
         }
-        self.cert.reserve = reserve;
         self.scale.rows_in_band &= !out_of_band(rmax);
         let (lo, hi) = match rel {
             Relation::Le => (R::NEG_INFINITY, rhs),
@@ -266,6 +262,33 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         put(&mut self.prog.c, n + i, R::ZERO);
         self.prog.m = i + 1;
         Ok(i)
+    }
+
+    /// Reserves the store's entries for row `i` (written in the tableau):
+    /// false when the tableau's rows and the stored rows, this one
+    /// included, do not fit. The bound of n + 1 entries per row first; once
+    /// it no longer fits, the rows' own [`stored_len`](super::stored_len)s,
+    /// counted (those of the rows before `i` once).
+    fn reserve_store(&mut self, i: usize) -> bool {
+        let n = self.prog.n;
+        let rows_end = (i + 1) * n;
+        let bound = self.cert.reserve + n + 1;
+        if !self.cert.counted && rows_end + bound <= T {
+            self.cert.reserve = bound;
+            return true;
+        }
+        let cells = &self.tab.cells;
+        if !self.cert.counted {
+            self.cert.reserve = super::rows::stored_entries(cells, n, i);
+            self.cert.counted = true;
+        }
+        let row = cells.get(i * n..rows_end).unwrap_or(&[]);
+        let reserve = self.cert.reserve + super::rows::stored_len(n, super::rows::nonzeros(row));
+        if rows_end + reserve > T {
+            return false;
+        }
+        self.cert.reserve = reserve;
+        true
     }
 
     /// The values of the n variables after a solve (at the optimum when the

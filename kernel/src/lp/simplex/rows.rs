@@ -3,19 +3,23 @@
 //!
 //! Each row is one entry holding its number k of non-zero entries, then,
 //! when `2 k < n`, its k non-zeros as (column, value) pairs in column order
-//! (the column written as a number: exact, columns being far below 2^24),
+//! (the column and the count stored as bit patterns: [`Real::from_index`]),
 //! else its n entries. The face rows of LP2 and of the contact-force
 //! programs have at most five non-zeros in `l + 1` columns, so at the
 //! shipped capacity (295 rows of 65 variables) the rows take 5,357 entries
 //! instead of the tableau's 19,175 again.
 //!
-//! The checks that read a row over its non-zeros only ([`Row::dot_abs`])
-//! give the same numbers as over all its entries: a zero entry adds a
-//! signed zero to sums started at +0, which changes none of them. Where the
-//! sign of a zero result could differ (the recomputed values and right-hand
-//! sides), the row is read entry by entry ([`Row::values`]), as before.
+//! When the rows were admitted by the bound of n + 1 entries each (see
+//! `reserve_store`), the buffer has room for their plain copy (m x n
+//! entries after the tableau): they are copied as they are, with no
+//! header, and read as dense rows. Otherwise the certification
+//! reads a row over its non-zeros only ([`Row::terms`]). Its checks ([`Row::dot_abs`]) give the same numbers as
+//! over all the entries: a zero entry adds a signed zero to sums started at
+//! +0, which changes none of them. The recomputed values and right-hand
+//! sides leave out terms that are exactly zero, so at most the sign of a
+//! zero result can differ from a sum over every entry.
 
-use crate::linalg::mat::dot_abs;
+use crate::linalg::mat::{copy_into, dot_abs_pairs};
 use crate::linalg::real::Real;
 
 /// Entries a row of `n` columns with `nnz` non-zeros takes in the store.
@@ -49,6 +53,22 @@ pub const fn dense_entries(rows: usize, vars: usize) -> usize {
     program_entries(vars, &[(rows, vars)])
 }
 
+/// Non-zero entries of `row`.
+pub(super) fn nonzeros<R: Real>(row: &[R]) -> usize {
+    row.iter().filter(|&&a| a != R::ZERO).count()
+}
+
+/// The store's entries for the `m` rows of `n` entries in `src`
+/// (row-major): the sum of their [`stored_len`]s.
+pub(super) fn stored_entries<R: Real>(src: &[R], n: usize, m: usize) -> usize {
+    (0..m)
+        .map(|i| {
+            src.get(i * n..i * n + n)
+                .map_or(0, |row| stored_len(n, nonzeros(row)))
+        })
+        .sum()
+}
+
 /// Writes the `m` rows of `n` entries in `src` (row-major) into `dst` in
 /// the store's encoding; returns how many rows fit (all of them when `dst`
 /// holds at least the sum of their [`stored_len`]s).
@@ -58,25 +78,25 @@ pub(super) fn encode<R: Real>(src: &[R], n: usize, m: usize, dst: &mut [R]) -> u
         let Some(row) = src.get(i * n..i * n + n) else {
             return i;
         };
-        let k = row.iter().filter(|&&a| a != R::ZERO).count();
+        let k = nonzeros(row);
         let len = stored_len(n, k);
-        let Some(out) = dst.get_mut(at..at + len) else {
+        let Some((head, body)) = dst
+            .get_mut(at..at + len)
+            .and_then(|out| out.split_first_mut())
+        else {
             return i;
         };
-        let Some((head, body)) = out.split_first_mut() else {
-            return i;
-        };
-        *head = R::from_f64(k as f64);
+        *head = R::from_index(k);
         if is_sparse(n, k) {
             let nz = row.iter().enumerate().filter(|(_, a)| **a != R::ZERO);
             for ((j, &a), pair) in nz.zip(body.chunks_exact_mut(2)) {
                 if let [c, v] = pair {
-                    *c = R::from_f64(j as f64);
+                    *c = R::from_index(j);
                     *v = a;
                 }
             }
         } else {
-            crate::mat::copy_into(body, row);
+            copy_into(body, row);
         }
         at += len;
     }
@@ -87,12 +107,15 @@ pub(super) fn encode<R: Real>(src: &[R], n: usize, m: usize, dst: &mut [R]) -> u
 pub(super) struct Rows<'a, R> {
     data: &'a [R],
     n: usize,
+    /// The store is the rows' plain copy: n entries each, no header.
+    plain: bool,
 }
 
 impl<'a, R: Real> Rows<'a, R> {
-    /// The rows of `n` columns stored at the start of `data`.
-    pub(super) fn new(data: &'a [R], n: usize) -> Self {
-        Self { data, n }
+    /// The rows of `n` columns stored at the start of `data`, encoded or
+    /// (`plain`) as a plain copy.
+    pub(super) fn new(data: &'a [R], n: usize, plain: bool) -> Self {
+        Self { data, n, plain }
     }
 }
 
@@ -100,17 +123,21 @@ impl<'a, R: Real> Iterator for Rows<'a, R> {
     type Item = Row<'a, R>;
 
     fn next(&mut self) -> Option<Row<'a, R>> {
-        let (&head, rest) = self.data.split_first()?;
-        let k = head.to_f64() as usize;
-        let sparse = is_sparse(self.n, k);
-        let len = if sparse { 2 * k } else { self.n };
+        let (sparse, len, rest) = if self.plain {
+            (false, self.n, self.data)
+        } else {
+            let (&head, rest) = self.data.split_first()?;
+            let k = head.to_index();
+            let sparse = is_sparse(self.n, k);
+            (
+                sparse,
+                if sparse { k.saturating_mul(2) } else { self.n },
+                rest,
+            )
+        };
         let (body, tail) = rest.split_at_checked(len)?;
         self.data = tail;
-        Some(Row {
-            body,
-            n: self.n,
-            sparse,
-        })
+        Some(Row { body, sparse })
     }
 }
 
@@ -119,72 +146,113 @@ impl<'a, R: Real> Iterator for Rows<'a, R> {
 pub(super) struct Row<'a, R> {
     /// Its (column, value) pairs when `sparse`, else its n entries.
     body: &'a [R],
-    n: usize,
     sparse: bool,
 }
 
 impl<'a, R: Real> Row<'a, R> {
-    /// `(sum_j a_j x_j, sum_j |a_j x_j|)` in column order, over the
-    /// non-zeros (the same sums as over every entry; `x` shorter than the
-    /// row: the terms past it are left out).
-    pub(super) fn dot_abs(&self, x: &[R]) -> (R, R) {
+    /// Its n entries, when it is stored dense.
+    #[inline]
+    pub(super) fn dense(&self) -> Option<&'a [R]> {
+        (!self.sparse).then_some(self.body)
+    }
+
+    /// `(j, a_j, x_j)` for its non-zeros in column order (a row stored
+    /// dense: every entry, zeros included), columns past `x` left out.
+    /// Folded (`fold`, `sum`, `for_each`), it runs the loop of its kind
+    /// with no test per entry.
+    #[inline]
+    pub(super) fn terms<'b>(
+        &self,
+        x: &'b [R],
+    ) -> impl Iterator<Item = (usize, R, R)> + use<'a, 'b, R> {
         if self.sparse {
-            let terms = self.body.chunks_exact(2).filter_map(|pair| match pair {
-                [c, a] => x.get(c.to_f64() as usize).map(|&xj| (*a, xj)),
-                _ => None,
-            });
-            dot_abs(terms.clone().map(|t| t.0), terms.map(|t| t.1))
+            Either::Sparse(
+                self.body
+                    .chunks_exact(2)
+                    .filter_map(move |pair| match pair {
+                        [c, a] => {
+                            let j = c.to_index();
+                            x.get(j).map(|&xj| (j, *a, xj))
+                        }
+                        _ => None,
+                    }),
+            )
         } else {
-            dot_abs(self.body.iter().copied(), x.iter().copied())
+            Either::Dense(
+                self.body
+                    .iter()
+                    .zip(x)
+                    .enumerate()
+                    .map(|(j, (&a, &xj))| (j, a, xj)),
+            )
         }
     }
 
-    /// Its n entries in column order.
-    pub(super) fn values(&self) -> Values<'a, R> {
-        Values {
-            row: *self,
-            j: 0,
-            k: 0,
+    /// `(sum_j a_j x_j, sum_j |a_j x_j|)` in column order over its
+    /// non-zeros: the same sums as over every entry, a zero term adding a
+    /// signed zero to sums started at +0. Columns past `x` are left out.
+    pub(super) fn dot_abs(&self, x: &[R]) -> (R, R) {
+        dot_abs_pairs(self.terms(x).map(|(_, a, xj)| (a, xj)))
+    }
+
+    /// Writes its entries into `dst`, entry j at `dst[place(j)]` when that
+    /// is inside `dst`; the rest of `dst` is zeroed.
+    pub(super) fn scatter(&self, dst: &mut [R], place: impl Fn(usize) -> usize) {
+        for d in dst.iter_mut() {
+            *d = R::ZERO;
+        }
+        self.entries().for_each(|(j, a)| {
+            if let Some(d) = dst.get_mut(place(j)) {
+                *d = a;
+            }
+        });
+    }
+
+    /// `(j, a_j)` for its non-zeros in column order (a row stored dense:
+    /// every entry); folded, the loop of its kind, as [`terms`](Self::terms).
+    #[inline]
+    fn entries(&self) -> impl Iterator<Item = (usize, R)> + use<'a, R> {
+        if self.sparse {
+            Either::Sparse(self.body.chunks_exact(2).filter_map(|pair| match pair {
+                [c, a] => Some((c.to_index(), *a)),
+                _ => None,
+            }))
+        } else {
+            Either::Dense(self.body.iter().copied().enumerate())
         }
     }
 }
 
-/// The entries of a [`Row`], zeros included.
-pub(super) struct Values<'a, R> {
-    row: Row<'a, R>,
-    /// The next column.
-    j: usize,
-    /// The next pair (sparse) or entry (dense).
-    k: usize,
+/// One of two iterators, chosen once: folding it runs the chosen one's
+/// own fold.
+enum Either<D, S> {
+    Dense(D),
+    Sparse(S),
 }
 
-impl<R: Real> Iterator for Values<'_, R> {
-    type Item = R;
+impl<T, D: Iterator<Item = T>, S: Iterator<Item = T>> Iterator for Either<D, S> {
+    type Item = T;
 
     #[inline]
-    fn next(&mut self) -> Option<R> {
-        if self.j >= self.row.n {
-            return None;
+    fn next(&mut self) -> Option<T> {
+        match self {
+            Either::Dense(d) => d.next(),
+            Either::Sparse(s) => s.next(),
         }
-        self.j += 1;
-        let body = self.row.body;
-        if !self.row.sparse {
-            let a = body.get(self.k).copied();
-            self.k += 1;
-            return a;
-        }
-        match body.get(2 * self.k..2 * self.k + 2) {
-            Some(&[c, a]) if c.to_f64() as usize == self.j - 1 => {
-                self.k += 1;
-                Some(a)
-            }
-            _ => Some(R::ZERO),
+    }
+
+    #[inline]
+    fn fold<B, F: FnMut(B, T) -> B>(self, init: B, f: F) -> B {
+        match self {
+            Either::Dense(d) => d.fold(init, f),
+            Either::Sparse(s) => s.fold(init, f),
         }
     }
 }
 
 #[cfg(test)]
 mod tests {
+    extern crate std;
     use super::*;
 
     /// Three rows of five entries: one sparse (one non-zero: 1 + 2 < 5
@@ -200,17 +268,29 @@ mod tests {
         let mut dst = [f64::NAN; 16];
         assert_eq!(encode(&SRC, 5, 3, &mut dst), 3);
         // Headers: 1, 3, 0; the first row as the pair (2, -2.5).
-        assert_eq!(&dst[..3], &[1.0, 2.0, -2.5]);
-        assert_eq!(&dst[3..9], &[3.0, 1.0, 0.0, 3.0, 0.0, -4.0]);
-        assert_eq!(dst[9], 0.0);
-        let mut rows = Rows::new(&dst, 5);
+        let ix = f64::from_index;
+        assert_eq!(&dst[..3], &[ix(1), ix(2), -2.5]);
+        assert_eq!(&dst[3..9], &[ix(3), 1.0, 0.0, 3.0, 0.0, -4.0]);
+        assert_eq!(dst[9], ix(0));
+        let mut rows = Rows::new(&dst, 5, false);
         for i in 0..3 {
             let row = rows.next().unwrap();
-            assert!(row.values().eq(SRC[5 * i..5 * i + 5].iter().copied()));
-            assert_eq!(row.values().count(), 5);
+            let mut entries = [f64::NAN; 5];
+            row.scatter(&mut entries, |j| j);
+            assert_eq!(entries, SRC[5 * i..5 * i + 5]);
         }
-        // The NaN tail read as a header: no fourth row past the data.
-        assert!(Rows::new(&dst[..10], 5).nth(3).is_none());
+        // The sparse row's one term, the dense row's five.
+        let terms = |row: Row<'_, f64>| row.entries().collect::<std::vec::Vec<_>>();
+        let mut rows = Rows::new(&dst, 5, false);
+        assert_eq!(terms(rows.next().unwrap()), [(2, -2.5)]);
+        let dense: std::vec::Vec<_> = SRC[5..10].iter().copied().enumerate().collect();
+        assert_eq!(terms(rows.next().unwrap()), dense);
+        // No fourth row past the data.
+        assert!(Rows::new(&dst[..10], 5, false).nth(3).is_none());
+        assert_eq!(stored_entries(&SRC, 5, 3), 10);
+        // A plain copy: rows of n entries.
+        let plain = Rows::new(&SRC, 5, true).map(|r| r.dense().map(|d| d[2]));
+        assert!(plain.eq([Some(-2.5), Some(3.0), Some(0.0)]));
         assert_eq!(
             stored_len(5, 1) + stored_len(5, 3) + stored_len(5, 0),
             3 + 6 + 1
@@ -228,7 +308,7 @@ mod tests {
         let mut dst = [0.0; 10];
         encode(&SRC, 5, 3, &mut dst);
         let x = [0.5, -7.0, 2.0, 1e300, -3.0];
-        for (i, row) in Rows::new(&dst, 5).take(3).enumerate() {
+        for (i, row) in Rows::new(&dst, 5, false).take(3).enumerate() {
             let dense = SRC[5 * i..5 * i + 5]
                 .iter()
                 .zip(&x)
@@ -236,9 +316,54 @@ mod tests {
             assert_eq!(row.dot_abs(&x), dense);
         }
         // -2.5 * 2 and 0.5 + 6 + 12 (all |terms|).
-        let mut rows = Rows::new(&dst, 5);
+        let mut rows = Rows::new(&dst, 5, false);
         assert_eq!(rows.next().map(|r| r.dot_abs(&x)), Some((-5.0, 5.0)));
         assert_eq!(rows.next().map(|r| r.dot_abs(&x)), Some((18.5, 18.5)));
+    }
+
+    /// max sum x_j over five variables with x_j <= j + 1 (rows of one
+    /// entry: stored as pairs) and sum x_j <= 10 (dense): the optimum is
+    /// 10, every x_j within its row. With 51 entries (the tableau's 30, the
+    /// rows' 5 x 3 + 6) the rows are stored encoded; with 66 (room for a
+    /// plain copy, 30 more) as a plain copy; the same optimum either way.
+    #[test]
+    fn encoded_and_plain_stores_certify_the_same_optimum() {
+        fn solve<const T: usize>() -> (bool, f64, [f64; 5]) {
+            let mut ws = super::super::SimplexWorkspace::<T, 16>::new();
+            ws.begin(5).unwrap();
+            ws.set_objective(&[1.0; 5]).unwrap();
+            for j in 0..5 {
+                ws.add_sparse_row(&[(j, 1.0)], super::super::Relation::Le, j as f64 + 1.0)
+                    .unwrap();
+            }
+            ws.add_row(&[1.0; 5], super::super::Relation::Le, 10.0)
+                .unwrap();
+            let r = ws.solve(&super::super::SimplexSettings::DEFAULT).unwrap();
+            assert_eq!(r.status, super::super::Status::Optimal);
+            let mut x = [0.0; 5];
+            x.copy_from_slice(ws.solution());
+            (ws.cert.plain, r.objective, x)
+        }
+        for (_, objective, x) in [solve::<51>(), solve::<66>()] {
+            assert!((objective - 10.0).abs() < 1e-12, "{objective}");
+            assert!((x.iter().sum::<f64>() - 10.0).abs() < 1e-12, "{x:?}");
+            for (j, &v) in x.iter().enumerate() {
+                assert!(v >= -1e-12 && v <= j as f64 + 1.0 + 1e-12, "{x:?}");
+            }
+        }
+        assert!(!solve::<51>().0, "51 entries: the rows are encoded");
+        assert!(solve::<66>().0, "66 entries: a plain copy");
+        // One entry fewer than the encoded rows need: the last row is refused.
+        let mut ws = super::super::SimplexWorkspace::<50, 16>::new();
+        ws.begin(5).unwrap();
+        for j in 0..5 {
+            ws.add_sparse_row(&[(j, 1.0)], super::super::Relation::Le, 1.0)
+                .unwrap();
+        }
+        assert!(
+            ws.add_row(&[1.0; 5], super::super::Relation::Le, 10.0)
+                .is_err()
+        );
     }
 
     #[test]

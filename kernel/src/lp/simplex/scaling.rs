@@ -3,7 +3,7 @@
 
 use super::SimplexWorkspace;
 use crate::linalg::real::Real;
-use crate::mat::{at, band_edges, pow2_into, put};
+use crate::mat::{at, band_edges, copy_into, pow2_into, put};
 
 impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// The objective coefficient of line `v` in the scaled problem.
@@ -58,11 +58,21 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             self.scale.scaled_down = unscale.clone().any(|&u| u < R::ONE);
             self.scale.unit = unscale.clone().all(|&u| u == R::ONE);
         }
-        // The scaled rows into the store, after the tableau (they fit: see
-        // `add_row_with`; a store that did not would fail every check).
+        // The scaled rows into the store, after the tableau: a plain copy
+        // when the rows were admitted by n + 1 entries each, else encoded
+        // (they fit: see `reserve_store`; a store that did not would fail
+        // every check).
         let mn = (m * n).min(T);
         self.cert.store_at = mn;
+        self.cert.plain = !self.cert.counted;
         self.cert.stored = match self.tab.cells.split_at_mut_checked(mn) {
+            Some((src, dst)) if self.cert.plain => match dst.get_mut(..mn) {
+                Some(copy) => {
+                    copy_into(copy, src);
+                    m
+                }
+                None => 0,
+            },
             Some((src, dst)) => super::rows::encode(src, n, m, dst),
             None => 0,
         };
