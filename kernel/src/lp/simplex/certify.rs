@@ -6,7 +6,7 @@ use super::rows::Rows;
 use super::{SimplexSettings, SimplexWorkspace, put_bool};
 use crate::linalg::lu;
 use crate::linalg::real::Real;
-use crate::mat::{at, copy_into, idx, put};
+use crate::mat::{at, copy_into, dot, idx, put};
 
 impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// Checks the tableau against the original rows: its live columns,
@@ -84,11 +84,12 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         if n > 0
             && let Some((dst, store)) = self.tab.cells.split_at_mut_checked(self.cert.store_at)
         {
-            let rows = Rows::new(store, n, self.cert.plain);
-            for (out, row) in dst.chunks_exact_mut(n).zip(rows).take(m) {
-                match row.dense() {
-                    Some(src) => copy_into(out, src),
-                    None => row.scatter(out, |j| j),
+            if self.cert.plain {
+                copy_into(dst, store.get(..m * n).unwrap_or(&[]));
+            } else {
+                let rows = Rows::new(store, n, false);
+                for (out, row) in dst.chunks_exact_mut(n).zip(rows).take(m) {
+                    row.scatter(out, |j| j);
                 }
             }
         }
@@ -197,7 +198,10 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             let rows = Rows::new(store, n, self.cert.plain);
             for ((x, &basic), row) in xl.iter_mut().zip(marks).zip(rows).take(m) {
                 if basic {
-                    *x = row.terms(xs).map(|(_, a, xj)| a * xj).sum();
+                    *x = match row.dense() {
+                        Some(row) => dot(row, xs),
+                        None => row.terms(xs).map(|(_, a, xj)| a * xj).sum(),
+                    };
                 }
             }
         }
@@ -262,6 +266,8 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             // subtract when every structural is basic).
             let mut sum = s;
             if !nonbasic_only || k < n {
+                // A basic structural has its column c < k, the others
+                // usize::MAX.
                 sum = row.terms(xs).fold(sum, |sum, (j, a, xj)| {
                     if !nonbasic_only || pos.get(j).is_some_and(|&c| c >= k) {
                         sum - a * xj
