@@ -16,7 +16,8 @@
 #   | simplex_resolve (the simplex's refinement and re-solve)
 #   | simplex_ratio (pricing, the ratio test and the long Phase I step)
 #   | linalg_lanes (the SVD, the Householder complements, Mat's products)
-#   | front_door_share (the analysis on the solver's buffers) | list
+#   | front_door_share (the analysis on the solver's buffers)
+#   | simplex_store (the certification's stored rows) | list
 # BUDGET_SECONDS (default 3600): the whole slice is stopped (SIGINT, so
 # cargo-mutants restores the source) when it runs over; the mutants not
 # reached are then simply absent from the slice's outcomes.
@@ -53,6 +54,7 @@ case "$slice" in
   simplex_ratio) file="kernel/src/lp/simplex/{ratio,ratio_rows}.rs" ;;
   linalg_lanes) file="kernel/src/linalg/{mat,householder,svd}.rs" ;;
   front_door_share) file="kernel/src/{analysis.rs,controller/buffers.rs}" ;;
+  simplex_store) file="kernel/src/lp/simplex/{rows,certify,problem,scaling}.rs" ;;
   list)
     for f in kernel/src/closure/{form,lp1_check,force,force_check,force_verdict,cone,exact,nguyen}.rs kernel/src/lp/verify.rs "kernel/src/controller/*.rs" host/src/validate.rs; do
       echo "$f: $(cargo mutants --list --file "$f" | wc -l) mutants"
@@ -60,7 +62,7 @@ case "$slice" in
     exit 0
     ;;
   *)
-    echo "usage: scripts/mutants.sh form|lp1_check|verify|force|force_check|cone|force_verdict|exact|nguyen|contact_forces|controller_program|controller_rest|validate|simplex_resolve|simplex_ratio|linalg_lanes|front_door_share|list [BUDGET_SECONDS]" >&2
+    echo "usage: scripts/mutants.sh form|lp1_check|verify|force|force_check|cone|force_verdict|exact|nguyen|contact_forces|controller_program|controller_rest|validate|simplex_resolve|simplex_ratio|linalg_lanes|front_door_share|simplex_store|list [BUDGET_SECONDS]" >&2
     exit 2
     ;;
 esac
@@ -83,6 +85,7 @@ case "$slice" in
   simplex_resolve) tests=(--lib --test resolve --test grip --test simplex) ;;
   simplex_ratio) tests=(--lib --test simplex --test grip --test f32_lp) ;;
   linalg_lanes) tests=(--lib --test svd --test subspace --test f32_linalg --test quality) ;;
+  simplex_store) tests=(--lib --test simplex --test lp_capacity --test lp2_oracle --test resolve --test grip) ;;
 esac
 
 out="docs/mutants/$slice"
