@@ -413,6 +413,48 @@ mod tests {
         assert!((r.objective - 2.0).abs() < 1e-12);
     }
 
+    /// max sum x_j over five variables, x_j <= j + 1 (one-entry rows) and
+    /// sum x_j <= 10: with 51 entries the rows are stored encoded, with 66
+    /// as a plain copy (see `rows`).
+    fn five<const T: usize>() -> SimplexWorkspace<T, 16> {
+        let mut ws = SimplexWorkspace::<T, 16>::new();
+        ws.begin(5).unwrap();
+        ws.set_objective(&[1.0; 5]).unwrap();
+        for j in 0..5 {
+            ws.add_sparse_row(&[(j, 1.0)], Relation::Le, j as f64 + 1.0)
+                .unwrap();
+        }
+        ws.add_row(&[1.0; 5], Relation::Le, 10.0).unwrap();
+        assert_eq!(ws.solve(&S).unwrap().status, Status::Optimal);
+        ws
+    }
+
+    /// A tableau rebuilt from the stored rows passes the check against
+    /// them; one entry moved by 1 (a drift far past the tolerance) fails
+    /// it, with the rows stored encoded and as a plain copy.
+    fn drift_is_caught<const T: usize>(mut ws: SimplexWorkspace<T, 16>, plain: bool) {
+        assert_eq!(ws.cert.plain, plain);
+        ws.reinvert(&S);
+        assert!(ws.consistent(&S));
+        let (n, m, nc) = (ws.prog.n, ws.prog.m, ws.tab.ncols);
+        assert!(nc > 0 && m > 0);
+        // Every live entry of the last row: moved by 1, the row sum of its
+        // basic variable moves by 1, so either that logical's own row or,
+        // for a structural x_j, every row with x_j in it (its one-entry
+        // row) misses the checksum by 1.
+        for k in 0..nc {
+            let mut drifted = ws.clone();
+            drifted.tab.cells[(m - 1) * n + k] += 1.0;
+            assert!(!drifted.consistent(&S), "entry ({}, {k})", m - 1);
+        }
+    }
+
+    #[test]
+    fn a_drifted_tableau_fails_the_check_against_the_stored_rows() {
+        drift_is_caught(five::<51>(), false);
+        drift_is_caught(five::<66>(), true);
+    }
+
     /// In `f32`, 450 eps (the residual that needs no re-solve in `f64`'s
     /// terms) is 5.4e-5 relative to a row's terms: above
     /// [`SimplexSettings::F32`]'s tolerances, so a point off by that much
