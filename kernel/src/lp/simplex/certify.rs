@@ -446,6 +446,12 @@ mod tests {
             let mut drifted = ws.clone();
             drifted.tab.cells[(m - 1) * n + k] += 1.0;
             assert!(!drifted.consistent(&S), "entry ({}, {k})", m - 1);
+            // Moved by 1e-10 instead, the checksum misses by 1e-10, inside
+            // the tolerance (feasibility_abs + feasibility_rel = 2e-9, times
+            // 1 + the terms' sizes): rounding-level drift is not a rebuild.
+            let mut rounded = ws.clone();
+            rounded.tab.cells[(m - 1) * n + k] += 1e-10;
+            assert!(rounded.consistent(&S), "entry ({}, {k})", m - 1);
         }
     }
 
