@@ -60,7 +60,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         Rows::new(
             self.tab.cells.get(self.cert.store_at..).unwrap_or(&[]),
             self.prog.n,
-            self.cert.plain,
+            self.cert.plain(),
         )
     }
 
@@ -84,7 +84,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         if n > 0
             && let Some((dst, store)) = self.tab.cells.split_at_mut_checked(self.cert.store_at)
         {
-            if self.cert.plain {
+            if self.cert.plain() {
                 copy_into(dst, store.get(..m * n).unwrap_or(&[]));
             } else {
                 let rows = Rows::new(store, n, false);
@@ -195,7 +195,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         if n > 0
             && let Some((xs, xl)) = self.prog.x.split_at_mut_checked(n)
         {
-            let rows = Rows::new(store, n, self.cert.plain);
+            let rows = Rows::new(store, n, self.cert.plain());
             for ((x, &basic), row) in xl.iter_mut().zip(marks).zip(rows).take(m) {
                 if basic {
                     *x = match row.dense() {
@@ -253,7 +253,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         let Some((cells, store)) = self.tab.cells.split_at_mut_checked(self.cert.store_at) else {
             return;
         };
-        let rows = Rows::new(store, n, self.cert.plain);
+        let rows = Rows::new(store, n, self.cert.plain());
         for ((&basic, &s), row) in marks.iter().zip(xl).zip(rows).take(m) {
             if basic {
                 continue;
@@ -433,7 +433,7 @@ mod tests {
     /// them; one entry moved by 1 (a drift far past the tolerance) fails
     /// it, with the rows stored encoded and as a plain copy.
     fn drift_is_caught<const T: usize>(mut ws: SimplexWorkspace<T, 16>, plain: bool) {
-        assert_eq!(ws.cert.plain, plain);
+        assert_eq!(ws.cert.plain(), plain);
         ws.reinvert(&S);
         assert!(ws.consistent(&S));
         let (n, m, nc) = (ws.prog.n, ws.prog.m, ws.tab.ncols);

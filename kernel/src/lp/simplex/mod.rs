@@ -82,11 +82,11 @@
 //! (max x + y with 1e20 x <= 3e20 and 1e-20 y <= 2e-20 stopped at 2, not 5).
 //!
 //! *Certification.* The scaled rows are kept (after the tableau in the
-//! same buffer, each row as its non-zeros when they are fewer than half its
-//! entries: at most `m (n + 1)` entries more, the size of the tableau
-//! again, and about a fifth of that for LP2's face rows at the shipped capacity), and
-//! no outcome is claimed from the tableau's
-//! incrementally updated numbers alone. When pricing finds no improving
+//! same buffer, each row as its non-zeros when they are fewer than half
+//! its entries: at most `m (n + 1)` entries more, the size of the tableau
+//! again, and about a fifth of that for LP2's face rows at the shipped
+//! capacity), and no outcome is claimed from the tableau's incrementally
+//! updated numbers alone. When pricing finds no improving
 //! column, or an improving column finds no blocking row, the tableau is
 //! first checked against the original rows (a checksum of its columns) and
 //! the reduced costs are recomputed from it; pricing then runs again. Before
@@ -436,13 +436,11 @@ struct Certify<const L: usize> {
     stored: usize,
     /// The store's entries for the rows added so far, checked against the
     /// buffer as rows are added: while `counted` is false an upper bound,
-    /// n + 1 per row (so a plain copy fits too), then each row's
-    /// [`stored_len`], counted once that bound no longer fits.
+    /// n + 1 per row (so a plain copy fits too, see [`Certify::plain`]),
+    /// then each row's [`stored_len`], counted once that bound no longer
+    /// fits.
     reserve: usize,
     counted: bool,
-    /// The store is the rows' plain copy (m x n entries, no headers): the
-    /// rows were admitted by the upper bound (see `reserve`).
-    plain: bool,
     /// Per line: basic in the basis being rebuilt or refined.
     mark: [bool; L],
     /// Per structural: its column in the refinement system (`usize::MAX`: none).
@@ -473,6 +471,17 @@ struct Pricing<const L: usize, R: Real> {
     /// Per row: an infeasible basic the current Phase I step makes feasible
     /// (see `long_step`).
     passing: [bool; L],
+}
+
+impl<const L: usize> Certify<L> {
+    /// The store is the rows' plain copy (m x n entries, no headers): the
+    /// rows were admitted by the upper bound of `reserve`, never counted.
+    /// Read after a solve's start, which stored the rows; rows cannot be
+    /// added after it until `begin`.
+    #[inline]
+    fn plain(&self) -> bool {
+        !self.counted
+    }
 }
 
 impl<const T: usize, const L: usize, R: Real> Default for SimplexWorkspace<T, L, R> {
@@ -516,7 +525,6 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 stored: 0,
                 reserve: 0,
                 counted: false,
-                plain: false,
                 mark: [false; L],
                 pos: [0; L],
                 piv: [0; L],

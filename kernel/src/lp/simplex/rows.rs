@@ -12,10 +12,11 @@
 //! When the rows were admitted by the bound of n + 1 entries each (see
 //! `reserve_store`), the buffer has room for their plain copy (m x n
 //! entries after the tableau): they are copied as they are, with no
-//! header, and read as dense rows. Otherwise the certification
-//! reads a row over its non-zeros only ([`Row::terms`]). Its checks ([`Row::dot_abs`]) give the same numbers as
-//! over all the entries: a zero entry adds a signed zero to sums started at
-//! +0, which changes none of them. The recomputed values and right-hand
+//! header, and read as dense rows. Otherwise the certification reads a
+//! row over its non-zeros only ([`Row::terms`]). Its checks
+//! ([`Row::dot_abs`]) give the same numbers as over all the entries: a
+//! zero entry adds a signed zero to sums started at +0, which changes none
+//! of them. The recomputed values and right-hand
 //! sides leave out terms that are exactly zero, so at most the sign of a
 //! zero result can differ from a sum over every entry.
 
@@ -342,7 +343,7 @@ mod tests {
             assert_eq!(r.status, super::super::Status::Optimal);
             let mut x = [0.0; 5];
             x.copy_from_slice(ws.solution());
-            (ws.cert.plain, r.objective, x)
+            (ws.cert.plain(), r.objective, x)
         }
         for (_, objective, x) in [solve::<51>(), solve::<66>()] {
             assert!((objective - 10.0).abs() < 1e-12, "{objective}");

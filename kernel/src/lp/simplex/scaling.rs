@@ -23,8 +23,9 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// column likewise (rows and columns already in the band keep
     /// their scale, and the pivoting order its meaning). A factor that would
     /// make a bound, right-hand side or cost overflow is left at 1. Stores
-    /// the scaled rows after the tableau (see [`rows`](super::rows)). Records whether a line was scaled down
-    /// (its reduced costs shrink with it: see `price_in`).
+    /// the scaled rows after the tableau (see [`rows`](super::rows)).
+    /// Records whether a line was scaled down (its reduced costs shrink
+    /// with it: see `price_in`).
     pub(super) fn equilibrate(&mut self) {
         let (n, m) = (self.prog.n, self.prog.m);
         for f in self.scale.unscale.iter_mut().take(n + m) {
@@ -64,9 +65,8 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         // every check).
         let mn = (m * n).min(T);
         self.cert.store_at = mn;
-        self.cert.plain = !self.cert.counted;
         self.cert.stored = match self.tab.cells.split_at_mut_checked(mn) {
-            Some((src, dst)) if self.cert.plain => match dst.get_mut(..mn) {
+            Some((src, dst)) if self.cert.plain() => match dst.get_mut(..mn) {
                 Some(copy) => {
                     copy_into(copy, src);
                     m
