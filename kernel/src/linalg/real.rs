@@ -385,9 +385,27 @@ impl Real for f32 {
     }
 }
 
+/// Multiplies every entry of `xs` by 2^e, each as `x.ldexp(e)` gives it:
+/// by the power itself when 2^e is a normal number (one correctly rounded
+/// product per entry, which is the value `ldexp` rounds to, and no call),
+/// else entry by entry through `ldexp` (a power outside the format's
+/// exponents, as when a matrix's largest entry is subnormal).
+pub(crate) fn scale_by_pow2<R: Real>(xs: &mut [R], e: i32) {
+    if (R::MIN_EXP - 1..R::MAX_EXP).contains(&e) {
+        let f = R::pow2(e);
+        for x in xs {
+            *x *= f;
+        }
+    } else {
+        for x in xs {
+            *x = x.ldexp(e);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::Real;
+    use super::{Real, scale_by_pow2};
 
     #[test]
     fn constants_are_the_formats() {
@@ -397,6 +415,76 @@ mod tests {
         assert!((big * big + 1.0).is_finite());
         let big = <f64 as Real>::SQUARE_SAFE;
         assert!((big * big + 1.0).is_finite());
+    }
+
+    /// `scale_by_pow2` multiplies by 2^e when that is a normal number: the
+    /// product is correctly rounded, as libm's scaling is, so the two agree
+    /// bit for bit, also where the result is subnormal (rounded), overflows, or
+    /// the input is a zero, an infinity or NaN. Checked on values spread
+    /// over every binade (an LCG's bits) against every exponent that can
+    /// matter (all of them near the edges of the normal exponents).
+    #[test]
+    fn scale_by_pow2_is_libms_ldexp_bit_for_bit() {
+        fn scaled<R: Real>(x: R, e: i32) -> R {
+            let mut v = [x];
+            scale_by_pow2(&mut v, e);
+            v[0]
+        }
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1);
+            state
+        };
+        let special64 = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.5,
+            f64::MIN_POSITIVE,
+            5e-324,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NAN,
+        ];
+        let special32 = [
+            0.0f32,
+            -0.0,
+            1.0,
+            -1.5,
+            f32::MIN_POSITIVE,
+            1e-45,
+            f32::MAX,
+            f32::INFINITY,
+            f32::NAN,
+        ];
+        for k in 0..400 {
+            let bits = next();
+            let x64 = special64.get(k).copied().unwrap_or(f64::from_bits(bits));
+            let x32 = special32
+                .get(k)
+                .copied()
+                .unwrap_or(f32::from_bits((bits >> 32) as u32));
+            // Every exponent around the edges of the normal range of either
+            // format, where the fast path hands over to libm.
+            let edges = (-1080..=-1010)
+                .chain(1010..=1030)
+                .chain(-160..=-120)
+                .chain(120..=135);
+            for e in (-1200..=1200).step_by(7).chain(-60..=60).chain(edges) {
+                let (a, b) = (scaled(x64, e), libm::ldexp(x64, e));
+                assert!(
+                    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                    "{x64:e} 2^{e}: {a:e} vs {b:e}"
+                );
+                let (a, b) = (scaled(x32, e), libm::ldexpf(x32, e));
+                assert!(
+                    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                    "{x32:e} 2^{e}: {a:e} vs {b:e}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -45,10 +45,10 @@
 //! reconstruction exact to rounding, only the columns of `U` may be less
 //! orthogonal than the test below.
 
-use super::real::Real;
+use super::real::{Real, scale_by_pow2};
 use crate::config::Settings;
 use crate::error::{Error, Field, Place};
-use crate::mat::{LANES_FROM, Mat, dot_lanes, swap_rows, two_rows};
+use crate::mat::{LANES_FROM, Mat, dot_lanes, put, swap_rows, two_rows};
 
 mod factors;
 
@@ -345,11 +345,10 @@ impl<const N: usize, const V: usize, const S: usize, R: Real> SvdWorkspace<N, V,
         let amax = self.ut.max_abs();
         let exp = if amax > R::ZERO { amax.frexp().1 } else { 0 };
         if exp != 0 {
-            // Per entry, not by a factor 2^-exp: for a subnormal amax that
-            // factor would overflow to inf (and 0 * inf is NaN).
-            for x in self.ut.as_mut_slice() {
-                *x = x.ldexp(-exp);
-            }
+            // By the factor 2^-exp only where it is a normal number: for a
+            // subnormal amax it would overflow to inf (and 0 * inf is NaN),
+            // so then entry by entry (`scale_by_pow2`).
+            scale_by_pow2(self.ut.as_mut_slice(), -exp);
         }
         if factors.v {
             for k in 0..n {
@@ -360,9 +359,7 @@ impl<const N: usize, const V: usize, const S: usize, R: Real> SvdWorkspace<N, V,
         let (sweeps, converged) = self.sweep(m, n);
         self.sort_and_normalise(n);
         if exp != 0 {
-            for s in self.s.as_mut_slice() {
-                *s = s.ldexp(exp);
-            }
+            scale_by_pow2(self.s.as_mut_slice(), exp);
         }
 
         let sigma_max = self.s.get(0, 0);
@@ -385,11 +382,23 @@ impl<const N: usize, const V: usize, const S: usize, R: Real> SvdWorkspace<N, V,
     /// The one-sided Jacobi sweeps on the rows of U^T (and V^T when kept)
     /// until no pair needs a rotation or the sweep limit: `(sweeps,
     /// converged)`.
+    ///
+    /// The squared norm of every column is kept in the sigma buffer (free
+    /// until [`sort_and_normalise`](Self::sort_and_normalise)) and
+    /// recomputed only when a rotation changes the column, so a visit
+    /// computes only the pair's product. The norms are summed over the same
+    /// entries in the same order as when each visit summed all three, so
+    /// every test and rotation is bit for bit the one of that method.
     fn sweep(&mut self, m: usize, n: usize) -> (usize, bool) {
         let frob2 = dot_lanes(self.ut.as_slice(), self.ut.as_slice());
         let floor = eps::<R>() * eps::<R>() * frob2;
         let tol = eps::<R>() * R::from_f64(m.max(1) as f64);
         let tol2 = tol * tol;
+        let (ut, vt) = (&mut self.ut, &mut self.vt);
+        let norms = self.s.as_mut_slice();
+        for (k, a) in norms.iter_mut().enumerate() {
+            *a = sq_norm(ut.row(k));
+        }
         let mut sweeps = 0;
         let mut converged = n < 2;
         let max_sweeps = MAX_SWEEPS.saturating_sub(self.sweeps_below_max);
@@ -398,13 +407,23 @@ impl<const N: usize, const V: usize, const S: usize, R: Real> SvdWorkspace<N, V,
             let mut rotated = false;
             for i in 0..n {
                 for j in (i + 1)..n {
-                    if let Some((c, s)) = orthogonalise_pair(&mut self.ut, i, j, tol2, floor) {
-                        // A no-op when V is not kept (0 x 0).
-                        if let Some((vi, vj)) = two_rows(&mut self.vt, i, j) {
-                            rotate(vi, vj, c, s);
-                        }
-                        rotated = true;
+                    let (Some(&alpha), Some(&beta)) = (norms.get(i), norms.get(j)) else {
+                        continue;
+                    };
+                    let Some((a, b)) = two_rows(ut, i, j) else {
+                        continue;
+                    };
+                    let Some((c, s)) = pair_rotation(a, b, (alpha, beta), tol2, floor) else {
+                        continue;
+                    };
+                    let (na, nb) = rotate_with_norms(a, b, c, s);
+                    put(norms, i, na);
+                    put(norms, j, nb);
+                    // A no-op when V is not kept (0 x 0).
+                    if let Some((vi, vj)) = two_rows(vt, i, j) {
+                        rotate(vi, vj, c, s);
                     }
+                    rotated = true;
                 }
             }
             converged = !rotated;
@@ -448,26 +467,26 @@ impl<const N: usize, const V: usize, const S: usize, R: Real> SvdWorkspace<N, V,
     }
 }
 
-/// Rotates columns i < j of the working matrix (rows i, j of `ut`) so they
-/// become orthogonal, unless they already are or one is negligible. Returns
-/// the rotation (c, s) applied. `tol2` is the square of the orthogonality
-/// threshold: the pair is left alone when `gamma^2 <= tol2 * alpha * beta`,
-/// the same test as `|gamma| <= tol sqrt(alpha) sqrt(beta)` without the two
-/// square roots (no overflow or underflow: the entries are scaled into
-/// [0.5, 1) and both norms exceed the negligible-column floor).
+/// The rotation (c, s) that makes columns `a` and `b` of the working matrix
+/// orthogonal, `None` when they already are or one is negligible.
+/// `(alpha, beta)` are the columns' squared norms ([`sq_norm`]). `tol2` is
+/// the square of the orthogonality threshold: the pair is left alone when
+/// `gamma^2 <= tol2 * alpha * beta`, the same test as `|gamma| <= tol
+/// sqrt(alpha) sqrt(beta)` without the two square roots (no overflow or
+/// underflow: the entries are scaled into [0.5, 1) and both norms exceed
+/// the negligible-column floor).
 #[inline]
-fn orthogonalise_pair<const N: usize, R: Real>(
-    ut: &mut Mat<N, R>,
-    i: usize,
-    j: usize,
+fn pair_rotation<R: Real>(
+    a: &[R],
+    b: &[R],
+    (alpha, beta): (R, R),
     tol2: R,
     floor: R,
 ) -> Option<(R, R)> {
-    let (a, b) = two_rows(ut, i, j)?;
-    let (alpha, beta, gamma) = gram_pair(a, b);
     if alpha <= floor || beta <= floor {
         return None;
     }
+    let gamma = pair_dot(a, b);
     if gamma * gamma <= tol2 * alpha * beta {
         return None;
     }
@@ -488,59 +507,53 @@ fn orthogonalise_pair<const N: usize, R: Real>(
     };
     let t = sign / (az + root);
     let c = one / (one + t * t).sqrt();
-    let s = c * t;
-    rotate(a, b, c, s);
-    Some((c, s))
+    Some((c, c * t))
+}
+
+/// The squared norm `a . a` of a column, summed as [`pair_dot`] sums.
+#[inline]
+fn sq_norm<R: Real>(a: &[R]) -> R {
+    pair_dot(a, a)
+}
+
+/// `a . b` over two columns (equal lengths): from [`LANES_FROM`] entries
+/// in four interleaved partial sums, as [`crate::mat::dot_lanes`] (a fixed
+/// order, the same numbers on every run), in order from +0 below it.
+#[inline]
+fn pair_dot<R: Real>(a: &[R], b: &[R]) -> R {
+    if a.len().min(b.len()) >= LANES_FROM {
+        return dot_lanes(a, b);
+    }
+    let mut sum = R::ZERO;
+    for (&x, &y) in a.iter().zip(b.iter()) {
+        sum += x * y;
+    }
+    sum
+}
+
+/// [`rotate`] of two columns of the working matrix (equal lengths),
+/// returning their new squared norms as [`sq_norm`] sums them: in order
+/// from +0 in the rotation's own loop below [`LANES_FROM`] entries, else
+/// by [`sq_norm`] after it.
+#[inline]
+fn rotate_with_norms<R: Real>(x: &mut [R], y: &mut [R], c: R, s: R) -> (R, R) {
+    if x.len().min(y.len()) >= LANES_FROM {
+        rotate(x, y, c, s);
+        return (sq_norm(x), sq_norm(y));
+    }
+    let (mut nx, mut ny) = (R::ZERO, R::ZERO);
+    for (p, q) in x.iter_mut().zip(y.iter_mut()) {
+        let (a, b) = (*p, *q);
+        let (u, v) = (c * a - s * b, s * a + c * b);
+        *p = u;
+        *q = v;
+        nx += u * u;
+        ny += v * v;
+    }
+    (nx, ny)
 }
 
 /// `(x, y) <- (c x - s y, s x + c y)`.
-/// alpha = a.a, beta = b.b, gamma = a.b in one pass over the two columns
-/// (equal lengths); from [`LANES_FROM`] entries each in four interleaved
-/// partial sums, as [`crate::mat::dot_lanes`] (a fixed order, the same
-/// numbers on every run), in order below it.
-#[inline]
-fn gram_pair<R: Real>(a: &[R], b: &[R]) -> (R, R, R) {
-    if a.len().min(b.len()) >= LANES_FROM {
-        return gram_in_lanes(a, b);
-    }
-    let (mut alpha, mut beta, mut gamma) = (R::ZERO, R::ZERO, R::ZERO);
-    for (&x, &y) in a.iter().zip(b.iter()) {
-        alpha += x * x;
-        beta += y * y;
-        gamma += x * y;
-    }
-    (alpha, beta, gamma)
-}
-
-/// [`gram_pair`] from [`LANES_FROM`] entries, out of line so that short
-/// columns keep the code they had.
-#[inline(never)]
-fn gram_in_lanes<R: Real>(a: &[R], b: &[R]) -> (R, R, R) {
-    let ((ac, at), (bc, bt)) = (a.as_chunks::<4>(), b.as_chunks::<4>());
-    let z = [R::ZERO; 4];
-    let (mut sa, mut sb, mut sg) = (z, z, z);
-    for (x, y) in ac.iter().zip(bc) {
-        for k in 0..4 {
-            let (Some(&xk), Some(&yk)) = (x.get(k), y.get(k)) else {
-                continue;
-            };
-            if let (Some(a), Some(b), Some(g)) = (sa.get_mut(k), sb.get_mut(k), sg.get_mut(k)) {
-                *a += xk * xk;
-                *b += yk * yk;
-                *g += xk * yk;
-            }
-        }
-    }
-    let fold = |[s0, s1, s2, s3]: [R; 4]| (s0 + s2) + (s1 + s3);
-    let (mut alpha, mut beta, mut gamma) = (fold(sa), fold(sb), fold(sg));
-    for (&x, &y) in at.iter().zip(bt) {
-        alpha += x * x;
-        beta += y * y;
-        gamma += x * y;
-    }
-    (alpha, beta, gamma)
-}
-
 #[inline]
 fn rotate<R: Real>(x: &mut [R], y: &mut [R], c: R, s: R) {
     for (p, q) in x.iter_mut().zip(y.iter_mut()) {
