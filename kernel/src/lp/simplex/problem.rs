@@ -180,6 +180,17 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         rhs: R,
         fill: F,
     ) -> Result<usize, Error> {
+        fill(self.open_row(rhs)?);
+        self.admit_row(rel, rhs)
+    }
+
+    /// The checks before row `prog.m` is written (the problem is open, the
+    /// row fits, `rhs` is finite), then its tableau entries zeroed and
+    /// handed out for [`add_row_with`](Self::add_row_with)'s `fill`. Not
+    /// generic over `fill`, nor is [`admit_row`](Self::admit_row), so
+    /// each is compiled once per workspace however many callers write rows.
+    #[inline(never)]
+    fn open_row(&mut self, rhs: R) -> Result<&mut [R], Error> {
         if self.solved {
             return Err(EDIT_AFTER_SOLVE);
         }
@@ -206,7 +217,17 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         for v in row.iter_mut() {
             *v = R::ZERO;
         }
-        fill(row);
+        Ok(row)
+    }
+
+    /// Admits row `prog.m` as written in the tableau: finiteness, the row
+    /// and column maxima the solve's scaling starts from, its stored copy's
+    /// room, and the bounds of its logical from `rel` and `rhs`.
+    #[inline(never)]
+    fn admit_row(&mut self, rel: Relation, rhs: R) -> Result<usize, Error> {
+        let n = self.prog.n;
+        let i = self.prog.m;
+        let row = self.tab.cells.get(i * n..i * n + n).unwrap_or(&[]);
         // One pass: finiteness, and the row and column maxima the solve's
         // scaling starts from (see `in_band`). NaN fails `a < inf` too.
         let mut rmax = R::ZERO;
