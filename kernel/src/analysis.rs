@@ -46,7 +46,7 @@
 //! ```
 
 use crate::caps::{self, Capacity};
-use crate::closure::{self, FormClosure, Lp1Variant};
+use crate::closure::{self, FormClosure, Lp1Variant, NullBases};
 use crate::config::{Config, ConfigSlot, Settings};
 use crate::controller::{ContactForceSolver, ForceBuffers, SolverWorkspace};
 use crate::error::Error;
@@ -304,7 +304,13 @@ impl<
             &mut force.lp,
             &mut self.work.svd,
         )?;
-        let force_closure = force::force_closure_checked(sys, &subspaces, config, force)?;
+        let mut bases = NullBases {
+            null_g: self.bases.null_g(),
+            null_g_jt: self.bases.null_g_jt(),
+            lambda: self.work.spare(sys.l()),
+        };
+        let force_closure =
+            force::force_closure_checked(sys, &subspaces, config, force, Some(&mut bases))?;
         Ok(Analysis {
             space: sys.space,
             dims: Dims {

@@ -157,7 +157,12 @@ fn example_1_system(mu1: f64, mu2: f64) -> Box<Sys> {
 
 /// The analyzer's exact verdict (which reuses its own LP2) is the
 /// stand-alone one; it is computed only when switched on (the default is
-/// off, so a controller does not pay for it).
+/// off, so a controller does not pay for it). The analyzer solves LP2 in
+/// the coordinates of its N(G) basis, the stand-alone verdict as printed:
+/// the same program, so the same verdicts and bracket, and d* equal to
+/// rounding (5.6e-16 apart on the fixtures; held to 1e-12 (1 + |d|), far
+/// inside the verdict's `closed_tol` of 1e-9 and far below what a wrong
+/// program would give).
 #[test]
 fn the_analyzer_reuses_its_lp2_and_agrees() {
     use grasp_kernel::Analyzer;
@@ -170,7 +175,25 @@ fn the_analyzer_reuses_its_lp2_and_agrees() {
         let got = a.analyze(&g).unwrap().exact.unwrap();
         let mut sys = Box::new(Sys::new());
         g.system_into(&Settings::DEFAULT, &mut sys).unwrap();
-        assert_eq!(got, kernel(&sys), "mu_1 = {mu1}");
+        let want = kernel(&sys);
+        let verdicts = |e: &grasp_kernel::exact::ExactClosure| {
+            (e.frictional_form_closure, e.force_closure, e.generators)
+        };
+        assert_eq!(verdicts(&got), verdicts(&want), "mu_1 = {mu1}");
+        for (a, b) in [
+            (got.d_inscribed, want.d_inscribed),
+            (got.d_circumscribed, want.d_circumscribed),
+        ] {
+            match (a, b) {
+                (Some(a), Some(b)) => {
+                    assert!(
+                        (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+                        "mu_1 = {mu1}: {a} vs {b}"
+                    )
+                }
+                _ => assert_eq!(a, b, "mu_1 = {mu1}"),
+            }
+        }
         a.set_exact(false);
         assert_eq!(a.analyze(&g).unwrap().exact, None);
     }

@@ -14,6 +14,7 @@ mod common;
 use grasp_kernel::caps::{self, Capacity, Shipped, Small};
 use grasp_kernel::controller::ForceRequest;
 use grasp_kernel::error::Item;
+use grasp_kernel::force::ForceClosure;
 use grasp_kernel::{
     Analyzer, Config, Contact, ContactForceSolver, ContactModel, Error, Grasp, Joint, Resist,
     Settings, Space,
@@ -68,6 +69,36 @@ fn full<const C: usize, const Q: usize>() -> Grasp<C, Q> {
     g
 }
 
+/// The analyzer's force closure against the stage function's on the same
+/// system. The analyzer solves LP2 and LP3 in the coordinates of its
+/// null-space bases where that is no larger (`closure::reduced`), the
+/// stage function as printed: the same programs, so every verdict, reason
+/// and status is the same and d* agrees to rounding (held to 1e-12 (1 +
+/// |d|), far inside `closed_tol` = 1e-9); the pivots and the point's
+/// violation are the two programs' own.
+fn same_verdict(got: &ForceClosure, want: &ForceClosure) {
+    let close = |a: Option<f64>, b: Option<f64>| match (a, b) {
+        (Some(a), Some(b)) => (a - b).abs() <= 1e-12 * (1.0 + b.abs()),
+        (a, b) => a == b,
+    };
+    for (a, b) in [(got.lp2, want.lp2), (got.lp3, want.lp3)] {
+        assert_eq!(a.map(|o| o.result.status), b.map(|o| o.result.status));
+        assert!(
+            close(a.and_then(|o| o.d), b.and_then(|o| o.d)),
+            "{a:?} vs {b:?}"
+        );
+    }
+    assert!(close(got.d_lp2, want.d_lp2) && close(got.d_lp3, want.d_lp3));
+    let outcomes = ForceClosure {
+        lp2: want.lp2,
+        lp3: want.lp3,
+        d_lp2: want.d_lp2,
+        d_lp3: want.d_lp3,
+        ..*got
+    };
+    assert_eq!(&outcomes, want);
+}
+
 /// Analysis and contact forces at capacity `K`, with the grasp filled to
 /// `C` contacts and `Q` joints: no capacity error anywhere, and the verdicts
 /// of the stage functions run on the same system.
@@ -108,7 +139,7 @@ fn at_capacity<K: Capacity<Grasp<f64> = Grasp<C, Q>>, const C: usize, const Q: u
         &mut fws,
     )
     .unwrap();
-    assert_eq!(fc, r.force_closure);
+    same_verdict(&r.force_closure, &fc);
     // Two soft fingers or more span every wrench: LP2 ran on every face.
     assert_eq!(r.force_closure.lp2.is_some(), C >= 2);
     let mut solver: Box<ContactForceSolver<K>> = Box::default();

@@ -30,6 +30,7 @@ use crate::system::System;
 
 use super::force_verdict::lp2_verdict;
 pub use super::force_verdict::{ForceClosure, NotForceClosed};
+use super::reduced::{self, NullBases};
 
 /// Buffers of LP2, LP3 and the contact-force programs: the simplex tableau
 /// (`T` entries, `L` lines) and every contact's face rows at once (`F`
@@ -184,15 +185,25 @@ fn begin<const C: usize, const N: usize, const T: usize, const L: usize, R: Real
     lp: &mut SimplexWorkspace<T, L, R>,
 ) -> Result<usize, Error> {
     sys.require_contacts()?;
-    let l = sys.l();
-    crate::lp::check_lp_capacity::<T, L>(l + 1, rows)?;
-    lp.begin(l + 1)?;
-    for k in 0..l {
+    begin_free(sys.l(), rows, d_lower, lp)
+}
+
+/// Starts an LP in `free` free variables and d (index `free`, objective 1,
+/// `d >= d_lower`) with room for `rows` rows; returns d's index.
+pub(super) fn begin_free<const T: usize, const L: usize, R: Real>(
+    free: usize,
+    rows: usize,
+    d_lower: R,
+    lp: &mut SimplexWorkspace<T, L, R>,
+) -> Result<usize, Error> {
+    crate::lp::check_lp_capacity::<T, L>(free + 1, rows)?;
+    lp.begin(free + 1)?;
+    for k in 0..free {
         lp.set_bounds(k, R::NEG_INFINITY, R::INFINITY)?;
     }
-    lp.set_bounds(l, d_lower, R::INFINITY)?;
-    lp.set_objective_coef(l, R::ONE)?;
-    Ok(l)
+    lp.set_bounds(free, d_lower, R::INFINITY)?;
+    lp.set_objective_coef(free, R::ONE)?;
+    Ok(free)
 }
 
 /// LP2: the frictional form closure metric d* (Definition 9).
@@ -357,22 +368,27 @@ pub fn force_closure<
         cone: *cone_settings,
         lp: *lp_settings,
     };
-    force_closure_checked(sys, sub, &config, ws)
+    force_closure_checked(sys, sub, &config, ws, None::<&mut NullBases<'_, 0, R>>)
 }
 
-/// [`force_closure`] with a validated configuration.
+/// [`force_closure`] with a validated configuration; with `bases` (the
+/// null-space bases of the same analysis) LP2 and LP3 are solved in their
+/// coordinates where that needs no more of the simplex's buffer
+/// ([`super::reduced`]).
 pub(crate) fn force_closure_checked<
     const C: usize,
     const N: usize,
     const T: usize,
     const L: usize,
     const F: usize,
+    const B: usize,
     R: Real,
 >(
     sys: &System<C, N, R>,
     sub: &Subspaces,
     config: &crate::Config,
     ws: &mut ForceWorkspace<T, L, F, R>,
+    mut bases: Option<&mut NullBases<'_, B, R>>,
 ) -> Result<ForceClosure, Error> {
     if sub.n_nu != sys.n_nu() || sub.l != sys.l() || sub.n_q != sys.n_q() {
         return Err(Error::Dimension {
@@ -406,7 +422,17 @@ pub(crate) fn force_closure_checked<
         });
         return Ok(out);
     }
-    let r2 = lp2_checked(sys, &config.cone, &config.lp, ws)?;
+    let (l, n_c) = (sys.l(), sys.n_c());
+    let faces = cone::friction_rows(sys, &config.cone);
+    let r2 = match bases.as_deref_mut() {
+        Some(b)
+            if b.fits(l, l.saturating_sub(sub.rank.g), b.null_g)
+                && reduced::reduces(b.null_g.cols(), faces, l, n_nu) =>
+        {
+            reduced::lp2(sys, &config.cone, &config.lp, ws, b)?
+        }
+        _ => lp2_checked(sys, &config.cone, &config.lp, ws)?,
+    };
     out.lp2 = Some(r2);
     out.d_lp2 = r2.d;
     out.marginal = band(r2.d);
@@ -420,7 +446,15 @@ pub(crate) fn force_closure_checked<
         out.lp3_skipped = true;
         out.d_lp3 = Some(0.0);
     } else {
-        let r3 = lp3_checked(sys, &config.lp, &mut ws.lp)?;
+        let k = sub.nullity.g_jt;
+        let r3 = match bases {
+            Some(b)
+                if b.fits(l, k, b.null_g_jt) && reduced::reduces(k, n_c, l, n_nu + sys.n_q()) =>
+            {
+                reduced::lp3(sys, &config.lp, &mut ws.lp, b)?
+            }
+            _ => lp3_checked(sys, &config.lp, &mut ws.lp)?,
+        };
         out.lp3 = Some(r3);
         out.d_lp3 = r3.d;
         out.marginal |= band(r3.d);

@@ -209,6 +209,19 @@ pub struct SubspaceScratch<
     pub(super) scale: Mat<K, R>,
 }
 
+impl<const X: usize, const U: usize, const V: usize, const K: usize, R: Real>
+    SubspaceScratch<X, U, V, K, R>
+{
+    /// The scratch buffer as `len` free entries (fewer when it holds
+    /// fewer), for a stage after the analysis that needs room for a vector.
+    pub(crate) fn spare(&mut self, len: usize) -> &mut [R] {
+        if self.scratch.reshape(1, len.min(X)).is_err() {
+            return &mut [];
+        }
+        self.scratch.as_mut_slice()
+    }
+}
+
 impl<const X: usize, const U: usize, const V: usize, const K: usize, R: Real> Default
     for SubspaceScratch<X, U, V, K, R>
 {
