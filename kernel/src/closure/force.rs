@@ -2,8 +2,11 @@
 //! LP3 (control of internal forces) and the three-step Approximate Force
 //! Closure Test, with the exact N(G) ∩ N(J^T) = 0 check of Definition 10.
 //!
-//! Both programs are solved exactly as printed, with lambda free (its
-//! tangential components have either sign; the cone rows bound it):
+//! Both programs are solved here exactly as printed, with lambda free (its
+//! tangential components have either sign; the cone rows bound it); the
+//! full analysis solves the same programs in the coordinates of its own
+//! null-space bases where that is no larger (the crate-private
+//! `closure::reduced`):
 //!
 //! ```text
 //! LP2: maximise d  s.t.  G lambda = 0,  F lambda - 1 d >= 0,  d >= 0,  e lambda <= n_c
