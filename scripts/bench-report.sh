@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One command for the README's "## Performance" section:
 #
-#   scripts/bench-report.sh            full run (about 25 minutes on a 2-core machine: the
+#   scripts/bench-report.sh            full run (about 30 minutes on a 2-core machine: the
 #                                      stage benches run BENCH_RUNS = 3 times, the sweeps once)
 #   scripts/bench-report.sh --quick    smoke run (criterion --quick; numbers are rough)
 #

@@ -64,6 +64,10 @@ pub fn export_cases() -> Result<String, String> {
             .collect();
         let mut ws = Workspaces::new();
         let a = full_analysis(&k, &mut ws);
+        // The analyzer keeps its system in its own solver: the stage
+        // functions below get theirs from the geometry.
+        g.system_into(&crate::S, &mut ws.sys)
+            .map_err(|e| e.to_string())?;
         let d_lp1 = lp1(&ws.sys, &mut ws.lp1);
         let d_lp2 = crate::lp2(&ws.sys, &k.cone, &mut ws.force);
         let d_lp3 = crate::lp3(&ws.sys, &mut ws.force);
