@@ -426,11 +426,15 @@ pub(crate) fn force_closure_checked<
         return Ok(out);
     }
     let (l, n_c) = (sys.l(), sys.n_c());
-    let faces = cone::friction_rows(sys, &config.cone);
     let r2 = match bases.as_deref_mut() {
         Some(b)
             if b.fits(l, l.saturating_sub(sub.rank.g), b.null_g)
-                && reduced::reduces(b.null_g.cols(), faces, l, n_nu) =>
+                && reduced::reduces(
+                    b.null_g.cols(),
+                    cone::friction_rows(sys, &config.cone),
+                    l,
+                    n_nu,
+                ) =>
         {
             reduced::lp2(sys, &config.cone, &config.lp, ws, b)?
         }
