@@ -30,22 +30,22 @@
 /**
  * Bytes of an analyzer at `GK_PRESET_SMALL`.
  */
-#define GK_ANALYZER_SMALL_SIZE 55240
+#define GK_ANALYZER_SMALL_SIZE 57096
 
 /**
  * Bytes of an analyzer at `GK_PRESET_SHIPPED`.
  */
-#define GK_ANALYZER_SHIPPED_SIZE 461272
+#define GK_ANALYZER_SHIPPED_SIZE 467736
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SMALL`.
  */
-#define GK_SOLVER_SMALL_SIZE 41496
+#define GK_SOLVER_SMALL_SIZE 43352
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SHIPPED`.
  */
-#define GK_SOLVER_SHIPPED_SIZE 294632
+#define GK_SOLVER_SHIPPED_SIZE 301096
 
 /**
  * Alignment of a grasp (both presets).

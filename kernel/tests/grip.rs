@@ -571,15 +571,15 @@ fn a_changed_request_is_a_new_program() {
     }
 }
 
-/// A warm cycle starts from the basis the last cycle ended in, also when
-/// that cycle was cold: the plain grip (warm), the torque-limited grip cold
-/// (its program has a row per limited joint more), the same request warm
-/// (re-solved in place, no pivot), then other limits of the same shape
-/// (a new program): it starts from the third cycle's basis. A basis left
-/// over from the first cycle would not fit the shape and the solve would
-/// start cold.
+/// A warm cycle starts from the basis the last printed cycle ended in: the
+/// plain grip (warm), the torque-limited grip cold (solved on the null
+/// space of G, so it leaves neither a printed tableau nor a basis), the
+/// same request warm (written afresh; the first cycle's basis does not fit
+/// its shape, a row per limited joint more, so it starts cold), again
+/// (re-solved in place, no pivot), then other limits of the same shape (a
+/// new program): it starts from the fourth cycle's basis.
 #[test]
-fn a_cold_cycle_leaves_its_basis_to_the_next_warm_one() {
+fn a_warm_cycle_starts_from_the_last_printed_cycles_basis() {
     let mut s = solver();
     s.load(&example_1()).unwrap();
     let n_q = s.system().n_q();
@@ -589,13 +589,17 @@ fn a_cold_cycle_leaves_its_basis_to_the_next_warm_one() {
         ..ForceRequest::GRIP
     };
     let g = |k: f64| [0.0, -1.0, 0.01 * k, 0.0, 0.0, 0.0];
-    assert!(!s.forces(&g(0.0), &ForceRequest::GRIP).unwrap().warm);
+    let w = s.forces(&g(0.0), &ForceRequest::GRIP).unwrap();
+    assert!(!w.warm && !w.null_space, "{w:?}");
     s.set_warm_start(false);
-    assert!(!s.forces(&g(1.0), &limited(&loose)).unwrap().warm);
+    let c = s.forces(&g(1.0), &limited(&loose)).unwrap();
+    assert!(!c.warm && c.null_space, "{c:?}");
     s.set_warm_start(true);
     let w = s.forces(&g(2.0), &limited(&loose)).unwrap();
+    assert!(!w.warm && !w.null_space, "{w:?}");
+    let w = s.forces(&g(3.0), &limited(&loose)).unwrap();
     assert!(w.warm && w.lp.result.pivots == 0, "{w:?}");
-    let w = s.forces(&g(3.0), &limited(&looser)).unwrap();
+    let w = s.forces(&g(4.0), &limited(&looser)).unwrap();
     assert!(w.warm, "{w:?}");
     assert_eq!(w.status, Resist::Resisted);
 }

@@ -10,7 +10,7 @@ mod force_verdict;
 pub mod form;
 pub mod lp1_check;
 pub mod nguyen;
-mod reduced;
+pub(crate) mod reduced;
 pub(crate) use reduced::NullBases;
 
 pub use force_check::{lp2_violation, lp3_violation};

@@ -69,8 +69,26 @@ impl<const B: usize, R: Real> NullBases<'_, B, R> {
 /// n_q (G, J^T), `rows` = n_c. Only the grasp's shape enters, so every
 /// workspace that fits the printed program fits the reduced one.
 pub(crate) fn reduces(k: usize, rows: usize, l: usize, dense: usize) -> bool {
-    let printed = program_entries(l + 1, &[(dense, l + 1), (rows + 1, 0)]);
-    dense_entries(rows + 1, k + 1) <= printed
+    fits((k + 1, rows + 1), (l + 1, dense, rows + 1))
+}
+
+/// Whether a program of `reduced` = (variables, rows), all rows dense,
+/// needs no more simplex entries than the least a program of `printed` =
+/// (variables, dense rows, other rows) can need: its tableau, its dense
+/// rows stored in full and each other row at least its header.
+pub(crate) fn fits(reduced: (usize, usize), printed: (usize, usize, usize)) -> bool {
+    let (vars, dense, other) = printed;
+    let least = program_entries(vars, &[(dense, vars), (other, 0)]);
+    dense_entries(reduced.1, reduced.0) <= least
+}
+
+/// `sum_t a_t n(t)`: a row's entries `a` against a vector's entries from
+/// the row's offset (`n(t)`: the entry at offset + t), summed in order.
+#[inline]
+pub(crate) fn project<R: Real>(a: &[R], n: impl Fn(usize) -> R) -> R {
+    a.iter()
+        .enumerate()
+        .fold(R::ZERO, |s, (t, &f)| s + f * n(t))
 }
 
 /// LP2 on the basis `bases.null_g` (see the module documentation), with
@@ -165,10 +183,7 @@ impl<const B: usize, R: Real> On<'_, B, R> {
         for (offset, a) in rows {
             lp.add_row_with(Relation::Ge, R::ZERO, |row| {
                 for (j, x) in row.iter_mut().take(k).enumerate() {
-                    *x = a
-                        .iter()
-                        .enumerate()
-                        .fold(R::ZERO, |s, (t, &f)| s + f * basis.get(offset + t, j));
+                    *x = project(a, |t| basis.get(offset + t, j));
                 }
                 put(row, d, -R::ONE);
             })?;

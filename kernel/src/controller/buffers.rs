@@ -8,9 +8,11 @@ use crate::error::Error;
 use crate::force::ForceWorkspace;
 use crate::grasp::Grasp;
 use crate::linalg::real::Real;
-use crate::simplex::{Basis, Status};
+use crate::lp::verify::LpOutcome;
+use crate::simplex::{Basis, SimplexSettings, SimplexWorkspace, Status};
 use crate::system::{Matrices, System};
 
+use super::equilibrium::Equilibrium;
 use super::frames::KeptFrames;
 use super::kept::KeptRequest;
 use super::outcome::{ContactForces, ContactLimits, Resist, TorqueBound};
@@ -18,7 +20,8 @@ use super::program::{Marks, Program};
 use super::request::{ForceRequest, Objective, check_wrench};
 
 /// The buffers of one [`crate::ContactForceSolver`]: the system, the force
-/// workspace (tableau and face rows), the last optimal basis, the contact
+/// workspace (tableau and face rows), the factor of G's equilibrium
+/// ([`super::equilibrium`]), the last optimal basis, the contact
 /// frames of the last load (and the grasp copy they are applied to), and
 /// the answer's arrays. Sized by [`capacity!`](crate::capacity); the sizes
 /// are checked at compile time.
@@ -35,6 +38,8 @@ pub struct SolverWorkspace<
 > {
     system: System<C, N, R>,
     force: ForceWorkspace<T, L, F, R>,
+    /// lambda = lambda_p + N y for the cold cycles ([`super::reduced`]).
+    equilibrium: Equilibrium<LAMBDA, R>,
     basis: Basis<L>,
     /// `basis` is the one the simplex ended the last cycle in: every warm
     /// cycle records it but one re-solved in place with no pivot, which
@@ -78,6 +83,7 @@ impl<
         Self {
             system: System::new(),
             force: ForceWorkspace::new(),
+            equilibrium: Equilibrium::new(),
             basis: Basis::new(),
             basis_current: false,
             kept: KeptRequest::new(),
@@ -99,6 +105,7 @@ impl<
     pub(crate) fn lend(&mut self) -> (&mut System<C, N, R>, &mut ForceWorkspace<T, L, F, R>) {
         self.analyzed = true;
         self.kept.clear();
+        self.equilibrium.clear();
         (&mut self.system, &mut self.force)
     }
 }
@@ -216,12 +223,16 @@ impl<
 
     fn reload_faces(&mut self, config: &Config) -> Result<(), Error> {
         self.kept.clear();
+        self.equilibrium.clear();
         if self.system.n_c() == 0 || self.analyzed {
             return Ok(());
         }
         let r = self.force.load_faces(&self.system, &config.cone);
         if r.is_err() {
             self.system.begin_empty();
+        } else {
+            self.equilibrium
+                .factor(&self.system, config.tolerances.rank_tol);
         }
         r
     }
@@ -256,55 +267,41 @@ impl<
             req: request,
             rhs: minus_g.get(..n_nu).unwrap_or(&[]),
         };
-        // Only g changed since the last optimal cycle: re-solve in place.
-        let mut resolved = None;
-        if same {
-            let mut ranges = [(R::ZERO, R::ZERO); 6];
-            for (r, &b) in ranges.iter_mut().zip(program.rhs) {
-                *r = (b, b);
-            }
-            let ranges = ranges.get(..n_nu).unwrap_or(&[]);
-            // (The configuration's settings were checked when it was set.)
-            resolved = lp.resolve_checked(0, ranges, &config.lp)?;
-        }
-        // A re-solve in place that needed no pivot and no bound flip ends in
-        // the basis it started from, each non-basic line on its side.
-        let kept_basis = resolved.is_some_and(|r| r.status == Status::Optimal && r.pivots == 0);
-        let (r, mut warmed) = match resolved {
-            Some(r) => (r, true),
-            None => {
-                self.kept.clear();
-                program.write(lp)?;
-                self.kept.keep(request);
-                if warm {
-                    lp.solve_from(&self.basis, &config.lp)?
-                } else {
-                    (lp.solve(&config.lp)?, false)
-                }
-            }
-        };
-        if warmed && r.status != Status::Optimal {
-            // Every outcome but an optimum is the cold solve's own (kept in
-            // `lp.result()`, which the check below reads).
-            program.write(lp)?;
-            lp.solve(&config.lp)?;
-            warmed = false;
-        }
-        if warm && !(kept_basis && self.basis_current) {
-            lp.record_basis(&mut self.basis);
-        }
-        self.basis_current = warm;
         let mut marks = Marks {
             contacts: self.contact_limits.get_mut(..n_c).unwrap_or(&mut []),
             joints: self.joint_limits.get_mut(..n_q).unwrap_or(&mut []),
             blocking: Default::default(),
         };
-        let out = program.verify(lp, &config.lp, &mut marks);
-        let blocking = marks.blocking;
         let lambda = self.lambda.get_mut(..sys.l()).unwrap_or(&mut []);
-        for (x, &v) in lambda.iter_mut().zip(lp.solution()) {
-            *x = v;
-        }
+        // A cold cycle: on the factor of the equilibrium when it applies.
+        let reduced = if warm {
+            None
+        } else {
+            program.solve_reduced(&self.equilibrium, lp, &config.lp, lambda, &mut marks)?
+        };
+        let null_space = reduced.is_some();
+        let mut warmed = false;
+        let out = match reduced {
+            Some(out) => {
+                // The simplex holds another program than the printed one.
+                self.kept.clear();
+                self.basis_current = false;
+                out
+            }
+            None => {
+                let start = WarmStart {
+                    kept: &mut self.kept,
+                    basis: &mut self.basis,
+                    current: &mut self.basis_current,
+                    warm,
+                    same,
+                };
+                let (out, w) = solve_printed(&program, lp, start, &config.lp, &mut marks, lambda)?;
+                warmed = w;
+                out
+            }
+        };
+        let blocking = marks.blocking;
         let tau = self.tau.get_mut(..n_q).unwrap_or(&mut []);
         for (q, t) in tau.iter_mut().enumerate() {
             *t = lambda
@@ -335,6 +332,7 @@ impl<
             reason: (status == Resist::CannotResist).then_some(blocking),
             lp: out,
             warm: warmed,
+            null_space,
             lambda,
             tau,
             friction_use,
@@ -352,6 +350,82 @@ impl<
     fn system(&self) -> &System<C, N, R> {
         &self.system
     }
+}
+
+/// What a warm start keeps between cycles, lent to one printed solve.
+struct WarmStart<'a, const C: usize, const Q: usize, const L: usize> {
+    kept: &'a mut KeptRequest<C, Q>,
+    basis: &'a mut Basis<L>,
+    /// `basis` is the one the simplex ended the last cycle in.
+    current: &'a mut bool,
+    /// The warm start is on; `same`: only g changed since the kept cycle.
+    warm: bool,
+    same: bool,
+}
+
+/// The printed program solved: re-solved in place when only g changed,
+/// else written and solved from the last basis (warm) or cold; lambda into
+/// `lambda`, the limits at their bounds into `marks`. The outcome and
+/// whether it started from the last cycle's basis.
+fn solve_printed<
+    const C: usize,
+    const Q: usize,
+    const N: usize,
+    const F: usize,
+    const T: usize,
+    const L: usize,
+    R: Real,
+>(
+    program: &Program<'_, C, N, F, R>,
+    lp: &mut SimplexWorkspace<T, L, R>,
+    start: WarmStart<'_, C, Q, L>,
+    lp_settings: &SimplexSettings,
+    marks: &mut Marks<'_>,
+    lambda: &mut [R],
+) -> Result<(LpOutcome, bool), Error> {
+    // Only g changed since the last optimal cycle: re-solve in place.
+    let mut resolved = None;
+    if start.same {
+        let mut ranges = [(R::ZERO, R::ZERO); 6];
+        for (r, &b) in ranges.iter_mut().zip(program.rhs) {
+            *r = (b, b);
+        }
+        let ranges = ranges.get(..program.rhs.len()).unwrap_or(&[]);
+        // (The configuration's settings were checked when it was set.)
+        resolved = lp.resolve_checked(0, ranges, lp_settings)?;
+    }
+    // A re-solve in place that needed no pivot and no bound flip ends in
+    // the basis it started from, each non-basic line on its side.
+    let kept_basis = resolved.is_some_and(|r| r.status == Status::Optimal && r.pivots == 0);
+    let (r, mut warmed) = match resolved {
+        Some(r) => (r, true),
+        None => {
+            start.kept.clear();
+            program.write(lp)?;
+            start.kept.keep(program.req);
+            if start.warm {
+                lp.solve_from(start.basis, lp_settings)?
+            } else {
+                (lp.solve(lp_settings)?, false)
+            }
+        }
+    };
+    if warmed && r.status != Status::Optimal {
+        // Every outcome but an optimum is the cold solve's own (kept in
+        // `lp.result()`, which the check below reads).
+        program.write(lp)?;
+        lp.solve(lp_settings)?;
+        warmed = false;
+    }
+    if start.warm && !(kept_basis && *start.current) {
+        lp.record_basis(start.basis);
+    }
+    *start.current = start.warm;
+    let out = program.verify(lp, lp_settings, marks);
+    for (x, &v) in lambda.iter_mut().zip(lp.solution()) {
+        *x = v;
+    }
+    Ok((out, warmed))
 }
 
 /// `|lambda_t| / (mu lambda_n)` of one contact's components (n, t, o[, m_n])

@@ -58,10 +58,12 @@
 //! ```
 
 mod buffers;
+mod equilibrium;
 pub mod frames;
 mod kept;
 mod outcome;
 pub mod program;
+mod reduced;
 mod request;
 
 pub use buffers::{ForceBuffers, SolverWorkspace};

@@ -131,6 +131,11 @@ pub struct ContactForces<'a, R: Real = f64> {
     pub lp: LpOutcome,
     /// The solve started from the last cycle's basis.
     pub warm: bool,
+    /// The program was solved in the coordinates of N(G), lambda =
+    /// lambda_p + N y (a cold cycle on a well-conditioned G; see
+    /// [`crate::controller::program`], "Cold cycles"); its point was
+    /// checked against the printed program like every other.
+    pub null_space: bool,
     pub(crate) lambda: &'a [R],
     pub(crate) tau: &'a [R],
     pub(crate) friction_use: &'a [Option<R>],

@@ -27,6 +27,25 @@
 //!
 //! PwoF contacts have the face row `lambda_n >= 0`. The bounds on lambda_n
 //! are variable bounds (no rows); each torque limit is one ranged row.
+//!
+//! # Cold cycles
+//!
+//! A cycle solved cold ([`crate::ContactForceSolver::resist`], or
+//! [`crate::ContactForceSolver::forces`] with the warm start off) solves
+//! this program in the coordinates y of `lambda = lambda_p + N y`, N an
+//! orthonormal basis of N(G) and lambda_p the least-norm solution of
+//! `G lambda = -g`, both from a Householder QR of G^T made at load: k =
+//! l - n_nu variables (+ d) and no equality rows, the normal-force bounds
+//! as rows. It does so when G has full row rank with `|R|_F |R^-1|_F <=
+//! 1 / sqrt(rank_tol)`, k <= 6, and the program needs no more of the
+//! simplex's buffer than this one (a rule on the shapes alone); the point
+//! lambda is checked against the rows above like every cycle's, and any
+//! outcome but a verified optimum is solved again as printed, so
+//! infeasible outcomes and their blocking limits are this program's. The
+//! optimum is the same; where it is not unique the lambda reported may be
+//! another optimal one. [`ContactForces::null_space`](super::ContactForces::null_space)
+//! says which program a cycle solved. Warm cycles solve this program,
+//! whose tableau the next cycle re-solves in place.
 
 use crate::cone::{self, ConeSettings};
 use crate::error::Error;
@@ -124,13 +143,17 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
     pub(crate) fn shape(&self) -> (usize, usize) {
         let sys = self.sys;
         let margin = usize::from(self.d().is_some());
-        let torques = (0..sys.n_q())
-            .filter(|&q| self.req.torque_limit::<R>(q).is_some())
-            .count();
         (
             sys.l() + margin,
-            sys.n_nu() + self.faces.rows() + margin + torques,
+            sys.n_nu() + self.faces.rows() + margin + self.torque_rows(),
         )
+    }
+
+    /// Torque-limit rows: one per joint with a limit.
+    pub(crate) fn torque_rows(&self) -> usize {
+        (0..self.sys.n_q())
+            .filter(|&q| self.req.torque_limit::<R>(q).is_some())
+            .count()
     }
 
     /// Writes the program into `lp` (begun afresh).

@@ -63,17 +63,18 @@ pub(crate) fn complement_rows<const N: usize, const S: usize, R: Real>(
 /// Turns `x` into the unit Householder vector v that maps its entries j..
 /// onto a multiple of e_j (entries before j set to 0): v = (x - alpha e_j)
 /// / |x - alpha e_j|, alpha = -sign(x_j) |x_j..|, the sign that avoids
-/// cancellation. A zero tail gives v = 0 (H = I).
-fn reflector<R: Real>(x: &mut [R], j: usize) {
+/// cancellation. A zero tail gives v = 0 (H = I). Returns alpha (H x =
+/// alpha e_j for the x given; 0 when j is past the end).
+pub(crate) fn reflector<R: Real>(x: &mut [R], j: usize) -> R {
     let Some((head, tail)) = x.split_at_mut_checked(j) else {
-        return;
+        return R::ZERO;
     };
     for h in head.iter_mut() {
         *h = R::ZERO;
     }
     let norm = dot(tail, tail).sqrt();
     let Some(x0) = tail.first_mut() else {
-        return;
+        return R::ZERO;
     };
     let alpha = if *x0 >= R::ZERO { -norm } else { norm };
     *x0 -= alpha;
@@ -83,12 +84,13 @@ fn reflector<R: Real>(x: &mut [R], j: usize) {
             *t /= vnorm;
         }
     }
+    alpha
 }
 
 /// `y = (I - 2 v v^T) y` for a `v` zero before entry `j`: entries j.. of
 /// `y` only (the terms left out are exact zeros).
 #[inline]
-fn reflect_from<R: Real>(y: &mut [R], v: &[R], j: usize) {
+pub(crate) fn reflect_from<R: Real>(y: &mut [R], v: &[R], j: usize) {
     if let (Some(y), Some(v)) = (y.get_mut(j..), v.get(j..)) {
         reflect(y, v);
     }

@@ -1,0 +1,228 @@
+//! A cold cycle's contact-force program in the coordinates y of
+//! `lambda = lambda_p + N y` ([`super::equilibrium`]): every lambda with
+//! `G lambda = -g` is one such point, so the program of [`super::program`]
+//! is, in exact arithmetic, the same program (the same feasible lambdas,
+//! the same optimum) written as
+//!
+//! ```text
+//! grip:    maximise  -(e N) y                       (the constant -e lambda_p left out)
+//! margin:  maximise  d
+//! s.t.     (F_i D_s N) y  (- d)  >= -F_i D_s lambda_p
+//!          f_min_i - lambda_p,i,n <= (N y)_i,n <= f_max_i - lambda_p,i,n
+//!          -tau_max_j - (J^T lambda_p)_j <= (J^T N y)_j <= tau_max_j - (J^T lambda_p)_j
+//!          (e N) y <= budget - e lambda_p                (margin only)
+//! ```
+//!
+//! with k (+ 1) variables instead of l (+ 1) and no equality rows (Example
+//! 1: 1 instead of 7, 6 rows fewer). The normal-force bounds, variable
+//! bounds in the printed program, are rows here. The point lambda is
+//! checked against the printed program ([`Program::violation_at`]) like
+//! every cycle's, and the objective reported is the printed one's (d, or
+//! minus the sum of lambda's normal components).
+//!
+//! Used by cold cycles ([`crate::ContactForceSolver::resist`], and
+//! [`crate::ContactForceSolver::forces`] with the warm start off) when the
+//! factor is usable and the program needs no more of the simplex's buffer
+//! than the printed one (a rule on the grasp's and the request's shape,
+//! [`Program::reduces`]). An outcome other than a verified optimum is not
+//! reported: the cycle is solved again as printed, so an infeasible or
+//! inaccurate outcome, and the blocking limits it reports, are the printed
+//! program's. Warm cycles keep the printed program, whose tableau the next
+//! cycle re-solves in place.
+
+use crate::cone;
+use crate::error::Error;
+use crate::linalg::real::Real;
+use crate::lp::verify::LpOutcome;
+use crate::mat::at;
+use crate::simplex::{Relation, SimplexResult, SimplexSettings, SimplexWorkspace, Status};
+
+use crate::closure::reduced::project;
+
+use super::equilibrium::Equilibrium;
+use super::program::{Marks, Program};
+
+impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, F, R> {
+    /// Variables and rows of the program on a k-dimensional null space.
+    fn reduced_shape(&self, k: usize) -> (usize, usize) {
+        let margin = usize::from(self.d().is_some());
+        let bounded = (0..self.sys.n_c())
+            .filter(|&i| {
+                let (lo, hi) = self.req.normal_bounds::<R>(i);
+                lo.is_finite() || hi.is_finite()
+            })
+            .count();
+        (
+            k + margin,
+            self.faces.rows() + margin + bounded + self.torque_rows(),
+        )
+    }
+
+    /// Whether the program on a k-dimensional null space needs no more
+    /// lines and simplex entries than the least the printed one can need
+    /// (its n_nu + torque rows dense, every other row at least its header):
+    /// only shapes enter, so every workspace that fits the printed program
+    /// fits this one.
+    pub(crate) fn reduces(&self, k: usize) -> bool {
+        let (vars, rows) = self.shape();
+        let dense = self.sys.n_nu() + self.torque_rows();
+        let (r_vars, r_rows) = self.reduced_shape(k);
+        r_vars + r_rows <= vars + rows
+            && crate::closure::reduced::fits((r_vars, r_rows), (vars, dense, rows - dense))
+    }
+
+    /// Solves the program on the factor `eq` (usable, see the module
+    /// documentation) cold in `lp`, lambda into `lambda` (l entries) and
+    /// the limits at their bounds into `marks`. `None` when it does not
+    /// apply or gives no verified optimum (then solve the printed program).
+    pub(crate) fn solve_reduced<const T: usize, const L: usize, const LAMBDA: usize>(
+        &self,
+        eq: &Equilibrium<LAMBDA, R>,
+        lp: &mut SimplexWorkspace<T, L, R>,
+        lp_settings: &SimplexSettings,
+        lambda: &mut [R],
+        marks: &mut Marks<'_>,
+    ) -> Result<Option<LpOutcome>, Error> {
+        let k = eq.k();
+        if k == 0 || lambda.len() != self.sys.l() || !self.reduces(k) {
+            return Ok(None);
+        }
+        eq.particular(self.sys, self.rhs, lambda);
+        self.write_reduced(eq, lambda, lp)?;
+        let r = lp.solve(lp_settings)?;
+        if r.status != Status::Optimal {
+            return Ok(None);
+        }
+        let y = lp.solution();
+        for (t, x) in lambda.iter_mut().enumerate() {
+            *x += y
+                .iter()
+                .take(k)
+                .enumerate()
+                .fold(R::ZERO, |s, (c, &v)| s + eq.basis(c, t) * v);
+        }
+        let d = self.d().map_or(R::ZERO, |_| lp.value(k));
+        let objective = match self.d() {
+            Some(_) => d,
+            None => -self
+                .sys
+                .blocks()
+                .iter()
+                .fold(R::ZERO, |s, b| s + at(lambda, b.offset)),
+        };
+        let r = SimplexResult {
+            objective: objective.to_f64(),
+            ..r
+        };
+        let tol = crate::lp::verify::tolerance(lp_settings);
+        let v = self.violation_at(lambda, d, tol, marks);
+        let out = LpOutcome::verified(r, v.to_f64(), lp_settings);
+        Ok(out.d.is_some().then_some(out))
+    }
+
+    /// Writes the program on `eq` with lambda_p = `lambda_p` into `lp`
+    /// (begun afresh): y free (k), then d (margin).
+    fn write_reduced<const T: usize, const L: usize, const LAMBDA: usize>(
+        &self,
+        eq: &Equilibrium<LAMBDA, R>,
+        lambda_p: &[R],
+        lp: &mut SimplexWorkspace<T, L, R>,
+    ) -> Result<(), Error> {
+        let (sys, req) = (self.sys, self.req);
+        let k = eq.k();
+        let (vars, rows) = self.reduced_shape(k);
+        crate::lp::check_lp_capacity::<T, L>(vars, rows)?;
+        lp.begin(vars)?;
+        for c in 0..vars {
+            lp.set_bounds(c, R::NEG_INFINITY, R::INFINITY)?;
+        }
+        // e N: the normal components of each basis vector, summed.
+        let normal_sum = |c: usize| {
+            sys.blocks()
+                .iter()
+                .fold(R::ZERO, |s, b| s + eq.basis(c, b.offset))
+        };
+        let d = self.d().map(|_| k);
+        match d {
+            Some(d) => lp.set_objective_coef(d, R::ONE)?,
+            None => {
+                for c in 0..k {
+                    lp.set_objective_coef(c, -normal_sum(c))?;
+                }
+            }
+        }
+        let s = req.safety::<R>();
+        for (offset, face) in cone::table_rows(sys, self.cone, self.faces) {
+            let mut scaled = [R::ZERO; cone::TABLE_COLS];
+            for (t, (x, &f)) in scaled.iter_mut().zip(face).enumerate() {
+                *x = if t == 0 { f } else { f * s };
+            }
+            let a = scaled.get(..face.len()).unwrap_or(&[]);
+            let rhs = -project(a, |t| at(lambda_p, offset + t));
+            lp.add_row_with(Relation::Ge, rhs, |row| {
+                for (c, x) in row.iter_mut().take(k).enumerate() {
+                    *x = project(a, |t| eq.basis(c, offset + t));
+                }
+                if let Some(x) = d.and_then(|d| row.get_mut(d)) {
+                    *x = -R::ONE;
+                }
+            })?;
+        }
+        if let Some(budget) = req.budget::<R>() {
+            let used = sys
+                .blocks()
+                .iter()
+                .fold(R::ZERO, |s, b| s + at(lambda_p, b.offset));
+            lp.add_row_with(Relation::Le, budget - used, |row| {
+                for (c, x) in row.iter_mut().take(k).enumerate() {
+                    *x = normal_sum(c);
+                }
+            })?;
+        }
+        for (i, b) in sys.blocks().iter().enumerate() {
+            let (lo, hi) = req.normal_bounds::<R>(i);
+            if lo.is_finite() || hi.is_finite() {
+                let n = at(lambda_p, b.offset);
+                ranged(lp, (lo - n, hi - n), |row| {
+                    for (c, x) in row.iter_mut().take(k).enumerate() {
+                        *x = eq.basis(c, b.offset);
+                    }
+                })?;
+            }
+        }
+        // (A joint past the request's list has no limit.)
+        let l = sys.l();
+        let jt = |q: usize, v: &dyn Fn(usize) -> R| {
+            (0..l).fold(R::ZERO, |s, r| s + sys.j.get(r, q) * v(r))
+        };
+        for q in 0..sys.n_q().min(req.tau_max.len()) {
+            if let Some(t) = req.torque_limit::<R>(q) {
+                let p = jt(q, &|r| at(lambda_p, r));
+                ranged(lp, (-t - p, t - p), |row| {
+                    for (c, x) in row.iter_mut().take(k).enumerate() {
+                        *x = jt(q, &|r| eq.basis(c, r));
+                    }
+                })?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Adds the row `lo <= a^T y <= hi` (`fill` writes a), one side infinite
+/// or both finite.
+fn ranged<const T: usize, const L: usize, R: Real>(
+    lp: &mut SimplexWorkspace<T, L, R>,
+    (lo, hi): (R, R),
+    fill: impl FnOnce(&mut [R]),
+) -> Result<(), Error> {
+    if !hi.is_finite() {
+        lp.add_row_with(Relation::Ge, lo, fill)?;
+        return Ok(());
+    }
+    let r = lp.add_row_with(Relation::Le, hi, fill)?;
+    if lo.is_finite() {
+        lp.set_row_range(r, lo, hi)?;
+    }
+    Ok(())
+}
