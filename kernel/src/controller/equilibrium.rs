@@ -157,16 +157,18 @@ impl<const LAMBDA: usize, R: Real> Equilibrium<LAMBDA, R> {
         for x in out.iter_mut() {
             *x = R::ZERO;
         }
+        let mut db = [R::ZERO; ROWS];
+        for (t, x) in db.iter_mut().enumerate().take(n) {
+            let f = if sys.is_moment_row(t) {
+                self.unit
+            } else {
+                R::ONE
+            };
+            *x = at(minus_g, t) * f;
+        }
         // z = R^-T (D b): z_i = sum_{t <= i} (R^-1)_{t i} (D b)_t.
         for (i, z) in out.iter_mut().take(n).enumerate() {
-            *z = (0..=i).fold(R::ZERO, |s, t| {
-                let f = if sys.is_moment_row(t) {
-                    self.unit
-                } else {
-                    R::ONE
-                };
-                s + at(&self.rinv, t * n + i) * (at(minus_g, t) * f)
-            });
+            *z = (0..=i).fold(R::ZERO, |s, t| s + at(&self.rinv, t * n + i) * at(&db, t));
         }
         for (j, v) in self.reflectors.iter().take(n).enumerate().rev() {
             reflect_from(out, v.get(..l).unwrap_or(&[]), j);
