@@ -136,18 +136,21 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
         for c in 0..vars {
             lp.set_bounds(c, R::NEG_INFINITY, R::INFINITY)?;
         }
-        // The sum of the normal components (e lambda) of a vector.
-        let e = |v: &dyn Fn(usize) -> R| sys.blocks().iter().fold(R::ZERO, |s, b| s + v(b.offset));
+        // e N: the normal components of each basis vector, summed.
+        let normal_sum = |c: usize| {
+            sys.blocks()
+                .iter()
+                .fold(R::ZERO, |s, b| s + eq.basis(c, b.offset))
+        };
         let d = self.d().map(|_| k);
         match d {
             Some(d) => lp.set_objective_coef(d, R::ONE)?,
             None => {
                 for c in 0..k {
-                    lp.set_objective_coef(c, -e(&|t| eq.basis(c, t)))?;
+                    lp.set_objective_coef(c, -normal_sum(c))?;
                 }
             }
         }
-        let on = On { eq, lambda_p, d };
         let s = req.safety::<R>();
         for (offset, face) in cone::table_rows(sys, self.cone, self.faces) {
             let mut scaled = [R::ZERO; cone::TABLE_COLS];
@@ -155,72 +158,71 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
                 *x = if t == 0 { f } else { f * s };
             }
             let a = scaled.get(..face.len()).unwrap_or(&[]);
-            let face = |v: &dyn Fn(usize) -> R| project(a, |t| v(offset + t));
-            on.add_row(lp, &face, (R::ZERO, R::INFINITY), true)?;
+            let rhs = -project(a, |t| at(lambda_p, offset + t));
+            lp.add_row_with(Relation::Ge, rhs, |row| {
+                for (c, x) in row.iter_mut().take(k).enumerate() {
+                    *x = project(a, |t| eq.basis(c, offset + t));
+                }
+                if let Some(x) = d.and_then(|d| row.get_mut(d)) {
+                    *x = -R::ONE;
+                }
+            })?;
         }
         if let Some(budget) = req.budget::<R>() {
-            on.add_row(lp, &e, (R::NEG_INFINITY, budget), false)?;
+            let used = sys
+                .blocks()
+                .iter()
+                .fold(R::ZERO, |s, b| s + at(lambda_p, b.offset));
+            lp.add_row_with(Relation::Le, budget - used, |row| {
+                for (c, x) in row.iter_mut().take(k).enumerate() {
+                    *x = normal_sum(c);
+                }
+            })?;
         }
         for (i, b) in sys.blocks().iter().enumerate() {
-            let bounds = req.normal_bounds::<R>(i);
-            if bounds.0.is_finite() || bounds.1.is_finite() {
-                on.add_row(lp, &|v| v(b.offset), bounds, false)?;
+            let (lo, hi) = req.normal_bounds::<R>(i);
+            if lo.is_finite() || hi.is_finite() {
+                let n = at(lambda_p, b.offset);
+                ranged(lp, (lo - n, hi - n), |row| {
+                    for (c, x) in row.iter_mut().take(k).enumerate() {
+                        *x = eq.basis(c, b.offset);
+                    }
+                })?;
             }
         }
         // (A joint past the request's list has no limit.)
+        let l = sys.l();
+        let jt = |q: usize, v: &dyn Fn(usize) -> R| {
+            (0..l).fold(R::ZERO, |s, r| s + sys.j.get(r, q) * v(r))
+        };
         for q in 0..sys.n_q().min(req.tau_max.len()) {
             if let Some(t) = req.torque_limit::<R>(q) {
-                let jt = |v: &dyn Fn(usize) -> R| {
-                    (0..sys.l()).fold(R::ZERO, |s, r| s + sys.j.get(r, q) * v(r))
-                };
-                on.add_row(lp, &jt, (-t, t), false)?;
+                let p = jt(q, &|r| at(lambda_p, r));
+                ranged(lp, (-t - p, t - p), |row| {
+                    for (c, x) in row.iter_mut().take(k).enumerate() {
+                        *x = jt(q, &|r| eq.basis(c, r));
+                    }
+                })?;
             }
         }
         Ok(())
     }
 }
 
-/// A row of the printed program as the linear function it is: `w(v)` =
-/// w^T v for the vector whose entries `v` gives.
-type RowOf<'a, R> = &'a dyn Fn(&dyn Fn(usize) -> R) -> R;
-
-/// The program's rows on the factor `eq` at lambda_p, d's index.
-struct On<'a, const LAMBDA: usize, R: Real> {
-    eq: &'a Equilibrium<LAMBDA, R>,
-    lambda_p: &'a [R],
-    d: Option<usize>,
-}
-
-impl<const LAMBDA: usize, R: Real> On<'_, LAMBDA, R> {
-    /// Adds the printed row `lo <= w^T lambda (- d) <= hi` (one side
-    /// infinite or both finite; `- d` when `minus_d` and d is a variable)
-    /// as `lo - w^T lambda_p <= (w^T N) y (- d) <= hi - w^T lambda_p`.
-    fn add_row<const T: usize, const L: usize>(
-        &self,
-        lp: &mut SimplexWorkspace<T, L, R>,
-        w: RowOf<'_, R>,
-        (lo, hi): (R, R),
-        minus_d: bool,
-    ) -> Result<(), Error> {
-        let (eq, k) = (self.eq, self.eq.k());
-        let p = w(&|t| at(self.lambda_p, t));
-        let d = self.d.filter(|_| minus_d);
-        let fill = |row: &mut [R]| {
-            for (c, x) in row.iter_mut().take(k).enumerate() {
-                *x = w(&|t| eq.basis(c, t));
-            }
-            if let Some(x) = d.and_then(|d| row.get_mut(d)) {
-                *x = -R::ONE;
-            }
-        };
-        if !hi.is_finite() {
-            lp.add_row_with(Relation::Ge, lo - p, fill)?;
-            return Ok(());
-        }
-        let r = lp.add_row_with(Relation::Le, hi - p, fill)?;
-        if lo.is_finite() {
-            lp.set_row_range(r, lo - p, hi - p)?;
-        }
-        Ok(())
+/// Adds the row `lo <= a^T y <= hi` (`fill` writes a), one side infinite
+/// or both finite.
+fn ranged<const T: usize, const L: usize, R: Real>(
+    lp: &mut SimplexWorkspace<T, L, R>,
+    (lo, hi): (R, R),
+    fill: impl FnOnce(&mut [R]),
+) -> Result<(), Error> {
+    if !hi.is_finite() {
+        lp.add_row_with(Relation::Ge, lo, fill)?;
+        return Ok(());
     }
+    let r = lp.add_row_with(Relation::Le, hi, fill)?;
+    if lo.is_finite() {
+        lp.set_row_range(r, lo, hi)?;
+    }
+    Ok(())
 }
