@@ -21,7 +21,8 @@ use super::request::{ForceRequest, Objective, check_wrench};
 
 /// The buffers of one [`crate::ContactForceSolver`]: the system, the force
 /// workspace (tableau and face rows), the factor of G's equilibrium
-/// ([`super::equilibrium`]), the last optimal basis, the contact
+/// (see [`crate::controller::program`], "Cold cycles"), the last optimal
+/// basis, the contact
 /// frames of the last load (and the grasp copy they are applied to), and
 /// the answer's arrays. Sized by [`capacity!`](crate::capacity); the sizes
 /// are checked at compile time.

@@ -228,13 +228,20 @@ mod tests {
         ];
         let g = if same_point { g2 } else { g1 };
         let rows: [&[f64]; 3] = [&g[0], &g[1], &g[2]];
-        let j: [&[f64]; 4] = [&[1.0], &[0.0], &[0.0], &[1.0]];
-        let contacts = [(ContactModel::HF, 0.5, 0.0); 2];
+        system(Space::Planar, &rows, 2)
+    }
+
+    /// The system of G (`rows`) with `n_c` HF contacts and one joint.
+    fn system(space: Space, rows: &[&[f64]], n_c: usize) -> Box<System<4, 64>> {
+        let ones = [1.0];
+        let l = rows.first().map_or(0, |r| r.len());
+        let j: Vec<&[f64]> = (0..l).map(|_| &ones[..]).collect();
+        let contacts = [(ContactModel::HF, 0.5, 0.0); 4];
         let m = Matrices {
-            space: Space::Planar,
-            g: &rows,
+            space,
+            g: rows,
             j: &j,
-            contacts: &contacts,
+            contacts: &contacts[..n_c],
         };
         let mut sys = Box::new(System::new());
         sys.from_matrices(&m, &Settings::DEFAULT).unwrap();
@@ -295,17 +302,7 @@ mod tests {
         };
         let g: Vec<Vec<f64>> = (0..6).map(|_| (0..9).map(|_| rnd()).collect()).collect();
         let rows: Vec<&[f64]> = g.iter().map(|r| &r[..]).collect();
-        let ones = [1.0];
-        let j: Vec<&[f64]> = (0..9).map(|_| &ones[..]).collect();
-        let contacts = [(ContactModel::HF, 0.5, 0.0); 3];
-        let m = Matrices {
-            space: Space::Spatial,
-            g: &rows,
-            j: &j,
-            contacts: &contacts,
-        };
-        let mut sys = Box::new(System::<4, 64>::new());
-        sys.from_matrices(&m, &Settings::DEFAULT).unwrap();
+        let sys = system(Space::Spatial, &rows, 3);
         let mut eq = Box::new(Equilibrium::<16, f64>::new());
         eq.factor(&sys, 1e-9);
         assert_eq!(eq.k(), 3);
