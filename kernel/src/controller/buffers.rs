@@ -275,10 +275,15 @@ impl<
         };
         let lambda = self.lambda.get_mut(..sys.l()).unwrap_or(&mut []);
         // A cold cycle: on the factor of the equilibrium when it applies.
+        // Anything but a verified optimum there, an error included (a
+        // value out of range in the shifted rows), is the printed
+        // program's to answer.
         let reduced = if warm {
             None
         } else {
-            program.solve_reduced(&self.equilibrium, lp, &config.lp, lambda, &mut marks)?
+            program
+                .solve_reduced(&self.equilibrium, lp, &config.lp, lambda, &mut marks)
+                .unwrap_or(None)
         };
         let null_space = reduced.is_some();
         let mut warmed = false;

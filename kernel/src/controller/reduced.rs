@@ -24,8 +24,8 @@
 //! [`crate::ContactForceSolver::forces`] with the warm start off) when the
 //! factor is usable and the program needs no more of the simplex's buffer
 //! than the printed one (a rule on the grasp's and the request's shape,
-//! [`Program::reduces`]). An outcome other than a verified optimum is not
-//! reported: the cycle is solved again as printed, so an infeasible or
+//! [`Program::reduces`]). An outcome other than a verified optimum, or an
+//! error, is not reported: the cycle is solved again as printed, so an infeasible or
 //! inaccurate outcome, and the blocking limits it reports, are the printed
 //! program's. Warm cycles keep the printed program, whose tableau the next
 //! cycle re-solves in place.
