@@ -61,6 +61,7 @@ mod buffers;
 mod equilibrium;
 pub mod frames;
 mod kept;
+mod marks;
 mod outcome;
 pub mod program;
 mod reduced;

@@ -57,7 +57,7 @@ use crate::mat::Mat;
 use crate::simplex::{Relation, SimplexSettings, SimplexWorkspace};
 use crate::system::System;
 
-use super::outcome::{Blocking, ContactLimits, TorqueBound};
+pub(crate) use super::marks::Marks;
 use super::request::{ForceRequest, Objective};
 
 /// The family of limits a row of the program belongs to.
@@ -116,10 +116,10 @@ impl<R: Real> RowValue<R> {
 }
 
 /// What [`RowValue::check`] finds.
-struct RowCheck<R> {
-    viol: R,
-    at: bool,
-    bad: bool,
+pub(crate) struct RowCheck<R> {
+    pub(crate) viol: R,
+    pub(crate) at: bool,
+    pub(crate) bad: bool,
 }
 
 /// The data of one cycle's program: the system with its face rows, the
@@ -351,71 +351,12 @@ fn face_dot<R: Real>(face: &[R], s: R, xs: &[R]) -> (R, R) {
     )
 }
 
-/// The limits at their bounds and the families violated at a point.
-pub(crate) struct Marks<'a> {
-    pub(crate) contacts: &'a mut [ContactLimits],
-    pub(crate) joints: &'a mut [Option<TorqueBound>],
-    pub(crate) blocking: Blocking,
-}
-
-impl Marks<'_> {
-    fn clear(&mut self) {
-        self.contacts
-            .iter_mut()
-            .for_each(|c| *c = ContactLimits::NONE);
-        self.joints.iter_mut().for_each(|j| *j = None);
-        self.blocking = Blocking::default();
-    }
-
-    /// Records row `r`: at its bound, violated (relative tolerance `tol`).
-    /// A family blocks when one of its rows is violated or at its bound at
-    /// the last point (the equilibrium rows: violated).
-    fn mark<R: Real>(&mut self, r: &RowValue<R>, c: &RowCheck<R>) {
-        let (at, bad) = (c.at, c.bad);
-        // Every mark is an or with at or bad: a row strictly inside its
-        // bounds marks nothing.
-        if !(at || bad) {
-            return;
-        }
-        let b = &mut self.blocking;
-        match r.family {
-            Family::Equilibrium => b.equilibrium |= bad,
-            Family::Friction(i) => {
-                b.friction |= bad || at;
-                if let Some(c) = self.contacts.get_mut(i) {
-                    c.friction |= at;
-                }
-            }
-            Family::ForceMin(i) | Family::ForceMax(i) => {
-                b.force_limits |= bad || at;
-                if let Some(c) = self.contacts.get_mut(i) {
-                    if matches!(r.family, Family::ForceMin(_)) {
-                        c.f_min |= at;
-                    } else {
-                        c.f_max |= at;
-                    }
-                }
-            }
-            Family::Torque(q, upper) => {
-                b.torque_limits |= bad || at;
-                if let (true, Some(j)) = (at, self.joints.get_mut(q)) {
-                    *j = Some(if upper {
-                        TorqueBound::Upper
-                    } else {
-                        TorqueBound::Lower
-                    });
-                }
-            }
-            Family::Budget => b.budget |= at || bad,
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     extern crate std;
-    use super::{Blocking, ContactLimits, Family, Marks, Program, RowValue};
+    use super::{Family, Marks, Program, RowValue};
     use crate::cone::{self, ConeSettings};
+    use crate::controller::outcome::{Blocking, ContactLimits};
     use crate::controller::request::{ForceRequest, Objective};
     use crate::force::ForceWorkspace;
     use crate::simplex::Relation;
