@@ -54,7 +54,7 @@ use crate::linalg::mat::{at, dot_abs};
 use crate::linalg::real::Real;
 use crate::lp::verify::Violation;
 use crate::mat::Mat;
-use crate::simplex::{Relation, SimplexSettings, SimplexWorkspace};
+use crate::simplex::{Relation, SimplexResult, SimplexSettings, SimplexWorkspace};
 use crate::system::System;
 
 pub(crate) use super::marks::Marks;
@@ -303,10 +303,24 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
         lp_settings: &SimplexSettings,
         marks: &mut Marks<'_>,
     ) -> LpOutcome {
-        let tol = crate::lp::verify::tolerance(lp_settings);
         let d = self.d().map_or(R::ZERO, |d| lp.value(d));
-        let v = self.violation_at(lp.solution(), d, tol, marks);
-        LpOutcome::verified(lp.result(), v.to_f64(), lp_settings)
+        self.verify_at(lp.result(), (lp.solution(), d), lp_settings, marks)
+    }
+
+    /// The outcome `r` of a solve whose point is `x` (lambda first) with
+    /// the margin variable at `d`, checked against the printed program as
+    /// in [`Self::verify`]: the one check of the printed and the reduced
+    /// (null-space) solves.
+    pub(crate) fn verify_at(
+        &self,
+        r: SimplexResult,
+        (x, d): (&[R], R),
+        lp_settings: &SimplexSettings,
+        marks: &mut Marks<'_>,
+    ) -> LpOutcome {
+        let tol = crate::lp::verify::tolerance(lp_settings);
+        let v = self.violation_at(x, d, tol, marks);
+        LpOutcome::verified(r, v.to_f64(), lp_settings)
     }
 
     /// The largest relative violation ([`Violation`]) of the printed program

@@ -114,9 +114,7 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
             objective: objective.to_f64(),
             ..r
         };
-        let tol = crate::lp::verify::tolerance(lp_settings);
-        let v = self.violation_at(lambda, d, tol, marks);
-        let out = LpOutcome::verified(r, v.to_f64(), lp_settings);
+        let out = self.verify_at(r, (lambda, d), lp_settings, marks);
         Ok(out.d.is_some().then_some(out))
     }
 
