@@ -2,7 +2,9 @@
 # The README's memory tables, from a real run of the link check
 # (kernel/link-check: workspaces in statics, stack painted and measured).
 #
-#   scripts/readme-memory.sh           rewrite the tables between the markers
+#   scripts/readme-memory.sh           rewrite the tables between the markers,
+#                                      and the sizes quoted in two other tables
+#                                      (scripts/readme_sizes.py)
 #   scripts/readme-memory.sh --check   exit 1 when the README's tables differ:
 #                                      size_of rows exactly; peak-stack rows
 #                                      within 256 bytes (the painted count moves
@@ -41,6 +43,7 @@ if bad:
     sys.exit("README memory tables are stale: run scripts/readme-memory.sh")
 print("README memory tables match the link check (%d rows)" % len(new))
 PY
+  python3 scripts/readme_sizes.py --check "$tables"
 else
   awk -v tables="$tables" '
     /<!-- memory:start -->/ { print; print tables; skip = 1; next }
@@ -48,4 +51,5 @@ else
     !skip { print }
   ' README.md > README.md.memory
   mv README.md.memory README.md
+  python3 scripts/readme_sizes.py "$tables"
 fi
