@@ -13,7 +13,7 @@ use grasp_kernel::caps::Shipped;
 use grasp_kernel::controller::ForceRequest;
 use grasp_kernel::force::LpOutcome;
 use grasp_kernel::simplex::{SimplexResult, SimplexSettings, Status};
-use grasp_kernel::{Analyzer, Config, ContactForceSolver, ContactModel, caps};
+use grasp_kernel::{Analysis, Analyzer, Config, ContactForceSolver, ContactModel, caps};
 
 use crate::random::random_grasp;
 
@@ -142,13 +142,27 @@ impl Runner {
     /// The full analysis and the contact-force program of `grasp`; every LP
     /// solved, with its outcome.
     pub fn run(&mut self, grasp: &caps::Grasp) -> Result<Vec<Solve>, String> {
-        let a = self.analyzer.analyze(grasp).map_err(|e| e.to_string())?;
+        // The four calls back to back, their results kept for after them:
+        // under `scripts/worst-case-icount.sh` each call's count is the
+        // work since the last call's end, so `stage_begin` takes what came
+        // before (the grasp's generation, the last run's results) and the
+        // work between two calls is a few moves.
+        self.stage_begin();
+        let a = self.stage_analyze(grasp)?;
+        let (form, lp2, lp3) = (
+            a.form_closure.lp.map(|r| (r, a.form_closure.d)),
+            a.force_closure.lp2,
+            a.force_closure.lp3,
+        );
+        self.stage_load(grasp)?;
+        let margin = self.stage_resist(grasp)?;
+        let grip = self.stage_grip(grasp)?;
         let mut out = Vec::with_capacity(STAGES.len());
-        if let Some(r) = a.form_closure.lp {
+        if let Some((result, d)) = form {
             out.push(Solve {
                 stage: 0,
-                result: r,
-                d: a.form_closure.d,
+                result,
+                d,
             });
         }
         let lp = |stage, o: Option<LpOutcome>| {
@@ -158,22 +172,55 @@ impl Runner {
                 d: o.d,
             })
         };
-        out.extend(lp(1, a.force_closure.lp2));
-        out.extend(lp(2, a.force_closure.lp3));
-        self.solver.load(grasp).map_err(|e| e.to_string())?;
+        out.extend(lp(1, lp2));
+        out.extend(lp(2, lp3));
+        out.extend(lp(3, Some(margin)));
+        out.extend(lp(4, Some(grip)));
+        Ok(out)
+    }
+
+    // The four calls of a run, each out of line so that callgrind can
+    // count one alone (`scripts/worst-case-icount.sh`).
+
+    /// Nothing: the mark where a run's counted calls begin.
+    #[inline(never)]
+    pub fn stage_begin(&mut self) {
+        std::hint::black_box(&mut *self);
+    }
+
+    /// The full analysis of `grasp`.
+    #[inline(never)]
+    pub fn stage_analyze(&mut self, grasp: &caps::Grasp) -> Result<&Analysis, String> {
+        self.analyzer.analyze(grasp).map_err(|e| e.to_string())
+    }
+
+    /// Loads `grasp` into the contact-force solver.
+    #[inline(never)]
+    pub fn stage_load(&mut self, grasp: &caps::Grasp) -> Result<(), String> {
+        self.solver.load(grasp).map_err(|e| e.to_string())
+    }
+
+    /// The margin program (`resist`, unit weight, budget n_c) of the loaded
+    /// `grasp`.
+    #[inline(never)]
+    pub fn stage_resist(&mut self, grasp: &caps::Grasp) -> Result<LpOutcome, String> {
         let n_nu = self.solver.system().n_nu();
         let budget = grasp.contacts().len() as f64;
-        let f = self
-            .solver
+        self.solver
             .resist(&WEIGHT[..n_nu], budget)
-            .map_err(|e| e.to_string())?;
-        out.extend(lp(3, Some(f.lp)));
-        let g = self
-            .solver
+            .map(|f| f.lp)
+            .map_err(|e| e.to_string())
+    }
+
+    /// The least grip (`forces` with [`ForceRequest::GRIP`], cold) of the
+    /// loaded grasp.
+    #[inline(never)]
+    pub fn stage_grip(&mut self, _grasp: &caps::Grasp) -> Result<LpOutcome, String> {
+        let n_nu = self.solver.system().n_nu();
+        self.solver
             .forces(&WEIGHT[..n_nu], &ForceRequest::GRIP)
-            .map_err(|e| e.to_string())?;
-        out.extend(lp(4, Some(g.lp)));
-        Ok(out)
+            .map(|g| g.lp)
+            .map_err(|e| e.to_string())
     }
 }
 

@@ -9,6 +9,10 @@
 //! worst_case one FAMILY K [REPEAT]
 //!                                 grasp K of FAMILY (e.g. 16sf-32q), REPEAT times (default 1);
 //!                                 under callgrind: the instructions of one grasp
+//! worst_case family FAMILY N      grasps 0..N of FAMILY, nothing printed but their count:
+//!                                 under callgrind with a dump around each of `Runner`'s
+//!                                 four calls, the instructions of each
+//!                                 (`scripts/worst-case-icount.sh`)
 //! ```
 
 use std::process::ExitCode;
@@ -71,6 +75,16 @@ fn one(name: &str, k: usize, repeat: usize) -> Result<(), String> {
     Ok(())
 }
 
+fn family(name: &str, n: usize) -> Result<(), String> {
+    let shape = shapes()
+        .find(|s| s.name() == name)
+        .ok_or_else(|| format!("unknown family {name}"))?;
+    let mut runner = Runner::new();
+    let all = solves(&shape, n, &mut runner)?;
+    println!("{name}: {n} grasps, {} solves", all.len());
+    Ok(())
+}
+
 fn run(args: &[String]) -> Result<(), String> {
     let num = |s: Option<&String>, default: usize| {
         s.map_or(Ok(default), |s| {
@@ -83,6 +97,10 @@ fn run(args: &[String]) -> Result<(), String> {
                 .get(1)
                 .ok_or("usage: worst_case one FAMILY K [REPEAT]")?;
             one(name, num(args.get(2), 0)?, num(args.get(3), 1)?)
+        }
+        Some("family") => {
+            let name = args.get(1).ok_or("usage: worst_case family FAMILY N")?;
+            family(name, num(args.get(2), 100)?)
         }
         _ => {
             let bland = args.get(1).map(|b| num(Some(b), 0)).transpose()?;
