@@ -17,7 +17,7 @@
 
 use std::process::ExitCode;
 
-use grasp_host::worst_case::{Runner, STAGES, shapes, solves, summary};
+use grasp_host::worst_case::{Runner, STAGES, Shape, shapes, solves, summary};
 use grasp_kernel::simplex::SimplexSettings;
 
 fn table(n: usize, bland_after: Option<usize>) -> Result<(), String> {
@@ -57,9 +57,7 @@ fn table(n: usize, bland_after: Option<usize>) -> Result<(), String> {
 }
 
 fn one(name: &str, k: usize, repeat: usize) -> Result<(), String> {
-    let shape = shapes()
-        .find(|s| s.name() == name)
-        .ok_or_else(|| format!("unknown family {name}"))?;
+    let shape = family_named(name)?;
     let g = shape.grasp(k);
     let mut runner = Runner::new();
     let mut last = Vec::new();
@@ -75,10 +73,15 @@ fn one(name: &str, k: usize, repeat: usize) -> Result<(), String> {
     Ok(())
 }
 
-fn family(name: &str, n: usize) -> Result<(), String> {
-    let shape = shapes()
+/// The family called `name` (e.g. `16sf-32q`).
+fn family_named(name: &str) -> Result<Shape, String> {
+    shapes()
         .find(|s| s.name() == name)
-        .ok_or_else(|| format!("unknown family {name}"))?;
+        .ok_or_else(|| format!("unknown family {name}"))
+}
+
+fn family(name: &str, n: usize) -> Result<(), String> {
+    let shape = family_named(name)?;
     let mut runner = Runner::new();
     let all = solves(&shape, n, &mut runner)?;
     println!("{name}: {n} grasps, {} solves", all.len());
