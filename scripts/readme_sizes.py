@@ -52,27 +52,27 @@ def main():
         sys.exit(__doc__)
     readme = open("README.md").read()
     header = open("capi/include/grasp_kernel.h").read()
-    bad = []
-    for name, row, (x, y) in rows_wanted(args[0], header):
+    missing, stale = [], []
+    wanted = rows_wanted(args[0], header)
+    for name, row, (x, y) in wanted:
         found = row.findall(readme)
         if len(found) != 1:
-            bad.append(f"{name}: found {len(found)} times in README.md, expected once")
+            missing.append(f"{name}: found {len(found)} times in README.md, expected once")
             continue
         line = row.search(readme).group(0)
         fresh = row.sub(lambda m: m.group(1) + x + m.group(2) + y + m.group(3), readme)
         if fresh != readme:
-            bad.append(f"{name}: README has `{line}`, the sizes are {x} and {y}")
+            stale.append(f"{name}: README has `{line}`, the sizes are {x} and {y}")
         readme = fresh
+    if missing:
+        sys.exit("\n".join(missing))
     if check:
-        if bad:
-            print("\n".join(bad))
+        if stale:
+            print("\n".join(stale))
             sys.exit("README's quoted sizes are stale: run scripts/readme-memory.sh")
-        print("README's quoted front-door sizes match (5 rows)")
+        print(f"README's quoted front-door sizes match ({len(wanted)} rows)")
     else:
-        if any("found" in b for b in bad):
-            sys.exit("\n".join(b for b in bad if "found" in b))
         open("README.md", "w").write(readme)
-
 
 if __name__ == "__main__":
     main()

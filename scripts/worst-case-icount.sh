@@ -23,9 +23,9 @@ OUT="$(mktemp -d)"
 trap 'rm -rf "$OUT"' EXIT
 echo "| grasps | call | calls | median | p99 | max | max / median | worst grasp |"
 echo "|---|---|---:|---:|---:|---:|---:|---|"
-for fam in 16sf-32q 2hf-4q 3hf-6q 4hf-8q 2sf-4q 3sf-6q 4sf-8q; do
+for fam in $("$BIN" families); do
   n="$N_CHAP"
-  [ "$fam" = 16sf-32q ] && n="$N_CAP"
+  [ "$fam" = 16sf-32q ] && n="$N_CAP" # the shipped capacity
   mkdir -p "$OUT/$fam"
   (cd "$OUT/$fam" && valgrind --tool=callgrind --dump-instr=no \
     --dump-after='*Runner::stage_*' "$BIN" family "$fam" "$n" > /dev/null 2> valgrind.log)

@@ -156,7 +156,7 @@ impl Runner {
         );
         self.stage_load(grasp)?;
         let margin = self.stage_resist(grasp)?;
-        let grip = self.stage_grip(grasp)?;
+        let grip = self.stage_grip()?;
         let mut out = Vec::with_capacity(STAGES.len());
         if let Some((result, d)) = form {
             out.push(Solve {
@@ -215,7 +215,7 @@ impl Runner {
     /// The least grip (`forces` with [`ForceRequest::GRIP`], cold) of the
     /// loaded grasp.
     #[inline(never)]
-    pub fn stage_grip(&mut self, _grasp: &caps::Grasp) -> Result<LpOutcome, String> {
+    pub fn stage_grip(&mut self) -> Result<LpOutcome, String> {
         let n_nu = self.solver.system().n_nu();
         self.solver
             .forces(&WEIGHT[..n_nu], &ForceRequest::GRIP)

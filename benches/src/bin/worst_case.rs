@@ -10,9 +10,10 @@
 //!                                 grasp K of FAMILY (e.g. 16sf-32q), REPEAT times (default 1);
 //!                                 under callgrind: the instructions of one grasp
 //! worst_case family FAMILY N      grasps 0..N of FAMILY, nothing printed but their count:
-//!                                 under callgrind with a dump around each of `Runner`'s
+//!                                 under callgrind with a dump after each of `Runner`'s
 //!                                 four calls, the instructions of each
 //!                                 (`scripts/worst-case-icount.sh`)
+//! worst_case families             the families' names, one per line
 //! ```
 
 use std::process::ExitCode;
@@ -100,6 +101,10 @@ fn run(args: &[String]) -> Result<(), String> {
                 .get(1)
                 .ok_or("usage: worst_case one FAMILY K [REPEAT]")?;
             one(name, num(args.get(2), 0)?, num(args.get(3), 1)?)
+        }
+        Some("families") => {
+            shapes().for_each(|s| println!("{}", s.name()));
+            Ok(())
         }
         Some("family") => {
             let name = args.get(1).ok_or("usage: worst_case family FAMILY N")?;
