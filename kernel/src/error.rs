@@ -325,6 +325,32 @@ impl core::error::Error for Error {}
 #[derive(Debug, Clone, Copy)]
 pub struct Num(pub f64);
 
+/// 10^(2^i), i = 0..9.
+const POW10: [f64; 9] = [1e1, 1e2, 1e4, 1e8, 1e16, 1e32, 1e64, 1e128, 1e256];
+
+/// (m, e) with a = m 10^e and m in [1, 10) up to a few roundings (a finite
+/// and positive): a divided by, or multiplied by, the powers 10^(2^i) that
+/// keep it at least 1 or below 10, largest first. libm's `log10` and `pow`
+/// would do it in one step each but cost 2.2 KB of Cortex-M code; the
+/// roundings here (at most 9 divisions or multiplications, about 1e-15
+/// relative) move a sixth digit only on a rounding tie.
+fn decimal(a: f64) -> (f64, i32) {
+    let (mut m, mut e) = (a, 0);
+    for (i, p) in POW10.iter().enumerate().rev() {
+        if m >= *p {
+            m /= p;
+            e += 1 << i;
+        }
+    }
+    for (i, p) in POW10.iter().enumerate().rev() {
+        if m * p < 10.0 {
+            m *= p;
+            e -= 1 << i;
+        }
+    }
+    (m, e)
+}
+
 impl fmt::Display for Num {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let x = self.0;
@@ -341,11 +367,13 @@ impl fmt::Display for Num {
         if a == 0.0 {
             return f.write_str("0");
         }
-        let mut e = libm::floor(libm::log10(a)) as i32;
+        let (m, mut e) = decimal(a);
         // 100000 <= digits < 1000000 after the carry fix-up below. u32, not
         // u64: core's u64 formatting keeps a bounds check at opt-level "s"
         // on 32-bit targets (Cortex-M).
-        let mut digits = libm::round(a / libm::pow(10.0, f64::from(e)) * 1e5) as u32;
+        // floor(x + 0.5) is libm's round here: x >= 1e5 - 1, where adding
+        // 0.5 is exact.
+        let mut digits = (m * 1e5 + 0.5) as u32;
         if digits >= 1_000_000 {
             digits /= 10;
             e += 1;
@@ -372,5 +400,42 @@ mod tests {
         assert_eq!(format!("{}", Num(0.0)), "0");
         assert_eq!(format!("{}", Num(f64::NAN)), "NaN");
         assert_eq!(format!("{}", Num(f64::NEG_INFINITY)), "-inf");
+        assert_eq!(format!("{}", Num(5e-324)), "4.94066e-324");
+        assert_eq!(format!("{}", Num(f64::MAX)), "1.79769e308");
+    }
+
+    /// Against core's exactly rounded `{:.5e}` over the whole range: the
+    /// same text unless the value lies within 1e-12 (relative) of a
+    /// rounding tie of its sixth digit.
+    #[test]
+    fn num_is_cores_exact_rounding_away_from_ties() {
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut compared = 0;
+        for _ in 0..100_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let x = f64::from_bits(state >> 1);
+            if !x.is_finite() || x == 0.0 {
+                continue;
+            }
+            let exact = format!("{x:.5e}");
+            let mantissa: f64 = exact
+                .split('e')
+                .next()
+                .and_then(|m| m.parse().ok())
+                .unwrap();
+            let scaled: f64 = format!("{x:.12e}")
+                .split('e')
+                .next()
+                .and_then(|m| m.parse().ok())
+                .unwrap();
+            if ((scaled - mantissa).abs() * 1e5 - 0.5).abs() < 1e-6 {
+                continue;
+            }
+            assert_eq!(format!("{}", Num(x)), exact, "{x:e}");
+            compared += 1;
+        }
+        assert!(compared > 99_000, "{compared}");
     }
 }

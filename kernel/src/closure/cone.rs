@@ -20,6 +20,8 @@
 //! - PwoF: F_i = \[1\]. Planar HF: the exact cone (28.47),
 //!   F_i = (1 / sqrt(1 + mu^2)) [[mu, 1], [mu, -1]], generators (1, +-mu).
 
+use core::f64::consts::PI;
+
 use crate::contact::{ContactModel, check_coefficients};
 use crate::error::{Error, Item};
 use crate::frame::Space;
@@ -94,8 +96,8 @@ impl ConeSettings {
             Approximation::Inscribed => mu,
             // Clamped: mu near R::MAX would overflow to an infinite radius.
             Approximation::Circumscribed => {
-                let half = pi::<R>() / R::from_f64(self.generators as f64);
-                (mu / half.cos()).min(R::MAX)
+                let cos_half = R::sin_cos(PI / self.generators as f64).1;
+                (mu / cos_half).min(R::MAX)
             }
         }
     }
@@ -104,16 +106,6 @@ impl ConeSettings {
     fn b<R: Real>(&self) -> R {
         R::from_f64(self.characteristic_length)
     }
-}
-
-/// pi in the scalar `R` (rounded to nearest).
-fn pi<R: Real>() -> R {
-    R::from_f64(core::f64::consts::PI)
-}
-
-/// A count as a value of the scalar `R`.
-fn count<R: Real>(n: usize) -> R {
-    R::from_f64(n as f64)
 }
 
 /// Number of generators of contact i's linearised cone.
@@ -171,9 +163,9 @@ fn bipyramid<R: Real>(r: R, bt: R) -> bool {
 
 /// HF generator k (0-based, angle 2 pi (k + 1) / n_g) with tangential radius `r`.
 fn hf_generator<R: Real>(k: usize, r: R, n_g: usize) -> [R; 3] {
-    let a = R::from_f64(2.0) * pi::<R>() * count::<R>(k.checked_rem(n_g).unwrap_or(0) + 1)
-        / count::<R>(n_g);
-    [R::ONE, r * a.cos(), r * a.sin()]
+    let a = 2.0 * PI * (k.checked_rem(n_g).unwrap_or(0) + 1) as f64 / n_g as f64;
+    let (sin, cos) = R::sin_cos(a);
+    [R::ONE, r * cos, r * sin]
 }
 
 /// The directions of the HF faces of an n_g-generator cone, shared by every
@@ -212,12 +204,12 @@ impl<R: Real> FaceAngles<R> {
         if self.n_g == n_g {
             return;
         }
-        let half = pi::<R>() / count::<R>(n_g);
+        let half = PI / n_g as f64;
         self.n_g = n_g;
-        self.cos_half = half.cos();
+        self.cos_half = R::sin_cos(half).1;
         for (k, d) in self.dirs.iter_mut().take(n_g).enumerate() {
-            let theta = R::from_f64(2.0) * half * count::<R>(k + 1) + half;
-            *d = [theta.cos(), theta.sin()];
+            let (sin, cos) = R::sin_cos(2.0 * half * (k + 1) as f64 + half);
+            *d = [cos, sin];
         }
     }
 

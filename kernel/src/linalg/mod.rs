@@ -9,3 +9,4 @@ pub(crate) mod lu;
 pub mod mat;
 pub mod real;
 pub mod svd;
+pub(crate) mod trig;

@@ -177,10 +177,11 @@ pub trait Real:
     fn sqrt(self) -> Self;
     /// sqrt(x^2 + y^2) without undue overflow or underflow.
     fn hypot(self, y: Self) -> Self;
-    /// sin(x), x in radians.
-    fn sin(self) -> Self;
-    /// cos(x), x in radians.
-    fn cos(self) -> Self;
+    /// (sin, cos) of an `f64` angle with |angle| < 2^20 pi / 2 (NaN
+    /// beyond), in this scalar: libm's `f64` values bit for bit, or for
+    /// `f32` single-precision kernels (`linalg::trig`). The angles are the
+    /// friction cones' (28.43, 28.44), computed in `f64` for both scalars.
+    fn sin_cos(angle: f64) -> (Self, Self);
     /// The largest integer value not above x.
     fn floor(self) -> Self;
     /// (m, e) with x = m 2^e and |m| in [0.5, 1) (m = x for 0, inf, NaN).
@@ -242,12 +243,8 @@ impl Real for f64 {
         libm::hypot(self, y)
     }
     #[inline]
-    fn sin(self) -> Self {
-        libm::sin(self)
-    }
-    #[inline]
-    fn cos(self) -> Self {
-        libm::cos(self)
+    fn sin_cos(angle: f64) -> (Self, Self) {
+        crate::linalg::trig::sin_cos(angle)
     }
     #[inline]
     fn floor(self) -> Self {
@@ -328,12 +325,8 @@ impl Real for f32 {
         libm::hypotf(self, y)
     }
     #[inline]
-    fn sin(self) -> Self {
-        libm::sinf(self)
-    }
-    #[inline]
-    fn cos(self) -> Self {
-        libm::cosf(self)
+    fn sin_cos(angle: f64) -> (Self, Self) {
+        crate::linalg::trig::sin_cos_single(angle)
     }
     #[inline]
     fn floor(self) -> Self {
