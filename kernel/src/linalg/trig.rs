@@ -10,8 +10,10 @@
 //! cones use and on random arguments); beyond that range it gives NaN.
 //! [`sin_cos_single`] is the `f32` kernel's: the same reduction, then
 //! libm's single-precision kernels of `sinf` / `cosf` (`k_sinf.c`,
-//! `k_cosf.c`, in f64 as there), a third of the work on a Cortex-M4F's
-//! software f64.
+//! `k_cosf.c`, in f64 as there), fewer of a Cortex-M4F's software f64
+//! operations (an f32 analysis of Example 1 there took 187,760
+//! instructions with the f64 kernels, 165,600 with these;
+//! `scripts/firmware.sh`, Small, "s").
 //!
 //! ```text
 //! Copyright (C) 1993 by Sun Microsystems, Inc. All rights reserved.
