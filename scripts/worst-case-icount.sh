@@ -11,8 +11,9 @@
 # `grasp_host::worst_case::Runner`; callgrind dumps its counters after each
 # of the runner's out-of-line `stage_*` calls, so a dump holds one call's
 # instructions plus the few moves since the previous call returned
-# (`stage_begin` takes the grasp's generation). About 1 s per capacity
-# grasp under callgrind on the development machine.
+# (`stage_begin` takes the grasp's generation). About 0.16 s per capacity
+# grasp under callgrind on the development machine (10,000: 26 min; the
+# README's table, 10,000 per family: 38 min).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 N_CAP="${1:-200}"
