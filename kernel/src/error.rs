@@ -331,7 +331,8 @@ const POW10: [f64; 9] = [1e1, 1e2, 1e4, 1e8, 1e16, 1e32, 1e64, 1e128, 1e256];
 /// (m, e) with a = m 10^e and m in [1, 10) up to a few roundings (a finite
 /// and positive): a divided by, or multiplied by, the powers 10^(2^i) that
 /// keep it at least 1 or below 10, largest first. libm's `log10` and `pow`
-/// would do it in one step each but cost 2.2 KB of Cortex-M code; the
+/// would do it in one step each but cost about 2.1 KB of Cortex-M4F code
+/// (opt-level "s"); the
 /// roundings here (at most 9 divisions or multiplications, about 1e-15
 /// relative) move a sixth digit only on a rounding tie.
 fn decimal(a: f64) -> (f64, i32) {
@@ -405,7 +406,7 @@ mod tests {
     }
 
     /// Against core's exactly rounded `{:.5e}` over the whole range: the
-    /// same text unless the value lies within 1e-12 (relative) of a
+    /// same text unless the value lies within about 1e-11 (relative) of a
     /// rounding tie of its sixth digit.
     #[test]
     fn num_is_cores_exact_rounding_away_from_ties() {
