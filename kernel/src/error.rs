@@ -390,6 +390,7 @@ impl fmt::Display for Num {
 mod tests {
     extern crate std;
     use super::Num;
+    use crate::splitmix::splitmix64;
     use std::format;
 
     #[test]
@@ -413,10 +414,8 @@ mod tests {
         let mut state = 0x2545_f491_4f6c_dd1d_u64;
         let mut compared = 0;
         for _ in 0..100_000 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let x = f64::from_bits(state >> 1);
+            let bits = splitmix64(&mut state);
+            let x = f64::from_bits(bits >> 1);
             if !x.is_finite() || x == 0.0 {
                 continue;
             }

@@ -79,6 +79,13 @@ pub mod model;
 pub mod quality;
 pub mod subspace;
 
+/// The integration tests' seeded generator (`splitmix64`), for the unit
+/// tests too.
+#[cfg(test)]
+#[allow(dead_code)]
+#[path = "../tests/common/splitmix.rs"]
+mod splitmix;
+
 pub use closure::{cone, exact, force, nguyen};
 pub use linalg::{mat, svd};
 pub use lp::simplex;

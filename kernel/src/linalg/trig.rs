@@ -61,6 +61,12 @@ const PIO2_2T: f64 = f64::from_bits(0x3ba3_198a_2e03_7073);
 const PIO2_3: f64 = f64::from_bits(0x3ba3_198a_2e00_0000);
 const PIO2_3T: f64 = f64::from_bits(0x397b_839a_2520_49c1);
 
+/// High word of |x| at pi / 4: at or below it, no reduction.
+const PIO4_HIGH: u32 = 0x3fe9_21fb;
+/// High word of |x| at 2^20 pi / 2: from it on, NaN (libm's Payne-Hanek
+/// range, which the cones never reach).
+const LIMIT_HIGH: u32 = 0x4139_21fb;
+
 /// High word of |x|, as fdlibm tests its ranges.
 fn high_word(x: f64) -> u32 {
     (x.to_bits() >> 32) as u32 & 0x7fff_ffff
@@ -140,7 +146,7 @@ fn reduce(x: f64) -> (i32, f64, f64) {
 /// beyond that (and for infinite or NaN x).
 pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
     let ix = high_word(x);
-    if ix <= 0x3fe9_21fb {
+    if ix <= PIO4_HIGH {
         // |x| <~ pi / 4: no reduction; libm's shortcuts for tiny x.
         let s = if ix < 0x3e50_0000 {
             x
@@ -150,7 +156,7 @@ pub(crate) fn sin_cos(x: f64) -> (f64, f64) {
         let c = if ix < 0x3e46_a09e { 1.0 } else { k_cos(x, 0.0) };
         return (s, c);
     }
-    if ix >= 0x4139_21fb {
+    if ix >= LIMIT_HIGH {
         return (f64::NAN, f64::NAN);
     }
     let (n, y0, y1) = reduce(x);
@@ -170,15 +176,16 @@ fn quadrant<T: core::ops::Neg<Output = T>>(n: i32, (s, c): (T, T)) -> (T, T) {
 
 /// (sin x, cos x) for |x| < 2^20 pi / 2 in single precision (NaN beyond):
 /// libm's `sinf` / `cosf` kernels after [`reduce`]'s reduction of the f64
-/// x (whose tail y1, below 2^-60 |y0| here, `f32` cannot show), within an
+/// x (whose tail y1, below an f64 unit in the last place of y0, `f32`
+/// cannot show), within an
 /// `f32` rounding of the true values but for arguments within 2^-34 of a
 /// rounding tie.
 pub(crate) fn sin_cos_single(x: f64) -> (f32, f32) {
     let ix = high_word(x);
-    if ix >= 0x4139_21fb {
+    if ix >= LIMIT_HIGH {
         return (f32::NAN, f32::NAN);
     }
-    let (n, y) = if ix <= 0x3fe9_21fb {
+    let (n, y) = if ix <= PIO4_HIGH {
         (0, x)
     } else {
         let (n, y0, _) = reduce(x);
@@ -191,6 +198,7 @@ pub(crate) fn sin_cos_single(x: f64) -> (f32, f32) {
 mod tests {
     use super::{sin_cos, sin_cos_single};
     use crate::closure::cone::MAX_GENERATORS;
+    use crate::splitmix::splitmix64;
     use core::f64::consts::PI;
 
     fn same(x: f64) {
@@ -226,10 +234,8 @@ mod tests {
     fn random_and_near_multiples_of_half_pi_are_libms() {
         let mut state = 0x9e37_79b9_7f4a_7c15_u64;
         for i in 0..200_000 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let bits = splitmix64(&mut state);
+            let u = (bits >> 11) as f64 / (1u64 << 53) as f64;
             let x = match i % 4 {
                 0 => (u - 0.5) * 20.0,
                 1 => (u - 0.5) * 3.0e6,
@@ -237,7 +243,7 @@ mod tests {
                 _ => f64::from_bits(
                     (PI / 2.0 * (i % 9 + 1) as f64)
                         .to_bits()
-                        .wrapping_add(state >> 58)
+                        .wrapping_add(bits >> 58)
                         .wrapping_sub(32),
                 ),
             };
@@ -284,10 +290,8 @@ mod tests {
         };
         cone_angles(&mut check);
         for _ in 0..100_000 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            check(((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 40.0);
+            let bits = splitmix64(&mut state);
+            check(((bits >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 40.0);
         }
         assert!(equal * 1000 >= total * 999, "{equal} of {total}");
     }
