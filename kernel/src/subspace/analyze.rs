@@ -162,7 +162,7 @@ pub(crate) fn analyze_into<
         svd,
         shape_g,
         settings,
-        |a, k| u.rg(a) * g.get(a, k) * u.dl(k),
+        u.g(g),
         (&mut ws.null_g, &mut ws.null_gt),
         scratch,
     )?;
@@ -180,7 +180,7 @@ pub(crate) fn analyze_into<
         svd,
         shape_j,
         settings,
-        |i, q| u.dj(i) * j.get(i, q) * u.dq(q),
+        u.j(j),
         (&mut ws.null_j, &mut ws.null_jt),
         scratch,
     )?;
@@ -245,27 +245,57 @@ impl<'a, R: Real> Units<'a, R> {
     fn from(&self, o: usize) -> &'a [R] {
         self.sc.get(o..).unwrap_or(&[])
     }
-    /// R: wrench row a of G.
-    #[inline]
-    fn rg(&self, a: usize) -> R {
-        at_or_1(self.sc, a)
-    }
-    /// D: contact component k.
-    #[inline]
-    fn dl(&self, k: usize) -> R {
-        at_or_1(self.sc, self.n_nu + k)
-    }
-    /// Q: joint q.
-    #[inline]
-    fn dq(&self, q: usize) -> R {
-        at_or_1(self.sc, self.n_nu + self.l + q)
+    /// G' = R G D.
+    fn g<'m, const N: usize>(&self, g: &'m Mat<N, R>) -> Scaled<'m, N, R>
+    where
+        'a: 'm,
+    {
+        Scaled {
+            m: g,
+            sc: self.sc,
+            rows_from: 0,
+            cols_from: self.n_nu,
+            gain: R::ONE,
+        }
     }
     /// J' = f D J Q: the factor f (a power of 2) makes its translational
     /// entries dimensionless too, so that the rank rule's max(1, sigma_max)
     /// sees J' at its true size.
+    fn j<'m, const N: usize>(&self, j: &'m Mat<N, R>) -> Scaled<'m, N, R>
+    where
+        'a: 'm,
+    {
+        Scaled {
+            m: j,
+            sc: self.sc,
+            rows_from: self.n_nu,
+            cols_from: self.n_nu + self.l,
+            gain: self.f,
+        }
+    }
+}
+
+/// An equilibrated matrix, G' or J' ([`Units`]): entry (r, c) is
+/// (gain a_r) M[r, c] b_c, with a and b the units' factors from lines
+/// `rows_from` and `cols_from` on (read with [`at_or_1`]). Data rather
+/// than a closure, so that G' and J' share one instance of the
+/// decompositions that read them.
+#[derive(Clone, Copy)]
+struct Scaled<'a, const N: usize, R: Real> {
+    m: &'a Mat<N, R>,
+    sc: &'a [R],
+    rows_from: usize,
+    cols_from: usize,
+    gain: R,
+}
+
+impl<const N: usize, R: Real> Scaled<'_, N, R> {
     #[inline]
-    fn dj(&self, k: usize) -> R {
-        self.f * at_or_1(self.sc, self.n_nu + k)
+    fn entry(&self, r: usize, c: usize) -> R {
+        self.gain
+            * at_or_1(self.sc, self.rows_from + r)
+            * self.m.get(r, c)
+            * at_or_1(self.sc, self.cols_from + c)
     }
 }
 
@@ -279,13 +309,14 @@ struct Shape {
     transpose: bool,
 }
 
-/// Decomposes the matrix A of `shape` whose entry (r, c) is `entry(r, c)`
-/// and writes orthonormal bases of N(A) and N(A^T) into `bases` (in that
-/// order), both from the one decomposition.
+/// Decomposes the matrix `a` of `shape` and writes orthonormal bases of
+/// N(A) and N(A^T) into `bases` (in that order), both from the one
+/// decomposition.
 fn null_spaces<
     const U: usize,
     const V: usize,
     const K: usize,
+    const N: usize,
     const A: usize,
     const B: usize,
     const X: usize,
@@ -294,9 +325,27 @@ fn null_spaces<
     svd: &mut SvdWorkspace<U, V, K, R>,
     shape: Shape,
     settings: &Settings,
-    entry: impl Fn(usize, usize) -> R,
+    a: Scaled<'_, N, R>,
     bases: (&mut Mat<A, R>, &mut Mat<B, R>),
     scratch: &mut Mat<X, R>,
+) -> Result<Svd<R>, Error> {
+    let (null_a, null_at) = bases;
+    let s = decompose_shape(svd, shape, settings, a)?;
+    if shape.transpose {
+        both_null_spaces(svd, null_at, null_a, scratch)?;
+    } else {
+        both_null_spaces(svd, null_a, null_at, scratch)?;
+    }
+    Ok(s)
+}
+
+/// The decomposition of [`null_spaces`]: A of `shape`, or A^T when
+/// `shape.transpose`, with U and V.
+fn decompose_shape<const U: usize, const V: usize, const K: usize, const N: usize, R: Real>(
+    svd: &mut SvdWorkspace<U, V, K, R>,
+    shape: Shape,
+    settings: &Settings,
+    a: Scaled<'_, N, R>,
 ) -> Result<Svd<R>, Error> {
     let Shape {
         rows,
@@ -304,23 +353,18 @@ fn null_spaces<
         name,
         transpose,
     } = shape;
-    let (null_a, null_at) = bases;
     if transpose {
-        let s = svd.compute_columns(cols, rows, name, settings, |r, col| {
+        svd.compute_columns(cols, rows, name, settings, |r, col| {
             for (c, x) in col.iter_mut().enumerate() {
-                *x = entry(r, c);
+                *x = a.entry(r, c);
             }
-        })?;
-        both_null_spaces(svd, null_at, null_a, scratch)?;
-        Ok(s)
+        })
     } else {
-        let s = svd.compute_columns(rows, cols, name, settings, |c, col| {
+        svd.compute_columns(rows, cols, name, settings, |c, col| {
             for (r, x) in col.iter_mut().enumerate() {
-                *x = entry(r, c);
+                *x = a.entry(r, c);
             }
-        })?;
-        both_null_spaces(svd, null_a, null_at, scratch)?;
-        Ok(s)
+        })
     }
 }
 
@@ -401,39 +445,52 @@ fn hyperstatic<
     floor: R,
     b: Buffers<'_, L2, U, V, K, X, R>,
 ) -> Result<(usize, Svd<R>), Error> {
-    let (g, j) = (&sys.g, &sys.j);
     let on_jt = Restriction {
         rows: sys.n_nu(),
-        entry: |a: usize, i: usize| u.rg(a) * g.get(a, i) * u.dl(i),
+        a: u.g(&sys.g),
+        transposed: false,
         basis: b.null_jt,
         name: 'G',
     };
     let on_g = Restriction {
         rows: sys.n_q(),
-        entry: |q: usize, i: usize| u.dj(i) * j.get(i, q) * u.dq(q),
+        a: u.j(&sys.j),
+        transposed: true,
         basis: b.null_g,
         name: 'J',
     };
-    let (svd, out, scratch) = (b.svd, b.out, b.scratch);
-    if on_jt.cost() <= on_g.cost() {
-        intersection(on_jt, settings, floor, svd, out, scratch)
+    let r = if on_jt.cost() <= on_g.cost() {
+        on_jt
     } else {
-        intersection(on_g, settings, floor, svd, out, scratch)
-    }
+        on_g
+    };
+    intersection(r, settings, floor, b.svd, b.out, b.scratch)
 }
 
-/// One side of N(G') ∩ N(J'^T): the matrix A' (`rows` x l, entry (r, i)
-/// given by `entry`) restricted to the null space of the other side's, whose
-/// basis N (l x k) is `basis`: N(G') ∩ N(J'^T) = N null(A' N). G' on
-/// N(J'^T), or J'^T on N(G').
-struct Restriction<'a, const W: usize, E, R: Real> {
+/// One side of N(G') ∩ N(J'^T): the matrix A' (`rows` x l: `a`, or its
+/// transpose when `transposed`) restricted to the null space of the other
+/// side's, whose basis N (l x k) is `basis`: N(G') ∩ N(J'^T) = N null(A' N).
+/// G' on N(J'^T), or J'^T on N(G').
+#[derive(Clone, Copy)]
+struct Restriction<'a, const N: usize, const W: usize, R: Real> {
     rows: usize,
-    entry: E,
+    a: Scaled<'a, N, R>,
+    transposed: bool,
     basis: &'a Mat<W, R>,
     name: char,
 }
 
-impl<const W: usize, E, R: Real> Restriction<'_, W, E, R> {
+impl<const N: usize, const W: usize, R: Real> Restriction<'_, N, W, R> {
+    /// Entry (r, i) of A'.
+    #[inline]
+    fn entry(&self, r: usize, i: usize) -> R {
+        if self.transposed {
+            self.a.entry(i, r)
+        } else {
+            self.a.entry(r, i)
+        }
+    }
+
     /// The work of its decomposition: about cols^2 rows for the orientation
     /// with fewer columns.
     fn cost(&self) -> usize {
@@ -448,15 +505,15 @@ impl<const W: usize, E, R: Real> Restriction<'_, W, E, R> {
 /// transpose when that has fewer columns) count against `sigma_floor`.
 /// Returns k' and the decomposition's report.
 fn intersection<
+    const N: usize,
     const L2: usize,
     const U: usize,
     const V: usize,
     const K: usize,
     const X: usize,
     R: Real,
-    E: Fn(usize, usize) -> R,
 >(
-    r: Restriction<'_, L2, E, R>,
+    r: Restriction<'_, N, L2, R>,
     settings: &Settings,
     sigma_floor: R,
     svd: &mut SvdWorkspace<U, V, K, R>,
@@ -464,10 +521,7 @@ fn intersection<
     scratch: &mut Mat<X, R>,
 ) -> Result<(usize, Svd<R>), Error> {
     let Restriction {
-        rows,
-        entry,
-        basis,
-        name,
+        rows, basis, name, ..
     } = r;
     let (l, k) = (basis.rows(), basis.cols());
     let floor = Factors {
@@ -481,7 +535,7 @@ fn intersection<
             for i in 0..l {
                 let w = basis.get(i, c);
                 for (a, x) in col.iter_mut().enumerate() {
-                    *x += entry(a, i) * w;
+                    *x += r.entry(a, i) * w;
                 }
             }
         })?;
@@ -503,7 +557,7 @@ fn intersection<
             |a, col| {
                 // Column a of N^T A'^T is sum_i A'[a, i] (row i of N).
                 for i in 0..l {
-                    let w = entry(a, i);
+                    let w = r.entry(a, i);
                     for (x, &v) in col.iter_mut().zip(basis.row(i)) {
                         *x += w * v;
                     }
