@@ -90,13 +90,19 @@ impl ConeSettings {
         Ok(())
     }
 
-    /// The tangential radius used for the generators: mu, or mu / cos(pi / n_g).
-    fn radius<R: Real>(&self, mu: R) -> R {
+    /// The tangential radius used for the generators: mu, or mu / cos(pi / n_g),
+    /// with cos(pi / n_g) taken from `angles` when they are for this n_g
+    /// (the same value, computed once per program). Positive exactly when
+    /// mu is (cos(pi / n_g) > 0 for n_g >= 3).
+    fn radius<R: Real>(&self, mu: R, angles: Option<&FaceAngles<R>>) -> R {
         match self.approximation {
             Approximation::Inscribed => mu,
             // Clamped: mu near R::MAX would overflow to an infinite radius.
             Approximation::Circumscribed => {
-                let cos_half = R::sin_cos(PI / self.generators as f64).1;
+                let cos_half = match angles {
+                    Some(a) if a.n_g == self.generators => a.cos_half,
+                    _ => R::sin_cos(PI / self.generators as f64).1,
+                };
                 (mu / cos_half).min(R::MAX)
             }
         }
@@ -131,9 +137,7 @@ pub fn face_count<R: Real>(
         (ContactModel::PwoF, _) => 1,
         (_, Space::Planar) => 2,
         (ContactModel::HF, Space::Spatial) => cone.generators,
-        (ContactModel::SF, Space::Spatial)
-            if bipyramid(cone.radius(mu), torsion_width(cone, torsion)) =>
-        {
+        (ContactModel::SF, Space::Spatial) if bipyramid(mu, torsion_width(cone, torsion)) => {
             2 * cone.generators
         }
         (ContactModel::SF, Space::Spatial) => cone.generators + 2,
@@ -154,11 +158,11 @@ fn torsion_width<R: Real>(cone: &ConeSettings, torsion: R) -> R {
 }
 
 /// The SF cone is the 2 n_g-facet bipyramid when both the friction polygon
-/// (radius r) and the torsion interval (half-width bt) have width. The one
-/// predicate [`face_count`] and the face writer share, so the rows counted
-/// are the rows written.
-fn bipyramid<R: Real>(r: R, bt: R) -> bool {
-    r > R::ZERO && bt > R::ZERO
+/// (radius r, positive exactly when mu is) and the torsion interval
+/// (half-width bt) have width. The one predicate [`face_count`] and the face
+/// writer share, so the rows counted are the rows written.
+fn bipyramid<R: Real>(mu: R, bt: R) -> bool {
+    mu > R::ZERO && bt > R::ZERO
 }
 
 /// HF generator k (0-based, angle 2 pi (k + 1) / n_g) with tangential radius `r`.
@@ -264,7 +268,7 @@ pub fn generators<const N: usize, R: Real>(
             }
         }
         (_, Space::Spatial) => {
-            let r = cone.radius(mu);
+            let r = cone.radius(mu, None);
             for k in 0..cone.generators {
                 for (a, &v) in hf_generator(k, r, cone.generators).iter().enumerate() {
                     out.set(a, k, v);
@@ -322,12 +326,12 @@ fn write_faces<const N: usize, R: Real>(
         }
         (_, Space::Spatial) => {
             let n_g = cone.generators;
-            let r = cone.radius(mu);
+            let r = cone.radius(mu, Some(angles));
             let bt = torsion_width(cone, torsion);
             let sf = model == ContactModel::SF;
             // The bipyramid's 2 n_g facets exist when both the friction
             // polygon and the torsion interval have width.
-            let bipyramid = sf && bipyramid(r, bt);
+            let bipyramid = sf && bipyramid(mu, bt);
             let sets = if bipyramid { 2 } else { 1 };
             for set in 0..sets {
                 for (k, h) in hf_faces(r, angles).enumerate() {
