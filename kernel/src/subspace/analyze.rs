@@ -245,6 +245,11 @@ impl<'a, R: Real> Units<'a, R> {
     fn from(&self, o: usize) -> &'a [R] {
         self.sc.get(o..).unwrap_or(&[])
     }
+    /// The factors a [`Scaled`] reads: none when f = 1 (every factor is
+    /// then 1).
+    fn factors(&self) -> &'a [R] {
+        if self.f == R::ONE { &[] } else { self.sc }
+    }
     /// G' = R G D.
     fn g<'m, const N: usize>(&self, g: &'m Mat<N, R>) -> Scaled<'m, N, R>
     where
@@ -252,7 +257,7 @@ impl<'a, R: Real> Units<'a, R> {
     {
         Scaled {
             m: g,
-            sc: self.sc,
+            sc: self.factors(),
             rows_from: 0,
             cols_from: self.n_nu,
             gain: R::ONE,
@@ -267,7 +272,7 @@ impl<'a, R: Real> Units<'a, R> {
     {
         Scaled {
             m: j,
-            sc: self.sc,
+            sc: self.factors(),
             rows_from: self.n_nu,
             cols_from: self.n_nu + self.l,
             gain: self.f,
@@ -277,7 +282,9 @@ impl<'a, R: Real> Units<'a, R> {
 
 /// An equilibrated matrix, G' or J' ([`Units`]): entry (r, c) is
 /// (gain a_r) M[r, c] b_c, with a and b the units' factors from lines
-/// `rows_from` and `cols_from` on (read with [`at_or_1`]). Data rather
+/// `rows_from` and `cols_from` on (read with [`at_or_1`]); M's own entry
+/// when `sc` is empty (nothing scaled: the products by 1 are exact, so
+/// skipping them changes no bit). Data rather
 /// than a closure, so that G' and J' share one instance of the
 /// decompositions that read them.
 #[derive(Clone, Copy)]
@@ -292,6 +299,9 @@ struct Scaled<'a, const N: usize, R: Real> {
 impl<const N: usize, R: Real> Scaled<'_, N, R> {
     #[inline]
     fn entry(&self, r: usize, c: usize) -> R {
+        if self.sc.is_empty() {
+            return self.m.get(r, c);
+        }
         self.gain
             * at_or_1(self.sc, self.rows_from + r)
             * self.m.get(r, c)
