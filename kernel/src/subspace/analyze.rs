@@ -241,7 +241,7 @@ struct Units<'a, R: Real> {
 
 impl<'a, R: Real> Units<'a, R> {
     /// The factors from line `o` on: R's from 0, D's from n_nu, Q's from
-    /// n_nu + l (read with [`at_or_1`], as the accessors below).
+    /// n_nu + l (read with [`at_or_1`], as [`Scaled`] reads them).
     fn from(&self, o: usize) -> &'a [R] {
         self.sc.get(o..).unwrap_or(&[])
     }
