@@ -118,23 +118,26 @@ pub fn ratio_text(r: f64) -> String {
     }
 }
 
-/// A time in ns, readable.
+/// A time in ns, readable. Each unit is chosen by the value as printed:
+/// 999.996 µs rounds to 1000.00 µs, so it is printed as 1.00 ms.
 pub fn time(ns: f64) -> String {
     if !ns.is_finite() {
         "n/a".into()
-    } else if ns < 1e3 {
+    } else if ns < 999.5 {
         format!("{ns:.0} ns")
-    } else if ns < 1e6 {
+    } else if ns < 999_995.0 {
         format!("{:.2} µs", ns / 1e3)
     } else {
         format!("{:.2} ms", ns / 1e6)
     }
 }
 
+/// An instruction count, readable, its unit chosen by the value as printed
+/// (999,984 is 1.00 M, not 1000.0 k).
 fn count(n: f64) -> String {
-    if n >= 1e6 {
+    if n >= 999_950.0 {
         format!("{:.2} M", n / 1e6)
-    } else if n >= 1e4 {
+    } else if n >= 9_999.5 {
         format!("{:.1} k", n / 1e3)
     } else {
         format!("{n:.0}")
@@ -167,4 +170,24 @@ fn machine() -> String {
         .unwrap_or_else(|| "unknown CPU".into());
     let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
     format!("{cpu}, {cores} cores visible")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{count, time};
+
+    #[test]
+    fn units_follow_the_printed_value() {
+        assert_eq!(count(9_999.0), "9999");
+        assert_eq!(count(9_999.5), "10.0 k");
+        assert_eq!(count(58_688.0), "58.7 k");
+        assert_eq!(count(999_949.0), "999.9 k");
+        assert_eq!(count(999_984.0), "1.00 M");
+        assert_eq!(count(17_246_953.0), "17.25 M");
+        assert_eq!(time(999.4), "999 ns");
+        assert_eq!(time(999.6), "1.00 µs");
+        assert_eq!(time(999_994.0), "999.99 µs");
+        assert_eq!(time(999_996.0), "1.00 ms");
+        assert_eq!(time(f64::NAN), "n/a");
+    }
 }
