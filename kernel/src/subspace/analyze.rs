@@ -1,7 +1,7 @@
 //! The ranks, null spaces, classes and properties of a grasping system
 //! (section 28.4, Definitions 1–5, Tables 28.4 and 28.5).
 
-use super::units::{at_or_1, equilibrate, equilibrate_rows_then_cols, unscale_basis};
+use super::units::{Scaled, Units, equilibrate, equilibrate_rows_then_cols, unscale_basis};
 use super::workspace::{Sizes, SubspaceBases, SubspaceScratch, capacity};
 use super::{
     Classes, Nullities, Properties, Ranks, SubspaceWorkspace, Subspaces, check_shapes, fill_col,
@@ -225,88 +225,6 @@ pub(crate) fn analyze_into<
         g_jt,
         (sweeps, converged, marginal),
     ))
-}
-
-/// The factors of the equilibrated G' = R G D and J' = D J Q (see "Units";
-/// 1 when nothing is scaled: then every product is exact), from the one-row
-/// factor matrix [`equilibrate`] wrote.
-#[derive(Clone, Copy)]
-struct Units<'a, R: Real> {
-    sc: &'a [R],
-    n_nu: usize,
-    l: usize,
-    /// The length factor f.
-    f: R,
-}
-
-impl<'a, R: Real> Units<'a, R> {
-    /// The factors from line `o` on: R's from 0, D's from n_nu, Q's from
-    /// n_nu + l (read with [`at_or_1`], as [`Scaled`] reads them).
-    fn from(&self, o: usize) -> &'a [R] {
-        self.sc.get(o..).unwrap_or(&[])
-    }
-    /// The factors a [`Scaled`] reads: none when f = 1 (every factor is
-    /// then 1).
-    fn factors(&self) -> &'a [R] {
-        if self.f == R::ONE { &[] } else { self.sc }
-    }
-    /// G' = R G D.
-    fn g<'m, const N: usize>(&self, g: &'m Mat<N, R>) -> Scaled<'m, N, R>
-    where
-        'a: 'm,
-    {
-        Scaled {
-            m: g,
-            sc: self.factors(),
-            rows_from: 0,
-            cols_from: self.n_nu,
-            gain: R::ONE,
-        }
-    }
-    /// J' = f D J Q: the factor f (a power of 2) makes its translational
-    /// entries dimensionless too, so that the rank rule's max(1, sigma_max)
-    /// sees J' at its true size.
-    fn j<'m, const N: usize>(&self, j: &'m Mat<N, R>) -> Scaled<'m, N, R>
-    where
-        'a: 'm,
-    {
-        Scaled {
-            m: j,
-            sc: self.factors(),
-            rows_from: self.n_nu,
-            cols_from: self.n_nu + self.l,
-            gain: self.f,
-        }
-    }
-}
-
-/// An equilibrated matrix, G' or J' ([`Units`]): entry (r, c) is
-/// (gain a_r) M[r, c] b_c, with a and b the units' factors from lines
-/// `rows_from` and `cols_from` on (read with [`at_or_1`]); M's own entry
-/// when `sc` is empty (nothing scaled: the products by 1 are exact, so
-/// skipping them changes no bit). Data rather
-/// than a closure, so that G' and J' share one instance of the
-/// decompositions that read them.
-#[derive(Clone, Copy)]
-struct Scaled<'a, const N: usize, R: Real> {
-    m: &'a Mat<N, R>,
-    sc: &'a [R],
-    rows_from: usize,
-    cols_from: usize,
-    gain: R,
-}
-
-impl<const N: usize, R: Real> Scaled<'_, N, R> {
-    #[inline]
-    fn entry(&self, r: usize, c: usize) -> R {
-        if self.sc.is_empty() {
-            return self.m.get(r, c);
-        }
-        self.gain
-            * at_or_1(self.sc, self.rows_from + r)
-            * self.m.get(r, c)
-            * at_or_1(self.sc, self.cols_from + c)
-    }
 }
 
 /// A matrix A of `rows x cols` named `name`, decomposed as A^T when

@@ -114,3 +114,88 @@ fn unscale_columns<const X: usize, R: Real>(scratch: &mut Mat<X, R>, factors: &[
     // Independent columns: a tolerance of 0 drops none.
     orthonormalise_block(scratch, 0, k, R::ZERO);
 }
+
+/// The factors of the equilibrated G' = R G D and J' = D J Q (see "Units";
+/// 1 when nothing is scaled: then every product is exact), from the one-row
+/// factor matrix [`equilibrate`] wrote.
+#[derive(Clone, Copy)]
+pub(super) struct Units<'a, R: Real> {
+    /// The factor line.
+    pub sc: &'a [R],
+    /// Wrench rows.
+    pub n_nu: usize,
+    /// Contact components.
+    pub l: usize,
+    /// The length factor f.
+    pub f: R,
+}
+
+impl<'a, R: Real> Units<'a, R> {
+    /// The factors from line `o` on: R's from 0, D's from n_nu, Q's from
+    /// n_nu + l (read with [`at_or_1`], as [`Scaled`] reads them).
+    pub(super) fn from(&self, o: usize) -> &'a [R] {
+        self.sc.get(o..).unwrap_or(&[])
+    }
+    /// The factors a [`Scaled`] reads: none when f = 1 (every factor is
+    /// then 1).
+    pub(super) fn factors(&self) -> &'a [R] {
+        if self.f == R::ONE { &[] } else { self.sc }
+    }
+    /// G' = R G D.
+    pub(super) fn g<'m, const N: usize>(&self, g: &'m Mat<N, R>) -> Scaled<'m, N, R>
+    where
+        'a: 'm,
+    {
+        Scaled {
+            m: g,
+            sc: self.factors(),
+            rows_from: 0,
+            cols_from: self.n_nu,
+            gain: R::ONE,
+        }
+    }
+    /// J' = f D J Q: the factor f (a power of 2) makes its translational
+    /// entries dimensionless too, so that the rank rule's max(1, sigma_max)
+    /// sees J' at its true size.
+    pub(super) fn j<'m, const N: usize>(&self, j: &'m Mat<N, R>) -> Scaled<'m, N, R>
+    where
+        'a: 'm,
+    {
+        Scaled {
+            m: j,
+            sc: self.factors(),
+            rows_from: self.n_nu,
+            cols_from: self.n_nu + self.l,
+            gain: self.f,
+        }
+    }
+}
+
+/// An equilibrated matrix, G' or J' ([`Units`]): entry (r, c) is
+/// (gain a_r) M[r, c] b_c, with a and b the units' factors from lines
+/// `rows_from` and `cols_from` on (read with [`at_or_1`]); M's own entry
+/// when `sc` is empty (nothing scaled: the products by 1 are exact, so
+/// skipping them changes no bit). Data rather
+/// than a closure, so that G' and J' share one instance of the
+/// decompositions that read them.
+#[derive(Clone, Copy)]
+pub(super) struct Scaled<'a, const N: usize, R: Real> {
+    m: &'a Mat<N, R>,
+    sc: &'a [R],
+    rows_from: usize,
+    cols_from: usize,
+    gain: R,
+}
+
+impl<const N: usize, R: Real> Scaled<'_, N, R> {
+    #[inline]
+    pub(super) fn entry(&self, r: usize, c: usize) -> R {
+        if self.sc.is_empty() {
+            return self.m.get(r, c);
+        }
+        self.gain
+            * at_or_1(self.sc, self.rows_from + r)
+            * self.m.get(r, c)
+            * at_or_1(self.sc, self.cols_from + c)
+    }
+}
