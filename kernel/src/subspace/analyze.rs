@@ -134,13 +134,13 @@ pub(crate) fn analyze_into<
     let (svd, scratch) = (&mut work.svd, &mut work.scratch);
     let (g, j) = (&sys.g, &sys.j);
     let f = equilibrate(sys, &mut work.scale)?;
-    let scaled = f != R::ONE;
     let u = Units {
         sc: work.scale.row(0),
         n_nu,
         l,
         f,
     };
+    let scaled = u.scaled();
     let mut sweeps = 0;
     let mut converged = true;
     let mut marginal = false;

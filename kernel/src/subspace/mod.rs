@@ -31,7 +31,7 @@ use crate::mat::Mat;
 use crate::system::System;
 
 /// Entries a [`SubspaceWorkspace<W>`] with every buffer alike needs for a
-/// system with `n_nu`, `l`, `n_q`, [`analyze`] and the least-norm solves:
+/// system with `n_nu`, `l`, `n_q`, [`analyze`](analyze()) and the least-norm solves:
 /// the largest of [`Sizes::solves`], max(l, n_q, n_nu)^2 (an l x l basis of
 /// N(G), the n_q x n_q basis of N(J), the l x l factor V of G in
 /// [`contact_force_for_wrench`], the m x m complement of a decomposition's
@@ -112,7 +112,7 @@ pub struct Properties {
     pub control_internal_forces: bool,
 }
 
-/// Result of [`analyze`]; the bases stay in the [`SubspaceWorkspace`]
+/// Result of [`analyze`](analyze()); the bases stay in the [`SubspaceWorkspace`]
 /// ([`SubspaceBases`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Subspaces {

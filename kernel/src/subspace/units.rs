@@ -1,5 +1,5 @@
 //! Units: the system measured in its characteristic length (see
-//! [`analyze`](super::analyze), "Units"), and the bases mapped back.
+//! [`analyze`](super::analyze()), "Units"), and the bases mapped back.
 
 use crate::error::Error;
 use crate::linalg::gram_schmidt::orthonormalise_block;
@@ -8,7 +8,7 @@ use crate::mat::Mat;
 use crate::system::System;
 
 /// The factors that measure the system's lengths in units of its
-/// characteristic length L (see [`analyze`], "Units") into `scale` (one
+/// characteristic length L (see [`analyze`](super::analyze()), "Units") into `scale` (one
 /// row: n_nu wrench-row factors, l contact-component factors, n_q joint
 /// factors). With f = 2^k, L f in [1/2, 1): moment rows of G times f,
 /// torsion components times 1 / f, prismatic joints times 1 / f. Returns
@@ -136,10 +136,14 @@ impl<'a, R: Real> Units<'a, R> {
     pub(super) fn from(&self, o: usize) -> &'a [R] {
         self.sc.get(o..).unwrap_or(&[])
     }
-    /// The factors a [`Scaled`] reads: none when f = 1 (every factor is
-    /// then 1).
+    /// Whether anything is scaled: f != 1 (with f = 1 every factor is 1).
+    pub(super) fn scaled(&self) -> bool {
+        self.f != R::ONE
+    }
+    /// The factors a [`Scaled`] reads: none when nothing is scaled
+    /// ([`scaled`](Self::scaled)).
     pub(super) fn factors(&self) -> &'a [R] {
-        if self.f == R::ONE { &[] } else { self.sc }
+        if self.scaled() { self.sc } else { &[] }
     }
     /// G' = R G D.
     pub(super) fn g<'m, const N: usize>(&self, g: &'m Mat<N, R>) -> Scaled<'m, N, R>

@@ -1,5 +1,5 @@
 //! The buffers of the subspace analysis, each sized by what its stage needs:
-//! the null-space bases, which outlive [`analyze`](super::analyze) (the
+//! the null-space bases, which outlive [`analyze`](super::analyze()) (the
 //! front door keeps them for [`crate::Analyzer::bases`]), and the working
 //! buffers (SVD, scratch, units scale), which are free again when it returns
 //! and which the analyzer shares with the Form Closure Test's SVD of G_n.
@@ -47,7 +47,7 @@ pub struct Sizes {
 }
 
 impl Sizes {
-    /// What [`analyze`](super::analyze) needs for a system with `n_nu`, `l`,
+    /// What [`analyze`](super::analyze()) needs for a system with `n_nu`, `l`,
     /// `n_q`. Its decompositions (see there), each of the orientation with
     /// fewer columns: G (U: n_nu l; V: min(n_nu, l)^2), J (U: l n_q; V:
     /// min(l, n_q)^2), GJ (U: n_nu n_q; V checked as min(n_nu, n_q)^2) and
@@ -69,7 +69,7 @@ impl Sizes {
         }
     }
 
-    /// What [`analyze`](super::analyze) and the least-norm solves
+    /// What [`analyze`](super::analyze()) and the least-norm solves
     /// (28.24)–(28.27) need: the solves decompose G (n_nu x l) and J^T
     /// (n_q x l) with their full l x l factor V, whose trailing columns are
     /// N(G) and N(J^T), so V takes max(l, n_q, n_nu)^2 entries.
@@ -128,7 +128,7 @@ impl Sizes {
     }
 }
 
-/// The null-space bases of the last [`analyze`](super::analyze): `L2`
+/// The null-space bases of the last [`analyze`](super::analyze()): `L2`
 /// entries for N(G), N(J^T) and N(G) ∩ N(J^T), `Q2` for N(J),
 /// [`GT_ENTRIES`] for N(G^T).
 #[derive(Debug, Clone)]
@@ -180,14 +180,14 @@ impl<const L2: usize, const Q2: usize, R: Real> SubspaceBases<L2, Q2, R> {
     }
     /// Orthonormal basis of N(G) ∩ N(J^T) (l x nullity), the null space of
     /// the stacked [G; J^T], computed as N_JT null(G N_JT) or
-    /// N_G null(J^T N_G) (see [`analyze`](super::analyze)): hyperstatic
+    /// N_G null(J^T N_G) (see [`analyze`](super::analyze())): hyperstatic
     /// forces (Definition 5).
     pub fn null_g_jt(&self) -> &Mat<L2, R> {
         &self.null_g_jt
     }
 }
 
-/// The working buffers of [`analyze`](super::analyze) and the least-norm
+/// The working buffers of [`analyze`](super::analyze()) and the least-norm
 /// solves: the SVD (`U` entries for U, `V` for V, `K` for the singular
 /// values), `X` entries of scratch and `K` for the units scale. Nothing in
 /// them is needed once a call returns.
@@ -203,7 +203,7 @@ pub struct SubspaceScratch<
     /// Rows of a complement basis before they are transposed, GJ, the null
     /// vectors of the intersection.
     pub(super) scratch: Mat<X, R>,
-    /// The units equilibration of [`analyze`](super::analyze): one row, the
+    /// The units equilibration of [`analyze`](super::analyze()): one row, the
     /// factors of the n_nu wrench rows, then the l contact components, then
     /// the n_q joints.
     pub(super) scale: Mat<K, R>,
@@ -248,7 +248,7 @@ impl<const X: usize, const U: usize, const V: usize, const K: usize, R: Real>
     }
 }
 
-/// Caller-owned buffers for [`analyze`](super::analyze) and the least-norm
+/// Caller-owned buffers for [`analyze`](super::analyze()) and the least-norm
 /// solves: the bases ([`SubspaceBases`]) and the working buffers
 /// ([`SubspaceScratch`]). `SubspaceWorkspace<W>` gives every buffer `W`
 /// entries (see [`required_entries`](super::required_entries));
@@ -327,7 +327,7 @@ impl<
         self.bases.null_g_jt()
     }
     /// The SVD buffers of the last decomposition (G N_JT, J^T N_G or a
-    /// transpose after [`analyze`](super::analyze), see there; V may be
+    /// transpose after [`analyze`](super::analyze()), see there; V may be
     /// absent).
     pub fn svd(&self) -> &SvdWorkspace<U, V, K, R> {
         self.work.svd()
