@@ -147,6 +147,12 @@ impl Runner {
         // work since the last call's end, so `stage_begin` takes what came
         // before (the grasp's generation, the last run's results) and the
         // work between two calls is a few moves.
+        // Each grasp on its own: the solver keeps contact frames between
+        // loads (a controller's continuity), which would carry a tangent
+        // from the last, unrelated grasp onto this one's normals and make
+        // its programs depend on the order they run in (`worst_case one
+        // FAMILY K` must reproduce grasp K's row).
+        self.solver.forget();
         self.stage_begin();
         let a = self.stage_analyze(grasp)?;
         let (form, lp2, lp3) = (

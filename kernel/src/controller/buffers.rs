@@ -278,12 +278,12 @@ impl<
         // Anything but a verified optimum there, an error included (a
         // value out of range in the shifted rows), is the printed
         // program's to answer.
-        let reduced = if warm {
-            None
+        let (reduced, tried) = if warm {
+            (None, 0)
         } else {
             program
                 .solve_reduced(&self.equilibrium, lp, &config.lp, lambda, &mut marks)
-                .unwrap_or(None)
+                .unwrap_or((None, 0))
         };
         let null_space = reduced.is_some();
         let mut warmed = false;
@@ -302,8 +302,11 @@ impl<
                     warm,
                     same,
                 };
-                let (out, w) = solve_printed(&program, lp, start, &config.lp, &mut marks, lambda)?;
+                let (mut out, w) =
+                    solve_printed(&program, lp, start, &config.lp, &mut marks, lambda)?;
                 warmed = w;
+                // The cycle's pivots: the null-space attempt's too.
+                out.result.pivots = out.result.pivots.saturating_add(tried);
                 out
             }
         };

@@ -73,8 +73,9 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
 
     /// Solves the program on the factor `eq` (usable, see the module
     /// documentation) cold in `lp`, lambda into `lambda` (l entries) and
-    /// the limits at their bounds into `marks`. `None` when it does not
-    /// apply or gives no verified optimum (then solve the printed program).
+    /// the limits at their bounds into `marks`, with the pivots it took.
+    /// `None` when it does not apply or gives no verified optimum (then
+    /// solve the printed program, and count these pivots with its own).
     pub(crate) fn solve_reduced<const T: usize, const L: usize, const LAMBDA: usize>(
         &self,
         eq: &Equilibrium<LAMBDA, R>,
@@ -82,16 +83,16 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
         lp_settings: &SimplexSettings,
         lambda: &mut [R],
         marks: &mut Marks<'_>,
-    ) -> Result<Option<LpOutcome>, Error> {
+    ) -> Result<(Option<LpOutcome>, usize), Error> {
         let k = eq.k();
         if k == 0 || lambda.len() != self.sys.l() || !self.reduces(k) {
-            return Ok(None);
+            return Ok((None, 0));
         }
         eq.particular(self.sys, self.rhs, lambda);
         self.write_reduced(eq, lambda, lp)?;
         let r = lp.solve(lp_settings)?;
         if r.status != Status::Optimal {
-            return Ok(None);
+            return Ok((None, r.pivots));
         }
         let y = lp.solution();
         for (t, x) in lambda.iter_mut().enumerate() {
@@ -115,7 +116,7 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
             ..r
         };
         let out = self.verify_at(r, (lambda, d), lp_settings, marks);
-        Ok(out.d.is_some().then_some(out))
+        Ok((out.d.is_some().then_some(out), r.pivots))
     }
 
     /// Writes the program on `eq` with lambda_p = `lambda_p` into `lp`
