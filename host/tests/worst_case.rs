@@ -51,3 +51,34 @@ fn no_iteration_limit_and_max_pivots_within_3x_median() {
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// Grasps per family of the README's table.
+const TABLE_GRASPS: usize = 10_000;
+
+/// LP2 at the chapter's sizes over the README table's 10,000 grasps per
+/// family: the largest pivot count at most 3x the median. It failed in
+/// `3hf-6q` (13 against 4) and `3sf-6q` (29 against 9) while the ratio
+/// test's ties went to the first row in order (see the simplex's
+/// `ratio_pass2`); 2,000 grasps (above) do not reach those grasps. The
+/// capacity family is left to the test above (10,000 full analyses there
+/// take about 25 s).
+#[test]
+fn lp2_within_3x_median_on_the_tables_grasps_at_the_chapters_sizes() {
+    let mut runner = Runner::new();
+    let mut failures = Vec::new();
+    for shape in shapes().filter(|s| *s != CAPACITY) {
+        let all = solves(&shape, TABLE_GRASPS, &mut runner).expect("every grasp analyses");
+        let s = summary(&all, 1);
+        let p = s.pivots;
+        if p.max > 3 * p.median {
+            failures.push(format!(
+                "{} lp2: max {} pivots > 3 x median {} (grasp {})",
+                shape.name(),
+                p.max,
+                p.median,
+                s.worst
+            ));
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

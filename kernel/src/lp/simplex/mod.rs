@@ -127,7 +127,8 @@
 //! textbook one (the smallest exact ratio). Otherwise the ratio
 //! test is Harris' two-pass test (bounds relaxed by the feasibility tolerance
 //! in the first pass, the largest pivot among the admitted rows in the
-//! second), which keeps pivots away from tiny elements. An entering variable
+//! second, exact ties going to the row of smaller 1-norm), which keeps
+//! pivots away from tiny elements. An entering variable
 //! with two finite bounds whose span is shorter than every ratio just moves to
 //! its other bound (a *bound flip*, no pivot).
 //!

@@ -184,20 +184,54 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// `theta_max` (finite, so a non-blocking row is never admitted), the
     /// largest pivot in column q (Bland: the smallest basic index). Returns
     /// the leaving row and its ratio.
+    ///
+    /// Rows whose pivots are equal in magnitude go by the pivot relative to
+    /// its row: the row of smaller 1-norm over the live columns (the first
+    /// of equal ones). Such ties are exact at a degenerate vertex where the
+    /// entering column has the same entry in many rows (d's -1 in every
+    /// face row of LP2 at its start, y = 0, d = 0); there the first row in
+    /// order left before, and the tail of LP2's pivot counts was longer
+    /// (README, "Worst case over random grasps").
     #[inline(always)]
     pub(super) fn ratio_pass2(&self, q: usize, theta_max: R, bland: bool) -> Option<(usize, R)> {
-        let mut leave: Option<(usize, R, R, usize)> = None; // (row, theta, |rate|, var)
+        // (row, theta, |rate|, var), and the row's norm once computed.
+        let mut leave: Option<(usize, R, R, usize)> = None;
+        let mut leave_norm: Option<R> = None;
         for i in 0..self.prog.m {
             let exact = at(&self.price.ratio, i);
             if exact <= theta_max {
                 let mag = (self.t(i, q)).abs();
                 let v = idx(&self.tab.row_var, i);
-                if preferred(bland, mag, v, leave.map(|(_, _, bm, bv)| (bm, bv))) {
-                    leave = Some((i, exact, mag, v));
+                match leave {
+                    Some((b, _, bm, _)) if !bland && mag == bm => {
+                        let best = leave_norm.unwrap_or_else(|| self.row_norm(b));
+                        let mine = self.row_norm(i);
+                        if mine < best {
+                            leave = Some((i, exact, mag, v));
+                            leave_norm = Some(mine);
+                        } else {
+                            leave_norm = Some(best);
+                        }
+                    }
+                    _ => {
+                        if preferred(bland, mag, v, leave.map(|(_, _, bm, bv)| (bm, bv))) {
+                            leave = Some((i, exact, mag, v));
+                            leave_norm = None;
+                        }
+                    }
                 }
             }
         }
         leave.map(|(p, theta, _, _)| (p, theta))
+    }
+
+    /// The 1-norm of row i of the tableau over the live columns (for ties
+    /// only: out of line).
+    #[inline(never)]
+    fn row_norm(&self, i: usize) -> R {
+        let (n, nc) = (self.prog.n, self.tab.ncols);
+        let row = self.tab.cells.get(i * n..i * n + nc).unwrap_or(&[]);
+        row.iter().fold(R::ZERO, |a, &x| a + x.abs())
     }
 
     /// -1, 0, +1: basic variable of row i below its lower bound (+1: wants to
