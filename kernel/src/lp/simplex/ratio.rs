@@ -314,3 +314,49 @@ fn preferred<R: Real>(bland: bool, mag: R, var: usize, best: Option<(R, usize)>)
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Relation, SimplexSettings, SimplexWorkspace};
+
+    /// maximise d s.t. -d + 0.9 y >= 0, -d + 0.3 y >= 0 (d >= 0, y free):
+    /// at the start, y = d = 0, d enters and both rows block at once with
+    /// the same entry -1 (both rows' largest entry is 1, so the scaling
+    /// keeps them equal). The leaving row of the tie is the one of smaller
+    /// 1-norm, the second (1.3 against 1.9); under Bland's rule the
+    /// smallest basic index, the first.
+    fn tied_start() -> SimplexWorkspace<64, 16> {
+        let mut ws = SimplexWorkspace::<64, 16>::new();
+        ws.begin(2).unwrap();
+        ws.set_bounds(0, 0.0, f64::INFINITY).unwrap();
+        ws.set_bounds(1, f64::NEG_INFINITY, f64::INFINITY).unwrap();
+        ws.set_objective(&[1.0, 0.0]).unwrap();
+        ws.add_row(&[-1.0, 0.9], Relation::Ge, 0.0).unwrap();
+        ws.add_row(&[-1.0, 0.3], Relation::Ge, 0.0).unwrap();
+        assert!(ws.prepare().is_none());
+        ws.start_basis();
+        ws
+    }
+
+    fn leaving(bland: bool) -> (usize, f64) {
+        let s = SimplexSettings::DEFAULT;
+        let mut ws = tied_start();
+        let (e, _) = ws.price_in(false, (1e-9, None), bland);
+        let e = e.unwrap();
+        assert_eq!((e.col, e.var), (0, 0), "d enters");
+        let p1 = ws.ratio_pass1(&e, false, bland, &s);
+        // Both rows' entries in d's column are equal after the scaling.
+        assert_eq!(ws.t(0, 0), ws.t(1, 0));
+        ws.ratio_pass2(e.col, p1.theta_max, bland).unwrap()
+    }
+
+    #[test]
+    fn an_exact_tie_leaves_by_the_smaller_row_norm() {
+        assert_eq!(leaving(false), (1, 0.0));
+    }
+
+    #[test]
+    fn an_exact_tie_under_blands_rule_leaves_by_the_smallest_index() {
+        assert_eq!(leaving(true), (0, 0.0));
+    }
+}
