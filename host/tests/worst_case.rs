@@ -15,7 +15,7 @@
 //! The README's worst-case table is the same run with 10,000 grasps per
 //! family (`cargo run --release -p grasp-benches --bin worst_case`).
 
-use grasp_host::worst_case::{CAPACITY, Runner, STAGES, shapes, solves, summary};
+use grasp_host::worst_case::{CAPACITY, Runner, STAGES, StageSummary, shapes, solves, summary};
 
 /// Grasps per family: about 10 s in release for all seven families.
 const GRASPS: usize = 2_000;
@@ -41,15 +41,21 @@ fn no_iteration_limit_and_max_pivots_within_3x_median() {
                     s.iteration_limit, s.other, s.worst
                 ));
             }
-            if p.max > 3 * p.median {
-                failures.push(format!(
-                    "{name} {label}: max {} pivots > 3 x median {} (grasp {})",
-                    p.max, p.median, s.worst
-                ));
-            }
+            failures.extend(over_3x_median(&name, label, &s));
         }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// The failure when an LP's largest pivot count is over 3x its median.
+fn over_3x_median(name: &str, label: &str, s: &StageSummary) -> Option<String> {
+    let p = s.pivots;
+    (p.max > 3 * p.median).then(|| {
+        format!(
+            "{name} {label}: max {} pivots > 3 x median {} (grasp {})",
+            p.max, p.median, s.worst
+        )
+    })
 }
 
 /// Grasps per family of the README's table.
@@ -68,17 +74,7 @@ fn lp2_within_3x_median_on_the_tables_grasps_at_the_chapters_sizes() {
     let mut failures = Vec::new();
     for shape in shapes().filter(|s| *s != CAPACITY) {
         let all = solves(&shape, TABLE_GRASPS, &mut runner).expect("every grasp analyses");
-        let s = summary(&all, 1);
-        let p = s.pivots;
-        if p.max > 3 * p.median {
-            failures.push(format!(
-                "{} lp2: max {} pivots > 3 x median {} (grasp {})",
-                shape.name(),
-                p.max,
-                p.median,
-                s.worst
-            ));
-        }
+        failures.extend(over_3x_median(&shape.name(), STAGES[1], &summary(&all, 1)));
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
