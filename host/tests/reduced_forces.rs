@@ -51,7 +51,7 @@ fn cold_cycles_on_the_null_space_agree_with_the_printed_program() {
     let mut cold: Box<ContactForceSolver<caps::Shipped>> = Box::default();
     let mut printed: Box<ContactForceSolver<caps::Shipped>> = Box::default();
     cold.set_warm_start(false);
-    let (mut cycles, mut reduced, mut resisted) = (0usize, 0usize, 0usize);
+    let (mut cycles, mut reduced, mut resisted, mut refused) = (0usize, 0usize, 0usize, 0usize);
     // Limits low enough to bind on some cycles: 1 on every normal force,
     // 0.4 on every joint.
     let (f_max, tau_max) = ([1.0; 4], [0.4; 8]);
@@ -103,9 +103,14 @@ fn cold_cycles_on_the_null_space_agree_with_the_printed_program() {
                         for (r, req) in requests.iter().enumerate() {
                             let what =
                                 format!("{unit} {model:?} n_c {n_c} seed {seed} g {w} request {r}");
+                            // Whether the factor and the shape rule allow
+                            // the null space for this grasp and request: a
+                            // cycle of g = 0 says (in millimetres some
+                            // grasps' G fails the condition bound).
+                            let usable = cold.forces(&[0.0; 6], req).unwrap().null_space;
                             let a = cold.forces(&g, req).unwrap();
-                            let (status, margin, grip, null_space) =
-                                (a.status, a.margin, a.grip, a.null_space);
+                            let (status, margin, grip, null_space, reason) =
+                                (a.status, a.margin, a.grip, a.null_space, a.reason);
                             let (lam, tau) = (a.lambda().to_vec(), a.tau().to_vec());
                             bound += usize::from(
                                 null_space && a.joint_limits().iter().any(|j| j.is_some()),
@@ -127,13 +132,34 @@ fn cold_cycles_on_the_null_space_agree_with_the_printed_program() {
                             // k = l - 6 between 1 and 6: a resisted cycle is a
                             // verified optimum of the reduced program (HF n_c = 2:
                             // k = 0, SF n_c = 4: k = 10, always printed).
-                            assert!(eligible || !null_space, "{what}: on the null space");
+                            assert!(
+                                eligible || !(null_space || usable),
+                                "{what}: on the null space"
+                            );
+                            // A verdict either way is the reduced program's
+                            // there: an infeasible one is read at its last
+                            // point, where G lambda = -g holds too and some
+                            // family of limits is violated or at its bound.
+                            let verdict = matches!(status, Resist::Resisted | Resist::CannotResist);
                             if eligible && status == Resist::Resisted {
                                 assert!(null_space, "{what}: resisted, not on the null space");
+                            }
+                            if usable && verdict {
+                                assert!(null_space, "{what}: {status:?}, not on the null space");
                             }
                             if status == Resist::Resisted {
                                 resisted += 1;
                                 check_equilibrium(&what, cold.system(), &g, &lam, &tau);
+                            }
+                            if null_space && status == Resist::CannotResist {
+                                refused += 1;
+                                check_equilibrium(&what, cold.system(), &g, &lam, &tau);
+                                let r = reason.expect("a reason");
+                                assert!(
+                                    r.friction || r.force_limits || r.torque_limits || r.budget,
+                                    "{what}: {r:?}"
+                                );
+                                assert!(!r.equilibrium, "{what}: {r:?}");
                             }
                         }
                     }
@@ -149,6 +175,12 @@ fn cold_cycles_on_the_null_space_agree_with_the_printed_program() {
         "{reduced} of {cycles} on the null space"
     );
     assert!(resisted * 5 > cycles, "{resisted} of {cycles} resisted");
+    // And enough were refused on the null space for its infeasible
+    // outcomes to be checked.
+    assert!(
+        refused * 10 > cycles,
+        "{refused} of {cycles} refused on the null space"
+    );
     // A torque limit bound the optimum on the null space often enough for
     // its rows to matter.
     assert!(

@@ -61,20 +61,28 @@ fn over_3x_median(name: &str, label: &str, s: &StageSummary) -> Option<String> {
 /// Grasps per family of the README's table.
 const TABLE_GRASPS: usize = 10_000;
 
-/// LP2 at the chapter's sizes over the README table's 10,000 grasps per
-/// family: the largest pivot count at most 3x the median. It failed in
-/// `3hf-6q` (13 against 4) and `3sf-6q` (29 against 9) while the ratio
-/// test's ties went to the first row in order (see the simplex's
-/// `ratio_pass2`); 2,000 grasps (above) do not reach those grasps. The
-/// capacity family is left to the test above (10,000 full analyses there
-/// take about 25 s).
+/// LP2 and the cold least grip at the chapter's sizes over the README
+/// table's 10,000 grasps per family: the largest pivot count at most 3x
+/// the median. LP2 failed in `3hf-6q` (13 against 4) and `3sf-6q` (29
+/// against 9) while the ratio test's ties went to the first row in order
+/// (see the simplex's `ratio_pass2`); the grip failed in `4hf-8q` (47
+/// against 13) while a load the program on N(G) found infeasible was
+/// solved again as printed (the kernel's `controller::reduced`). 2,000 grasps
+/// (above) do not reach those grasps. The capacity family is left to the
+/// test above (10,000 full analyses there take about 25 s).
 #[test]
-fn lp2_within_3x_median_on_the_tables_grasps_at_the_chapters_sizes() {
+fn lp2_and_grip_within_3x_median_on_the_tables_grasps_at_the_chapters_sizes() {
     let mut runner = Runner::new();
     let mut failures = Vec::new();
     for shape in shapes().filter(|s| *s != CAPACITY) {
         let all = solves(&shape, TABLE_GRASPS, &mut runner).expect("every grasp analyses");
-        failures.extend(over_3x_median(&shape.name(), STAGES[1], &summary(&all, 1)));
+        for stage in [1, 4] {
+            failures.extend(over_3x_median(
+                &shape.name(),
+                STAGES[stage],
+                &summary(&all, stage),
+            ));
+        }
     }
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -148,8 +148,10 @@ impl<K: Capacity, R: Real> ContactForceSolver<K, R> {
     /// cycle's optimal basis when the program has the same shape and the
     /// warm start is on ([`set_warm_start`](Self::set_warm_start)); the
     /// answer is certified as a cold solve's, and every outcome but an
-    /// optimum is the cold solve's own. [`Error::NotLoaded`] before a grasp
-    /// is loaded.
+    /// optimum is that of the printed program solved cold (a cycle with the
+    /// warm start off may name other blocking limits for the same load:
+    /// [`crate::controller::program`], "Cold cycles").
+    /// [`Error::NotLoaded`] before a grasp is loaded.
     pub fn forces(
         &mut self,
         g: &[R],

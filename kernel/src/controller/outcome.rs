@@ -128,9 +128,9 @@ pub struct ContactForces<'a, R: Real = f64> {
     pub reason: Option<Blocking>,
     /// The LP's outcome (its `d` is the LP's optimum: d* for the margin
     /// objective, minus the grip for the grip objective). Its pivots are
-    /// the cycle's: when a cold cycle's program on N(G) gave no verified
-    /// optimum and the printed program answered (`null_space` false), the
-    /// pivots of both solves.
+    /// the cycle's: when a cold cycle's program on N(G) gave neither a
+    /// verified optimum nor an infeasibility and the printed program
+    /// answered (`null_space` false), the pivots of both solves.
     pub lp: LpOutcome,
     /// The solve started from the last cycle's basis.
     pub warm: bool,

@@ -39,9 +39,15 @@
 //! as rows. It does so when G has full row rank with `|R|_F |R^-1|_F <=
 //! 1 / sqrt(rank_tol)`, k <= 6, and the program needs no more of the
 //! simplex's buffer than this one (a rule on the shapes alone); the point
-//! lambda is checked against the rows above like every cycle's, and any
-//! outcome but a verified optimum is solved again as printed, so
-//! infeasible outcomes and their blocking limits are this program's. The
+//! lambda is checked against the rows above like every cycle's. A verified
+//! optimum is the cycle's answer, and so is an infeasible outcome whose
+//! last point violates the rows above (its blocking limits are read at that
+//! point, where G lambda = -g holds; see `controller/reduced.rs`); any other
+//! outcome is solved again as printed. A cold and a warm cycle can then
+//! name different blocking limits for the same load, each read at a point
+//! of least total violation of its own Phase I (the warm cycle's, when its
+//! start ends in anything but an optimum, is the printed program's solved
+//! cold); they agree on the status. The
 //! optimum is the same; where it is not unique the lambda reported may be
 //! another optimal one. [`ContactForces::null_space`](super::ContactForces::null_space)
 //! says which program a cycle solved. Warm cycles solve this program,

@@ -24,16 +24,27 @@
 //! [`crate::ContactForceSolver::forces`] with the warm start off) when the
 //! factor is usable and the program needs no more of the simplex's buffer
 //! than the printed one (a rule on the grasp's and the request's shape,
-//! [`Program::reduces`]). An outcome other than a verified optimum, or an
-//! error, is not reported: the cycle is solved again as printed, so an infeasible or
-//! inaccurate outcome, and the blocking limits it reports, are the printed
-//! program's. Warm cycles keep the printed program, whose tableau the next
-//! cycle re-solves in place.
+//! [`Program::reduces`]). A verified optimum is the cycle's answer, and so
+//! is [`Status::Infeasible`] when its last point (lambda = lambda_p + N y
+//! at Phase I's point of least total violation, where G lambda = -g holds)
+//! violates the printed rows by more than the check's tolerance: the
+//! blocking limits are read there ([`Program::violation_at`]). The two
+//! programs have the same feasible lambdas in exact arithmetic; N and
+//! lambda_p are accurate to about eps kappa (kappa <= 1 / sqrt(rank_tol),
+//! the factor's condition bound): in `f64` 2.2e-16 x 3.2e4 = 7.1e-12
+//! relative at the default rank_tol, far inside the simplex's feasibility
+//! tolerance (1e-9 relative), so this program's certified infeasibility
+//! (see the simplex's "Certification") is the printed one's; in `f32`
+//! 1.2e-7 x 91 = 1.1e-5 against 1.53e-5, the order of the printed
+//! program's own rounding there. Any other outcome, or an error,
+//! is not reported: the cycle is solved again as printed, so an inaccurate
+//! or iteration-limited outcome is the printed program's. Warm cycles keep
+//! the printed program, whose tableau the next cycle re-solves in place.
 
 use crate::cone;
 use crate::error::Error;
 use crate::linalg::real::Real;
-use crate::lp::verify::LpOutcome;
+use crate::lp::verify::{LpOutcome, accepts};
 use crate::mat::at;
 use crate::simplex::{Relation, SimplexResult, SimplexSettings, SimplexWorkspace, Status};
 
@@ -91,7 +102,8 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
         eq.particular(self.sys, self.rhs, lambda);
         self.write_reduced(eq, lambda, lp)?;
         let r = lp.solve(lp_settings)?;
-        if r.status != Status::Optimal {
+        let infeasible = r.status == Status::Infeasible;
+        if r.status != Status::Optimal && !infeasible {
             return Ok((None, r.pivots));
         }
         let y = lp.solution();
@@ -111,12 +123,19 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
                 .iter()
                 .fold(R::ZERO, |s, b| s + at(lambda, b.offset)),
         };
-        let r = SimplexResult {
-            objective: objective.to_f64(),
-            ..r
+        let r = if infeasible {
+            r
+        } else {
+            SimplexResult {
+                objective: objective.to_f64(),
+                ..r
+            }
         };
         let out = self.verify_at(r, (lambda, d), lp_settings, marks);
-        Ok((out.d.is_some().then_some(out), r.pivots))
+        // A verified optimum, or an infeasibility whose last point violates
+        // the printed rows too.
+        let kept = out.d.is_some() || (infeasible && !accepts(out.violation, lp_settings));
+        Ok((kept.then_some(out), r.pivots))
     }
 
     /// Writes the program on `eq` with lambda_p = `lambda_p` into `lp`
