@@ -91,6 +91,44 @@ fn parallel_jaw_by_hand() {
     assert_eq!(f.reason, None);
 }
 
+/// The jaw's two infeasible cases above with the warm start off: the cold
+/// cycle solves the program on the null space of G (k = 8 - 6 = 2), whose
+/// infeasible outcome is the cycle's (`ContactForces::null_space`), read
+/// at its last point: G lambda = -g there, and the reason names the same
+/// family as the printed program's (f_max: the force limits; tau_max: the
+/// torque limits), never the equilibrium.
+#[test]
+fn parallel_jaw_limits_cold_are_answered_on_the_null_space() {
+    let n = 1.5 * (WEIGHT / 2.0) / 0.5;
+    let inf = f64::INFINITY;
+    let (low_f, low_tau) = ([n * 0.9, inf], [inf, n * 0.9]);
+    for (f_max, tau_max, force) in [(&low_f[..], &[][..], true), (&[][..], &low_tau[..], false)] {
+        let mut s = solver();
+        s.load(&parallel_jaw()).unwrap();
+        s.set_warm_start(false);
+        let req = ForceRequest {
+            safety: 1.5,
+            f_max,
+            tau_max,
+            ..ForceRequest::GRIP
+        };
+        let f = s.forces(&GRAVITY, &req).unwrap();
+        assert_eq!(f.status, Resist::CannotResist);
+        assert!(f.null_space, "{:?}", f.lp);
+        let r = f.reason.unwrap();
+        assert!(
+            !r.equilibrium && r.force_limits == force && r.torque_limits == !force,
+            "{r:?}"
+        );
+        let lambda = f.lambda().to_vec();
+        let sys = s.system();
+        for (a, &g) in GRAVITY.iter().enumerate() {
+            let sum: f64 = (0..sys.l()).map(|k| sys.g.get(a, k) * lambda[k]).sum();
+            assert!((sum + g).abs() < 1e-12, "(G lambda + g)[{a}] = {}", sum + g);
+        }
+    }
+}
+
 /// The parallel jaw's answer at s = 1.5 with limits (f_min, f_max per
 /// contact, tau_max per joint; empty: none), copied out.
 struct JawAnswer {
