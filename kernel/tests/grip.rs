@@ -117,7 +117,7 @@ fn parallel_jaw_limits_cold_are_answered_on_the_null_space() {
         assert!(f.null_space, "{:?}", f.lp);
         let r = f.reason.unwrap();
         assert!(
-            !r.equilibrium && r.force_limits == force && r.torque_limits == !force,
+            !r.equilibrium && r.force_limits == force && r.torque_limits != force,
             "{r:?}"
         );
         let lambda = f.lambda().to_vec();
