@@ -103,29 +103,15 @@ fn parallel_jaw_limits_cold_are_answered_on_the_null_space() {
     let inf = f64::INFINITY;
     let (low_f, low_tau) = ([n * 0.9, inf], [inf, n * 0.9]);
     for (f_max, tau_max, force) in [(&low_f[..], &[][..], true), (&[][..], &low_tau[..], false)] {
-        let mut s = solver();
-        s.load(&parallel_jaw()).unwrap();
-        s.set_warm_start(false);
-        let req = ForceRequest {
-            safety: 1.5,
-            f_max,
-            tau_max,
-            ..ForceRequest::GRIP
-        };
-        let f = s.forces(&GRAVITY, &req).unwrap();
+        let f = jaw(&[], f_max, tau_max, false);
         assert_eq!(f.status, Resist::CannotResist);
-        assert!(f.null_space, "{:?}", f.lp);
+        assert!(f.null_space, "not on the null space");
         let r = f.reason.unwrap();
         assert!(
             !r.equilibrium && r.force_limits == force && r.torque_limits != force,
             "{r:?}"
         );
-        let lambda = f.lambda().to_vec();
-        let sys = s.system();
-        for (a, &g) in GRAVITY.iter().enumerate() {
-            let sum: f64 = (0..sys.l()).map(|k| sys.g.get(a, k) * lambda[k]).sum();
-            assert!((sum + g).abs() < 1e-12, "(G lambda + g)[{a}] = {}", sum + g);
-        }
+        assert!(f.residual < 1e-12, "|G lambda + g| = {}", f.residual);
     }
 }
 
@@ -137,11 +123,21 @@ struct JawAnswer {
     reason: Option<grasp_kernel::controller::Blocking>,
     contacts: Vec<grasp_kernel::controller::ContactLimits>,
     joints: Vec<Option<grasp_kernel::controller::TorqueBound>>,
+    /// Solved on the null space of G.
+    null_space: bool,
+    /// The largest |(G lambda + g)_a|.
+    residual: f64,
 }
 
 fn jaw_with(f_min: &[f64], f_max: &[f64], tau_max: &[f64]) -> JawAnswer {
+    jaw(f_min, f_max, tau_max, true)
+}
+
+/// [`jaw_with`], with the warm start on or off.
+fn jaw(f_min: &[f64], f_max: &[f64], tau_max: &[f64], warm: bool) -> JawAnswer {
     let mut s = solver();
     s.load(&parallel_jaw()).unwrap();
+    s.set_warm_start(warm);
     let req = ForceRequest {
         safety: 1.5,
         f_min,
@@ -150,13 +146,24 @@ fn jaw_with(f_min: &[f64], f_max: &[f64], tau_max: &[f64]) -> JawAnswer {
         ..ForceRequest::GRIP
     };
     let f = s.forces(&GRAVITY, &req).unwrap();
-    JawAnswer {
+    let lambda = f.lambda().to_vec();
+    let mut answer = JawAnswer {
         status: f.status,
         grip: f.grip,
         reason: f.reason,
         contacts: f.contact_limits().to_vec(),
         joints: f.joint_limits().to_vec(),
-    }
+        null_space: f.null_space,
+        residual: 0.0,
+    };
+    let sys = s.system();
+    answer.residual = (0..6)
+        .map(|a| {
+            let sum: f64 = (0..sys.l()).map(|k| sys.g.get(a, k) * lambda[k]).sum();
+            (sum + GRAVITY[a]).abs()
+        })
+        .fold(0.0, f64::max);
+    answer
 }
 
 #[test]
