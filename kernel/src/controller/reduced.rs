@@ -46,7 +46,7 @@ use crate::error::Error;
 use crate::linalg::real::Real;
 use crate::lp::verify::{LpOutcome, accepts};
 use crate::mat::at;
-use crate::simplex::{Relation, SimplexResult, SimplexSettings, SimplexWorkspace, Status};
+use crate::simplex::{Relation, SimplexSettings, SimplexWorkspace, Status};
 
 use crate::closure::reduced::project;
 
@@ -101,7 +101,7 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
         }
         eq.particular(self.sys, self.rhs, lambda);
         self.write_reduced(eq, lambda, lp)?;
-        let r = lp.solve(lp_settings)?;
+        let mut r = lp.solve(lp_settings)?;
         let infeasible = r.status == Status::Infeasible;
         if r.status != Status::Optimal && !infeasible {
             return Ok((None, r.pivots));
@@ -115,22 +115,19 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
                 .fold(R::ZERO, |s, (c, &v)| s + eq.basis(c, t) * v);
         }
         let d = self.d().map_or(R::ZERO, |_| lp.value(k));
-        let objective = match self.d() {
-            Some(_) => d,
-            None => -self
-                .sys
-                .blocks()
-                .iter()
-                .fold(R::ZERO, |s, b| s + at(lambda, b.offset)),
-        };
-        let r = if infeasible {
-            r
-        } else {
-            SimplexResult {
-                objective: objective.to_f64(),
-                ..r
-            }
-        };
+        // The printed objective at an optimum (an infeasible one's stays
+        // -inf).
+        if !infeasible {
+            let objective = match self.d() {
+                Some(_) => d,
+                None => -self
+                    .sys
+                    .blocks()
+                    .iter()
+                    .fold(R::ZERO, |s, b| s + at(lambda, b.offset)),
+            };
+            r.objective = objective.to_f64();
+        }
         let out = self.verify_at(r, (lambda, d), lp_settings, marks);
         // A verified optimum, or an infeasibility whose last point violates
         // the printed rows too.
