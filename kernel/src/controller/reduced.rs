@@ -14,11 +14,19 @@
 //! ```
 //!
 //! with k (+ 1) variables instead of l (+ 1) and no equality rows (Example
-//! 1: 1 instead of 7, 6 rows fewer). The normal-force bounds, variable
-//! bounds in the printed program, are rows here. The point lambda is
-//! checked against the printed program ([`Program::violation_at`]) like
-//! every cycle's, and the objective reported is the printed one's (d, or
-//! minus the sum of lambda's normal components).
+//! 1: 1 instead of 7, 6 rows fewer). The margin is written d = d_0 + d'
+//! with d_0 = min_i F_i D_s lambda_p, the margin of lambda_p itself: the
+//! variable is d' (free, like d), the face rows read
+//! `(F_i D_s N) y - d' >= d_0 - F_i D_s lambda_p` (every right-hand side
+//! <= 0), so the start y = 0, d' = 0 meets them all and the simplex's
+//! Phase I has nothing to do unless lambda_p breaks a normal-force, torque
+//! or budget limit. The same program with the same optimum; only the
+//! rounding of d (and so of the point's last digits) moves. The
+//! normal-force bounds, variable bounds in the printed program, are rows
+//! here. The point lambda is checked against the printed program
+//! ([`Program::violation_at`]) like every cycle's, and the objective
+//! reported is the printed one's (d, or minus the sum of lambda's normal
+//! components).
 //!
 //! Used by cold cycles ([`crate::ContactForceSolver::resist`], and
 //! [`crate::ContactForceSolver::forces`] with the warm start off) when the
@@ -100,7 +108,7 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
             return Ok((None, 0));
         }
         eq.particular(self.sys, self.rhs, lambda);
-        self.write_reduced(eq, lambda, lp)?;
+        let shift = self.write_reduced(eq, lambda, lp)?;
         let mut r = lp.solve(lp_settings)?;
         let infeasible = r.status == Status::Infeasible;
         if r.status != Status::Optimal && !infeasible {
@@ -114,7 +122,7 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
                 .enumerate()
                 .fold(R::ZERO, |s, (c, &v)| s + eq.basis(c, t) * v);
         }
-        let d = self.d().map_or(R::ZERO, |_| lp.value(k));
+        let d = self.d().map_or(R::ZERO, |_| lp.value(k) + shift);
         // The printed objective at an optimum (an infeasible one's stays
         // -inf).
         if !infeasible {
@@ -136,13 +144,17 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
     }
 
     /// Writes the program on `eq` with lambda_p = `lambda_p` into `lp`
-    /// (begun afresh): y free (k), then d (margin).
+    /// (begun afresh): y free (k), then d (margin) shifted by the margin
+    /// d_0 = min_i F_i D_s lambda_p of lambda_p itself, which it returns
+    /// (0 for the grip). The variable is d - d_0, so y = 0, d - d_0 = 0
+    /// meets every face row, and the simplex's Phase I has nothing to do
+    /// unless lambda_p breaks a normal-force, torque or budget limit.
     fn write_reduced<const T: usize, const L: usize, const LAMBDA: usize>(
         &self,
         eq: &Equilibrium<LAMBDA, R>,
         lambda_p: &[R],
         lp: &mut SimplexWorkspace<T, L, R>,
-    ) -> Result<(), Error> {
+    ) -> Result<R, Error> {
         let (sys, req) = (self.sys, self.req);
         let k = eq.k();
         let (vars, rows) = self.reduced_shape(k);
@@ -167,6 +179,7 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
             }
         }
         let s = req.safety::<R>();
+        let mut shift = R::INFINITY;
         for (offset, face) in cone::table_rows(sys, self.cone, self.faces) {
             let mut scaled = [R::ZERO; cone::TABLE_COLS];
             for (t, (x, &f)) in scaled.iter_mut().zip(face).enumerate() {
@@ -174,6 +187,7 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
             }
             let a = scaled.get(..face.len()).unwrap_or(&[]);
             let rhs = -project(a, |t| at(lambda_p, offset + t));
+            shift = shift.min(-rhs);
             lp.add_row_with(Relation::Ge, rhs, |row| {
                 for (c, x) in row.iter_mut().take(k).enumerate() {
                     *x = project(a, |t| eq.basis(c, offset + t));
@@ -183,6 +197,13 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
                 }
             })?;
         }
+        // d_0 + (d - d_0) for d in the face rows, the only rows so far.
+        let shift = if d.is_some() && shift.is_finite() {
+            shift
+        } else {
+            R::ZERO
+        };
+        lp.shift_lower_from(0, shift);
         if let Some(budget) = req.budget::<R>() {
             let used = sys
                 .blocks()
@@ -220,7 +241,7 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
                 })?;
             }
         }
-        Ok(())
+        Ok(shift)
     }
 }
 

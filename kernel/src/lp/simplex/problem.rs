@@ -143,6 +143,16 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         self.add_row_with(rel, rhs, |row| copy_into(row, coeffs))
     }
 
+    /// Moves the lower side of rows `first..` by `by` (`-inf` stays
+    /// `-inf`): `a^T x >= rhs + by`. Before a solve.
+    pub(crate) fn shift_lower_from(&mut self, first: usize, by: R) {
+        let start = self.prog.n.saturating_add(first);
+        let end = self.prog.n.saturating_add(self.prog.m);
+        for v in self.prog.lo.get_mut(start..end).unwrap_or(&mut []) {
+            *v += by;
+        }
+    }
+
     /// Adds a sparse row `sum_k coef_k x_{var_k} (rel) rhs` from
     /// `(var, coef)` terms (a repeated variable adds up) and returns its index.
     pub fn add_sparse_row(
