@@ -199,11 +199,11 @@ impl<const C: usize, const N: usize, const F: usize, R: Real> Program<'_, C, N, 
         }
         // d_0 + (d - d_0) for d in the face rows, the only rows so far.
         let shift = if d.is_some() && shift.is_finite() {
+            lp.shift_lower_from(0, shift);
             shift
         } else {
             R::ZERO
         };
-        lp.shift_lower_from(0, shift);
         if let Some(budget) = req.budget::<R>() {
             let used = sys
                 .blocks()
