@@ -353,7 +353,7 @@ impl SimplexResult {
 /// holds the tableau (rows x variables) and, after it, the scaled rows the
 /// certification keeps (each row one entry and its non-zeros twice, or its
 /// n entries when that is fewer: [`stored_len`]), and per-variable and
-/// per-row data for `L` lines (variables + rows must fit): `8 T + 122 L`
+/// per-row data for `L` lines (variables + rows must fit): `8 T + 105 L`
 /// bytes in `f64` and a few words. A program of m rows of n variables fits
 /// when `T >=` [`program_entries`] of its rows, any program of that shape
 /// when `T >=` [`dense_entries`]`(m, n)`; a row that does not fit is an
@@ -376,7 +376,10 @@ pub struct SimplexWorkspace<const T: usize, const L: usize, R: Real = f64> {
     scale: Scaling<L, R>,
     cert: Certify<L>,
     price: Pricing<L, R>,
-    /// Per line: how far its bounds are widened (see "Perturbation").
+    /// Per line: how far its bounds are widened (see "Perturbation"),
+    /// while Phase II is perturbed (`perturb` zeroes it first). While the
+    /// program is being written, per variable: the largest |entry| of its
+    /// column in the rows added, read once by the solve's scaling.
     shift: [R; L],
     solved: bool,
     result: SimplexResult,
@@ -404,6 +407,9 @@ struct Tableau<const T: usize, const L: usize, R: Real> {
     ncols: usize,
     row_var: [usize; L],
     col_var: [usize; L],
+    /// Per live column (the first n entries): its reduced cost. The entries
+    /// from n on are the ratio test's, one per row ([`Pricing`]'s `ratio`
+    /// lives there: n + m lines always fit).
     dj: [R; L],
     /// A pivot row, a checksum direction or a right-hand side.
     scratch: [R; L],
@@ -414,8 +420,6 @@ struct Tableau<const T: usize, const L: usize, R: Real> {
 struct Scaling<const L: usize, R: Real> {
     /// Per line: original value = scaled value * `unscale` (a power of 2).
     unscale: [R; L],
-    /// Per variable: the largest |entry| of its column in the rows added.
-    colmax: [R; L],
     /// Every row added so far has its largest entry in the scaling band.
     rows_in_band: bool,
     /// Some line's `unscale` is below 1 (set by the equilibration).
@@ -465,13 +469,10 @@ struct Certify<const L: usize> {
 struct Pricing<const L: usize, R: Real> {
     /// Per live column: its Phase I reduced cost.
     cost1: [R; L],
-    /// Per live column: rejected for its pivots until the next pivot.
+    /// Per live column (the first n entries): rejected for its pivots
+    /// until the next pivot. From entry n on, per row: an infeasible basic
+    /// the current Phase I step makes feasible (see `long_step`).
     rejected: [bool; L],
-    /// Per row: its exact ratio in the current ratio test (+inf: no block).
-    ratio: [R; L],
-    /// Per row: an infeasible basic the current Phase I step makes feasible
-    /// (see `long_step`).
-    passing: [bool; L],
 }
 
 impl<const L: usize> Certify<L> {
@@ -516,7 +517,6 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 // `rows_in_band` to true by `begin`; zero here, so an empty
                 // workspace is all-zero bytes.
                 unscale: [R::ZERO; L],
-                colmax: [R::ZERO; L],
                 rows_in_band: false,
                 scaled_down: false,
                 unit: false,
@@ -534,8 +534,6 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             price: Pricing {
                 cost1: [R::ZERO; L],
                 rejected: [false; L],
-                ratio: [R::ZERO; L],
-                passing: [false; L],
             },
             shift: [R::ZERO; L],
             solved: false,

@@ -197,8 +197,9 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         // (row, theta, |rate|, var), and the row's norm once computed.
         let mut leave: Option<(usize, R, R, usize)> = None;
         let mut leave_norm: Option<R> = None;
+        let ratio = self.tab.dj.get(self.prog.n..).unwrap_or(&[]);
         for i in 0..self.prog.m {
-            let exact = at(&self.price.ratio, i);
+            let exact = at(ratio, i);
             if exact <= theta_max {
                 let mag = (self.t(i, q)).abs();
                 let v = idx(&self.tab.row_var, i);
@@ -249,16 +250,17 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// The rows as the ratio test's loops read them (see [`RatioRows`]).
     #[inline]
     pub(super) fn ratio_rows(&mut self) -> RatioRows<'_, R> {
+        let n = self.prog.n;
         RatioRows {
             cells: &self.tab.cells,
-            n: self.prog.n,
+            n,
             m: self.prog.m,
             row_var: &self.tab.row_var,
             x: &self.prog.x,
             lo: &self.prog.lo,
             hi: &self.prog.hi,
-            ratio: &mut self.price.ratio,
-            passing: &mut self.price.passing,
+            ratio: self.tab.dj.get_mut(n..).unwrap_or(&mut []),
+            passing: self.price.rejected.get_mut(n..).unwrap_or(&mut []),
         }
     }
 
