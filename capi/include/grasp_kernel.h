@@ -30,22 +30,22 @@
 /**
  * Bytes of an analyzer at `GK_PRESET_SMALL`.
  */
-#define GK_ANALYZER_SMALL_SIZE 57096
+#define GK_ANALYZER_SMALL_SIZE 55400
 
 /**
  * Bytes of an analyzer at `GK_PRESET_SHIPPED`.
  */
-#define GK_ANALYZER_SHIPPED_SIZE 467736
+#define GK_ANALYZER_SHIPPED_SIZE 461616
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SMALL`.
  */
-#define GK_SOLVER_SMALL_SIZE 43352
+#define GK_SOLVER_SMALL_SIZE 41656
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SHIPPED`.
  */
-#define GK_SOLVER_SHIPPED_SIZE 301096
+#define GK_SOLVER_SHIPPED_SIZE 294976
 
 /**
  * Alignment of a grasp (both presets).
