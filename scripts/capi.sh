@@ -4,7 +4,9 @@
 # the C11 and C++17 examples with warnings as errors and sanitizers, runs
 # them, and compares example1's numbers with `grasp analyze --json` (ranks,
 # nullities, classes, verdicts exactly; d_lp2 and lp3_d to 1e-9), also with
-# partial form closure on rows 1-3. Prints both controllers' cycle times.
+# partial form closure on rows 1-3, and grip's three gk_solver_forces cycles
+# with `grasp forces --json` (statuses and blocking limits exactly, the
+# numbers to 1e-9). Prints both controllers' cycle times.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=target/capi-examples
@@ -36,6 +38,7 @@ echo "-- compile (C11 and C++17, -Wall -Wextra -Werror -pedantic, ASan + UBSan)"
 flags=(-Wall -Wextra -Werror -pedantic -fsanitize=address,undefined -fno-sanitize-recover=all -Icapi/include)
 link=(-Wl,--gc-sections -lm -lpthread -ldl)
 gcc -std=c11 -O2 "${flags[@]}" capi/examples/example1.c "$lib" "${link[@]}" -o "$out/example1"
+gcc -std=c11 -O2 "${flags[@]}" capi/examples/grip.c "$lib" "${link[@]}" -o "$out/grip"
 g++ -std=c++17 -O2 "${flags[@]}" capi/examples/controller.cpp "$lib" "${link[@]}" -o "$out/controller"
 # The header also compiles as C++ on its own and as strict C11.
 echo '#include "grasp_kernel.h"' | g++ -std=c++17 -Wall -Wextra -Werror -pedantic -Icapi/include -x c++ -fsyntax-only -
@@ -49,6 +52,16 @@ echo "-- example1 against grasp analyze --json"
 python3 scripts/capi-compare.py "$out/example1.txt" "$out/example1.json" "$out/example1-rows.json"
 grep '^bad_config\.' "$out/example1.txt"
 grep '^bad\.' "$out/example1.txt"
+
+echo "-- grip (gk_solver_forces) against grasp forces --json"
+"$out/grip" > "$out/grip.txt"
+cube=fixtures/newcomer-parallel-jaw-cube.toml
+weight=(--wrench 0,-4.905,0,0,0,0 --json)
+./target/release/grasp forces "$cube" "${weight[@]}" --safety 1.5 > "$out/grip.json"
+./target/release/grasp forces "$cube" "${weight[@]}" --safety 1.5 --tau-max 7 > "$out/torque.json"
+./target/release/grasp forces "$cube" "${weight[@]}" --objective margin --budget 2 > "$out/margin.json"
+python3 scripts/capi-compare-forces.py "$out/grip.txt" "$out/grip.json" "$out/torque.json" "$out/margin.json"
+grep '^bad\.' "$out/grip.txt"
 
 echo "-- controllers (sanitized run, then timing without sanitizers)"
 "$out/controller" > /dev/null

@@ -162,13 +162,19 @@ enum gk_status
    */
   GK_ERR_BAD_ARGUMENT = 23,
   /**
-   * `gk_solver_resist` before a grasp was loaded.
+   * `gk_solver_resist` or `gk_solver_forces` before a grasp was loaded.
    */
   GK_ERR_NOT_LOADED = 24,
   /**
    * A wrench row out of range or repeated (`row`).
    */
   GK_ERR_BAD_ROW = 25,
+  /**
+   * A safety factor, force limit or torque limit out of range
+   * (`gk_solver_forces`): `contact` or `joint` names the entry, `setting`
+   * the list ("safety", "f_min", "f_max", "tau_max").
+   */
+  GK_ERR_BAD_LIMIT = 26,
   /**
    * A kernel error this version of the header does not name.
    */
@@ -515,6 +521,70 @@ enum gk_preset
 typedef enum gk_preset gk_preset;
 #else
 typedef uint32_t gk_preset;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
+ * Which contact forces among those that hold the object.
+ */
+enum gk_objective
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+  /**
+   * The least grip: minimise the sum of the normal forces.
+   */
+  GK_OBJECTIVE_GRIP = 1,
+  /**
+   * The deepest inside the cones: maximise the smallest face slack d
+   * with the normal forces summing to at most `budget`.
+   */
+  GK_OBJECTIVE_MARGIN = 2,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum gk_objective gk_objective;
+#else
+typedef uint32_t gk_objective;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
+ * The families of limits that block a cycle that is not resisted
+ * (`gk_force_answer::blocked_by` is a bitwise OR of these).
+ */
+enum gk_blocking
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+  /**
+   * `G lambda = -g` itself: g is outside the range of G.
+   */
+  GK_BLOCKED_EQUILIBRIUM = 1,
+  /**
+   * A cone face: friction (with mu / s) cannot hold the load.
+   */
+  GK_BLOCKED_FRICTION = 2,
+  /**
+   * `f_min` or `f_max`.
+   */
+  GK_BLOCKED_FORCE_LIMITS = 4,
+  /**
+   * A joint torque limit.
+   */
+  GK_BLOCKED_TORQUE_LIMITS = 8,
+  /**
+   * The budget on the normal forces (margin objective).
+   */
+  GK_BLOCKED_BUDGET = 16,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum gk_blocking gk_blocking;
+#else
+typedef uint32_t gk_blocking;
 #endif // __STDC_VERSION__ >= 202311L
 #endif // __cplusplus
 
@@ -878,6 +948,150 @@ typedef struct {
 } gk_config;
 
 /**
+ * One cycle's request: the external wrench, the objective, the safety
+ * factor and the limits, and where to write lambda, tau and the friction
+ * use. `gk_force_request_default` fills the least grip with s = 1, no
+ * limits and no arrays. A limit array is NULL with length 0 (no limit) or
+ * has one entry per contact (`f_min`, `f_max`) or per joint (`tau_max`);
+ * an entry of +INFINITY in `f_max` or `tau_max` is no limit there.
+ */
+typedef struct {
+  /**
+   * The external wrench g on the object: n_nu doubles, order (f, m).
+   */
+  const double *wrench;
+  /**
+   * Entries of `wrench` (must be n_nu).
+   */
+  size_t wrench_len;
+  /**
+   * A `gk_objective` value.
+   */
+  uint32_t objective;
+  /**
+   * Margin objective only: bound on the sum of the normal forces, in
+   * (0, max magnitude]. Ignored for the grip.
+   */
+  double budget;
+  /**
+   * s >= 1: every cone's mu (and, soft fingers, b upsilon) is divided by
+   * s, so the forces found would still hold with friction s times
+   * smaller. The default is 1.
+   */
+  double safety;
+  /**
+   * Lower bounds on the normal forces (finite, >= 0); none: 0 for the
+   * grip, no bound for the margin.
+   */
+  const double *f_min;
+  /**
+   * Entries of `f_min` (0 or n_c).
+   */
+  size_t f_min_len;
+  /**
+   * Upper bounds on the normal forces (> 0).
+   */
+  const double *f_max;
+  /**
+   * Entries of `f_max` (0 or n_c).
+   */
+  size_t f_max_len;
+  /**
+   * Bounds on the joint loads, |(J^T lambda)_j| <= tau_max_j (> 0).
+   */
+  const double *tau_max;
+  /**
+   * Entries of `tau_max` (0 or n_q).
+   */
+  size_t tau_max_len;
+  /**
+   * Output: l doubles, the wrench intensities lambda.
+   */
+  double *lambda;
+  /**
+   * Capacity of `lambda` (at least l).
+   */
+  size_t lambda_len;
+  /**
+   * Output: n_q doubles, the joint loads tau = J^T lambda.
+   */
+  double *tau;
+  /**
+   * Capacity of `tau` (at least n_q; NULL allowed when n_q = 0).
+   */
+  size_t tau_len;
+  /**
+   * Optional output (NULL: not written): n_c doubles, each contact's
+   * friction use |lambda_t| / (mu lambda_n) on its exact Coulomb cone
+   * (the true mu, not mu / s; at most 1 / s inside the program's cones);
+   * NaN for a frictionless contact or where mu lambda_n is not positive.
+   */
+  double *friction_use;
+  /**
+   * Capacity of `friction_use` (at least n_c when it is not NULL).
+   */
+  size_t friction_use_len;
+} gk_force_request;
+
+/**
+ * One cycle's answer of `gk_solver_forces` (the arrays went to the
+ * request's).
+ */
+typedef struct {
+  /**
+   * Resisted or not.
+   */
+  gk_resist resist;
+  /**
+   * The LP's outcome.
+   */
+  gk_lp lp;
+  /**
+   * `margin` was computed (margin objective, a verified optimum).
+   */
+  bool has_margin;
+  /**
+   * d*, the smallest face slack; NaN when not computed.
+   */
+  double margin;
+  /**
+   * `grip` was computed (a verified optimum).
+   */
+  bool has_grip;
+  /**
+   * The sum of the normal forces of lambda (the least grip for the grip
+   * objective); NaN when not computed.
+   */
+  double grip;
+  /**
+   * When not resisted: the `gk_blocking` families of limits that block,
+   * OR-ed; 0 when resisted and for the simplex's own outcomes.
+   */
+  uint32_t blocked_by;
+  /**
+   * The solve started from the last cycle's basis.
+   */
+  bool warm;
+  /**
+   * The program was solved in the coordinates of N(G) (a cold cycle;
+   * its point checked against the printed program like every other).
+   */
+  bool null_space;
+  /**
+   * Entries written to `lambda` (l).
+   */
+  size_t l;
+  /**
+   * Entries written to `tau` (n_q).
+   */
+  size_t n_q;
+  /**
+   * Entries written to `friction_use` (n_c; 0 when it is NULL).
+   */
+  size_t n_c;
+} gk_force_answer;
+
+/**
  * One contact, all vectors in the palm frame {N}.
  */
 typedef struct {
@@ -1095,6 +1309,32 @@ gk_status gk_analyzer_set_form_rows(gk_analyzer *analyzer,
                                     const uint32_t *rows,
                                     size_t n,
                                     gk_error_detail *detail);
+
+/**
+ * Fills `*request` with the least grip, s = 1, no limits and no arrays
+ * (every pointer NULL, every length 0): set the wrench and the output
+ * arrays, then call `gk_solver_forces`.
+ */
+gk_status gk_force_request_default(gk_force_request *request, gk_error_detail *detail);
+
+/**
+ * One controller cycle with the whole request: the contact forces holding
+ * the object against the request's wrench as it asks (objective, safety
+ * factor, limits), lambda, tau and the friction use written to its arrays
+ * and the verdict to `*out`. Starts from the last cycle's basis when the
+ * program has the same shape and the warm start is on (the answer is
+ * certified as a cold solve's). Not resisting is an outcome
+ * (`out->resist`, `out->blocked_by`), not an error. Errors:
+ * `GK_ERR_NOT_LOADED` before `gk_solver_load`; `GK_ERR_BAD_ENUM` for an
+ * unknown objective; `GK_ERR_BAD_LIMIT` for a safety factor or limit out
+ * of range (`detail->contact` or `detail->joint` names it, `setting` says
+ * which); `GK_ERR_BAD_ARGUMENT` for the budget; `GK_ERR_DIMENSION` for an
+ * array of the wrong length.
+ */
+gk_status gk_solver_forces(gk_solver *solver,
+                           const gk_force_request *request,
+                           gk_force_answer *out,
+                           gk_error_detail *detail);
 
 /**
  * Bytes a grasp of `preset` (a `gk_preset` value) needs; 0 for an

@@ -28,6 +28,7 @@
 
 pub mod analysis;
 pub mod config;
+pub mod forces;
 pub mod grasp;
 pub mod matrices;
 pub mod object;
@@ -39,6 +40,8 @@ pub mod status;
 mod tests;
 #[cfg(test)]
 mod tests_config;
+#[cfg(test)]
+mod tests_forces;
 
 #[cfg(all(panic = "abort", not(test)))]
 #[panic_handler]

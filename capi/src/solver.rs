@@ -200,41 +200,67 @@ pub extern "C" fn gk_solver_load_matrices(
     object::finish(r, detail)
 }
 
+impl gk_resist {
+    /// The C value of a kernel status.
+    pub(crate) fn of(status: Resist) -> Self {
+        match status {
+            Resist::Resisted => gk_resist::GK_RESISTED,
+            Resist::CannotResist => gk_resist::GK_CANNOT_RESIST,
+            Resist::Solver(_) => gk_resist::GK_RESIST_SOLVER,
+            Resist::Inaccurate => gk_resist::GK_RESIST_INACCURATE,
+        }
+    }
+}
+
+/// Writes a cycle's lambda and tau to the caller's `(pointer, capacity)`
+/// arrays; `GK_ERR_BUFFER_TOO_SMALL` (nothing written) when one is short.
+pub(crate) fn write_lambda_tau(
+    f: &ContactForces<'_>,
+    lambda_out: (*mut f64, usize),
+    tau_out: (*mut f64, usize),
+) -> Result<(), gk_error_detail> {
+    let (lambda, tau) = (f.lambda(), f.tau());
+    for (need, (_, have)) in [(lambda.len(), lambda_out), (tau.len(), tau_out)] {
+        if have < need {
+            return Err(gk_error_detail::sizes(
+                gk_status::GK_ERR_BUFFER_TOO_SMALL,
+                need,
+                have,
+            ));
+        }
+    }
+    let out = object::doubles_mut(lambda_out.0, lambda.len())?;
+    out.iter_mut().zip(lambda).for_each(|(d, s)| *d = *s);
+    let out = object::doubles_mut(tau_out.0, tau.len())?;
+    out.iter_mut().zip(tau).for_each(|(d, s)| *d = *s);
+    Ok(())
+}
+
+/// The request's wrench: at most 6 doubles read (more is
+/// `GK_ERR_DIMENSION` on 'g'; the kernel checks the length against n_nu).
+pub(crate) fn wrench<'a>(p: *const f64, len: usize) -> Result<&'a [f64], gk_error_detail> {
+    let g = object::doubles(p, len.min(6))?;
+    if len > 6 {
+        let mut d = gk_error_detail::sizes(gk_status::GK_ERR_DIMENSION, 6, len);
+        d.matrix = u32::from('g');
+        return Err(d);
+    }
+    Ok(g)
+}
+
 fn answer(
     f: Result<ContactForces<'_>, Error>,
     req: &gk_resist_request,
 ) -> Result<gk_forces, gk_error_detail> {
     let f = f.map_err(|e| from_error(&e))?;
-    let (lambda, tau) = (f.lambda(), f.tau());
-    if req.lambda_len < lambda.len() {
-        let d = gk_error_detail::sizes(
-            gk_status::GK_ERR_BUFFER_TOO_SMALL,
-            lambda.len(),
-            req.lambda_len,
-        );
-        return Err(d);
-    }
-    if req.tau_len < tau.len() {
-        let d = gk_error_detail::sizes(gk_status::GK_ERR_BUFFER_TOO_SMALL, tau.len(), req.tau_len);
-        return Err(d);
-    }
-    let out = object::doubles_mut(req.lambda, lambda.len())?;
-    out.iter_mut().zip(lambda).for_each(|(d, s)| *d = *s);
-    let out = object::doubles_mut(req.tau, tau.len())?;
-    out.iter_mut().zip(tau).for_each(|(d, s)| *d = *s);
-    let resist = match f.status {
-        Resist::Resisted => gk_resist::GK_RESISTED,
-        Resist::CannotResist => gk_resist::GK_CANNOT_RESIST,
-        Resist::Solver(_) => gk_resist::GK_RESIST_SOLVER,
-        Resist::Inaccurate => gk_resist::GK_RESIST_INACCURATE,
-    };
+    write_lambda_tau(&f, (req.lambda, req.lambda_len), (req.tau, req.tau_len))?;
     Ok(gk_forces {
-        resist,
+        resist: gk_resist::of(f.status),
         lp: outcome_lp(Some(&f.lp)),
         has_margin: f.margin.is_some(),
         margin: f.margin.unwrap_or(f64::NAN),
-        l: lambda.len(),
-        n_q: tau.len(),
+        l: f.lambda().len(),
+        n_q: f.tau().len(),
     })
 }
 
@@ -251,12 +277,7 @@ pub extern "C" fn gk_solver_resist(
 ) -> gk_status {
     let r = object::check_ptr(out).and_then(|()| {
         let req = object::read(request)?;
-        let g = object::doubles(req.wrench, req.wrench_len.min(6))?;
-        if req.wrench_len > 6 {
-            let mut d = gk_error_detail::sizes(gk_status::GK_ERR_DIMENSION, 6, req.wrench_len);
-            d.matrix = u32::from('g');
-            return Err(d);
-        }
+        let g = wrench(req.wrench, req.wrench_len)?;
         let v = with_solver(
             solver,
             |s| answer(s.resist(g, req.budget), &req),

@@ -59,10 +59,14 @@ pub enum gk_status {
     GK_ERR_BAD_SETTING = 22,
     /// An argument out of its documented range (a force budget).
     GK_ERR_BAD_ARGUMENT = 23,
-    /// `gk_solver_resist` before a grasp was loaded.
+    /// `gk_solver_resist` or `gk_solver_forces` before a grasp was loaded.
     GK_ERR_NOT_LOADED = 24,
     /// A wrench row out of range or repeated (`row`).
     GK_ERR_BAD_ROW = 25,
+    /// A safety factor, force limit or torque limit out of range
+    /// (`gk_solver_forces`): `contact` or `joint` names the entry, `setting`
+    /// the list ("safety", "f_min", "f_max", "tau_max").
+    GK_ERR_BAD_LIMIT = 26,
     /// A kernel error this version of the header does not name.
     GK_ERR_UNKNOWN = 99,
 }
@@ -316,6 +320,11 @@ pub fn from_error(e: &Error) -> gk_error_detail {
             d.row = one_based(row);
             d
         }
+        Error::BadLimit { place: p, name } => {
+            let mut d = gk_error_detail::of(S::GK_ERR_BAD_LIMIT);
+            place(&mut d, p);
+            d.named(name)
+        }
         _ => gk_error_detail::of(S::GK_ERR_UNKNOWN),
     }
 }
@@ -349,6 +358,7 @@ pub extern "C" fn gk_status_str(status: u32) -> *const c_char {
         23 => c"an argument is out of range",
         24 => c"no grasp is loaded",
         25 => c"a wrench row is out of range or repeated",
+        26 => c"a safety factor, force limit or torque limit is out of range",
         99 => c"a kernel error this header does not name",
         _ => c"unknown status",
     };
