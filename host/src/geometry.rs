@@ -163,6 +163,7 @@ pub(crate) fn grasp(
         if let Some(w) = outward(i, &contact, &grasp.object_origin) {
             warnings.push(w);
         }
+        warnings.extend(torsionless(i, c));
         // The kernel checks the contact when it is pushed: a bad value is
         // named by its key, a full grasp by its table.
         grasp.push_contact(contact).map_err(|e| match e {
@@ -183,6 +184,30 @@ pub(crate) fn grasp(
             })?;
     }
     Ok((grasp, warnings))
+}
+
+/// A warning when contact `i` is a soft finger with torsion 0 (written, or
+/// the default): its cone is degenerate (`grasp_kernel::cone`), with the
+/// two torsion rows m_n >= d and -m_n >= d in LP2, which sum to 0 >= 2 d,
+/// so LP2's d* is at most 0 and neither frictional form closure nor force
+/// closure can hold, whatever the rest of the grasp. Legal (the program is solved as written), but almost
+/// always a `torsion` left out.
+pub(crate) fn torsionless(i: usize, c: &ContactSpec) -> Option<String> {
+    let zero = c.torsion.unwrap_or(0.0) == 0.0;
+    (c.model.model() == ContactModel::SF && zero).then(|| {
+        format!(
+            "contact {}: an SF contact with torsion = 0{}: its torsional moment \
+             is held at 0, so LP2's d* is at most 0 and neither frictional form \
+             closure nor force closure can hold; give `torsion`, or use \
+             model = \"HF\"",
+            i + 1,
+            if c.torsion.is_none() {
+                " (the default)"
+            } else {
+                ""
+            }
+        )
+    })
 }
 
 /// A warning when contact `i`'s normal points away from the object origin,

@@ -70,7 +70,11 @@ pub(crate) fn source(src: Src<'_>, t: &Tables<'_>) -> Result<Built, FixtureError
                 contacts: friction,
             },
             None,
-            Vec::new(),
+            t.contacts
+                .iter()
+                .enumerate()
+                .filter_map(|(i, c)| geometry::torsionless(i, c))
+                .collect(),
         ));
     }
     let (grasp, warnings) = geometry::grasp(src, t.space, t.object_origin, t.contacts, t.joints)?;

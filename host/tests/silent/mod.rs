@@ -377,3 +377,67 @@ fn verdicts_say_what_they_mean_and_why_not() {
         .unwrap();
     assert!(fc.contains("no: no frictional form closure"), "{fc}");
 }
+
+#[test]
+fn an_sf_contact_without_torsion_warns_naming_the_contact() {
+    // BASE's contact 2 is SF with torsion 0.1: no warning. Without it (the
+    // default 0) or with torsion = 0 written, LP2's torsion rows m_n >= d
+    // and -m_n >= d force d* <= 0: a warning, and frictional form closure
+    // fails (with 0.1 it holds).
+    let (code, out, err, _) = analyze("sf-torsion", BASE, &[]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(!err.contains("torsion"), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["force_closure"]["frictional_form_closure"], true, "{out}");
+    for (name, text, default) in [
+        (
+            "sf-no-torsion",
+            BASE.replacen("torsion = 0.1\n", "", 1),
+            true,
+        ),
+        (
+            "sf-torsion-0",
+            BASE.replacen("torsion = 0.1", "torsion = 0.0", 1),
+            false,
+        ),
+    ] {
+        let (code, out, err, _) = analyze(name, &text, &[]);
+        assert_eq!(code, Some(0), "{err}");
+        let want = "warning: contact 2: an SF contact with torsion = 0";
+        assert!(err.contains(want), "{err}");
+        assert_eq!(err.contains("(the default)"), default, "{err}");
+        assert!(!err.contains("contact 1"), "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let w = v["warnings"].as_array().expect("warnings");
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert_eq!(
+            v["force_closure"]["frictional_form_closure"], false,
+            "{out}"
+        );
+        assert!(
+            v["force_closure"]["d_lp2"].as_f64().unwrap() <= 0.0,
+            "{out}"
+        );
+    }
+    // A fixture of matrices warns too: one SF contact at the origin with
+    // frame (x, y, z), G its four unit wrenches.
+    let text = r#"name = "m-sf"
+space = "spatial"
+
+[[contact]]
+model = "SF"
+mu = 0.5
+
+[matrices]
+G = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0],
+     [0.0, 0.0, 0.0, 1.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]]
+"#;
+    let (code, out, err, _) = analyze("m-sf-no-torsion", text, &[]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        err.contains("warning: contact 1: an SF contact with torsion = 0 (the default)"),
+        "{err}"
+    );
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["warnings"].as_array().map(Vec::len), Some(1), "{out}");
+}
