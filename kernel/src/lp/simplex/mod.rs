@@ -353,7 +353,7 @@ impl SimplexResult {
 /// holds the tableau (rows x variables) and, after it, the scaled rows the
 /// certification keeps (each row one entry and its non-zeros twice, or its
 /// n entries when that is fewer: [`stored_len`]), and per-variable and
-/// per-row data for `L` lines (variables + rows must fit): `8 T + 105 L`
+/// per-row data for `L` lines (variables + rows must fit): `8 T + 97 L`
 /// bytes in `f64` and a few words. A program of m rows of n variables fits
 /// when `T >=` [`program_entries`] of its rows, any program of that shape
 /// when `T >=` [`dense_entries`]`(m, n)`; a row that does not fit is an
@@ -375,12 +375,16 @@ pub struct SimplexWorkspace<const T: usize, const L: usize, R: Real = f64> {
     tab: Tableau<T, L, R>,
     scale: Scaling<L, R>,
     cert: Certify<L>,
-    price: Pricing<L, R>,
-    /// Per line: how far its bounds are widened (see "Perturbation"),
-    /// while Phase II is perturbed (`perturb` zeroes it first). While the
-    /// program is being written, per variable: the largest |entry| of its
-    /// column in the rows added, read once by the solve's scaling.
-    shift: [R; L],
+    price: Pricing<L>,
+    /// One entry per line for whichever of three stages is running, as
+    /// they never overlap: while the program is written, per variable the
+    /// largest |entry| of its column in the rows added (read once, by the
+    /// solve's scaling); in Phase I, per live column its Phase I reduced
+    /// cost (recomputed every iteration); while Phase II is perturbed, per
+    /// line how far its bounds are widened (see "Perturbation"; `perturb`
+    /// zeroes it first, and Phase I costs are not computed until the
+    /// bounds are restored).
+    shared: [R; L],
     solved: bool,
     result: SimplexResult,
 }
@@ -407,9 +411,9 @@ struct Tableau<const T: usize, const L: usize, R: Real> {
     ncols: usize,
     row_var: [usize; L],
     col_var: [usize; L],
-    /// Per live column (the first n entries): its reduced cost. The entries
-    /// from n on are the ratio test's, one per row ([`Pricing`]'s `ratio`
-    /// lives there: n + m lines always fit).
+    /// Per live column (the first n entries): its reduced cost. From entry
+    /// n on, per row: its exact ratio in the current ratio test (+inf: no
+    /// block); n + m lines always fit.
     dj: [R; L],
     /// A pivot row, a checksum direction or a right-hand side.
     scratch: [R; L],
@@ -466,9 +470,7 @@ struct Certify<const L: usize> {
 
 /// Pricing and the ratio test.
 #[derive(Debug, Clone)]
-struct Pricing<const L: usize, R: Real> {
-    /// Per live column: its Phase I reduced cost.
-    cost1: [R; L],
+struct Pricing<const L: usize> {
     /// Per live column (the first n entries): rejected for its pivots
     /// until the next pivot. From entry n on, per row: an infeasible basic
     /// the current Phase I step makes feasible (see `long_step`).
@@ -532,10 +534,9 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
                 lu_k: 0,
             },
             price: Pricing {
-                cost1: [R::ZERO; L],
                 rejected: [false; L],
             },
-            shift: [R::ZERO; L],
+            shared: [R::ZERO; L],
             solved: false,
             result: SimplexResult::EMPTY,
         }

@@ -11,7 +11,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// tolerance, so that the ratios of a degenerate vertex are no longer
     /// all 0 and Dantzig's rule progresses.
     pub(super) fn perturb(&mut self, s: &SimplexSettings) {
-        for v in self.shift.iter_mut().take(self.prog.n + self.prog.m) {
+        for v in self.shared.iter_mut().take(self.prog.n + self.prog.m) {
             *v = R::ZERO;
         }
         for i in 0..self.prog.m {
@@ -28,7 +28,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             let quarter = R::from_f64(0.25);
             let w = quarter + quarter * frac;
             let d = w * s.ftol(if lo.is_finite() { lo } else { hi });
-            put(&mut self.shift, v, d);
+            put(&mut self.shared, v, d);
             put(&mut self.prog.lo, v, lo - d);
             put(&mut self.prog.hi, v, hi + d);
         }
@@ -39,12 +39,12 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     /// with it).
     pub(super) fn unperturb(&mut self) {
         for v in 0..self.prog.n + self.prog.m {
-            let d = at(&self.shift, v);
+            let d = at(&self.shared, v);
             if d != R::ZERO {
                 let (lo, hi) = (at(&self.prog.lo, v), at(&self.prog.hi, v));
                 put(&mut self.prog.lo, v, lo + d);
                 put(&mut self.prog.hi, v, hi - d);
-                put(&mut self.shift, v, R::ZERO);
+                put(&mut self.shared, v, R::ZERO);
             }
         }
         for k in 0..self.tab.ncols {

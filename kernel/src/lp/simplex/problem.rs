@@ -32,7 +32,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         for v in self.prog.c.iter_mut().take(n_vars) {
             *v = R::ZERO;
         }
-        for v in self.shift.iter_mut().take(n_vars) {
+        for v in self.shared.iter_mut().take(n_vars) {
             *v = R::ZERO;
         }
         self.scale.rows_in_band = true;
@@ -242,7 +242,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         // scaling starts from (see `in_band`). NaN fails `a < inf` too.
         let mut rmax = R::ZERO;
         let mut finite = true;
-        let Some(cm) = self.shift.get_mut(..n) else {
+        let Some(cm) = self.shared.get_mut(..n) else {
             return Err(Error::Capacity {
                 item: Item::LpColumns,
                 needed: n,

@@ -39,13 +39,13 @@ pub(super) struct Entering<R: Real = f64> {
 }
 
 impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
-    /// Phase I costs into `cost1`: the sum of the tableau rows of the
+    /// Phase I costs into `shared`: the sum of the tableau rows of the
     /// infeasible basics, signed. Returns whether any basic is infeasible.
     #[inline(always)]
     pub(super) fn phase1_costs(&mut self, s: &SimplexSettings) -> bool {
         let (n, nc) = (self.prog.n, self.tab.ncols);
         let mut phase1 = false;
-        if let Some(c1) = self.price.cost1.get_mut(..nc) {
+        if let Some(c1) = self.shared.get_mut(..nc) {
             for v in c1.iter_mut() {
                 *v = R::ZERO;
             }
@@ -55,7 +55,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             if w != R::ZERO {
                 phase1 = true;
                 let row = self.tab.cells.get(i * n..i * n + nc).unwrap_or(&[]);
-                if let Some(c1) = self.price.cost1.get_mut(..nc) {
+                if let Some(c1) = self.shared.get_mut(..nc) {
                     for (c, &a) in c1.iter_mut().zip(row) {
                         *c += w * a;
                     }
@@ -63,6 +63,13 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
             }
         }
         phase1
+    }
+
+    /// Whether any basic is infeasible (the test of
+    /// [`phase1_costs`](Self::phase1_costs) without its costs, for a
+    /// perturbed Phase II, whose widened bounds `shared` holds).
+    pub(super) fn any_infeasible(&self, s: &SimplexSettings) -> bool {
+        (0..self.prog.m).any(|i| self.infeasibility(i, s) != R::ZERO)
     }
 
     /// Pricing: the entering column (Dantzig's largest |reduced cost|, or
@@ -97,11 +104,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         bland: bool,
         otol: impl Fn(usize) -> R,
     ) -> (Option<Entering<R>>, bool) {
-        let costs = if phase1 {
-            &self.price.cost1
-        } else {
-            &self.tab.dj
-        };
+        let costs = if phase1 { &self.shared } else { &self.tab.dj };
         let mut enter: Option<Entering<R>> = None;
         let mut skipped = false;
         for k in 0..self.tab.ncols {

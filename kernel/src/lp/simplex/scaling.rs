@@ -84,7 +84,7 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
     pub(super) fn in_band(&self) -> bool {
         self.scale.rows_in_band
             && !self
-                .shift
+                .shared
                 .get(..self.prog.n)
                 .unwrap_or(&[])
                 .iter()

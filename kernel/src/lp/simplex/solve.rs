@@ -158,7 +158,14 @@ impl<const T: usize, const L: usize, R: Real> SimplexWorkspace<T, L, R> {
         // ratio test keeps every basic within its bound plus tolerance, so
         // only a rebuild or restored bounds can make it infeasible again (and
         // the certification re-checks every bound before an outcome).
-        let phase1 = !run.feasible && self.phase1_costs(s);
+        // While perturbed, `shared` holds the widened bounds: an infeasible
+        // basic restores them before any Phase I cost is written there.
+        let phase1 = !run.feasible
+            && if run.perturbed {
+                self.any_infeasible(s)
+            } else {
+                self.phase1_costs(s)
+            };
         run.feasible = !phase1;
         if phase1 && run.perturbed {
             // The widened bounds are for Phase II's degenerate vertices.
