@@ -811,8 +811,11 @@ typedef struct {
 } gk_basis_shape;
 
 /**
- * Every setting of the kernel, with the defaults of SPEC.md section 5
- * (`gk_config_default`). Tolerances are relative as documented there.
+ * Every setting of the kernel, with its default as `gk_config_default`
+ * writes it (the kernel's `Config::DEFAULT`: `Settings` in
+ * kernel/src/config.rs, `ConeSettings` in kernel/src/closure/cone.rs,
+ * `SimplexSettings` in kernel/src/lp/simplex/mod.rs, where each
+ * tolerance's use is documented).
  */
 typedef struct {
   /**
@@ -868,11 +871,12 @@ typedef struct {
    */
   double pivot_tol;
   /**
-   * Simplex: degenerate pivots before Bland's rule (0: always Bland).
+   * Simplex: degenerate pivots before Bland's rule (default 64; 0: always
+   * Bland).
    */
   uint32_t bland_after;
   /**
-   * Simplex: iterations allowed per (rows + variables), >= 1.
+   * Simplex: iterations allowed per (rows + variables), >= 1 (default 20).
    */
   uint32_t pivot_limit_factor;
 } gk_config;
@@ -1019,9 +1023,9 @@ size_t gk_analyzer_size(uint32_t preset);
 size_t gk_analyzer_align(uint32_t preset);
 
 /**
- * Places an analyzer of `preset` with the default configuration (SPEC.md
- * section 5) into the caller's `mem` of `size` bytes; `*out` is the
- * handle (the address of `mem`).
+ * Places an analyzer of `preset` with the default configuration (that of
+ * `gk_config_default`) into the caller's `mem` of `size` bytes; `*out` is
+ * the handle (the address of `mem`).
  * On error `*detail` (when non-NULL) says why: for a too-small or
  * misaligned `mem`, `expected` is the size or alignment needed.
  */
@@ -1065,7 +1069,8 @@ gk_status gk_analyzer_basis(gk_analyzer *analyzer,
                             gk_error_detail *detail);
 
 /**
- * Writes the default configuration (SPEC.md section 5) to `*out`.
+ * Writes the default configuration (the kernel's `Config::DEFAULT`; each
+ * field's default is listed at `gk_config`) to `*out`.
  */
 gk_status gk_config_default(gk_config *out);
 

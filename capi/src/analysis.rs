@@ -236,9 +236,9 @@ pub extern "C" fn gk_analyzer_align(preset: u32) -> usize {
     size_align(preset).1
 }
 
-/// Places an analyzer of `preset` with the default configuration (SPEC.md
-/// section 5) into the caller's `mem` of `size` bytes; `*out` is the
-/// handle (the address of `mem`).
+/// Places an analyzer of `preset` with the default configuration (that of
+/// `gk_config_default`) into the caller's `mem` of `size` bytes; `*out` is
+/// the handle (the address of `mem`).
 /// On error `*detail` (when non-NULL) says why: for a too-small or
 /// misaligned `mem`, `expected` is the size or alignment needed.
 #[unsafe(no_mangle)]

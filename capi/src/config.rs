@@ -1,6 +1,6 @@
 //! The configuration of an analyzer or a solver (the kernel's `Config`:
-//! numeric tolerances, friction-cone linearisation, simplex settings; SPEC.md
-//! section 5) and the rows of a partial form-closure test.
+//! numeric tolerances, friction-cone linearisation, simplex settings;
+//! defaults `Config::DEFAULT`) and the rows of a partial form-closure test.
 //!
 //! Start from `gk_config_default`, change the fields you need, then
 //! `gk_analyzer_set_config` / `gk_solver_set_config`: the whole
@@ -25,8 +25,11 @@ pub enum gk_cone_approximation {
     GK_CONE_CIRCUMSCRIBED = 2,
 }
 
-/// Every setting of the kernel, with the defaults of SPEC.md section 5
-/// (`gk_config_default`). Tolerances are relative as documented there.
+/// Every setting of the kernel, with its default as `gk_config_default`
+/// writes it (the kernel's `Config::DEFAULT`: `Settings` in
+/// kernel/src/config.rs, `ConeSettings` in kernel/src/closure/cone.rs,
+/// `SimplexSettings` in kernel/src/lp/simplex/mod.rs, where each
+/// tolerance's use is documented).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct gk_config {
@@ -56,9 +59,10 @@ pub struct gk_config {
     pub optimality_rel: f64,
     /// Simplex: smallest pivot accepted (default 1e-9).
     pub pivot_tol: f64,
-    /// Simplex: degenerate pivots before Bland's rule (0: always Bland).
+    /// Simplex: degenerate pivots before Bland's rule (default 64; 0: always
+    /// Bland).
     pub bland_after: u32,
-    /// Simplex: iterations allowed per (rows + variables), >= 1.
+    /// Simplex: iterations allowed per (rows + variables), >= 1 (default 20).
     pub pivot_limit_factor: u32,
 }
 
@@ -131,7 +135,8 @@ impl gk_config {
     }
 }
 
-/// Writes the default configuration (SPEC.md section 5) to `*out`.
+/// Writes the default configuration (the kernel's `Config::DEFAULT`; each
+/// field's default is listed at `gk_config`) to `*out`.
 #[unsafe(no_mangle)]
 pub extern "C" fn gk_config_default(out: *mut gk_config) -> gk_status {
     object::finish(

@@ -7,8 +7,8 @@
 //! # Primitive wrenches
 //!
 //! Contact i's primitive wrenches are w_ik = G_i s_ik, with G_i its columns
-//! of G and s_ik the generators of its linearised friction cone (SPEC.md
-//! section 5, [`grasp_kernel::cone::generators`]; normal component 1):
+//! of G and s_ik the generators of its linearised friction cone
+//! ([`grasp_kernel::cone::generators`]; normal component 1):
 //! PwoF the normal alone, HF the n_g generators (28.43), SF the n_g
 //! tangential generators and the two torsion generators (28.44), planar HF
 //! (1, +-mu). Every moment component is divided by the characteristic length

@@ -1,4 +1,4 @@
-//! The kernel's one configuration: every tolerance (SPEC.md section 5), the
+//! The kernel's one configuration: every tolerance ([`Settings`]), the
 //! friction-cone linearisation (28.43–28.47) and the simplex's settings,
 //! validated once when it is set on a front-door type
 //! ([`crate::Analyzer::set_config`], [`crate::ContactForceSolver::set_config`]).
@@ -15,7 +15,7 @@ const F32_RANK_TOL: f64 = 1024.0 * f32::EPSILON as f64;
 /// `f32` closed-ness tolerance of d*: 2^10 `f32::EPSILON`.
 const F32_CLOSED_TOL: f64 = 1024.0 * f32::EPSILON as f64;
 
-/// Tolerances of the geometric and rank tests (SPEC.md section 5).
+/// Tolerances of the geometric and rank tests (defaults: [`Settings::DEFAULT`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Settings {
     /// A normal, tangent or axis must have length 1 to within this (default 1e-6).

@@ -2,7 +2,7 @@
 //! (28.43, 28.44), face normals F_i with F_i lambda_i >= 0 (28.45), the exact
 //! planar cone (28.47), the composite F (28.46) and e, E.
 //!
-//! Conventions (SPEC.md section 5), for lambda_i in the contact frame
+//! Conventions, for lambda_i in the contact frame
 //! (f_n, f_t, f_o[, m_n]):
 //! - HF generators s_k = (1, mu cos(2 pi k / n_g), mu sin(2 pi k / n_g)),
 //!   k = 1..n_g; circumscribed cones use mu / cos(pi / n_g).

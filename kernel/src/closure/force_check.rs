@@ -9,8 +9,8 @@
 //!
 //! with the rows rebuilt from G, F (28.45, 28.46) and J, never from a simplex
 //! tableau; e (and E^T) select the normal component of each contact, the
-//! first of its block in lambda (contact-frame order (n, t, o), SPEC.md
-//! section 5). Each row `a^T x (rel) b` contributes
+//! first of its block in lambda (contact-frame order (n, t, o), see
+//! [`crate::cone`]). Each row `a^T x (rel) b` contributes
 //! `violation / (1 + sum_k |a_k x_k| + |b|)` and a check returns the largest
 //! (NaN counts as infinite). The Approximate Force Closure Test accepts its
 //! own LP2 and LP3 points only when this is at most

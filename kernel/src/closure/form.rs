@@ -21,7 +21,7 @@
 //!    not closed. LP1 is always feasible (lambda = 0, d = 0) and bounded
 //!    (n_c d <= 1^T lambda <= n_c gives d <= 1), so 0 <= d* <= 1.
 //!
-//! LP1 is solved in an equivalent form (SPEC.md section 5 allows it): with
+//! LP1 is solved in an equivalent form: with
 //! `mu = lambda - 1 d`, (28.38) becomes the bound `mu >= 0` and the program is
 //! `max d` s.t. `G_n mu + (G_n 1) d = 0`, `1^T mu + n_c d <= n_c`, `mu >= 0`,
 //! `d >= 0`. The map `(lambda, d) -> (lambda - 1 d, d)` is a bijection of the

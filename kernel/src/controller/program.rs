@@ -14,7 +14,7 @@
 //!          e lambda <= budget                                   (margin only)
 //! ```
 //!
-//! The cone with mu / s and b upsilon / s is the cone of SPEC.md section 5
+//! The cone with mu / s and b upsilon / s is the cone of [`crate::cone`]
 //! with the tangential and torsional components scaled: lambda_i lies in
 //! the linearised cone of (mu / s, upsilon / s) exactly when
 //! D_s lambda_i = (lambda_n, s lambda_t, s lambda_o, s m_n) lies in that of
