@@ -117,9 +117,9 @@ fn exact_text(e: &ExactClosure) -> String {
         None => "no bracket solved: rank G < n_nu, or n_g = 8 exceeds the capacity".to_string(),
     };
     format!(
-        "exact cones: frictional form closure {}, force closure {} ({bracket})
-           meaning: the same tests for Coulomb's quadratic cones, proved by LP2 with the          inscribed cone (closed) or the circumscribed cone (not closed), n_g refined 8, 16, 32, 64
-",
+        "exact cones: frictional form closure {}, force closure {} ({bracket})\n\
+         \x20 meaning: the same tests for Coulomb's quadratic cones, proved by LP2 with the \
+         inscribed cone (closed) or the circumscribed cone (not closed), n_g refined 8, 16, 32, 64\n",
         e.frictional_form_closure, e.force_closure,
     )
 }
