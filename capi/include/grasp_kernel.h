@@ -30,22 +30,22 @@
 /**
  * Bytes of an analyzer at `GK_PRESET_SMALL`.
  */
-#define GK_ANALYZER_SMALL_SIZE 55400
+#define GK_ANALYZER_SMALL_SIZE 54592
 
 /**
  * Bytes of an analyzer at `GK_PRESET_SHIPPED`.
  */
-#define GK_ANALYZER_SHIPPED_SIZE 461616
+#define GK_ANALYZER_SHIPPED_SIZE 458736
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SMALL`.
  */
-#define GK_SOLVER_SMALL_SIZE 41656
+#define GK_SOLVER_SMALL_SIZE 40848
 
 /**
  * Bytes of a contact-force solver at `GK_PRESET_SHIPPED`.
  */
-#define GK_SOLVER_SHIPPED_SIZE 294976
+#define GK_SOLVER_SHIPPED_SIZE 292096
 
 /**
  * Alignment of a grasp (both presets).

@@ -15,13 +15,13 @@ pub const GK_GRASP_SMALL_SIZE: usize = 1240;
 /// Bytes of a grasp at `GK_PRESET_SHIPPED`.
 pub const GK_GRASP_SHIPPED_SIZE: usize = 3768;
 /// Bytes of an analyzer at `GK_PRESET_SMALL`.
-pub const GK_ANALYZER_SMALL_SIZE: usize = 55400;
+pub const GK_ANALYZER_SMALL_SIZE: usize = 54592;
 /// Bytes of an analyzer at `GK_PRESET_SHIPPED`.
-pub const GK_ANALYZER_SHIPPED_SIZE: usize = 461616;
+pub const GK_ANALYZER_SHIPPED_SIZE: usize = 458736;
 /// Bytes of a contact-force solver at `GK_PRESET_SMALL`.
-pub const GK_SOLVER_SMALL_SIZE: usize = 41656;
+pub const GK_SOLVER_SMALL_SIZE: usize = 40848;
 /// Bytes of a contact-force solver at `GK_PRESET_SHIPPED`.
-pub const GK_SOLVER_SHIPPED_SIZE: usize = 294976;
+pub const GK_SOLVER_SHIPPED_SIZE: usize = 292096;
 /// Alignment of a grasp (both presets).
 pub const GK_GRASP_ALIGN: usize = 8;
 /// Alignment of an analyzer (both presets).

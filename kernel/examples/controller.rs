@@ -20,7 +20,7 @@ use grasp_kernel::caps::{GraspOf, Small};
 use grasp_kernel::{Contact, ContactForceSolver, ContactModel, Error, Joint, Resist, Space};
 
 /// The solver a controller keeps for the whole run: zero-initialised at
-/// compile time, about 42 KB of `.bss`.
+/// compile time, about 41 KB of `.bss`.
 static SOLVER: Mutex<RefCell<ContactForceSolver<Small>>> =
     Mutex::new(RefCell::new(ContactForceSolver::new()));
 
