@@ -2,10 +2,14 @@
 """Compares capi/examples/grip.c's "key value" lines with the `forces` object
 of `grasp forces --json` for the same three cycles: the status and the
 blocking families exactly, grip, margin, lambda, tau and the friction use
-to 1e-9 (1 + |value|); a value the JSON writes as null must be "null".
+to GK_TOL (1 + |value|), 1e-9 unless set (the f32 library's run uses
+1e-5); a value the JSON writes as null must be "null".
 Usage: capi-compare-forces.py GRIP_OUTPUT GRIP_JSON TORQUE_JSON MARGIN_JSON"""
 import json
+import os
 import sys
+
+TOL = float(os.environ.get("GK_TOL", "1e-9"))
 
 lines = [line.split(" ", 1) for line in open(sys.argv[1]).read().splitlines()]
 runs = {
@@ -34,7 +38,7 @@ def same(key, want, got):
     elif isinstance(want, str):
         ok = got == want
     else:
-        ok = got != "null" and abs(float(got) - want) <= 1e-9 * (1 + abs(want))
+        ok = got != "null" and abs(float(got) - want) <= TOL * (1 + abs(want))
     if not ok:
         bad.append("%s: C %s, grasp forces %s" % (key, got, want))
 

@@ -3,10 +3,14 @@
 `grasp analyze --json`: counts and flags exactly, d* to 1e-9 (absolute).
 Keys "partial.K" are compared with the JSON of the same fixture analysed
 with `[analysis] rows = [1, 2, 3]`.
+The tolerance is GK_TOL (default 1e-9; the f32 library's run uses 1e-5).
 Usage: capi-compare.py EXAMPLE1_OUTPUT ANALYZE_JSON PARTIAL_JSON"""
 import json
 import math
+import os
 import sys
+
+TOL = float(os.environ.get("GK_TOL", "1e-9"))
 
 c = dict(line.split(" ", 1) for line in open(sys.argv[1]).read().splitlines())
 full = json.load(open(sys.argv[2]))
@@ -30,7 +34,7 @@ def rust(key):
 
 bad = []
 for key, text in c.items():
-    if key.startswith(("bad.", "basis.", "bad_config.")):
+    if key.startswith(("bad.", "basis.", "bad_config.", "scalar_bits")):
         continue
     want = rust(key)
     if want is None or text == "null":
@@ -38,7 +42,7 @@ for key, text in c.items():
     elif isinstance(want, bool):
         ok = text == ("true" if want else "false")
     elif key in REAL:
-        ok = math.isclose(float(text), float(want), rel_tol=0, abs_tol=1e-9)
+        ok = math.isclose(float(text), float(want), rel_tol=0, abs_tol=TOL)
     else:
         ok = int(text) == want
     if not ok:

@@ -6,7 +6,9 @@
 # nullities, classes, verdicts exactly; d_lp2 and lp3_d to 1e-9), also with
 # partial form closure on rows 1-3, and grip's three gk_solver_forces cycles
 # with `grasp forces --json` (statuses and blocking limits exactly, the
-# numbers to 1e-9). Prints both controllers' cycle times.
+# numbers to 1e-9); then the same two programs against the library built
+# in f32 (feature f32, GK_F32 defined), to 1e-5. Prints both controllers'
+# cycle times.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=target/capi-examples
@@ -62,6 +64,18 @@ weight=(--wrench 0,-4.905,0,0,0,0 --json)
 ./target/release/grasp forces "$cube" "${weight[@]}" --objective margin --budget 2 > "$out/margin.json"
 python3 scripts/capi-compare-forces.py "$out/grip.txt" "$out/grip.json" "$out/torque.json" "$out/margin.json"
 grep '^bad\.' "$out/grip.txt"
+
+echo "-- the f32 library (cargo feature f32, GK_F32 in C) against the same runs, to 1e-5"
+cargo build --release -q -p grasp-capi --features f32 --target-dir target/capi-f32
+lib32=target/capi-f32/release/libgrasp_capi.a
+for ex in example1 grip; do
+  gcc -std=c11 -O2 -DGK_F32 "${flags[@]}" "capi/examples/$ex.c" "$lib32" "${link[@]}" -o "$out/$ex-f32"
+  "$out/$ex-f32" > "$out/$ex-f32.txt"
+done
+grep -q '^scalar_bits 32$' "$out/grip-f32.txt"
+grep -q '^scalar_bits 64$' "$out/grip.txt"
+GK_TOL=1e-5 python3 scripts/capi-compare.py "$out/example1-f32.txt" "$out/example1.json" "$out/example1-rows.json"
+GK_TOL=1e-5 python3 scripts/capi-compare-forces.py "$out/grip-f32.txt" "$out/grip.json" "$out/torque.json" "$out/margin.json"
 
 echo "-- controllers (sanitized run, then timing without sanitizers)"
 "$out/controller" > /dev/null

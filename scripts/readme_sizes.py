@@ -20,7 +20,14 @@ def grouped(n):
 
 def rows_wanted(tables, header):
     sizes = {k: int(v) for k, v in re.findall(r"^\| `([^`]+)` \| (\d+) \|$", tables, re.M)}
-    defs = {k: int(v) for k, v in re.findall(r"#define (GK_\w+_SIZE) (\d+)", header)}
+    # The f64 build's constants, then the f32 build's (`#if defined(GK_F32)`).
+    f32_blocks = re.findall(r"#if defined\(GK_F32\)\n(.*?)#endif", header, re.S)
+    f64_blocks = re.findall(r"#if !defined\(GK_F32\)\n(.*?)#endif", header, re.S)
+    defs, defs32 = ({
+        k: int(v)
+        for block in blocks
+        for k, v in re.findall(r"#define (GK_\w+_SIZE) (\d+)", block)
+    } for blocks in (f64_blocks, f32_blocks))
     want = []
     for preset in ("Shipped", "Small"):
         # | `caps::Shipped` (the CLI's) | 16 | 32 | 8 | 467,728 B (its solver included) | 301,088 B |
@@ -37,9 +44,16 @@ def rows_wanted(tables, header):
         ("analyzer (`GK_ANALYZER_*_SIZE`, its solver included)", "ANALYZER"),
         ("contact-force solver (`GK_SOLVER_*_SIZE`)", "SOLVER"),
     ):
-        row = re.compile(r"^(\| " + re.escape(label) + r" \| )[\d,]+( \| )[\d,]+( \|)$", re.M)
-        small, shipped = defs[f"GK_{name}_SMALL_SIZE"], defs[f"GK_{name}_SHIPPED_SIZE"]
-        want.append((f"C API {name.lower()} row", row, (grouped(small), grouped(shipped))))
+        row = re.compile(
+            r"^(\| " + re.escape(label) + r" \| )[\d,]+( \| )[\d,]+( \| )[\d,]+( \| )[\d,]+( \|)$",
+            re.M,
+        )
+        values = tuple(
+            grouped(d[f"GK_{name}_{preset}_SIZE"])
+            for d in (defs, defs32)
+            for preset in ("SMALL", "SHIPPED")
+        )
+        want.append((f"C API {name.lower()} row", row, values))
     return want
 
 
@@ -54,15 +68,19 @@ def main():
     header = open("capi/include/grasp_kernel.h").read()
     missing, stale = [], []
     wanted = rows_wanted(args[0], header)
-    for name, row, (x, y) in wanted:
+    for name, row, values in wanted:
         found = row.findall(readme)
         if len(found) != 1:
             missing.append(f"{name}: found {len(found)} times in README.md, expected once")
             continue
         line = row.search(readme).group(0)
-        fresh = row.sub(lambda m: m.group(1) + x + m.group(2) + y + m.group(3), readme)
+        # The row's fixed text (groups 1..) around the values, in order.
+        fresh = row.sub(
+            lambda m: "".join(g + v for g, v in zip(m.groups(), values)) + m.groups()[-1],
+            readme,
+        )
         if fresh != readme:
-            stale.append(f"{name}: README has `{line}`, the sizes are {x} and {y}")
+            stale.append(f"{name}: README has `{line}`, the sizes are {', '.join(values)}")
         readme = fresh
     if missing:
         sys.exit("\n".join(missing))

@@ -109,6 +109,7 @@ int main(void) {
         return 1;
     }
 
+    printf("scalar_bits %u\n", gk_scalar_bits());
     const double weight[6] = {0.0, -4.905, 0.0, 0.0, 0.0, 0.0};
     double lambda[8], tau[2], usage[2];
     const double tau_max[2] = {7.0, 7.0};

@@ -17,35 +17,89 @@
 #include <stdint.h>
 #include <stdlib.h>
 
+#if !defined(GK_F32)
 /**
- * Bytes of a grasp at `GK_PRESET_SMALL`.
+ * Bytes of a grasp at `GK_PRESET_SMALL` (f64 build).
  */
 #define GK_GRASP_SMALL_SIZE 1240
+#endif
 
+#if defined(GK_F32)
 /**
- * Bytes of a grasp at `GK_PRESET_SHIPPED`.
+ * Bytes of a grasp at `GK_PRESET_SMALL` (f32 build: GK_F32).
+ */
+#define GK_GRASP_SMALL_SIZE 728
+#endif
+
+#if !defined(GK_F32)
+/**
+ * Bytes of a grasp at `GK_PRESET_SHIPPED` (f64 build).
  */
 #define GK_GRASP_SHIPPED_SIZE 3768
+#endif
 
+#if defined(GK_F32)
 /**
- * Bytes of an analyzer at `GK_PRESET_SMALL`.
+ * Bytes of a grasp at `GK_PRESET_SHIPPED` (f32 build: GK_F32).
+ */
+#define GK_GRASP_SHIPPED_SIZE 2152
+#endif
+
+#if !defined(GK_F32)
+/**
+ * Bytes of an analyzer at `GK_PRESET_SMALL` (f64 build).
  */
 #define GK_ANALYZER_SMALL_SIZE 54592
+#endif
 
+#if defined(GK_F32)
 /**
- * Bytes of an analyzer at `GK_PRESET_SHIPPED`.
+ * Bytes of an analyzer at `GK_PRESET_SMALL` (f32 build: GK_F32).
+ */
+#define GK_ANALYZER_SMALL_SIZE 30432
+#endif
+
+#if !defined(GK_F32)
+/**
+ * Bytes of an analyzer at `GK_PRESET_SHIPPED` (f64 build).
  */
 #define GK_ANALYZER_SHIPPED_SIZE 458736
+#endif
 
+#if defined(GK_F32)
 /**
- * Bytes of a contact-force solver at `GK_PRESET_SMALL`.
+ * Bytes of an analyzer at `GK_PRESET_SHIPPED` (f32 build: GK_F32).
+ */
+#define GK_ANALYZER_SHIPPED_SIZE 239528
+#endif
+
+#if !defined(GK_F32)
+/**
+ * Bytes of a contact-force solver at `GK_PRESET_SMALL` (f64 build).
  */
 #define GK_SOLVER_SMALL_SIZE 40848
+#endif
 
+#if defined(GK_F32)
 /**
- * Bytes of a contact-force solver at `GK_PRESET_SHIPPED`.
+ * Bytes of a contact-force solver at `GK_PRESET_SMALL` (f32 build: GK_F32).
+ */
+#define GK_SOLVER_SMALL_SIZE 23128
+#endif
+
+#if !defined(GK_F32)
+/**
+ * Bytes of a contact-force solver at `GK_PRESET_SHIPPED` (f64 build).
  */
 #define GK_SOLVER_SHIPPED_SIZE 292096
+#endif
+
+#if defined(GK_F32)
+/**
+ * Bytes of a contact-force solver at `GK_PRESET_SHIPPED` (f32 build: GK_F32).
+ */
+#define GK_SOLVER_SHIPPED_SIZE 155776
+#endif
 
 /**
  * Alignment of a grasp (both presets).
@@ -1226,6 +1280,12 @@ extern "C" {
 #endif // __cplusplus
 
 /**
+ * 64 when the library runs the kernel in `f64`, 32 in `f32` (the cargo
+ * feature `f32`; define `GK_F32` for it before including the header).
+ */
+uint32_t gk_scalar_bits(void);
+
+/**
  * Bytes an analyzer of `preset` needs; 0 for an unknown preset. Equal to
  * `GK_ANALYZER_SMALL_SIZE` / `GK_ANALYZER_SHIPPED_SIZE`.
  */
@@ -1284,7 +1344,9 @@ gk_status gk_analyzer_basis(gk_analyzer *analyzer,
 
 /**
  * Writes the default configuration (the kernel's `Config::DEFAULT`; each
- * field's default is listed at `gk_config`) to `*out`.
+ * field's default is listed at `gk_config`) to `*out`. In an `f32` build
+ * (`GK_F32`) it is the kernel's `Config::F32`, the defaults of an `f32`
+ * analyzer or solver: every tolerance a power of 2 times `FLT_EPSILON`.
  */
 gk_status gk_config_default(gk_config *out);
 

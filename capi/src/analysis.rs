@@ -10,7 +10,9 @@ use grasp_kernel::caps::{Capacity, Shipped, Small};
 use grasp_kernel::force::LpOutcome;
 use grasp_kernel::simplex::{SimplexResult, Status};
 use grasp_kernel::subspace::SubspaceBases;
-use grasp_kernel::{Analysis, Analyzer, Mat};
+use grasp_kernel::{Analysis, Analyzer, Mat, Real};
+
+use crate::Scalar;
 
 use crate::grasp::{GraspRef, gk_grasp, grasp_ref};
 use crate::matrices::{gk_matrices, with_matrices};
@@ -217,8 +219,8 @@ fn to_c(a: &Analysis) -> gk_analysis {
 
 fn size_align(preset: u32) -> (usize, usize) {
     match object::preset(preset) {
-        Ok(gk_preset::GK_PRESET_SMALL) => object::layout::<Analyzer<Small>>(),
-        Ok(gk_preset::GK_PRESET_SHIPPED) => object::layout::<Analyzer<Shipped>>(),
+        Ok(gk_preset::GK_PRESET_SMALL) => object::layout::<Analyzer<Small, crate::Scalar>>(),
+        Ok(gk_preset::GK_PRESET_SHIPPED) => object::layout::<Analyzer<Shipped, crate::Scalar>>(),
         Err(_) => (0, 0),
     }
 }
@@ -249,21 +251,19 @@ pub extern "C" fn gk_analyzer_init(
     out: *mut *mut gk_analyzer,
     detail: *mut gk_error_detail,
 ) -> gk_status {
-    let r = object::init_zeroed::<Analyzer<Small>, Analyzer<Shipped>, _>(
-        mem,
-        size,
-        preset,
-        Kind::Analyzer,
-        out,
-    );
+    let r = object::init_zeroed::<
+        Analyzer<Small, crate::Scalar>,
+        Analyzer<Shipped, crate::Scalar>,
+        _,
+    >(mem, size, preset, Kind::Analyzer, out);
     object::finish(r, detail)
 }
 
 /// Runs `f` on the analyzer behind `h` at its preset.
 pub(crate) fn with_analyzer<R>(
     h: *mut gk_analyzer,
-    small: impl FnOnce(&mut Analyzer<Small>) -> Result<R, gk_error_detail>,
-    shipped: impl FnOnce(&mut Analyzer<Shipped>) -> Result<R, gk_error_detail>,
+    small: impl FnOnce(&mut Analyzer<Small, crate::Scalar>) -> Result<R, gk_error_detail>,
+    shipped: impl FnOnce(&mut Analyzer<Shipped, crate::Scalar>) -> Result<R, gk_error_detail>,
 ) -> Result<R, gk_error_detail> {
     match object::tag(h.cast(), Kind::Analyzer)? {
         // SAFETY: `tag` checked an analyzer of this preset is there; the
@@ -345,7 +345,7 @@ pub struct gk_basis_shape {
 
 /// Copies basis `m` row-major into `len` doubles at `buf`.
 fn copy_basis<const W: usize>(
-    m: &Mat<W>,
+    m: &Mat<W, Scalar>,
     buf: *mut f64,
     len: usize,
 ) -> Result<gk_basis_shape, gk_error_detail> {
@@ -361,15 +361,15 @@ fn copy_basis<const W: usize>(
     let out = object::doubles_mut(buf, need)?;
     for (i, row) in out.chunks_exact_mut(cols.max(1)).enumerate() {
         for (j, x) in row.iter_mut().enumerate() {
-            *x = m.get(i, j);
+            *x = m.get(i, j).to_f64();
         }
     }
     Ok(gk_basis_shape { rows, cols })
 }
 
 fn basis<K: Capacity, const L2: usize, const Q2: usize>(
-    a: &Analyzer<K>,
-    s: &SubspaceBases<L2, Q2>,
+    a: &Analyzer<K, Scalar>,
+    s: &SubspaceBases<L2, Q2, Scalar>,
     (which, buf, len): (u32, *mut f64, usize),
 ) -> Result<gk_basis_shape, gk_error_detail> {
     if a.analysis().is_none() {

@@ -136,11 +136,16 @@ impl gk_config {
 }
 
 /// Writes the default configuration (the kernel's `Config::DEFAULT`; each
-/// field's default is listed at `gk_config`) to `*out`.
+/// field's default is listed at `gk_config`) to `*out`. In an `f32` build
+/// (`GK_F32`) it is the kernel's `Config::F32`, the defaults of an `f32`
+/// analyzer or solver: every tolerance a power of 2 times `FLT_EPSILON`.
 #[unsafe(no_mangle)]
 pub extern "C" fn gk_config_default(out: *mut gk_config) -> gk_status {
     object::finish(
-        object::write(out, gk_config::from_config(&Config::DEFAULT)),
+        object::write(
+            out,
+            gk_config::from_config(&Config::default_for::<crate::Scalar>()),
+        ),
         core::ptr::null_mut(),
     )
 }

@@ -5,7 +5,9 @@
 //! margin objective of this call with s = 1 and no limits.
 
 use grasp_kernel::controller::{Blocking, ForceRequest, Objective};
-use grasp_kernel::{ContactForces, Error, Resist};
+use grasp_kernel::{ContactForces, Error, Real, Resist};
+
+use crate::Scalar;
 
 use crate::analysis::{gk_lp, outcome_lp};
 use crate::object;
@@ -184,7 +186,7 @@ fn blocked_by(b: Option<Blocking>) -> u32 {
 }
 
 fn answer(
-    f: Result<ContactForces<'_>, Error>,
+    f: Result<ContactForces<'_, Scalar>, Error>,
     req: &gk_force_request,
 ) -> Result<gk_force_answer, gk_error_detail> {
     let f = f.map_err(|e| from_error(&e))?;
@@ -206,7 +208,7 @@ fn answer(
     let out = object::doubles_mut(req.friction_use, n_c)?;
     out.iter_mut()
         .zip(use_)
-        .for_each(|(d, s)| *d = s.unwrap_or(f64::NAN));
+        .for_each(|(d, s)| *d = s.map_or(f64::NAN, Scalar::to_f64));
     Ok(gk_force_answer {
         resist: gk_resist::of(f.status),
         lp: outcome_lp(Some(&f.lp)),
@@ -248,7 +250,8 @@ pub extern "C" fn gk_solver_forces(
 ) -> gk_status {
     let r = object::check_ptr(out).and_then(|()| {
         let req = object::read(request)?;
-        let g = crate::solver::wrench(req.wrench, req.wrench_len)?;
+        let (w, n) = crate::solver::wrench(req.wrench, req.wrench_len)?;
+        let g = w.get(..n).unwrap_or(&[]);
         // Limit arrays of more entries than any capacity has are refused
         // before they are read (a dimension error follows for any other
         // wrong length).

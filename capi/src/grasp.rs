@@ -6,8 +6,9 @@
 use core::ffi::c_void;
 
 use grasp_kernel::caps::{GraspOf, Shipped, Small};
-use grasp_kernel::{Contact, ContactModel, Grasp, Joint, JointKind, Space};
+use grasp_kernel::{Contact, ContactModel, Grasp, Joint, JointKind, Real, Space};
 
+use crate::Scalar;
 use crate::object::{self, Kind, gk_preset};
 use crate::status::{gk_error_detail, gk_status};
 
@@ -113,8 +114,8 @@ pub(crate) fn model(m: u32, contact: usize) -> Result<ContactModel, gk_error_det
 
 fn size_align(preset: u32) -> (usize, usize) {
     match object::preset(preset) {
-        Ok(gk_preset::GK_PRESET_SMALL) => object::layout::<GraspOf<Small>>(),
-        Ok(gk_preset::GK_PRESET_SHIPPED) => object::layout::<GraspOf<Shipped>>(),
+        Ok(gk_preset::GK_PRESET_SMALL) => object::layout::<GraspOf<Small, crate::Scalar>>(),
+        Ok(gk_preset::GK_PRESET_SHIPPED) => object::layout::<GraspOf<Shipped, crate::Scalar>>(),
         Err(_) => (0, 0),
     }
 }
@@ -152,12 +153,12 @@ pub extern "C" fn gk_grasp_init(
         let s = self::space(space)?;
         object::check_ptr(out)?;
         match p {
-            gk_preset::GK_PRESET_SMALL => {
-                object::place(mem, size, Kind::Grasp, p, || GraspOf::<Small>::new(s))?
-            }
-            gk_preset::GK_PRESET_SHIPPED => {
-                object::place(mem, size, Kind::Grasp, p, || GraspOf::<Shipped>::new(s))?
-            }
+            gk_preset::GK_PRESET_SMALL => object::place(mem, size, Kind::Grasp, p, || {
+                GraspOf::<Small, crate::Scalar>::new(s)
+            })?,
+            gk_preset::GK_PRESET_SHIPPED => object::place(mem, size, Kind::Grasp, p, || {
+                GraspOf::<Shipped, crate::Scalar>::new(s)
+            })?,
         }
         object::write(out, mem.cast::<gk_grasp>())
     })();
@@ -183,14 +184,14 @@ pub(crate) fn with_grasp_mut(
 
 /// A grasp of either preset, borrowed mutably.
 pub(crate) enum GraspMut<'a> {
-    Small(&'a mut GraspOf<Small>),
-    Shipped(&'a mut GraspOf<Shipped>),
+    Small(&'a mut GraspOf<Small, crate::Scalar>),
+    Shipped(&'a mut GraspOf<Shipped, crate::Scalar>),
 }
 
 /// A grasp of either preset, borrowed.
 pub(crate) enum GraspRef<'a> {
-    Small(&'a GraspOf<Small>),
-    Shipped(&'a GraspOf<Shipped>),
+    Small(&'a GraspOf<Small, crate::Scalar>),
+    Shipped(&'a GraspOf<Shipped, crate::Scalar>),
 }
 
 /// The grasp behind a handle, at its preset.
@@ -206,18 +207,19 @@ pub(crate) fn grasp_ref<'a>(h: *const gk_grasp) -> Result<GraspRef<'a>, gk_error
 }
 
 fn push_contact<const C: usize, const Q: usize>(
-    g: &mut Grasp<C, Q>,
+    g: &mut Grasp<C, Q, Scalar>,
     c: &gk_contact,
 ) -> Result<(), gk_error_detail> {
-    let mut k = Contact::new(c.point, c.normal, model(c.model, g.contacts().len())?);
-    k.tangent = (c.has_tangent != 0).then_some(c.tangent);
-    k.mu = c.mu;
-    k.torsion = c.torsion;
+    let v = |a: [f64; 3]| a.map(Scalar::from_f64);
+    let mut k = Contact::new(v(c.point), v(c.normal), model(c.model, g.contacts().len())?);
+    k.tangent = (c.has_tangent != 0).then_some(v(c.tangent));
+    k.mu = Scalar::from_f64(c.mu);
+    k.torsion = Scalar::from_f64(c.torsion);
     g.push_contact(k).map_err(|e| crate::status::from_error(&e))
 }
 
 fn push_joint<const C: usize, const Q: usize>(
-    g: &mut Grasp<C, Q>,
+    g: &mut Grasp<C, Q, Scalar>,
     j: &gk_joint,
 ) -> Result<(), gk_error_detail> {
     let kind = match j.kind {
@@ -233,8 +235,8 @@ fn push_joint<const C: usize, const Q: usize>(
     };
     let joint = Joint {
         kind,
-        origin: j.origin,
-        axis: j.axis,
+        origin: j.origin.map(Scalar::from_f64),
+        axis: j.axis.map(Scalar::from_f64),
         contacts: j.contacts,
         locked: j.locked != 0,
     };
@@ -291,10 +293,11 @@ pub extern "C" fn gk_grasp_set_object_origin(
         let [Some(x), Some(y), Some(z)] = p else {
             return Err(gk_error_detail::of(gk_status::GK_ERR_NULL_POINTER));
         };
+        let p = [x, y, z].map(Scalar::from_f64);
         with_grasp_mut(grasp, &mut |g| {
             match g {
-                GraspMut::Small(g) => g.object_origin = [x, y, z],
-                GraspMut::Shipped(g) => g.object_origin = [x, y, z],
+                GraspMut::Small(g) => g.object_origin = p,
+                GraspMut::Shipped(g) => g.object_origin = p,
             }
             Ok(())
         })

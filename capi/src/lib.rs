@@ -26,6 +26,27 @@
 #![cfg_attr(panic = "abort", no_std)]
 #![allow(non_camel_case_types)]
 
+/// The kernel's scalar in this build of the library: `f64`, or `f32`
+/// with the cargo feature `f32` (for an FPU of single precision only, such
+/// as the Cortex-M4F's). The interface is `double` either way: inputs are
+/// rounded to the scalar, answers given back as doubles. A C program built
+/// against an `f32` library defines `GK_F32` before including the header,
+/// which selects that build's object sizes; `gk_scalar_bits()` says which
+/// one the library is.
+#[cfg(not(feature = "f32"))]
+pub type Scalar = f64;
+/// The kernel's scalar in this build of the library (see the `f64` build's
+/// documentation).
+#[cfg(feature = "f32")]
+pub type Scalar = f32;
+
+/// 64 when the library runs the kernel in `f64`, 32 in `f32` (the cargo
+/// feature `f32`; define `GK_F32` for it before including the header).
+#[unsafe(no_mangle)]
+pub extern "C" fn gk_scalar_bits() -> u32 {
+    8 * core::mem::size_of::<Scalar>() as u32
+}
+
 pub mod analysis;
 pub mod config;
 pub mod forces;

@@ -4,7 +4,9 @@
 
 use grasp_kernel::caps;
 use grasp_kernel::error::Item;
-use grasp_kernel::{ContactModel, Error, Matrices};
+use grasp_kernel::{ContactModel, Error, Matrices, Real};
+
+use crate::Scalar;
 
 use crate::grasp;
 use crate::object;
@@ -46,10 +48,34 @@ pub struct gk_matrices {
 
 const ROWS: usize = caps::L;
 
+/// Entries of the buffers G and J are rounded into in an `f32` build (none
+/// in `f64`, where the kernel reads the caller's arrays): 9,728 bytes of
+/// stack for the two, at the shipped capacity whatever the preset.
+#[cfg(feature = "f32")]
+const COPY: (usize, usize) = (6 * ROWS, ROWS * caps::JOINTS);
+#[cfg(not(feature = "f32"))]
+const COPY: (usize, usize) = (0, 0);
+
+/// `src` in the kernel's scalar: `src` itself in `f64`; rounded into `buf`
+/// in `f32` (`buf` holds at least `src.len()` entries: see [`COPY`]).
+#[cfg(not(feature = "f32"))]
+fn scalars<'a>(src: &'a [f64], _buf: &'a mut [Scalar]) -> &'a [Scalar] {
+    src
+}
+
+/// `src` in the kernel's scalar, rounded into `buf` (see the `f64` build).
+#[cfg(feature = "f32")]
+fn scalars<'a>(src: &'a [f64], buf: &'a mut [Scalar]) -> &'a [Scalar] {
+    buf.iter_mut()
+        .zip(src)
+        .for_each(|(d, &s)| *d = Scalar::from_f64(s));
+    buf.get(..src.len()).unwrap_or(&[])
+}
+
 /// Calls `f` with the kernel view of `m`.
 pub(crate) fn with_matrices(
     m: *const gk_matrices,
-    f: &mut dyn FnMut(&Matrices<'_>) -> Result<(), gk_error_detail>,
+    f: &mut dyn FnMut(&Matrices<'_, Scalar>) -> Result<(), gk_error_detail>,
 ) -> Result<(), gk_error_detail> {
     let m = object::read(m)?;
     let space = grasp::space(m.space)?;
@@ -70,18 +96,20 @@ pub(crate) fn with_matrices(
         return Err(cap(Item::Joints, m.n_q, caps::JOINTS));
     }
     let n_nu = space.n_nu();
-    let mut blocks = [(ContactModel::PwoF, 0.0, 0.0); caps::CONTACTS];
+    let mut blocks = [(ContactModel::PwoF, Scalar::ZERO, Scalar::ZERO); caps::CONTACTS];
     for (i, b) in blocks.iter_mut().take(m.n_c).enumerate() {
         let c = object::read(m.contacts.wrapping_add(i))?;
-        *b = (grasp::model(c.model, i)?, c.mu, c.torsion);
+        let r = Scalar::from_f64;
+        *b = (grasp::model(c.model, i)?, r(c.mu), r(c.torsion));
     }
-    let g = object::doubles(m.g, n_nu * m.l)?;
-    let j = object::doubles(m.j, m.l * m.n_q)?;
-    let mut g_rows: [&[f64]; 6] = [&[]; 6];
+    let (mut g_buf, mut j_buf) = ([Scalar::ZERO; COPY.0], [Scalar::ZERO; COPY.1]);
+    let g = scalars(object::doubles(m.g, n_nu * m.l)?, &mut g_buf);
+    let j = scalars(object::doubles(m.j, m.l * m.n_q)?, &mut j_buf);
+    let mut g_rows: [&[Scalar]; 6] = [&[]; 6];
     for (r, row) in g_rows.iter_mut().zip(g.chunks_exact(m.l.max(1))) {
         *r = row;
     }
-    let mut j_rows: [&[f64]; ROWS] = [&[]; ROWS];
+    let mut j_rows: [&[Scalar]; ROWS] = [&[]; ROWS];
     if m.n_q > 0 {
         for (r, row) in j_rows.iter_mut().zip(j.chunks_exact(m.n_q)) {
             *r = row;

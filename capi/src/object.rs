@@ -135,10 +135,13 @@ pub(crate) fn place<T>(
 pub(crate) unsafe trait ZeroNew {}
 
 // SAFETY (all four): their `new()` is all-zero bytes (`new_is_all_zero_bytes`).
-unsafe impl ZeroNew for grasp_kernel::Analyzer<grasp_kernel::caps::Small> {}
-unsafe impl ZeroNew for grasp_kernel::Analyzer<grasp_kernel::caps::Shipped> {}
-unsafe impl ZeroNew for grasp_kernel::ContactForceSolver<grasp_kernel::caps::Small> {}
-unsafe impl ZeroNew for grasp_kernel::ContactForceSolver<grasp_kernel::caps::Shipped> {}
+unsafe impl ZeroNew for grasp_kernel::Analyzer<grasp_kernel::caps::Small, crate::Scalar> {}
+unsafe impl ZeroNew for grasp_kernel::Analyzer<grasp_kernel::caps::Shipped, crate::Scalar> {}
+unsafe impl ZeroNew for grasp_kernel::ContactForceSolver<grasp_kernel::caps::Small, crate::Scalar> {}
+unsafe impl ZeroNew
+    for grasp_kernel::ContactForceSolver<grasp_kernel::caps::Shipped, crate::Scalar>
+{
+}
 
 /// Places `T::new()` into caller memory by zeroing it in place, tagged.
 pub(crate) fn place_zeroed<T: ZeroNew>(

@@ -5,7 +5,9 @@
 use core::ffi::c_void;
 
 use grasp_kernel::caps::{Shipped, Small};
-use grasp_kernel::{ContactForceSolver, ContactForces, Error, Resist};
+use grasp_kernel::{ContactForceSolver, ContactForces, Error, Real, Resist};
+
+use crate::Scalar;
 
 use crate::analysis::{gk_analyzer, gk_lp, outcome_lp, with_analyzer};
 use crate::grasp::{GraspRef, gk_grasp, grasp_ref};
@@ -72,8 +74,12 @@ pub struct gk_forces {
 
 fn size_align(preset: u32) -> (usize, usize) {
     match object::preset(preset) {
-        Ok(gk_preset::GK_PRESET_SMALL) => object::layout::<ContactForceSolver<Small>>(),
-        Ok(gk_preset::GK_PRESET_SHIPPED) => object::layout::<ContactForceSolver<Shipped>>(),
+        Ok(gk_preset::GK_PRESET_SMALL) => {
+            object::layout::<ContactForceSolver<Small, crate::Scalar>>()
+        }
+        Ok(gk_preset::GK_PRESET_SHIPPED) => {
+            object::layout::<ContactForceSolver<Shipped, crate::Scalar>>()
+        }
         Err(_) => (0, 0),
     }
 }
@@ -103,13 +109,11 @@ pub extern "C" fn gk_solver_init(
     out: *mut *mut gk_solver,
     detail: *mut gk_error_detail,
 ) -> gk_status {
-    let r = object::init_zeroed::<ContactForceSolver<Small>, ContactForceSolver<Shipped>, _>(
-        mem,
-        size,
-        preset,
-        Kind::Solver,
-        out,
-    );
+    let r = object::init_zeroed::<
+        ContactForceSolver<Small, crate::Scalar>,
+        ContactForceSolver<Shipped, crate::Scalar>,
+        _,
+    >(mem, size, preset, Kind::Solver, out);
     object::finish(r, detail)
 }
 
@@ -118,8 +122,8 @@ pub extern "C" fn gk_solver_init(
 /// `gk_analyzer_solver` is the analyzer's address).
 pub(crate) fn with_solver<R>(
     h: *mut gk_solver,
-    small: impl FnOnce(&mut ContactForceSolver<Small>) -> Result<R, gk_error_detail>,
-    shipped: impl FnOnce(&mut ContactForceSolver<Shipped>) -> Result<R, gk_error_detail>,
+    small: impl FnOnce(&mut ContactForceSolver<Small, crate::Scalar>) -> Result<R, gk_error_detail>,
+    shipped: impl FnOnce(&mut ContactForceSolver<Shipped, crate::Scalar>) -> Result<R, gk_error_detail>,
 ) -> Result<R, gk_error_detail> {
     if object::tag(h.cast(), Kind::Analyzer).is_ok() {
         return with_analyzer(h.cast(), |a| small(a.solver()), |a| shipped(a.solver()));
@@ -215,7 +219,7 @@ impl gk_resist {
 /// Writes a cycle's lambda and tau to the caller's `(pointer, capacity)`
 /// arrays; `GK_ERR_BUFFER_TOO_SMALL` (nothing written) when one is short.
 pub(crate) fn write_lambda_tau(
-    f: &ContactForces<'_>,
+    f: &ContactForces<'_, Scalar>,
     lambda_out: (*mut f64, usize),
     tau_out: (*mut f64, usize),
 ) -> Result<(), gk_error_detail> {
@@ -230,26 +234,33 @@ pub(crate) fn write_lambda_tau(
         }
     }
     let out = object::doubles_mut(lambda_out.0, lambda.len())?;
-    out.iter_mut().zip(lambda).for_each(|(d, s)| *d = *s);
+    out.iter_mut()
+        .zip(lambda)
+        .for_each(|(d, s)| *d = s.to_f64());
     let out = object::doubles_mut(tau_out.0, tau.len())?;
-    out.iter_mut().zip(tau).for_each(|(d, s)| *d = *s);
+    out.iter_mut().zip(tau).for_each(|(d, s)| *d = s.to_f64());
     Ok(())
 }
 
-/// The request's wrench: at most 6 doubles read (more is
-/// `GK_ERR_DIMENSION` on 'g'; the kernel checks the length against n_nu).
-pub(crate) fn wrench<'a>(p: *const f64, len: usize) -> Result<&'a [f64], gk_error_detail> {
+/// The request's wrench in the kernel's scalar, and its length: at most 6
+/// doubles read (more is `GK_ERR_DIMENSION` on 'g'; the kernel checks the
+/// length against n_nu).
+pub(crate) fn wrench(p: *const f64, len: usize) -> Result<([Scalar; 6], usize), gk_error_detail> {
     let g = object::doubles(p, len.min(6))?;
     if len > 6 {
         let mut d = gk_error_detail::sizes(gk_status::GK_ERR_DIMENSION, 6, len);
         d.matrix = u32::from('g');
         return Err(d);
     }
-    Ok(g)
+    let mut w = [Scalar::ZERO; 6];
+    w.iter_mut()
+        .zip(g)
+        .for_each(|(d, &s)| *d = Scalar::from_f64(s));
+    Ok((w, g.len()))
 }
 
 fn answer(
-    f: Result<ContactForces<'_>, Error>,
+    f: Result<ContactForces<'_, Scalar>, Error>,
     req: &gk_resist_request,
 ) -> Result<gk_forces, gk_error_detail> {
     let f = f.map_err(|e| from_error(&e))?;
@@ -277,7 +288,8 @@ pub extern "C" fn gk_solver_resist(
 ) -> gk_status {
     let r = object::check_ptr(out).and_then(|()| {
         let req = object::read(request)?;
-        let g = wrench(req.wrench, req.wrench_len)?;
+        let (w, n) = wrench(req.wrench, req.wrench_len)?;
+        let g = w.get(..n).unwrap_or(&[]);
         let v = with_solver(
             solver,
             |s| answer(s.resist(g, req.budget), &req),

@@ -21,6 +21,15 @@ use crate::solver::*;
 use crate::status::gk_status::*;
 use crate::status::*;
 
+/// The accuracy the tests ask of the library's scalar: 1e-12 in `f64`, 1e-5
+/// in `f32` (about 100 times its epsilon, for these small, well-conditioned
+/// grasps).
+pub(crate) const TOL: f64 = if core::mem::size_of::<crate::Scalar>() == 4 {
+    1e-5
+} else {
+    1e-12
+};
+
 /// 8-aligned heap memory of `bytes` bytes.
 pub(crate) fn memory(bytes: usize) -> Vec<u64> {
     vec![0u64; bytes.div_ceil(8)]
@@ -139,10 +148,10 @@ fn example_1_at_both_presets() {
         ];
         for row in 0..6 {
             let gx: f64 = (0..7).map(|k| gt[k][row] * basis[k]).sum();
-            assert!(gx.abs() < 1e-12, "G N(G) != 0 in row {row}: {gx}");
+            assert!(gx.abs() < TOL, "G N(G) != 0 in row {row}: {gx}");
         }
         let norm: f64 = basis.iter().map(|x| x * x).sum();
-        assert!((norm - 1.0).abs() < 1e-12);
+        assert!((norm - 1.0).abs() < TOL);
     }
 }
 

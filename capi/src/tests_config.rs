@@ -12,6 +12,7 @@ use core::ptr::null_mut;
 use grasp_kernel::cone::Approximation;
 use grasp_kernel::{Analyzer, Config, caps::Small};
 
+use crate::Scalar;
 use crate::analysis::*;
 use crate::config::*;
 use crate::object::gk_preset::*;
@@ -39,28 +40,29 @@ fn setting(d: &gk_error_detail) -> std::string::String {
 /// The kernel's d_lp2 of Example 1 under `config`, through the Rust API.
 fn kernel_d_lp2(config: Config) -> f64 {
     let g = example_grasp();
-    let mut a = std::boxed::Box::new(Analyzer::<Small>::new());
+    let mut a = std::boxed::Box::new(Analyzer::<Small, Scalar>::new());
     a.set_config(config).unwrap();
     let r = a.analyze(&g).unwrap();
     r.force_closure.lp2.unwrap().d.unwrap()
 }
 
 /// Example 1 as `tests::example_1` builds it through the C API.
-fn example_grasp() -> grasp_kernel::caps::GraspOf<Small> {
-    use grasp_kernel::{Contact, ContactModel, Joint, Space};
-    let mut g = grasp_kernel::caps::GraspOf::<Small>::new(Space::Spatial);
+fn example_grasp() -> grasp_kernel::caps::GraspOf<Small, Scalar> {
+    use grasp_kernel::{Contact, ContactModel, Joint, Real, Space};
+    let mut g = grasp_kernel::caps::GraspOf::<Small, Scalar>::new(Space::Spatial);
+    let r = |v: [f64; 3]| v.map(Scalar::from_f64);
     for (c, s, model) in [
         (-0.8, -0.6, ContactModel::SF),
         (0.8, -0.6, ContactModel::HF),
     ] {
-        let mut k = Contact::new([c, s, 0.0], [-c, -s, 0.0], model);
-        k.tangent = Some([s, -c, 0.0]);
-        (k.mu, k.torsion) = (1.0, 0.5);
+        let mut k = Contact::new(r([c, s, 0.0]), r([-c, -s, 0.0]), model);
+        k.tangent = Some(r([s, -c, 0.0]));
+        (k.mu, k.torsion) = (Scalar::from_f64(1.0), Scalar::from_f64(0.5));
         g.push_contact(k).unwrap();
     }
     let joints = crate::tests::example_1_joints();
     for (origin, axis, contacts) in joints {
-        g.push_joint(Joint::revolute(origin, axis, contacts))
+        g.push_joint(Joint::revolute(r(origin), r(axis), contacts))
             .unwrap();
     }
     g
@@ -78,7 +80,7 @@ fn a_setting_reaches_the_kernel() {
     assert_eq!(gk_config_default(c.as_mut_ptr()), GK_OK);
     // SAFETY: GK_OK: written.
     let mut c = unsafe { c.assume_init() };
-    assert_eq!(c.to_config().unwrap(), Config::DEFAULT);
+    assert_eq!(c.to_config().unwrap(), Config::default_for::<Scalar>());
     let d_inscribed = analyse(a, g).d_lp2;
     // The circumscribed cone contains the inscribed one: a larger margin,
     // equal to the kernel's own under the same configuration.
@@ -86,7 +88,7 @@ fn a_setting_reaches_the_kernel() {
     c.cone_generators = 16;
     assert_eq!(gk_analyzer_set_config(a, &c, null_mut()), GK_OK);
     let d_circ = analyse(a, g).d_lp2;
-    let mut want = Config::DEFAULT;
+    let mut want = Config::default_for::<Scalar>();
     want.cone.approximation = Approximation::Circumscribed;
     want.cone.generators = 16;
     assert!(d_circ > d_inscribed);
@@ -102,7 +104,7 @@ fn a_bad_setting_is_refused_by_name_and_changes_nothing() {
     );
     let (g, a) = (example_1(&mut gm, small), analyzer(&mut am, small));
     let before = analyse(a, g);
-    let mut c = gk_config::from_config(&Config::DEFAULT);
+    let mut c = gk_config::from_config(&Config::default_for::<Scalar>());
     let mut d = gk_error_detail::of(GK_OK);
     c.closed_tol = -1.0;
     assert_eq!(gk_analyzer_set_config(a, &c, &mut d), GK_ERR_BAD_SETTING);

@@ -23,7 +23,7 @@ use crate::object::gk_preset::*;
 use crate::solver::*;
 use crate::status::gk_status::*;
 use crate::status::*;
-use crate::tests::{memory, solver};
+use crate::tests::{TOL, memory, solver};
 
 const W: f64 = 4.905;
 
@@ -115,7 +115,8 @@ fn cycle(
 }
 
 fn close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= 1e-9 * (1.0 + b.abs())
+    // 1e-9 in f64; in f32, TOL (1e-5).
+    (a - b).abs() <= TOL.max(1e-9) * (1.0 + b.abs())
 }
 
 #[test]
@@ -144,11 +145,7 @@ fn the_least_grip_with_a_safety_factor_and_a_torque_limit() {
         .iter()
         .enumerate()
     {
-        assert!(
-            (out.lambda[i] - want).abs() <= 1e-9,
-            "lambda {i}: {}",
-            out.lambda[i]
-        );
+        assert!(close(out.lambda[i], want), "lambda {i}: {}", out.lambda[i]);
     }
     for k in 0..2 {
         assert!(close(out.tau[k], f_n), "tau {k}: {}", out.tau[k]);
