@@ -67,6 +67,8 @@ grep '^bad\.' "$out/grip.txt"
 
 echo "-- the f32 library (cargo feature f32, GK_F32 in C) against the same runs, to 1e-5"
 cargo build --release -q -p grasp-capi --features f32 --target-dir target/capi-f32
+# The library's own tests in that scalar (cargo test runs them in f64).
+cargo test --release -q -p grasp-capi --features f32 --lib --target-dir target/capi-f32
 lib32=target/capi-f32/release/libgrasp_capi.a
 for ex in example1 grip; do
   gcc -std=c11 -O2 -DGK_F32 "${flags[@]}" "capi/examples/$ex.c" "$lib32" "${link[@]}" -o "$out/$ex-f32"
