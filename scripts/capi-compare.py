@@ -15,7 +15,13 @@ TOL = float(os.environ.get("GK_TOL", "1e-9"))
 c = dict(line.split(" ", 1) for line in open(sys.argv[1]).read().splitlines())
 full = json.load(open(sys.argv[2]))
 partial = json.load(open(sys.argv[3]))
-REAL = ("force_closure.d_lp2", "force_closure.lp3_d", "form_closure.d")
+REAL = (
+    "force_closure.d_lp2",
+    "force_closure.lp3_d",
+    "form_closure.d",
+    "force_closure.exact.d_inscribed",
+    "force_closure.exact.d_circumscribed",
+)
 
 
 def rust(key):
@@ -41,12 +47,16 @@ for key, text in c.items():
         ok = want is None and text == "null"
     elif isinstance(want, bool):
         ok = text == ("true" if want else "false")
+    elif isinstance(want, str):
+        ok = text == want
     elif key in REAL:
         ok = math.isclose(float(text), float(want), rel_tol=0, abs_tol=TOL)
     else:
         ok = int(text) == want
     if not ok:
         bad.append(f"{key}: C {text}, Rust {want}")
+if "force_closure.exact.verdict" not in c:
+    bad.append("force_closure.exact.verdict: not printed (gk_analyzer_set_exact)")
 if bad or len(c) < 30:
     sys.exit("example1 differs from grasp analyze:\n" + "\n".join(bad or ["too few keys"]))
 print(f"example1: {len(c)} values agree with grasp analyze --json "

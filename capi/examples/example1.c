@@ -27,6 +27,16 @@ static int check(gk_status s, const gk_error_detail *d, const char *what) {
 
 static const char *yes(bool b) { return b ? "true" : "false"; }
 
+static const char *exact(gk_exact v) {
+    switch (v) {
+    case GK_EXACT_CLOSED: return "closed";
+    case GK_EXACT_NOT_CLOSED: return "not_closed";
+    case GK_EXACT_UNDECIDED: return "undecided";
+    case GK_EXACT_NOT_COMPUTED: break;
+    }
+    return "not_computed";
+}
+
 /* Contacts and joints of the fixture, in {N}. */
 static gk_status build(gk_grasp *g, gk_error_detail *d) {
     const gk_contact contacts[2] = {
@@ -86,6 +96,16 @@ static void print(const gk_analysis *a) {
     }
     printf("force_closure.lp3_skipped %s\n", yes(a->lp3_skipped));
     printf("force_closure.closed %s\n", yes(a->force_closure));
+    /* The exact cones (gk_analyzer_set_exact; the JSON's force_closure.exact). */
+    if (a->exact_frictional_form_closure != GK_EXACT_NOT_COMPUTED) {
+        printf("force_closure.exact.verdict %s\n", exact(a->exact_frictional_form_closure));
+        printf("force_closure.exact.closed %s\n", exact(a->exact_force_closure));
+        printf("force_closure.exact.generators %zu\n", a->exact_generators);
+        if (a->has_exact_d) {
+            printf("force_closure.exact.d_inscribed %.17g\n", a->exact_d_inscribed);
+            printf("force_closure.exact.d_circumscribed %.17g\n", a->exact_d_circumscribed);
+        }
+    }
 }
 
 int main(void) {
@@ -97,7 +117,9 @@ int main(void) {
               &d, "gk_grasp_init") ||
         check(gk_analyzer_init(analyzer_mem, sizeof analyzer_mem, GK_PRESET_SMALL, &analyzer, &d), &d,
               "gk_analyzer_init") ||
-        check(build(grasp, &d), &d, "build")) {
+        check(build(grasp, &d), &d, "build") ||
+        /* The exact cones' verdicts too, as grasp analyze gives them. */
+        check(gk_analyzer_set_exact(analyzer, true, &d), &d, "gk_analyzer_set_exact")) {
         return 1;
     }
     gk_analysis a;

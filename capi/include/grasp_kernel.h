@@ -289,6 +289,41 @@ typedef uint32_t gk_lp;
 #endif // __cplusplus
 
 /**
+ * A verdict for Coulomb's exact friction cones, bracketed by LP2 on the
+ * inscribed and circumscribed linearised cones (n_g = 8, 16, 32, 64 as
+ * far as the faces fit).
+ */
+enum gk_exact
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+  /**
+   * Not computed (`gk_analyzer_set_exact` is off, the default).
+   */
+  GK_EXACT_NOT_COMPUTED = 0,
+  /**
+   * Proved closed.
+   */
+  GK_EXACT_CLOSED = 1,
+  /**
+   * Proved not closed.
+   */
+  GK_EXACT_NOT_CLOSED = 2,
+  /**
+   * Neither bracket decided at the largest n_g that fits.
+   */
+  GK_EXACT_UNDECIDED = 3,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum gk_exact gk_exact;
+#else
+typedef uint32_t gk_exact;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
  * Whether the grasp resists the wrench. An outcome, not an error.
  */
 enum gk_resist
@@ -864,6 +899,33 @@ typedef struct {
    * Force closed (Definition 10).
    */
   bool force_closure;
+  /**
+   * Frictional form closure for Coulomb's exact cones (a `gk_exact`
+   * value; `GK_EXACT_NOT_COMPUTED` unless `gk_analyzer_set_exact` is on).
+   */
+  gk_exact exact_frictional_form_closure;
+  /**
+   * Force closure for the exact cones (a `gk_exact` value).
+   */
+  gk_exact exact_force_closure;
+  /**
+   * n_g of the bracket that decided (0: none solved).
+   */
+  size_t exact_generators;
+  /**
+   * `exact_d_inscribed` and `exact_d_circumscribed` were computed.
+   */
+  bool has_exact_d;
+  /**
+   * LP2's d* with the inscribed cone at `exact_generators`; NaN when
+   * not computed.
+   */
+  double exact_d_inscribed;
+  /**
+   * LP2's d* with the circumscribed cone at `exact_generators`; NaN
+   * when not computed.
+   */
+  double exact_d_circumscribed;
 } gk_analysis;
 
 /**
@@ -1376,6 +1438,16 @@ gk_status gk_analyzer_set_form_rows(gk_analyzer *analyzer,
                                     const uint32_t *rows,
                                     size_t n,
                                     gk_error_detail *detail);
+
+/**
+ * Switches the exact friction cones' verdicts on or off (the kernel's
+ * `Analyzer::set_exact`; off by default, on in `grasp analyze`): with it
+ * on, every analysis also brackets Coulomb's cones between LP2 on the
+ * inscribed and the circumscribed linearised cones, at n_g = 8, 16, 32, 64
+ * as far as the faces fit, and fills the `exact_*` fields of
+ * `gk_analysis`. It costs up to a few more LP2 solves per analysis.
+ */
+gk_status gk_analyzer_set_exact(gk_analyzer *analyzer, bool on, gk_error_detail *detail);
 
 /**
  * Fills `*request` with the least grip, s = 1, no limits and no arrays

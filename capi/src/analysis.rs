@@ -7,6 +7,7 @@
 use core::ffi::c_void;
 
 use grasp_kernel::caps::{Capacity, Shipped, Small};
+use grasp_kernel::exact::ExactVerdict;
 use grasp_kernel::force::LpOutcome;
 use grasp_kernel::simplex::{SimplexResult, Status};
 use grasp_kernel::subspace::SubspaceBases;
@@ -123,6 +124,46 @@ pub struct gk_analysis {
     pub lp3_skipped: bool,
     /// Force closed (Definition 10).
     pub force_closure: bool,
+    /// Frictional form closure for Coulomb's exact cones (a `gk_exact`
+    /// value; `GK_EXACT_NOT_COMPUTED` unless `gk_analyzer_set_exact` is on).
+    pub exact_frictional_form_closure: gk_exact,
+    /// Force closure for the exact cones (a `gk_exact` value).
+    pub exact_force_closure: gk_exact,
+    /// n_g of the bracket that decided (0: none solved).
+    pub exact_generators: usize,
+    /// `exact_d_inscribed` and `exact_d_circumscribed` were computed.
+    pub has_exact_d: bool,
+    /// LP2's d* with the inscribed cone at `exact_generators`; NaN when
+    /// not computed.
+    pub exact_d_inscribed: f64,
+    /// LP2's d* with the circumscribed cone at `exact_generators`; NaN
+    /// when not computed.
+    pub exact_d_circumscribed: f64,
+}
+
+/// A verdict for Coulomb's exact friction cones, bracketed by LP2 on the
+/// inscribed and circumscribed linearised cones (n_g = 8, 16, 32, 64 as
+/// far as the faces fit).
+#[repr(u32)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum gk_exact {
+    /// Not computed (`gk_analyzer_set_exact` is off, the default).
+    GK_EXACT_NOT_COMPUTED = 0,
+    /// Proved closed.
+    GK_EXACT_CLOSED = 1,
+    /// Proved not closed.
+    GK_EXACT_NOT_CLOSED = 2,
+    /// Neither bracket decided at the largest n_g that fits.
+    GK_EXACT_UNDECIDED = 3,
+}
+
+fn exact_c(v: Option<ExactVerdict>) -> gk_exact {
+    match v {
+        None => gk_exact::GK_EXACT_NOT_COMPUTED,
+        Some(ExactVerdict::Closed) => gk_exact::GK_EXACT_CLOSED,
+        Some(ExactVerdict::NotClosed) => gk_exact::GK_EXACT_NOT_CLOSED,
+        Some(ExactVerdict::Undecided) => gk_exact::GK_EXACT_UNDECIDED,
+    }
 }
 
 /// Which null-space basis `gk_analyzer_basis` copies.
@@ -170,6 +211,10 @@ fn to_c(a: &Analysis) -> gk_analysis {
     let (has_form_d, form_d) = nan_or(fc.d);
     let (has_d_lp2, d_lp2) = nan_or(f.d_lp2);
     let (has_d_lp3, d_lp3) = nan_or(f.d_lp3);
+    let exact_d = match a.exact.map(|e| (e.d_inscribed, e.d_circumscribed)) {
+        Some((Some(i), Some(c))) => (true, i, c),
+        _ => (false, f64::NAN, f64::NAN),
+    };
     let form_lp = match (&fc.lp, fc.reason) {
         (None, _) => gk_lp::GK_LP_NOT_SOLVED,
         (Some(_), Some(grasp_kernel::closure::NotComputed::Inaccurate { .. })) => {
@@ -214,6 +259,12 @@ fn to_c(a: &Analysis) -> gk_analysis {
         lp3: outcome_lp(f.lp3.as_ref()),
         lp3_skipped: f.lp3_skipped,
         force_closure: f.closed,
+        exact_frictional_form_closure: exact_c(a.exact.map(|e| e.frictional_form_closure)),
+        exact_force_closure: exact_c(a.exact.map(|e| e.force_closure)),
+        exact_generators: a.exact.and_then(|e| e.generators).unwrap_or(0),
+        has_exact_d: exact_d.0,
+        exact_d_inscribed: exact_d.1,
+        exact_d_circumscribed: exact_d.2,
     }
 }
 

@@ -237,3 +237,29 @@ pub extern "C" fn gk_analyzer_set_form_rows(
     })();
     object::finish(r, detail)
 }
+
+/// Switches the exact friction cones' verdicts on or off (the kernel's
+/// `Analyzer::set_exact`; off by default, on in `grasp analyze`): with it
+/// on, every analysis also brackets Coulomb's cones between LP2 on the
+/// inscribed and the circumscribed linearised cones, at n_g = 8, 16, 32, 64
+/// as far as the faces fit, and fills the `exact_*` fields of
+/// `gk_analysis`. It costs up to a few more LP2 solves per analysis.
+#[unsafe(no_mangle)]
+pub extern "C" fn gk_analyzer_set_exact(
+    analyzer: *mut gk_analyzer,
+    on: bool,
+    detail: *mut gk_error_detail,
+) -> gk_status {
+    let r = with_analyzer(
+        analyzer,
+        |a| {
+            a.set_exact(on);
+            Ok(())
+        },
+        |a| {
+            a.set_exact(on);
+            Ok(())
+        },
+    );
+    object::finish(r, detail)
+}

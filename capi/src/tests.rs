@@ -15,6 +15,7 @@ use std::vec;
 use std::vec::Vec;
 
 use crate::analysis::*;
+use crate::config::gk_analyzer_set_exact;
 use crate::grasp::*;
 use crate::object::gk_preset::*;
 use crate::solver::*;
@@ -327,4 +328,70 @@ fn the_analyzers_solver_at_both_presets() {
         assert_eq!(gk_analyze(a, g, out.as_mut_ptr(), null_mut()), GK_OK);
         assert_eq!(cycle(shared).0, GK_ERR_NOT_LOADED);
     }
+}
+
+/// `gk_analyzer_set_exact`: off by default (the `exact_*` fields say not
+/// computed), on it gives the kernel analyzer's own exact verdicts and
+/// bracket for the same grasp.
+#[test]
+fn the_exact_cones_when_switched_on() {
+    use grasp_kernel::exact::ExactVerdict;
+    let small = GK_PRESET_SMALL as u32;
+    let mut gm = memory(gk_grasp_size(small));
+    let mut am = memory(gk_analyzer_size(small));
+    let (g, a) = (example_1(&mut gm, small), analyzer(&mut am, small));
+    let run = || {
+        let mut out = core::mem::MaybeUninit::<gk_analysis>::uninit();
+        assert_eq!(gk_analyze(a, g, out.as_mut_ptr(), null_mut()), GK_OK);
+        // SAFETY: GK_OK: `out` was written.
+        unsafe { out.assume_init() }
+    };
+    let off = run();
+    assert_eq!(
+        off.exact_frictional_form_closure,
+        gk_exact::GK_EXACT_NOT_COMPUTED
+    );
+    assert_eq!(off.exact_force_closure, gk_exact::GK_EXACT_NOT_COMPUTED);
+    assert!(!off.has_exact_d && off.exact_d_inscribed.is_nan() && off.exact_generators == 0);
+    assert_eq!(gk_analyzer_set_exact(a, true, null_mut()), GK_OK);
+    let on = run();
+
+    // The kernel's analyzer on the same grasp, with the exact cones on.
+    let mut k = std::boxed::Box::new(grasp_kernel::Analyzer::<
+        grasp_kernel::caps::Small,
+        crate::Scalar,
+    >::new());
+    k.set_exact(true);
+    let kg = match crate::grasp::grasp_ref(g).unwrap() {
+        crate::grasp::GraspRef::Small(kg) => kg,
+        crate::grasp::GraspRef::Shipped(_) => unreachable!(),
+    };
+    let e = k.analyze(kg).unwrap().exact.unwrap();
+    let c = |v: ExactVerdict| match v {
+        ExactVerdict::Closed => gk_exact::GK_EXACT_CLOSED,
+        ExactVerdict::NotClosed => gk_exact::GK_EXACT_NOT_CLOSED,
+        ExactVerdict::Undecided => gk_exact::GK_EXACT_UNDECIDED,
+    };
+    assert_eq!(
+        on.exact_frictional_form_closure,
+        c(e.frictional_form_closure)
+    );
+    assert_eq!(on.exact_force_closure, c(e.force_closure));
+    assert_eq!(Some(on.exact_generators), e.generators);
+    assert!(on.has_exact_d);
+    assert_eq!(Some(on.exact_d_inscribed), e.d_inscribed);
+    assert_eq!(Some(on.exact_d_circumscribed), e.d_circumscribed);
+    // The inscribed cone lies inside the circumscribed one.
+    assert!(on.exact_d_inscribed <= on.exact_d_circumscribed);
+    // Example 1 at mu = 1 is frictionally form-closed (Part 6), and
+    // switching the exact cones on leaves the linearised verdicts alone.
+    assert_eq!(on.exact_frictional_form_closure, gk_exact::GK_EXACT_CLOSED);
+    assert_eq!(
+        (on.d_lp2, on.frictional_form_closure),
+        (off.d_lp2, off.frictional_form_closure)
+    );
+    assert_eq!(
+        gk_analyzer_set_exact(null_mut(), true, null_mut()),
+        GK_ERR_NULL_POINTER
+    );
 }
