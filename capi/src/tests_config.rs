@@ -27,7 +27,8 @@ fn analyse(a: *mut gk_analyzer, g: *const crate::grasp::gk_grasp) -> gk_analysis
     unsafe { out.assume_init() }
 }
 
-fn setting(d: &gk_error_detail) -> std::string::String {
+/// The detail's `setting`, as a string.
+pub(crate) fn setting(d: &gk_error_detail) -> std::string::String {
     let bytes: std::vec::Vec<u8> = d
         .setting
         .iter()

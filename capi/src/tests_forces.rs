@@ -24,6 +24,7 @@ use crate::solver::*;
 use crate::status::gk_status::*;
 use crate::status::*;
 use crate::tests::{TOL, memory, solver};
+use crate::tests_config::setting;
 
 const W: f64 = 4.905;
 
@@ -247,15 +248,6 @@ fn bad_requests_are_codes() {
     let wrench = [0.0, -W, 0.0, 0.0, 0.0, 0.0];
     let mut out = Out::new();
     let base = out.request(&wrench);
-    let setting = |d: &gk_error_detail| {
-        let bytes: std::vec::Vec<u8> = d
-            .setting
-            .iter()
-            .take_while(|&&c| c != 0)
-            .map(|&c| c as u8)
-            .collect();
-        std::string::String::from_utf8(bytes).unwrap()
-    };
 
     let r = gk_force_request {
         safety: 0.5,
