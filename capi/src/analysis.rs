@@ -201,7 +201,8 @@ pub(crate) fn outcome_lp(o: Option<&LpOutcome>) -> gk_lp {
     }
 }
 
-fn nan_or(d: Option<f64>) -> (bool, f64) {
+/// `(d.is_some(), d or NaN)`: a C value and its `has_*` flag.
+pub(crate) fn nan_or(d: Option<f64>) -> (bool, f64) {
     (d.is_some(), d.unwrap_or(f64::NAN))
 }
 

@@ -5,13 +5,13 @@
 //! margin objective of this call with s = 1 and no limits.
 
 use grasp_kernel::controller::{Blocking, ForceRequest, Objective};
-use grasp_kernel::{ContactForces, Error, Real, Resist};
+use grasp_kernel::{ContactForces, Error, Real};
 
 use crate::Scalar;
 
-use crate::analysis::{gk_lp, outcome_lp};
+use crate::analysis::{gk_lp, nan_or, outcome_lp};
 use crate::object;
-use crate::solver::{gk_resist, gk_solver, with_solver, write_lambda_tau};
+use crate::solver::{gk_resist, gk_solver, room, with_solver, write_lambda_tau};
 use crate::status::{from_error, gk_error_detail, gk_status};
 
 /// Which contact forces among those that hold the object.
@@ -194,14 +194,7 @@ fn answer(
     let n_c = if req.friction_use.is_null() {
         0
     } else {
-        if req.friction_use_len < use_.len() {
-            let d = gk_error_detail::sizes(
-                gk_status::GK_ERR_BUFFER_TOO_SMALL,
-                use_.len(),
-                req.friction_use_len,
-            );
-            return Err(d);
-        }
+        room(use_.len(), req.friction_use_len)?;
         use_.len()
     };
     write_lambda_tau(&f, (req.lambda, req.lambda_len), (req.tau, req.tau_len))?;
@@ -209,18 +202,16 @@ fn answer(
     out.iter_mut()
         .zip(use_)
         .for_each(|(d, s)| *d = s.map_or(f64::NAN, Scalar::to_f64));
+    let ((has_margin, margin), (has_grip, grip)) = (nan_or(f.margin), nan_or(f.grip));
     Ok(gk_force_answer {
         resist: gk_resist::of(f.status),
         lp: outcome_lp(Some(&f.lp)),
-        has_margin: f.margin.is_some(),
-        margin: f.margin.unwrap_or(f64::NAN),
-        has_grip: f.grip.is_some(),
-        grip: f.grip.unwrap_or(f64::NAN),
-        blocked_by: if f.status == Resist::Resisted {
-            0
-        } else {
-            blocked_by(f.reason)
-        },
+        has_margin,
+        margin,
+        has_grip,
+        grip,
+        // The kernel gives a reason only for a cycle it cannot resist.
+        blocked_by: blocked_by(f.reason),
         warm: f.warm,
         null_space: f.null_space,
         l: f.lambda().len(),

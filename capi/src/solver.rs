@@ -9,7 +9,7 @@ use grasp_kernel::{ContactForceSolver, ContactForces, Error, Real, Resist};
 
 use crate::Scalar;
 
-use crate::analysis::{gk_analyzer, gk_lp, outcome_lp, with_analyzer};
+use crate::analysis::{gk_analyzer, gk_lp, nan_or, outcome_lp, with_analyzer};
 use crate::grasp::{GraspRef, gk_grasp, grasp_ref};
 use crate::matrices::{gk_matrices, with_matrices};
 use crate::object::{self, Kind, gk_preset};
@@ -224,21 +224,27 @@ pub(crate) fn write_lambda_tau(
     tau_out: (*mut f64, usize),
 ) -> Result<(), gk_error_detail> {
     let (lambda, tau) = (f.lambda(), f.tau());
-    for (need, (_, have)) in [(lambda.len(), lambda_out), (tau.len(), tau_out)] {
-        if have < need {
-            return Err(gk_error_detail::sizes(
-                gk_status::GK_ERR_BUFFER_TOO_SMALL,
-                need,
-                have,
-            ));
-        }
-    }
+    room(lambda.len(), lambda_out.1)?;
+    room(tau.len(), tau_out.1)?;
     let out = object::doubles_mut(lambda_out.0, lambda.len())?;
     out.iter_mut()
         .zip(lambda)
         .for_each(|(d, s)| *d = s.to_f64());
     let out = object::doubles_mut(tau_out.0, tau.len())?;
     out.iter_mut().zip(tau).for_each(|(d, s)| *d = s.to_f64());
+    Ok(())
+}
+
+/// `GK_ERR_BUFFER_TOO_SMALL` (`expected` = `need`, `found` = `have`) when
+/// an output array of `have` entries is shorter than `need`.
+pub(crate) fn room(need: usize, have: usize) -> Result<(), gk_error_detail> {
+    if have < need {
+        return Err(gk_error_detail::sizes(
+            gk_status::GK_ERR_BUFFER_TOO_SMALL,
+            need,
+            have,
+        ));
+    }
     Ok(())
 }
 
@@ -265,11 +271,12 @@ fn answer(
 ) -> Result<gk_forces, gk_error_detail> {
     let f = f.map_err(|e| from_error(&e))?;
     write_lambda_tau(&f, (req.lambda, req.lambda_len), (req.tau, req.tau_len))?;
+    let (has_margin, margin) = nan_or(f.margin);
     Ok(gk_forces {
         resist: gk_resist::of(f.status),
         lp: outcome_lp(Some(&f.lp)),
-        has_margin: f.margin.is_some(),
-        margin: f.margin.unwrap_or(f64::NAN),
+        has_margin,
+        margin,
         l: f.lambda().len(),
         n_q: f.tau().len(),
     })
